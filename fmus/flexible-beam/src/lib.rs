@@ -1,0 +1,296 @@
+//! The slewing flexible link of Example 2 (SAND97-0522, EQ 21, Appendix A, Tables 4-5):
+//!
+//!   ẍ = −(K_lin + K_cent θ̇²) x − D ẋ + B τ,   x = [θ, q1, q2, q3],
+//!
+//! a hub angle θ and three clamped-free quadratic-mode coordinates, with centrifugal
+//! stiffening K_cent θ̇². The defaults are the printed matrices A-12..A-15; every entry is a
+//! parameter. What the printed matrices imply (checked in this crate's tests and README):
+//! - the first flexible mode of K_lin is 4.375 Hz (the text says 4.5 Hz), then 14.22 and
+//!   46.19 Hz;
+//! - they do not follow from Table 4: they imply a hub inertia of about 0.165 kg·m² (1.5 × the
+//!   ρwhL³/3 = 0.110 of the bare link), modal masses of about 0.16 instead of 1, and about 2 %
+//!   modal damping rather than the stated 0.2 %.
+//!
+//! `tip_deflection` = Σ φ_i(L) q_i with the corrected, normalised mode shapes of [`modes`].
+
+pub mod modes;
+
+use fmu_abi::{DefaultExperiment, Model, Variable};
+use nalgebra::{Matrix4, SVector, Vector4};
+use ode::Dopri5;
+use serde::{Deserialize, Serialize};
+
+/// Printed K_lin, mass-normalised linear stiffness [1/s²].
+pub const K_LIN: [[f64; 4]; 4] = [
+    [0.0, 26507.5, 165886.7, 465452.9],
+    [0.0, 26466.4, 165383.4, 464041.0],
+    [0.0, 4222.9, 27970.6, 74150.5],
+    [0.0, 1505.0, 9418.6, 38528.2],
+];
+/// Printed K_cent, centrifugal stiffening per θ̇².
+pub const K_CENT: [[f64; 4]; 4] = [
+    [0.0, 26.1, 133.3, 131.9],
+    [0.0, 26.2, 132.2, 130.7],
+    [0.0, 3.5, 26.7, 21.2],
+    [0.0, 0.7, 7.7, 24.3],
+];
+/// Printed D, material damping [1/s].
+pub const D: [[f64; 4]; 4] = [[0.0; 4], [0.0, 0.3, 0.0, 0.0], [0.0, 0.0, 1.6, 0.0], [0.0, 0.0, 0.0, 4.4]];
+/// Printed B, acceleration per unit hub torque.
+pub const B: [f64; 4] = [4233.8, 4221.0, 674.5, 240.4];
+
+type State = SVector<f64, 8>;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct FlexibleBeam {
+    pub k_lin: Matrix4<f64>,
+    pub k_cent: Matrix4<f64>,
+    pub d: Matrix4<f64>,
+    pub b: Vector4<f64>,
+    /// Table 4: density [kg/m³], width [m], thickness [m], length [m] (for the mode shapes).
+    pub rho: f64,
+    pub width: f64,
+    pub thickness: f64,
+    pub length: f64,
+    /// Initial [θ, q1, q2, q3] and their rates.
+    pub x0: Vector4<f64>,
+    pub x_dot0: Vector4<f64>,
+    pub rtol: f64,
+    pub tau: f64,
+    state: State,
+    solver: Dopri5,
+    phi_tip: [f64; 3],
+    pub x: Vector4<f64>,
+    pub x_dot: Vector4<f64>,
+    pub tip_deflection: f64,
+    pub tip_deflection_rate: f64,
+}
+
+impl Default for FlexibleBeam {
+    fn default() -> Self {
+        FlexibleBeam {
+            k_lin: Matrix4::from_fn(|i, j| K_LIN[i][j]),
+            k_cent: Matrix4::from_fn(|i, j| K_CENT[i][j]),
+            d: Matrix4::from_fn(|i, j| D[i][j]),
+            b: Vector4::from(B),
+            rho: 2700.0,
+            width: 0.0762,
+            thickness: 0.0016,
+            length: 1.0,
+            x0: Vector4::zeros(),
+            x_dot0: Vector4::zeros(),
+            rtol: 1e-10,
+            tau: 0.0,
+            state: State::zeros(),
+            solver: Dopri5::new(1e-10, 1e-12),
+            phi_tip: [0.0; 3],
+            x: Vector4::zeros(),
+            x_dot: Vector4::zeros(),
+            tip_deflection: 0.0,
+            tip_deflection_rate: 0.0,
+        }
+    }
+}
+
+impl FlexibleBeam {
+    /// EQ 21 as a first-order system in [x, ẋ].
+    pub fn derivative(&self, y: &State, tau: f64) -> State {
+        let x = y.fixed_rows::<4>(0);
+        let v = y.fixed_rows::<4>(4);
+        let theta_dot = v[0];
+        let a = -(self.k_lin + self.k_cent * (theta_dot * theta_dot)) * x - self.d * v + self.b * tau;
+        let mut dy = State::zeros();
+        dy.fixed_rows_mut::<4>(0).copy_from(&v);
+        dy.fixed_rows_mut::<4>(4).copy_from(&a);
+        dy
+    }
+}
+
+const COORDINATES: [&str; 4] = ["theta", "q1", "q2", "q3"];
+
+impl Model for FlexibleBeam {
+    const NAME: &'static str = "FlexibleBeam";
+    const DESCRIPTION: &'static str =
+        "Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)";
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 1e-3 };
+
+    fn variables() -> Vec<Variable<Self>> {
+        type V = Variable<FlexibleBeam>;
+        let mut vars = Vec::new();
+        for i in 0..4 {
+            for j in 0..4 {
+                let (r, c) = (i + 1, j + 1);
+                vars.push(V::parameter(
+                    format!("K_lin_{r}{c}"),
+                    "1/s2",
+                    format!("K_lin row {r}, column {c}: mass-normalised linear stiffness (EQ 21, A-12)"),
+                    move |m| &mut m.k_lin[(i, j)],
+                ));
+            }
+        }
+        for i in 0..4 {
+            for j in 0..4 {
+                let (r, c) = (i + 1, j + 1);
+                vars.push(V::parameter(
+                    format!("K_cent_{r}{c}"),
+                    "",
+                    format!("K_cent row {r}, column {c}: centrifugal stiffening per theta_dot^2 (EQ 21, A-13)"),
+                    move |m| &mut m.k_cent[(i, j)],
+                ));
+            }
+        }
+        for i in 0..4 {
+            for j in 0..4 {
+                let (r, c) = (i + 1, j + 1);
+                vars.push(V::parameter(
+                    format!("D_{r}{c}"),
+                    "1/s",
+                    format!("D row {r}, column {c}: mass-normalised material damping (EQ 21, A-14)"),
+                    move |m| &mut m.d[(i, j)],
+                ));
+            }
+        }
+        for i in 0..4 {
+            vars.push(V::parameter(
+                format!("B_{}", i + 1),
+                "",
+                format!("B row {}: acceleration of {} per unit hub torque (EQ 21, A-15)", i + 1, COORDINATES[i]),
+                move |m| &mut m.b[i],
+            ));
+        }
+        vars.extend([
+            V::parameter("rho", "kg/m3", "Density of the link (Table 4), for the mode shapes", |m| &mut m.rho),
+            V::parameter("w", "m", "Width of the link (Table 4)", |m| &mut m.width),
+            V::parameter("h", "m", "Thickness of the link (Table 4)", |m| &mut m.thickness),
+            V::parameter("L", "m", "Length of the link (Table 4)", |m| &mut m.length),
+        ]);
+        for i in 0..4 {
+            let (name, unit) = if i == 0 { ("theta", "rad") } else { (COORDINATES[i], "") };
+            vars.push(V::parameter(format!("{name}_0"), unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
+        }
+        for i in 0..4 {
+            let (name, unit) = if i == 0 { ("theta", "rad/s") } else { (COORDINATES[i], "1/s") };
+            vars.push(V::parameter(format!("{name}_dot_0"), unit, format!("Initial rate of {name}"), move |m| {
+                &mut m.x_dot0[i]
+            }));
+        }
+        vars.push(V::parameter("rtol", "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.push(V::input("tau", "N.m", "Hub torque (EQ 21), held over each communication step", |m| &mut m.tau));
+        vars.push(V::output("theta", "rad", "Hub angle", |m| &mut m.x[0]));
+        vars.push(V::output("theta_dot", "rad/s", "Hub angular rate", |m| &mut m.x_dot[0]));
+        for i in 1..4 {
+            vars.push(V::output(COORDINATES[i], "", format!("Modal coordinate of flexible mode {i} (A-1)"), move |m| {
+                &mut m.x[i]
+            }));
+        }
+        for i in 1..4 {
+            vars.push(V::output(format!("q{i}_dot"), "1/s", format!("Rate of modal coordinate q{i}"), move |m| {
+                &mut m.x_dot[i]
+            }));
+        }
+        vars.push(V::output(
+            "tip_deflection",
+            "m",
+            "Tip deflection from the rotating frame, sum of phi_i(L) q_i (corrected A-10, A-11 normalisation)",
+            |m| &mut m.tip_deflection,
+        ));
+        vars.push(V::output("tip_deflection_rate", "m/s", "Rate of the tip deflection", |m| &mut m.tip_deflection_rate));
+        vars
+    }
+
+    fn initialize(&mut self) -> Result<(), String> {
+        let m_o = self.rho * self.width * self.thickness;
+        if !(m_o > 0.0 && self.length > 0.0) {
+            return Err(format!(
+                "rho, w, h and L must be positive (rho w h = {m_o} kg/m, L = {} m)",
+                self.length
+            ));
+        }
+        if !(self.rtol > 0.0 && self.rtol < 1e-2) {
+            return Err(format!("rtol = {} must be in (0, 0.01)", self.rtol));
+        }
+        for i in 0..3 {
+            self.phi_tip[i] = modes::tip_value(i + 1, m_o, self.length);
+        }
+        self.state.fixed_rows_mut::<4>(0).copy_from(&self.x0);
+        self.state.fixed_rows_mut::<4>(4).copy_from(&self.x_dot0);
+        self.solver = Dopri5::new(self.rtol, self.rtol * 1e-2);
+        Ok(())
+    }
+
+    fn update_outputs(&mut self) {
+        self.x = self.state.fixed_rows::<4>(0).into_owned();
+        self.x_dot = self.state.fixed_rows::<4>(4).into_owned();
+        self.tip_deflection = (0..3).map(|i| self.phi_tip[i] * self.x[i + 1]).sum();
+        self.tip_deflection_rate = (0..3).map(|i| self.phi_tip[i] * self.x_dot[i + 1]).sum();
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        let (mut solver, mut y) = (self.solver, self.state);
+        solver.integrate(|_, y| self.derivative(y, self.tau), time, time + step, &mut y)?;
+        (self.solver, self.state) = (solver, y);
+        Ok(())
+    }
+}
+
+fmu_abi::export_fmu!(FlexibleBeam);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix4;
+
+    /// Flexible-mode frequencies [Hz] of the linearisation about rest: sqrt of K_lin's eigenvalues.
+    fn frequencies(k: &Matrix4<f64>) -> Vec<f64> {
+        let mut f: Vec<f64> = k
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.re.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+            .collect();
+        f.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        f
+    }
+
+    #[test]
+    fn printed_k_lin_has_a_rigid_mode_and_a_first_flexible_mode_of_4_38_hz() {
+        let f = frequencies(&FlexibleBeam::default().k_lin);
+        assert!(f[0].abs() < 1e-6, "rigid-body mode: {f:?}");
+        // The text says 4.5 Hz; the printed matrix gives 4.375 Hz.
+        assert!((f[1] - 4.3753).abs() < 1e-3, "{f:?}");
+        assert!((f[2] - 14.2248).abs() < 1e-3, "{f:?}");
+        assert!((f[3] - 46.1882).abs() < 1e-3, "{f:?}");
+    }
+
+    #[test]
+    fn printed_matrices_imply_a_hub_inertia_of_0_165_and_modal_masses_of_0_16() {
+        // K_lin = M⁻¹ K_s and B = M⁻¹ e1 with K_s diagonal, so column j of M⁻¹ is
+        // K_lin[:, j] / k_j with k_j = K_lin[0, j] / B[j]; then M = (M⁻¹)⁻¹.
+        let beam = FlexibleBeam::default();
+        let mut m_inv = Matrix4::zeros();
+        m_inv.set_column(0, &beam.b);
+        for j in 1..4 {
+            let k_j = beam.k_lin[(0, j)] / beam.b[j];
+            m_inv.set_column(j, &(beam.k_lin.column(j) / k_j));
+        }
+        let m = ((m_inv + m_inv.transpose()) * 0.5).try_inverse().unwrap();
+        let bare_link = 2700.0 * 0.0762 * 0.0016 / 3.0;
+        assert!((m[(0, 0)] - 0.1648).abs() < 2e-3, "hub inertia {}", m[(0, 0)]);
+        assert!((m[(0, 0)] / bare_link - 1.5).abs() < 0.02);
+        for i in 1..4 {
+            assert!((m[(i, i)] - 0.16).abs() < 0.005, "modal mass {i}: {}", m[(i, i)]);
+        }
+    }
+
+    #[test]
+    fn derivative_is_eq_21() {
+        let mut beam = FlexibleBeam::default();
+        beam.initialize().unwrap();
+        let y = State::from_column_slice(&[0.1, 1e-3, -2e-4, 5e-5, 0.7, 0.01, 0.0, 0.0]);
+        let dy = beam.derivative(&y, 0.1);
+        let x = Vector4::new(0.1, 1e-3, -2e-4, 5e-5);
+        let v = Vector4::new(0.7, 0.01, 0.0, 0.0);
+        let expected = -(beam.k_lin + beam.k_cent * 0.49) * x - beam.d * v + beam.b * 0.1;
+        assert!((dy.fixed_rows::<4>(4) - expected).norm() < 1e-9);
+        assert_eq!(dy.fixed_rows::<4>(0), v);
+    }
+}

@@ -1,0 +1,663 @@
+//! modelDescription.xml for FMI 2.0 and 3.0, generated from a model's variable table.
+//!
+//! The GUID (FMI 2.0) and instantiationToken (FMI 3.0) are a SHA-256 of the description itself
+//! (written with a placeholder token), so any change of the interface changes the token and an
+//! importer holding an old description is refused at instantiation.
+
+use crate::instance::LOG_CATEGORIES;
+use crate::units::base_unit;
+use crate::variable::{Access, Causality, Initial, Value, Variability, Variable};
+use crate::Model;
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+use std::path::Path;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
+
+impl FmiVersion {
+    pub fn from_major(major: i32) -> Option<Self> {
+        match major {
+            2 => Some(FmiVersion::V2),
+            3 => Some(FmiVersion::V3),
+            _ => None,
+        }
+    }
+
+    pub fn dir(self) -> &'static str {
+        match self {
+            FmiVersion::V2 => "fmi2",
+            FmiVersion::V3 => "fmi3",
+        }
+    }
+}
+
+const PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
+const GENERATION_TOOL: &str = concat!("fmu-abi ", env!("CARGO_PKG_VERSION"));
+
+// ---- shared elements -------------------------------------------------------------------
+
+#[derive(Serialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit")]
+    units: Vec<UnitXml>,
+}
+
+#[derive(Serialize)]
+struct UnitXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "BaseUnit")]
+    base: BaseUnitXml,
+}
+
+#[derive(Serialize, Default)]
+struct BaseUnitXml {
+    #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
+    kg: Option<i32>,
+    #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
+    m: Option<i32>,
+    #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
+    s: Option<i32>,
+    #[serde(rename = "@A", skip_serializing_if = "Option::is_none")]
+    a: Option<i32>,
+    #[serde(rename = "@K", skip_serializing_if = "Option::is_none")]
+    k: Option<i32>,
+    #[serde(rename = "@mol", skip_serializing_if = "Option::is_none")]
+    mol: Option<i32>,
+    #[serde(rename = "@cd", skip_serializing_if = "Option::is_none")]
+    cd: Option<i32>,
+    #[serde(rename = "@rad", skip_serializing_if = "Option::is_none")]
+    rad: Option<i32>,
+}
+
+#[derive(Serialize)]
+struct LogCategories {
+    #[serde(rename = "Category")]
+    categories: Vec<Category>,
+}
+
+#[derive(Serialize)]
+struct Category {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperimentXml {
+    #[serde(rename = "@startTime")]
+    start_time: String,
+    #[serde(rename = "@stopTime")]
+    stop_time: String,
+    #[serde(rename = "@stepSize")]
+    step_size: String,
+}
+
+// ---- FMI 2.0 -----------------------------------------------------------------------------
+
+#[derive(Serialize)]
+struct Fmi2Description {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'static str,
+    #[serde(rename = "@guid")]
+    guid: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Fmi2CoSimulation,
+    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
+    units: Option<UnitDefinitions>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperimentXml,
+    #[serde(rename = "ModelVariables")]
+    variables: Fmi2Variables,
+    #[serde(rename = "ModelStructure")]
+    structure: Fmi2Structure,
+}
+
+#[derive(Serialize)]
+struct Fmi2CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_management: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct Fmi2Variables {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<Fmi2ScalarVariable>,
+}
+
+#[derive(Serialize)]
+struct Fmi2ScalarVariable {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "$value")]
+    value: Fmi2Type,
+}
+
+#[derive(Serialize)]
+enum Fmi2Type {
+    Real(TypedStart),
+    Integer(TypedStart),
+    Boolean(TypedStart),
+}
+
+#[derive(Serialize)]
+struct TypedStart {
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+}
+
+#[derive(Serialize)]
+struct Fmi2Structure {
+    #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
+    outputs: Option<Fmi2Unknowns>,
+    #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
+    initial_unknowns: Option<Fmi2Unknowns>,
+}
+
+#[derive(Serialize)]
+struct Fmi2Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Fmi2Unknown>,
+}
+
+#[derive(Serialize)]
+struct Fmi2Unknown {
+    #[serde(rename = "@index")]
+    index: u32,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+}
+
+// ---- FMI 3.0 -----------------------------------------------------------------------------
+
+#[derive(Serialize)]
+struct Fmi3Description {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'static str,
+    #[serde(rename = "@instantiationToken")]
+    token: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Fmi3CoSimulation,
+    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
+    units: Option<UnitDefinitions>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperimentXml,
+    #[serde(rename = "ModelVariables")]
+    variables: Fmi3Variables,
+    #[serde(rename = "ModelStructure")]
+    structure: Fmi3Structure,
+}
+
+#[derive(Serialize)]
+struct Fmi3CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: bool,
+    #[serde(rename = "@canGetAndSetFMUState")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUState")]
+    serialize_state: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@providesDirectionalDerivatives")]
+    directional_derivatives: bool,
+    #[serde(rename = "@hasEventMode")]
+    event_mode: bool,
+}
+
+#[derive(Serialize)]
+struct Fmi3Variables {
+    #[serde(rename = "$value")]
+    variables: Vec<Fmi3Variable>,
+}
+
+#[derive(Serialize)]
+enum Fmi3Variable {
+    Float64(Fmi3Scalar),
+    Int32(Fmi3Scalar),
+    Boolean(Fmi3Scalar),
+}
+
+#[derive(Serialize)]
+struct Fmi3Scalar {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+}
+
+#[derive(Serialize)]
+struct Fmi3Structure {
+    #[serde(rename = "Output")]
+    outputs: Vec<Fmi3Unknown>,
+    #[serde(rename = "InitialUnknown")]
+    initial_unknowns: Vec<Fmi3Unknown>,
+}
+
+#[derive(Serialize)]
+struct Fmi3Unknown {
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+}
+
+// ---- building ----------------------------------------------------------------------------
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Option<Initial>) -> Option<&'static str> {
+    i.map(|i| match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    })
+}
+
+/// xs:double text that reads back to the same f64.
+pub fn format_f64(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+fn format_value(v: Value) -> String {
+    match v {
+        Value::Float64(x) => format_f64(x),
+        Value::Int32(i) => i.to_string(),
+        Value::Boolean(b) => b.to_string(),
+    }
+}
+
+/// The table rows a description needs, checked: unique names, a description on every
+/// variable, known units, dependencies that name inputs.
+struct Row {
+    vr: u32,
+    name: String,
+    description: String,
+    causality: Causality,
+    variability: Variability,
+    initial: Option<Initial>,
+    type_name: &'static str,
+    start: Option<String>,
+    unit: Option<&'static str>,
+    /// Value references of the inputs an output depends on.
+    depends_on: Vec<u32>,
+}
+
+fn rows<M: Model>() -> Result<Vec<Row>, String> {
+    let vars: Vec<Variable<M>> = M::variables();
+    let mut defaults = M::default();
+    defaults.initialize().map_err(|e| format!("{}: default parameters do not initialize: {e}", M::NAME))?;
+    let mut out = vec![Row {
+        vr: 0,
+        name: "time".into(),
+        description: "Simulation time".into(),
+        causality: Causality::Independent,
+        variability: Variability::Continuous,
+        initial: None,
+        type_name: "Float64",
+        start: None,
+        unit: Some("s"),
+        depends_on: vec![],
+    }];
+    for (i, var) in vars.iter().enumerate() {
+        let vr = i as u32 + 1;
+        let place = format!("{}: variable \"{}\" (vr {vr})", M::NAME, var.name);
+        if var.description.trim().is_empty() {
+            return Err(format!("{place} has no description"));
+        }
+        if out.iter().any(|r| r.name == var.name) {
+            return Err(format!("{place}: the name is not unique"));
+        }
+        if let Some(unit) = var.unit {
+            base_unit(unit).ok_or_else(|| format!("{place}: unit \"{unit}\" is not in fmu_abi::units"))?;
+        }
+        if matches!(var.access, Access::Int32(_) | Access::Boolean(_)) && var.variability == Variability::Continuous {
+            return Err(format!("{place}: only Float64 variables can be continuous"));
+        }
+        let mut depends_on = Vec::new();
+        for input in &var.depends_on {
+            let j = vars
+                .iter()
+                .position(|v| v.name == *input && v.causality == Causality::Input)
+                .ok_or_else(|| format!("{place} depends on \"{input}\", which is not an input"))?;
+            depends_on.push(j as u32 + 1);
+        }
+        out.push(Row {
+            vr,
+            name: var.name.clone(),
+            description: var.description.clone(),
+            causality: var.causality,
+            variability: var.variability,
+            initial: var.initial,
+            type_name: var.access.type_name(),
+            start: var.has_start().then(|| format_value(var.read(&mut defaults))),
+            unit: var.unit,
+            depends_on,
+        });
+    }
+    Ok(out)
+}
+
+fn unit_definitions(rows: &[Row]) -> Option<UnitDefinitions> {
+    let mut names: Vec<&'static str> = Vec::new();
+    for unit in rows.iter().filter_map(|r| r.unit) {
+        if !names.contains(&unit) {
+            names.push(unit);
+        }
+    }
+    let nz = |x: i32| (x != 0).then_some(x);
+    let units: Vec<UnitXml> = names
+        .into_iter()
+        .map(|name| {
+            let b = base_unit(name).unwrap_or_default();
+            let base = BaseUnitXml { kg: nz(b.kg), m: nz(b.m), s: nz(b.s), a: nz(b.a), k: nz(b.k), mol: nz(b.mol), cd: nz(b.cd), rad: nz(b.rad) };
+            UnitXml { name, base }
+        })
+        .collect();
+    (!units.is_empty()).then_some(UnitDefinitions { units })
+}
+
+fn log_categories() -> LogCategories {
+    let categories = LOG_CATEGORIES.iter().map(|(name, description)| Category { name, description }).collect();
+    LogCategories { categories }
+}
+
+fn default_experiment<M: Model>() -> DefaultExperimentXml {
+    let e = M::DEFAULT_EXPERIMENT;
+    DefaultExperimentXml {
+        start_time: format_f64(e.start_time),
+        stop_time: format_f64(e.stop_time),
+        step_size: format_f64(e.step_size),
+    }
+}
+
+/// Outputs, and what FMI calls initial unknowns: outputs with initial approx or calculated, and
+/// calculated parameters.
+fn is_output(r: &Row) -> bool {
+    r.causality == Causality::Output
+}
+
+fn is_initial_unknown(r: &Row) -> bool {
+    (is_output(r) && matches!(r.initial, Some(Initial::Approx | Initial::Calculated)))
+        || r.causality == Causality::CalculatedParameter
+}
+
+fn join(numbers: impl Iterator<Item = u32>) -> String {
+    numbers.map(|n| n.to_string()).collect::<Vec<_>>().join(" ")
+}
+
+fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
+    // FMI 2.0 refers to variables by their 1-based position; time is the first variable.
+    let index = |vr: u32| vr + 1;
+    let variables = rows
+        .iter()
+        .map(|r| {
+            let typed = TypedStart { start: r.start.clone(), unit: r.unit };
+            Fmi2ScalarVariable {
+                name: r.name.clone(),
+                value_reference: r.vr,
+                description: r.description.clone(),
+                causality: causality(r.causality),
+                variability: variability(r.variability),
+                initial: initial(r.initial),
+                value: match r.type_name {
+                    "Int32" => Fmi2Type::Integer(typed),
+                    "Boolean" => Fmi2Type::Boolean(typed),
+                    _ => Fmi2Type::Real(typed),
+                },
+            }
+        })
+        .collect();
+    let outputs: Vec<Fmi2Unknown> = rows
+        .iter()
+        .filter(|r| is_output(r))
+        .map(|r| Fmi2Unknown { index: index(r.vr), dependencies: Some(join(r.depends_on.iter().map(|d| index(*d)))) })
+        .collect();
+    let initial_unknowns: Vec<Fmi2Unknown> = rows
+        .iter()
+        .filter(|r| is_initial_unknown(r))
+        .map(|r| Fmi2Unknown { index: index(r.vr), dependencies: None })
+        .collect();
+    Fmi2Description {
+        fmi_version: "2.0",
+        model_name: M::NAME,
+        guid: PLACEHOLDER,
+        description: M::DESCRIPTION,
+        generation_tool: GENERATION_TOOL,
+        naming: "flat",
+        event_indicators: 0,
+        co_simulation: Fmi2CoSimulation {
+            model_identifier: M::NAME,
+            variable_step: M::CAN_HANDLE_VARIABLE_STEP_SIZE,
+            get_set_state: true,
+            serialize_state: true,
+            no_memory_management: true,
+            once_per_process: false,
+            directional_derivative: false,
+        },
+        units: unit_definitions(rows),
+        log_categories: log_categories(),
+        default_experiment: default_experiment::<M>(),
+        variables: Fmi2Variables { variables },
+        structure: Fmi2Structure {
+            outputs: (!outputs.is_empty()).then_some(Fmi2Unknowns { unknowns: outputs }),
+            initial_unknowns: (!initial_unknowns.is_empty()).then_some(Fmi2Unknowns { unknowns: initial_unknowns }),
+        },
+    }
+}
+
+fn fmi3_xml<M: Model>(rows: &[Row]) -> Fmi3Description {
+    let variables = rows
+        .iter()
+        .map(|r| {
+            let scalar = Fmi3Scalar {
+                name: r.name.clone(),
+                value_reference: r.vr,
+                description: r.description.clone(),
+                causality: causality(r.causality),
+                variability: variability(r.variability),
+                initial: initial(r.initial),
+                start: r.start.clone(),
+                unit: r.unit,
+            };
+            match r.type_name {
+                "Int32" => Fmi3Variable::Int32(scalar),
+                "Boolean" => Fmi3Variable::Boolean(scalar),
+                _ => Fmi3Variable::Float64(scalar),
+            }
+        })
+        .collect();
+    Fmi3Description {
+        fmi_version: "3.0",
+        model_name: M::NAME,
+        token: PLACEHOLDER,
+        description: M::DESCRIPTION,
+        generation_tool: GENERATION_TOOL,
+        naming: "flat",
+        co_simulation: Fmi3CoSimulation {
+            model_identifier: M::NAME,
+            variable_step: M::CAN_HANDLE_VARIABLE_STEP_SIZE,
+            get_set_state: true,
+            serialize_state: true,
+            once_per_process: false,
+            directional_derivatives: false,
+            event_mode: false,
+        },
+        units: unit_definitions(rows),
+        log_categories: log_categories(),
+        default_experiment: default_experiment::<M>(),
+        variables: Fmi3Variables { variables },
+        structure: Fmi3Structure {
+            outputs: rows
+                .iter()
+                .filter(|r| is_output(r))
+                .map(|r| Fmi3Unknown { value_reference: r.vr, dependencies: Some(join(r.depends_on.iter().copied())) })
+                .collect(),
+            initial_unknowns: rows
+                .iter()
+                .filter(|r| is_initial_unknown(r))
+                .map(|r| Fmi3Unknown { value_reference: r.vr, dependencies: None })
+                .collect(),
+        },
+    }
+}
+
+fn to_xml<T: Serialize>(value: &T) -> Result<String, String> {
+    let mut body = String::new();
+    let mut serializer = quick_xml::se::Serializer::with_root(&mut body, Some("fmiModelDescription"))
+        .map_err(|e| e.to_string())?;
+    serializer.indent(' ', 2);
+    value.serialize(serializer).map_err(|e| e.to_string())?;
+    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+}
+
+fn with_placeholder<M: Model>(version: FmiVersion) -> Result<String, String> {
+    let rows = rows::<M>()?;
+    match version {
+        FmiVersion::V2 => to_xml(&fmi2_xml::<M>(&rows)),
+        FmiVersion::V3 => to_xml(&fmi3_xml::<M>(&rows)),
+    }
+}
+
+fn token_of(xml: &str) -> String {
+    let h = Sha256::digest(xml.as_bytes());
+    let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+}
+
+/// The GUID (FMI 2.0) or instantiationToken (FMI 3.0) of a model.
+pub fn token<M: Model>(version: FmiVersion) -> Result<String, String> {
+    Ok(token_of(&with_placeholder::<M>(version)?))
+}
+
+/// The complete modelDescription.xml of a model.
+pub fn model_description<M: Model>(version: FmiVersion) -> Result<String, String> {
+    let xml = with_placeholder::<M>(version)?;
+    Ok(xml.replace(PLACEHOLDER, &token_of(&xml)))
+}
+
+/// Body of the exported `fmu_abi_model_description`.
+///
+/// # Safety
+/// `buffer` must be null or hold `size` writable bytes.
+pub unsafe fn write_to_buffer<M: Model>(major: i32, buffer: *mut std::ffi::c_char, size: usize) -> usize {
+    let Some(version) = FmiVersion::from_major(major) else {
+        return 0;
+    };
+    let Ok(Ok(xml)) = std::panic::catch_unwind(|| model_description::<M>(version)) else {
+        return 0;
+    };
+    let needed = xml.len() + 1;
+    if !buffer.is_null() && size >= needed {
+        std::ptr::copy_nonoverlapping(xml.as_ptr(), buffer as *mut u8, xml.len());
+        *buffer.add(xml.len()) = 0;
+    }
+    needed
+}
+
+/// Test helper: the committed `root/fmi2/NAME.xml` and `root/fmi3/NAME.xml` equal what the code
+/// generates. With `UPDATE_DESCRIPTIONS=1` in the environment the files are written instead.
+pub fn assert_committed<M: Model>(root: &Path) {
+    for version in [FmiVersion::V2, FmiVersion::V3] {
+        let generated = model_description::<M>(version).unwrap_or_else(|e| panic!("{e}"));
+        let path = root.join(version.dir()).join(format!("{}.xml", M::NAME));
+        if std::env::var_os("UPDATE_DESCRIPTIONS").is_some() {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, &generated).unwrap();
+            continue;
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == generated,
+            "{} differs from the generated description; run `make descriptions` and commit it",
+            path.display()
+        );
+    }
+}

@@ -1,0 +1,94 @@
+//! The FMI 2.0 and FMI 3.0 co-simulation ABI for every FMU of this project, written once.
+//!
+//! A model is a Rust type implementing [`Model`]: its variables, its physics (`initialize`,
+//! `update_outputs`, `do_step`) and its state (`Clone + serde`, which gives FMU-state support).
+//! [`export_fmu!`] turns such a type into a shared library that exports the complete FMI 2.0
+//! co-simulation symbol set and the complete FMI 3.0 symbol set. Like the Modelica
+//! Association's Reference FMUs (`fmi2Functions.c`, `fmi3Functions.c`) the glue lives here and
+//! never in a model:
+//!
+//! - [`instance`]: the version-independent instance: FMI state machine, get/set by value
+//!   reference with checks, stepping, FMU state, logging;
+//! - [`fmi2`], [`fmi3`]: the C types and the generic `extern "C"` bodies; every one catches
+//!   unwinding, checks its pointers and lengths and returns an error status instead of crashing;
+//! - [`description`]: modelDescription.xml for both versions, generated from the variable table,
+//!   and the GUID / instantiationToken derived from it;
+//! - [`units`]: the SI base-unit exponents of every unit a model may use.
+
+pub mod description;
+pub mod fmi2;
+pub mod fmi3;
+pub mod instance;
+pub mod resource;
+pub mod units;
+pub mod variable;
+
+pub use variable::{Access, Causality, Initial, Value, Variability, Variable};
+
+/// The experiment a model suggests (`DefaultExperiment` in the model description).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// A co-simulation model: variables, physics and state. The FMI glue is generic over it.
+pub trait Model: Default + Clone + serde::Serialize + serde::de::DeserializeOwned + Send + 'static {
+    /// modelIdentifier and modelName (UpperCamelCase), also the shared library's file name.
+    const NAME: &'static str;
+    /// One sentence for the model description.
+    const DESCRIPTION: &'static str;
+    const DEFAULT_EXPERIMENT: DefaultExperiment;
+    /// Declared as canHandleVariableCommunicationStepSize.
+    const CAN_HANDLE_VARIABLE_STEP_SIZE: bool = true;
+
+    /// The variable table, in value-reference order (the first entry gets value reference 1).
+    fn variables() -> Vec<Variable<Self>>;
+
+    /// Derive the initial state from the parameters and check them. Called in initialization
+    /// mode whenever a value was set, and once more on leaving it.
+    fn initialize(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Compute the outputs from the state and the inputs.
+    fn update_outputs(&mut self) {}
+
+    /// Advance the state from `time` to `time + step` with the inputs held constant.
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+}
+
+/// Export a [`Model`] as an FMU: every FMI 2.0 co-simulation function, every FMI 3.0 function,
+/// and `fmu_abi_model_description` (the packager reads the model description from the binary,
+/// so the packaged XML and the GUID the binary checks can never disagree).
+///
+/// Use once per cdylib crate: `fmu_abi::export_fmu!(TwoMass);`
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        $crate::export_fmi2!($model);
+        $crate::export_fmi3!($model);
+
+        /// Writes the model description for FMI major version `major` (2 or 3) into `buffer`
+        /// (NUL-terminated) when `size` is large enough; returns the size needed, or 0 on error.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmu_abi_model_description(
+            major: ::std::os::raw::c_int,
+            buffer: *mut ::std::os::raw::c_char,
+            size: usize,
+        ) -> usize {
+            $crate::description::write_to_buffer::<$model>(major, buffer, size)
+        }
+
+        #[cfg(test)]
+        mod fmu_abi_committed_descriptions {
+            /// The committed modelDescriptions/ files are what this code generates.
+            #[test]
+            fn committed_model_descriptions_match_the_code() {
+                let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescriptions");
+                $crate::description::assert_committed::<$model>(::std::path::Path::new(root));
+            }
+        }
+    };
+}

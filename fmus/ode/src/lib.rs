@@ -1,0 +1,171 @@
+//! Adaptive Dormand–Prince 5(4) integration (Hairer, Nørsett & Wanner, *Solving ODEs I*,
+//! Table 5.2) over fixed-size nalgebra vectors: no allocation per step, so an FMU can integrate
+//! inside `do_step` at any communication step and land exactly on its end.
+//!
+//! The accepted step size is kept between calls (and in FMU state, through serde), so short
+//! communication steps do not restart the step-size search every time.
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+/// Integrator settings and the last accepted step size.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Dopri5 {
+    /// Relative tolerance per component.
+    pub rtol: f64,
+    /// Absolute tolerance per component.
+    pub atol: f64,
+    /// Largest internal step [s]; 0 means no limit.
+    pub max_step: f64,
+    /// Step size to try first; 0 before the first step.
+    h: f64,
+}
+
+/// What one call did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    pub accepted: usize,
+    pub rejected: usize,
+}
+
+const MAX_STEPS: usize = 1_000_000;
+
+// Butcher tableau of Dormand–Prince 5(4).
+const C: [f64; 6] = [0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+const A2: [f64; 1] = [0.2];
+const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
+const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
+const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
+const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+/// Fifth-order weights (also the last stage: first same as last).
+const B: [f64; 6] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0];
+/// Fifth minus fourth order weights, for the error estimate.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+impl Dopri5 {
+    pub fn new(rtol: f64, atol: f64) -> Self {
+        Dopri5 { rtol, atol, max_step: 0.0, h: 0.0 }
+    }
+
+    /// Integrate `y' = f(t, y)` from `t0` to exactly `t1`, updating `y` in place.
+    pub fn integrate<const N: usize>(
+        &mut self,
+        mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        t0: f64,
+        t1: f64,
+        y: &mut SVector<f64, N>,
+    ) -> Result<Stats, String> {
+        let mut stats = Stats::default();
+        if !(t1 > t0) {
+            return if t1 == t0 { Ok(stats) } else { Err(format!("cannot integrate backwards from {t0} to {t1}")) };
+        }
+        let span = t1 - t0;
+        let h_max = if self.max_step > 0.0 { self.max_step.min(span) } else { span };
+        let mut h = if self.h > 0.0 { self.h.min(h_max) } else { (span * 1e-2).min(h_max) };
+        let mut t = t0;
+        let mut k1 = f(t, y);
+        while t < t1 {
+            if stats.accepted + stats.rejected >= MAX_STEPS {
+                return Err(format!("more than {MAX_STEPS} steps between t = {t0} and {t1}"));
+            }
+            let last = t + h >= t1;
+            let h_try = if last { t1 - t } else { h };
+            let k2 = f(t + C[0] * h_try, &(*y + k1 * (h_try * A2[0])));
+            let k3 = f(t + C[1] * h_try, &(*y + (k1 * A3[0] + k2 * A3[1]) * h_try));
+            let k4 = f(t + C[2] * h_try, &(*y + (k1 * A4[0] + k2 * A4[1] + k3 * A4[2]) * h_try));
+            let k5 = f(t + C[3] * h_try, &(*y + (k1 * A5[0] + k2 * A5[1] + k3 * A5[2] + k4 * A5[3]) * h_try));
+            let k6 = f(
+                t + C[4] * h_try,
+                &(*y + (k1 * A6[0] + k2 * A6[1] + k3 * A6[2] + k4 * A6[3] + k5 * A6[4]) * h_try),
+            );
+            let y_new = *y + (k1 * B[0] + k3 * B[2] + k4 * B[3] + k5 * B[4] + k6 * B[5]) * h_try;
+            let k7 = f(t + h_try, &y_new);
+            let err = (k1 * E[0] + k3 * E[2] + k4 * E[3] + k5 * E[4] + k6 * E[5] + k7 * E[6]) * h_try;
+            let mut sum = 0.0;
+            for i in 0..N {
+                let scale = self.atol + self.rtol * y[i].abs().max(y_new[i].abs());
+                sum += (err[i] / scale).powi(2);
+            }
+            let norm = (sum / N.max(1) as f64).sqrt();
+            if norm.is_finite() && norm <= 1.0 {
+                stats.accepted += 1;
+                t = if last { t1 } else { t + h_try };
+                *y = y_new;
+                k1 = k7;
+                let grow = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0) };
+                // The shortened last step says nothing about the step the dynamics allow.
+                if !last || h_try >= h {
+                    h = (h_try * grow).min(h_max);
+                }
+            } else {
+                stats.rejected += 1;
+                let shrink = if norm.is_finite() { (0.9 * norm.powf(-0.2)).clamp(0.2, 1.0) } else { 0.2 };
+                h = h_try * shrink;
+                if h <= 1e-14 * t.abs().max(1.0) {
+                    return Err(format!("step size underflow at t = {t} (the solution is not finite or too stiff)"));
+                }
+            }
+        }
+        self.h = h;
+        Ok(stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    fn oscillator(omega: f64) -> impl FnMut(f64, &Vector2<f64>) -> Vector2<f64> {
+        move |_, y| Vector2::new(y[1], -omega * omega * y[0])
+    }
+
+    #[test]
+    fn harmonic_oscillator_matches_the_closed_form() {
+        let omega = 2.0 * std::f64::consts::PI * 5.0;
+        let mut y = Vector2::new(1.0, 0.0);
+        let mut solver = Dopri5::new(1e-10, 1e-12);
+        solver.integrate(oscillator(omega), 0.0, 2.05, &mut y).unwrap();
+        let exact = Vector2::new((omega * 2.05).cos(), -omega * (omega * 2.05).sin());
+        assert!((y[0] - exact[0]).abs() < 1e-8, "{} vs {}", y[0], exact[0]);
+        assert!((y[1] - exact[1]).abs() < 1e-8 * omega);
+    }
+
+    #[test]
+    fn many_short_intervals_agree_with_one_long_one() {
+        let omega = 7.0;
+        let mut once = Vector2::new(0.3, -1.0);
+        Dopri5::new(1e-11, 1e-13).integrate(oscillator(omega), 0.0, 1.0, &mut once).unwrap();
+        let mut pieces = Vector2::new(0.3, -1.0);
+        let mut solver = Dopri5::new(1e-11, 1e-13);
+        for k in 0..1000 {
+            solver.integrate(oscillator(omega), k as f64 * 1e-3, (k + 1) as f64 * 1e-3, &mut pieces).unwrap();
+        }
+        assert!((once - pieces).norm() < 1e-9, "{once} vs {pieces}");
+    }
+
+    #[test]
+    fn lands_exactly_on_the_end_and_refuses_backwards() {
+        let mut y = Vector2::new(1.0, 0.0);
+        let mut solver = Dopri5::new(1e-8, 1e-10);
+        let stats = solver.integrate(|_, y| -y, 0.0, 0.1, &mut y).unwrap();
+        assert!(stats.accepted >= 1);
+        assert!((y[0] - (-0.1f64).exp()).abs() < 1e-9);
+        assert!(solver.integrate(|_, y| -y, 1.0, 0.5, &mut y).is_err());
+    }
+
+    #[test]
+    fn a_blow_up_is_an_error_not_a_hang() {
+        let mut y = Vector2::new(1.0, 0.0);
+        let result = Dopri5::new(1e-8, 1e-10).integrate(|_, y| Vector2::new(y[0] * y[0], 0.0), 0.0, 2.0, &mut y);
+        assert!(result.is_err());
+    }
+}

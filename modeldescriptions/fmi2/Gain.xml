@@ -1,0 +1,44 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{01aa4e36-73e6-7c99-29db-fee16ebfa97d}" description="Test FMU: y = k u with direct feedthrough, and hooks that fail or panic a step" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Gain" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="k" valueReference="1" description="Gain" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fail_at_time" valueReference="2" description="A step starting at or after this time returns an error; negative: never" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="panic_at_time" valueReference="3" description="A step starting at or after this time panics in the model; negative: never" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="u" valueReference="4" description="Input" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y" valueReference="5" description="Output k u" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="6" dependencies="5"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="6"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
