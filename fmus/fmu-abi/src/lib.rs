@@ -83,6 +83,8 @@ macro_rules! export_fmu {
 
         #[cfg(test)]
         mod fmu_abi_committed_descriptions {
+            #[allow(unused_imports)]
+            use super::*;
             /// The committed modelDescriptions/ files are what this code generates.
             #[test]
             fn committed_model_descriptions_match_the_code() {

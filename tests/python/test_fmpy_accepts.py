@@ -1,0 +1,86 @@
+"""Every FMU, both FMI versions: fmpy's validator finds no problem, simulate_fmu runs the
+default experiment, and an FMU state restored in fmpy reproduces a run to the last bit."""
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+from conftest import MODELS, VERSIONS, fmu_path
+from fmu_driver import Driver
+
+CASES = [(v, m) for v in VERSIONS for m in MODELS]
+
+# A run that moves every state: (start values, input name, input value).
+EXCITATION = {
+    "TwoMass": ({"z2_dot_0": 0.5}, "F", 1.0),
+    "FlexibleBeam": ({"q1_0": 1e-3}, "tau", 0.1),
+    "Gain": ({"k": 2.5}, "u", 3.0),
+}
+
+
+@pytest.mark.parametrize("version,model", CASES)
+def test_validate_reports_no_problem(version, model):
+    assert validate_fmu(fmu_path(version, model)) == []
+
+
+@pytest.mark.parametrize("version,model", CASES)
+def test_simulate_default_experiment(version, model):
+    path = fmu_path(version, model)
+    md = read_model_description(path)
+    result = simulate_fmu(path, output_interval=float(md.defaultExperiment.stepSize))
+    stop = float(md.defaultExperiment.stopTime)
+    assert result["time"][-1] == pytest.approx(stop, abs=1e-12)
+    assert len(result) == round(stop / float(md.defaultExperiment.stepSize)) + 1
+    for name in result.dtype.names:
+        assert np.all(np.isfinite(result[name])), name
+
+
+@pytest.mark.parametrize("version,model", CASES)
+def test_fmu_state_round_trip_reproduces_the_run_exactly(version, model):
+    start, input_name, input_value = EXCITATION[model]
+    outputs = [v.name for v in read_model_description(fmu_path(version, model)).modelVariables
+               if v.causality == "output"]
+    d = Driver(fmu_path(version, model))
+    d.initialize(start)
+    d.set(input_name, input_value)
+    h = 1e-3
+    for k in range(200):
+        d.step(k * h, h)
+    state = d.get_state()
+    blob = d.serialize(state)
+
+    def run_on():
+        rows = []
+        for k in range(200, 400):
+            d.step(k * h, h)
+            rows.append(d.get(*outputs))
+        return np.array(rows)
+
+    first = run_on()
+    d.set_state(state)
+    second = run_on()
+    restored = d.deserialize(blob)
+    d.set_state(restored)
+    third = run_on()
+    d.free_state(state)
+    d.free_state(restored)
+    d.close()
+    assert np.array_equal(first, second)
+    assert np.array_equal(first, third)
+    assert np.ptp(first[:, 0]) > 0 or model == "Gain"
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_reset_returns_to_the_state_after_instantiation(version):
+    d = Driver(fmu_path(version, "TwoMass"))
+    d.initialize({"z2_dot_0": 0.5})
+    for k in range(100):
+        d.step(k * 1e-3, 1e-3)
+    moved = d.get("x2")[0]
+    d.fmu.reset()
+    d.initialize({"z2_dot_0": 0.5})
+    assert d.get("x2")[0] == 0.0
+    for k in range(100):  # time starts at 0 again: a step from 0 is accepted
+        d.step(k * 1e-3, 1e-3)
+    assert d.get("x2")[0] == moved
+    d.close()
