@@ -39,10 +39,11 @@ def test_figure_7_bang_bang_matches_an_independent_integration_of_eq_21(version)
     assert len(times) == 4001
     expected = beam_reference(times)
     got = np.column_stack([result[n] for n in names[:8]])
-    # Tolerances: the FMU integrates at rtol 1e-10, the reference at 1e-12.
+    # The FMU integrates at rtol 1e-10, the reference at 1e-12; measured: at most 3.8e-9 of
+    # each state's range (theta within 5e-11 rad).
     scale = np.abs(expected).max(axis=0)
     error = np.abs(got - expected).max(axis=0)
-    assert np.all(error <= 1e-7 * scale + 1e-12), dict(zip(names, error / scale))
+    assert np.all(error <= 3e-8 * scale), dict(zip(names, error / scale))
     # The hub turns: Figure 7 shows a slew of a fraction of a radian.
     assert 0.05 < expected[:, 0].max() < 1.0
     # Tip deflection is phi(L) . q with the corrected, normalised mode shapes.
@@ -106,7 +107,8 @@ def test_two_mass_free_response_matches_an_independent_integration(version):
     expected = two_mass_reference(result["time"], 0.5)
     for i, n in enumerate(["z1", "z2", "z1_dot", "z2_dot"]):
         scale = np.abs(expected[:, i]).max()
-        assert np.abs(result[n] - expected[:, i]).max() <= 1e-8 * scale, n
+        # Measured: 1.8e-12 of each state's range.
+        assert np.abs(result[n] - expected[:, i]).max() <= 1e-10 * scale, n
     # EQ 16/17 outputs, and momentum m2 v2 shared by the pair at the end: x1_dot -> m2 v2 / (m1 + m2).
     assert np.allclose(result["x1"], 0.5 * (expected[:, 0] + expected[:, 1]), atol=1e-9)
     assert np.allclose(result["x2"], expected[:, 0] - expected[:, 1], atol=1e-9)

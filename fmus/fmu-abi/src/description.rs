@@ -661,3 +661,107 @@ pub fn assert_committed<M: Model>(root: &Path) {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{DefaultExperiment, Variable};
+    use serde::{Deserialize, Serialize};
+
+    /// A model whose table a test can break: `variant` picks the defect.
+    #[derive(Clone, Default, Serialize, Deserialize)]
+    struct Probe {
+        a: f64,
+        b: f64,
+        n: i32,
+        flag: bool,
+    }
+
+    thread_local! {
+        static DEFECT: std::cell::Cell<u8> = const { std::cell::Cell::new(0) };
+    }
+
+    impl Model for Probe {
+        const NAME: &'static str = "Probe";
+        const DESCRIPTION: &'static str = "test model";
+        const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+        fn variables() -> Vec<Variable<Self>> {
+            type V = Variable<Probe>;
+            let defect = DEFECT.with(|d| d.get());
+            let mut vars = vec![
+                V::parameter("a", "m", "a length", |m| &mut m.a),
+                V::integer_parameter("n", "a count", |m| &mut m.n),
+                V::boolean_output("flag", "a flag", |m| &mut m.flag),
+                V::input("u", "N", "a force", |m| &mut m.b),
+                V::output("y", "m", "an output", |m| &mut m.a).depends_on(&["u"]),
+            ];
+            match defect {
+                1 => vars.push(V::output("z", "m", "", |m| &mut m.a)),
+                2 => vars.push(V::output("z", "furlong", "unknown unit", |m| &mut m.a)),
+                3 => vars.push(V::output("z", "m", "depends on a parameter", |m| &mut m.a).depends_on(&["a"])),
+                4 => vars.push(V::output("a", "m", "a second a", |m| &mut m.a)),
+                _ => {}
+            }
+            vars
+        }
+
+        fn do_step(&mut self, _: f64, _: f64) -> Result<(), String> {
+            Ok(())
+        }
+    }
+
+    fn with_defect<T>(defect: u8, f: impl FnOnce() -> T) -> T {
+        DEFECT.with(|d| d.set(defect));
+        let out = f();
+        DEFECT.with(|d| d.set(0));
+        out
+    }
+
+    #[test]
+    fn defects_in_a_table_are_errors_naming_the_variable() {
+        let cases = [
+            (1, "variable \"z\" (vr 6) has no description"),
+            (2, "unit \"furlong\" is not in fmu_abi::units"),
+            (3, "depends on \"a\", which is not an input"),
+            (4, "the name is not unique"),
+        ];
+        for (defect, message) in cases {
+            let err = with_defect(defect, || model_description::<Probe>(FmiVersion::V2)).unwrap_err();
+            assert!(err.contains(message), "{defect}: {err}");
+        }
+    }
+
+    #[test]
+    fn the_token_is_a_hash_of_the_interface() {
+        let v2 = token::<Probe>(FmiVersion::V2).unwrap();
+        assert_eq!(v2, token::<Probe>(FmiVersion::V2).unwrap(), "deterministic");
+        assert_ne!(v2, token::<Probe>(FmiVersion::V3).unwrap());
+        assert_eq!(v2.len(), 38);
+        let xml = model_description::<Probe>(FmiVersion::V2).unwrap();
+        assert!(xml.contains(&format!("guid=\"{v2}\"")));
+        assert!(!xml.contains(PLACEHOLDER));
+    }
+
+    #[test]
+    fn structure_lists_outputs_with_their_feedthrough_and_types_by_version() {
+        let v2 = model_description::<Probe>(FmiVersion::V2).unwrap();
+        // time is index 1, so vr 4 (u) is index 5 and vr 5 (y) index 6; flag (vr 3) has none.
+        assert!(v2.contains("<Unknown index=\"4\" dependencies=\"\"/>"), "{v2}");
+        assert!(v2.contains("<Unknown index=\"6\" dependencies=\"5\"/>"), "{v2}");
+        assert!(v2.contains("<Integer start=\"0\"/>") && v2.contains("<Boolean/>"));
+        assert!(v2.contains("<Real start=\"0\" unit=\"N\"/>"));
+        let v3 = model_description::<Probe>(FmiVersion::V3).unwrap();
+        assert!(v3.contains("<Output valueReference=\"5\" dependencies=\"4\"/>"), "{v3}");
+        assert!(v3.contains("<Int32 name=\"n\""));
+        assert!(v3.contains("<Boolean name=\"flag\" valueReference=\"3\" description=\"a flag\" causality=\"output\" variability=\"discrete\" initial=\"calculated\"/>"));
+        assert!(v3.contains("<BaseUnit kg=\"1\" m=\"1\" s=\"-2\"/>"), "N in SI base units");
+    }
+
+    #[test]
+    fn doubles_are_written_so_that_they_read_back_exactly() {
+        for x in [0.0, 1.0, 0.1, -2.5e-7, 1e-300, 6.02214076e23, 26507.5, f64::MIN_POSITIVE] {
+            assert_eq!(format_f64(x).parse::<f64>().unwrap(), x, "{x}");
+        }
+    }
+}

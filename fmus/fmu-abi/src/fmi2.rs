@@ -198,14 +198,14 @@ pub fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
 
 /// # Safety
 /// FMI 2.0 arguments: `vr` and `value` hold `nvr` elements.
-pub unsafe fn get<M: Model, T: Scalar>(c: Fmi2Component, vr: *const c_uint, nvr: usize, value: *mut T) -> Fmi2Status {
-    call::<M>(c, "fmi2Get", |i| ok(i.get(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)))
+pub unsafe fn get<M: Model, T: Scalar>(c: Fmi2Component, function: &str, vr: *const c_uint, nvr: usize, value: *mut T) -> Fmi2Status {
+    call::<M>(c, function, |i| ok(i.get(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)))
 }
 
 /// # Safety
 /// FMI 2.0 arguments: `vr` and `value` hold `nvr` elements.
-pub unsafe fn set<M: Model, T: Scalar>(c: Fmi2Component, vr: *const c_uint, nvr: usize, value: *const T) -> Fmi2Status {
-    call::<M>(c, "fmi2Set", |i| ok(i.set(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)))
+pub unsafe fn set<M: Model, T: Scalar>(c: Fmi2Component, function: &str, vr: *const c_uint, nvr: usize, value: *const T) -> Fmi2Status {
+    call::<M>(c, function, |i| ok(i.set(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)))
 }
 
 /// # Safety
@@ -408,11 +408,11 @@ macro_rules! export_fmi2 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(c: C, vr: *const c_uint, n: usize, v: *mut f64) -> R {
-                f2::get::<$m, f64>(c, vr, n, v)
+                f2::get::<$m, f64>(c, "fmi2GetReal", vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(c: C, vr: *const c_uint, n: usize, v: *mut c_int) -> R {
-                f2::get::<$m, i32>(c, vr, n, v)
+                f2::get::<$m, i32>(c, "fmi2GetInteger", vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(c: C, vr: *const c_uint, n: usize, v: *mut B) -> R {
@@ -424,11 +424,11 @@ macro_rules! export_fmi2 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(c: C, vr: *const c_uint, n: usize, v: *const f64) -> R {
-                f2::set::<$m, f64>(c, vr, n, v)
+                f2::set::<$m, f64>(c, "fmi2SetReal", vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(c: C, vr: *const c_uint, n: usize, v: *const c_int) -> R {
-                f2::set::<$m, i32>(c, vr, n, v)
+                f2::set::<$m, i32>(c, "fmi2SetInteger", vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(c: C, vr: *const c_uint, n: usize, v: *const B) -> R {

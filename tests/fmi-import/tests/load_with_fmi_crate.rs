@@ -12,7 +12,6 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _};
-use fmi::schema::fmi3::AbstractVariableTrait as _;
 use fmi::traits::FmiImport as _;
 use std::collections::HashMap;
 use std::path::PathBuf;
