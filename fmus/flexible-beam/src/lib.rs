@@ -108,6 +108,24 @@ impl FlexibleBeam {
 
 const COORDINATES: [&str; 4] = ["theta", "q1", "q2", "q3"];
 
+/// One parameter per entry of a 4×4 matrix, named `<name>_<row><column>` (1-based).
+fn matrix_parameters(
+    name: &'static str,
+    unit: &'static str,
+    what: &'static str,
+    matrix: fn(&mut FlexibleBeam) -> &mut Matrix4<f64>,
+) -> Vec<Variable<FlexibleBeam>> {
+    let entries = (0..4).flat_map(|i| (0..4).map(move |j| (i, j)));
+    entries
+        .map(|(i, j)| {
+            let (r, c) = (i + 1, j + 1);
+            Variable::parameter(format!("{name}_{r}{c}"), unit, format!("{name} row {r}, column {c}: {what}"), move |m| {
+                &mut matrix(m)[(i, j)]
+            })
+        })
+        .collect()
+}
+
 impl Model for FlexibleBeam {
     const NAME: &'static str = "FlexibleBeam";
     const DESCRIPTION: &'static str =
@@ -117,39 +135,9 @@ impl Model for FlexibleBeam {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<FlexibleBeam>;
         let mut vars = Vec::new();
-        for i in 0..4 {
-            for j in 0..4 {
-                let (r, c) = (i + 1, j + 1);
-                vars.push(V::parameter(
-                    format!("K_lin_{r}{c}"),
-                    "1/s2",
-                    format!("K_lin row {r}, column {c}: mass-normalised linear stiffness (EQ 21, A-12)"),
-                    move |m| &mut m.k_lin[(i, j)],
-                ));
-            }
-        }
-        for i in 0..4 {
-            for j in 0..4 {
-                let (r, c) = (i + 1, j + 1);
-                vars.push(V::parameter(
-                    format!("K_cent_{r}{c}"),
-                    "",
-                    format!("K_cent row {r}, column {c}: centrifugal stiffening per theta_dot^2 (EQ 21, A-13)"),
-                    move |m| &mut m.k_cent[(i, j)],
-                ));
-            }
-        }
-        for i in 0..4 {
-            for j in 0..4 {
-                let (r, c) = (i + 1, j + 1);
-                vars.push(V::parameter(
-                    format!("D_{r}{c}"),
-                    "1/s",
-                    format!("D row {r}, column {c}: mass-normalised material damping (EQ 21, A-14)"),
-                    move |m| &mut m.d[(i, j)],
-                ));
-            }
-        }
+        vars.extend(matrix_parameters("K_lin", "1/s2", "mass-normalised linear stiffness (EQ 21, A-12)", |m| &mut m.k_lin));
+        vars.extend(matrix_parameters("K_cent", "", "centrifugal stiffening per theta_dot^2 (EQ 21, A-13)", |m| &mut m.k_cent));
+        vars.extend(matrix_parameters("D", "1/s", "mass-normalised material damping (EQ 21, A-14)", |m| &mut m.d));
         for i in 0..4 {
             vars.push(V::parameter(
                 format!("B_{}", i + 1),
@@ -206,15 +194,12 @@ impl Model for FlexibleBeam {
                 self.length
             ));
         }
-        if !(self.rtol > 0.0 && self.rtol < 1e-2) {
-            return Err(format!("rtol = {} must be in (0, 0.01)", self.rtol));
-        }
         for i in 0..3 {
             self.phi_tip[i] = modes::tip_value(i + 1, m_o, self.length);
         }
         self.state.fixed_rows_mut::<4>(0).copy_from(&self.x0);
         self.state.fixed_rows_mut::<4>(4).copy_from(&self.x_dot0);
-        self.solver = Dopri5::new(self.rtol, self.rtol * 1e-2);
+        self.solver = Dopri5::with_rtol(self.rtol)?;
         Ok(())
     }
 

@@ -55,6 +55,16 @@ impl Dopri5 {
         Dopri5 { rtol, atol, max_step: 0.0, h: 0.0 }
     }
 
+    /// The settings the FMUs expose as one parameter `rtol`: absolute tolerance `rtol / 100`.
+    /// A tolerance outside (0, 0.01) is an error naming it.
+    pub fn with_rtol(rtol: f64) -> Result<Self, String> {
+        if rtol > 0.0 && rtol < 1e-2 {
+            Ok(Dopri5::new(rtol, rtol * 1e-2))
+        } else {
+            Err(format!("rtol = {rtol} must be in (0, 0.01)"))
+        }
+    }
+
     /// Integrate `y' = f(t, y)` from `t0` to exactly `t1`, updating `y` in place.
     pub fn integrate<const N: usize>(
         &mut self,

@@ -121,11 +121,8 @@ impl Model for TwoMass {
                 return Err(format!("{name} = {value} kg must be positive"));
             }
         }
-        if !(self.rtol > 0.0 && self.rtol < 1e-2) {
-            return Err(format!("rtol = {} must be in (0, 0.01)", self.rtol));
-        }
         self.state = Vector4::new(self.z1_0, self.z2_0, self.z1_dot_0, self.z2_dot_0);
-        self.solver = Dopri5::new(self.rtol, self.rtol * 1e-2);
+        self.solver = Dopri5::with_rtol(self.rtol)?;
         Ok(())
     }
 
