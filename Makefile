@@ -47,9 +47,13 @@ test-rust:
 test-python: python
 	FMU_DIST=$(abspath $(DIST)) $(PYTHON) -m pytest -q tests/python
 
-# The main job, for now: the Figure 7 experiment on the FlexibleBeam FMU, as CSV and PNG.
-demo: python fmus
-	$(PYTHON) scripts/figure7.py $(DIST)/fmi2/FlexibleBeam.fmu $(OUT)
+# The main job, for now: the report's Figure 7 experiment (bang-bang hub torque on the
+# FlexibleBeam FMU) run by the harness with a scenario, as CSV and PNG.
+demo: fmus
+	mkdir -p $(OUT)
+	./target/release/harness run $(DIST)/fmi2/FlexibleBeam.fmu --scenario systems/figure7.json \
+		--observe FlexibleBeam.tau,FlexibleBeam.theta,FlexibleBeam.tip_deflection \
+		--output $(OUT)/figure7.csv --plot $(OUT)/figure7.png
 
 clean:
 	rm -rf $(DIST) $(OUT)

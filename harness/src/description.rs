@@ -1,0 +1,405 @@
+//! Lenient reading of any exporter's modelDescription.xml (FMI 2.0 and 3.0) with quick-xml +
+//! serde: unknown elements and attributes are ignored; what the master needs and is missing is
+//! an error naming the file and the element.
+
+use crate::Error;
+use serde::Deserialize;
+
+/// Variable types the master can exchange.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    /// FMI 2.0 Real, FMI 3.0 Float64 (and Float32, read through Float64 is not allowed: see `Other`).
+    Real,
+    /// FMI 2.0 Integer / Enumeration, FMI 3.0 Int32.
+    Integer,
+    Boolean,
+    /// Anything else (String, Binary, Clock, other widths): listed, never connected.
+    Other,
+}
+
+#[derive(Clone, Debug)]
+pub struct VarInfo {
+    pub name: String,
+    pub vr: u32,
+    pub ty: VarType,
+    /// The element name as written (Real, Float64, Int16, ...), for messages.
+    pub type_name: String,
+    pub causality: String,
+    pub variability: String,
+    pub initial: Option<String>,
+    pub start: Option<String>,
+    pub unit: Option<String>,
+    pub description: Option<String>,
+    pub is_array: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct DefaultExperiment {
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub step_size: Option<f64>,
+}
+
+/// What the master uses of a model description.
+#[derive(Clone, Debug)]
+pub struct ModelInfo {
+    pub fmi_major: u8,
+    pub model_name: String,
+    pub model_identifier: String,
+    /// GUID (FMI 2.0) or instantiationToken (FMI 3.0).
+    pub token: String,
+    pub can_handle_variable_step: bool,
+    pub can_get_and_set_state: bool,
+    pub can_serialize_state: bool,
+    pub default_experiment: Option<DefaultExperiment>,
+    pub variables: Vec<VarInfo>,
+    /// ModelStructure outputs: value reference and, where declared, the value references of
+    /// the variables it depends on (`None`: depends on everything).
+    pub outputs: Vec<(u32, Option<Vec<u32>>)>,
+}
+
+impl ModelInfo {
+    pub fn variable(&self, name: &str) -> Option<&VarInfo> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Whether output `vr` depends on an input within the same step (direct feedthrough).
+    pub fn has_feedthrough(&self, vr: u32) -> bool {
+        let inputs: Vec<u32> = self.variables.iter().filter(|v| v.causality == "input").map(|v| v.vr).collect();
+        match self.outputs.iter().find(|(o, _)| *o == vr) {
+            Some((_, Some(deps))) => deps.iter().any(|d| inputs.contains(d)),
+            _ => !inputs.is_empty(),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+struct Root {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: Option<String>,
+    #[serde(rename = "@modelName")]
+    model_name: Option<String>,
+    #[serde(rename = "@guid")]
+    guid: Option<String>,
+    #[serde(rename = "@instantiationToken")]
+    token: Option<String>,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Option<CoSimulation>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: Option<Experiment>,
+    #[serde(rename = "ModelVariables")]
+    variables: Option<Variables>,
+    #[serde(rename = "ModelStructure")]
+    structure: Option<Structure>,
+}
+
+#[derive(Deserialize)]
+struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: Option<String>,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: Option<bool>,
+    #[serde(rename = "@canGetAndSetFMUstate", alias = "@canGetAndSetFMUState")]
+    get_set_state: Option<bool>,
+    #[serde(rename = "@canSerializeFMUstate", alias = "@canSerializeFMUState")]
+    serialize_state: Option<bool>,
+}
+
+#[derive(Deserialize)]
+struct Experiment {
+    #[serde(rename = "@startTime")]
+    start_time: Option<f64>,
+    #[serde(rename = "@stopTime")]
+    stop_time: Option<f64>,
+    #[serde(rename = "@stepSize")]
+    step_size: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct Variables {
+    #[serde(rename = "$value", default)]
+    variables: Vec<VariableElement>,
+}
+
+/// FMI 2.0 `ScalarVariable` or one of FMI 3.0's typed elements.
+#[derive(Deserialize)]
+enum VariableElement {
+    ScalarVariable(Attributes),
+    Float32(Attributes),
+    Float64(Attributes),
+    Int8(Attributes),
+    UInt8(Attributes),
+    Int16(Attributes),
+    UInt16(Attributes),
+    Int32(Attributes),
+    UInt32(Attributes),
+    Int64(Attributes),
+    UInt64(Attributes),
+    Boolean(Attributes),
+    String(Attributes),
+    Binary(Attributes),
+    Clock(Attributes),
+    Enumeration(Attributes),
+    #[serde(other)]
+    Unknown,
+}
+
+#[derive(Deserialize, Default)]
+struct Attributes {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "@valueReference")]
+    value_reference: Option<u32>,
+    #[serde(rename = "@causality")]
+    causality: Option<String>,
+    #[serde(rename = "@variability")]
+    variability: Option<String>,
+    #[serde(rename = "@initial")]
+    initial: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
+    // FMI 3.0 keeps these on the variable element, FMI 2.0 on its type child.
+    #[serde(rename = "@start")]
+    start: Option<String>,
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+    #[serde(rename = "Dimension", default)]
+    dimensions: Vec<serde::de::IgnoredAny>,
+    #[serde(rename = "Real")]
+    real: Option<TypeAttributes>,
+    #[serde(rename = "Integer")]
+    integer: Option<TypeAttributes>,
+    #[serde(rename = "Boolean")]
+    boolean: Option<TypeAttributes>,
+    #[serde(rename = "String")]
+    string: Option<TypeAttributes>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<TypeAttributes>,
+}
+
+#[derive(Deserialize)]
+struct TypeAttributes {
+    #[serde(rename = "@start")]
+    start: Option<String>,
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct Structure {
+    /// FMI 2.0
+    #[serde(rename = "Outputs")]
+    outputs: Option<Unknowns>,
+    /// FMI 3.0
+    #[serde(rename = "Output", default)]
+    output: Vec<Unknown>,
+}
+
+#[derive(Deserialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown", default)]
+    unknowns: Vec<Unknown>,
+}
+
+#[derive(Deserialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: Option<u32>,
+    #[serde(rename = "@valueReference")]
+    value_reference: Option<u32>,
+    #[serde(rename = "@dependencies")]
+    dependencies: Option<String>,
+}
+
+fn numbers(list: &str) -> Result<Vec<u32>, std::num::ParseIntError> {
+    list.split_whitespace().map(str::parse).collect()
+}
+
+/// Parse `xml`, the modelDescription.xml of `file` (named in errors).
+pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
+    let bad = |message: String| Error::Description { file: file.to_string(), message };
+    let root: Root = quick_xml::de::from_str(xml).map_err(|e| bad(format!("not a readable model description: {e}")))?;
+    let version = root.fmi_version.ok_or_else(|| bad("fmiModelDescription has no fmiVersion".into()))?;
+    let fmi_major = match version.split('.').next() {
+        Some("2") => 2,
+        Some("3") => 3,
+        _ => return Err(bad(format!("fmiVersion \"{version}\" is not supported (2.0 and 3.0 are)"))),
+    };
+    let token = if fmi_major == 2 { root.guid } else { root.token }
+        .ok_or_else(|| bad(format!("fmiModelDescription has no {}", if fmi_major == 2 { "guid" } else { "instantiationToken" })))?;
+    let cs = root.co_simulation.ok_or_else(|| bad("no CoSimulation element: this is not a co-simulation FMU".into()))?;
+    let model_identifier = cs.model_identifier.ok_or_else(|| bad("CoSimulation has no modelIdentifier".into()))?;
+    let elements = root.variables.ok_or_else(|| bad("no ModelVariables element".into()))?.variables;
+    let mut variables = Vec::with_capacity(elements.len());
+    for (i, element) in elements.into_iter().enumerate() {
+        use VariableElement as E;
+        let (type_name, a) = match element {
+            E::ScalarVariable(a) => {
+                let t = match (&a.real, &a.integer, &a.boolean, &a.string, &a.enumeration) {
+                    (Some(_), ..) => "Real",
+                    (_, Some(_), ..) => "Integer",
+                    (_, _, Some(_), ..) => "Boolean",
+                    (_, _, _, Some(_), _) => "String",
+                    (.., Some(_)) => "Enumeration",
+                    _ => return Err(bad(format!("ScalarVariable #{} has no type element", i + 1))),
+                };
+                (t, a)
+            }
+            E::Float32(a) => ("Float32", a),
+            E::Float64(a) => ("Float64", a),
+            E::Int8(a) => ("Int8", a),
+            E::UInt8(a) => ("UInt8", a),
+            E::Int16(a) => ("Int16", a),
+            E::UInt16(a) => ("UInt16", a),
+            E::Int32(a) => ("Int32", a),
+            E::UInt32(a) => ("UInt32", a),
+            E::Int64(a) => ("Int64", a),
+            E::UInt64(a) => ("UInt64", a),
+            E::Boolean(a) => ("Boolean", a),
+            E::String(a) => ("String", a),
+            E::Binary(a) => ("Binary", a),
+            E::Clock(a) => ("Clock", a),
+            E::Enumeration(a) => ("Enumeration", a),
+            E::Unknown => ("Unknown", Attributes::default()),
+        };
+        let name = a.name.clone().ok_or_else(|| bad(format!("variable #{} ({type_name}) has no name", i + 1)))?;
+        let vr = a
+            .value_reference
+            .ok_or_else(|| bad(format!("variable \"{name}\" has no valueReference")))?;
+        let typed = a.real.as_ref().or(a.integer.as_ref()).or(a.boolean.as_ref()).or(a.string.as_ref()).or(a.enumeration.as_ref());
+        let ty = match type_name {
+            "Real" | "Float64" => VarType::Real,
+            "Integer" | "Enumeration" if fmi_major == 2 => VarType::Integer,
+            "Int32" => VarType::Integer,
+            "Boolean" => VarType::Boolean,
+            _ => VarType::Other,
+        };
+        variables.push(VarInfo {
+            name,
+            vr,
+            ty,
+            type_name: type_name.to_string(),
+            causality: a.causality.clone().unwrap_or_else(|| "local".into()),
+            variability: a.variability.clone().unwrap_or_else(|| if ty == VarType::Real { "continuous" } else { "discrete" }.into()),
+            initial: a.initial.clone(),
+            start: a.start.clone().or_else(|| typed.and_then(|t| t.start.clone())),
+            unit: a.unit.clone().or_else(|| typed.and_then(|t| t.unit.clone())),
+            description: a.description.clone(),
+            is_array: !a.dimensions.is_empty(),
+        });
+    }
+    let mut outputs = Vec::new();
+    if let Some(structure) = root.structure {
+        for u in structure.outputs.map(|o| o.unknowns).unwrap_or_default() {
+            // FMI 2.0: 1-based indices into ModelVariables.
+            let at = |index: u32| variables.get(index as usize - 1).map(|v: &VarInfo| v.vr);
+            let index = u.index.ok_or_else(|| bad("ModelStructure/Outputs/Unknown has no index".into()))?;
+            let vr = (index >= 1).then(|| at(index)).flatten().ok_or_else(|| bad(format!("Outputs/Unknown index {index} names no variable")))?;
+            let deps = match u.dependencies {
+                None => None,
+                Some(d) => Some(
+                    numbers(&d)
+                        .map_err(|e| bad(format!("Outputs/Unknown index {index}: dependencies \"{d}\": {e}")))?
+                        .into_iter()
+                        .map(|i| (i >= 1).then(|| at(i)).flatten().ok_or_else(|| bad(format!("dependency index {i} names no variable"))))
+                        .collect::<Result<Vec<_>, _>>()?,
+                ),
+            };
+            outputs.push((vr, deps));
+        }
+        for u in structure.output {
+            let vr = u.value_reference.ok_or_else(|| bad("ModelStructure/Output has no valueReference".into()))?;
+            let deps = match u.dependencies {
+                None => None,
+                Some(d) => Some(numbers(&d).map_err(|e| bad(format!("Output {vr}: dependencies \"{d}\": {e}")))?),
+            };
+            outputs.push((vr, deps));
+        }
+    }
+    Ok(ModelInfo {
+        fmi_major,
+        model_name: root.model_name.unwrap_or_else(|| model_identifier.clone()),
+        model_identifier,
+        token,
+        can_handle_variable_step: cs.variable_step.unwrap_or(false),
+        can_get_and_set_state: cs.get_set_state.unwrap_or(false),
+        can_serialize_state: cs.serialize_state.unwrap_or(false),
+        default_experiment: root.default_experiment.map(|e| DefaultExperiment {
+            start_time: e.start_time,
+            stop_time: e.stop_time,
+            step_size: e.step_size,
+        }),
+        variables,
+        outputs,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FMI2: &str = r#"<?xml version="1.0"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}" vendorThing="ignored">
+  <CoSimulation modelIdentifier="M" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true"/>
+  <VendorAnnotations><Tool name="x"><Whatever/></Tool></VendorAnnotations>
+  <ModelVariables>
+    <ScalarVariable name="u" valueReference="7" causality="input"><Real start="1.5" unit="N"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="3" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="4" causality="parameter" variability="fixed"><Integer start="2"/></ScalarVariable>
+    <ScalarVariable name="s" valueReference="5"><String start="x"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="2" dependencies="1"/></Outputs></ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn fmi2_is_read_with_unknown_parts_ignored() {
+        let m = parse(FMI2, "m.fmu").unwrap();
+        assert_eq!((m.fmi_major, m.token.as_str(), m.model_identifier.as_str()), (2, "{g}", "M"));
+        let u = m.variable("u").unwrap();
+        assert_eq!((u.vr, u.ty, u.start.as_deref(), u.unit.as_deref()), (7, VarType::Real, Some("1.5"), Some("N")));
+        assert_eq!(m.variable("n").unwrap().ty, VarType::Integer);
+        assert_eq!(m.variable("s").unwrap().ty, VarType::Other);
+        assert_eq!(m.outputs, vec![(3, Some(vec![7]))]);
+        assert!(m.has_feedthrough(3));
+        assert!(m.can_get_and_set_state && m.can_handle_variable_step);
+    }
+
+    #[test]
+    fn fmi3_typed_elements_are_read() {
+        let xml = r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}">
+          <CoSimulation modelIdentifier="M3"/>
+          <DefaultExperiment stopTime="4" stepSize="0.001"/>
+          <ModelVariables>
+            <Float64 name="time" valueReference="0" causality="independent"/>
+            <Float64 name="x" valueReference="1" causality="output"><Dimension start="3"/></Float64>
+            <Int32 name="k" valueReference="2" causality="parameter" start="4"/>
+            <UInt16 name="w" valueReference="3"/>
+            <Boolean name="b" valueReference="4" causality="output"/>
+          </ModelVariables>
+          <ModelStructure><Output valueReference="1" dependencies=""/><Output valueReference="4"/></ModelStructure>
+        </fmiModelDescription>"#;
+        let m = parse(xml, "m3.fmu").unwrap();
+        assert_eq!(m.fmi_major, 3);
+        assert!(m.variable("x").unwrap().is_array);
+        assert_eq!(m.variable("k").unwrap().start.as_deref(), Some("4"));
+        assert_eq!(m.variable("w").unwrap().ty, VarType::Other);
+        assert_eq!(m.outputs, vec![(1, Some(vec![])), (4, None)]);
+        assert!(!m.has_feedthrough(1));
+        assert_eq!(m.default_experiment.unwrap().step_size, Some(0.001));
+    }
+
+    #[test]
+    fn missing_required_parts_are_errors_naming_them() {
+        let cases = [
+            ("<fmiModelDescription fmiVersion=\"2.0\"><CoSimulation modelIdentifier=\"M\"/><ModelVariables/></fmiModelDescription>", "no guid"),
+            ("<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><ModelVariables/></fmiModelDescription>", "no CoSimulation"),
+            ("<fmiModelDescription fmiVersion=\"1.0\" guid=\"g\"/>", "not supported"),
+            ("<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><CoSimulation modelIdentifier=\"M\"/><ModelVariables><ScalarVariable name=\"a\"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>", "\"a\" has no valueReference"),
+            ("<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><CoSimulation", "not a readable model description"),
+        ];
+        for (xml, message) in cases {
+            let err = parse(xml, "bad.fmu").unwrap_err().to_string();
+            assert!(err.contains(message) && err.contains("bad.fmu"), "{err}");
+        }
+    }
+}

@@ -1,0 +1,282 @@
+//! `harness`: the command line of the master algorithm. All the work is in the library.
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use harness::algorithm::{Method, Settings, Simulation};
+use harness::description::VarType;
+use harness::fmu::Fmu;
+use harness::observer::{CsvObserver, MemoryObserver, Observer, Observers};
+use harness::scenario::Scenario;
+use harness::system::{ParameterValue, System};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser)]
+#[command(name = "harness", version, about = "Couple FMI 2.0 / 3.0 co-simulation FMUs: run SSP systems on integer ticks, inject faults")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Algorithm {
+    /// Every component reads the outputs of the previous communication point (libcosim, fmpy).
+    Jacobi,
+    /// Components step in connection order, reading the fresh outputs of those before them.
+    GaussSeidel,
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// An SSP archive (.ssp), an SSD file (.ssd) with its folder, or a single FMU (.fmu)
+    system: PathBuf,
+    /// Start time [s] (default: the system's, or 0)
+    #[arg(long)]
+    start_time: Option<f64>,
+    /// Stop time [s] (default: the system's DefaultExperiment, the scenario's end, or 1)
+    #[arg(long)]
+    stop_time: Option<f64>,
+    /// Communication step [s] (default: the system's, the smallest FMU default, or 0.001)
+    #[arg(long)]
+    step_size: Option<f64>,
+    #[arg(long, value_enum, default_value = "jacobi")]
+    algorithm: Algorithm,
+    /// Fault-injection scenario (libcosim's JSON format)
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Write results here (CSV, fmi-cross-check layout)
+    #[arg(long, short)]
+    output: Option<PathBuf>,
+    /// Variables to record, as instance.variable (default: every output)
+    #[arg(long, value_delimiter = ',')]
+    observe: Option<Vec<String>>,
+    /// Also draw the recorded variables (or those of --plot-vars) into this PNG
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Variables to plot (default: the recorded ones, at most 6)
+    #[arg(long, value_delimiter = ',')]
+    plot_vars: Option<Vec<String>>,
+    /// Multi-rate: instance=N steps that instance every N communication steps
+    #[arg(long, value_parser = parse_rate)]
+    rate: Vec<(String, u32)>,
+    /// Set a parameter or start value before initialization: instance.variable=value
+    #[arg(long = "set", value_parser = parse_assignment)]
+    set: Vec<(String, String, String)>,
+    /// Record every n-th communication point
+    #[arg(long, default_value_t = 1)]
+    output_every: u64,
+    /// Do not print the FMUs' log messages
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate a system (or one FMU) and record the results
+    Run(RunArgs),
+    /// Show an FMU's variables and capabilities
+    Inspect {
+        fmu: PathBuf,
+    },
+    /// Write a system (or one FMU) as an SSP 1.0 archive that other masters can run
+    ExportSsp {
+        system: PathBuf,
+        out: PathBuf,
+        /// Stop time to write into the DefaultExperiment
+        #[arg(long)]
+        stop_time: Option<f64>,
+        /// Communication step to write into the harness annotation
+        #[arg(long)]
+        step_size: Option<f64>,
+    },
+}
+
+fn parse_rate(s: &str) -> Result<(String, u32), String> {
+    let (name, n) = s.split_once('=').ok_or("expected instance=N")?;
+    let n: u32 = n.parse().map_err(|_| format!("{n} is not a positive integer"))?;
+    if n == 0 {
+        return Err("the rate must be at least 1".into());
+    }
+    Ok((name.to_string(), n))
+}
+
+fn parse_assignment(s: &str) -> Result<(String, String, String), String> {
+    let (target, value) = s.split_once('=').ok_or("expected instance.variable=value")?;
+    let (instance, variable) = target.split_once('.').ok_or("expected instance.variable=value")?;
+    Ok((instance.to_string(), variable.to_string(), value.to_string()))
+}
+
+fn load_system(path: &Path) -> Result<System> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("fmu") => Ok(System::single(path)),
+        Some("ssp") | Some("ssd") => Ok(System::read(path)?),
+        _ => bail!("{}: expected an .ssp, .ssd or .fmu file", path.display()),
+    }
+}
+
+/// Default experiment from the system, else from the FMUs' DefaultExperiment.
+fn defaults(system: &System) -> Result<(f64, f64, f64)> {
+    let mut fmu_step: Option<f64> = None;
+    let mut fmu_stop: Option<f64> = None;
+    if system.step_size.is_none() || system.stop_time.is_none() {
+        for c in &system.components {
+            let fmu = Fmu::load(&c.path)?;
+            if let Some(e) = &fmu.info.default_experiment {
+                fmu_step = e.step_size.map(|h| fmu_step.map_or(h, |m: f64| m.min(h))).or(fmu_step);
+                fmu_stop = e.stop_time.map(|t| fmu_stop.map_or(t, |m: f64| m.max(t))).or(fmu_stop);
+            }
+        }
+    }
+    let start = system.start_time.unwrap_or(0.0);
+    Ok((start, system.stop_time.or(fmu_stop).unwrap_or(1.0), system.step_size.or(fmu_step).unwrap_or(1e-3)))
+}
+
+fn parameter_value(raw: &str) -> ParameterValue {
+    match raw {
+        "true" => ParameterValue::Boolean(true),
+        "false" => ParameterValue::Boolean(false),
+        _ => raw.parse().map(ParameterValue::Real).unwrap_or_else(|_| ParameterValue::String(raw.to_string())),
+    }
+}
+
+fn run(args: RunArgs) -> Result<()> {
+    let mut system = load_system(&args.system)?;
+    for (instance, variable, value) in &args.set {
+        let c = system
+            .components
+            .iter_mut()
+            .find(|c| c.name == *instance)
+            .with_context(|| format!("--set {instance}.{variable}: no instance \"{instance}\""))?;
+        c.parameters.push((variable.clone(), parameter_value(value)));
+    }
+    let scenario = args.scenario.as_deref().map(Scenario::read).transpose()?;
+    let (start, stop, step) = defaults(&system)?;
+    let stop = args.stop_time.or(scenario.as_ref().and_then(|s| s.end).filter(|_| system.stop_time.is_none())).unwrap_or(stop);
+    let mut settings = Settings::new(args.start_time.unwrap_or(start), stop, args.step_size.unwrap_or(step));
+    settings.method = match args.algorithm {
+        Algorithm::Jacobi => Method::Jacobi,
+        Algorithm::GaussSeidel => Method::GaussSeidel,
+    };
+    settings.rates = args.rate.clone();
+    settings.output_every = args.output_every;
+    settings.echo_log = !args.quiet;
+    let mut simulation = Simulation::new(&system, &settings, args.observe.as_deref(), scenario.as_ref())?;
+
+    let mut csv = args.output.as_deref().map(CsvObserver::create).transpose()?;
+    let mut memory = MemoryObserver::default();
+    let mut observers: Vec<&mut dyn Observer> = Vec::new();
+    if let Some(csv) = csv.as_mut() {
+        observers.push(csv);
+    }
+    if args.plot.is_some() {
+        observers.push(&mut memory);
+    }
+    let mut all = Observers(observers);
+    let bar = (std::io::stderr().is_terminal() && simulation.ticks() >= 10_000).then(|| indicatif::ProgressBar::new(simulation.ticks()));
+    let result = simulation.run(&mut all, |done, _| {
+        if let Some(bar) = &bar {
+            bar.set_position(done);
+        }
+    });
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    drop(all);
+    if let Err(e) = result {
+        if let Some(path) = &args.output {
+            eprintln!("results up to the failure are in {}", path.display());
+        }
+        return Err(e.into());
+    }
+    simulation.terminate()?;
+    if let Some(path) = &args.plot {
+        let wanted: Vec<String> = args.plot_vars.clone().unwrap_or_else(|| memory.columns.iter().take(6).cloned().collect());
+        let mut chosen = MemoryObserver { columns: wanted.clone(), time: memory.time.clone(), rows: vec![] };
+        let index: Vec<usize> = wanted
+            .iter()
+            .map(|w| memory.columns.iter().position(|c| c == w).with_context(|| format!("--plot-vars: {w} is not recorded (add it to --observe)")))
+            .collect::<Result<_>>()?;
+        chosen.rows = memory.rows.iter().map(|r| index.iter().map(|i| r[*i]).collect()).collect();
+        harness::plot::write_png(path, &chosen, &system.name)?;
+    }
+    if let Some(path) = &args.output {
+        eprintln!("{} rows to t = {} s written to {}", simulation.ticks() / args.output_every.max(1) + 1, simulation.time_at(simulation.ticks()), path.display());
+    }
+    Ok(())
+}
+
+fn inspect(path: &Path) -> Result<()> {
+    let fmu = Fmu::load(path)?;
+    let i = &fmu.info;
+    println!("{} (FMI {}.0 co-simulation, model identifier {})", i.model_name, i.fmi_major, i.model_identifier);
+    println!("token: {}", i.token);
+    println!(
+        "capabilities: canHandleVariableCommunicationStepSize={} canGetAndSetFMUstate={} canSerializeFMUstate={}",
+        i.can_handle_variable_step, i.can_get_and_set_state, i.can_serialize_state
+    );
+    if let Some(e) = &i.default_experiment {
+        println!("default experiment: start {:?} stop {:?} step {:?}", e.start_time, e.stop_time, e.step_size);
+    }
+    println!("{:<24} {:>5} {:<8} {:<20} {:<11} {:<10} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit");
+    for v in &i.variables {
+        println!(
+            "{:<24} {:>5} {:<8} {:<20} {:<11} {:<10} {:<10} {}",
+            v.name,
+            v.vr,
+            v.type_name,
+            v.causality,
+            v.variability,
+            v.start.as_deref().unwrap_or(""),
+            v.unit.as_deref().unwrap_or(""),
+            v.description.as_deref().unwrap_or("")
+        );
+    }
+    Ok(())
+}
+
+fn export_ssp(path: &Path, out: &Path, stop: Option<f64>, step: Option<f64>) -> Result<()> {
+    let mut system = load_system(path)?;
+    let (_, default_stop, default_step) = defaults(&system)?;
+    system.stop_time = Some(stop.or(system.stop_time).unwrap_or(default_stop));
+    system.step_size = Some(step.or(system.step_size).unwrap_or(default_step));
+    let mut infos = std::collections::HashMap::new();
+    for c in &system.components {
+        if !infos.contains_key(&c.path) {
+            infos.insert(c.path.clone(), Fmu::load(&c.path)?.info);
+        }
+    }
+    let connectors = |c: &harness::system::Component| -> Vec<(String, String, String)> {
+        infos[&c.path]
+            .variables
+            .iter()
+            .filter(|v| matches!(v.causality.as_str(), "input" | "output") && v.ty != VarType::Other)
+            .map(|v| {
+                let ty = match v.ty {
+                    VarType::Integer => "Integer",
+                    VarType::Boolean => "Boolean",
+                    _ => "Real",
+                };
+                (v.name.clone(), v.causality.clone(), ty.to_string())
+            })
+            .collect()
+    };
+    system.write_ssp(out, &connectors)?;
+    eprintln!("{} written ({} components, {} connections)", out.display(), system.components.len(), system.connections.len());
+    Ok(())
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run(args),
+        Command::Inspect { fmu } => inspect(&fmu),
+        Command::ExportSsp { system, out, stop_time, step_size } => export_ssp(&system, &out, stop_time, step_size),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,43 @@
+//! PNG plots of recorded variables against time (plotters, bitmap backend; the font comes from
+//! the `dejavu` crate, so no system font library is needed).
+
+use crate::observer::MemoryObserver;
+use crate::Error;
+use plotters::prelude::*;
+use std::path::Path;
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    });
+}
+
+/// One panel per column of `record`, stacked, sharing the time axis.
+pub fn write_png(path: &Path, record: &MemoryObserver, title: &str) -> Result<(), Error> {
+    register_font();
+    let fail = |e: String| Error::Config(format!("plotting {}: {e}", path.display()));
+    if record.time.len() < 2 || record.columns.is_empty() {
+        return Err(fail("nothing to plot".into()));
+    }
+    let panels = record.columns.len();
+    let root = BitMapBackend::new(path, (900, 120 + 220 * panels as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(|e| fail(e.to_string()))?;
+    let (t0, t1) = (record.time[0], *record.time.last().unwrap_or(&1.0));
+    for (i, area) in root.split_evenly((panels, 1)).iter().enumerate() {
+        let series: Vec<(f64, f64)> = record.time.iter().zip(&record.rows).map(|(t, r)| (*t, r[i])).collect();
+        let (lo, hi) = series.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, y)| (lo.min(*y), hi.max(*y)));
+        let pad = ((hi - lo) * 0.05).max(1e-12);
+        let mut chart = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(70)
+            .caption(&record.columns[i], ("sans-serif", 16))
+            .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+            .map_err(|e| fail(e.to_string()))?;
+        chart.configure_mesh().x_desc("time [s]").draw().map_err(|e| fail(e.to_string()))?;
+        chart.draw_series(LineSeries::new(series, &BLUE)).map_err(|e| fail(e.to_string()))?;
+    }
+    root.present().map_err(|e| fail(e.to_string()))
+}

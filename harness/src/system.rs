@@ -1,0 +1,458 @@
+//! Systems of FMUs: read from SSP 1.0 (an `.ssp` archive, or an `.ssd` file with its folder),
+//! built from a single `.fmu`, and written back as SSP so that libcosim, ecos and fmpy can run
+//! the very same system.
+//!
+//! Supported: one flat `System` of `Component`s (FMUs) with `Connectors`, `Connections` with an
+//! optional `LinearTransformation`, `ParameterBindings` (inline `ParameterValues` or an `.ssv`
+//! source, with `prefix`), `DefaultExperiment`. Harness settings that SSP 1.0 has no place for
+//! (communication step, a component's rate) travel in an `Annotation` of type
+//! [`ANNOTATION_TYPE`], which other tools ignore.
+
+use crate::xml::{self, Element};
+use crate::Error;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+pub const ANNOTATION_TYPE: &str = "org.self-repairing-arm.harness";
+
+/// A parameter value from a binding.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParameterValue {
+    Real(f64),
+    Integer(i64),
+    Boolean(bool),
+    String(String),
+}
+
+#[derive(Clone, Debug)]
+pub struct Component {
+    pub name: String,
+    /// The source as written in the file (relative to the SSD's folder).
+    pub source: String,
+    /// The resolved FMU file.
+    pub path: PathBuf,
+    pub parameters: Vec<(String, ParameterValue)>,
+    /// Steps once every `rate` base steps (multi-rate); 1 by default.
+    pub rate: u32,
+    pub line: usize,
+}
+
+#[derive(Clone, Debug)]
+pub struct Connection {
+    pub from: (String, String),
+    pub to: (String, String),
+    /// `to = factor * from + offset` (SSP LinearTransformation).
+    pub factor: f64,
+    pub offset: f64,
+    pub line: usize,
+}
+
+#[derive(Debug)]
+pub struct System {
+    pub name: String,
+    /// The file it was read from (for messages).
+    pub file: PathBuf,
+    pub components: Vec<Component>,
+    pub connections: Vec<Connection>,
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub step_size: Option<f64>,
+    /// An unpacked `.ssp` lives here as long as the system.
+    _unpacked: Option<tempfile::TempDir>,
+}
+
+fn system_error(file: &Path, line: Option<usize>, message: impl Into<String>) -> Error {
+    Error::System { file: file.display().to_string(), line, message: message.into() }
+}
+
+fn number(file: &Path, e: &Element, attribute: &str) -> Result<Option<f64>, Error> {
+    e.attribute(attribute)
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| system_error(file, Some(e.line), format!("<{}> {attribute}=\"{v}\" is not a number", e.name)))
+        })
+        .transpose()
+}
+
+fn required<'a>(file: &Path, e: &'a Element, attribute: &str) -> Result<&'a str, Error> {
+    e.attribute(attribute)
+        .ok_or_else(|| system_error(file, Some(e.line), format!("<{}> has no {attribute} attribute", e.name)))
+}
+
+/// Parameters of an `ssv:ParameterSet` element (or of the document root of an `.ssv`).
+fn parameter_set(file: &Path, set: &Element) -> Result<Vec<(String, ParameterValue)>, Error> {
+    let mut out = Vec::new();
+    for parameters in set.children_named("Parameters") {
+        for p in parameters.children_named("Parameter") {
+            let name = required(file, p, "name")?.to_string();
+            let typed = p
+                .children
+                .iter()
+                .find(|c| matches!(c.name.as_str(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration"))
+                .ok_or_else(|| system_error(file, Some(p.line), format!("parameter \"{name}\" has no value element")))?;
+            let raw = required(file, typed, "value")?;
+            let bad = || system_error(file, Some(typed.line), format!("parameter \"{name}\": \"{raw}\" is not a valid {}", typed.name));
+            let value = match typed.name.as_str() {
+                "Real" => ParameterValue::Real(raw.trim().parse().map_err(|_| bad())?),
+                "Integer" | "Enumeration" => ParameterValue::Integer(raw.trim().parse().map_err(|_| bad())?),
+                "Boolean" => ParameterValue::Boolean(match raw.trim() {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    _ => return Err(bad()),
+                }),
+                _ => ParameterValue::String(raw.to_string()),
+            };
+            out.push((name, value));
+        }
+    }
+    Ok(out)
+}
+
+fn harness_settings(e: &Element) -> Option<&Element> {
+    e.child("Annotations")?
+        .children_named("Annotation")
+        .find(|a| a.attribute("type") == Some(ANNOTATION_TYPE))?
+        .children
+        .first()
+}
+
+impl System {
+    /// Read an `.ssp` archive or an `.ssd` file.
+    pub fn read(path: &Path) -> Result<System, Error> {
+        let is_archive = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
+        let (ssd, unpacked) = if is_archive {
+            let file = std::fs::File::open(path).map_err(|e| system_error(path, None, e.to_string()))?;
+            let mut archive = zip::ZipArchive::new(file).map_err(|e| system_error(path, None, format!("not a zip archive: {e}")))?;
+            let dir = tempfile::Builder::new().prefix("harness-ssp-").tempdir()?;
+            archive.extract(dir.path()).map_err(|e| system_error(path, None, format!("cannot unpack: {e}")))?;
+            let ssd = dir.path().join("SystemStructure.ssd");
+            if !ssd.exists() {
+                return Err(system_error(path, None, "the archive has no SystemStructure.ssd"));
+            }
+            (ssd, Some(dir))
+        } else {
+            (path.to_path_buf(), None)
+        };
+        let text = std::fs::read_to_string(&ssd).map_err(|e| system_error(path, None, e.to_string()))?;
+        let mut system = Self::parse(&text, path, ssd.parent().unwrap_or(Path::new(".")))?;
+        system._unpacked = unpacked;
+        Ok(system)
+    }
+
+    /// Parse SSD text; component sources resolve against `base`. `file` names the file in errors.
+    pub fn parse(text: &str, file: &Path, base: &Path) -> Result<System, Error> {
+        let root = xml::parse(text).map_err(|m| system_error(file, None, m))?;
+        if root.name != "SystemStructureDescription" {
+            return Err(system_error(file, Some(root.line), format!("root element is <{}>, not <SystemStructureDescription>", root.name)));
+        }
+        let sys = root
+            .child("System")
+            .ok_or_else(|| system_error(file, Some(root.line), "no <System> element"))?;
+        let mut components = Vec::new();
+        if let Some(elements) = sys.child("Elements") {
+            for e in &elements.children {
+                match e.name.as_str() {
+                    "Component" => {}
+                    "System" => return Err(system_error(file, Some(e.line), "nested systems are not supported")),
+                    "SignalDictionaryReference" => continue,
+                    other => return Err(system_error(file, Some(e.line), format!("element <{other}> is not supported"))),
+                }
+                let name = required(file, e, "name")?.to_string();
+                if components.iter().any(|c: &Component| c.name == name) {
+                    return Err(system_error(file, Some(e.line), format!("component name \"{name}\" is used twice")));
+                }
+                if let Some(kind) = e.attribute("type") {
+                    if kind != "application/x-fmu-sharedlibrary" {
+                        return Err(system_error(file, Some(e.line), format!("component \"{name}\" has type {kind}; only FMUs are supported")));
+                    }
+                }
+                let source = required(file, e, "source")?.to_string();
+                let path = base.join(source.strip_prefix("file:").unwrap_or(&source).trim_start_matches("./"));
+                let mut parameters = Vec::new();
+                if let Some(bindings) = e.child("ParameterBindings") {
+                    for binding in bindings.children_named("ParameterBinding") {
+                        let prefix = binding.attribute("prefix").unwrap_or("");
+                        let values = match binding.attribute("source") {
+                            Some(ssv) => {
+                                let ssv_path = base.join(ssv);
+                                let text = std::fs::read_to_string(&ssv_path)
+                                    .map_err(|err| system_error(file, Some(binding.line), format!("parameter file {}: {err}", ssv_path.display())))?;
+                                let ssv_root = xml::parse(&text).map_err(|m| system_error(&ssv_path, None, m))?;
+                                parameter_set(&ssv_path, &ssv_root)?
+                            }
+                            None => {
+                                let mut values = Vec::new();
+                                if let Some(inline) = binding.child("ParameterValues") {
+                                    for set in inline.children_named("ParameterSet") {
+                                        values.extend(parameter_set(file, set)?);
+                                    }
+                                }
+                                values
+                            }
+                        };
+                        for (n, v) in values {
+                            parameters.push((n.strip_prefix(prefix).unwrap_or(&n).to_string(), v));
+                        }
+                    }
+                }
+                let rate = match harness_settings(e).and_then(|s| s.attribute("rate")) {
+                    Some(r) => r.parse().ok().filter(|r| *r >= 1).ok_or_else(|| {
+                        system_error(file, Some(e.line), format!("component \"{name}\": rate \"{r}\" is not a positive integer"))
+                    })?,
+                    None => 1,
+                };
+                components.push(Component { name, source, path, parameters, rate, line: e.line });
+            }
+        }
+        let mut connections = Vec::new();
+        if let Some(list) = sys.child("Connections") {
+            for c in list.children_named("Connection") {
+                let end = |element: &str, connector: &str| -> Result<(String, String), Error> {
+                    let e = c.attribute(element).unwrap_or("");
+                    let k = required(file, c, connector)?;
+                    if e.is_empty() {
+                        return Err(system_error(file, Some(c.line), format!("connection {k}: connectors of the system itself are not supported")));
+                    }
+                    if !components.iter().any(|x| x.name == e) {
+                        return Err(system_error(file, Some(c.line), format!("connection names component \"{e}\", which is not in the system")));
+                    }
+                    Ok((e.to_string(), k.to_string()))
+                };
+                let from = end("startElement", "startConnector")?;
+                let to = end("endElement", "endConnector")?;
+                let (mut factor, mut offset) = (1.0, 0.0);
+                if let Some(t) = c.child("LinearTransformation") {
+                    factor = number(file, t, "factor")?.unwrap_or(1.0);
+                    offset = number(file, t, "offset")?.unwrap_or(0.0);
+                }
+                if connections.iter().any(|x: &Connection| x.to == to) {
+                    return Err(system_error(file, Some(c.line), format!("input {}.{} is connected twice", to.0, to.1)));
+                }
+                connections.push(Connection { from, to, factor, offset, line: c.line });
+            }
+        }
+        let experiment = root.child("DefaultExperiment");
+        let settings = experiment.and_then(harness_settings);
+        Ok(System {
+            name: sys.attribute("name").or(root.attribute("name")).unwrap_or("system").to_string(),
+            file: file.to_path_buf(),
+            components,
+            connections,
+            start_time: experiment.map(|e| number(file, e, "startTime")).transpose()?.flatten(),
+            stop_time: experiment.map(|e| number(file, e, "stopTime")).transpose()?.flatten(),
+            step_size: settings.map(|s| number(file, s, "stepSize")).transpose()?.flatten(),
+            _unpacked: None,
+        })
+    }
+
+    /// A system of one FMU, named after its file.
+    pub fn single(fmu: &Path) -> System {
+        let name = fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
+        System {
+            name: name.clone(),
+            file: fmu.to_path_buf(),
+            components: vec![Component {
+                name,
+                source: fmu.display().to_string(),
+                path: fmu.to_path_buf(),
+                parameters: vec![],
+                rate: 1,
+                line: 0,
+            }],
+            connections: vec![],
+            start_time: None,
+            stop_time: None,
+            step_size: None,
+            _unpacked: None,
+        }
+    }
+
+    /// The SSD text of this system; component sources become `resources/<file name>`.
+    /// `connectors(component)` lists (name, kind, type) of each component's connectors.
+    pub fn to_ssd(&self, connectors: &dyn Fn(&Component) -> Vec<(String, String, String)>) -> String {
+        let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;");
+        let mut x = String::new();
+        let _ = writeln!(x, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
+        let _ = writeln!(
+            x,
+            "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
+             xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
+             xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{}\">",
+            esc(&self.name)
+        );
+        let _ = writeln!(x, "  <ssd:System name=\"{}\">", esc(&self.name));
+        let _ = writeln!(x, "    <ssd:Elements>");
+        for c in &self.components {
+            let file = Self::resource_name(c);
+            let _ = writeln!(x, "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}\">", esc(&c.name), esc(&file));
+            let list = connectors(c);
+            if !list.is_empty() {
+                let _ = writeln!(x, "        <ssd:Connectors>");
+                for (name, kind, ty) in list {
+                    let _ = writeln!(x, "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{ty}/></ssd:Connector>", esc(&name));
+                }
+                let _ = writeln!(x, "        </ssd:Connectors>");
+            }
+            if !c.parameters.is_empty() {
+                let _ = writeln!(x, "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>");
+                let _ = writeln!(x, "              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>", esc(&c.name));
+                for (name, value) in &c.parameters {
+                    let (ty, v) = match value {
+                        ParameterValue::Real(r) => ("Real", format!("{r:?}")),
+                        ParameterValue::Integer(i) => ("Integer", i.to_string()),
+                        ParameterValue::Boolean(b) => ("Boolean", b.to_string()),
+                        ParameterValue::String(s) => ("String", esc(s)),
+                    };
+                    let _ = writeln!(x, "                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{v}\"/></ssv:Parameter>", esc(name));
+                }
+                let _ = writeln!(x, "                </ssv:Parameters>\n              </ssv:ParameterSet>");
+                let _ = writeln!(x, "            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>");
+            }
+            if c.rate != 1 {
+                let _ = writeln!(
+                    x,
+                    "        <ssd:Annotations><ssc:Annotation type=\"{ANNOTATION_TYPE}\"><Harness rate=\"{}\"/></ssc:Annotation></ssd:Annotations>",
+                    c.rate
+                );
+            }
+            let _ = writeln!(x, "      </ssd:Component>");
+        }
+        let _ = writeln!(x, "    </ssd:Elements>");
+        if !self.connections.is_empty() {
+            let _ = writeln!(x, "    <ssd:Connections>");
+            for c in &self.connections {
+                let _ = write!(
+                    x,
+                    "      <ssd:Connection startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"",
+                    esc(&c.from.0),
+                    esc(&c.from.1),
+                    esc(&c.to.0),
+                    esc(&c.to.1)
+                );
+                if c.factor != 1.0 || c.offset != 0.0 {
+                    let _ = writeln!(x, ">\n        <ssc:LinearTransformation factor=\"{:?}\" offset=\"{:?}\"/>\n      </ssd:Connection>", c.factor, c.offset);
+                } else {
+                    let _ = writeln!(x, "/>");
+                }
+            }
+            let _ = writeln!(x, "    </ssd:Connections>");
+        }
+        let _ = writeln!(x, "  </ssd:System>");
+        let mut experiment = String::from("  <ssd:DefaultExperiment");
+        if let Some(t) = self.start_time {
+            let _ = write!(experiment, " startTime=\"{t:?}\"");
+        }
+        if let Some(t) = self.stop_time {
+            let _ = write!(experiment, " stopTime=\"{t:?}\"");
+        }
+        match self.step_size {
+            Some(h) => {
+                let _ = writeln!(
+                    x,
+                    "{experiment}>\n    <ssd:Annotations><ssc:Annotation type=\"{ANNOTATION_TYPE}\"><Harness stepSize=\"{h:?}\"/></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>"
+                );
+            }
+            None => {
+                let _ = writeln!(x, "{experiment}/>");
+            }
+        }
+        let _ = writeln!(x, "</ssd:SystemStructureDescription>");
+        x
+    }
+
+    /// The file name a component's FMU gets under `resources/` (shared by instances of one FMU).
+    pub fn resource_name(c: &Component) -> String {
+        c.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| format!("{}.fmu", c.name))
+    }
+
+    /// Write an `.ssp` archive: SystemStructure.ssd plus every FMU under resources/.
+    pub fn write_ssp(&self, out: &Path, connectors: &dyn Fn(&Component) -> Vec<(String, String, String)>) -> Result<(), Error> {
+        use std::io::Write;
+        let io = |e: std::io::Error| system_error(out, None, e.to_string());
+        let zip_error = |e: zip::result::ZipError| system_error(out, None, e.to_string());
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(out).map_err(io)?);
+        let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("SystemStructure.ssd", options).map_err(zip_error)?;
+        zip.write_all(self.to_ssd(connectors).as_bytes()).map_err(io)?;
+        let mut written = Vec::new();
+        for c in &self.components {
+            let name = Self::resource_name(c);
+            if written.contains(&name) {
+                continue;
+            }
+            let bytes = std::fs::read(&c.path).map_err(|e| system_error(&c.path, None, e.to_string()))?;
+            zip.start_file(format!("resources/{name}"), options).map_err(zip_error)?;
+            zip.write_all(&bytes).map_err(io)?;
+            written.push(name);
+        }
+        zip.finish().map_err(zip_error)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="s">
+  <ssd:System name="loop">
+    <ssd:Elements>
+      <ssd:Component name="a" source="resources/Gain.fmu">
+        <ssd:ParameterBindings><ssd:ParameterBinding prefix="a."><ssd:ParameterValues>
+          <ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+            <ssv:Parameter name="a.k"><ssv:Real value="2.5"/></ssv:Parameter>
+            <ssv:Parameter name="a.n"><ssv:Integer value="3"/></ssv:Parameter>
+          </ssv:Parameters></ssv:ParameterSet>
+        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+        <ssd:Annotations><ssc:Annotation type="org.self-repairing-arm.harness"><Harness rate="2"/></ssc:Annotation></ssd:Annotations>
+      </ssd:Component>
+      <ssd:Component name="b" source="resources/Gain.fmu"/>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u">
+        <ssc:LinearTransformation factor="2" offset="-1"/>
+      </ssd:Connection>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="2"/>
+</ssd:SystemStructureDescription>"#;
+
+    #[test]
+    fn components_connections_bindings_and_experiment_are_read() {
+        let s = System::parse(SSD, Path::new("s.ssd"), Path::new("/x")).unwrap();
+        assert_eq!(s.components.len(), 2);
+        let a = &s.components[0];
+        assert_eq!(a.path, Path::new("/x/resources/Gain.fmu"));
+        assert_eq!(a.parameters, vec![("k".into(), ParameterValue::Real(2.5)), ("n".into(), ParameterValue::Integer(3))]);
+        assert_eq!(a.rate, 2);
+        let c = &s.connections[0];
+        assert_eq!((c.factor, c.offset, c.line), (2.0, -1.0, 17));
+        assert_eq!((s.start_time, s.stop_time), (Some(0.0), Some(2.0)));
+    }
+
+    #[test]
+    fn written_ssd_reads_back_the_same() {
+        let s = System::parse(SSD, Path::new("s.ssd"), Path::new("/x")).unwrap();
+        let text = s.to_ssd(&|_| vec![("u".into(), "input".into(), "Real".into())]);
+        let back = System::parse(&text, Path::new("back.ssd"), Path::new("/x")).unwrap();
+        assert_eq!(back.components[0].parameters, s.components[0].parameters);
+        assert_eq!(back.components[0].rate, 2);
+        assert_eq!(back.connections[0].factor, 2.0);
+        assert_eq!(back.stop_time, Some(2.0));
+    }
+
+    #[test]
+    fn errors_name_the_file_and_line() {
+        let unknown = SSD.replace("endElement=\"b\"", "endElement=\"c\"");
+        let err = System::parse(&unknown, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
+        assert_eq!(err, "s.ssd:17: connection names component \"c\", which is not in the system");
+        let broken = SSD.replace("</ssd:Connections>", "");
+        let err = System::parse(&broken, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
+        assert!(err.starts_with("s.ssd: line"), "{err}");
+        let bad_value = SSD.replace("value=\"2.5\"", "value=\"two\"");
+        let err = System::parse(&bad_value, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
+        assert!(err.contains("s.ssd:9: parameter \"a.k\": \"two\" is not a valid Real"), "{err}");
+    }
+}
