@@ -223,15 +223,6 @@ fn config(message: String) -> Error {
     Error::Config(message)
 }
 
-/// Parse a start value as the harness stores it (f64; Integer and Boolean as numbers).
-fn start_value(start: Option<&str>, ty: VarType) -> f64 {
-    match (start, ty) {
-        (Some(s), VarType::Boolean) => (s.trim() == "true" || s.trim() == "1") as u8 as f64,
-        (Some(s), _) => s.trim().parse().unwrap_or(0.0),
-        (None, _) => 0.0,
-    }
-}
-
 impl Simulation {
     /// Load and instantiate every component, resolve connections, observed variables and
     /// scenario events. `observe`: "instance.variable" names; `None` means every output.
@@ -368,7 +359,7 @@ impl Simulation {
                         let p = &mut nodes[node].ports[ty];
                         let index = match p.in_vrs.iter().position(|x| *x == v.vr) {
                             Some(i) => i,
-                            None => add_input(p, v.vr, None, start_value(v.start.as_deref(), v.ty)),
+                            None => add_input(p, v.vr, None, 0.0),
                         };
                         Target::Input { ty, index }
                     }
@@ -414,7 +405,7 @@ impl Simulation {
                     let p = &mut nodes[node].ports[ty];
                     let index = match p.in_vrs.iter().position(|x| *x == v.vr) {
                         Some(i) => i,
-                        None => add_input(p, v.vr, None, start_value(v.start.as_deref(), v.ty)),
+                        None => add_input(p, v.vr, None, 0.0),
                     };
                     Probe::Input { node, ty, index }
                 }
@@ -472,6 +463,15 @@ impl Simulation {
         let stop = Some(self.time_at(self.ticks));
         for node in &mut self.nodes {
             node.slave.enter_initialization_mode(t0, stop).map_err(|e| e.at(t0))?;
+            // An unconnected input (observed, or modified by the scenario) keeps the value the
+            // FMU has now: its start value or a parameter binding's.
+            for (ty, p) in node.ports.iter_mut().enumerate() {
+                for i in 0..p.in_vrs.len() {
+                    if p.sources[i].is_none() {
+                        p.base[i] = get_one(&mut node.slave, p.in_vrs[i], TYPES[ty]).map_err(|e| e.at(t0))?;
+                    }
+                }
+            }
         }
         let mut converged = false;
         for _ in 0..self.max_init_iterations.max(1) {

@@ -453,6 +453,6 @@ mod tests {
         assert!(err.starts_with("s.ssd: line"), "{err}");
         let bad_value = SSD.replace("value=\"2.5\"", "value=\"two\"");
         let err = System::parse(&bad_value, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
-        assert!(err.contains("s.ssd:9: parameter \"a.k\": \"two\" is not a valid Real"), "{err}");
+        assert!(err.contains("s.ssd:8: parameter \"a.k\": \"two\" is not a valid Real"), "{err}");
     }
 }

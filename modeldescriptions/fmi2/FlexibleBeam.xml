@@ -1,10 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleBeam" guid="{503643d6-f68e-a9d3-f118-dcc68f0a6348}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleBeam" guid="{46645579-adf8-b18a-40cc-896ad7efa37c}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexibleBeam" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
-    <Unit name="s">
-      <BaseUnit s="1"/>
-    </Unit>
     <Unit name="1/s2">
       <BaseUnit s="-2"/>
     </Unit>
@@ -38,9 +35,6 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
-      <Real unit="s"/>
-    </ScalarVariable>
     <ScalarVariable name="K_lin_11" valueReference="1" description="K_lin row 1, column 1: mass-normalised linear stiffness (EQ 21, A-12)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="1/s2"/>
     </ScalarVariable>
@@ -272,6 +266,7 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
+      <Unknown index="67" dependencies=""/>
       <Unknown index="68" dependencies=""/>
       <Unknown index="69" dependencies=""/>
       <Unknown index="70" dependencies=""/>
@@ -281,9 +276,9 @@
       <Unknown index="74" dependencies=""/>
       <Unknown index="75" dependencies=""/>
       <Unknown index="76" dependencies=""/>
-      <Unknown index="77" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="67"/>
       <Unknown index="68"/>
       <Unknown index="69"/>
       <Unknown index="70"/>
@@ -293,7 +288,6 @@
       <Unknown index="74"/>
       <Unknown index="75"/>
       <Unknown index="76"/>
-      <Unknown index="77"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

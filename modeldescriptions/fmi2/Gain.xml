@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{01aa4e36-73e6-7c99-29db-fee16ebfa97d}" description="Test FMU: y = k u with direct feedthrough, and hooks that fail or panic a step" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{b933a060-89e8-8ecc-93db-a9f2301aa6ea}" description="Test FMU: y = k u with direct feedthrough, and hooks that fail or panic a step" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Gain" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -14,9 +14,6 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
-      <Real unit="s"/>
-    </ScalarVariable>
     <ScalarVariable name="k" valueReference="1" description="Gain" causality="parameter" variability="tunable" initial="exact">
       <Real start="1"/>
     </ScalarVariable>
@@ -35,10 +32,10 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="6" dependencies="5"/>
+      <Unknown index="5" dependencies="4"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="6"/>
+      <Unknown index="5"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

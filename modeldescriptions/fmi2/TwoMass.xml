@@ -1,10 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TwoMass" guid="{4e34d191-42cf-be60-337f-0457cf2d77e3}" description="Two masses joined by a hardening spring and a damper, force on mass 1 (SAND97-0522 Example 1, EQ 15-18)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TwoMass" guid="{fc8c9d23-360e-3ee0-e38a-13ef4d350f9a}" description="Two masses joined by a hardening spring and a damper, force on mass 1 (SAND97-0522 Example 1, EQ 15-18)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TwoMass" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
-    <Unit name="s">
-      <BaseUnit s="1"/>
-    </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
     </Unit>
@@ -35,9 +32,6 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
-      <Real unit="s"/>
-    </ScalarVariable>
     <ScalarVariable name="m1" valueReference="1" description="Mass 1, driven by F (Table 2)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1" unit="kg"/>
     </ScalarVariable>
@@ -98,6 +92,7 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
+      <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
       <Unknown index="15" dependencies=""/>
@@ -105,9 +100,9 @@
       <Unknown index="17" dependencies=""/>
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="12"/>
       <Unknown index="13"/>
       <Unknown index="14"/>
       <Unknown index="15"/>
@@ -115,7 +110,6 @@
       <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
-      <Unknown index="20"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -425,9 +425,9 @@ fn rows<M: Model>() -> Result<Vec<Row>, String> {
     Ok(out)
 }
 
-fn unit_definitions(rows: &[Row]) -> Option<UnitDefinitions> {
+fn unit_definitions<'a>(rows: impl Iterator<Item = &'a Row>) -> Option<UnitDefinitions> {
     let mut names: Vec<&'static str> = Vec::new();
-    for unit in rows.iter().filter_map(|r| r.unit) {
+    for unit in rows.filter_map(|r| r.unit) {
         if !names.contains(&unit) {
             names.push(unit);
         }
@@ -474,8 +474,12 @@ fn join(numbers: impl Iterator<Item = u32>) -> String {
 }
 
 fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
-    // FMI 2.0 refers to variables by their 1-based position; time is the first variable.
-    let index = |vr: u32| vr + 1;
+    // FMI 2.0 does not need the independent variable, and FMI Library (libcosim's importer)
+    // reports an FMI 2.0 `time` without a start value as an error although the standard
+    // forbids one: leave it out. Variables are referred to by 1-based position, which is then
+    // the value reference.
+    let rows: Vec<&Row> = rows.iter().filter(|r| r.causality != Causality::Independent).collect();
+    let index = |vr: u32| vr;
     let variables = rows
         .iter()
         .map(|r| {
@@ -522,7 +526,7 @@ fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
             once_per_process: false,
             directional_derivative: false,
         },
-        units: unit_definitions(rows),
+        units: unit_definitions(rows.iter().copied()),
         log_categories: log_categories(),
         default_experiment: default_experiment::<M>(),
         variables: Fmi2Variables { variables },
@@ -570,7 +574,7 @@ fn fmi3_xml<M: Model>(rows: &[Row]) -> Fmi3Description {
             directional_derivatives: false,
             event_mode: false,
         },
-        units: unit_definitions(rows),
+        units: unit_definitions(rows.iter()),
         log_categories: log_categories(),
         default_experiment: default_experiment::<M>(),
         variables: Fmi3Variables { variables },
@@ -746,9 +750,10 @@ mod tests {
     #[test]
     fn structure_lists_outputs_with_their_feedthrough_and_types_by_version() {
         let v2 = model_description::<Probe>(FmiVersion::V2).unwrap();
-        // time is index 1, so vr 4 (u) is index 5 and vr 5 (y) index 6; flag (vr 3) has none.
-        assert!(v2.contains("<Unknown index=\"4\" dependencies=\"\"/>"), "{v2}");
-        assert!(v2.contains("<Unknown index=\"6\" dependencies=\"5\"/>"), "{v2}");
+        // FMI 2.0 leaves time out, so index = value reference: y (5) depends on u (4).
+        assert!(!v2.contains("name=\"time\""));
+        assert!(v2.contains("<Unknown index=\"3\" dependencies=\"\"/>"), "{v2}");
+        assert!(v2.contains("<Unknown index=\"5\" dependencies=\"4\"/>"), "{v2}");
         assert!(v2.contains("<Integer start=\"0\"/>") && v2.contains("<Boolean/>"));
         assert!(v2.contains("<Real start=\"0\" unit=\"N\"/>"));
         let v3 = model_description::<Probe>(FmiVersion::V3).unwrap();

@@ -198,7 +198,7 @@ impl<M: Model> Instance<M> {
             state: State::Instantiated,
             dirty: false,
             logger,
-            log_mask: if logging_on { LOG_ALL } else { LOG_ERROR },
+            log_mask: if logging_on { LOG_ALL & !LOG_CALLS } else { LOG_ERROR },
             resource_dir,
         })
     }
@@ -234,11 +234,13 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2SetDebugLogging / fmi3SetDebugLogging: no categories means all of them.
+    /// fmi2SetDebugLogging / fmi3SetDebugLogging: no categories means all of them, except that
+    /// `logCalls` (one message per call, slow) is only switched on when named. Instantiating
+    /// with loggingOn enables every category but `logCalls`.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<()> {
         let mut mask = 0u8;
         if categories.is_empty() {
-            mask = LOG_ALL;
+            mask = LOG_ALL & !LOG_CALLS;
         }
         for category in categories {
             mask |= category_bit(category).ok_or_else(|| {

@@ -1,0 +1,307 @@
+//! The harness binary end to end on the packaged test FMUs (`make fmus` builds them): exact
+//! ticks, Jacobi against Gauss-Seidel, multi-rate, connections with a linear transformation,
+//! scenarios, and every kind of bad input.
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn dist(version: &str, model: &str) -> PathBuf {
+    let root = std::env::var_os("FMU_DIST").map(PathBuf::from).unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"));
+    let path = root.join(version).join(format!("{model}.fmu"));
+    assert!(path.exists(), "{} is missing: run `make fmus`", path.display());
+    path.canonicalize().unwrap()
+}
+
+struct Run {
+    ok: bool,
+    stderr: String,
+    csv: Vec<Vec<String>>,
+}
+
+impl Run {
+    /// The column `name` as numbers.
+    fn column(&self, name: &str) -> Vec<f64> {
+        let i = self.csv[0].iter().position(|c| c == &format!("\"{name}\"")).unwrap_or_else(|| panic!("no column {name}: {:?}", self.csv[0]));
+        self.csv[1..].iter().map(|r| r[i].parse().unwrap()).collect()
+    }
+}
+
+fn harness(dir: &Path, args: &[&str]) -> Run {
+    let csv = dir.join("out.csv");
+    let _ = std::fs::remove_file(&csv);
+    let out = Command::new(env!("CARGO_BIN_EXE_harness"))
+        .arg("run")
+        .args(args)
+        .arg("--output")
+        .arg(&csv)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap_or_default();
+    Run {
+        ok: out.status.success(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        csv: text.lines().map(|l| l.split(',').map(str::to_string).collect()).collect(),
+    }
+}
+
+fn component(name: &str, fmu: &Path, params: &[(&str, f64)]) -> String {
+    let mut bindings = String::new();
+    if !params.is_empty() {
+        bindings.push_str("<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version=\"1.0\" name=\"p\"><ssv:Parameters>");
+        for (n, v) in params {
+            bindings.push_str(&format!("<ssv:Parameter name=\"{n}\"><ssv:Real value=\"{v}\"/></ssv:Parameter>"));
+        }
+        bindings.push_str("</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>");
+    }
+    format!("      <ssd:Component name=\"{name}\" source=\"{}\">{bindings}</ssd:Component>\n", fmu.display())
+}
+
+fn connection(from: &str, to: &str, extra: &str) -> String {
+    let (a, x) = from.split_once('.').unwrap();
+    let (b, y) = to.split_once('.').unwrap();
+    format!("      <ssd:Connection startElement=\"{a}\" startConnector=\"{x}\" endElement=\"{b}\" endConnector=\"{y}\">{extra}</ssd:Connection>\n")
+}
+
+fn ssd(dir: &Path, components: &[String], connections: &[String], stop: f64) -> PathBuf {
+    let text = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
+         xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"t\">\n\
+         <ssd:System name=\"t\">\n    <ssd:Elements>\n{}    </ssd:Elements>\n    <ssd:Connections>\n{}    </ssd:Connections>\n  </ssd:System>\n\
+         <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n",
+        components.concat(),
+        connections.concat()
+    );
+    let path = dir.join("system.ssd");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn scenario(dir: &Path, json: &str) -> PathBuf {
+    let path = dir.join("scenario.json");
+    std::fs::write(&path, json).unwrap();
+    path
+}
+
+/// g1 (k = 2) -> g2 (k = 3) -> g3 (k = 1), g1.u stepped from 1 to 5 at t = 0.5 s.
+fn chain(dir: &Path, version: &str) -> (PathBuf, PathBuf) {
+    let gain = dist(version, "Gain");
+    let system = ssd(
+        dir,
+        &[component("g1", &gain, &[("k", 2.0), ("u", 1.0)]), component("g2", &gain, &[("k", 3.0)]), component("g3", &gain, &[])],
+        &[connection("g1.y", "g2.u", ""), connection("g2.y", "g3.u", "")],
+        1.0,
+    );
+    let step = scenario(dir, r#"{"events": [{"time": 0.5, "model": "g1", "variable": "u", "action": "override", "value": 5}]}"#);
+    (system, step)
+}
+
+#[test]
+fn ten_seconds_at_one_millisecond_are_exactly_10000_steps_ending_at_10() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = harness(dir.path(), &[dist("fmi2", "Gain").to_str().unwrap(), "--stop-time", "10", "--step-size", "0.001"]);
+    assert!(run.ok, "{}", run.stderr);
+    assert_eq!(run.csv.len(), 10_002, "header + 10001 rows");
+    assert_eq!(run.csv[0], vec!["\"time\"", "\"Gain.y\""]);
+    assert_eq!(run.csv.last().unwrap()[0], "10.0");
+    assert_eq!(run.csv[5001][0], "5.0");
+}
+
+#[test]
+fn jacobi_delays_each_connection_by_one_step_and_gauss_seidel_does_not() {
+    for version in ["fmi2", "fmi3"] {
+        let dir = tempfile::tempdir().unwrap();
+        let (system, step) = chain(dir.path(), version);
+        let args = |algorithm: &'static str| vec![system.to_str().unwrap().to_string(), "--algorithm".into(), algorithm.into(), "--scenario".into(), step.to_str().unwrap().into()];
+        let jacobi = harness(dir.path(), &args("jacobi").iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(jacobi.ok, "{}", jacobi.stderr);
+        let gs = harness(dir.path(), &args("gauss-seidel").iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(gs.ok, "{}", gs.stderr);
+        // Rows 500..=503 are t = 0.5 .. 0.503 s. Initialization made the chain consistent: 2, 6, 6.
+        let rows = |run: &Run, name: &str| run.column(name)[500..504].to_vec();
+        assert_eq!(rows(&jacobi, "g1.y"), [2.0, 10.0, 10.0, 10.0]);
+        assert_eq!(rows(&jacobi, "g2.y"), [6.0, 6.0, 30.0, 30.0]);
+        assert_eq!(rows(&jacobi, "g3.y"), [6.0, 6.0, 6.0, 30.0]);
+        assert_eq!(rows(&gs, "g1.y"), [2.0, 10.0, 10.0, 10.0]);
+        assert_eq!(rows(&gs, "g2.y"), [6.0, 30.0, 30.0, 30.0]);
+        assert_eq!(rows(&gs, "g3.y"), [6.0, 30.0, 30.0, 30.0]);
+    }
+}
+
+#[test]
+fn a_slow_component_steps_every_nth_tick_and_publishes_at_the_end_of_its_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let (system, step) = chain(dir.path(), "fmi2");
+    let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", step.to_str().unwrap(), "--rate", "g2=4"]);
+    assert!(run.ok, "{}", run.stderr);
+    // g2 steps at ticks 500, 504, ...: at tick 500 it reads g1.y = 2 (the Jacobi value at
+    // t = 0.5), at 504 it reads 10; each result appears at the end of its 4-tick step.
+    let g2 = run.column("g2.y");
+    assert_eq!(&g2[500..510], &[6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 6.0, 30.0, 30.0]);
+}
+
+#[test]
+fn linear_transformations_and_output_modifiers_act_on_what_others_see() {
+    let dir = tempfile::tempdir().unwrap();
+    let gain = dist("fmi3", "Gain");
+    let system = ssd(
+        dir.path(),
+        &[component("a", &gain, &[("u", 1.0)]), component("b", &gain, &[])],
+        &[connection("a.y", "b.u", "<ssc:LinearTransformation factor=\"2\" offset=\"0.5\"/>")],
+        0.1,
+    );
+    let events = scenario(
+        dir.path(),
+        r#"{"defaults": {"model": "a", "variable": "y"}, "events": [
+            {"time": 0.02, "action": "bias", "value": 1},
+            {"time": 0.05, "action": "reset"}]}"#,
+    );
+    let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", events.to_str().unwrap(), "--step-size", "0.01"]);
+    assert!(run.ok, "{}", run.stderr);
+    assert_eq!(run.column("a.y"), [1.0, 1.0, 2.0, 2.0, 2.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]);
+    // b.y = 2 a.y + 0.5, one step later (Jacobi).
+    assert_eq!(run.column("b.y"), [2.5, 2.5, 2.5, 4.5, 4.5, 4.5, 2.5, 2.5, 2.5, 2.5, 2.5]);
+}
+
+fn expect_failure(run: &Run, messages: &[&str]) {
+    assert!(!run.ok, "the run should fail");
+    for m in messages {
+        assert!(run.stderr.contains(m), "stderr lacks {m:?}:\n{}", run.stderr);
+    }
+}
+
+#[test]
+fn malformed_system_xml_names_the_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.ssd");
+    std::fs::write(&path, "<ssd:SystemStructureDescription xmlns:ssd=\"x\">\n<ssd:System name=\"s\">\n<ssd:Elements>\n</ssd:System>\n").unwrap();
+    let run = harness(dir.path(), &[path.to_str().unwrap()]);
+    expect_failure(&run, &["bad.ssd", "line 4", "not well-formed"]);
+}
+
+/// A copy of `fmu` with its modelDescription edited or its binaries removed.
+fn tampered(dir: &Path, fmu: &Path, edit: impl Fn(&str) -> String, keep_binaries: bool) -> PathBuf {
+    let mut source = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+    let out = dir.join(fmu.file_name().unwrap());
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
+    for i in 0..source.len() {
+        let mut entry = source.by_index(i).unwrap();
+        if entry.is_dir() || (!keep_binaries && entry.name().starts_with("binaries/")) {
+            continue;
+        }
+        let mut data = Vec::new();
+        entry.read_to_end(&mut data).unwrap();
+        if entry.name() == "modelDescription.xml" {
+            data = edit(&String::from_utf8(data).unwrap()).into_bytes();
+        }
+        zip.start_file(entry.name(), zip::write::SimpleFileOptions::default()).unwrap();
+        zip.write_all(&data).unwrap();
+    }
+    zip.finish().unwrap();
+    out
+}
+
+#[test]
+fn an_fmu_without_a_binary_for_this_platform_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = tampered(dir.path(), &dist("fmi2", "Gain"), str::to_string, false);
+    let run = harness(dir.path(), &[fmu.to_str().unwrap()]);
+    expect_failure(&run, &["Gain.fmu", "has no binary binaries/linux64/Gain.so", "platforms present: none"]);
+}
+
+#[test]
+fn a_model_description_missing_what_is_required_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = tampered(dir.path(), &dist("fmi2", "Gain"), |xml| xml.replacen(" valueReference=\"4\"", "", 1), true);
+    let run = harness(dir.path(), &[fmu.to_str().unwrap()]);
+    expect_failure(&run, &["modelDescription.xml", "variable \"u\" has no valueReference"]);
+}
+
+#[test]
+fn a_connection_to_an_unknown_variable_names_file_line_and_variable() {
+    let dir = tempfile::tempdir().unwrap();
+    let gain = dist("fmi2", "Gain");
+    let system = ssd(dir.path(), &[component("a", &gain, &[]), component("b", &gain, &[])], &[connection("a.y", "b.nope", "")], 1.0);
+    let run = harness(dir.path(), &[system.to_str().unwrap()]);
+    expect_failure(&run, &["system.ssd:9", "b has no variable \"nope\""]);
+}
+
+#[test]
+fn a_type_mismatch_in_a_connection_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let boolean_input = tampered(
+        dir.path(),
+        &dist("fmi2", "Gain"),
+        |xml| {
+            let at = xml.find("name=\"u\"").unwrap();
+            let (head, tail) = xml.split_at(at);
+            format!("{head}{}", tail.replacen("<Real start=\"0\"/>", "<Boolean start=\"false\"/>", 1))
+        },
+        true,
+    );
+    let system = ssd(dir.path(), &[component("a", &dist("fmi3", "Gain"), &[]), component("b", &boolean_input, &[])], &[connection("a.y", "b.u", "")], 1.0);
+    let run = harness(dir.path(), &[system.to_str().unwrap()]);
+    expect_failure(&run, &["system.ssd:9", "type mismatch: a.y is Float64, b.u is Boolean"]);
+}
+
+#[test]
+fn a_feedthrough_cycle_is_an_algebraic_loop_for_gauss_seidel_and_a_non_converging_one_for_jacobi() {
+    let dir = tempfile::tempdir().unwrap();
+    let gain = dist("fmi2", "Gain");
+    let system = ssd(
+        dir.path(),
+        &[component("a", &gain, &[("k", 2.0)]), component("b", &gain, &[("k", 1.0)])],
+        &[connection("a.y", "b.u", ""), connection("b.y", "a.u", "<ssc:LinearTransformation offset=\"1\"/>")],
+        1.0,
+    );
+    let gs = harness(dir.path(), &[system.to_str().unwrap(), "--algorithm", "gauss-seidel"]);
+    expect_failure(&gs, &["algebraic loop", "a, b", "cycle of direct feedthrough"]);
+    let jacobi = harness(dir.path(), &[system.to_str().unwrap()]);
+    expect_failure(&jacobi, &["initialization", "did not settle after 100 rounds", "a.u", "b.u"]);
+}
+
+#[test]
+fn a_scenario_naming_a_missing_instance_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (system, _) = chain(dir.path(), "fmi2");
+    let events = scenario(dir.path(), r#"{"events": [{"time": 0.1, "model": "ghost", "variable": "u", "action": "override", "value": 1}]}"#);
+    let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", events.to_str().unwrap()]);
+    expect_failure(&run, &["scenario.json", "event 1 (t = 0.1 s)", "instance \"ghost\" is not in the system (instances: g1, g2, g3)"]);
+    let off_grid = scenario(dir.path(), r#"{"events": [{"time": 0.0005, "model": "g1", "variable": "u", "action": "override", "value": 1}]}"#);
+    let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", off_grid.to_str().unwrap()]);
+    expect_failure(&run, &["not on the communication grid"]);
+}
+
+#[test]
+fn an_fmu_error_at_half_a_second_stops_the_run_and_keeps_the_results() {
+    for (version, hook, what) in [("fmi2", "fail_at_time", "fail_at_time = 0.5 s reached"), ("fmi3", "panic_at_time", "the model panicked")] {
+        let dir = tempfile::tempdir().unwrap();
+        let gain = dist(version, "Gain");
+        let system = ssd(dir.path(), &[component("source", &gain, &[("u", 1.0)]), component("faulty", &gain, &[(hook, 0.5)])], &[connection("source.y", "faulty.u", "")], 1.0);
+        let run = harness(dir.path(), &[system.to_str().unwrap()]);
+        expect_failure(&run, &["instance \"faulty\"", "DoStep returned Error at t = 0.5 s", what, "results up to the failure are in"]);
+        // Rows for t = 0 .. 0.5 s were written before the failing step.
+        assert_eq!(run.csv.len(), 502, "{}", run.stderr);
+        assert_eq!(run.csv.last().unwrap()[0], "0.5");
+    }
+}
+
+#[test]
+fn inspect_lists_variables_and_capabilities_and_export_writes_an_ssp_that_runs_the_same() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_harness")).args(["inspect", dist("fmi3", "TwoMass").to_str().unwrap()]).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(text.contains("TwoMass (FMI 3.0 co-simulation") && text.contains("canGetAndSetFMUstate=true"), "{text}");
+    assert!(text.lines().any(|l| l.starts_with("K_nl") && l.contains("50")), "{text}");
+
+    let (system, step) = chain(dir.path(), "fmi2");
+    let ssp = dir.path().join("chain.ssp");
+    let export = Command::new(env!("CARGO_BIN_EXE_harness")).args(["export-ssp", system.to_str().unwrap(), ssp.to_str().unwrap()]).output().unwrap();
+    assert!(export.status.success(), "{}", String::from_utf8_lossy(&export.stderr));
+    let a = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", step.to_str().unwrap()]);
+    let b = harness(dir.path(), &[ssp.to_str().unwrap(), "--scenario", step.to_str().unwrap()]);
+    assert!(a.ok && b.ok, "{}{}", a.stderr, b.stderr);
+    assert_eq!(a.csv, b.csv);
+}
