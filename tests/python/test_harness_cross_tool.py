@@ -1,0 +1,204 @@
+"""The harness (our master) against other tools:
+- one FMU in the harness equals fmpy.simulate_fmu on the same grid;
+- an FMU exported by pythonfmu (another vendor) runs coupled with ours;
+- the same SSP of FMI 2.0 FMUs gives the same trajectories in the harness (Jacobi), libcosim
+  (libcosimpy) and fmpy's simulate_ssp."""
+import csv
+import os
+import shutil
+import subprocess
+import sysconfig
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+from conftest import ROOT, VERSIONS, fmu_path
+
+HARNESS = os.environ.get("HARNESS", str(ROOT / "target" / "release" / "harness"))
+
+
+def harness(*args, env=None):
+    if not Path(HARNESS).exists():
+        pytest.fail(f"{HARNESS} is missing: run `cargo build --release`")
+    return subprocess.run([HARNESS, *map(str, args)], capture_output=True, text=True, env=env)
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    names = rows[0]
+    data = np.array([[float(x) for x in r] for r in rows[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+CASES = {
+    "TwoMass": ({"z2_dot_0": 0.5, "F": 0.3}, ["x1", "x2", "z1_dot", "z2_dot"]),
+    "FlexibleBeam": ({"tau": 0.1, "q1_0": 1e-3}, ["theta", "q1", "q3", "tip_deflection"]),
+}
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+@pytest.mark.parametrize("model", CASES)
+def test_one_fmu_in_the_harness_equals_fmpy_simulate_fmu(tmp_path, version, model):
+    start, outputs = CASES[model]
+    path = fmu_path(version, model)
+    sets = [a for name, value in start.items() for a in ("--set", f"{model}.{name}={value}")]
+    run = harness("run", path, "--stop-time", 2.0, "--step-size", 1e-3, "--observe",
+                  ",".join(f"{model}.{o}" for o in outputs), "--output", tmp_path / "h.csv", "--quiet", *sets)
+    assert run.returncode == 0, run.stderr
+    ours = read_csv(tmp_path / "h.csv")
+    theirs = simulate_fmu(path, stop_time=2.0, step_size=1e-3, output_interval=1e-3,
+                          start_values=start, output=outputs)
+    assert np.array_equal(ours["time"], theirs["time"])
+    for o in outputs:
+        scale = np.abs(theirs[o]).max()
+        # fmpy computes each step size as a difference of communication points, the harness
+        # uses h itself: the integrators see step sizes that differ in the last bit.
+        # Measured: at most 1.6e-12 of the range (FlexibleBeam q3), 0 for TwoMass.
+        assert np.abs(ours[f"{model}.{o}"] - theirs[o]).max() <= 1e-11 * scale, o
+
+
+SCALE = '''
+from pythonfmu import Fmi2Causality, Fmi2Slave, Real
+
+
+class Scale(Fmi2Slave):
+    """y = a u + b"""
+
+    author = "test"
+    description = "Affine map exported by pythonfmu"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.a, self.b, self.u, self.y = 2.0, 1.0, 0.0, 0.0
+        self.register_variable(Real("a", causality=Fmi2Causality.parameter, variability="fixed"))
+        self.register_variable(Real("b", causality=Fmi2Causality.parameter, variability="fixed"))
+        self.register_variable(Real("u", causality=Fmi2Causality.input))
+        self.register_variable(Real("y", causality=Fmi2Causality.output))
+
+    def do_step(self, current_time, step_size):
+        self.y = self.a * self.u + self.b
+        return True
+'''
+
+
+def ssd(components, connections, stop):
+    parts = []
+    for name, source, params in components:
+        binding = ""
+        if params:
+            values = "".join(f'<ssv:Parameter name="{n}"><ssv:Real value="{v!r}"/></ssv:Parameter>' for n, v in params.items())
+            binding = ("<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>"
+                       f'<ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>{values}</ssv:Parameters></ssv:ParameterSet>'
+                       "</ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>")
+        parts.append(f'<ssd:Component name="{name}" source="{source}">{binding}</ssd:Component>')
+    links = "".join(f'<ssd:Connection startElement="{a.split(".")[0]}" startConnector="{a.split(".")[1]}" '
+                    f'endElement="{b.split(".")[0]}" endConnector="{b.split(".")[1]}"/>' for a, b in connections)
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
+            'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
+            'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="s">'
+            f'<ssd:System name="s"><ssd:Elements>{"".join(parts)}</ssd:Elements>'
+            f'<ssd:Connections>{links}</ssd:Connections></ssd:System>'
+            f'<ssd:DefaultExperiment startTime="0" stopTime="{stop}"/></ssd:SystemStructureDescription>\n')
+
+
+def test_a_pythonfmu_fmu_couples_with_ours(tmp_path):
+    (tmp_path / "Scale.py").write_text(SCALE)
+    build = subprocess.run([os.sys.executable, "-m", "pythonfmu", "build", "-f", "Scale.py", "-d", "."],
+                           cwd=tmp_path, capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    (tmp_path / "s.ssd").write_text(ssd(
+        [("gain", fmu_path("fmi2", "Gain"), {"k": 3.0, "u": 1.0}), ("scale", tmp_path / "Scale.fmu", {"a": 2.0, "b": 1.0})],
+        [("gain.y", "scale.u")], 0.01))
+    # pythonfmu's binary expects the host to have libpython loaded and its package importable.
+    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
+    env = dict(os.environ, LD_PRELOAD=str(libpython), PYTHONPATH=sysconfig.get_paths()["purelib"])
+    run = harness("run", tmp_path / "s.ssd", "--step-size", 1e-3, "--output", tmp_path / "out.csv", "--quiet", env=env)
+    assert run.returncode == 0, run.stderr
+    out = read_csv(tmp_path / "out.csv")
+    # Jacobi: scale.y = 2 * gain.y(t_k) + 1 = 7 from the first step on; it starts at its own 0.
+    assert out["gain.y"][0] == 3.0
+    assert out["scale.y"][0] == 0.0
+    assert np.all(out["scale.y"][1:] == 7.0)
+
+
+def closed_loop(tmp_path):
+    """TwoMass under proportional force feedback F = -5 x1 from a Gain, mass 2 kicked (FMI 2.0),
+    written by the harness as an .ssp that all three tools read."""
+    (tmp_path / "loop.ssd").write_text(ssd(
+        [("plant", fmu_path("fmi2", "TwoMass"), {"z2_dot_0": 0.5}), ("ctrl", fmu_path("fmi2", "Gain"), {"k": -5.0})],
+        [("plant.x1", "ctrl.u"), ("ctrl.y", "plant.F")], 2.0))
+    export = harness("export-ssp", tmp_path / "loop.ssd", tmp_path / "loop.ssp", "--step-size", 1e-3)
+    assert export.returncode == 0, export.stderr
+    return tmp_path / "loop.ssp"
+
+
+def run_libcosim(ssp, unpack_dir, names, stop=2.0, step=1e-3):
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    log_output_level(CosimLogLevel.ERROR)
+    with zipfile.ZipFile(ssp) as z:
+        z.extractall(unpack_dir)
+    ns = 10**9
+    execution = CosimExecution.from_ssp_file(str(unpack_dir), step_size=round(step * ns))
+    index = {s.name.decode(): s.index for s in execution.slave_infos()}
+    observer = CosimObserver.create_time_series()
+    execution.add_observer(observer)
+    refs = {}
+    for name in names:
+        instance, variable = name.split(".")
+        refs[name] = (index[instance], {v.name.decode(): v.reference for v in execution.slave_variables(index[instance])}[variable])
+        observer.start_time_series(*refs[name], CosimVariableType.REAL)
+    execution.simulate_until(round(stop * ns))
+    n = round(stop / step) + 1
+    out = {}
+    for name, (slave, ref) in refs.items():
+        times, _, values = observer.time_series_real_samples(slave, ref, from_step=0, sample_count=n)
+        out["time"] = np.array(times) / ns
+        out[name] = np.array(values)
+    return out
+
+
+def test_the_same_ssp_runs_alike_in_the_harness_libcosim_and_fmpy(tmp_path):
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssv
+    ssp = closed_loop(tmp_path)
+    names = ["plant.x1", "plant.x2", "ctrl.y"]
+    run = harness("run", ssp, "--output", tmp_path / "h.csv", "--observe", ",".join(names), "--quiet")
+    assert run.returncode == 0, run.stderr
+    ours = read_csv(tmp_path / "h.csv")
+    assert len(ours["time"]) == 2001 and ours["time"][-1] == 2.0
+    assert np.abs(ours["plant.x1"]).max() > 0.01, "the loop moves"
+
+    cosim = run_libcosim(ssp, tmp_path / "unpacked", names)
+    n = len(cosim["time"])
+    assert n >= 2000
+    assert np.allclose(cosim["time"], ours["time"][:n], rtol=0, atol=1e-12)
+    for name in names:
+        # Same Jacobi semantics. libcosim's communication points are integer nanoseconds, ours
+        # start + k h: the FMU sees times that differ in the last bit. Measured: 1.9e-13 of the
+        # range at most (ctrl.y), the first difference at step 9.
+        diff = np.abs(cosim[name] - ours[name][:n]).max()
+        assert diff <= 1e-12 * np.abs(ours[name]).max(), (name, diff)
+
+    # fmpy's simulate_ssp ignores the components' parameter bindings: give them as a set.
+    (tmp_path / "p.ssv").write_text(
+        '<?xml version="1.0" encoding="UTF-8"?>\n<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+        'version="1.0" name="p"><ssv:Parameters>'
+        '<ssv:Parameter name="plant.z2_dot_0"><ssv:Real value="0.5"/></ssv:Parameter>'
+        '<ssv:Parameter name="ctrl.k"><ssv:Real value="-5.0"/></ssv:Parameter>'
+        '</ssv:Parameters></ssv:ParameterSet>\n')
+    theirs = simulate_ssp(str(ssp), stop_time=2.0, step_size=1e-3, parameter_set=read_ssv(str(tmp_path / "p.ssv")))
+    # fmpy labels the outputs after the step from t with t, and its float time sum takes one
+    # step more (2001 steps, last label 1.9999999999998905): compare row i with our row i + 1.
+    assert len(theirs) == 2001
+    for name in names:
+        diff = np.abs(theirs[name][:2000] - ours[name][1:2001]).max()
+        # Its communication points are a running float sum: step sizes differ in the last bits.
+        assert diff <= 1e-15, (name, diff)
