@@ -7,7 +7,7 @@ CARGO  ?= cargo
 DIST   := dist
 OUT    := out
 
-.PHONY: all setup python libclang build fmus descriptions test test-rust test-python demo clean
+.PHONY: all setup python libclang libtbb build fmus descriptions test test-rust test-python demo bench clean
 
 all: fmus
 
@@ -24,6 +24,13 @@ libclang:
 	@if ! ldconfig -p | grep -q 'libclang\(-[0-9.]*\)\?\.so'; then \
 		echo "installing libclang-dev for the fmi crate's bindings"; \
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null; \
+	fi
+
+# ecos (ecospy, a peer in the benchmark) needs Debian's libtbb12.
+libtbb:
+	@if ! ldconfig -p | grep -q 'libtbb\.so\.12'; then \
+		echo "installing libtbb12 for ecospy"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libtbb12 unzip >/dev/null; \
 	fi
 
 # The FMUs: release libraries packaged as dist/fmi2/<Model>.fmu and dist/fmi3/<Model>.fmu.
@@ -54,6 +61,10 @@ demo: fmus
 	./target/release/harness run $(DIST)/fmi2/FlexibleBeam.fmu --scenario systems/figure7.json \
 		--observe FlexibleBeam.tau,FlexibleBeam.theta,FlexibleBeam.tip_deflection \
 		--output $(OUT)/figure7.csv --plot $(OUT)/figure7.png
+
+# Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table).
+bench: python libtbb fmus
+	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 5
 
 clean:
 	rm -rf $(DIST) $(OUT)

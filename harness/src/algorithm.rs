@@ -110,9 +110,23 @@ struct Node {
     slave: Slave,
     rate: u64,
     ports: [Ports; 3],
+    /// 1 + the highest port type in use (1: Real only).
+    types_used: usize,
 }
 
 impl Node {
+    /// Whether the node starts a step at tick k (no division for the common rate 1).
+    #[inline]
+    fn starts(&self, k: u64) -> bool {
+        self.rate == 1 || k % self.rate == 0
+    }
+
+    /// Whether a step of the node ends at tick k + 1.
+    #[inline]
+    fn ends(&self, k: u64) -> bool {
+        self.rate == 1 || (k + 1) % self.rate == 0
+    }
+
     fn set(slave: &mut Slave, ty: usize, p: &mut Ports) -> Result<(), Error> {
         match ty {
             0 => slave.set_real(&p.in_vrs, &p.in_buf),
@@ -129,21 +143,25 @@ impl Node {
         }
     }
 
-    /// Set every input from the published values. Returns whether any input changed.
+    /// Set every input from the published values. With `TRACK`, returns whether any input
+    /// changed (initialization); stepping does not need to know.
     #[inline]
-    fn set_inputs(&mut self, values: &[f64]) -> Result<bool, Error> {
+    fn set_inputs<const TRACK: bool>(&mut self, values: &[f64]) -> Result<bool, Error> {
         let mut changed = false;
-        for (ty, p) in self.ports.iter_mut().enumerate() {
+        for ty in 0..self.types_used {
+            let p = &mut self.ports[ty];
             if p.in_vrs.is_empty() {
                 continue;
             }
-            for i in 0..p.in_vrs.len() {
-                let raw = match p.sources[i] {
+            for (i, (source, modifier)) in p.sources.iter().zip(&p.in_mods).enumerate() {
+                let raw = match source {
                     Some(s) => values[s.slot] * s.factor + s.offset,
                     None => p.base[i],
                 };
-                let v = p.in_mods[i].apply(raw);
-                changed |= v.to_bits() != p.in_buf[i].to_bits();
+                let v = modifier.apply(raw);
+                if TRACK {
+                    changed |= v.to_bits() != p.in_buf[i].to_bits();
+                }
                 p.in_buf[i] = v;
             }
             Self::set(&mut self.slave, ty, p)?;
@@ -154,7 +172,8 @@ impl Node {
     /// Read every published output into `values`.
     #[inline]
     fn get_outputs(&mut self, values: &mut [f64]) -> Result<(), Error> {
-        for (ty, p) in self.ports.iter_mut().enumerate() {
+        for ty in 0..self.types_used {
+            let p = &mut self.ports[ty];
             if p.out_vrs.is_empty() {
                 continue;
             }
@@ -171,11 +190,16 @@ impl Node {
                     p.out_buf.iter_mut().zip(&p.bool_scratch).for_each(|(o, b)| *o = *b as u8 as f64);
                 }
             }
-            for i in 0..p.out_vrs.len() {
-                values[p.out_slots[i]] = p.out_mods[i].apply(p.out_buf[i]);
+            for ((slot, modifier), raw) in p.out_slots.iter().zip(&p.out_mods).zip(&p.out_buf) {
+                values[*slot] = modifier.apply(*raw);
             }
         }
         Ok(())
+    }
+
+    /// Only Real ports used: the Integer and Boolean ones are not even looked at.
+    fn finish_wiring(&mut self) {
+        self.types_used = (0..3).rev().find(|&t| !self.ports[t].in_vrs.is_empty() || !self.ports[t].out_vrs.is_empty()).map_or(1, |t| t + 1);
     }
 }
 
@@ -267,7 +291,7 @@ impl Simulation {
                 return Err(config(format!("component \"{}\": rate {rate} does not divide the {ticks} steps of the run", c.name)));
             }
             let slave = Slave::instantiate(&fmu, &c.name, settings.echo_log)?;
-            nodes.push(Node { slave, rate, ports: Default::default() });
+            nodes.push(Node { slave, rate, ports: Default::default(), types_used: 3 });
         }
         let names: Vec<String> = system.components.iter().map(|c| c.name.clone()).collect();
         let index_of = |name: &str| names.iter().position(|n| n == name);
@@ -415,6 +439,9 @@ impl Simulation {
             probes.push(probe);
         }
 
+        for node in &mut nodes {
+            node.finish_wiring();
+        }
         let order = match settings.method {
             Method::Jacobi => (0..nodes.len()).collect(),
             Method::GaussSeidel => gauss_seidel_order(system, &nodes, &names)?,
@@ -480,7 +507,7 @@ impl Simulation {
             }
             let mut changed = false;
             for node in &mut self.nodes {
-                changed |= node.set_inputs(&self.values).map_err(|e| e.at(t0))?;
+                changed |= node.set_inputs::<true>(&self.values).map_err(|e| e.at(t0))?;
             }
             if !changed {
                 converged = true;
@@ -565,17 +592,17 @@ impl Simulation {
         match self.method {
             Method::Jacobi => {
                 for node in &mut self.nodes {
-                    if k % node.rate == 0 {
-                        node.set_inputs(&self.values).map_err(|e| e.at(t))?;
+                    if node.starts(k) {
+                        node.set_inputs::<false>(&self.values).map_err(|e| e.at(t))?;
                     }
                 }
                 for node in &mut self.nodes {
-                    if k % node.rate == 0 {
+                    if node.starts(k) {
                         node.slave.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
                     }
                 }
                 for node in &mut self.nodes {
-                    if (k + 1) % node.rate == 0 {
+                    if node.ends(k) {
                         node.get_outputs(&mut self.values).map_err(|e| e.at(t))?;
                     }
                 }
@@ -583,11 +610,11 @@ impl Simulation {
             Method::GaussSeidel => {
                 for &i in &self.order {
                     let node = &mut self.nodes[i];
-                    if k % node.rate == 0 {
-                        node.set_inputs(&self.values).map_err(|e| e.at(t))?;
+                    if node.starts(k) {
+                        node.set_inputs::<false>(&self.values).map_err(|e| e.at(t))?;
                         node.slave.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
                     }
-                    if (k + 1) % node.rate == 0 {
+                    if node.ends(k) {
                         node.get_outputs(&mut self.values).map_err(|e| e.at(t))?;
                     }
                 }
@@ -606,17 +633,23 @@ impl Simulation {
             }
             self.apply_events(0).map_err(|e| e.at(self.start))?;
             self.observe(0, observer)?;
+            // Countdowns instead of a division per tick.
             let every = (self.ticks / 200).max(1);
+            let (mut to_output, mut to_progress) = (self.output_every, every);
             for k in 0..self.ticks {
                 self.step(k)?;
                 if self.next_event < self.events.len() {
                     let t = self.time_at(k + 1);
                     self.apply_events(k + 1).map_err(|e| e.at(t))?;
                 }
-                if (k + 1) % self.output_every == 0 {
+                to_output -= 1;
+                if to_output == 0 {
+                    to_output = self.output_every;
                     self.observe(k + 1, observer)?;
                 }
-                if (k + 1) % every == 0 {
+                to_progress -= 1;
+                if to_progress == 0 {
+                    to_progress = every;
                     progress(k + 1, self.ticks);
                 }
             }

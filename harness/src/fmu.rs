@@ -237,6 +237,9 @@ pub struct Slave {
     log: Box<LogContext>,
     /// Kept alive for FMI 2.0, which may keep the pointer.
     _callbacks: Option<Box<Fmi2Callbacks>>,
+    /// Boolean conversion buffers (FMI 2.0 int, FMI 3.0 byte), reused: no allocation per step.
+    flags2: Vec<c_int>,
+    flags3: Vec<u8>,
 }
 
 // One instance is used by one thread at a time, as FMI requires.
@@ -264,7 +267,7 @@ impl Slave {
                 }
             }
         };
-        let slave = Slave { name: name.to_string(), fmu: fmu.clone(), handle, log, _callbacks: callbacks };
+        let slave = Slave { name: name.to_string(), fmu: fmu.clone(), handle, log, _callbacks: callbacks, flags2: Vec::new(), flags3: Vec::new() };
         if handle.is_null() {
             return Err(slave.failure("instantiate", 3));
         }
@@ -389,12 +392,14 @@ impl Slave {
         let status = unsafe {
             match &self.fmu.loaded.api {
                 Api::V2(api) => {
-                    let v: Vec<c_int> = values.iter().map(|b| *b as c_int).collect();
-                    (api.set_boolean)(self.handle, vrs.as_ptr(), vrs.len(), v.as_ptr())
+                    self.flags2.clear();
+                    self.flags2.extend(values.iter().map(|b| *b as c_int));
+                    (api.set_boolean)(self.handle, vrs.as_ptr(), vrs.len(), self.flags2.as_ptr())
                 }
                 Api::V3(api) => {
-                    let v: Vec<u8> = values.iter().map(|b| *b as u8).collect();
-                    (api.set_boolean)(self.handle, vrs.as_ptr(), vrs.len(), v.as_ptr(), v.len())
+                    self.flags3.clear();
+                    self.flags3.extend(values.iter().map(|b| *b as u8));
+                    (api.set_boolean)(self.handle, vrs.as_ptr(), vrs.len(), self.flags3.as_ptr(), self.flags3.len())
                 }
             }
         };
@@ -405,15 +410,15 @@ impl Slave {
         let status = unsafe {
             match &self.fmu.loaded.api {
                 Api::V2(api) => {
-                    let mut v = vec![0 as c_int; vrs.len()];
-                    let s = (api.get_boolean)(self.handle, vrs.as_ptr(), vrs.len(), v.as_mut_ptr());
-                    values.iter_mut().zip(v).for_each(|(o, x)| *o = x != 0);
+                    self.flags2.resize(vrs.len(), 0);
+                    let s = (api.get_boolean)(self.handle, vrs.as_ptr(), vrs.len(), self.flags2.as_mut_ptr());
+                    values.iter_mut().zip(&self.flags2).for_each(|(o, x)| *o = *x != 0);
                     s
                 }
                 Api::V3(api) => {
-                    let mut v = vec![0u8; vrs.len()];
-                    let s = (api.get_boolean)(self.handle, vrs.as_ptr(), vrs.len(), v.as_mut_ptr(), v.len());
-                    values.iter_mut().zip(v).for_each(|(o, x)| *o = x != 0);
+                    self.flags3.resize(vrs.len(), 0);
+                    let s = (api.get_boolean)(self.handle, vrs.as_ptr(), vrs.len(), self.flags3.as_mut_ptr(), self.flags3.len());
+                    values.iter_mut().zip(&self.flags3).for_each(|(o, x)| *o = *x != 0);
                     s
                 }
             }

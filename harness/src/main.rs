@@ -68,6 +68,9 @@ struct RunArgs {
     /// Do not print the FMUs' log messages
     #[arg(long)]
     quiet: bool,
+    /// Print the wall time of the run (initialization and stepping) per FMU-step
+    #[arg(long)]
+    timing: bool,
 }
 
 #[derive(Subcommand)]
@@ -173,11 +176,13 @@ fn run(args: RunArgs) -> Result<()> {
     }
     let mut all = Observers(observers);
     let bar = (std::io::stderr().is_terminal() && simulation.ticks() >= 10_000).then(|| indicatif::ProgressBar::new(simulation.ticks()));
+    let clock = std::time::Instant::now();
     let result = simulation.run(&mut all, |done, _| {
         if let Some(bar) = &bar {
             bar.set_position(done);
         }
     });
+    let elapsed = clock.elapsed().as_secs_f64();
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
@@ -189,6 +194,15 @@ fn run(args: RunArgs) -> Result<()> {
         return Err(e.into());
     }
     simulation.terminate()?;
+    if args.timing {
+        let fmu_steps = simulation.ticks() as f64 * system.components.len() as f64;
+        eprintln!(
+            "timing: {} steps x {} instances in {elapsed:.6} s = {:.4} us per FMU-step",
+            simulation.ticks(),
+            system.components.len(),
+            elapsed * 1e6 / fmu_steps.max(1.0)
+        );
+    }
     if let Some(path) = &args.plot {
         let wanted: Vec<String> = args.plot_vars.clone().unwrap_or_else(|| memory.columns.iter().take(6).cloned().collect());
         let mut chosen = MemoryObserver { columns: wanted.clone(), time: memory.time.clone(), rows: vec![] };

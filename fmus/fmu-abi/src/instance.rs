@@ -100,6 +100,9 @@ pub fn emit(sink: LogSink, instance_name: &CString, status: Status, category: &s
 /// A model type plus the C-string conversions a scalar type needs for get/set.
 pub trait Scalar: Copy + std::fmt::Debug {
     const TYPE: &'static str;
+    /// "get <TYPE>" and "set <TYPE>", for messages without allocating per call.
+    const GET: &'static str;
+    const SET: &'static str;
     fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut Self + Send + Sync)>;
     /// The independent variable `time`, where this type can hold it.
     fn from_time(_time: f64) -> Option<Self> {
@@ -112,6 +115,8 @@ pub trait Scalar: Copy + std::fmt::Debug {
 
 impl Scalar for f64 {
     const TYPE: &'static str = "Float64";
+    const GET: &'static str = "get Float64";
+    const SET: &'static str = "set Float64";
     fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut f64 + Send + Sync)> {
         match access {
             Access::Float64(f) => Some(f.as_ref()),
@@ -128,6 +133,8 @@ impl Scalar for f64 {
 
 impl Scalar for i32 {
     const TYPE: &'static str = "Int32";
+    const GET: &'static str = "get Int32";
+    const SET: &'static str = "set Int32";
     fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut i32 + Send + Sync)> {
         match access {
             Access::Int32(f) => Some(f.as_ref()),
@@ -138,6 +145,8 @@ impl Scalar for i32 {
 
 impl Scalar for bool {
     const TYPE: &'static str = "Boolean";
+    const GET: &'static str = "get Boolean";
+    const SET: &'static str = "set Boolean";
     fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut bool + Send + Sync)> {
         match access {
             Access::Boolean(f) => Some(f.as_ref()),
@@ -370,7 +379,7 @@ impl<M: Model> Instance<M> {
     pub const SET_STATES: [State; 3] = [State::Instantiated, State::InitializationMode, State::StepMode];
 
     pub fn get<T: Scalar>(&mut self, vrs: &[u32], values: &mut [T]) -> Result<()> {
-        self.require(&format!("get {}", T::TYPE), &Self::GET_STATES)?;
+        self.require(T::GET, &Self::GET_STATES)?;
         if vrs.len() != values.len() {
             return Err(Failure::error(format!(
                 "get {}: {} value references but room for {} values",
@@ -412,7 +421,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn set<T: Scalar>(&mut self, vrs: &[u32], values: &[T]) -> Result<()> {
-        self.require(&format!("set {}", T::TYPE), &Self::SET_STATES)?;
+        self.require(T::SET, &Self::SET_STATES)?;
         if vrs.len() != values.len() {
             return Err(Failure::error(format!(
                 "set {}: {} value references but {} values",

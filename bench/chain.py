@@ -1,0 +1,210 @@
+"""Master overhead, side by side in one run: a chain of N Gain FMUs (FMI 2.0, built with this
+project's export layer; g1.y -> g2.u -> ... -> gN.u), 10 s at 1 ms, in
+- the harness (this project's master, Jacobi; timed inside the process with --timing),
+- libcosim (libcosimpy; simulate_until timed),
+- ecos (ecospy; step(10000) timed),
+- fmpy's Rust container FMU (one doStep over 10 s with a fixed internal step of 1 ms; timed).
+
+Each number is the best of REPEAT runs, in µs per FMU-step (wall time / (steps · N)). Every
+master's result is checked: the chain's last output must equal the first input (all k = 1).
+
+Usage: python bench/chain.py [--sizes 2,8,32] [--repeat 3]
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+GAIN = ROOT / "dist" / "fmi2" / "Gain.fmu"
+HARNESS = ROOT / "target" / "release" / "harness"
+STOP, STEP = 10.0, 1e-3
+STEPS = round(STOP / STEP)
+U0 = 1.0
+
+
+def chain_ssd(n: int, directory: Path) -> Path:
+    components = [f'<ssd:Component name="g1" source="{GAIN}"><ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>'
+                  '<ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>'
+                  f'<ssv:Parameter name="u"><ssv:Real value="{U0}"/></ssv:Parameter>'
+                  '</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>']
+    components += [f'<ssd:Component name="g{i}" source="{GAIN}"/>' for i in range(2, n + 1)]
+    connections = [f'<ssd:Connection startElement="g{i}" startConnector="y" endElement="g{i + 1}" endConnector="u"/>'
+                   for i in range(1, n)]
+    text = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
+            'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
+            'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="chain">'
+            f'<ssd:System name="chain"><ssd:Elements>{"".join(components)}</ssd:Elements>'
+            f'<ssd:Connections>{"".join(connections)}</ssd:Connections></ssd:System>'
+            f'<ssd:DefaultExperiment startTime="0" stopTime="{STOP}"/></ssd:SystemStructureDescription>\n')
+    ssd = directory / f"chain{n}.ssd"
+    ssd.write_text(text)
+    ssp = directory / f"chain{n}.ssp"
+    out = subprocess.run([HARNESS, "export-ssp", ssd, ssp, "--step-size", str(STEP)], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(out.stderr)
+    return ssp
+
+
+def harness(n: int, ssp: Path, work: Path) -> float:
+    csv = work / f"h{n}.csv"
+    out = subprocess.run([HARNESS, "run", ssp, "--timing", "--quiet", "--observe", f"g{n}.y", "--output-every", str(STEPS),
+                          "--output", csv], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(out.stderr)
+    last = float(csv.read_text().splitlines()[-1].split(",")[1])
+    assert last == U0, f"harness: chain output {last}"
+    line = next(l for l in out.stderr.splitlines() if l.startswith("timing:"))
+    return float(line.split("=")[-1].split()[0])
+
+
+def libcosim(n: int, ssp: Path, work: Path) -> float:
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    log_output_level(CosimLogLevel.ERROR)
+    directory = work / f"lc{n}"
+    shutil.rmtree(directory, ignore_errors=True)
+    with zipfile.ZipFile(ssp) as z:
+        z.extractall(directory)
+    execution = CosimExecution.from_ssp_file(str(directory), step_size=round(STEP * 1e9))
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    start = time.perf_counter()
+    execution.simulate_until(round(STOP * 1e9))
+    elapsed = time.perf_counter() - start
+    index = {s.name.decode(): s.index for s in execution.slave_infos()}
+    last = observer.last_real_values(index[f"g{n}"], [5])[0]
+    assert last == U0, f"libcosim: chain output {last}"
+    return elapsed * 1e6 / (STEPS * n)
+
+
+def ecos(n: int, ssp: Path, work: Path) -> float:
+    from ecospy import EcosSimulation
+    from ecospy.lib import EcosLib
+    EcosLib.set_log_level("err")
+    directory = work / f"ecos{n}"
+    shutil.rmtree(directory, ignore_errors=True)
+    with zipfile.ZipFile(ssp) as z:
+        z.extractall(directory)
+    with EcosSimulation(ssp_path=str(directory), step_size=STEP) as sim:
+        sim.init()
+        # ecos does not apply the components' inline parameter bindings: set the input.
+        sim.set_real("g1::u", U0)
+        start = time.perf_counter()
+        sim.step(STEPS)
+        elapsed = time.perf_counter() - start
+        last = sim.get_real(f"g{n}::y")
+        sim.terminate()
+    assert last == U0, f"ecos: chain output {last}"
+    return elapsed * 1e6 / (STEPS * n)
+
+
+def container(n: int, work: Path) -> float:
+    from fmpy import read_model_description
+    from fmpy.container_fmu import Configuration
+    from fmpy.container_fmu.cli import create_container_fmu
+    from fmpy.container_fmu.config import Component, Connection
+    from fmpy.fmi3 import FMU3Slave
+    from fmpy import extract
+    from fmpy.model_description import CoSimulation, ModelDescription, ModelVariable, Unknown
+    gain = read_model_description(GAIN)
+    var = {v.name: v for v in gain.modelVariables}
+    components = [Component(name=f"g{i}", filename=GAIN, modelDescription=gain) for i in range(1, n + 1)]
+    # The components share one FMU file: give each its own copy so the container extracts n.
+    for c in components:
+        copy = work / f"{c.name}.fmu"
+        shutil.copyfile(GAIN, copy)
+        c.filename = copy
+    md = ModelDescription()
+    md.fmiVersion = "3.0"
+    md.modelName = "Chain"
+    md.instantiationToken = "{4f7e1c2a-0000-4000-8000-000000000001}"
+    md.coSimulation = CoSimulation()
+    md.coSimulation.modelIdentifier = "container_fmu"
+    md.coSimulation.fixedInternalStepSize = STEP
+    u = ModelVariable(name="u", valueReference=0, type="Float64", causality="input", variability="continuous")
+    u.start = str(U0)
+    y = ModelVariable(name="y", valueReference=1, type="Float64", causality="output", variability="continuous")
+    y.initial = "calculated"
+    md.modelVariables = [u, y]
+    md.outputs = [Unknown(variable=y)]
+    connections = [Connection(startElement=components[i], startConnectors=[var["y"]], endElement=components[i + 1],
+                              endConnectors=[var["u"]]) for i in range(n - 1)]
+    config = Configuration(parallelDoStep=False, modelDescription=md, components=components, connections=connections,
+                           variableMappings={u: [(components[0], var["u"])], y: [(components[-1], var["y"])]})
+    unzipdir = work / f"container{n}"
+    unzipdir.mkdir(exist_ok=True)
+    fmu = work / f"container{n}.fmu"
+    create_container_fmu(config, unzipdir, fmu)
+    # With FMI 2.0 components the container expects the connection type spelled Float64.
+    patched = work / f"container{n}-patched"
+    shutil.rmtree(patched, ignore_errors=True)
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(patched)
+    cfg_path = patched / "resources" / "container.json"
+    cfg = json.loads(cfg_path.read_text())
+    for c in cfg["connections"]:
+        if c["variableType"] == "Real":
+            c["variableType"] = "Float64"
+    cfg_path.write_text(json.dumps(cfg, indent=2))
+    slave = FMU3Slave(guid=md.instantiationToken, unzipDirectory=str(patched), modelIdentifier="container_fmu", instanceName="chain")
+    slave.instantiate()
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    start = time.perf_counter()
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=STOP)
+    elapsed = time.perf_counter() - start
+    last = slave.getFloat64([1])[0]
+    slave.terminate()
+    slave.freeInstance()
+    assert last == U0, f"container: chain output {last}"
+    return elapsed * 1e6 / (STEPS * n)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--sizes", default="2,8,32")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    for path in (GAIN, HARNESS):
+        if not path.exists():
+            sys.exit(f"{path} is missing: run `make fmus` first")
+    sizes = [int(s) for s in args.sizes.split(",")]
+    masters = {
+        "harness": lambda n, ssp, work: harness(n, ssp, work),
+        "fmpy container": lambda n, ssp, work: container(n, work),
+        "ecos": ecos,
+        "libcosim": libcosim,
+    }
+    results = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        for n in sizes:
+            ssp = chain_ssd(n, work)
+            for name, run in masters.items():
+                try:
+                    results[(name, n)] = min(run(n, ssp, work) for _ in range(args.repeat))
+                except Exception as e:  # a peer that cannot run here is reported, not fatal
+                    results[(name, n)] = f"failed: {type(e).__name__}: {e}"[:60]
+    print(f"\nµs per FMU-step, chain of N Gain FMUs (FMI 2.0), {STOP:g} s at {STEP * 1e3:g} ms, best of {args.repeat}")
+    header = f"{'master':<16}" + "".join(f"{'N = ' + str(n):>14}" for n in sizes)
+    print(header)
+    print("-" * len(header))
+    for name in masters:
+        cells = []
+        for n in sizes:
+            r = results[(name, n)]
+            cells.append(f"{r:>14.4f}" if isinstance(r, float) else f"  {r}")
+        print(f"{name:<16}" + "".join(cells))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,74 @@
+//! Stepping allocates nothing: a run of 2000 steps makes exactly as many allocations as a run
+//! of 20 (everything is set up before the first step). Counted with a global allocator.
+
+use harness::algorithm::{Settings, Simulation};
+use harness::observer::Observer;
+use harness::system::{Connection, System};
+use std::alloc::{GlobalAlloc, Layout, System as Heap};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        Heap.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        Heap.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Counts calls and keeps nothing.
+struct Discard(usize);
+impl Observer for Discard {
+    fn start(&mut self, _: &[String]) -> Result<(), harness::Error> {
+        Ok(())
+    }
+    fn observe(&mut self, _: f64, _: &[f64]) -> Result<(), harness::Error> {
+        self.0 += 1;
+        Ok(())
+    }
+}
+
+fn fmu(version: &str, model: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../dist/{version}/{model}.fmu"))
+}
+
+/// Allocations made by `run` alone, for a closed loop of TwoMass (FMI 3.0) and Gain (FMI 2.0).
+fn allocations_while_running(steps: u32) -> usize {
+    let mut system = System::single(&fmu("fmi3", "TwoMass"));
+    let mut gain = System::single(&fmu("fmi2", "Gain")).components.remove(0);
+    gain.name = "ctrl".into();
+    system.components.push(gain);
+    let link = |from: (&str, &str), to: (&str, &str)| Connection {
+        from: (from.0.into(), from.1.into()),
+        to: (to.0.into(), to.1.into()),
+        factor: -5.0,
+        offset: 0.0,
+        line: 0,
+    };
+    system.connections = vec![link(("TwoMass", "x1"), ("ctrl", "u")), link(("ctrl", "y"), ("TwoMass", "F"))];
+    let mut settings = Settings::new(0.0, steps as f64 * 1e-3, 1e-3);
+    settings.echo_log = false;
+    let mut simulation = Simulation::new(&system, &settings, None, None).unwrap();
+    simulation.initialize().unwrap();
+    let mut observer = Discard(0);
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    simulation.run(&mut observer, |_, _| {}).unwrap();
+    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    assert_eq!(observer.0, steps as usize + 1);
+    during
+}
+
+#[test]
+fn stepping_does_not_allocate() {
+    let short = allocations_while_running(20);
+    let long = allocations_while_running(2000);
+    assert_eq!(short, long, "allocations grow with the number of steps");
+}
