@@ -433,6 +433,27 @@ mod tests {
     }
 
     #[test]
+    fn ssv_parameter_files_are_bound_with_their_prefix() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("gains.ssv"),
+            r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="g">
+                 <ssv:Parameters><ssv:Parameter name="b.k"><ssv:Real value="-3"/></ssv:Parameter>
+                 <ssv:Parameter name="b.on"><ssv:Boolean value="true"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet>"#,
+        )
+        .unwrap();
+        let text = SSD.replace(
+            r#"<ssd:Component name="b" source="resources/Gain.fmu"/>"#,
+            r#"<ssd:Component name="b" source="resources/Gain.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="gains.ssv" prefix="b."/></ssd:ParameterBindings></ssd:Component>"#,
+        );
+        let s = System::parse(&text, Path::new("s.ssd"), dir.path()).unwrap();
+        assert_eq!(s.components[1].parameters, vec![("k".into(), ParameterValue::Real(-3.0)), ("on".into(), ParameterValue::Boolean(true))]);
+        let missing = text.replace("gains.ssv", "nothere.ssv");
+        let err = System::parse(&missing, Path::new("s.ssd"), dir.path()).unwrap_err().to_string();
+        assert!(err.contains("s.ssd:14: parameter file") && err.contains("nothere.ssv"), "{err}");
+    }
+
+    #[test]
     fn written_ssd_reads_back_the_same() {
         let s = System::parse(SSD, Path::new("s.ssd"), Path::new("/x")).unwrap();
         let text = s.to_ssd(&|_| vec![("u".into(), "input".into(), "Real".into())]);
