@@ -15,7 +15,12 @@ EXCITATION = {
     "TwoMass": ({"z2_dot_0": 0.5}, "F", 1.0),
     "FlexibleBeam": ({"q1_0": 1e-3}, "tau", 0.1),
     "Gain": ({"k": 2.5}, "u", 3.0),
+    "Pd": ({"Kp_1": 2.0}, "y_r_1", 1.0),
+    "Planner": ({"duration": 1.0}, None, None),
+    "Ofsmc": ({"phi": 0.5}, "y_r_1", 0.2),
 }
+# Models whose outputs change in time under that excitation (the others are static maps).
+MOVING = {"TwoMass", "FlexibleBeam", "Planner"}
 
 
 @pytest.mark.parametrize("version,model", CASES)
@@ -42,7 +47,8 @@ def test_fmu_state_round_trip_reproduces_the_run_exactly(version, model):
                if v.causality == "output"]
     d = Driver(fmu_path(version, model))
     d.initialize(start)
-    d.set(input_name, input_value)
+    if input_name:
+        d.set(input_name, input_value)
     h = 1e-3
     for k in range(200):
         d.step(k * h, h)
@@ -67,7 +73,7 @@ def test_fmu_state_round_trip_reproduces_the_run_exactly(version, model):
     d.close()
     assert np.array_equal(first, second)
     assert np.array_equal(first, third)
-    assert np.ptp(first[:, 0]) > 0 or model == "Gain"
+    assert (np.ptp(first, axis=0).max() > 0) == (model in MOVING)
 
 
 @pytest.mark.parametrize("version", VERSIONS)

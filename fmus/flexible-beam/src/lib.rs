@@ -20,24 +20,8 @@ use nalgebra::{Matrix4, SVector, Vector4};
 use ode::Dopri5;
 use serde::{Deserialize, Serialize};
 
-/// Printed K_lin, mass-normalised linear stiffness [1/s²].
-pub const K_LIN: [[f64; 4]; 4] = [
-    [0.0, 26507.5, 165886.7, 465452.9],
-    [0.0, 26466.4, 165383.4, 464041.0],
-    [0.0, 4222.9, 27970.6, 74150.5],
-    [0.0, 1505.0, 9418.6, 38528.2],
-];
-/// Printed K_cent, centrifugal stiffening per θ̇².
-pub const K_CENT: [[f64; 4]; 4] = [
-    [0.0, 26.1, 133.3, 131.9],
-    [0.0, 26.2, 132.2, 130.7],
-    [0.0, 3.5, 26.7, 21.2],
-    [0.0, 0.7, 7.7, 24.3],
-];
-/// Printed D, material damping [1/s].
-pub const D: [[f64; 4]; 4] = [[0.0; 4], [0.0, 0.3, 0.0, 0.0], [0.0, 0.0, 1.6, 0.0], [0.0, 0.0, 0.0, 4.4]];
-/// Printed B, acceleration per unit hub torque.
-pub const B: [f64; 4] = [4233.8, 4221.0, 674.5, 240.4];
+pub use sand97::appendix_a::{B, D, K_CENT, K_LIN};
+use sand97::table4;
 
 type State = SVector<f64, 8>;
 
@@ -73,10 +57,10 @@ impl Default for FlexibleBeam {
             k_cent: Matrix4::from_fn(|i, j| K_CENT[i][j]),
             d: Matrix4::from_fn(|i, j| D[i][j]),
             b: Vector4::from(B),
-            rho: 2700.0,
-            width: 0.0762,
-            thickness: 0.0016,
-            length: 1.0,
+            rho: table4::RHO,
+            width: table4::W,
+            thickness: table4::H,
+            length: table4::L,
             x0: Vector4::zeros(),
             x_dot0: Vector4::zeros(),
             rtol: 1e-10,

@@ -249,8 +249,8 @@ pub unsafe fn do_step<M: Model>(c: Fmi2Component, t: f64, h: f64, _no_set_prior:
 
 /// # Safety
 /// FMI 2.0 arguments.
-pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    call::<M>(c, "fmi2GetFMUstate", |i| {
+pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, function: &str, state: *mut Fmi2FmuState) -> Fmi2Status {
+    call::<M>(c, function, |i| {
         let slot = out(state, "FMUstate")?;
         let snapshot = i.snapshot()?;
         match (*slot as *mut crate::instance::Snapshot<M>).as_mut() {
@@ -263,8 +263,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
 
 /// # Safety
 /// `state` must come from get or deserialize of this model.
-pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    call::<M>(c, "fmi2SetFMUstate", |i| {
+pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, function: &str, state: Fmi2FmuState) -> Fmi2Status {
+    call::<M>(c, function, |i| {
         let snapshot = (state as *const crate::instance::Snapshot<M>)
             .as_ref()
             .ok_or_else(|| Failure::error("FMUstate is NULL"))?;
@@ -274,8 +274,8 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> 
 
 /// # Safety
 /// `state` must be null or point to a state from get or deserialize.
-pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    call::<M>(c, "fmi2FreeFMUstate", |_| {
+pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, function: &str, state: *mut Fmi2FmuState) -> Fmi2Status {
+    call::<M>(c, function, |_| {
         if let Some(slot) = state.as_mut() {
             if !slot.is_null() {
                 drop(Box::from_raw(*slot as *mut crate::instance::Snapshot<M>));
@@ -288,8 +288,8 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
 
 /// # Safety
 /// As [`set_fmu_state`]; `size` writable.
-pub unsafe fn serialized_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
-    call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
+pub unsafe fn serialized_size<M: Model>(c: Fmi2Component, function: &str, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+    call::<M>(c, function, |i| {
         let snapshot = (state as *const crate::instance::Snapshot<M>)
             .as_ref()
             .ok_or_else(|| Failure::error("FMUstate is NULL"))?;
@@ -300,8 +300,8 @@ pub unsafe fn serialized_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState, s
 
 /// # Safety
 /// As [`set_fmu_state`]; `bytes` holds `size` writable bytes.
-pub unsafe fn serialize<M: Model>(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status {
-    call::<M>(c, "fmi2SerializeFMUstate", |i| {
+pub unsafe fn serialize<M: Model>(c: Fmi2Component, function: &str, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status {
+    call::<M>(c, function, |i| {
         let snapshot = (state as *const crate::instance::Snapshot<M>)
             .as_ref()
             .ok_or_else(|| Failure::error("FMUstate is NULL"))?;
@@ -317,8 +317,8 @@ pub unsafe fn serialize<M: Model>(c: Fmi2Component, state: Fmi2FmuState, bytes: 
 
 /// # Safety
 /// `bytes` holds `size` bytes; `state` is writable.
-pub unsafe fn deserialize<M: Model>(c: Fmi2Component, bytes: *const c_char, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
-    call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
+pub unsafe fn deserialize<M: Model>(c: Fmi2Component, function: &str, bytes: *const c_char, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+    call::<M>(c, function, |i| {
         let snapshot = i.deserialize(slice(bytes as *const u8, size, "serializedState")?)?;
         let slot = out(state, "FMUstate")?;
         match (*slot as *mut crate::instance::Snapshot<M>).as_mut() {
@@ -440,27 +440,27 @@ macro_rules! export_fmi2 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: C, s: *mut S) -> R {
-                f2::get_fmu_state::<$m>(c, s)
+                f2::get_fmu_state::<$m>(c, "fmi2GetFMUstate", s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: C, s: S) -> R {
-                f2::set_fmu_state::<$m>(c, s)
+                f2::set_fmu_state::<$m>(c, "fmi2SetFMUstate", s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: C, s: *mut S) -> R {
-                f2::free_fmu_state::<$m>(c, s)
+                f2::free_fmu_state::<$m>(c, "fmi2FreeFMUstate", s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: C, s: S, size: *mut usize) -> R {
-                f2::serialized_size::<$m>(c, s, size)
+                f2::serialized_size::<$m>(c, "fmi2SerializedFMUstateSize", s, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: C, s: S, bytes: *mut c_char, size: usize) -> R {
-                f2::serialize::<$m>(c, s, bytes, size)
+                f2::serialize::<$m>(c, "fmi2SerializeFMUstate", s, bytes, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: C, bytes: *const c_char, size: usize, s: *mut S) -> R {
-                f2::deserialize::<$m>(c, bytes, size, s)
+                f2::deserialize::<$m>(c, "fmi2DeSerializeFMUstate", bytes, size, s)
             }
             #[no_mangle]
             pub extern "C" fn fmi2GetDirectionalDerivative(c: C, _u: *const c_uint, _nu: usize, _k: *const c_uint, _nk: usize, _dk: *const f64, _du: *mut f64) -> R {

@@ -219,37 +219,37 @@ pub unsafe fn do_step<M: Model>(
 /// # Safety
 /// FMI 3.0 arguments.
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    crate::fmi2::get_fmu_state::<M>(c, state)
+    crate::fmi2::get_fmu_state::<M>(c, "fmi3GetFMUState", state)
 }
 
 /// # Safety
 /// FMI 3.0 arguments.
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
-    crate::fmi2::set_fmu_state::<M>(c, state)
+    crate::fmi2::set_fmu_state::<M>(c, "fmi3SetFMUState", state)
 }
 
 /// # Safety
 /// FMI 3.0 arguments.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
-    crate::fmi2::free_fmu_state::<M>(c, state)
+    crate::fmi2::free_fmu_state::<M>(c, "fmi3FreeFMUState", state)
 }
 
 /// # Safety
 /// FMI 3.0 arguments.
 pub unsafe fn serialized_size<M: Model>(c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status {
-    crate::fmi2::serialized_size::<M>(c, state, size)
+    crate::fmi2::serialized_size::<M>(c, "fmi3SerializedFMUStateSize", state, size)
 }
 
 /// # Safety
 /// FMI 3.0 arguments.
 pub unsafe fn serialize<M: Model>(c: Fmi3Instance, state: Fmi3FmuState, bytes: *mut u8, size: usize) -> Fmi3Status {
-    crate::fmi2::serialize::<M>(c, state, bytes as *mut c_char, size)
+    crate::fmi2::serialize::<M>(c, "fmi3SerializeFMUState", state, bytes as *mut c_char, size)
 }
 
 /// # Safety
 /// FMI 3.0 arguments.
 pub unsafe fn deserialize<M: Model>(c: Fmi3Instance, bytes: *const u8, size: usize, state: *mut Fmi3FmuState) -> Fmi3Status {
-    crate::fmi2::deserialize::<M>(c, bytes as *const c_char, size, state)
+    crate::fmi2::deserialize::<M>(c, "fmi3DeserializeFMUState", bytes as *const c_char, size, state)
 }
 
 /// A function whose capability is declared false (or not offered) by these FMUs.

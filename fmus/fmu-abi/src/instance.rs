@@ -283,6 +283,8 @@ impl<M: Model> Instance<M> {
         }
         self.start_time = start_time;
         self.time = start_time;
+        self.model.set_start_time(start_time);
+        self.dirty = true;
         Ok(())
     }
 

@@ -52,6 +52,10 @@ pub trait Model: Default + Clone + serde::Serialize + serde::de::DeserializeOwne
         Ok(())
     }
 
+    /// The start time of the run (fmi2SetupExperiment / fmi3EnterInitializationMode), for
+    /// models whose outputs are functions of time.
+    fn set_start_time(&mut self, _time: f64) {}
+
     /// Compute the outputs from the state and the inputs.
     fn update_outputs(&mut self) {}
 

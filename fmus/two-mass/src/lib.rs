@@ -15,6 +15,7 @@
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::Vector4;
 use ode::Dopri5;
+use sand97::table2;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -49,11 +50,11 @@ pub struct TwoMass {
 impl Default for TwoMass {
     fn default() -> Self {
         TwoMass {
-            m1: 1.0,
-            m2: 0.1,
-            c: 0.2,
-            k_l: 8.0,
-            k_nl: 50.0,
+            m1: table2::M1,
+            m2: table2::M2,
+            c: table2::C,
+            k_l: table2::K_L,
+            k_nl: table2::K_NL,
             z1_0: 0.0,
             z2_0: 0.0,
             z1_dot_0: 0.0,

@@ -1,0 +1,150 @@
+//! Point-to-point joint references, the planner's first capability: from `start_i` at `t_start`
+//! to `goal_i` at `t_start + duration` along a step, a cubic (zero end rates) or a quintic
+//! (zero end rates and accelerations) profile. Outputs y_r, ẏ_r, ÿ_r per joint, as the OFSMC
+//! (EQ 4-9) and computed-torque controllers need. Path planning (dynamic programming, replanning)
+//! comes later.
+
+use fmu_abi::{DefaultExperiment, Model, Variable};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Planner {
+    pub start: [f64; 2],
+    pub goal: [f64; 2],
+    pub t_start: f64,
+    pub duration: f64,
+    /// 0: step at t_start; 3: cubic; 5: quintic.
+    pub profile: i32,
+    time: f64,
+    pub y_r: [f64; 2],
+    pub y_r_dot: [f64; 2],
+    pub y_r_ddot: [f64; 2],
+}
+
+impl Default for Planner {
+    fn default() -> Self {
+        Planner {
+            start: [0.0; 2],
+            goal: [1.0; 2],
+            t_start: 0.0,
+            duration: 2.0,
+            profile: 5,
+            time: 0.0,
+            y_r: [0.0; 2],
+            y_r_dot: [0.0; 2],
+            y_r_ddot: [0.0; 2],
+        }
+    }
+}
+
+/// Normalised profile s(τ), ds/dτ, d²s/dτ² for τ in [0, 1].
+pub fn profile(kind: i32, tau: f64) -> (f64, f64, f64) {
+    let t = tau.clamp(0.0, 1.0);
+    match kind {
+        3 if tau < 1.0 => (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t), 6.0 - 12.0 * t),
+        5 if tau < 1.0 => (
+            t.powi(3) * (10.0 - 15.0 * t + 6.0 * t * t),
+            30.0 * t * t * (1.0 - t).powi(2),
+            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
+        ),
+        _ => (if tau >= 0.0 { 1.0 } else { 0.0 }, 0.0, 0.0),
+    }
+}
+
+impl Model for Planner {
+    const NAME: &'static str = "Planner";
+    const DESCRIPTION: &'static str = "Point-to-point joint references: step, cubic or quintic, two joints";
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 1e-3 };
+
+    fn variables() -> Vec<Variable<Self>> {
+        type V = Variable<Planner>;
+        let mut vars = Vec::new();
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::parameter(format!("start_{n}"), "", format!("Reference of joint {n} before t_start"), move |m| &mut m.start[i]));
+            vars.push(V::parameter(format!("goal_{n}"), "", format!("Reference of joint {n} from t_start + duration on"), move |m| &mut m.goal[i]));
+        }
+        vars.push(V::parameter("t_start", "s", "Start of the motion", |m| &mut m.t_start));
+        vars.push(V::parameter("duration", "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration));
+        vars.push(V::integer_parameter("profile", "0: step at t_start, 3: cubic, 5: quintic", |m| &mut m.profile));
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::output(format!("y_r_{n}"), "", format!("Reference of joint {n}"), move |m| &mut m.y_r[i]));
+            vars.push(V::output(format!("y_r_{n}_dot"), "", format!("Rate of the reference of joint {n}"), move |m| &mut m.y_r_dot[i]));
+            vars.push(V::output(format!("y_r_{n}_ddot"), "", format!("Acceleration of the reference of joint {n}"), move |m| {
+                &mut m.y_r_ddot[i]
+            }));
+        }
+        vars
+    }
+
+    fn initialize(&mut self) -> Result<(), String> {
+        if ![0, 3, 5].contains(&self.profile) {
+            return Err(format!("profile = {} must be 0 (step), 3 (cubic) or 5 (quintic)", self.profile));
+        }
+        if self.profile != 0 && !(self.duration > 0.0) {
+            return Err(format!("duration = {} s must be positive for a smooth profile", self.duration));
+        }
+        Ok(())
+    }
+
+    fn set_start_time(&mut self, time: f64) {
+        self.time = time;
+    }
+
+    fn update_outputs(&mut self) {
+        let tau = if self.profile == 0 { self.time - self.t_start } else { (self.time - self.t_start) / self.duration };
+        let (s, ds, dds) = profile(self.profile, tau);
+        let rate = if self.profile == 0 { 0.0 } else { 1.0 / self.duration };
+        for i in 0..2 {
+            let span = self.goal[i] - self.start[i];
+            self.y_r[i] = self.start[i] + span * s;
+            self.y_r_dot[i] = span * ds * rate;
+            self.y_r_ddot[i] = span * dds * rate * rate;
+        }
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        self.time = time + step;
+        Ok(())
+    }
+}
+
+fmu_abi::export_fmu!(Planner);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn profiles_meet_their_boundary_conditions_and_derivatives_are_consistent() {
+        for kind in [3, 5] {
+            assert_eq!(profile(kind, 0.0).0, 0.0);
+            assert_eq!(profile(kind, 1.0), (1.0, 0.0, 0.0));
+            assert!(profile(kind, 0.0).1.abs() < 1e-15);
+            let h = 1e-6;
+            for tau in [0.1, 0.37, 0.5, 0.9] {
+                let (s0, d0, a0) = profile(kind, tau);
+                let (s1, d1, _) = profile(kind, tau + h);
+                assert!(((s1 - s0) / h - d0).abs() < 1e-4, "kind {kind} tau {tau}");
+                assert!(((d1 - d0) / h - a0).abs() < 1e-3, "kind {kind} tau {tau}");
+            }
+        }
+        assert_eq!(profile(5, 0.0).2, 0.0, "the quintic starts without a jerk in acceleration");
+        assert_eq!(profile(0, -0.1).0, 0.0);
+        assert_eq!(profile(0, 0.0).0, 1.0);
+    }
+
+    #[test]
+    fn planner_slews_both_joints_in_the_given_time() {
+        let mut p = Planner { goal: [1.0, -0.5], duration: 2.0, ..Default::default() };
+        p.initialize().unwrap();
+        p.do_step(0.0, 1.0).unwrap();
+        p.update_outputs();
+        assert!((p.y_r[0] - 0.5).abs() < 1e-15 && (p.y_r[1] + 0.25).abs() < 1e-15, "midway");
+        assert!((p.y_r_dot[0] - 30.0 / 16.0 / 2.0).abs() < 1e-12, "peak rate 15/8 over the 2 s");
+        p.do_step(1.0, 1.5).unwrap();
+        p.update_outputs();
+        assert_eq!((p.y_r, p.y_r_dot), ([1.0, -0.5], [0.0, 0.0]));
+    }
+}

@@ -1,0 +1,158 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc" guid="{272291c1-4aed-01e8-47f8-14d38f1d9973}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Ofsmc" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg/s">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N/m3">
+      <BaseUnit kg="1" m="-2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="design" valueReference="1" description="Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_11" valueReference="2" description="W row 1, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_12" valueReference="3" description="W row 1, column 2: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_21" valueReference="4" description="W row 2, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_22" valueReference="5" description="W row 2, column 2: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="A_11" valueReference="6" description="A row 1, column 1: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="A_12" valueReference="7" description="A row 1, column 2: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="A_21" valueReference="8" description="A row 2, column 1: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="A_22" valueReference="9" description="A row 2, column 2: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="phi" valueReference="10" description="Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="use_pinv" valueReference="11" description="C* is the pseudo-inverse of C (EQ 7); false: the C_star parameters" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_11" valueReference="12" description="C* row 1, column 1: x_hat_1 gets C*_11 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_12" valueReference="13" description="C* row 1, column 2: x_hat_1 gets C*_12 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_21" valueReference="14" description="C* row 2, column 1: x_hat_2 gets C*_21 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_22" valueReference="15" description="C* row 2, column 2: x_hat_2 gets C*_22 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_31" valueReference="16" description="C* row 3, column 1: x_hat_3 gets C*_31 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_32" valueReference="17" description="C* row 3, column 2: x_hat_3 gets C*_32 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_41" valueReference="18" description="C* row 4, column 1: x_hat_4 gets C*_41 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_star_42" valueReference="19" description="C* row 4, column 2: x_hat_4 gets C*_42 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m1" valueReference="20" description="Two-mass design: mass 1 (Table 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="m2" valueReference="21" description="Two-mass design: mass 2 (Table 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1" unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="C" valueReference="22" description="Two-mass design: damping (Table 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2" unit="kg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_l" valueReference="23" description="Two-mass design: linear spring (Table 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="8" unit="N/m"/>
+    </ScalarVariable>
+    <ScalarVariable name="K_nl" valueReference="24" description="Two-mass design: cubic spring (Table 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="50" unit="N/m3"/>
+    </ScalarVariable>
+    <ScalarVariable name="cb_override" valueReference="25" description="Beam design: C B used instead of the model's B[1] when positive" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1" valueReference="26" description="Measured output y_1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1_dot" valueReference="27" description="Rate of y_1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1" valueReference="28" description="Reference y_r_1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1_dot" valueReference="29" description="Rate of the reference y_r_1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1_ddot" valueReference="30" description="Acceleration of the reference y_r_1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_2" valueReference="31" description="Measured output y_2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_2_dot" valueReference="32" description="Rate of y_2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2" valueReference="33" description="Reference y_r_2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2_dot" valueReference="34" description="Rate of the reference y_r_2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2_ddot" valueReference="35" description="Acceleration of the reference y_r_2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_1" valueReference="36" description="Actuator command U_1 (EQ 9)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="s_1" valueReference="37" description="Sliding variable s_1 (EQ 4)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="u_2" valueReference="38" description="Actuator command U_2 (EQ 9)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="s_2" valueReference="39" description="Sliding variable s_2 (EQ 4)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="36" dependencies="26 27 28 29 30 31 32 33 34 35"/>
+      <Unknown index="37" dependencies="26 27 28 29 30 31 32 33 34 35"/>
+      <Unknown index="38" dependencies="26 27 28 29 30 31 32 33 34 35"/>
+      <Unknown index="39" dependencies="26 27 28 29 30 31 32 33 34 35"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

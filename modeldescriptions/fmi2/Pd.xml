@@ -1,0 +1,65 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Pd" guid="{d0a2ef3e-a1a0-a41a-5ea8-04d5b1b2bdff}" description="Proportional-derivative controller, two channels (SAND97-0522 EQ 20)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Pd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="Kp_1" valueReference="1" description="Proportional gain of channel 1 (EQ 20; Table 3: 5 kg/s2)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kd_1" valueReference="2" description="Derivative gain of channel 1 (EQ 20; Table 3: 7 kg/s)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1" valueReference="3" description="Measured output y of channel 1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1_dot" valueReference="4" description="Rate of y of channel 1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1" valueReference="5" description="Reference y_r of channel 1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1_dot" valueReference="6" description="Rate of the reference of channel 1" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp_2" valueReference="7" description="Proportional gain of channel 2 (EQ 20; Table 3: 5 kg/s2)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kd_2" valueReference="8" description="Derivative gain of channel 2 (EQ 20; Table 3: 7 kg/s)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_2" valueReference="9" description="Measured output y of channel 2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_2_dot" valueReference="10" description="Rate of y of channel 2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2" valueReference="11" description="Reference y_r of channel 2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2_dot" valueReference="12" description="Rate of the reference of channel 2" causality="input" variability="continuous">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_1" valueReference="13" description="Actuator command of channel 1" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="u_2" valueReference="14" description="Actuator command of channel 2" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="13" dependencies="3 4 5 6"/>
+      <Unknown index="14" dependencies="9 10 11 12"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
