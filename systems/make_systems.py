@@ -1,0 +1,68 @@
+"""Writes the report's experiments as SSP 1.0 system files (run: python systems/make_systems.py).
+The FMU sources are the packaged FMI 2.0 FMUs (`make fmus`), relative to this folder."""
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ANNOTATION = "org.self-repairing-arm.harness"
+
+
+def component(name, fmu, params):
+    text = f'      <ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" source="../dist/fmi2/{fmu}.fmu">\n'
+    if params:
+        text += ('        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>'
+                 f'<ssv:ParameterSet version="1.0" name="{name}"><ssv:Parameters>\n')
+        for key, value in params.items():
+            kind = "Integer" if isinstance(value, int) and not isinstance(value, bool) else "Boolean" if isinstance(value, bool) else "Real"
+            literal = str(value).lower() if isinstance(value, bool) else repr(value)
+            text += f'          <ssv:Parameter name="{key}"><ssv:{kind} value="{literal}"/></ssv:Parameter>\n'
+        text += '        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>\n'
+    return text + "      </ssd:Component>\n"
+
+
+def write(name, comment, components, connections, stop, step=1e-3):
+    text = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
+            'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
+            f'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="{name}">\n'
+            f"  <!-- {comment} -->\n  <ssd:System name=\"{name}\">\n    <ssd:Elements>\n")
+    text += "".join(component(*c) for c in components)
+    text += "    </ssd:Elements>\n    <ssd:Connections>\n"
+    for start, end in connections:
+        (e1, c1), (e2, c2) = start.split("."), end.split(".")
+        text += f'      <ssd:Connection startElement="{e1}" startConnector="{c1}" endElement="{e2}" endConnector="{c2}"/>\n'
+    text += ("    </ssd:Connections>\n  </ssd:System>\n"
+             f'  <ssd:DefaultExperiment startTime="0" stopTime="{stop}">\n'
+             f'    <ssd:Annotations><ssc:Annotation type="{ANNOTATION}"><Harness stepSize="{step}"/></ssc:Annotation></ssd:Annotations>\n'
+             "  </ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n")
+    (HERE / f"{name}.ssd").write_text(text)
+
+
+def feedback(controller, output, velocity, command, plant_input, references):
+    """Reference -> controller, plant output -> controller, controller -> plant."""
+    links = [(f"reference.{r}", f"{controller}.{r}") for r in references]
+    links += [(f"plant.{output}", f"{controller}.y_1"), (f"plant.{velocity}", f"{controller}.y_1_dot"), (f"{controller}.{command}", f"plant.{plant_input}")]
+    return links
+
+
+step_reference = ("reference", "Planner", {"profile": 0, "goal_1": 1.0})
+write("example1_pd", "SAND97-0522 Example 1: PD (EQ 20, Table 3) on the two masses, step of the midpoint reference x1 to 1 m",
+      [step_reference, ("plant", "TwoMass", {}), ("pd", "Pd", {})],
+      feedback("pd", "x1", "x1_dot", "u_1", "F", ["y_r_1", "y_r_1_dot"]), 20)
+write("example1_ofsmc", "SAND97-0522 Example 1: OFSMC (EQ 4, 9 corrected; Table 3 with A positive) on the two masses, boundary layer phi = 0.5",
+      [step_reference, ("plant", "TwoMass", {}), ("ofsmc", "Ofsmc", {"design": 1, "phi": 0.5})],
+      feedback("ofsmc", "x1", "x1_dot", "u_1", "F", ["y_r_1", "y_r_1_dot", "y_r_1_ddot"]), 20)
+slew = ("reference", "Planner", {"profile": 5, "goal_1": 1.0, "duration": 2.0})
+write("example2_ofsmc", "SAND97-0522 Example 2: OFSMC with the report's Table 5 (W, A, free C*), one-mode design model, slew 0 to 1 rad in 2 s",
+      [slew, ("plant", "FlexibleBeam", {}),
+       ("ofsmc", "Ofsmc", {"design": 2, "W_11": 100.07, "A_11": 100.04, "use_pinv": False, "C_star_11": 0.694, "C_star_21": -0.00651})],
+      feedback("ofsmc", "theta", "theta_dot", "u_1", "tau", ["y_r_1", "y_r_1_dot", "y_r_1_ddot"]), 4)
+# A consistent design: C B from the rigid-body inertia the printed matrices imply (1/0.1648),
+# x_hat = C* y with the pseudo-inverse, re-tuned W, A, phi; 0.1 ms steps, because the printed
+# B[1] = 4233.8 rad/s2 per N.m makes any useful gain unstable when sampled at 1 ms.
+write("example2_consistent", "SAND97-0522 Example 2 with a consistent OFSMC design: CB = 1/J of the rigid body, pseudo-inverse C*, W = 8, A = 4, phi = 0.3",
+      [slew, ("plant", "FlexibleBeam", {}),
+       ("ofsmc", "Ofsmc", {"design": 2, "W_11": 8.0, "A_11": 4.0, "phi": 0.3, "cb_override": 6.068})],
+      feedback("ofsmc", "theta", "theta_dot", "u_1", "tau", ["y_r_1", "y_r_1_dot", "y_r_1_ddot"]), 4, step=1e-4)
+
+if __name__ == "__main__":
+    print("written:", ", ".join(sorted(p.name for p in HERE.glob("*.ssd"))))
