@@ -7,7 +7,7 @@ CARGO  ?= cargo
 DIST   := dist
 OUT    := out
 
-.PHONY: all setup python libclang libtbb build fmus descriptions test test-rust test-python demo bench clean
+.PHONY: all setup python libclang libtbb build fmus descriptions test test-rust test-python demo figures bench clean
 
 all: fmus
 
@@ -61,6 +61,19 @@ demo: fmus
 	./target/release/harness run $(DIST)/fmi2/FlexibleBeam.fmu --scenario systems/figure7.json \
 		--observe FlexibleBeam.tau,FlexibleBeam.theta,FlexibleBeam.tip_deflection \
 		--output $(OUT)/figure7.csv --plot $(OUT)/figure7.png
+
+# Plots like the report's figures, from harness runs of the systems/ files.
+HARNESS_RUN := ./target/release/harness run --quiet --algorithm gauss-seidel
+figures: fmus
+	mkdir -p $(OUT)
+	$(HARNESS_RUN) systems/example1_pd.ssd --set plant.z2_dot_0=0.5 --set reference.goal_1=0 \
+		--observe plant.x1,plant.x2 --plot $(OUT)/figure4_5_pd_disturbance.png
+	$(HARNESS_RUN) systems/example1_ofsmc.ssd --set plant.z2_dot_0=0.5 --set reference.goal_1=0 \
+		--observe plant.x1,plant.x2 --plot $(OUT)/figure4_5_ofsmc_disturbance.png
+	$(HARNESS_RUN) systems/example2_ofsmc.ssd --observe reference.y_r_1,plant.theta,plant.tip_deflection \
+		--plot $(OUT)/figure8_table5.png
+	$(HARNESS_RUN) systems/example2_consistent.ssd --observe reference.y_r_1,plant.theta,plant.tip_deflection \
+		--plot $(OUT)/figure8_consistent.png
 
 # Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table).
 bench: python libtbb fmus

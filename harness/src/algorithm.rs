@@ -348,21 +348,7 @@ impl Simulation {
         }
 
         // Parameter bindings, set before initialization.
-        for (c, node) in system.components.iter().zip(nodes.iter_mut()) {
-            for (name, value) in &c.parameters {
-                let info = node.slave.fmu.info.clone();
-                let v = info.variable(name).ok_or_else(|| {
-                    sys_err(c.line, format!("component \"{}\": parameter binding names \"{name}\", which {} does not have", c.name, info.model_name))
-                })?;
-                let number = match value {
-                    ParameterValue::Real(r) => *r,
-                    ParameterValue::Integer(i) => *i as f64,
-                    ParameterValue::Boolean(b) => *b as u8 as f64,
-                    ParameterValue::String(_) => return Err(sys_err(c.line, format!("{}.{name}: String parameters are not supported", c.name))),
-                };
-                set_one(&mut node.slave, v.vr, v.ty, number).map_err(|e| sys_err(c.line, format!("setting {}.{name} = {number}: {e}", c.name)))?;
-            }
-        }
+        apply_parameters(system, &mut nodes)?;
 
         // Scenario events.
         let mut events = Vec::new();
@@ -659,6 +645,35 @@ impl Simulation {
         result.and(finished)
     }
 
+    /// Back to the state after `new`: every instance reset (fmi2Reset / fmi3Reset, no reload),
+    /// the system's parameter bindings set again, the scenario rewound. Then `set` overrides
+    /// and `run` (which initializes) can start a fresh run.
+    pub fn reset(&mut self, system: &System) -> Result<(), Error> {
+        for node in &mut self.nodes {
+            node.slave.reset()?;
+            for p in &mut node.ports {
+                p.in_buf.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+        }
+        apply_parameters(system, &mut self.nodes)?;
+        self.values.iter_mut().for_each(|v| *v = 0.0);
+        self.next_event = 0;
+        self.initialized = false;
+        Ok(())
+    }
+
+    /// Set `instance.variable` before initialization (after `new` or `reset`).
+    pub fn set(&mut self, instance: &str, variable: &str, value: f64) -> Result<(), Error> {
+        let node = self
+            .names
+            .iter()
+            .position(|n| n == instance)
+            .ok_or_else(|| config(format!("no instance \"{instance}\" (instances: {})", self.names.join(", "))))?;
+        let info = self.nodes[node].slave.fmu.info.clone();
+        let v = info.variable(variable).ok_or_else(|| config(format!("{instance} has no variable \"{variable}\"")))?;
+        set_one(&mut self.nodes[node].slave, v.vr, v.ty, value)
+    }
+
     /// Terminate every instance (after a successful run).
     pub fn terminate(&mut self) -> Result<(), Error> {
         let t = self.time_at(self.ticks);
@@ -667,6 +682,27 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// Set every component's parameter bindings (in the instantiated state).
+fn apply_parameters(system: &System, nodes: &mut [Node]) -> Result<(), Error> {
+    let sys_err = |line: usize, message: String| Error::System { file: system.file.display().to_string(), line: Some(line), message };
+    for (c, node) in system.components.iter().zip(nodes.iter_mut()) {
+        for (name, value) in &c.parameters {
+            let info = node.slave.fmu.info.clone();
+            let v = info.variable(name).ok_or_else(|| {
+                sys_err(c.line, format!("component \"{}\": parameter binding names \"{name}\", which {} does not have", c.name, info.model_name))
+            })?;
+            let number = match value {
+                ParameterValue::Real(r) => *r,
+                ParameterValue::Integer(i) => *i as f64,
+                ParameterValue::Boolean(b) => *b as u8 as f64,
+                ParameterValue::String(_) => return Err(sys_err(c.line, format!("{}.{name}: String parameters are not supported", c.name))),
+            };
+            set_one(&mut node.slave, v.vr, v.ty, number).map_err(|e| sys_err(c.line, format!("setting {}.{name} = {number}: {e}", c.name)))?;
+        }
+    }
+    Ok(())
 }
 
 fn set_one(slave: &mut Slave, vr: u32, ty: VarType, value: f64) -> Result<(), Error> {

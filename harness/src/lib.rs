@@ -6,7 +6,8 @@
 //! - [`algorithm`]: initialization and stepping on integer ticks, Jacobi or Gauss-Seidel,
 //!   multi-rate;
 //! - [`scenario`]: fault injection at exact tick times (libcosim's JSON: override, bias, reset);
-//! - [`observer`]: what is recorded (CSV in the fmi-cross-check layout, memory) and [`plot`].
+//! - [`observer`]: what is recorded (CSV in the fmi-cross-check layout, memory) and [`plot`];
+//! - [`tune`]: controller parameters by minimising a cost over repeated runs (EQ 22, EQ 24).
 
 pub mod algorithm;
 pub mod description;
@@ -15,6 +16,7 @@ pub mod observer;
 pub mod plot;
 pub mod scenario;
 pub mod system;
+pub mod tune;
 mod xml;
 
 use std::path::PathBuf;

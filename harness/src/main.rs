@@ -73,6 +73,43 @@ struct RunArgs {
     timing: bool,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum CostKind {
+    /// EQ 22: ∫(θ_ref − θ)² + ∫q1² over the window; --columns REFERENCE,ANGLE,MODE
+    Eq22,
+    /// EQ 24: Σ ∫q_i² over the window; --columns Q1,Q2,...
+    Eq24,
+}
+
+#[derive(clap::Args)]
+struct TuneArgs {
+    /// An SSP archive (.ssp) or SSD file (.ssd)
+    system: PathBuf,
+    /// A tuned parameter: instance.variable=start:lower:upper (repeat)
+    #[arg(long = "param", required = true, value_parser = harness::tune::Parameter::parse)]
+    params: Vec<harness::tune::Parameter>,
+    #[arg(long, value_enum)]
+    cost: CostKind,
+    /// The recorded variables the cost reads (see --cost)
+    #[arg(long, value_delimiter = ',', required = true)]
+    columns: Vec<String>,
+    /// Cost window t0,tf [s]
+    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [2.0, 4.0])]
+    window: Vec<f64>,
+    #[arg(long)]
+    stop_time: Option<f64>,
+    #[arg(long)]
+    step_size: Option<f64>,
+    #[arg(long, value_enum, default_value = "gauss-seidel")]
+    algorithm: Algorithm,
+    /// Set a parameter before every run: instance.variable=value
+    #[arg(long = "set", value_parser = parse_assignment)]
+    set: Vec<(String, String, String)>,
+    /// Upper bound on the number of runs
+    #[arg(long, default_value_t = 200)]
+    max_evaluations: usize,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Simulate a system (or one FMU) and record the results
@@ -81,6 +118,8 @@ enum Command {
     Inspect {
         fmu: PathBuf,
     },
+    /// Choose parameters by minimising a cost over repeated runs (instances reset, not reloaded)
+    Tune(TuneArgs),
     /// Write a system (or one FMU) as an SSP 1.0 archive that other masters can run
     ExportSsp {
         system: PathBuf,
@@ -219,6 +258,38 @@ fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
+fn tune(args: TuneArgs) -> Result<()> {
+    use harness::tune::Cost;
+    let mut system = load_system(&args.system)?;
+    for (instance, variable, value) in &args.set {
+        let c = system.components.iter_mut().find(|c| c.name == *instance).with_context(|| format!("--set: no instance \"{instance}\""))?;
+        c.parameters.push((variable.clone(), parameter_value(value)));
+    }
+    let (start, stop, step) = defaults(&system)?;
+    let mut settings = Settings::new(start, args.stop_time.unwrap_or(stop), args.step_size.unwrap_or(step));
+    settings.method = match args.algorithm {
+        Algorithm::Jacobi => Method::Jacobi,
+        Algorithm::GaussSeidel => Method::GaussSeidel,
+    };
+    let (t0, tf) = (args.window[0], args.window[1]);
+    let cost = match args.cost {
+        CostKind::Eq22 => {
+            let [reference, angle, mode] = &args.columns[..] else { bail!("--cost eq22 needs --columns REFERENCE,ANGLE,MODE") };
+            Cost::Eq22 { reference: reference.clone(), angle: angle.clone(), mode: mode.clone(), alpha: 1.0, beta: 1.0, t0, tf }
+        }
+        CostKind::Eq24 => Cost::Eq24 { modes: args.columns.clone(), t0, tf },
+    };
+    let tuned = harness::tune::tune(&system, &settings, &args.params, &cost, args.max_evaluations)?;
+    println!("{:<24} {:>14} {:>14}", "parameter", "start", "tuned");
+    for (p, v) in args.params.iter().zip(&tuned.values) {
+        println!("{:<24} {:>14.6} {:>14.6}", format!("{}.{}", p.instance, p.variable), p.start, v);
+    }
+    println!("cost: {:.6e} -> {:.6e} after {} runs", tuned.start_cost, tuned.cost, tuned.evaluations);
+    let sets: Vec<String> = args.params.iter().zip(&tuned.values).map(|(p, v)| format!("--set {}.{}={v}", p.instance, p.variable)).collect();
+    println!("rerun with: {}", sets.join(" "));
+    Ok(())
+}
+
 fn inspect(path: &Path) -> Result<()> {
     let fmu = Fmu::load(path)?;
     let i = &fmu.info;
@@ -284,6 +355,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Run(args) => run(args),
         Command::Inspect { fmu } => inspect(&fmu),
+        Command::Tune(args) => tune(args),
         Command::ExportSsp { system, out, stop_time, step_size } => export_ssp(&system, &out, stop_time, step_size),
     };
     match result {
