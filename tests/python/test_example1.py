@@ -53,6 +53,12 @@ def characteristic(kp, kd):
     return [2 * m1 * m2, 2 * (m1 + m2) * c + kd * m2, 2 * (m1 + m2) * k + 2 * c * kd + kp * m2, 2 * k * kd + 2 * c * kp, 2 * k * kp]
 
 
+def settling(t, x, target, band=0.02):
+    """First time after which x stays within band * target of target."""
+    outside = np.where(np.abs(x - target) > band * abs(target))[0]
+    return t[outside[-1] + 1]
+
+
 def test_pd_overshoot_and_flexible_mode_damping_match_the_linear_analysis(tmp_path):
     a, _ = closed_loop_matrix(KP, KD)
     # Two derivations of the closed-loop poles agree.
@@ -77,6 +83,10 @@ def test_pd_overshoot_and_flexible_mode_damping_match_the_linear_analysis(tmp_pa
     overshoot = (sim["plant.x1"].max() - step) / step
     assert overshoot == pytest.approx(predicted, rel=1e-3), (overshoot, predicted)
     assert overshoot == pytest.approx(0.0148, abs=0.0005)  # 1.5 %, not the report's 5.5 %
+    # Settling into a 2 % band: the same in the sampled linear loop and in the co-simulation.
+    t_lin = np.arange(len(x1)) * h
+    assert settling(sim["time"], sim["plant.x1"], step) == pytest.approx(settling(t_lin, np.array(x1), step), abs=2e-3)
+    assert settling(sim["time"], sim["plant.x1"], step) == pytest.approx(6.51, abs=0.01)
     # Kicked mass 2 (small kick: linear): x2 rings at the flexible pole of the sampled loop.
     # Holding F over 1 ms steps takes 43 % of the little damping the continuous loop has.
     gains = np.array([KP / 2, KP / 2, KD / 2, KD / 2])
@@ -92,6 +102,10 @@ def test_pd_overshoot_and_flexible_mode_damping_match_the_linear_analysis(tmp_pa
 def test_ofsmc_tracks_with_positive_a_and_runs_away_with_the_printed_negative_sign(tmp_path):
     good = run(tmp_path, OFSMC)
     assert abs(good["plant.x1"][-1] - 1.0) < 1e-4
+    # Slower than PD into the 2 % band (7.82 s against 6.49 s for the same 1 m step), but without its overshoot and
+    # without the flexible ringing: x2 is down to 1.6e-4 m after 18 s (PD: 0.041 m).
+    assert settling(good["time"], good["plant.x1"], 1.0) == pytest.approx(7.82, abs=0.01)
+    assert np.abs(good["plant.x2"][good["time"] > 18]).max() < 2e-4
     assert good["plant.x1"].max() - 1.0 < 1e-3, "no overshoot to speak of"
     # The text after EQ 14 asks for A < 0: inside the boundary layer that is a negative
     # stiffness 2 m1 A W / phi, and x1 leaves.
