@@ -59,8 +59,11 @@ pub trait Model: Default + Clone + serde::Serialize + serde::de::DeserializeOwne
     /// Compute the outputs from the state and the inputs.
     fn update_outputs(&mut self) {}
 
-    /// Advance the state from `time` to `time + step` with the inputs held constant.
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String>;
+    /// Advance the state from `time` to `time + step` with the inputs held constant. Static
+    /// maps (controllers without state) keep the default, which does nothing.
+    fn do_step(&mut self, _time: f64, _step: f64) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// Export a [`Model`] as an FMU: every FMI 2.0 co-simulation function, every FMI 3.0 function,

@@ -260,10 +260,6 @@ impl Model for Ofsmc {
             (self.u, self.s) = self.control(design);
         }
     }
-
-    fn do_step(&mut self, _time: f64, _step: f64) -> Result<(), String> {
-        Ok(())
-    }
 }
 
 fmu_abi::export_fmu!(Ofsmc);

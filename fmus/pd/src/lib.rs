@@ -69,10 +69,6 @@ impl Model for Pd {
             c.u = c.kp * (c.y_r - c.y) + c.kd * (c.y_r_dot - c.y_dot);
         }
     }
-
-    fn do_step(&mut self, _time: f64, _step: f64) -> Result<(), String> {
-        Ok(())
-    }
 }
 
 fmu_abi::export_fmu!(Pd);
