@@ -74,6 +74,8 @@ figures: fmus
 		--plot $(OUT)/figure8_table5.png
 	$(HARNESS_RUN) systems/example2_consistent.ssd --observe reference.y_r_1,plant.theta,plant.tip_deflection \
 		--plot $(OUT)/figure8_consistent.png
+	$(HARNESS_RUN) systems/example3_consistent.ssd --observe plant.theta_1,plant.theta_2,plant.elbow_deflection,plant.tip_deflection \
+		--plot $(OUT)/figure10_13_consistent.png
 
 # Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table).
 bench: python libtbb fmus

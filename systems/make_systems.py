@@ -63,6 +63,22 @@ write("example2_consistent", "SAND97-0522 Example 2 with a consistent OFSMC desi
       [slew, ("plant", "FlexibleBeam", {}),
        ("ofsmc", "Ofsmc", {"design": 2, "W_11": 8.0, "A_11": 4.0, "phi": 0.3, "cb_override": 6.068})],
       feedback("ofsmc", "theta", "theta_dot", "u_1", "tau", ["y_r_1", "y_r_1_dot", "y_r_1_ddot"]), 4, step=1e-4)
+# Example 3: both joints 0 -> 1 rad (joint 2 relative to joint 1), quintic over 2 s.
+two_joints = ("reference", "Planner", {"profile": 5, "goal_1": 1.0, "goal_2": 1.0, "duration": 2.0})
+two_link_loop = [(f"reference.y_r_{j}{d}", f"ofsmc.y_r_{j}{d}") for j in (1, 2) for d in ("", "_dot", "_ddot")]
+two_link_loop += [(f"plant.theta_{j}", f"ofsmc.y_{j}") for j in (1, 2)] + [(f"plant.theta_{j}_dot", f"ofsmc.y_{j}_dot") for j in (1, 2)]
+two_link_loop += [(f"ofsmc.u_{j}", f"plant.tau_{j}") for j in (1, 2)]
+# Table 7 lists C* as 2 x 4; EQ 7's C* is 4 x 2, its transpose (errata).
+table7 = {"design": 3, "W_11": 10.0, "W_22": 10.0, "A_11": 10.0, "A_22": 10.0, "use_pinv": False,
+          "C_star_11": 1.153, "C_star_21": 2.83e-06, "C_star_32": 1.105, "C_star_42": 1.06e-04}
+write("example3_ofsmc", "SAND97-0522 Example 3: OFSMC with Table 7 (C* transposed) on the re-derived two-link flexible robot, both joints 0 to 1 rad",
+      [two_joints, ("plant", "FlexibleTwoLink", {}), ("ofsmc", "Ofsmc", table7)], two_link_loop, 4)
+# A consistent design for Example 3: pseudo-inverse C*, C B and C N from the rigid-body joint
+# inertia (the modes held), W = 4, A = 2, phi = 0.5.
+write("example3_consistent", "SAND97-0522 Example 3 with a consistent OFSMC design: rigid-body C B, pseudo-inverse C*, W = 4, A = 2, phi = 0.5",
+      [two_joints, ("plant", "FlexibleTwoLink", {}),
+       ("ofsmc", "Ofsmc", {"design": 3, "W_11": 4.0, "W_22": 4.0, "A_11": 2.0, "A_22": 2.0, "phi": 0.5, "rigid_cb": True})],
+      two_link_loop, 4)
 
 if __name__ == "__main__":
     print("written:", ", ".join(sorted(p.name for p in HERE.glob("*.ssd"))))

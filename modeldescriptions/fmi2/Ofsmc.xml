@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc" guid="{272291c1-4aed-01e8-47f8-14d38f1d9973}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc" guid="{5b3906b6-818f-f7ee-e434-1e0fb08dc665}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Ofsmc" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -23,7 +23,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="design" valueReference="1" description="Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="design" valueReference="1" description="Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2), 3 two-link flexible robot (Example 3)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
     <ScalarVariable name="W_11" valueReference="2" description="W row 1, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
@@ -98,61 +98,64 @@
     <ScalarVariable name="cb_override" valueReference="25" description="Beam design: C B used instead of the model's B[1] when positive" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_1" valueReference="26" description="Measured output y_1" causality="input" variability="continuous">
+    <ScalarVariable name="rigid_cb" valueReference="26" description="Two-link design: C B and C N from the rigid-body joint inertia (modes held)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1" valueReference="27" description="Measured output y_1" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_1_dot" valueReference="27" description="Rate of y_1" causality="input" variability="continuous">
+    <ScalarVariable name="y_1_dot" valueReference="28" description="Rate of y_1" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_1" valueReference="28" description="Reference y_r_1" causality="input" variability="continuous">
+    <ScalarVariable name="y_r_1" valueReference="29" description="Reference y_r_1" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_1_dot" valueReference="29" description="Rate of the reference y_r_1" causality="input" variability="continuous">
+    <ScalarVariable name="y_r_1_dot" valueReference="30" description="Rate of the reference y_r_1" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_1_ddot" valueReference="30" description="Acceleration of the reference y_r_1" causality="input" variability="continuous">
+    <ScalarVariable name="y_r_1_ddot" valueReference="31" description="Acceleration of the reference y_r_1" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_2" valueReference="31" description="Measured output y_2" causality="input" variability="continuous">
+    <ScalarVariable name="y_2" valueReference="32" description="Measured output y_2" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_2_dot" valueReference="32" description="Rate of y_2" causality="input" variability="continuous">
+    <ScalarVariable name="y_2_dot" valueReference="33" description="Rate of y_2" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_2" valueReference="33" description="Reference y_r_2" causality="input" variability="continuous">
+    <ScalarVariable name="y_r_2" valueReference="34" description="Reference y_r_2" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_2_dot" valueReference="34" description="Rate of the reference y_r_2" causality="input" variability="continuous">
+    <ScalarVariable name="y_r_2_dot" valueReference="35" description="Rate of the reference y_r_2" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_2_ddot" valueReference="35" description="Acceleration of the reference y_r_2" causality="input" variability="continuous">
+    <ScalarVariable name="y_r_2_ddot" valueReference="36" description="Acceleration of the reference y_r_2" causality="input" variability="continuous">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="u_1" valueReference="36" description="Actuator command U_1 (EQ 9)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u_1" valueReference="37" description="Actuator command U_1 (EQ 9)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="s_1" valueReference="37" description="Sliding variable s_1 (EQ 4)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="s_1" valueReference="38" description="Sliding variable s_1 (EQ 4)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="u_2" valueReference="38" description="Actuator command U_2 (EQ 9)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u_2" valueReference="39" description="Actuator command U_2 (EQ 9)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="s_2" valueReference="39" description="Sliding variable s_2 (EQ 4)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="s_2" valueReference="40" description="Sliding variable s_2 (EQ 4)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="36" dependencies="26 27 28 29 30 31 32 33 34 35"/>
-      <Unknown index="37" dependencies="26 27 28 29 30 31 32 33 34 35"/>
-      <Unknown index="38" dependencies="26 27 28 29 30 31 32 33 34 35"/>
-      <Unknown index="39" dependencies="26 27 28 29 30 31 32 33 34 35"/>
+      <Unknown index="37" dependencies="27 28 29 30 31 32 33 34 35 36"/>
+      <Unknown index="38" dependencies="27 28 29 30 31 32 33 34 35 36"/>
+      <Unknown index="39" dependencies="27 28 29 30 31 32 33 34 35 36"/>
+      <Unknown index="40" dependencies="27 28 29 30 31 32 33 34 35 36"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
+      <Unknown index="40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Ofsmc" instantiationToken="{e505d6bb-10b7-227c-7409-9a9522904c2c}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Ofsmc" instantiationToken="{ed173abf-e270-5075-60cc-b8df5d8286cf}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="Ofsmc" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -27,7 +27,7 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Int32 name="design" valueReference="1" description="Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2)" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Int32 name="design" valueReference="1" description="Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2), 3 two-link flexible robot (Example 3)" causality="parameter" variability="fixed" initial="exact" start="1"/>
     <Float64 name="W_11" valueReference="2" description="W row 1, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact" start="1.9"/>
     <Float64 name="W_12" valueReference="3" description="W row 1, column 2: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact" start="0"/>
     <Float64 name="W_21" valueReference="4" description="W row 2, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact" start="0"/>
@@ -52,29 +52,30 @@
     <Float64 name="K_l" valueReference="23" description="Two-mass design: linear spring (Table 2)" causality="parameter" variability="fixed" initial="exact" start="8" unit="N/m"/>
     <Float64 name="K_nl" valueReference="24" description="Two-mass design: cubic spring (Table 2)" causality="parameter" variability="fixed" initial="exact" start="50" unit="N/m3"/>
     <Float64 name="cb_override" valueReference="25" description="Beam design: C B used instead of the model's B[1] when positive" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="y_1" valueReference="26" description="Measured output y_1" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_1_dot" valueReference="27" description="Rate of y_1" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_r_1" valueReference="28" description="Reference y_r_1" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_r_1_dot" valueReference="29" description="Rate of the reference y_r_1" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_r_1_ddot" valueReference="30" description="Acceleration of the reference y_r_1" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_2" valueReference="31" description="Measured output y_2" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_2_dot" valueReference="32" description="Rate of y_2" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_r_2" valueReference="33" description="Reference y_r_2" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_r_2_dot" valueReference="34" description="Rate of the reference y_r_2" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y_r_2_ddot" valueReference="35" description="Acceleration of the reference y_r_2" causality="input" variability="continuous" start="0"/>
-    <Float64 name="u_1" valueReference="36" description="Actuator command U_1 (EQ 9)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="s_1" valueReference="37" description="Sliding variable s_1 (EQ 4)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="u_2" valueReference="38" description="Actuator command U_2 (EQ 9)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="s_2" valueReference="39" description="Sliding variable s_2 (EQ 4)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="rigid_cb" valueReference="26" description="Two-link design: C B and C N from the rigid-body joint inertia (modes held)" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Float64 name="y_1" valueReference="27" description="Measured output y_1" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_1_dot" valueReference="28" description="Rate of y_1" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_r_1" valueReference="29" description="Reference y_r_1" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_r_1_dot" valueReference="30" description="Rate of the reference y_r_1" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_r_1_ddot" valueReference="31" description="Acceleration of the reference y_r_1" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_2" valueReference="32" description="Measured output y_2" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_2_dot" valueReference="33" description="Rate of y_2" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_r_2" valueReference="34" description="Reference y_r_2" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_r_2_dot" valueReference="35" description="Rate of the reference y_r_2" causality="input" variability="continuous" start="0"/>
+    <Float64 name="y_r_2_ddot" valueReference="36" description="Acceleration of the reference y_r_2" causality="input" variability="continuous" start="0"/>
+    <Float64 name="u_1" valueReference="37" description="Actuator command U_1 (EQ 9)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="s_1" valueReference="38" description="Sliding variable s_1 (EQ 4)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="u_2" valueReference="39" description="Actuator command U_2 (EQ 9)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="s_2" valueReference="40" description="Sliding variable s_2 (EQ 4)" causality="output" variability="continuous" initial="calculated"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="36" dependencies="26 27 28 29 30 31 32 33 34 35"/>
-    <Output valueReference="37" dependencies="26 27 28 29 30 31 32 33 34 35"/>
-    <Output valueReference="38" dependencies="26 27 28 29 30 31 32 33 34 35"/>
-    <Output valueReference="39" dependencies="26 27 28 29 30 31 32 33 34 35"/>
-    <InitialUnknown valueReference="36"/>
+    <Output valueReference="37" dependencies="27 28 29 30 31 32 33 34 35 36"/>
+    <Output valueReference="38" dependencies="27 28 29 30 31 32 33 34 35 36"/>
+    <Output valueReference="39" dependencies="27 28 29 30 31 32 33 34 35 36"/>
+    <Output valueReference="40" dependencies="27 28 29 30 31 32 33 34 35 36"/>
     <InitialUnknown valueReference="37"/>
     <InitialUnknown valueReference="38"/>
     <InitialUnknown valueReference="39"/>
+    <InitialUnknown valueReference="40"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -18,9 +18,10 @@ EXCITATION = {
     "Pd": ({"Kp_1": 2.0}, "y_r_1", 1.0),
     "Planner": ({"duration": 1.0}, None, None),
     "Ofsmc": ({"phi": 0.5}, "y_r_1", 0.2),
+    "FlexibleTwoLink": ({"q1_0": 0.01}, "tau_1", 0.1),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink"}
 
 
 @pytest.mark.parametrize("version,model", CASES)

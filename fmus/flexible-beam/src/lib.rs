@@ -13,7 +13,7 @@
 //!
 //! `tip_deflection` = Σ φ_i(L) q_i with the corrected, normalised mode shapes of [`modes`].
 
-pub mod modes;
+pub use sand97::modes;
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{Matrix4, SVector, Vector4};

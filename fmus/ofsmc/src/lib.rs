@@ -11,10 +11,11 @@
 //! stops a sampled loop from chattering; φ = 0 is the pure sign of the report.
 //!
 //! The law is written once ([`Ofsmc::control`]); the design models (N̂, B̂, C) are data in
-//! [`Design`]: the two masses (EQ 18, corrected second row) and the one-mode truncation of the
-//! beam (Example 2). C* is the pseudo-inverse of C (EQ 7) unless `use_pinv` is false, in which
+//! [`Design`]: the two masses (EQ 18, corrected second row), the one-mode truncation of the
+//! beam (Example 2) and the re-derived two-link flexible robot (Example 3). C* is the pseudo-inverse of C (EQ 7) unless `use_pinv` is false, in which
 //! case the free `C_star_ij` parameters are used (Tables 5 and 7).
 
+use arm_dynamics::flexible_two_link::{Dynamics, Links};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{Matrix2, SMatrix, Vector2, Vector4};
 use sand97::{appendix_a, table2, table3};
@@ -30,6 +31,9 @@ pub enum Design {
     TwoMass,
     /// Example 2: x = [θ, q1], y = θ, the first mode of EQ 21 (leading 2×2 blocks of A-12..A-15).
     BeamOneMode,
+    /// Example 3: x = [θ1, q1, θ2, q2], y = [θ1, θ2], the re-derived two-link flexible robot
+    /// (`arm_dynamics::flexible_two_link` with Table 6): N = M⁻¹(−c − K x), B = M⁻¹ B_τ.
+    TwoLink,
 }
 
 impl Design {
@@ -37,14 +41,17 @@ impl Design {
         match code {
             1 => Ok(Design::TwoMass),
             2 => Ok(Design::BeamOneMode),
-            3 => Err("design 3 (the two-link flexible robot of Example 3) is not built yet".into()),
-            other => Err(format!("design = {other}: 1 is the two masses, 2 the one-mode beam")),
+            3 => Ok(Design::TwoLink),
+            other => Err(format!("design = {other}: 1 is the two masses, 2 the one-mode beam, 3 the two-link robot")),
         }
     }
 
     /// Number of coordinates n and outputs r.
     pub fn size(self) -> (usize, usize) {
-        (2, 1)
+        match self {
+            Design::TwoMass | Design::BeamOneMode => (2, 1),
+            Design::TwoLink => (4, 2),
+        }
     }
 }
 
@@ -65,6 +72,9 @@ pub struct Ofsmc {
     /// Beam design: if positive, use this C B instead of the model's (B[0] = 4233.8 is the
     /// instantaneous hub gain; 1/J of the rigid body is the consistent choice, see the README).
     pub cb_override: f64,
+    /// Two-link design: use the rigid-body joint inertia (the θθ block of M, modes held) for
+    /// C B and C N instead of the full M⁻¹, whose flexible part is the instantaneous joint gain.
+    pub rigid_cb: bool,
     // Inputs.
     pub y: Vector2<f64>,
     pub y_dot: Vector2<f64>,
@@ -76,6 +86,8 @@ pub struct Ofsmc {
     pub s: Vector2<f64>,
     #[serde(skip)]
     checked: Option<Design>,
+    /// The two-link design model, prepared at initialization.
+    two_link: Option<Dynamics>,
 }
 
 impl Default for Ofsmc {
@@ -93,6 +105,7 @@ impl Default for Ofsmc {
             k_l: table2::K_L,
             k_nl: table2::K_NL,
             cb_override: 0.0,
+            rigid_cb: false,
             y: Vector2::zeros(),
             y_dot: Vector2::zeros(),
             y_r: Vector2::zeros(),
@@ -101,6 +114,7 @@ impl Default for Ofsmc {
             u: Vector2::zeros(),
             s: Vector2::zeros(),
             checked: None,
+            two_link: None,
         }
     }
 }
@@ -120,8 +134,9 @@ impl Ofsmc {
     /// C of the design (y = C x), r × n in the top-left of a 2 × 4.
     fn c(design: Design) -> SMatrix<f64, 2, 4> {
         let mut c = SMatrix::<f64, 2, 4>::zeros();
-        match design {
-            Design::TwoMass | Design::BeamOneMode => c[(0, 0)] = 1.0,
+        c[(0, 0)] = 1.0;
+        if design == Design::TwoLink {
+            c[(1, 2)] = 1.0;
         }
         c
     }
@@ -148,6 +163,17 @@ impl Ofsmc {
                     b[(i, 0)] = appendix_a::B[i];
                 }
             }
+            Design::TwoLink => {
+                if let Some(d) = &self.two_link {
+                    // ẍ = M⁻¹(B_τ τ − c − K x): N is the τ = 0 part, B the rest.
+                    let (m, _) = d.mass_and_bias(x, x_dot);
+                    if let (Ok(free), Some(inverse)) = (d.acceleration(x, x_dot, [0.0, 0.0]), m.try_inverse()) {
+                        n = free;
+                        b.set_column(0, &inverse.column(0));
+                        b.set_column(1, &inverse.column(2));
+                    }
+                }
+            }
         }
         (n, b)
     }
@@ -162,8 +188,17 @@ impl Ofsmc {
         let (n, b) = self.model(design, &x_hat, &x_hat_dot);
         let e_dot = self.y_dot - self.y_r_dot;
         let s = self.w * (self.y - self.y_r) + e_dot;
-        let mut cb = c * b;
-        let mut rhs = -(c * n) + self.y_r_ddot - self.w * e_dot;
+        let (mut cb, cn) = match (design, &self.two_link) {
+            (Design::TwoLink, Some(d)) if self.rigid_cb => {
+                // Joint space with the modes held: M_θθ θ̈ = τ − c_θ.
+                let (m, bias) = d.mass_and_bias(&x_hat, &x_hat_dot);
+                let joint = Matrix2::new(m[(0, 0)], m[(0, 2)], m[(2, 0)], m[(2, 2)]);
+                let inverse = joint.try_inverse().unwrap_or_else(Matrix2::identity);
+                (inverse, inverse * -Vector2::new(bias[0], bias[2]))
+            }
+            _ => (c * b, c * n),
+        };
+        let mut rhs = -cn + self.y_r_ddot - self.w * e_dot;
         let mut sat = Vector2::zeros();
         for i in 0..r {
             sat[i] = switching(s[i], self.phi);
@@ -193,7 +228,7 @@ impl Model for Ofsmc {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Ofsmc>;
-        let mut vars = vec![V::integer_parameter("design", "Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2)", |m| &mut m.design)];
+        let mut vars = vec![V::integer_parameter("design", "Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2), 3 two-link flexible robot (Example 3)", |m| &mut m.design)];
         for (name, what, field) in [
             ("W", "sliding-surface matrix of EQ 4 [1/s]", (|m: &mut Ofsmc| &mut m.w) as fn(&mut Ofsmc) -> &mut Matrix2<f64>),
             ("A", "reaching matrix of EQ 9, positive for stability (errata) [1/s]", |m: &mut Ofsmc| &mut m.a),
@@ -222,6 +257,7 @@ impl Model for Ofsmc {
             V::parameter("K_l", "N/m", "Two-mass design: linear spring (Table 2)", |m| &mut m.k_l),
             V::parameter("K_nl", "N/m3", "Two-mass design: cubic spring (Table 2)", |m| &mut m.k_nl),
             V::parameter("cb_override", "", "Beam design: C B used instead of the model's B[1] when positive", |m| &mut m.cb_override),
+            V::boolean_parameter("rigid_cb", "Two-link design: C B and C N from the rigid-body joint inertia (modes held)", |m| &mut m.rigid_cb),
         ]);
         let mut inputs: Vec<&'static str> = Vec::new();
         for (i, names) in [["y_1", "y_1_dot", "y_r_1", "y_r_1_dot", "y_r_1_ddot"], ["y_2", "y_2_dot", "y_r_2", "y_r_2_dot", "y_r_2_ddot"]].into_iter().enumerate() {
@@ -251,6 +287,10 @@ impl Model for Ofsmc {
         if design == Design::TwoMass && !(self.m1 > 0.0 && self.m2 > 0.0) {
             return Err(format!("m1 = {} and m2 = {} must be positive", self.m1, self.m2));
         }
+        self.two_link = match design {
+            Design::TwoLink => Some(Dynamics::new(Links::default())?),
+            _ => None,
+        };
         self.checked = Some(design);
         Ok(())
     }
@@ -305,8 +345,24 @@ mod tests {
     }
 
     #[test]
-    fn design_3_is_refused_with_a_message() {
-        let mut c = Ofsmc { design: 3, ..Default::default() };
-        assert!(c.initialize().unwrap_err().contains("not built yet"));
+    fn unknown_designs_are_refused_with_a_message() {
+        let mut c = Ofsmc { design: 7, ..Default::default() };
+        assert!(c.initialize().unwrap_err().contains("3 the two-link robot"));
+    }
+
+    #[test]
+    fn two_link_law_decouples_the_joints_through_c_b() {
+        // At rest with zero deflection estimates, U = (C B)⁻¹ (ÿ_r − A sgn(s)) − ... ; check
+        // that C B U reproduces the right-hand side of EQ 9.
+        let mut c = Ofsmc { design: 3, phi: 1.0, ..Default::default() };
+        c.initialize().unwrap();
+        (c.y[0], c.y[1], c.y_r[0], c.y_r[1], c.y_r_ddot[0]) = (0.1, -0.2, 0.3, 0.1, 0.5);
+        let (u, s) = c.control(Design::TwoLink);
+        let x_hat = Vector4::new(0.1, 0.0, -0.2, 0.0);
+        let (n, b) = c.model(Design::TwoLink, &x_hat, &Vector4::zeros());
+        let cm = Ofsmc::c(Design::TwoLink);
+        let rhs = -(cm * n) + c.y_r_ddot - c.a * Vector2::new(switching(s[0], 1.0), switching(s[1], 1.0));
+        assert!(((cm * b) * u - rhs).norm() < 1e-9, "{}", ((cm * b) * u - rhs).norm());
+        assert!(u.norm() > 0.0);
     }
 }

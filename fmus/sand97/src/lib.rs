@@ -1,5 +1,8 @@
-//! The numbers of SAND97-0522, as printed, in one place. Corrections live with the models that
-//! apply them (see `../shared/seed/ERRATA.md`); these are the report's own values.
+//! The numbers of SAND97-0522, as printed, in one place, and the clamped-free mode shapes of
+//! Appendix A (corrected A-10) that both flexible plants use. Other corrections live with the
+//! models that apply them (see `../shared/seed/ERRATA.md`).
+
+pub mod modes;
 
 /// Table 2: the two-mass system.
 pub mod table2 {
@@ -69,4 +72,38 @@ pub mod table5 {
     pub const A: f64 = 100.04;
     pub const C1_STAR: f64 = 0.694;
     pub const C2_STAR: f64 = -0.00651;
+}
+
+/// Table 6: the flexible two-link robot (Example 3), links 1 and 2.
+pub mod table6 {
+    /// Density [kg/m³].
+    pub const RHO: [f64; 2] = [2700.0, 2700.0];
+    /// Young's modulus [Pa].
+    pub const E: [f64; 2] = [70e9, 70e9];
+    /// Length [m].
+    pub const L: [f64; 2] = [0.463, 0.489];
+    /// Width [m].
+    pub const W: [f64; 2] = [0.152, 0.0762];
+    /// Thickness [m].
+    pub const H: [f64; 2] = [4.76e-3, 1.59e-3];
+}
+
+/// Appendix B: the printed mass-matrix coefficients of B-5..B-20 at zero deflection, as
+/// (constant, coefficient of cos θ2) for x = [θ1, q1¹, θ2, q2¹] (row, column, 0-based), and
+/// the stiffness terms of B-22 and B-24 (N = ... − K q).
+pub mod appendix_b {
+    pub const M: [((usize, usize), f64, f64); 10] = [
+        ((0, 0), 0.11, 0.04),
+        ((1, 0), -0.26, -0.05),
+        ((2, 0), -0.01, 0.02),
+        ((3, 0), -0.03, -0.04),
+        ((1, 1), 0.67, 0.0),
+        ((2, 1), 0.0, -0.05),
+        ((3, 1), 0.0, 0.11),
+        ((2, 2), 0.01, 0.0),
+        ((3, 2), -0.03, 0.0),
+        ((3, 3), 0.07, 0.0),
+    ];
+    /// Modal stiffness of link 1 and link 2 as printed (B-22: −1271 q1¹, B-24: −20.2 q2¹).
+    pub const K: [f64; 2] = [1271.0, 20.2];
 }

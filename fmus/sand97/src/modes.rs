@@ -38,6 +38,41 @@ pub fn shape(bl: f64, l: f64, chi: f64) -> f64 {
         - (bl.cos() + bl.cosh()) * ((b * chi).sin() - (b * chi).sinh())
 }
 
+/// First and second derivatives of [`shape`] with respect to χ.
+pub fn shape_derivatives(bl: f64, l: f64, chi: f64) -> (f64, f64) {
+    let b = bl / l;
+    let (s, c) = (bl.sin() + bl.sinh(), bl.cos() + bl.cosh());
+    let x = b * chi;
+    let d1 = b * (-s * (x.sin() + x.sinh()) - c * (x.cos() - x.cosh()));
+    let d2 = b * b * (-s * (x.cos() + x.cosh()) + c * (x.sin() + x.sinh()));
+    (d1, d2)
+}
+
+/// Gauss-Legendre nodes and weights on [0, l] (Newton on the Legendre polynomial).
+pub fn gauss_legendre(n: usize, l: f64) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|i| {
+            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut dp = 1.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, x);
+                for k in 2..=n {
+                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                    (p0, p1) = (p1, p2);
+                }
+                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / dp;
+                x -= dx;
+                if dx.abs() < 1e-15 {
+                    break;
+                }
+            }
+            let w = 2.0 / ((1.0 - x * x) * dp * dp);
+            (0.5 * l * (x + 1.0), 0.5 * l * w)
+        })
+        .collect()
+}
+
 /// φ_i(L) under A-11's normalisation, for mass per length `m_o` [kg/m] and length `l` [m].
 pub fn tip_value(mode: usize, m_o: f64, l: f64) -> f64 {
     shape(beta_l(mode), l, l).signum() * 2.0 / (m_o * l).sqrt()
@@ -81,6 +116,25 @@ mod tests {
             let identity = l * shape(bl, l, l).powi(2) / 4.0;
             assert!((simpson / identity - 1.0).abs() < 1e-9, "mode {mode}");
         }
+    }
+
+    #[test]
+    fn gauss_legendre_is_exact_for_polynomials_of_degree_2n_minus_1() {
+        let nodes = gauss_legendre(10, 2.0);
+        let integral: f64 = nodes.iter().map(|(x, w)| w * x.powi(19)).sum();
+        assert!((integral - 2f64.powi(20) / 20.0).abs() < 1e-9 * 2f64.powi(20));
+        assert!((nodes.iter().map(|(_, w)| w).sum::<f64>() - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn shape_derivatives_match_finite_differences() {
+        let (bl, l, chi, h) = (beta_l(1), 0.5, 0.3, 1e-5);
+        let (d1, d2) = shape_derivatives(bl, l, chi);
+        let f = |x: f64| shape(bl, l, x);
+        assert!(((f(chi + h) - f(chi - h)) / (2.0 * h) - d1).abs() < 1e-6 * d1.abs());
+        assert!(((f(chi + h) - 2.0 * f(chi) + f(chi - h)) / (h * h) - d2).abs() < 1e-4 * d2.abs());
+        // Clamped-free: no curvature at the tip.
+        assert!(shape_derivatives(bl, l, l).1.abs() < 1e-9 * d2.abs());
     }
 
     #[test]

@@ -1,0 +1,102 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="FlexibleTwoLink" instantiationToken="{55cec0c9-984f-0583-e00f-13fe0acb66e2}" description="Two-link flexible robot, one clamped-free mode per link, re-derived from Table 6 (SAND97-0522 Example 3, Appendix B)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="FlexibleTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="rho_1" valueReference="1" description="Density of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="2700" unit="kg/m3"/>
+    <Float64 name="E_1" valueReference="2" description="Young's modulus of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="70000000000" unit="Pa"/>
+    <Float64 name="L_1" valueReference="3" description="Length of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.463" unit="m"/>
+    <Float64 name="w_1" valueReference="4" description="Width of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.152" unit="m"/>
+    <Float64 name="h_1" valueReference="5" description="Thickness of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.00476" unit="m"/>
+    <Float64 name="phi_tip_1" valueReference="6" description="Tip value of link 1's mode shape (normalisation; -1.32 fits the printed M)" causality="parameter" variability="fixed" initial="exact" start="-1.32"/>
+    <Float64 name="K_1" valueReference="7" description="Modal stiffness of link 1; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="d_1" valueReference="8" description="Modal damping of link 1: force -d q_dot" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="rho_2" valueReference="9" description="Density of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="2700" unit="kg/m3"/>
+    <Float64 name="E_2" valueReference="10" description="Young's modulus of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="70000000000" unit="Pa"/>
+    <Float64 name="L_2" valueReference="11" description="Length of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.489" unit="m"/>
+    <Float64 name="w_2" valueReference="12" description="Width of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.0762" unit="m"/>
+    <Float64 name="h_2" valueReference="13" description="Thickness of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.00159" unit="m"/>
+    <Float64 name="phi_tip_2" valueReference="14" description="Tip value of link 2's mode shape (normalisation; -1.32 fits the printed M)" causality="parameter" variability="fixed" initial="exact" start="-1.32"/>
+    <Float64 name="K_2" valueReference="15" description="Modal stiffness of link 2; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="d_2" valueReference="16" description="Modal damping of link 2: force -d q_dot" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="theta_1_0" valueReference="17" description="Initial value of theta_1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="q1_0" valueReference="18" description="Initial value of q1" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="theta_2_0" valueReference="19" description="Initial value of theta_2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="q2_0" valueReference="20" description="Initial value of q2" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="theta_1_dot_0" valueReference="21" description="Initial rate of theta_1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="q1_dot_0" valueReference="22" description="Initial rate of q1" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
+    <Float64 name="theta_2_dot_0" valueReference="23" description="Initial rate of theta_2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="q2_dot_0" valueReference="24" description="Initial rate of q2" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
+    <Float64 name="rtol" valueReference="25" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
+    <Float64 name="tau_1" valueReference="26" description="Torque at joint 1" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="tau_2" valueReference="27" description="Torque at joint 2" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="theta_1" valueReference="28" description="Joint angle theta_1 (EQ 23)" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="theta_1_dot" valueReference="29" description="Rate of theta_1" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="q1" valueReference="30" description="Modal coordinate q1 (EQ 23)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="q1_dot" valueReference="31" description="Rate of q1" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Float64 name="theta_2" valueReference="32" description="Joint angle theta_2 (EQ 23)" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="theta_2_dot" valueReference="33" description="Rate of theta_2" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="q2" valueReference="34" description="Modal coordinate q2 (EQ 23)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="q2_dot" valueReference="35" description="Rate of q2" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Float64 name="elbow_deflection" valueReference="36" description="Deflection of link 1's tip, phi_1(L_1) q1" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="tip_deflection" valueReference="37" description="Deflection of link 2's tip from its axis, phi_2(L_2) q2" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="energy" valueReference="38" description="Kinetic plus elastic energy [J]" causality="output" variability="continuous" initial="calculated"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="28" dependencies=""/>
+    <Output valueReference="29" dependencies=""/>
+    <Output valueReference="30" dependencies=""/>
+    <Output valueReference="31" dependencies=""/>
+    <Output valueReference="32" dependencies=""/>
+    <Output valueReference="33" dependencies=""/>
+    <Output valueReference="34" dependencies=""/>
+    <Output valueReference="35" dependencies=""/>
+    <Output valueReference="36" dependencies=""/>
+    <Output valueReference="37" dependencies=""/>
+    <Output valueReference="38" dependencies=""/>
+    <InitialUnknown valueReference="28"/>
+    <InitialUnknown valueReference="29"/>
+    <InitialUnknown valueReference="30"/>
+    <InitialUnknown valueReference="31"/>
+    <InitialUnknown valueReference="32"/>
+    <InitialUnknown valueReference="33"/>
+    <InitialUnknown valueReference="34"/>
+    <InitialUnknown valueReference="35"/>
+    <InitialUnknown valueReference="36"/>
+    <InitialUnknown valueReference="37"/>
+    <InitialUnknown valueReference="38"/>
+  </ModelStructure>
+</fmiModelDescription>
