@@ -79,6 +79,14 @@ write("example3_consistent", "SAND97-0522 Example 3 with a consistent OFSMC desi
       [two_joints, ("plant", "FlexibleTwoLink", {}),
        ("ofsmc", "Ofsmc", {"design": 3, "W_11": 4.0, "W_22": 4.0, "A_11": 2.0, "A_22": 2.0, "phi": 0.5, "rigid_cb": True})],
       two_link_loop, 4)
+# The FDI example's manoeuvre: both joints 0 -> 23 degrees, computed torque + PD on the rigid arm
+# (sensors, hydraulic joints and the EKF bank join in issues #5 and #6).
+slew23 = ("reference", "Planner", {"profile": 5, "goal_1": 0.4014257279586958, "goal_2": 0.4014257279586958, "duration": 3.0})
+ct_loop = [(f"reference.y_r_{j}{d}", f"ctpd.y_r_{j}{d}") for j in (1, 2) for d in ("", "_dot", "_ddot")]
+ct_loop += [(f"plant.theta_{j}{d}", f"ctpd.y_{j}{d}") for j in (1, 2) for d in ("", "_dot")]
+ct_loop += [(f"ctpd.tau_{j}", f"plant.tau_{j}") for j in (1, 2)]
+write("fdi_ctpd_rigid", "SAND97-0522 FDI example, healthy: computed torque + PD (Kp = 100, Kd = 20) on the rigid two-link arm, both joints 0 to 23 degrees",
+      [slew23, ("plant", "RigidTwoLink", {}), ("ctpd", "ComputedTorquePd", {})], ct_loop, 4)
 
 if __name__ == "__main__":
     print("written:", ", ".join(sorted(p.name for p in HERE.glob("*.ssd"))))

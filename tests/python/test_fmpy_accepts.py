@@ -19,9 +19,11 @@ EXCITATION = {
     "Planner": ({"duration": 1.0}, None, None),
     "Ofsmc": ({"phi": 0.5}, "y_r_1", 0.2),
     "FlexibleTwoLink": ({"q1_0": 0.01}, "tau_1", 0.1),
+    "RigidTwoLink": ({"theta_2_dot_0": 0.5}, "tau_1", 10.0),
+    "ComputedTorquePd": ({"Kp_1": 50.0}, "y_r_1", 0.2),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink"}
 
 
 @pytest.mark.parametrize("version,model", CASES)

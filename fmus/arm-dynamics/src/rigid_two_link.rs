@@ -1,0 +1,107 @@
+//! The planar two-link rigid arm of the report's FDI example: joint angles q = [θ1, θ2] (θ2
+//! relative to link 1), uniform links with their centres of mass at mid-length, optional gravity
+//! in the plane (g = 0: the arm moves in a horizontal plane, as the report's example assumes).
+//!
+//!   M(q) q̈ + c(q, q̇) + G(q) + D q̇ = τ
+//!   M11 = I1 + I2 + m1 lc1² + m2 (l1² + lc2² + 2 l1 lc2 cos θ2),  M12 = I2 + m2 (lc2² + l1 lc2 cos θ2),
+//!   M22 = I2 + m2 lc2²,  c = h [−(2 θ̇1 θ̇2 + θ̇2²), θ̇1²] with h = m2 l1 lc2 sin θ2.
+//!
+//! The report gives no arm data. The defaults are sized like a link pair of the 4-DOF hydraulic
+//! test-bed (2100 N·m per joint): link 1 25 kg × 1.0 m, link 2 15 kg × 0.8 m; every value is a
+//! parameter.
+
+use nalgebra::{Matrix2, Vector2};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Arm {
+    /// Link masses [kg].
+    pub m: [f64; 2],
+    /// Link lengths [m].
+    pub l: [f64; 2],
+    /// Viscous joint friction [N·m·s/rad].
+    pub friction: [f64; 2],
+    /// Gravity along −y of the plane [m/s²]; 0 for a horizontal plane.
+    pub g: f64,
+}
+
+impl Default for Arm {
+    fn default() -> Self {
+        Arm { m: [25.0, 15.0], l: [1.0, 0.8], friction: [0.0; 2], g: 0.0 }
+    }
+}
+
+impl Arm {
+    /// Centre of mass distance and inertia about it of link i (uniform rod).
+    fn link(&self, i: usize) -> (f64, f64) {
+        (0.5 * self.l[i], self.m[i] * self.l[i] * self.l[i] / 12.0)
+    }
+
+    pub fn check(&self) -> Result<(), String> {
+        for i in 0..2 {
+            if !(self.m[i] > 0.0 && self.l[i] > 0.0) {
+                return Err(format!("link {}: mass {} kg and length {} m must be positive", i + 1, self.m[i], self.l[i]));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn mass(&self, q: &Vector2<f64>) -> Matrix2<f64> {
+        let ((lc1, i1), (lc2, i2)) = (self.link(0), self.link(1));
+        let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
+        let c2 = q[1].cos();
+        let m12 = i2 + m2 * (lc2 * lc2 + l1 * lc2 * c2);
+        Matrix2::new(i1 + i2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2.0 * l1 * lc2 * c2), m12, m12, i2 + m2 * lc2 * lc2)
+    }
+
+    /// Velocity terms c(q, q̇) plus gravity G(q) plus friction D q̇.
+    pub fn bias(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> Vector2<f64> {
+        let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
+        let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
+        let h = m2 * l1 * lc2 * q[1].sin();
+        let coriolis = Vector2::new(-h * (2.0 * v[0] * v[1] + v[1] * v[1]), h * v[0] * v[0]);
+        let (c1, c12) = (q[0].cos(), (q[0] + q[1]).cos());
+        let gravity = Vector2::new((m1 * lc1 + m2 * l1) * self.g * c1 + m2 * lc2 * self.g * c12, m2 * lc2 * self.g * c12);
+        coriolis + gravity + Vector2::new(self.friction[0] * v[0], self.friction[1] * v[1])
+    }
+
+    /// q̈ for torques τ.
+    pub fn acceleration(&self, q: &Vector2<f64>, v: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
+        self.mass(q).cholesky().map(|c| c.solve(&(tau - self.bias(q, v)))).unwrap_or_else(|| Vector2::from_element(f64::NAN))
+    }
+
+    /// Kinetic plus potential energy.
+    pub fn energy(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> f64 {
+        let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
+        let height = self.m[0] * lc1 * q[0].sin() + self.m[1] * (self.l[0] * q[0].sin() + lc2 * (q[0] + q[1]).sin());
+        0.5 * v.dot(&(self.mass(q) * v)) + self.g * height
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mass_matrix_is_the_kinetic_energy_of_the_rods() {
+        // Kinetic energy by integrating the rods' particle velocities must equal ½ q̇ᵀ M q̇.
+        let arm = Arm::default();
+        let (q, v): (Vector2<f64>, Vector2<f64>) = (Vector2::new(0.4, -1.1), Vector2::new(0.7, 1.9));
+        let n = 2000;
+        let mut t = 0.0;
+        for i in 0..2 {
+            let (mu, l) = (arm.m[i] / arm.l[i], arm.l[i]);
+            for k in 0..n {
+                let s = (k as f64 + 0.5) * l / n as f64;
+                let vel = if i == 0 {
+                    Vector2::new(-s * q[0].sin(), s * q[0].cos()) * v[0]
+                } else {
+                    let a = q[0] + q[1];
+                    Vector2::new(-arm.l[0] * q[0].sin(), arm.l[0] * q[0].cos()) * v[0] + Vector2::new(-s * a.sin(), s * a.cos()) * (v[0] + v[1])
+                };
+                t += 0.5 * mu * vel.norm_squared() * l / n as f64;
+            }
+        }
+        assert!((t - 0.5 * v.dot(&(arm.mass(&q) * v))).abs() < 1e-6 * t);
+    }
+}

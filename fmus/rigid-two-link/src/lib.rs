@@ -1,0 +1,131 @@
+//! The planar two-link rigid arm of SAND97-0522's FDI example (inputs: joint torques; outputs:
+//! the true joint angles and rates, which the JointSensors FMU measures). Equations of motion in
+//! `arm_dynamics::rigid_two_link`; the report gives no arm data, see there for the defaults.
+
+use arm_dynamics::rigid_two_link::Arm;
+use fmu_abi::{DefaultExperiment, Model, Variable};
+use nalgebra::{SVector, Vector2};
+use ode::Dopri5;
+use serde::{Deserialize, Serialize};
+
+type State = SVector<f64, 4>;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RigidTwoLink {
+    pub arm: Arm,
+    pub q0: [f64; 2],
+    pub v0: [f64; 2],
+    pub rtol: f64,
+    pub tau: [f64; 2],
+    state: State,
+    solver: Dopri5,
+    pub q: [f64; 2],
+    pub v: [f64; 2],
+    pub energy: f64,
+}
+
+impl Default for RigidTwoLink {
+    fn default() -> Self {
+        RigidTwoLink {
+            arm: Arm::default(),
+            q0: [0.0; 2],
+            v0: [0.0; 2],
+            rtol: 1e-10,
+            tau: [0.0; 2],
+            state: State::zeros(),
+            solver: Dopri5::new(1e-10, 1e-12),
+            q: [0.0; 2],
+            v: [0.0; 2],
+            energy: 0.0,
+        }
+    }
+}
+
+impl Model for RigidTwoLink {
+    const NAME: &'static str = "RigidTwoLink";
+    const DESCRIPTION: &'static str = "Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)";
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 1e-3 };
+
+    fn variables() -> Vec<Variable<Self>> {
+        type V = Variable<RigidTwoLink>;
+        let mut vars = Vec::new();
+        for i in 0..2 {
+            let n = i + 1;
+            vars.extend([
+                V::parameter(format!("m_{n}"), "kg", format!("Mass of link {n} (uniform rod)"), move |m| &mut m.arm.m[i]),
+                V::parameter(format!("l_{n}"), "m", format!("Length of link {n}"), move |m| &mut m.arm.l[i]),
+                V::parameter(format!("b_{n}"), "", format!("Viscous friction of joint {n} [N.m.s/rad]"), move |m| &mut m.arm.friction[i]),
+            ]);
+        }
+        vars.push(V::parameter("g", "m/s2", "Gravity in the plane of motion (0: horizontal plane)", |m| &mut m.arm.g));
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::parameter(format!("theta_{n}_0"), "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));
+            vars.push(V::parameter(format!("theta_{n}_dot_0"), "rad/s", format!("Initial rate of joint {n}"), move |m| &mut m.v0[i]));
+        }
+        vars.push(V::parameter("rtol", "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::input(format!("tau_{n}"), "N.m", format!("Torque at joint {n}"), move |m| &mut m.tau[i]));
+        }
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::output(format!("theta_{n}"), "rad", format!("Angle of joint {n} (joint 2 relative to link 1)"), move |m| &mut m.q[i]));
+            vars.push(V::output(format!("theta_{n}_dot"), "rad/s", format!("Rate of joint {n}"), move |m| &mut m.v[i]));
+        }
+        vars.push(V::output("energy", "", "Kinetic plus potential energy [J]", |m| &mut m.energy));
+        vars
+    }
+
+    fn initialize(&mut self) -> Result<(), String> {
+        self.arm.check()?;
+        self.state = State::new(self.q0[0], self.q0[1], self.v0[0], self.v0[1]);
+        self.solver = Dopri5::with_rtol(self.rtol)?;
+        Ok(())
+    }
+
+    fn update_outputs(&mut self) {
+        let (q, v) = (Vector2::new(self.state[0], self.state[1]), Vector2::new(self.state[2], self.state[3]));
+        (self.q, self.v) = ([q[0], q[1]], [v[0], v[1]]);
+        self.energy = self.arm.energy(&q, &v);
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        let (mut solver, mut y) = (self.solver, self.state);
+        let tau = Vector2::from(self.tau);
+        solver.integrate(
+            |_, y| {
+                let a = self.arm.acceleration(&Vector2::new(y[0], y[1]), &Vector2::new(y[2], y[3]), &tau);
+                State::new(y[2], y[3], a[0], a[1])
+            },
+            time,
+            time + step,
+            &mut y,
+        )?;
+        (self.solver, self.state) = (solver, y);
+        Ok(())
+    }
+}
+
+fmu_abi::export_fmu!(RigidTwoLink);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn free_motion_without_friction_conserves_energy_also_under_gravity() {
+        for g in [0.0, 9.81] {
+            let mut m = RigidTwoLink { q0: [0.3, -0.5], v0: [1.0, -2.0], ..Default::default() };
+            m.arm.g = g;
+            m.initialize().unwrap();
+            m.update_outputs();
+            let e0 = m.energy;
+            for k in 0..3000 {
+                m.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+            }
+            m.update_outputs();
+            assert!((m.energy - e0).abs() < 1e-8 * e0.abs().max(1.0), "g = {g}: {e0} -> {}", m.energy);
+        }
+    }
+}

@@ -1,0 +1,121 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorquePd" guid="{42b8f6ee-1f87-9f8d-a6a0-6aa68295bb6d}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="ComputedTorquePd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="m_1" valueReference="1" description="Model: mass of link 1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="25" unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="l_1" valueReference="2" description="Model: length of link 1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="b_1" valueReference="3" description="Model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp_1" valueReference="4" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact">
+      <Real start="100" unit="1/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kd_1" valueReference="5" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact">
+      <Real start="20" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_2" valueReference="6" description="Model: mass of link 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="15" unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="l_2" valueReference="7" description="Model: length of link 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.8" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="b_2" valueReference="8" description="Model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp_2" valueReference="9" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact">
+      <Real start="100" unit="1/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kd_2" valueReference="10" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact">
+      <Real start="20" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="g" valueReference="11" description="Model: gravity in the plane of motion" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1" valueReference="12" description="Measured angle of joint 1" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1_dot" valueReference="13" description="Measured rate of joint 1" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_2" valueReference="14" description="Measured angle of joint 2" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_2_dot" valueReference="15" description="Measured rate of joint 2" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1" valueReference="16" description="Reference angle of joint 1" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1_dot" valueReference="17" description="Reference rate of joint 1" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1_ddot" valueReference="18" description="Reference acceleration of joint 1" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2" valueReference="19" description="Reference angle of joint 2" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2_dot" valueReference="20" description="Reference rate of joint 2" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2_ddot" valueReference="21" description="Reference acceleration of joint 2" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_1" valueReference="22" description="Torque command of joint 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_2" valueReference="23" description="Torque command of joint 2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="22" dependencies="12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="23" dependencies="12 13 14 15 16 17 18 19 20 21"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
