@@ -21,9 +21,10 @@ EXCITATION = {
     "FlexibleTwoLink": ({"q1_0": 0.01}, "tau_1", 0.1),
     "RigidTwoLink": ({"theta_2_dot_0": 0.5}, "tau_1", 10.0),
     "ComputedTorquePd": ({"Kp_1": 50.0}, "y_r_1", 0.2),
+    "JointSensors": ({"tach_1_noise": 2e-3}, "theta_1_dot", 1.0),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "JointSensors"}
 
 
 @pytest.mark.parametrize("version,model", CASES)

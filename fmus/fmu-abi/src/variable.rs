@@ -137,6 +137,16 @@ impl<M> Variable<M> {
         Self::new(name, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), "", description, access)
     }
 
+    /// A discrete Int32 input (modes, fault codes).
+    pub fn integer_input(
+        name: impl Into<String>,
+        description: impl Into<String>,
+        field: impl Fn(&mut M) -> &mut i32 + Send + Sync + 'static,
+    ) -> Self {
+        let access = Access::Int32(Box::new(field));
+        Self::new(name, Causality::Input, Variability::Discrete, None, "", description, access)
+    }
+
     /// A fixed Boolean parameter.
     pub fn boolean_parameter(
         name: impl Into<String>,

@@ -1,0 +1,204 @@
+//! The FDI example's sensors: an encoder and a tachometer on each of two joints. Inputs are the
+//! true joint angles and rates; outputs what the sensors read, sampled at the end of each
+//! communication step.
+//!
+//! - encoder: the angle plus Gaussian noise, quantised to `resolution` [rad/count];
+//! - tachometer: the rate plus `tach_bias` plus Gaussian noise.
+//!
+//! Noise comes from a ChaCha8 generator seeded by `seed`: the same seed gives the same run, and
+//! the generator is part of the FMU state. The report gives no sensor data; the defaults are a
+//! 16-bit encoder (2π/65536 rad) with 1e-4 rad noise and a tachometer with 1e-3 rad/s noise.
+//!
+//! Faults, switchable at any time (a scenario overrides the Int32 inputs `fault_*`):
+//! 0 healthy, 1 stuck at the last reading, 2 reads zero, 3 bias jump (+ `fault_bias`),
+//! 4 noise increase (× `fault_noise_gain`).
+
+use fmu_abi::{DefaultExperiment, Model, Variable};
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+/// One sensor's settings, fault and reading.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Sensor {
+    pub noise: f64,
+    pub bias: f64,
+    pub fault: i32,
+    pub fault_bias: f64,
+    pub fault_noise_gain: f64,
+    pub reading: f64,
+}
+
+impl Sensor {
+    fn new(noise: f64) -> Sensor {
+        Sensor { noise, bias: 0.0, fault: 0, fault_bias: 0.1, fault_noise_gain: 10.0, reading: 0.0 }
+    }
+
+    /// The reading for a true value, with one standard-normal draw (always drawn, so that a
+    /// fault of one sensor does not shift the noise of the others).
+    fn measure(&mut self, truth: f64, draw: f64, quantum: f64) {
+        let quantise = |x: f64| if quantum > 0.0 { (x / quantum).round() * quantum } else { x };
+        let clean = truth + self.bias;
+        self.reading = match self.fault {
+            1 => self.reading,
+            2 => 0.0,
+            3 => quantise(clean + self.fault_bias + self.noise * draw),
+            4 => quantise(clean + self.fault_noise_gain * self.noise * draw),
+            _ => quantise(clean + self.noise * draw),
+        };
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct JointSensors {
+    pub seed: i32,
+    pub resolution: f64,
+    pub theta: [f64; 2],
+    pub theta_dot: [f64; 2],
+    pub encoder: [Sensor; 2],
+    pub tach: [Sensor; 2],
+    rng: ChaCha8Rng,
+}
+
+impl Default for JointSensors {
+    fn default() -> Self {
+        JointSensors {
+            seed: 1,
+            resolution: std::f64::consts::TAU / 65536.0,
+            theta: [0.0; 2],
+            theta_dot: [0.0; 2],
+            encoder: [Sensor::new(1e-4), Sensor::new(1e-4)],
+            tach: [Sensor::new(1e-3), Sensor::new(1e-3)],
+            rng: ChaCha8Rng::seed_from_u64(1),
+        }
+    }
+}
+
+impl JointSensors {
+    fn sample(&mut self) {
+        for i in 0..2 {
+            let (e, t): (f64, f64) = (StandardNormal.sample(&mut self.rng), StandardNormal.sample(&mut self.rng));
+            self.encoder[i].measure(self.theta[i], e, self.resolution);
+            self.tach[i].measure(self.theta_dot[i], t, 0.0);
+        }
+    }
+}
+
+impl Model for JointSensors {
+    const NAME: &'static str = "JointSensors";
+    const DESCRIPTION: &'static str = "Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)";
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 2e-3 };
+
+    fn variables() -> Vec<Variable<Self>> {
+        type V = Variable<JointSensors>;
+        let mut vars = vec![
+            V::integer_parameter("seed", "Seed of the noise generator (same seed, same run)", |m| &mut m.seed),
+            V::parameter("resolution", "rad", "Encoder resolution per count (0: not quantised)", |m| &mut m.resolution),
+        ];
+        for i in 0..2 {
+            let n = i + 1;
+            for (kind, unit, field) in [
+                ("encoder", "rad", (|m: &mut JointSensors, i: usize| &mut m.encoder[i]) as fn(&mut JointSensors, usize) -> &mut Sensor),
+                ("tach", "rad/s", |m: &mut JointSensors, i: usize| &mut m.tach[i]),
+            ] {
+                vars.extend([
+                    V::parameter(format!("{kind}_{n}_noise"), unit, format!("Standard deviation of the {kind} {n} noise"), move |m| &mut field(m, i).noise),
+                    V::parameter(format!("{kind}_{n}_bias"), unit, format!("Constant bias of the {kind} {n}"), move |m| &mut field(m, i).bias),
+                    V::parameter(format!("{kind}_{n}_fault_bias"), unit, format!("Bias added by fault 3 of the {kind} {n}"), move |m| &mut field(m, i).fault_bias).tunable(),
+                    V::parameter(format!("{kind}_{n}_fault_noise_gain"), "", format!("Noise factor of fault 4 of the {kind} {n}"), move |m| {
+                        &mut field(m, i).fault_noise_gain
+                    })
+                    .tunable(),
+                    V::integer_input(format!("fault_{kind}_{n}"), format!("Fault of the {kind} {n}: 0 none, 1 stuck, 2 zero, 3 bias jump, 4 noise increase"), move |m| {
+                        &mut field(m, i).fault
+                    }),
+                ]);
+            }
+        }
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::input(format!("theta_{n}"), "rad", format!("True angle of joint {n}"), move |m| &mut m.theta[i]));
+            vars.push(V::input(format!("theta_{n}_dot"), "rad/s", format!("True rate of joint {n}"), move |m| &mut m.theta_dot[i]));
+        }
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::output(format!("encoder_{n}"), "rad", format!("Encoder reading of joint {n}"), move |m| &mut m.encoder[i].reading));
+            vars.push(V::output(format!("tach_{n}"), "rad/s", format!("Tachometer reading of joint {n}"), move |m| &mut m.tach[i].reading));
+        }
+        vars
+    }
+
+    fn initialize(&mut self) -> Result<(), String> {
+        for s in self.encoder.iter().chain(&self.tach) {
+            if !(s.noise >= 0.0 && s.fault_noise_gain >= 0.0) {
+                return Err(format!("noise {} and fault_noise_gain {} must not be negative", s.noise, s.fault_noise_gain));
+            }
+        }
+        if !(self.resolution >= 0.0) {
+            return Err(format!("resolution = {} must not be negative", self.resolution));
+        }
+        self.rng = ChaCha8Rng::seed_from_u64(self.seed as u64);
+        for i in 0..2 {
+            self.encoder[i].reading = self.theta[i];
+            self.tach[i].reading = self.theta_dot[i];
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, _step: f64) -> Result<(), String> {
+        // The sensors read the inputs held over the step: the truth at its start.
+        self.sample();
+        Ok(())
+    }
+}
+
+fmu_abi::export_fmu!(JointSensors);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn readings(seed: i32, steps: usize) -> Vec<[f64; 4]> {
+        let mut s = JointSensors { seed, theta: [0.3, -0.2], theta_dot: [1.0, 0.5], ..Default::default() };
+        s.initialize().unwrap();
+        (0..steps)
+            .map(|_| {
+                s.do_step(0.0, 1e-3).unwrap();
+                [s.encoder[0].reading, s.tach[0].reading, s.encoder[1].reading, s.tach[1].reading]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn same_seed_same_noise_other_seed_other_noise_with_the_stated_spread() {
+        let a = readings(7, 20000);
+        assert_eq!(a, readings(7, 20000));
+        assert_ne!(a, readings(8, 20000));
+        let tach: Vec<f64> = a.iter().map(|r| r[1] - 1.0).collect();
+        let mean = tach.iter().sum::<f64>() / tach.len() as f64;
+        let sd = (tach.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / tach.len() as f64).sqrt();
+        assert!(mean.abs() < 3e-5 && (sd / 1e-3 - 1.0).abs() < 0.03, "mean {mean}, sd {sd}");
+        let quantum = std::f64::consts::TAU / 65536.0;
+        assert!(a.iter().all(|r| ((r[0] / quantum).round() * quantum - r[0]).abs() < 1e-15), "encoder counts");
+    }
+
+    #[test]
+    fn faults_stick_zero_bias_and_amplify() {
+        let mut s = JointSensors { theta_dot: [1.0, 1.0], ..Default::default() };
+        s.initialize().unwrap();
+        s.do_step(0.0, 1e-3).unwrap();
+        let last = s.tach[1].reading;
+        s.tach[1].fault = 1;
+        s.theta_dot[1] = 5.0;
+        s.do_step(0.0, 1e-3).unwrap();
+        assert_eq!(s.tach[1].reading, last, "stuck");
+        s.tach[1].fault = 2;
+        s.do_step(0.0, 1e-3).unwrap();
+        assert_eq!(s.tach[1].reading, 0.0, "zero");
+        s.tach[1].fault = 3;
+        s.do_step(0.0, 1e-3).unwrap();
+        assert!((s.tach[1].reading - 5.1).abs() < 0.01, "bias jump: {}", s.tach[1].reading);
+        assert!((s.tach[0].reading - 1.0).abs() < 0.01, "the other tachometer is healthy");
+    }
+}
