@@ -87,6 +87,18 @@ ct_loop += [(f"plant.theta_{j}{d}", f"ctpd.y_{j}{d}") for j in (1, 2) for d in (
 ct_loop += [(f"ctpd.tau_{j}", f"plant.tau_{j}") for j in (1, 2)]
 write("fdi_ctpd_rigid", "SAND97-0522 FDI example, healthy: computed torque + PD (Kp = 100, Kd = 20) on the rigid two-link arm, both joints 0 to 23 degrees",
       [slew23, ("plant", "RigidTwoLink", {}), ("ctpd", "ComputedTorquePd", {})], ct_loop, 4)
+# The whole FDI-example loop (no FDI yet): planner -> CT-PD -> hydraulic joint x 2 -> rigid arm,
+# measured by encoders and tachometers that feed the CT-PD.
+hydraulic_loop = [(f"reference.y_r_{j}{d}", f"ctpd.y_r_{j}{d}") for j in (1, 2) for d in ("", "_dot", "_ddot")]
+hydraulic_loop += [(f"ctpd.tau_{j}", f"joint{j}.torque_command") for j in (1, 2)]
+hydraulic_loop += [(f"joint{j}.torque", f"plant.tau_{j}") for j in (1, 2)]
+hydraulic_loop += [(f"plant.theta_{j}_dot", f"joint{j}.theta_dot") for j in (1, 2)]
+hydraulic_loop += [(f"plant.theta_{j}{d}", f"sensors.theta_{j}{d}") for j in (1, 2) for d in ("", "_dot")]
+hydraulic_loop += [(f"sensors.encoder_{j}", f"ctpd.y_{j}") for j in (1, 2)] + [(f"sensors.tach_{j}", f"ctpd.y_{j}_dot") for j in (1, 2)]
+write("fdi_hydraulic", "SAND97-0522 FDI example without FDI: CT-PD, two redundant hydraulic joints, rigid arm, encoders and tachometers; both joints 0 to 23 degrees",
+      [slew23, ("plant", "RigidTwoLink", {}), ("ctpd", "ComputedTorquePd", {}),
+       ("joint1", "HydraulicJoint", {"J_load": 38.5}), ("joint2", "HydraulicJoint", {"J_load": 3.2}), ("sensors", "JointSensors", {"seed": 1})],
+      hydraulic_loop, 4)
 
 if __name__ == "__main__":
     print("written:", ", ".join(sorted(p.name for p in HERE.glob("*.ssd"))))

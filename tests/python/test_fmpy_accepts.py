@@ -22,9 +22,10 @@ EXCITATION = {
     "RigidTwoLink": ({"theta_2_dot_0": 0.5}, "tau_1", 10.0),
     "ComputedTorquePd": ({"Kp_1": 50.0}, "y_r_1", 0.2),
     "JointSensors": ({"tach_1_noise": 2e-3}, "theta_1_dot", 1.0),
+    "HydraulicJoint": ({"k_i": 80.0}, "torque_command", 500.0),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "JointSensors"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "JointSensors", "HydraulicJoint"}
 
 
 @pytest.mark.parametrize("version,model", CASES)
@@ -48,7 +49,7 @@ def test_simulate_default_experiment(version, model):
 def test_fmu_state_round_trip_reproduces_the_run_exactly(version, model):
     start, input_name, input_value = EXCITATION[model]
     outputs = [v.name for v in read_model_description(fmu_path(version, model)).modelVariables
-               if v.causality == "output"]
+               if v.causality == "output" and v.type in ("Real", "Float64")]
     d = Driver(fmu_path(version, model))
     d.initialize(start)
     if input_name:

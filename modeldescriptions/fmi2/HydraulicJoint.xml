@@ -1,0 +1,159 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{4a0bf9b4-4958-6b93-bfba-3723835ef912}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="P_s" valueReference="1" description="Supply pressure (21 MPa: 2100 N.m per actuator with D_m)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="21000000" unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="D_m" valueReference="2" description="Volumetric displacement per radian of each actuator [m3/rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="m3"/>
+    </ScalarVariable>
+    <ScalarVariable name="V_t" valueReference="3" description="Total trapped volume of each actuator" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0002" unit="m3"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta_e" valueReference="4" description="Effective bulk modulus of the oil" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1400000000" unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_tp" valueReference="5" description="Total leakage coefficient [m3/(s.Pa)]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-12"/>
+    </ScalarVariable>
+    <ScalarVariable name="leak_factor" valueReference="6" description="Leakage multiplier of fault 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_bypass" valueReference="7" description="Leakage of a failed actuator's open bypass [m3/(s.Pa)]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-9"/>
+    </ScalarVariable>
+    <ScalarVariable name="C_d" valueReference="8" description="Orifice discharge coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.61"/>
+    </ScalarVariable>
+    <ScalarVariable name="w" valueReference="9" description="Orifice area gradient of the spool" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.00209" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_max" valueReference="10" description="Spool stroke at full command" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho" valueReference="11" description="Oil density" causality="parameter" variability="fixed" initial="exact">
+      <Real start="850" unit="kg/m3"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_v" valueReference="12" description="Servo-valve natural frequency [rad/s]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="314.1592653589793" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="zeta_v" valueReference="13" description="Servo-valve damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_p" valueReference="14" description="Pressure-loop proportional gain (valve fraction per supply pressure of error)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_i" valueReference="15" description="Pressure-loop integral gain" causality="parameter" variability="tunable" initial="exact">
+      <Real start="100" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="flow_feedforward" valueReference="16" description="Open the valve for the flow D_m theta_dot the moving shaft takes" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="J_load" valueReference="17" description="Load inertia, for the natural-frequency output only" causality="parameter" variability="fixed" initial="exact">
+      <Real start="38.5" unit="kg.m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="redundancy" valueReference="18" description="Redundancy management: bypass a failed actuator, give its share to the healthy one" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-8"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_command" valueReference="20" description="Commanded shaft torque" causality="input" variability="continuous">
+      <Real start="0" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_dot" valueReference="21" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault_A" valueReference="22" description="Fault of actuator A: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault_B" valueReference="23" description="Fault of actuator B: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque" valueReference="24" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="P_A" valueReference="25" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_v_A" valueReference="26" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="healthy_A" valueReference="27" description="Actuator A has no fault" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="P_B" valueReference="28" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_v_B" valueReference="29" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="healthy_B" valueReference="30" description="Actuator B has no fault" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="capacity" valueReference="31" description="Torque capacity left: D_m P_s per healthy actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_h" valueReference="32" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,95 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{6eb9c0e0-1e44-78ed-0ca1-11d6c232cf45}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="P_s" valueReference="1" description="Supply pressure (21 MPa: 2100 N.m per actuator with D_m)" causality="parameter" variability="fixed" initial="exact" start="21000000" unit="Pa"/>
+    <Float64 name="D_m" valueReference="2" description="Volumetric displacement per radian of each actuator [m3/rad]" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="m3"/>
+    <Float64 name="V_t" valueReference="3" description="Total trapped volume of each actuator" causality="parameter" variability="fixed" initial="exact" start="0.0002" unit="m3"/>
+    <Float64 name="beta_e" valueReference="4" description="Effective bulk modulus of the oil" causality="parameter" variability="fixed" initial="exact" start="1400000000" unit="Pa"/>
+    <Float64 name="C_tp" valueReference="5" description="Total leakage coefficient [m3/(s.Pa)]" causality="parameter" variability="fixed" initial="exact" start="1e-12"/>
+    <Float64 name="leak_factor" valueReference="6" description="Leakage multiplier of fault 2" causality="parameter" variability="fixed" initial="exact" start="20"/>
+    <Float64 name="C_bypass" valueReference="7" description="Leakage of a failed actuator's open bypass [m3/(s.Pa)]" causality="parameter" variability="fixed" initial="exact" start="1e-9"/>
+    <Float64 name="C_d" valueReference="8" description="Orifice discharge coefficient" causality="parameter" variability="fixed" initial="exact" start="0.61"/>
+    <Float64 name="w" valueReference="9" description="Orifice area gradient of the spool" causality="parameter" variability="fixed" initial="exact" start="0.00209" unit="m"/>
+    <Float64 name="x_max" valueReference="10" description="Spool stroke at full command" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="m"/>
+    <Float64 name="rho" valueReference="11" description="Oil density" causality="parameter" variability="fixed" initial="exact" start="850" unit="kg/m3"/>
+    <Float64 name="omega_v" valueReference="12" description="Servo-valve natural frequency [rad/s]" causality="parameter" variability="fixed" initial="exact" start="314.1592653589793" unit="1/s"/>
+    <Float64 name="zeta_v" valueReference="13" description="Servo-valve damping ratio" causality="parameter" variability="fixed" initial="exact" start="0.7"/>
+    <Float64 name="k_p" valueReference="14" description="Pressure-loop proportional gain (valve fraction per supply pressure of error)" causality="parameter" variability="tunable" initial="exact" start="0.5"/>
+    <Float64 name="k_i" valueReference="15" description="Pressure-loop integral gain" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s"/>
+    <Boolean name="flow_feedforward" valueReference="16" description="Open the valve for the flow D_m theta_dot the moving shaft takes" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="J_load" valueReference="17" description="Load inertia, for the natural-frequency output only" causality="parameter" variability="fixed" initial="exact" start="38.5" unit="kg.m2"/>
+    <Boolean name="redundancy" valueReference="18" description="Redundancy management: bypass a failed actuator, give its share to the healthy one" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
+    <Float64 name="torque_command" valueReference="20" description="Commanded shaft torque" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="theta_dot" valueReference="21" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Int32 name="fault_A" valueReference="22" description="Fault of actuator A: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete" start="0"/>
+    <Int32 name="fault_B" valueReference="23" description="Fault of actuator B: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete" start="0"/>
+    <Float64 name="torque" valueReference="24" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="P_A" valueReference="25" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="x_v_A" valueReference="26" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="healthy_A" valueReference="27" description="Actuator A has no fault" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="P_B" valueReference="28" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="x_v_B" valueReference="29" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="healthy_B" valueReference="30" description="Actuator B has no fault" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="capacity" valueReference="31" description="Torque capacity left: D_m P_s per healthy actuator" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="omega_h" valueReference="32" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="24" dependencies=""/>
+    <Output valueReference="25" dependencies=""/>
+    <Output valueReference="26" dependencies=""/>
+    <Output valueReference="27" dependencies=""/>
+    <Output valueReference="28" dependencies=""/>
+    <Output valueReference="29" dependencies=""/>
+    <Output valueReference="30" dependencies=""/>
+    <Output valueReference="31" dependencies=""/>
+    <Output valueReference="32" dependencies=""/>
+    <InitialUnknown valueReference="24"/>
+    <InitialUnknown valueReference="25"/>
+    <InitialUnknown valueReference="26"/>
+    <InitialUnknown valueReference="27"/>
+    <InitialUnknown valueReference="28"/>
+    <InitialUnknown valueReference="29"/>
+    <InitialUnknown valueReference="30"/>
+    <InitialUnknown valueReference="31"/>
+    <InitialUnknown valueReference="32"/>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,63 @@
+"""The FDI example's loop without FDI (issue #5): planner, computed torque + PD, two redundant
+hydraulic joints, the rigid arm, encoders and tachometers (systems/fdi_hydraulic.ssd), both
+joints 0 -> 23 degrees in 3 s, Gauss-Seidel at 1 ms, sensor seed 1.
+
+Measured:
+- healthy: peak tracking error 1.06e-4 rad (joint 1) and 4.63e-4 rad (joint 2), 1.3e-5 rad at 4 s;
+- joint 2's actuator A loses its supply at 1.5 s: with redundancy management (bypass, actuator
+  B takes the whole command less A's residue) the joint 2 error after 1.5 s peaks at 3.54e-4 rad,
+  no more than healthy (4.35e-4), and the manoeuvre completes (1.3e-6 rad at 4 s; capacity left
+  2100 N.m); without it the peak is 9.49e-2 rad (268 x) and 1.16e-2 rad remain at 4 s;
+- the joint 2 tachometer reads zero from 1.5 s (no FDI yet): the joint 2 error grows to 0.67 rad,
+  which the EKF bank of issue #6 must cure."""
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from test_harness_cross_tool import HARNESS, read_csv
+
+SYSTEM = ROOT / "systems" / "fdi_hydraulic.ssd"
+OBSERVE = "reference.y_r_1,reference.y_r_2,plant.theta_1,plant.theta_2,joint2.torque,joint2.capacity,sensors.tach_2"
+
+
+def run(tmp_path, *args, name="out"):
+    out = tmp_path / f"{name}.csv"
+    cmd = [HARNESS, "run", SYSTEM, "--algorithm", "gauss-seidel", "--observe", OBSERVE, "--output", out, "--quiet", *args]
+    result = subprocess.run(list(map(str, cmd)), capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    sim = read_csv(out)
+    sim["error_1"] = np.abs(sim["plant.theta_1"] - sim["reference.y_r_1"])
+    sim["error_2"] = np.abs(sim["plant.theta_2"] - sim["reference.y_r_2"])
+    return sim
+
+
+def test_healthy_slew_with_hydraulic_joints_and_sensors(tmp_path):
+    sim = run(tmp_path)
+    assert sim["reference.y_r_2"][-1] == pytest.approx(np.radians(23))
+    assert sim["error_1"].max() == pytest.approx(1.06e-4, rel=0.05)
+    assert sim["error_2"].max() == pytest.approx(4.63e-4, rel=0.05)
+    assert sim["error_2"][-1] < 5e-5
+    assert sim["joint2.capacity"][-1] == 4200.0
+
+
+def test_a_supply_loss_on_joint_2_is_absorbed_by_the_redundant_actuator(tmp_path):
+    loss = ["--scenario", ROOT / "systems" / "joint2_supply_loss.json"]
+    managed = run(tmp_path, *loss, name="managed")
+    unmanaged = run(tmp_path, *loss, "--set", "joint2.redundancy=false", name="unmanaged")
+    after = managed["time"] >= 1.5
+    assert managed["joint2.capacity"][-1] == 2100.0
+    assert managed["error_2"][after].max() == pytest.approx(3.54e-4, rel=0.05)
+    assert managed["error_2"][-1] < 1e-5, "the manoeuvre completes"
+    factor = unmanaged["error_2"][after].max() / managed["error_2"][after].max()
+    assert factor == pytest.approx(268, rel=0.1)
+    assert unmanaged["error_2"][-1] > 1e-2
+
+
+def test_a_dead_tachometer_makes_joint_2_lose_track(tmp_path):
+    sim = run(tmp_path, "--scenario", ROOT / "systems" / "tach2_dead.json")
+    after = sim["time"] >= 1.5
+    assert np.all(sim["sensors.tach_2"][sim["time"] > 1.5] == 0.0)
+    assert sim["error_2"][~after].max() < 1e-3
+    assert sim["error_2"][after].max() == pytest.approx(0.666, rel=0.05)
