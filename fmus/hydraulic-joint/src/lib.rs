@@ -256,16 +256,10 @@ fmu_abi::export_fmu!(HydraulicJoint);
 mod tests {
     use super::*;
 
+    /// Initialize, then step for `seconds`; the delivered torque after each step.
     fn run(joint: &mut HydraulicJoint, seconds: f64, h: f64) -> Vec<f64> {
         joint.initialize().unwrap();
-        let n = (seconds / h).round() as usize;
-        (0..n)
-            .map(|k| {
-                joint.do_step(k as f64 * h, h).unwrap();
-                joint.update_outputs();
-                joint.torque
-            })
-            .collect()
+        run_on(joint, seconds, h)
     }
 
     #[test]
@@ -326,6 +320,7 @@ mod tests {
         assert!(j.pressure[1] > 0.9 * j.supply_pressure, "{}", j.pressure[1]);
     }
 
+    /// Step on from the current state (time restarts at 0; the model does not depend on it).
     fn run_on(joint: &mut HydraulicJoint, seconds: f64, h: f64) -> Vec<f64> {
         let n = (seconds / h).round() as usize;
         (0..n)
