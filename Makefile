@@ -76,6 +76,10 @@ figures: fmus
 		--plot $(OUT)/figure8_consistent.png
 	$(HARNESS_RUN) systems/example3_consistent.ssd --observe plant.theta_1,plant.theta_2,plant.elbow_deflection,plant.tip_deflection \
 		--plot $(OUT)/figure10_13_consistent.png
+	$(HARNESS_RUN) systems/fdi_ekf.ssd --scenario systems/tach2_dead.json \
+		--observe sensors.encoder_1,sensors.encoder_2,fdi.metric_tach_2,fdi.metric_encoder_2 --plot $(OUT)/figure15_encoders_residuals.png
+	$(HARNESS_RUN) systems/fdi_ekf.ssd --scenario systems/tach2_dead.json \
+		--observe fdi.metric_tach_2,fdi.flag_tach_2,fdi.flag_encoder_2,fdi.isolated,sensors.tach_2,fdi.use_tach_2 --plot $(OUT)/figure16_flags.png
 
 # Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table).
 bench: python libtbb fmus

@@ -99,6 +99,17 @@ write("fdi_hydraulic", "SAND97-0522 FDI example without FDI: CT-PD, two redundan
       [slew23, ("plant", "RigidTwoLink", {}), ("ctpd", "ComputedTorquePd", {}),
        ("joint1", "HydraulicJoint", {"J_load": 38.5}), ("joint2", "HydraulicJoint", {"J_load": 3.2}), ("sensors", "JointSensors", {"seed": 1})],
       hydraulic_loop, 4)
+# With the EKF bank in the loop: the sensors feed the FDI, the FDI's signals to use feed the
+# controller, the joints' delivered torques drive the filters' model.
+fdi_loop = [c for c in hydraulic_loop if not c[0].startswith("sensors.")]
+fdi_loop += [(f"sensors.{s}_{j}", f"fdi.{s}_{j}") for j in (1, 2) for s in ("encoder", "tach")]
+fdi_loop += [(f"joint{j}.torque", f"fdi.tau_{j}") for j in (1, 2)]
+fdi_loop += [(f"fdi.use_encoder_{j}", f"ctpd.y_{j}") for j in (1, 2)] + [(f"fdi.use_tach_{j}", f"ctpd.y_{j}_dot") for j in (1, 2)]
+write("fdi_ekf", "SAND97-0522 FDI example with the EKF bank in the loop: sensors -> EkfFdi -> CT-PD, two hydraulic joints, rigid arm; both joints 0 to 23 degrees",
+      [slew23, ("plant", "RigidTwoLink", {}), ("ctpd", "ComputedTorquePd", {}),
+       ("joint1", "HydraulicJoint", {"J_load": 38.5}), ("joint2", "HydraulicJoint", {"J_load": 3.2}), ("sensors", "JointSensors", {"seed": 1}),
+       ("fdi", "EkfFdi", {})],
+      fdi_loop, 4)
 
 if __name__ == "__main__":
     print("written:", ", ".join(sorted(p.name for p in HERE.glob("*.ssd"))))

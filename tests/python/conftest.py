@@ -6,7 +6,7 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = pathlib.Path(os.environ.get("FMU_DIST", ROOT / "dist"))
-MODELS = ["TwoMass", "FlexibleBeam", "Gain", "Pd", "Planner", "Ofsmc", "FlexibleTwoLink", "RigidTwoLink", "ComputedTorquePd", "JointSensors", "HydraulicJoint"]
+MODELS = ["TwoMass", "FlexibleBeam", "Gain", "Pd", "Planner", "Ofsmc", "FlexibleTwoLink", "RigidTwoLink", "ComputedTorquePd", "JointSensors", "HydraulicJoint", "EkfFdi"]
 VERSIONS = ["fmi2", "fmi3"]
 
 

@@ -23,9 +23,10 @@ EXCITATION = {
     "ComputedTorquePd": ({"Kp_1": 50.0}, "y_r_1", 0.2),
     "JointSensors": ({"tach_1_noise": 2e-3}, "theta_1_dot", 1.0),
     "HydraulicJoint": ({"k_i": 80.0}, "torque_command", 500.0),
+    "EkfFdi": ({"q_accel": 0.02}, "tau_1", 5.0),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "JointSensors", "HydraulicJoint"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "JointSensors", "HydraulicJoint", "EkfFdi"}
 
 
 @pytest.mark.parametrize("version,model", CASES)

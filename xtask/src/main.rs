@@ -11,7 +11,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The FMU crates' library names (Cargo turns `two-mass` into `libtwo_mass.so`).
-const LIBRARIES: &[&str] = &["two_mass", "flexible_beam", "gain", "pd", "planner", "ofsmc", "flexible_two_link", "rigid_two_link", "computed_torque_pd", "joint_sensors", "hydraulic_joint"];
+const LIBRARIES: &[&str] = &["two_mass", "flexible_beam", "gain", "pd", "planner", "ofsmc", "flexible_two_link", "rigid_two_link", "computed_torque_pd", "joint_sensors", "hydraulic_joint", "ekf_fdi"];
 
 struct Platform {
     major: c_int,

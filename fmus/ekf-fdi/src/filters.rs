@@ -1,0 +1,136 @@
+//! The signal processing of the FDI chain: Butterworth low-pass (bilinear transform, designed
+//! here for any order) and the Simpson window average of the report.
+
+use nalgebra::Complex;
+use serde::{Deserialize, Serialize};
+
+/// Digital Butterworth low-pass of order `n`, cut-off `fc` [Hz] at sampling `fs` [Hz]:
+/// analog prototype poles, pre-warped cut-off, bilinear transform, unit gain at DC.
+/// Returns (b, a) with a[0] = 1, like scipy.signal.butter.
+pub fn butterworth(n: usize, fc: f64, fs: f64) -> (Vec<f64>, Vec<f64>) {
+    let omega = 2.0 * fs * (std::f64::consts::PI * fc / fs).tan();
+    let poles: Vec<Complex<f64>> = (1..=n)
+        .map(|k| {
+            let angle = std::f64::consts::PI * (2 * k + n - 1) as f64 / (2 * n) as f64;
+            let s = Complex::from_polar(omega, angle);
+            (2.0 * fs + s) / (2.0 * fs - s)
+        })
+        .collect();
+    let expand = |roots: &[Complex<f64>]| -> Vec<f64> {
+        let mut c = vec![Complex::new(1.0, 0.0)];
+        for r in roots {
+            let mut next = vec![Complex::new(0.0, 0.0); c.len() + 1];
+            for (i, ci) in c.iter().enumerate() {
+                next[i] += ci;
+                next[i + 1] -= ci * r;
+            }
+            c = next;
+        }
+        c.into_iter().map(|x| x.re).collect()
+    };
+    let a = expand(&poles);
+    let zeros = vec![Complex::new(-1.0, 0.0); n];
+    let b_raw = expand(&zeros);
+    let gain = a.iter().sum::<f64>() / b_raw.iter().sum::<f64>();
+    (b_raw.iter().map(|x| x * gain).collect(), a)
+}
+
+/// A direct-form II transposed IIR filter.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Iir {
+    b: Vec<f64>,
+    a: Vec<f64>,
+    state: Vec<f64>,
+}
+
+impl Iir {
+    pub fn new(b: Vec<f64>, a: Vec<f64>) -> Iir {
+        let state = vec![0.0; b.len().max(a.len())];
+        Iir { b, a, state }
+    }
+
+    pub fn filter(&mut self, x: f64) -> f64 {
+        let y = self.b[0] * x + self.state[0];
+        for i in 1..self.b.len() {
+            self.state[i - 1] = self.state[i] + self.b[i] * x - self.a[i] * y;
+        }
+        y
+    }
+}
+
+/// The report's window metric: the last `n` samples (n odd) integrated by Simpson's rule and
+/// divided by the window's time length.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct SimpsonWindow {
+    samples: Vec<f64>,
+    next: usize,
+    filled: usize,
+}
+
+impl SimpsonWindow {
+    pub fn new(n: usize) -> SimpsonWindow {
+        SimpsonWindow { samples: vec![0.0; n.max(3) | 1], next: 0, filled: 0 }
+    }
+
+    /// Add a sample; the average over the window (over what has arrived, until it is full).
+    pub fn push(&mut self, x: f64) -> f64 {
+        let n = self.samples.len();
+        self.samples[self.next] = x;
+        self.next = (self.next + 1) % n;
+        self.filled = (self.filled + 1).min(n);
+        if self.filled < n {
+            return 0.0;
+        }
+        // Oldest first; weights 1, 4, 2, 4, ..., 4, 1 over n − 1 intervals of unit length.
+        let mut sum = 0.0;
+        for k in 0..n {
+            let w = if k == 0 || k == n - 1 { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+            sum += w * self.samples[(self.next + k) % n];
+        }
+        sum / 3.0 / (n - 1) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn butterworth_matches_scipy_signal_butter_60_hz_at_500_hz() {
+        // scipy.signal.butter(n, 60, fs=500), printed by scipy 1.17.
+        let expected: [(&[f64], &[f64]); 4] = [
+            (&[0.283630678876287, 0.283630678876287], &[1.0, -0.4327386422474259]),
+            (&[0.09131490043583196, 0.18262980087166392, 0.09131490043583196], &[1.0, -0.9824057931083952, 0.34766539485172315]),
+            (
+                &[0.02863530017091789, 0.08590590051275367, 0.08590590051275367, 0.02863530017091789],
+                &[1.0, -1.518908634662937, 0.9600369703570468, -0.21204593432676666],
+            ),
+            (
+                &[0.00891445723946302, 0.03565782895785208, 0.05348674343677812, 0.03565782895785208, 0.00891445723946302],
+                &[1.0, -2.0483951377645093, 1.8417858416781627, -0.7824401031209366, 0.13168071503869175],
+            ),
+        ];
+        for (i, (b, a)) in expected.iter().enumerate() {
+            let (bb, aa) = butterworth(i + 1, 60.0, 500.0);
+            for (x, y) in bb.iter().zip(b.iter()).chain(aa.iter().zip(a.iter())) {
+                assert!((x - y).abs() < 1e-12, "order {}: {x} vs {y}", i + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn the_filter_passes_dc_and_the_window_averages_exactly_for_cubics() {
+        let (b, a) = butterworth(2, 60.0, 500.0);
+        let mut f = Iir::new(b, a);
+        let y = (0..500).map(|_| f.filter(1.0)).last().unwrap();
+        assert!((y - 1.0).abs() < 1e-12);
+        let mut w = SimpsonWindow::new(21);
+        let mut avg = 0.0;
+        for k in 0..21 {
+            let t = k as f64;
+            avg = w.push(t * t * t);
+        }
+        // ∫₀²⁰ t³ dt / 20 = 20³ / 4.
+        assert!((avg - 2000.0).abs() < 1e-9, "{avg}");
+    }
+}
