@@ -133,6 +133,28 @@ enum Command {
     },
 }
 
+impl From<Algorithm> for Method {
+    fn from(a: Algorithm) -> Method {
+        match a {
+            Algorithm::Jacobi => Method::Jacobi,
+            Algorithm::GaussSeidel => Method::GaussSeidel,
+        }
+    }
+}
+
+/// `--set instance.variable=value`: an extra parameter binding of that component.
+fn apply_sets(system: &mut System, sets: &[(String, String, String)]) -> Result<()> {
+    for (instance, variable, value) in sets {
+        let c = system
+            .components
+            .iter_mut()
+            .find(|c| c.name == *instance)
+            .with_context(|| format!("--set {instance}.{variable}: no instance \"{instance}\""))?;
+        c.parameters.push((variable.clone(), parameter_value(value)));
+    }
+    Ok(())
+}
+
 fn parse_rate(s: &str) -> Result<(String, u32), String> {
     let (name, n) = s.split_once('=').ok_or("expected instance=N")?;
     let n: u32 = n.parse().map_err(|_| format!("{n} is not a positive integer"))?;
@@ -183,22 +205,12 @@ fn parameter_value(raw: &str) -> ParameterValue {
 
 fn run(args: RunArgs) -> Result<()> {
     let mut system = load_system(&args.system)?;
-    for (instance, variable, value) in &args.set {
-        let c = system
-            .components
-            .iter_mut()
-            .find(|c| c.name == *instance)
-            .with_context(|| format!("--set {instance}.{variable}: no instance \"{instance}\""))?;
-        c.parameters.push((variable.clone(), parameter_value(value)));
-    }
+    apply_sets(&mut system, &args.set)?;
     let scenario = args.scenario.as_deref().map(Scenario::read).transpose()?;
     let (start, stop, step) = defaults(&system)?;
     let stop = args.stop_time.or(scenario.as_ref().and_then(|s| s.end).filter(|_| system.stop_time.is_none())).unwrap_or(stop);
     let mut settings = Settings::new(args.start_time.unwrap_or(start), stop, args.step_size.unwrap_or(step));
-    settings.method = match args.algorithm {
-        Algorithm::Jacobi => Method::Jacobi,
-        Algorithm::GaussSeidel => Method::GaussSeidel,
-    };
+    settings.method = args.algorithm.into();
     settings.rates = args.rate.clone();
     settings.output_every = args.output_every;
     settings.echo_log = !args.quiet;
@@ -261,16 +273,10 @@ fn run(args: RunArgs) -> Result<()> {
 fn tune(args: TuneArgs) -> Result<()> {
     use harness::tune::Cost;
     let mut system = load_system(&args.system)?;
-    for (instance, variable, value) in &args.set {
-        let c = system.components.iter_mut().find(|c| c.name == *instance).with_context(|| format!("--set: no instance \"{instance}\""))?;
-        c.parameters.push((variable.clone(), parameter_value(value)));
-    }
+    apply_sets(&mut system, &args.set)?;
     let (start, stop, step) = defaults(&system)?;
     let mut settings = Settings::new(start, args.stop_time.unwrap_or(stop), args.step_size.unwrap_or(step));
-    settings.method = match args.algorithm {
-        Algorithm::Jacobi => Method::Jacobi,
-        Algorithm::GaussSeidel => Method::GaussSeidel,
-    };
+    settings.method = args.algorithm.into();
     let (t0, tf) = (args.window[0], args.window[1]);
     let cost = match args.cost {
         CostKind::Eq22 => {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorquePd" guid="{42b8f6ee-1f87-9f8d-a6a0-6aa68295bb6d}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorquePd" guid="{bdc3fb7d-f5c2-2a05-3830-2783f517b10d}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ComputedTorquePd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -8,14 +8,14 @@
     <Unit name="m">
       <BaseUnit m="1"/>
     </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
     <Unit name="1/s2">
       <BaseUnit s="-2"/>
     </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
-    </Unit>
-    <Unit name="m/s2">
-      <BaseUnit m="1" s="-2"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -38,38 +38,38 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="m_1" valueReference="1" description="Model: mass of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_1" valueReference="1" description="Controller model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
       <Real start="25" unit="kg"/>
     </ScalarVariable>
-    <ScalarVariable name="l_1" valueReference="2" description="Model: length of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact">
       <Real start="1" unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="b_1" valueReference="3" description="Model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b_1" valueReference="3" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Kp_1" valueReference="4" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact">
-      <Real start="100" unit="1/s2"/>
-    </ScalarVariable>
-    <ScalarVariable name="Kd_1" valueReference="5" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="1/s"/>
-    </ScalarVariable>
-    <ScalarVariable name="m_2" valueReference="6" description="Model: mass of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_2" valueReference="4" description="Controller model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
       <Real start="15" unit="kg"/>
     </ScalarVariable>
-    <ScalarVariable name="l_2" valueReference="7" description="Model: length of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_2" valueReference="5" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.8" unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="b_2" valueReference="8" description="Model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b_2" valueReference="6" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="Kp_2" valueReference="9" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="g" valueReference="7" description="Controller model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp_1" valueReference="8" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="100" unit="1/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="Kd_2" valueReference="10" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="Kd_1" valueReference="9" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="20" unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="g" valueReference="11" description="Model: gravity in the plane of motion" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+    <ScalarVariable name="Kp_2" valueReference="10" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact">
+      <Real start="100" unit="1/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kd_2" valueReference="11" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact">
+      <Real start="20" unit="1/s"/>
     </ScalarVariable>
     <ScalarVariable name="y_1" valueReference="12" description="Measured angle of joint 1" causality="input" variability="continuous">
       <Real start="0" unit="rad"/>

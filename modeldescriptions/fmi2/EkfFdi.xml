@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{e1e38fc9-315a-e7b8-de15-f612d5cda2bb}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{88a6b72f-6b51-30aa-baad-3f64dda1e3b5}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -32,7 +32,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.002"/>
   <ModelVariables>
-    <ScalarVariable name="m_1" valueReference="1" description="Filter model: mass of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_1" valueReference="1" description="Filter model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
       <Real start="25" unit="kg"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="2" description="Filter model: length of link 1" causality="parameter" variability="fixed" initial="exact">
@@ -41,7 +41,7 @@
     <ScalarVariable name="b_1" valueReference="3" description="Filter model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m_2" valueReference="4" description="Filter model: mass of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_2" valueReference="4" description="Filter model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
       <Real start="15" unit="kg"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="5" description="Filter model: length of link 2" causality="parameter" variability="fixed" initial="exact">
@@ -50,7 +50,7 @@
     <ScalarVariable name="b_2" valueReference="6" description="Filter model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="g" valueReference="7" description="Filter model: gravity in the plane of motion" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="g" valueReference="7" description="Filter model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="m/s2"/>
     </ScalarVariable>
     <ScalarVariable name="sample_period" valueReference="8" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact">

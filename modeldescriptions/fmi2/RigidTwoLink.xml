@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidTwoLink" guid="{73b8f324-aa67-5540-ec15-151783a2c007}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidTwoLink" guid="{c843eed1-1d4b-5aca-fab8-362ed7edb043}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -29,25 +29,25 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="m_1" valueReference="1" description="Mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_1" valueReference="1" description="Arm: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
       <Real start="25" unit="kg"/>
     </ScalarVariable>
-    <ScalarVariable name="l_1" valueReference="2" description="Length of link 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact">
       <Real start="1" unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="b_1" valueReference="3" description="Viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b_1" valueReference="3" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m_2" valueReference="4" description="Mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_2" valueReference="4" description="Arm: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
       <Real start="15" unit="kg"/>
     </ScalarVariable>
-    <ScalarVariable name="l_2" valueReference="5" description="Length of link 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="l_2" valueReference="5" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.8" unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="b_2" valueReference="6" description="Viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="b_2" valueReference="6" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="g" valueReference="7" description="Gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="g" valueReference="7" description="Arm: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="m/s2"/>
     </ScalarVariable>
     <ScalarVariable name="theta_1_0" valueReference="8" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorquePd" instantiationToken="{daa48297-f323-165c-d0c0-a5c2172dafc5}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorquePd" instantiationToken="{ba0f82ee-5cca-e586-1748-f8e74ba7dc6f}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ComputedTorquePd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -11,14 +11,14 @@
     <Unit name="m">
       <BaseUnit m="1"/>
     </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
     <Unit name="1/s2">
       <BaseUnit s="-2"/>
     </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
-    </Unit>
-    <Unit name="m/s2">
-      <BaseUnit m="1" s="-2"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -42,17 +42,17 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Model: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="b_1" valueReference="3" description="Model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="Kp_1" valueReference="4" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_1" valueReference="5" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="m_2" valueReference="6" description="Model: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="7" description="Model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="b_2" valueReference="8" description="Model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="Kp_2" valueReference="9" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_2" valueReference="10" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="g" valueReference="11" description="Model: gravity in the plane of motion" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="m_1" valueReference="1" description="Controller model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
+    <Float64 name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
+    <Float64 name="b_1" valueReference="3" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="m_2" valueReference="4" description="Controller model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
+    <Float64 name="l_2" valueReference="5" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="b_2" valueReference="6" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="g" valueReference="7" description="Controller model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="Kp_1" valueReference="8" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
+    <Float64 name="Kd_1" valueReference="9" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="Kp_2" valueReference="10" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
+    <Float64 name="Kd_2" valueReference="11" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
     <Float64 name="y_1" valueReference="12" description="Measured angle of joint 1" causality="input" variability="continuous" start="0" unit="rad"/>
     <Float64 name="y_1_dot" valueReference="13" description="Measured rate of joint 1" causality="input" variability="continuous" start="0" unit="rad/s"/>
     <Float64 name="y_2" valueReference="14" description="Measured angle of joint 2" causality="input" variability="continuous" start="0" unit="rad"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{e5732d30-f589-4423-9a66-fb04759a3c00}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{6a086cbb-a0ed-ccfa-ee62-17b0718ad1c0}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -33,13 +33,13 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.002"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Filter model: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
+    <Float64 name="m_1" valueReference="1" description="Filter model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
     <Float64 name="l_1" valueReference="2" description="Filter model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
     <Float64 name="b_1" valueReference="3" description="Filter model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="4" description="Filter model: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
+    <Float64 name="m_2" valueReference="4" description="Filter model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
     <Float64 name="l_2" valueReference="5" description="Filter model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
     <Float64 name="b_2" valueReference="6" description="Filter model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="7" description="Filter model: gravity in the plane of motion" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="g" valueReference="7" description="Filter model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
     <Float64 name="sample_period" valueReference="8" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="s"/>
     <Int32 name="bw_order" valueReference="9" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact" start="2"/>
     <Float64 name="bw_cutoff" valueReference="10" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact" start="60"/>

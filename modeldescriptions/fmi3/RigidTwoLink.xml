@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigidTwoLink" instantiationToken="{5a456838-ee11-fbb1-62b3-806dc007cabf}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RigidTwoLink" instantiationToken="{140aaaa7-afff-066f-f797-9c03f39e90d9}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RigidTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -33,13 +33,13 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="b_1" valueReference="3" description="Viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="4" description="Mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="5" description="Length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="b_2" valueReference="6" description="Viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="7" description="Gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
+    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
+    <Float64 name="b_1" valueReference="3" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="m_2" valueReference="4" description="Arm: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
+    <Float64 name="l_2" valueReference="5" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="b_2" valueReference="6" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="g" valueReference="7" description="Arm: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
     <Float64 name="theta_1_0" valueReference="8" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
     <Float64 name="theta_1_dot_0" valueReference="9" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
     <Float64 name="theta_2_0" valueReference="10" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>

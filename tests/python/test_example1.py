@@ -6,7 +6,6 @@ claims 5.5 %, which no reading reproduces, see ERRATA.md), OFSMC (phi = 0.5) 0.0
 kicked to 0.5 m/s: x2 still swings 0.049 m after 20 s under PD (its flexible mode decays at
 0.0114 1/s in continuous time, 0.0065 1/s when F is held over 1 ms steps) but 0.0023 m under OFSMC with phi = 0.5: the OFSMC's better disturbance rejection
 holds, for a boundary layer outside the unstable band below."""
-import subprocess
 
 import numpy as np
 import pytest
@@ -14,22 +13,14 @@ from scipy.linalg import expm
 from scipy.optimize import brentq
 
 import reference as ref
-from conftest import ROOT
-from test_harness_cross_tool import HARNESS, read_csv
+from systems import run_system
 
-PD = ROOT / "systems" / "example1_pd.ssd"
-OFSMC = ROOT / "systems" / "example1_ofsmc.ssd"
+PD, OFSMC = "example1_pd", "example1_ofsmc"
 W, A, KP, KD = 1.9, 0.4, 5.0, 7.0
 
 
 def run(tmp_path, system, *sets, name="out"):
-    out = tmp_path / f"{name}.csv"
-    args = [HARNESS, "run", system, "--algorithm", "gauss-seidel", "--observe", "plant.x1,plant.x2", "--output", out, "--quiet"]
-    for s in sets:
-        args += ["--set", s]
-    result = subprocess.run(list(map(str, args)), capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    return read_csv(out)
+    return run_system(tmp_path, system, "plant.x1,plant.x2", sets, name=name)
 
 
 def closed_loop_matrix(kp, kd):

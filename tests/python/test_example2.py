@@ -6,26 +6,18 @@ CB = B[1] = 4233.8) the hub reaches 0.343 rad at 2 s instead of 1 rad (0.891 at 
 the report's controller cannot make the slew. A consistent design (CB = 1/J of the rigid body,
 pseudo-inverse C*, W = 8, A = 4, phi = 0.3, 0.1 ms steps) is within 0.2 % of 1 rad at 2 s with
 J = 1.49e-4."""
-import subprocess
 
 import numpy as np
 import pytest
 
 import reference as ref
-from conftest import ROOT
-from test_harness_cross_tool import HARNESS, read_csv
+from systems import run_system
 
 OBSERVE = "plant.theta,plant.q1,reference.y_r_1,ofsmc.u_1"
 
 
 def run(tmp_path, name, *sets):
-    out = tmp_path / f"{name}.csv"
-    args = [HARNESS, "run", ROOT / "systems" / f"{name}.ssd", "--algorithm", "gauss-seidel", "--observe", OBSERVE, "--output", out, "--quiet"]
-    for s in sets:
-        args += ["--set", s]
-    result = subprocess.run(list(map(str, args)), capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    return read_csv(out)
+    return run_system(tmp_path, name, OBSERVE, sets, name=name)
 
 
 def cost(sim, t0=2.0, tf=4.0):

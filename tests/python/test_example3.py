@@ -7,24 +7,17 @@ track: theta1 = 1.227 rad and theta2 = 0.328 rad at 4 s for a 0 -> 1 rad command
 J = 1.46e-8. A consistent design (pseudo-inverse C*, C B and C N from the rigid-body joint
 inertia, W = 4, A = 2, phi = 0.5) is within 1.2e-4 rad of both goals from 3 s on (4.5e-6 at
 4 s), J = 1.14e-10."""
-import subprocess
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
-from test_harness_cross_tool import HARNESS, read_csv
+from systems import run_system
 
 OBSERVE = "reference.y_r_1,reference.y_r_2,plant.theta_1,plant.theta_2,plant.q1,plant.q2,plant.energy"
 
 
 def run(tmp_path, name, *args):
-    out = tmp_path / f"{name}.csv"
-    cmd = [HARNESS, "run", ROOT / "systems" / f"{name}.ssd", "--algorithm", "gauss-seidel", "--observe", OBSERVE,
-           "--output", out, "--quiet", *args]
-    result = subprocess.run(list(map(str, cmd)), capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    return read_csv(out)
+    return run_system(tmp_path, name, OBSERVE, extra=args, name=name)
 
 
 def eq24(sim, t0=2.0, tf=4.0):

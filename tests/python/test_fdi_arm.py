@@ -6,25 +6,17 @@ an initial offset of joint 1 decays as e0 (1 + w t) exp(-w t), w = 10 rad/s, wha
 reference does. Measured (Gauss-Seidel, 1 ms): within 2.1e-5 rad of that curve (the 1 ms hold
 of the torque); from rest on the reference the peak error is 3.0e-6 rad, the final 1.8e-9 rad,
 and the torques peak at 12.3 and 3.2 N.m."""
-import subprocess
 
 import numpy as np
 
-from conftest import ROOT
-from test_harness_cross_tool import HARNESS, read_csv
+from systems import run_system
 
-SYSTEM = ROOT / "systems" / "fdi_ctpd_rigid.ssd"
+SYSTEM = "fdi_ctpd_rigid"
 OBSERVE = "reference.y_r_1,reference.y_r_2,plant.theta_1,plant.theta_2,ctpd.tau_1,ctpd.tau_2"
 
 
 def run(tmp_path, *sets):
-    out = tmp_path / "out.csv"
-    args = [HARNESS, "run", SYSTEM, "--algorithm", "gauss-seidel", "--observe", OBSERVE, "--output", out, "--quiet"]
-    for s in sets:
-        args += ["--set", s]
-    result = subprocess.run(list(map(str, args)), capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    return read_csv(out)
+    return run_system(tmp_path, SYSTEM, OBSERVE, sets)
 
 
 def test_healthy_slew_to_23_degrees_tracks_both_joints(tmp_path):

@@ -10,14 +10,13 @@ Measured (sensor seed 1):
 Over 20 seeds the delay is 6 ms every time, always tach 2, no false flag. Encoder 1 stuck is
 isolated after 16 ms, a tach 1 bias jump of 0.1 rad/s after 10 ms."""
 import concurrent.futures
-import subprocess
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
 from conftest import ROOT, fmu_path
-from test_harness_cross_tool import HARNESS, read_csv
+from systems import run_system
 
 SENSORS = ["encoder_1", "tach_1", "encoder_2", "tach_2"]
 OBSERVE = ",".join(["reference.y_r_2", "plant.theta_2", "fdi.isolated", "fdi.isolation_time"]
@@ -25,16 +24,8 @@ OBSERVE = ",".join(["reference.y_r_2", "plant.theta_2", "fdi.isolated", "fdi.iso
 
 
 def run(tmp_path, system="fdi_ekf", scenario=None, *sets, name="out", observe=OBSERVE):
-    out = tmp_path / f"{name}.csv"
-    cmd = [HARNESS, "run", ROOT / "systems" / f"{system}.ssd", "--algorithm", "gauss-seidel", "--observe", observe,
-           "--output", out, "--quiet"]
-    if scenario:
-        cmd += ["--scenario", ROOT / "systems" / f"{scenario}.json"]
-    for s in sets:
-        cmd += ["--set", s]
-    result = subprocess.run(list(map(str, cmd)), capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    return read_csv(out)
+    extra = ["--scenario", ROOT / "systems" / f"{scenario}.json"] if scenario else []
+    return run_system(tmp_path, system, observe, sets, extra, name=name)
 
 
 def flags(sim, before=None):

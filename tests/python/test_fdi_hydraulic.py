@@ -10,24 +10,19 @@ Measured:
   2100 N.m); without it the peak is 9.49e-2 rad (268 x) and 1.16e-2 rad remain at 4 s;
 - the joint 2 tachometer reads zero from 1.5 s (no FDI yet): the joint 2 error grows to 0.67 rad,
   which the EKF bank of issue #6 must cure."""
-import subprocess
 
 import numpy as np
 import pytest
 
 from conftest import ROOT
-from test_harness_cross_tool import HARNESS, read_csv
+from systems import run_system
 
-SYSTEM = ROOT / "systems" / "fdi_hydraulic.ssd"
+SYSTEM = "fdi_hydraulic"
 OBSERVE = "reference.y_r_1,reference.y_r_2,plant.theta_1,plant.theta_2,joint2.torque,joint2.capacity,sensors.tach_2"
 
 
 def run(tmp_path, *args, name="out"):
-    out = tmp_path / f"{name}.csv"
-    cmd = [HARNESS, "run", SYSTEM, "--algorithm", "gauss-seidel", "--observe", OBSERVE, "--output", out, "--quiet", *args]
-    result = subprocess.run(list(map(str, cmd)), capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    sim = read_csv(out)
+    sim = run_system(tmp_path, SYSTEM, OBSERVE, extra=args, name=name)
     sim["error_1"] = np.abs(sim["plant.theta_1"] - sim["reference.y_r_1"])
     sim["error_2"] = np.abs(sim["plant.theta_2"] - sim["reference.y_r_2"])
     return sim

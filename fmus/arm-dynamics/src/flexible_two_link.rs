@@ -162,14 +162,14 @@ impl Dynamics {
 
     /// ẍ from the equations of motion, or an error if M is not positive definite.
     pub fn acceleration(&self, x: &Vector4<f64>, v: &Vector4<f64>, tau: [f64; 2]) -> Result<Vector4<f64>, String> {
-        let (m, c) = self.mass_and_bias(x, v);
-        let force = Vector4::new(
-            tau[0],
-            -self.k[0] * x[1] - self.links.damping[0] * v[1],
-            tau[1],
-            -self.k[1] * x[3] - self.links.damping[1] * v[3],
-        ) - c;
+        let (m, bias) = self.mass_and_bias(x, v);
+        let force = self.force(x, v, &bias, tau);
         m.cholesky().map(|ch| ch.solve(&force)).ok_or_else(|| format!("the mass matrix is not positive definite at x = {x:?}"))
+    }
+
+    /// The right-hand side B τ − c − K x − D ẋ, for the velocity terms `bias` = c(x, ẋ).
+    pub fn force(&self, x: &Vector4<f64>, v: &Vector4<f64>, bias: &Vector4<f64>, tau: [f64; 2]) -> Vector4<f64> {
+        Vector4::new(tau[0], -self.k[0] * x[1] - self.links.damping[0] * v[1], tau[1], -self.k[1] * x[3] - self.links.damping[1] * v[3]) - bias
     }
 
     /// Kinetic plus elastic energy at (x, ẋ).

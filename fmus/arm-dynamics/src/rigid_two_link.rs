@@ -105,3 +105,21 @@ mod tests {
         assert!((t - 0.5 * v.dot(&(arm.mass(&q) * v))).abs() < 1e-6 * t);
     }
 }
+
+/// The arm's parameters as FMU variables (`m_i`, `l_i`, `b_i`, `g`), for every FMU that holds
+/// an [`Arm`]: the plant and the controllers' and filters' own copies. `whose` starts each
+/// description ("Arm", "Controller model", ...).
+pub fn parameters<M: 'static>(field: fn(&mut M) -> &mut Arm, whose: &'static str) -> Vec<fmu_abi::Variable<M>> {
+    use fmu_abi::Variable as V;
+    let mut vars = Vec::new();
+    for i in 0..2 {
+        let n = i + 1;
+        vars.extend([
+            V::parameter(format!("m_{n}"), "kg", format!("{whose}: mass of link {n} (uniform rod)"), move |m| &mut field(m).m[i]),
+            V::parameter(format!("l_{n}"), "m", format!("{whose}: length of link {n}"), move |m| &mut field(m).l[i]),
+            V::parameter(format!("b_{n}"), "", format!("{whose}: viscous friction of joint {n} [N.m.s/rad]"), move |m| &mut field(m).friction[i]),
+        ]);
+    }
+    vars.push(V::parameter("g", "m/s2", format!("{whose}: gravity in the plane of motion (0: horizontal plane)"), move |m| &mut field(m).g));
+    vars
+}

@@ -8,7 +8,7 @@
 //! equations as the RigidTwoLink FMU (`arm_dynamics::rigid_two_link`). Defaults: Kp = 100 1/s²,
 //! Kd = 20 1/s (critically damped, ωn = 10 rad/s).
 
-use arm_dynamics::rigid_two_link::Arm;
+use arm_dynamics::rigid_two_link::{self, Arm};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -59,18 +59,14 @@ impl Model for ComputedTorquePd {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<ComputedTorquePd>;
-        let mut vars = Vec::new();
+        let mut vars = rigid_two_link::parameters(|m: &mut ComputedTorquePd| &mut m.arm, "Controller model");
         for i in 0..2 {
             let n = i + 1;
             vars.extend([
-                V::parameter(format!("m_{n}"), "kg", format!("Model: mass of link {n}"), move |m| &mut m.arm.m[i]),
-                V::parameter(format!("l_{n}"), "m", format!("Model: length of link {n}"), move |m| &mut m.arm.l[i]),
-                V::parameter(format!("b_{n}"), "", format!("Model: viscous friction of joint {n} [N.m.s/rad]"), move |m| &mut m.arm.friction[i]),
                 V::parameter(format!("Kp_{n}"), "1/s2", format!("Proportional gain of joint {n}"), move |m| &mut m.kp[i]).tunable(),
                 V::parameter(format!("Kd_{n}"), "1/s", format!("Derivative gain of joint {n}"), move |m| &mut m.kd[i]).tunable(),
             ]);
         }
-        vars.push(V::parameter("g", "m/s2", "Model: gravity in the plane of motion", |m| &mut m.arm.g));
         for i in 0..2 {
             let n = i + 1;
             vars.extend([

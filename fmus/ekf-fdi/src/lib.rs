@@ -21,7 +21,7 @@
 
 pub mod filters;
 
-use arm_dynamics::rigid_two_link::Arm;
+use arm_dynamics::rigid_two_link::{self, Arm};
 use filters::{butterworth, Iir, SimpsonWindow};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{Matrix4, Vector2, Vector4};
@@ -209,17 +209,8 @@ impl Model for EkfFdi {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<EkfFdi>;
-        let mut vars = Vec::new();
-        for i in 0..2 {
-            let n = i + 1;
-            vars.extend([
-                V::parameter(format!("m_{n}"), "kg", format!("Filter model: mass of link {n}"), move |m| &mut m.arm.m[i]),
-                V::parameter(format!("l_{n}"), "m", format!("Filter model: length of link {n}"), move |m| &mut m.arm.l[i]),
-                V::parameter(format!("b_{n}"), "", format!("Filter model: viscous friction of joint {n} [N.m.s/rad]"), move |m| &mut m.arm.friction[i]),
-            ]);
-        }
+        let mut vars = rigid_two_link::parameters(|m: &mut EkfFdi| &mut m.arm, "Filter model");
         vars.extend([
-            V::parameter("g", "m/s2", "Filter model: gravity in the plane of motion", |m| &mut m.arm.g),
             V::parameter("sample_period", "s", "The filters' own sample clock (500 Hz)", |m| &mut m.sample_period),
             V::integer_parameter("bw_order", "Order of the Butterworth low-pass on the residuals", |m| &mut m.bw_order),
             V::parameter("bw_cutoff", "", "Cut-off of the Butterworth low-pass [Hz]", |m| &mut m.bw_cutoff),

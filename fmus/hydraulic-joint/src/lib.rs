@@ -225,10 +225,10 @@ impl Model for HydraulicJoint {
     }
 
     fn update_outputs(&mut self) {
-        let stuck = self.state;
+        let y = self.state;
         for a in 0..2 {
-            self.spool[a] = if self.fault[a] == 4 { 1.0 } else { stuck[PER * a].clamp(-1.0, 1.0) };
-            self.pressure[a] = stuck[PER * a + 2];
+            self.spool[a] = if self.fault[a] == 4 { 1.0 } else { y[PER * a].clamp(-1.0, 1.0) };
+            self.pressure[a] = y[PER * a + 2];
             self.health[a] = self.fault[a] == 0;
         }
         self.torque = self.displacement * (self.pressure[0] + self.pressure[1]);

@@ -17,7 +17,7 @@
 
 use arm_dynamics::flexible_two_link::{Dynamics, Links};
 use fmu_abi::{DefaultExperiment, Model, Variable};
-use nalgebra::{Matrix2, SMatrix, Vector2, Vector4};
+use nalgebra::{Matrix2, Matrix4, SMatrix, Vector2, Vector4};
 use sand97::{appendix_a, table2, table3};
 use serde::{Deserialize, Serialize};
 
@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 pub type CStar = SMatrix<f64, 4, 2>;
 
 /// Which design model the controller cancels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Design {
     /// Example 1: x = [x1, x2], y = x1 (EQ 16-18 with the corrected second row).
     TwoMass,
@@ -84,8 +84,10 @@ pub struct Ofsmc {
     // Outputs.
     pub u: Vector2<f64>,
     pub s: Vector2<f64>,
-    #[serde(skip)]
+    /// The design, checked at initialization (kept in the FMU state like everything else).
     checked: Option<Design>,
+    /// The C* in use: the pseudo-inverse of C or the free elements, fixed at initialization.
+    c_star_used: CStar,
     /// The two-link design model, prepared at initialization.
     two_link: Option<Dynamics>,
 }
@@ -114,6 +116,7 @@ impl Default for Ofsmc {
             u: Vector2::zeros(),
             s: Vector2::zeros(),
             checked: None,
+            c_star_used: CStar::zeros(),
             two_link: None,
         }
     }
@@ -141,8 +144,8 @@ impl Ofsmc {
         c
     }
 
-    /// N(x, ẋ) and B(x) of the design model.
-    fn model(&self, design: Design, x: &Vector4<f64>, x_dot: &Vector4<f64>) -> (Vector4<f64>, SMatrix<f64, 4, 2>) {
+    /// N(x, ẋ) and B(x) of the design model; `mass_bias` is the two-link M(x) and c(x, ẋ).
+    fn model(&self, design: Design, x: &Vector4<f64>, x_dot: &Vector4<f64>, mass_bias: Option<&(Matrix4<f64>, Vector4<f64>)>) -> (Vector4<f64>, SMatrix<f64, 4, 2>) {
         let mut n = Vector4::zeros();
         let mut b = SMatrix::<f64, 4, 2>::zeros();
         match design {
@@ -164,11 +167,10 @@ impl Ofsmc {
                 }
             }
             Design::TwoLink => {
-                if let Some(d) = &self.two_link {
+                if let (Some(d), Some((m, bias))) = (&self.two_link, mass_bias) {
                     // ẍ = M⁻¹(B_τ τ − c − K x): N is the τ = 0 part, B the rest.
-                    let (m, _) = d.mass_and_bias(x, x_dot);
-                    if let (Ok(free), Some(inverse)) = (d.acceleration(x, x_dot, [0.0, 0.0]), m.try_inverse()) {
-                        n = free;
+                    if let Some(inverse) = m.try_inverse() {
+                        n = inverse * d.force(x, x_dot, bias, [0.0, 0.0]);
                         b.set_column(0, &inverse.column(0));
                         b.set_column(1, &inverse.column(2));
                     }
@@ -182,16 +184,18 @@ impl Ofsmc {
     pub fn control(&self, design: Design) -> (Vector2<f64>, Vector2<f64>) {
         let (_, r) = design.size();
         let c = Self::c(design);
-        let c_star = if self.use_pinv { c.pseudo_inverse(1e-12).unwrap_or_default() } else { self.c_star };
-        let x_hat = c_star * self.y;
-        let x_hat_dot = c_star * self.y_dot;
-        let (n, b) = self.model(design, &x_hat, &x_hat_dot);
+        let x_hat = self.c_star_used * self.y;
+        let x_hat_dot = self.c_star_used * self.y_dot;
+        let mass_bias = match design {
+            Design::TwoLink => self.two_link.as_ref().map(|d| d.mass_and_bias(&x_hat, &x_hat_dot)),
+            _ => None,
+        };
+        let (n, b) = self.model(design, &x_hat, &x_hat_dot, mass_bias.as_ref());
         let e_dot = self.y_dot - self.y_r_dot;
         let s = self.w * (self.y - self.y_r) + e_dot;
-        let (mut cb, cn) = match (design, &self.two_link) {
-            (Design::TwoLink, Some(d)) if self.rigid_cb => {
+        let (mut cb, cn) = match (design, &mass_bias) {
+            (Design::TwoLink, Some((m, bias))) if self.rigid_cb => {
                 // Joint space with the modes held: M_θθ θ̈ = τ − c_θ.
-                let (m, bias) = d.mass_and_bias(&x_hat, &x_hat_dot);
                 let joint = Matrix2::new(m[(0, 0)], m[(0, 2)], m[(2, 0)], m[(2, 2)]);
                 let inverse = joint.try_inverse().unwrap_or_else(Matrix2::identity);
                 (inverse, inverse * -Vector2::new(bias[0], bias[2]))
@@ -291,6 +295,7 @@ impl Model for Ofsmc {
             Design::TwoLink => Some(Dynamics::new(Links::default())?),
             _ => None,
         };
+        self.c_star_used = if self.use_pinv { Self::c(design).pseudo_inverse(1e-12).unwrap_or_default() } else { self.c_star };
         self.checked = Some(design);
         Ok(())
     }
@@ -359,7 +364,8 @@ mod tests {
         (c.y[0], c.y[1], c.y_r[0], c.y_r[1], c.y_r_ddot[0]) = (0.1, -0.2, 0.3, 0.1, 0.5);
         let (u, s) = c.control(Design::TwoLink);
         let x_hat = Vector4::new(0.1, 0.0, -0.2, 0.0);
-        let (n, b) = c.model(Design::TwoLink, &x_hat, &Vector4::zeros());
+        let mass_bias = c.two_link.as_ref().map(|d| d.mass_and_bias(&x_hat, &Vector4::zeros()));
+        let (n, b) = c.model(Design::TwoLink, &x_hat, &Vector4::zeros(), mass_bias.as_ref());
         let cm = Ofsmc::c(Design::TwoLink);
         let rhs = -(cm * n) + c.y_r_ddot - c.a * Vector2::new(switching(s[0], 1.0), switching(s[1], 1.0));
         assert!(((cm * b) * u - rhs).norm() < 1e-9, "{}", ((cm * b) * u - rhs).norm());

@@ -2,7 +2,7 @@
 //! the true joint angles and rates, which the JointSensors FMU measures). Equations of motion in
 //! `arm_dynamics::rigid_two_link`; the report gives no arm data, see there for the defaults.
 
-use arm_dynamics::rigid_two_link::Arm;
+use arm_dynamics::rigid_two_link::{self, Arm};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{SVector, Vector2};
 use ode::Dopri5;
@@ -48,16 +48,7 @@ impl Model for RigidTwoLink {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<RigidTwoLink>;
-        let mut vars = Vec::new();
-        for i in 0..2 {
-            let n = i + 1;
-            vars.extend([
-                V::parameter(format!("m_{n}"), "kg", format!("Mass of link {n} (uniform rod)"), move |m| &mut m.arm.m[i]),
-                V::parameter(format!("l_{n}"), "m", format!("Length of link {n}"), move |m| &mut m.arm.l[i]),
-                V::parameter(format!("b_{n}"), "", format!("Viscous friction of joint {n} [N.m.s/rad]"), move |m| &mut m.arm.friction[i]),
-            ]);
-        }
-        vars.push(V::parameter("g", "m/s2", "Gravity in the plane of motion (0: horizontal plane)", |m| &mut m.arm.g));
+        let mut vars = rigid_two_link::parameters(|m: &mut RigidTwoLink| &mut m.arm, "Arm");
         for i in 0..2 {
             let n = i + 1;
             vars.push(V::parameter(format!("theta_{n}_0"), "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));
