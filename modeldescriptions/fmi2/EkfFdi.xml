@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{88a6b72f-6b51-30aa-baad-3f64dda1e3b5}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{dea15c62-60a2-a122-386a-cd9fbe9b1657}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -24,6 +24,17 @@
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="IsolatedSensor" description="The sensor the FDI isolated">
+      <Enumeration>
+        <Item name="none" value="0" description="no sensor isolated"/>
+        <Item name="encoder_1" value="1" description="encoder_1 failed"/>
+        <Item name="tach_1" value="2" description="tach_1 failed"/>
+        <Item name="encoder_2" value="3" description="encoder_2 failed"/>
+        <Item name="tach_2" value="4" description="tach_2 failed"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -107,8 +118,8 @@
     <ScalarVariable name="metric_encoder_1" valueReference="25" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_encoder_1" valueReference="26" description="1 when the encoder_1 metric is above its threshold" causality="output" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="flag_encoder_1" valueReference="26" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="consistency_no_encoder_1" valueReference="27" description="Windowed normalised innovation of the filter without encoder_1" causality="output" variability="continuous" initial="calculated">
       <Real/>
@@ -119,8 +130,8 @@
     <ScalarVariable name="metric_tach_1" valueReference="29" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_tach_1" valueReference="30" description="1 when the tach_1 metric is above its threshold" causality="output" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="flag_tach_1" valueReference="30" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="consistency_no_tach_1" valueReference="31" description="Windowed normalised innovation of the filter without tach_1" causality="output" variability="continuous" initial="calculated">
       <Real/>
@@ -131,8 +142,8 @@
     <ScalarVariable name="metric_encoder_2" valueReference="33" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_encoder_2" valueReference="34" description="1 when the encoder_2 metric is above its threshold" causality="output" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="flag_encoder_2" valueReference="34" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="consistency_no_encoder_2" valueReference="35" description="Windowed normalised innovation of the filter without encoder_2" causality="output" variability="continuous" initial="calculated">
       <Real/>
@@ -143,8 +154,8 @@
     <ScalarVariable name="metric_tach_2" valueReference="37" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_tach_2" valueReference="38" description="1 when the tach_2 metric is above its threshold" causality="output" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="flag_tach_2" valueReference="38" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="consistency_no_tach_2" valueReference="39" description="Windowed normalised innovation of the filter without tach_2" causality="output" variability="continuous" initial="calculated">
       <Real/>
@@ -152,11 +163,11 @@
     <ScalarVariable name="use_tach_2" valueReference="40" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="detected" valueReference="41" description="1 while any flag is raised" causality="output" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="detected" valueReference="41" description="Any flag is raised" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="isolated" valueReference="42" description="The isolated sensor, latched: 0 none, 1 encoder 1, 2 tach 1, 3 encoder 2, 4 tach 2" causality="output" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="isolated" valueReference="42" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated">
+      <Enumeration declaredType="IsolatedSensor"/>
     </ScalarVariable>
     <ScalarVariable name="isolation_time" valueReference="43" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleBeam" guid="{46645579-adf8-b18a-40cc-896ad7efa37c}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleBeam" guid="{c99d463e-a80e-e1b5-cb3e-fb9897b45570}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexibleBeam" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s2">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleTwoLink" guid="{e6744220-2332-bdb7-0e21-686bc0cf708c}" description="Two-link flexible robot, one clamped-free mode per link, re-derived from Table 6 (SAND97-0522 Example 3, Appendix B)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleTwoLink" guid="{9a3d6a45-daa7-3344-df91-a0b68af7bcaf}" description="Two-link flexible robot, one clamped-free mode per link, re-derived from Table 6 (SAND97-0522 Example 3, Appendix B)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexibleTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg/m3">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{4a0bf9b4-4958-6b93-bfba-3723835ef912}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{79e1037c-5aae-f7f4-0a7d-40fff909692f}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -27,6 +27,17 @@
       <BaseUnit s="-1" rad="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="ActuatorFault" description="Fault of a servo-hydraulic actuator">
+      <Enumeration>
+        <Item name="none" value="0" description="healthy"/>
+        <Item name="supply_loss" value="1" description="supply pressure lost"/>
+        <Item name="leakage" value="2" description="internal leakage multiplied by leak_factor"/>
+        <Item name="valve_stuck" value="3" description="servo-valve spool stuck where it is"/>
+        <Item name="hard_over" value="4" description="servo-valve spool driven fully open"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -98,11 +109,11 @@
     <ScalarVariable name="theta_dot" valueReference="21" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_A" valueReference="22" description="Fault of actuator A: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete">
-      <Integer start="0"/>
+    <ScalarVariable name="fault_A" valueReference="22" description="Fault of actuator A" causality="input" variability="discrete">
+      <Enumeration declaredType="ActuatorFault" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_B" valueReference="23" description="Fault of actuator B: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete">
-      <Integer start="0"/>
+    <ScalarVariable name="fault_B" valueReference="23" description="Fault of actuator B" causality="input" variability="discrete">
+      <Enumeration declaredType="ActuatorFault" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="torque" valueReference="24" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointSensors" guid="{afa6c7cc-8999-2742-d7ba-6477bd272569}" description="Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="JointSensors" guid="{3dd6a23c-e993-39de-8fe6-89559390ba86}" description="Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="JointSensors" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -9,6 +9,17 @@
       <BaseUnit s="-1" rad="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="SensorFault" description="Fault of a joint sensor">
+      <Enumeration>
+        <Item name="none" value="0" description="healthy"/>
+        <Item name="stuck" value="1" description="holds its last reading"/>
+        <Item name="zero" value="2" description="reads zero"/>
+        <Item name="bias_jump" value="3" description="adds fault_bias to the reading"/>
+        <Item name="noise_increase" value="4" description="noise multiplied by fault_noise_gain"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -35,8 +46,8 @@
     <ScalarVariable name="encoder_1_fault_noise_gain" valueReference="6" description="Noise factor of fault 4 of the encoder 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_encoder_1" valueReference="7" description="Fault of the encoder 1: 0 none, 1 stuck, 2 zero, 3 bias jump, 4 noise increase" causality="input" variability="discrete">
-      <Integer start="0"/>
+    <ScalarVariable name="fault_encoder_1" valueReference="7" description="Fault of the encoder 1" causality="input" variability="discrete">
+      <Enumeration declaredType="SensorFault" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tach_1_noise" valueReference="8" description="Standard deviation of the tach 1 noise" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.001" unit="rad/s"/>
@@ -50,8 +61,8 @@
     <ScalarVariable name="tach_1_fault_noise_gain" valueReference="11" description="Noise factor of fault 4 of the tach 1" causality="parameter" variability="tunable" initial="exact">
       <Real start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_tach_1" valueReference="12" description="Fault of the tach 1: 0 none, 1 stuck, 2 zero, 3 bias jump, 4 noise increase" causality="input" variability="discrete">
-      <Integer start="0"/>
+    <ScalarVariable name="fault_tach_1" valueReference="12" description="Fault of the tach 1" causality="input" variability="discrete">
+      <Enumeration declaredType="SensorFault" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_2_noise" valueReference="13" description="Standard deviation of the encoder 2 noise" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="rad"/>
@@ -65,8 +76,8 @@
     <ScalarVariable name="encoder_2_fault_noise_gain" valueReference="16" description="Noise factor of fault 4 of the encoder 2" causality="parameter" variability="tunable" initial="exact">
       <Real start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_encoder_2" valueReference="17" description="Fault of the encoder 2: 0 none, 1 stuck, 2 zero, 3 bias jump, 4 noise increase" causality="input" variability="discrete">
-      <Integer start="0"/>
+    <ScalarVariable name="fault_encoder_2" valueReference="17" description="Fault of the encoder 2" causality="input" variability="discrete">
+      <Enumeration declaredType="SensorFault" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="tach_2_noise" valueReference="18" description="Standard deviation of the tach 2 noise" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.001" unit="rad/s"/>
@@ -80,8 +91,8 @@
     <ScalarVariable name="tach_2_fault_noise_gain" valueReference="21" description="Noise factor of fault 4 of the tach 2" causality="parameter" variability="tunable" initial="exact">
       <Real start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_tach_2" valueReference="22" description="Fault of the tach 2: 0 none, 1 stuck, 2 zero, 3 bias jump, 4 noise increase" causality="input" variability="discrete">
-      <Integer start="0"/>
+    <ScalarVariable name="fault_tach_2" valueReference="22" description="Fault of the tach 2" causality="input" variability="discrete">
+      <Enumeration declaredType="SensorFault" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="theta_1" valueReference="23" description="True angle of joint 1" causality="input" variability="continuous">
       <Real start="0" unit="rad"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc" guid="{5b3906b6-818f-f7ee-e434-1e0fb08dc665}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc" guid="{39712de0-3953-7405-473f-06588fe92188}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Ofsmc" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -15,6 +15,15 @@
       <BaseUnit kg="1" m="-2" s="-2"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="OfsmcDesign" description="The design model (N, B, C of EQ 3) the OFSMC law cancels">
+      <Enumeration>
+        <Item name="two_mass" value="1" description="Example 1: the two masses (EQ 16-18, corrected)"/>
+        <Item name="beam_one_mode" value="2" description="Example 2: the flexible beam truncated to its first mode (EQ 21)"/>
+        <Item name="two_link" value="3" description="Example 3: the two-link flexible robot re-derived from Table 6"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -23,8 +32,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="design" valueReference="1" description="Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2), 3 two-link flexible robot (Example 3)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+    <ScalarVariable name="design" valueReference="1" description="The design model the law cancels (Examples 1, 2, 3)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="OfsmcDesign" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="W_11" valueReference="2" description="W row 1, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
       <Real start="1.9"/>

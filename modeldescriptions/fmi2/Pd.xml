@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pd" guid="{d0a2ef3e-a1a0-a41a-5ea8-04d5b1b2bdff}" description="Proportional-derivative controller, two channels (SAND97-0522 EQ 20)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Pd" guid="{d40622ff-17ad-87b3-a039-54441c8d7c2b}" description="Proportional-derivative controller, two channels (SAND97-0522 EQ 20)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Pd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>

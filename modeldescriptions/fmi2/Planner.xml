@@ -1,11 +1,20 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{02996a1a-271d-d871-101a-99adb8c5ff41}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{003ff319-342e-a48e-5230-260bde1a1394}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Planner" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Profile" description="Shape of the point-to-point reference">
+      <Enumeration>
+        <Item name="step" value="0" description="jump to the goal at t_start"/>
+        <Item name="cubic" value="3" description="clamped cubic 3u^2 - 2u^3: zero end rates"/>
+        <Item name="quintic" value="5" description="10u^3 - 15u^4 + 6u^5: zero end rates and accelerations"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -32,8 +41,8 @@
     <ScalarVariable name="duration" valueReference="6" description="Duration of the motion (ignored by the step)" causality="parameter" variability="fixed" initial="exact">
       <Real start="2" unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="profile" valueReference="7" description="0: step at t_start, 3: cubic, 5: quintic" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="5"/>
+    <ScalarVariable name="profile" valueReference="7" description="Shape of the reference from start to goal" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Profile" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="y_r_1" valueReference="8" description="Reference of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TwoMass" guid="{fc8c9d23-360e-3ee0-e38a-13ef4d350f9a}" description="Two masses joined by a hardening spring and a damper, force on mass 1 (SAND97-0522 Example 1, EQ 15-18)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TwoMass" guid="{2f3d18b7-2174-3895-97fc-8b066a7bdbe9}" description="Two masses joined by a hardening spring and a damper, force on mass 1 (SAND97-0522 Example 1, EQ 15-18)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TwoMass" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{6a086cbb-a0ed-ccfa-ee62-17b0718ad1c0}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{6fba3cea-5de8-58d6-98fd-bbebd6234905}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -24,6 +24,15 @@
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="IsolatedSensor" description="The sensor the FDI isolated">
+      <Item name="none" value="0" description="no sensor isolated"/>
+      <Item name="encoder_1" value="1" description="encoder_1 failed"/>
+      <Item name="tach_1" value="2" description="tach_1 failed"/>
+      <Item name="encoder_2" value="3" description="encoder_2 failed"/>
+      <Item name="tach_2" value="4" description="tach_2 failed"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -58,23 +67,23 @@
     <Float64 name="tau_1" valueReference="23" description="Torque applied at joint 1" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="tau_2" valueReference="24" description="Torque applied at joint 2" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="metric_encoder_1" valueReference="25" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="flag_encoder_1" valueReference="26" description="1 when the encoder_1 metric is above its threshold" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="flag_encoder_1" valueReference="26" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="consistency_no_encoder_1" valueReference="27" description="Windowed normalised innovation of the filter without encoder_1" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="use_encoder_1" valueReference="28" description="The encoder_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
     <Float64 name="metric_tach_1" valueReference="29" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="flag_tach_1" valueReference="30" description="1 when the tach_1 metric is above its threshold" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="flag_tach_1" valueReference="30" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="consistency_no_tach_1" valueReference="31" description="Windowed normalised innovation of the filter without tach_1" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="use_tach_1" valueReference="32" description="The tach_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
     <Float64 name="metric_encoder_2" valueReference="33" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="flag_encoder_2" valueReference="34" description="1 when the encoder_2 metric is above its threshold" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="flag_encoder_2" valueReference="34" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="consistency_no_encoder_2" valueReference="35" description="Windowed normalised innovation of the filter without encoder_2" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="use_encoder_2" valueReference="36" description="The encoder_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
     <Float64 name="metric_tach_2" valueReference="37" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="flag_tach_2" valueReference="38" description="1 when the tach_2 metric is above its threshold" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="flag_tach_2" valueReference="38" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="consistency_no_tach_2" valueReference="39" description="Windowed normalised innovation of the filter without tach_2" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="use_tach_2" valueReference="40" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="detected" valueReference="41" description="1 while any flag is raised" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="isolated" valueReference="42" description="The isolated sensor, latched: 0 none, 1 encoder 1, 2 tach 1, 3 encoder 2, 4 tach 2" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="detected" valueReference="41" description="Any flag is raised" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="isolated" valueReference="42" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated" declaredType="IsolatedSensor"/>
     <Float64 name="isolation_time" valueReference="43" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
     <Float64 name="est_all_theta_1" valueReference="44" description="Estimate of theta_1 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
     <Float64 name="est_all_theta_2" valueReference="45" description="Estimate of theta_2 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="FlexibleBeam" instantiationToken="{2bc3675d-8ea0-3ed8-66cd-638e7bbe1f7f}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="FlexibleBeam" instantiationToken="{5fd870f7-b55e-0acb-295d-9ff480f0b47a}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="FlexibleBeam" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="FlexibleTwoLink" instantiationToken="{55cec0c9-984f-0583-e00f-13fe0acb66e2}" description="Two-link flexible robot, one clamped-free mode per link, re-derived from Table 6 (SAND97-0522 Example 3, Appendix B)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="FlexibleTwoLink" instantiationToken="{16331a18-e9e0-b8c6-8cc1-bc80e948111d}" description="Two-link flexible robot, one clamped-free mode per link, re-derived from Table 6 (SAND97-0522 Example 3, Appendix B)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="FlexibleTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">

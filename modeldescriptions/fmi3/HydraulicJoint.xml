@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{6eb9c0e0-1e44-78ed-0ca1-11d6c232cf45}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{3c99a2dc-d553-40a3-50ef-606b923779ed}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -30,6 +30,15 @@
       <BaseUnit s="-1" rad="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="ActuatorFault" description="Fault of a servo-hydraulic actuator">
+      <Item name="none" value="0" description="healthy"/>
+      <Item name="supply_loss" value="1" description="supply pressure lost"/>
+      <Item name="leakage" value="2" description="internal leakage multiplied by leak_factor"/>
+      <Item name="valve_stuck" value="3" description="servo-valve spool stuck where it is"/>
+      <Item name="hard_over" value="4" description="servo-valve spool driven fully open"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -60,8 +69,8 @@
     <Float64 name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
     <Float64 name="torque_command" valueReference="20" description="Commanded shaft torque" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="theta_dot" valueReference="21" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Int32 name="fault_A" valueReference="22" description="Fault of actuator A: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete" start="0"/>
-    <Int32 name="fault_B" valueReference="23" description="Fault of actuator B: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over" causality="input" variability="discrete" start="0"/>
+    <Enumeration name="fault_A" valueReference="22" description="Fault of actuator A" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
+    <Enumeration name="fault_B" valueReference="23" description="Fault of actuator B" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
     <Float64 name="torque" valueReference="24" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
     <Float64 name="P_A" valueReference="25" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
     <Float64 name="x_v_A" valueReference="26" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Ofsmc" instantiationToken="{ed173abf-e270-5075-60cc-b8df5d8286cf}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Ofsmc" instantiationToken="{f5b49c50-0827-e8a0-d8c6-f38549c9c972}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="Ofsmc" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -18,6 +18,13 @@
       <BaseUnit kg="1" m="-2" s="-2"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="OfsmcDesign" description="The design model (N, B, C of EQ 3) the OFSMC law cancels">
+      <Item name="two_mass" value="1" description="Example 1: the two masses (EQ 16-18, corrected)"/>
+      <Item name="beam_one_mode" value="2" description="Example 2: the flexible beam truncated to its first mode (EQ 21)"/>
+      <Item name="two_link" value="3" description="Example 3: the two-link flexible robot re-derived from Table 6"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -27,7 +34,7 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Int32 name="design" valueReference="1" description="Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2), 3 two-link flexible robot (Example 3)" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Enumeration name="design" valueReference="1" description="The design model the law cancels (Examples 1, 2, 3)" causality="parameter" variability="fixed" initial="exact" declaredType="OfsmcDesign" start="1"/>
     <Float64 name="W_11" valueReference="2" description="W row 1, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact" start="1.9"/>
     <Float64 name="W_12" valueReference="3" description="W row 1, column 2: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact" start="0"/>
     <Float64 name="W_21" valueReference="4" description="W row 2, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact" start="0"/>

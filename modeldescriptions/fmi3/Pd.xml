@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Pd" instantiationToken="{44e1d6f7-86a7-901a-3693-320c9ff3dee2}" description="Proportional-derivative controller, two channels (SAND97-0522 EQ 20)" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Pd" instantiationToken="{fbe10781-d380-6ba7-1c09-a82e75f91faf}" description="Proportional-derivative controller, two channels (SAND97-0522 EQ 20)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="Pd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">

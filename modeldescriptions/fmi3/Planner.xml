@@ -1,11 +1,18 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Planner" instantiationToken="{7c5600af-6a0a-1e72-9076-277fcfc019f1}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Planner" instantiationToken="{4e8d938e-9545-e413-5bc4-9906d00238d9}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="Planner" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Profile" description="Shape of the point-to-point reference">
+      <Item name="step" value="0" description="jump to the goal at t_start"/>
+      <Item name="cubic" value="3" description="clamped cubic 3u^2 - 2u^3: zero end rates"/>
+      <Item name="quintic" value="5" description="10u^3 - 15u^4 + 6u^5: zero end rates and accelerations"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -21,7 +28,7 @@
     <Float64 name="goal_2" valueReference="4" description="Reference of joint 2 from t_start + duration on" causality="parameter" variability="fixed" initial="exact" start="1"/>
     <Float64 name="t_start" valueReference="5" description="Start of the motion" causality="parameter" variability="fixed" initial="exact" start="0" unit="s"/>
     <Float64 name="duration" valueReference="6" description="Duration of the motion (ignored by the step)" causality="parameter" variability="fixed" initial="exact" start="2" unit="s"/>
-    <Int32 name="profile" valueReference="7" description="0: step at t_start, 3: cubic, 5: quintic" causality="parameter" variability="fixed" initial="exact" start="5"/>
+    <Enumeration name="profile" valueReference="7" description="Shape of the reference from start to goal" causality="parameter" variability="fixed" initial="exact" declaredType="Profile" start="5"/>
     <Float64 name="y_r_1" valueReference="8" description="Reference of joint 1" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="y_r_1_dot" valueReference="9" description="Rate of the reference of joint 1" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="y_r_1_ddot" valueReference="10" description="Acceleration of the reference of joint 1" causality="output" variability="continuous" initial="calculated"/>

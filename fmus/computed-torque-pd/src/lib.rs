@@ -13,7 +13,7 @@ use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ComputedTorquePd {
     pub arm: Arm,
     pub kp: [f64; 2],
@@ -24,22 +24,6 @@ pub struct ComputedTorquePd {
     pub y_r_dot: [f64; 2],
     pub y_r_ddot: [f64; 2],
     pub tau: [f64; 2],
-}
-
-impl Default for ComputedTorquePd {
-    fn default() -> Self {
-        ComputedTorquePd {
-            arm: Arm::default(),
-            kp: [100.0; 2],
-            kd: [20.0; 2],
-            y: [0.0; 2],
-            y_dot: [0.0; 2],
-            y_r: [0.0; 2],
-            y_r_dot: [0.0; 2],
-            y_r_ddot: [0.0; 2],
-            tau: [0.0; 2],
-        }
-    }
 }
 
 impl ComputedTorquePd {
@@ -59,27 +43,27 @@ impl Model for ComputedTorquePd {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<ComputedTorquePd>;
-        let mut vars = rigid_two_link::parameters(|m: &mut ComputedTorquePd| &mut m.arm, "Controller model");
+        let mut vars = V::parameters_of(rigid_two_link::parameters(), "Controller model", |m: &mut ComputedTorquePd| &mut m.arm);
         for i in 0..2 {
             let n = i + 1;
             vars.extend([
-                V::parameter(format!("Kp_{n}"), "1/s2", format!("Proportional gain of joint {n}"), move |m| &mut m.kp[i]).tunable(),
-                V::parameter(format!("Kd_{n}"), "1/s", format!("Derivative gain of joint {n}"), move |m| &mut m.kd[i]).tunable(),
+                V::parameter(format!("Kp_{n}"), 100.0, "1/s2", format!("Proportional gain of joint {n}"), move |m| &mut m.kp[i]).tunable(),
+                V::parameter(format!("Kd_{n}"), 20.0, "1/s", format!("Derivative gain of joint {n}"), move |m| &mut m.kd[i]).tunable(),
             ]);
         }
         for i in 0..2 {
             let n = i + 1;
             vars.extend([
-                V::input(INPUTS[2 * i], "rad", format!("Measured angle of joint {n}"), move |m| &mut m.y[i]),
-                V::input(INPUTS[2 * i + 1], "rad/s", format!("Measured rate of joint {n}"), move |m| &mut m.y_dot[i]),
+                V::input(INPUTS[2 * i], 0.0, "rad", format!("Measured angle of joint {n}"), move |m| &mut m.y[i]),
+                V::input(INPUTS[2 * i + 1], 0.0, "rad/s", format!("Measured rate of joint {n}"), move |m| &mut m.y_dot[i]),
             ]);
         }
         for i in 0..2 {
             let n = i + 1;
             vars.extend([
-                V::input(INPUTS[4 + 3 * i], "rad", format!("Reference angle of joint {n}"), move |m| &mut m.y_r[i]),
-                V::input(INPUTS[5 + 3 * i], "rad/s", format!("Reference rate of joint {n}"), move |m| &mut m.y_r_dot[i]),
-                V::input(INPUTS[6 + 3 * i], "rad/s2", format!("Reference acceleration of joint {n}"), move |m| &mut m.y_r_ddot[i]),
+                V::input(INPUTS[4 + 3 * i], 0.0, "rad", format!("Reference angle of joint {n}"), move |m| &mut m.y_r[i]),
+                V::input(INPUTS[5 + 3 * i], 0.0, "rad/s", format!("Reference rate of joint {n}"), move |m| &mut m.y_r_dot[i]),
+                V::input(INPUTS[6 + 3 * i], 0.0, "rad/s2", format!("Reference acceleration of joint {n}"), move |m| &mut m.y_r_ddot[i]),
             ]);
         }
         for i in 0..2 {
@@ -108,7 +92,7 @@ mod tests {
     #[test]
     fn with_the_true_model_the_error_dynamics_are_the_pd() {
         // τ from the law, then the plant's own q̈: q̈ must equal q̈_r + Kd ė + Kp e.
-        let mut c = ComputedTorquePd::default();
+        let mut c = ComputedTorquePd::new();
         (c.y, c.y_dot, c.y_r, c.y_r_dot, c.y_r_ddot) = ([0.1, 0.4], [0.3, -0.2], [0.2, 0.5], [0.0, 0.1], [1.0, -2.0]);
         let tau = c.torque();
         let qdd = c.arm.acceleration(&Vector2::from(c.y), &Vector2::from(c.y_dot), &tau);

@@ -23,7 +23,7 @@ pub mod filters;
 
 use arm_dynamics::rigid_two_link::{self, Arm};
 use filters::{butterworth, Iir, SimpsonWindow};
-use fmu_abi::{DefaultExperiment, Model, Variable};
+use fmu_abi::{DefaultExperiment, EnumType, Model, Variable};
 use nalgebra::{Matrix4, Vector2, Vector4};
 use serde::{Deserialize, Serialize};
 
@@ -47,7 +47,7 @@ struct Ekf {
     nis: f64,
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct EkfFdi {
     pub arm: Arm,
     pub sample_period: f64,
@@ -74,47 +74,13 @@ pub struct EkfFdi {
     // Outputs.
     pub metric: [f64; 4],
     pub consistency: [f64; 4],
-    pub flag: [f64; 4],
-    pub detected: f64,
-    pub isolated: f64,
+    pub flag: [bool; 4],
+    pub detected: bool,
+    /// The isolated sensor: 0 none, s + 1 for sensor s of [`SENSORS`].
+    pub isolated: i64,
     pub isolation_time: f64,
     pub signal: [f64; 4],
     pub estimates: [[f64; 4]; 5],
-}
-
-impl Default for EkfFdi {
-    fn default() -> Self {
-        EkfFdi {
-            arm: Arm::default(),
-            sample_period: 0.002,
-            bw_order: 2,
-            bw_cutoff: 60.0,
-            window: 21,
-            threshold: [2e-3, 2e-2],
-            arming_time: 0.3,
-            sigma: [1e-4, 1e-3],
-            process_noise: 1e-2,
-            replace: true,
-            z: [0.0; 4],
-            tau: [0.0; 2],
-            time: 0.0,
-            start: 0.0,
-            samples: 0,
-            bank: Vec::new(),
-            lowpass: Vec::new(),
-            windows: Vec::new(),
-            consistency_windows: Vec::new(),
-            started: false,
-            metric: [0.0; 4],
-            consistency: [0.0; 4],
-            flag: [0.0; 4],
-            detected: 0.0,
-            isolated: 0.0,
-            isolation_time: -1.0,
-            signal: [0.0; 4],
-            estimates: [[0.0; 4]; 5],
-        }
-    }
 }
 
 impl EkfFdi {
@@ -186,19 +152,25 @@ impl EkfFdi {
             let smooth = self.lowpass[s].filter(d);
             self.metric[s] = self.windows[s].push(smooth.abs());
             self.consistency[s] = self.consistency_windows[s].push(self.bank[s + 1].nis);
-            self.flag[s] = if armed && self.metric[s] > self.threshold[s % 2] { 1.0 } else { 0.0 };
+            self.flag[s] = armed && self.metric[s] > self.threshold[s % 2];
         }
-        self.detected = self.flag.iter().any(|f| *f > 0.0) as u8 as f64;
-        if self.isolated == 0.0 && self.detected > 0.0 {
+        self.detected = self.flag.iter().any(|f| *f);
+        if self.isolated == 0 && self.detected {
             // Isolation: the failure mode whose filter still agrees with the sensors it uses
             // ("the valid sensor data coalesce with the valid joint state"): the smallest
             // windowed normalised innovation. A sensor's own large discrepancy is not enough:
             // a stuck encoder first shows as a rate discrepancy in the filter that trusts it.
             let best = (0..4).min_by(|a, b| self.consistency[*a].total_cmp(&self.consistency[*b])).unwrap_or(0);
-            self.isolated = (best + 1) as f64;
+            self.isolated = best as i64 + 1;
             self.isolation_time = self.time;
         }
     }
+}
+
+/// The `isolated` output's items: none, then one per sensor.
+fn isolated_sensor() -> EnumType {
+    let sensors = SENSORS.iter().enumerate().map(|(s, name)| (name.to_string(), s as i64 + 1, format!("{name} failed")));
+    EnumType::new("IsolatedSensor", "The sensor the FDI isolated", std::iter::once(("none".to_string(), 0, "no sensor isolated".to_string())).chain(sensors))
 }
 
 impl Model for EkfFdi {
@@ -209,32 +181,32 @@ impl Model for EkfFdi {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<EkfFdi>;
-        let mut vars = rigid_two_link::parameters(|m: &mut EkfFdi| &mut m.arm, "Filter model");
+        let mut vars = V::parameters_of(rigid_two_link::parameters(), "Filter model", |m: &mut EkfFdi| &mut m.arm);
         vars.extend([
-            V::parameter("sample_period", "s", "The filters' own sample clock (500 Hz)", |m| &mut m.sample_period),
-            V::integer_parameter("bw_order", "Order of the Butterworth low-pass on the residuals", |m| &mut m.bw_order),
-            V::parameter("bw_cutoff", "", "Cut-off of the Butterworth low-pass [Hz]", |m| &mut m.bw_cutoff),
-            V::integer_parameter("window", "Samples in the Simpson window (odd; the report: 21)", |m| &mut m.window),
-            V::parameter("threshold_encoder", "rad", "Flag threshold of an encoder's window metric", |m| &mut m.threshold[0]),
-            V::parameter("threshold_tach", "rad/s", "Flag threshold of a tachometer's window metric", |m| &mut m.threshold[1]),
-            V::parameter("arming_time", "s", "No flag before this time (the filters converge)", |m| &mut m.arming_time),
-            V::parameter("sigma_encoder", "rad", "Encoder noise the filters assume", |m| &mut m.sigma[0]),
-            V::parameter("sigma_tach", "rad/s", "Tachometer noise the filters assume", |m| &mut m.sigma[1]),
-            V::parameter("q_accel", "", "Process noise spectral density on the joint accelerations [rad2/s3]", |m| &mut m.process_noise),
-            V::boolean_parameter("replace", "Replace the isolated sensor's signal by its estimate", |m| &mut m.replace),
+            V::parameter("sample_period", 0.002, "s", "The filters' own sample clock (500 Hz)", |m| &mut m.sample_period),
+            V::integer_parameter("bw_order", 2, "Order of the Butterworth low-pass on the residuals", |m| &mut m.bw_order),
+            V::parameter("bw_cutoff", 60.0, "", "Cut-off of the Butterworth low-pass [Hz]", |m| &mut m.bw_cutoff),
+            V::integer_parameter("window", 21, "Samples in the Simpson window (odd; the report: 21)", |m| &mut m.window),
+            V::parameter("threshold_encoder", 2e-3, "rad", "Flag threshold of an encoder's window metric", |m| &mut m.threshold[0]),
+            V::parameter("threshold_tach", 2e-2, "rad/s", "Flag threshold of a tachometer's window metric", |m| &mut m.threshold[1]),
+            V::parameter("arming_time", 0.3, "s", "No flag before this time (the filters converge)", |m| &mut m.arming_time),
+            V::parameter("sigma_encoder", 1e-4, "rad", "Encoder noise the filters assume", |m| &mut m.sigma[0]),
+            V::parameter("sigma_tach", 1e-3, "rad/s", "Tachometer noise the filters assume", |m| &mut m.sigma[1]),
+            V::parameter("q_accel", 1e-2, "", "Process noise spectral density on the joint accelerations [rad2/s3]", |m| &mut m.process_noise),
+            V::boolean_parameter("replace", true, "Replace the isolated sensor's signal by its estimate", |m| &mut m.replace),
         ]);
         for (s, name) in SENSORS.iter().enumerate() {
             let unit = if s % 2 == 0 { "rad" } else { "rad/s" };
-            vars.push(V::input(*name, unit, format!("Measured {name}"), move |m| &mut m.z[s]));
+            vars.push(V::input(*name, 0.0, unit, format!("Measured {name}"), move |m| &mut m.z[s]));
         }
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::input(format!("tau_{n}"), "N.m", format!("Torque applied at joint {n}"), move |m| &mut m.tau[i]));
+            vars.push(V::input(format!("tau_{n}"), 0.0, "N.m", format!("Torque applied at joint {n}"), move |m| &mut m.tau[i]));
         }
         for (s, name) in SENSORS.iter().enumerate() {
             let unit = if s % 2 == 0 { "rad" } else { "rad/s" };
             vars.push(V::output(format!("metric_{name}"), unit, format!("Window metric of the {name} residual"), move |m| &mut m.metric[s]));
-            vars.push(V::output(format!("flag_{name}"), "", format!("1 when the {name} metric is above its threshold"), move |m| &mut m.flag[s]));
+            vars.push(V::boolean_output(format!("flag_{name}"), format!("The {name} metric is above its threshold"), move |m| &mut m.flag[s]));
             vars.push(V::output(format!("consistency_no_{name}"), "", format!("Windowed normalised innovation of the filter without {name}"), move |m| {
                 &mut m.consistency[s]
             }));
@@ -242,8 +214,8 @@ impl Model for EkfFdi {
                 &mut m.signal[s]
             }));
         }
-        vars.push(V::output("detected", "", "1 while any flag is raised", |m| &mut m.detected));
-        vars.push(V::output("isolated", "", "The isolated sensor, latched: 0 none, 1 encoder 1, 2 tach 1, 3 encoder 2, 4 tach 2", |m| &mut m.isolated));
+        vars.push(V::boolean_output("detected", "Any flag is raised", |m| &mut m.detected));
+        vars.push(V::enumeration_output_of("isolated", isolated_sensor(), "The isolated sensor, latched", |m| &mut m.isolated));
         vars.push(V::output("isolation_time", "s", "When the sensor was isolated (-1: not yet)", |m| &mut m.isolation_time));
         for (f, filter) in FILTERS.iter().enumerate() {
             for (i, state) in STATES.iter().enumerate() {
@@ -269,10 +241,10 @@ impl Model for EkfFdi {
         self.windows = vec![SimpsonWindow::new(self.window as usize); 4];
         self.consistency_windows = vec![SimpsonWindow::new(self.window as usize); 4];
         self.started = false;
-        self.isolated = 0.0;
+        self.isolated = 0;
         self.isolation_time = -1.0;
         self.metric = [0.0; 4];
-        self.flag = [0.0; 4];
+        self.flag = [false; 4];
         Ok(())
     }
 
@@ -293,7 +265,7 @@ impl Model for EkfFdi {
             self.estimates[f] = [ekf.x[0], ekf.x[1], ekf.x[2], ekf.x[3]];
         }
         for s in 0..4 {
-            self.signal[s] = if self.replace && self.isolated == (s + 1) as f64 {
+            self.signal[s] = if self.replace && self.isolated == s as i64 + 1 {
                 self.bank[s + 1].x[MEASURES[s]]
             } else {
                 self.z[s]

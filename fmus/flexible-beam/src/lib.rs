@@ -25,7 +25,7 @@ use sand97::table4;
 
 type State = SVector<f64, 8>;
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct FlexibleBeam {
     pub k_lin: Matrix4<f64>,
     pub k_cent: Matrix4<f64>,
@@ -50,32 +50,6 @@ pub struct FlexibleBeam {
     pub tip_deflection_rate: f64,
 }
 
-impl Default for FlexibleBeam {
-    fn default() -> Self {
-        FlexibleBeam {
-            k_lin: Matrix4::from_fn(|i, j| K_LIN[i][j]),
-            k_cent: Matrix4::from_fn(|i, j| K_CENT[i][j]),
-            d: Matrix4::from_fn(|i, j| D[i][j]),
-            b: Vector4::from(B),
-            rho: table4::RHO,
-            width: table4::W,
-            thickness: table4::H,
-            length: table4::L,
-            x0: Vector4::zeros(),
-            x_dot0: Vector4::zeros(),
-            rtol: 1e-10,
-            tau: 0.0,
-            state: State::zeros(),
-            solver: Dopri5::new(1e-10, 1e-12),
-            phi_tip: [0.0; 3],
-            x: Vector4::zeros(),
-            x_dot: Vector4::zeros(),
-            tip_deflection: 0.0,
-            tip_deflection_rate: 0.0,
-        }
-    }
-}
-
 impl FlexibleBeam {
     /// EQ 21 as a first-order system in [x, ẋ].
     pub fn derivative(&self, y: &State, tau: f64) -> State {
@@ -92,9 +66,11 @@ impl FlexibleBeam {
 
 const COORDINATES: [&str; 4] = ["theta", "q1", "q2", "q3"];
 
-/// One parameter per entry of a 4×4 matrix, named `<name>_<row><column>` (1-based).
+/// One parameter per entry of a 4×4 matrix, named `<name>_<row><column>` (1-based), starting
+/// at the printed matrix `start`.
 fn matrix_parameters(
     name: &'static str,
+    start: [[f64; 4]; 4],
     unit: &'static str,
     what: &'static str,
     matrix: fn(&mut FlexibleBeam) -> &mut Matrix4<f64>,
@@ -103,7 +79,7 @@ fn matrix_parameters(
     entries
         .map(|(i, j)| {
             let (r, c) = (i + 1, j + 1);
-            Variable::parameter(format!("{name}_{r}{c}"), unit, format!("{name} row {r}, column {c}: {what}"), move |m| {
+            Variable::parameter(format!("{name}_{r}{c}"), start[i][j], unit, format!("{name} row {r}, column {c}: {what}"), move |m| {
                 &mut matrix(m)[(i, j)]
             })
         })
@@ -119,35 +95,36 @@ impl Model for FlexibleBeam {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<FlexibleBeam>;
         let mut vars = Vec::new();
-        vars.extend(matrix_parameters("K_lin", "1/s2", "mass-normalised linear stiffness (EQ 21, A-12)", |m| &mut m.k_lin));
-        vars.extend(matrix_parameters("K_cent", "", "centrifugal stiffening per theta_dot^2 (EQ 21, A-13)", |m| &mut m.k_cent));
-        vars.extend(matrix_parameters("D", "1/s", "mass-normalised material damping (EQ 21, A-14)", |m| &mut m.d));
+        vars.extend(matrix_parameters("K_lin", K_LIN, "1/s2", "mass-normalised linear stiffness (EQ 21, A-12)", |m| &mut m.k_lin));
+        vars.extend(matrix_parameters("K_cent", K_CENT, "", "centrifugal stiffening per theta_dot^2 (EQ 21, A-13)", |m| &mut m.k_cent));
+        vars.extend(matrix_parameters("D", D, "1/s", "mass-normalised material damping (EQ 21, A-14)", |m| &mut m.d));
         for i in 0..4 {
             vars.push(V::parameter(
                 format!("B_{}", i + 1),
+                B[i],
                 "",
                 format!("B row {}: acceleration of {} per unit hub torque (EQ 21, A-15)", i + 1, COORDINATES[i]),
                 move |m| &mut m.b[i],
             ));
         }
         vars.extend([
-            V::parameter("rho", "kg/m3", "Density of the link (Table 4), for the mode shapes", |m| &mut m.rho),
-            V::parameter("w", "m", "Width of the link (Table 4)", |m| &mut m.width),
-            V::parameter("h", "m", "Thickness of the link (Table 4)", |m| &mut m.thickness),
-            V::parameter("L", "m", "Length of the link (Table 4)", |m| &mut m.length),
+            V::parameter("rho", table4::RHO, "kg/m3", "Density of the link (Table 4), for the mode shapes", |m| &mut m.rho),
+            V::parameter("w", table4::W, "m", "Width of the link (Table 4)", |m| &mut m.width),
+            V::parameter("h", table4::H, "m", "Thickness of the link (Table 4)", |m| &mut m.thickness),
+            V::parameter("L", table4::L, "m", "Length of the link (Table 4)", |m| &mut m.length),
         ]);
         for i in 0..4 {
             let (name, unit) = if i == 0 { ("theta", "rad") } else { (COORDINATES[i], "") };
-            vars.push(V::parameter(format!("{name}_0"), unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
+            vars.push(V::parameter(format!("{name}_0"), 0.0, unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
         }
         for i in 0..4 {
             let (name, unit) = if i == 0 { ("theta", "rad/s") } else { (COORDINATES[i], "1/s") };
-            vars.push(V::parameter(format!("{name}_dot_0"), unit, format!("Initial rate of {name}"), move |m| {
+            vars.push(V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| {
                 &mut m.x_dot0[i]
             }));
         }
-        vars.push(V::parameter("rtol", "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
-        vars.push(V::input("tau", "N.m", "Hub torque (EQ 21), held over each communication step", |m| &mut m.tau));
+        vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.push(V::input("tau", 0.0, "N.m", "Hub torque (EQ 21), held over each communication step", |m| &mut m.tau));
         vars.push(V::output("theta", "rad", "Hub angle", |m| &mut m.x[0]));
         vars.push(V::output("theta_dot", "rad/s", "Hub angular rate", |m| &mut m.x_dot[0]));
         for i in 1..4 {
@@ -222,7 +199,7 @@ mod tests {
 
     #[test]
     fn printed_k_lin_has_a_rigid_mode_and_a_first_flexible_mode_of_4_38_hz() {
-        let f = frequencies(&FlexibleBeam::default().k_lin);
+        let f = frequencies(&FlexibleBeam::new().k_lin);
         assert!(f[0].abs() < 1e-6, "rigid-body mode: {f:?}");
         // The text says 4.5 Hz; the printed matrix gives 4.375 Hz.
         assert!((f[1] - 4.3753).abs() < 1e-3, "{f:?}");
@@ -234,7 +211,7 @@ mod tests {
     fn printed_matrices_imply_a_hub_inertia_of_0_165_and_modal_masses_of_0_16() {
         // K_lin = M⁻¹ K_s and B = M⁻¹ e1 with K_s diagonal, so column j of M⁻¹ is
         // K_lin[:, j] / k_j with k_j = K_lin[0, j] / B[j]; then M = (M⁻¹)⁻¹.
-        let beam = FlexibleBeam::default();
+        let beam = FlexibleBeam::new();
         let mut m_inv = Matrix4::zeros();
         m_inv.set_column(0, &beam.b);
         for j in 1..4 {
@@ -252,7 +229,7 @@ mod tests {
 
     #[test]
     fn derivative_is_eq_21() {
-        let mut beam = FlexibleBeam::default();
+        let mut beam = FlexibleBeam::new();
         beam.initialize().unwrap();
         let y = State::from_column_slice(&[0.1, 1e-3, -2e-4, 5e-5, 0.7, 0.01, 0.0, 0.0]);
         let dy = beam.derivative(&y, 0.1);

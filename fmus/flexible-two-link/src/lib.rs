@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 type State = SVector<f64, 8>;
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct FlexibleTwoLink {
     pub links: Links,
     pub x0: [f64; 4],
@@ -29,26 +29,6 @@ pub struct FlexibleTwoLink {
     pub energy: f64,
 }
 
-impl Default for FlexibleTwoLink {
-    fn default() -> Self {
-        FlexibleTwoLink {
-            links: Links::default(),
-            x0: [0.0; 4],
-            v0: [0.0; 4],
-            rtol: 1e-10,
-            tau: [0.0; 2],
-            dynamics: None,
-            state: State::zeros(),
-            solver: Dopri5::new(1e-10, 1e-12),
-            x: Vector4::zeros(),
-            v: Vector4::zeros(),
-            elbow_deflection: 0.0,
-            tip_deflection: 0.0,
-            energy: 0.0,
-        }
-    }
-}
-
 const COORDINATES: [&str; 4] = ["theta_1", "q1", "theta_2", "q2"];
 
 impl Model for FlexibleTwoLink {
@@ -60,34 +40,35 @@ impl Model for FlexibleTwoLink {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<FlexibleTwoLink>;
         let mut vars = Vec::new();
+        let d = Links::default();
         for i in 0..2 {
             let n = i + 1;
             vars.extend([
-                V::parameter(format!("rho_{n}"), "kg/m3", format!("Density of link {n} (Table 6)"), move |m| &mut m.links.rho[i]),
-                V::parameter(format!("E_{n}"), "Pa", format!("Young's modulus of link {n} (Table 6)"), move |m| &mut m.links.e[i]),
-                V::parameter(format!("L_{n}"), "m", format!("Length of link {n} (Table 6)"), move |m| &mut m.links.l[i]),
-                V::parameter(format!("w_{n}"), "m", format!("Width of link {n} (Table 6)"), move |m| &mut m.links.w[i]),
-                V::parameter(format!("h_{n}"), "m", format!("Thickness of link {n} (Table 6)"), move |m| &mut m.links.h[i]),
-                V::parameter(format!("phi_tip_{n}"), "", format!("Tip value of link {n}'s mode shape (normalisation; -1.32 fits the printed M)"), move |m| {
+                V::parameter(format!("rho_{n}"), d.rho[i], "kg/m3", format!("Density of link {n} (Table 6)"), move |m| &mut m.links.rho[i]),
+                V::parameter(format!("E_{n}"), d.e[i], "Pa", format!("Young's modulus of link {n} (Table 6)"), move |m| &mut m.links.e[i]),
+                V::parameter(format!("L_{n}"), d.l[i], "m", format!("Length of link {n} (Table 6)"), move |m| &mut m.links.l[i]),
+                V::parameter(format!("w_{n}"), d.w[i], "m", format!("Width of link {n} (Table 6)"), move |m| &mut m.links.w[i]),
+                V::parameter(format!("h_{n}"), d.h[i], "m", format!("Thickness of link {n} (Table 6)"), move |m| &mut m.links.h[i]),
+                V::parameter(format!("phi_tip_{n}"), d.phi_tip[i], "", format!("Tip value of link {n}'s mode shape (normalisation; -1.32 fits the printed M)"), move |m| {
                     &mut m.links.phi_tip[i]
                 }),
-                V::parameter(format!("K_{n}"), "", format!("Modal stiffness of link {n}; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)"), move |m| {
+                V::parameter(format!("K_{n}"), d.k_override[i], "", format!("Modal stiffness of link {n}; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)"), move |m| {
                     &mut m.links.k_override[i]
                 }),
-                V::parameter(format!("d_{n}"), "", format!("Modal damping of link {n}: force -d q_dot"), move |m| &mut m.links.damping[i]),
+                V::parameter(format!("d_{n}"), d.damping[i], "", format!("Modal damping of link {n}: force -d q_dot"), move |m| &mut m.links.damping[i]),
             ]);
         }
         for (i, name) in COORDINATES.iter().enumerate() {
             let unit = if i % 2 == 0 { "rad" } else { "" };
-            vars.push(V::parameter(format!("{name}_0"), unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
+            vars.push(V::parameter(format!("{name}_0"), 0.0, unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
         }
         for (i, name) in COORDINATES.iter().enumerate() {
             let unit = if i % 2 == 0 { "rad/s" } else { "1/s" };
-            vars.push(V::parameter(format!("{name}_dot_0"), unit, format!("Initial rate of {name}"), move |m| &mut m.v0[i]));
+            vars.push(V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| &mut m.v0[i]));
         }
-        vars.push(V::parameter("rtol", "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
-        vars.push(V::input("tau_1", "N.m", "Torque at joint 1", |m| &mut m.tau[0]));
-        vars.push(V::input("tau_2", "N.m", "Torque at joint 2", |m| &mut m.tau[1]));
+        vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.push(V::input("tau_1", 0.0, "N.m", "Torque at joint 1", |m| &mut m.tau[0]));
+        vars.push(V::input("tau_2", 0.0, "N.m", "Torque at joint 2", |m| &mut m.tau[1]));
         for (i, name) in COORDINATES.iter().enumerate() {
             let (unit, rate_unit, what) = if i % 2 == 0 { ("rad", "rad/s", "Joint angle") } else { ("", "1/s", "Modal coordinate") };
             vars.push(V::output(*name, unit, format!("{what} {name} (EQ 23)"), move |m| &mut m.x[i]));
@@ -151,7 +132,7 @@ mod tests {
 
     #[test]
     fn free_motion_conserves_energy() {
-        let mut m = FlexibleTwoLink { x0: [0.0, 0.01, 0.5, -0.02], v0: [1.0, 0.0, -2.0, 0.5], ..Default::default() };
+        let mut m = FlexibleTwoLink { x0: [0.0, 0.01, 0.5, -0.02], v0: [1.0, 0.0, -2.0, 0.5], ..FlexibleTwoLink::new() };
         m.initialize().unwrap();
         m.update_outputs();
         let e0 = m.energy;

@@ -8,19 +8,13 @@
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Gain {
     pub k: f64,
     pub fail_at_time: f64,
     pub panic_at_time: f64,
     pub u: f64,
     pub y: f64,
-}
-
-impl Default for Gain {
-    fn default() -> Self {
-        Gain { k: 1.0, fail_at_time: -1.0, panic_at_time: -1.0, u: 0.0, y: 0.0 }
-    }
 }
 
 fn reached(time: f64, hook: f64) -> bool {
@@ -35,14 +29,10 @@ impl Model for Gain {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Gain>;
         vec![
-            V::parameter("k", "", "Gain", |m| &mut m.k).tunable(),
-            V::parameter("fail_at_time", "s", "A step starting at or after this time returns an error; negative: never", |m| {
-                &mut m.fail_at_time
-            }),
-            V::parameter("panic_at_time", "s", "A step starting at or after this time panics in the model; negative: never", |m| {
-                &mut m.panic_at_time
-            }),
-            V::input("u", "", "Input", |m| &mut m.u),
+            V::parameter("k", 1.0, "", "Gain", |m| &mut m.k).tunable(),
+            V::parameter("fail_at_time", -1.0, "s", "A step starting at or after this time returns an error; negative: never", |m| &mut m.fail_at_time),
+            V::parameter("panic_at_time", -1.0, "s", "A step starting at or after this time panics in the model; negative: never", |m| &mut m.panic_at_time),
+            V::input("u", 0.0, "", "Input", |m| &mut m.u),
             V::output("y", "", "Output k u", |m| &mut m.y).depends_on(&["u"]),
         ]
     }

@@ -17,9 +17,9 @@
 //! `C_bypass`) and the healthy one takes the whole command less what the failed one still
 //! pushes; off, the targets stay half the command each.
 //!
-//! Faults per actuator (Int32 inputs `fault_A`, `fault_B`, switchable by scenario events):
-//! 0 none, 1 loss of supply pressure, 2 internal leakage × `leak_factor`, 3 valve stuck where it
-//! is, 4 valve hard-over (x_v = +1).
+//! Faults per actuator (enumeration inputs `fault_A`, `fault_B`, switchable by scenario events):
+//! loss of supply pressure, internal leakage × `leak_factor`, valve stuck where it is, valve
+//! hard-over (x_v = +1); see [`ActuatorFault`].
 //!
 //! Sizing: P_s = 21 MPa and D_m = 1e-4 m³/rad give D_m P_s = 2100 N·m per actuator; with
 //! V_t = 2e-4 m³, β_e = 1.4 GPa and a 38.5 kg·m² load (joint 1 of the RigidTwoLink defaults) one
@@ -31,11 +31,23 @@ use nalgebra::SVector;
 use ode::Dopri5;
 use serde::{Deserialize, Serialize};
 
+fmu_abi::enumeration! {
+    /// What goes wrong with one actuator (the numbers of the first interface, still valid).
+    pub enum ActuatorFault: "ActuatorFault", "Fault of a servo-hydraulic actuator" {
+        #[default]
+        None = 0 => "none", "healthy",
+        SupplyLoss = 1 => "supply_loss", "supply pressure lost",
+        Leakage = 2 => "leakage", "internal leakage multiplied by leak_factor",
+        ValveStuck = 3 => "valve_stuck", "servo-valve spool stuck where it is",
+        HardOver = 4 => "hard_over", "servo-valve spool driven fully open",
+    }
+}
+
 type State = SVector<f64, 8>;
 /// Per actuator: spool x_v, its rate, load pressure P_L, integral of the pressure error.
 const PER: usize = 4;
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct HydraulicJoint {
     pub supply_pressure: f64,
     pub displacement: f64,
@@ -59,7 +71,7 @@ pub struct HydraulicJoint {
     // Inputs.
     pub torque_command: f64,
     pub theta_dot: f64,
-    pub fault: [i32; 2],
+    pub fault: [ActuatorFault; 2],
     // State [x_v, ẋ_v, P_L] per actuator.
     state: State,
     solver: Dopri5,
@@ -72,50 +84,14 @@ pub struct HydraulicJoint {
     pub natural_frequency: f64,
 }
 
-impl Default for HydraulicJoint {
-    fn default() -> Self {
-        HydraulicJoint {
-            supply_pressure: 21e6,
-            displacement: 1e-4,
-            volume: 2e-4,
-            bulk_modulus: 1.4e9,
-            leakage: 1e-12,
-            leak_factor: 20.0,
-            bypass: 1e-9,
-            discharge: 0.61,
-            area_gradient: 2.09e-3,
-            stroke: 1e-3,
-            density: 850.0,
-            valve_frequency: 2.0 * std::f64::consts::PI * 50.0,
-            valve_damping: 0.7,
-            loop_gain: 0.5,
-            loop_integral: 100.0,
-            feedforward: true,
-            load_inertia: 38.5,
-            redundancy: true,
-            rtol: 1e-8,
-            torque_command: 0.0,
-            theta_dot: 0.0,
-            fault: [0; 2],
-            state: State::zeros(),
-            solver: Dopri5::new(1e-8, 1e-10),
-            torque: 0.0,
-            pressure: [0.0; 2],
-            spool: [0.0; 2],
-            health: [true; 2],
-            capacity: 0.0,
-            natural_frequency: 0.0,
-        }
-    }
-}
-
 impl HydraulicJoint {
     /// Load pressure asked of each actuator, for load pressures `p`. Healthy pair: half the
     /// command each. One failed (and managed): the healthy one makes up the whole command
     /// minus what the bypassed one still pushes.
     fn targets(&self, p: [f64; 2]) -> [f64; 2] {
         let full = self.torque_command / self.displacement;
-        match (self.redundancy, self.fault[0] != 0, self.fault[1] != 0) {
+        let failed = |a: usize| self.fault[a] != ActuatorFault::None;
+        match (self.redundancy, failed(0), failed(1)) {
             (true, true, false) => [0.0, full - p[0]],
             (true, false, true) => [full - p[1], 0.0],
             (true, true, true) => [0.0, 0.0],
@@ -129,9 +105,9 @@ impl HydraulicJoint {
         for a in 0..2 {
             let (x, v, p, z) = (y[PER * a], y[PER * a + 1], y[PER * a + 2], y[PER * a + 3]);
             let fault = self.fault[a];
-            let supply = if fault == 1 { 0.0 } else { self.supply_pressure };
-            let mut leakage = if fault == 2 { self.leakage * self.leak_factor } else { self.leakage };
-            if self.redundancy && fault != 0 {
+            let supply = if fault == ActuatorFault::SupplyLoss { 0.0 } else { self.supply_pressure };
+            let mut leakage = if fault == ActuatorFault::Leakage { self.leakage * self.leak_factor } else { self.leakage };
+            if self.redundancy && fault != ActuatorFault::None {
                 leakage = self.bypass;
             }
             // Valve: command from the pressure loop, second-order lag, clamped stroke.
@@ -144,8 +120,7 @@ impl HydraulicJoint {
             // Anti-windup: stop integrating once the integral alone opens the valve fully.
             let dz = if (self.loop_integral * z >= 1.0 && error > 0.0) || (self.loop_integral * z <= -1.0 && error < 0.0) { 0.0 } else { error };
             let (dx, dv) = match fault {
-                3 => (0.0, 0.0),
-                4 => (0.0, 0.0),
+                ActuatorFault::ValveStuck | ActuatorFault::HardOver => (0.0, 0.0),
                 _ => {
                     let acc = self.valve_frequency.powi(2) * (command - x) - 2.0 * self.valve_damping * self.valve_frequency * v;
                     // At a stop the spool cannot move further out.
@@ -156,7 +131,7 @@ impl HydraulicJoint {
                     }
                 }
             };
-            let opening = if fault == 4 { 1.0 } else { x.clamp(-1.0, 1.0) };
+            let opening = if fault == ActuatorFault::HardOver { 1.0 } else { x.clamp(-1.0, 1.0) };
             let drop = (supply - opening.signum() * p).max(0.0);
             let flow = self.discharge * self.area_gradient * self.stroke * opening * (drop / self.density).sqrt();
             let dp = 4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - leakage * p);
@@ -177,36 +152,36 @@ impl Model for HydraulicJoint {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<HydraulicJoint>;
         let mut vars = vec![
-            V::parameter("P_s", "Pa", "Supply pressure (21 MPa: 2100 N.m per actuator with D_m)", |m| &mut m.supply_pressure),
-            V::parameter("D_m", "m3", "Volumetric displacement per radian of each actuator [m3/rad]", |m| &mut m.displacement),
-            V::parameter("V_t", "m3", "Total trapped volume of each actuator", |m| &mut m.volume),
-            V::parameter("beta_e", "Pa", "Effective bulk modulus of the oil", |m| &mut m.bulk_modulus),
-            V::parameter("C_tp", "", "Total leakage coefficient [m3/(s.Pa)]", |m| &mut m.leakage),
-            V::parameter("leak_factor", "", "Leakage multiplier of fault 2", |m| &mut m.leak_factor),
-            V::parameter("C_bypass", "", "Leakage of a failed actuator's open bypass [m3/(s.Pa)]", |m| &mut m.bypass),
-            V::parameter("C_d", "", "Orifice discharge coefficient", |m| &mut m.discharge),
-            V::parameter("w", "m", "Orifice area gradient of the spool", |m| &mut m.area_gradient),
-            V::parameter("x_max", "m", "Spool stroke at full command", |m| &mut m.stroke),
-            V::parameter("rho", "kg/m3", "Oil density", |m| &mut m.density),
-            V::parameter("omega_v", "1/s", "Servo-valve natural frequency [rad/s]", |m| &mut m.valve_frequency),
-            V::parameter("zeta_v", "", "Servo-valve damping ratio", |m| &mut m.valve_damping),
-            V::parameter("k_p", "", "Pressure-loop proportional gain (valve fraction per supply pressure of error)", |m| &mut m.loop_gain).tunable(),
-            V::parameter("k_i", "1/s", "Pressure-loop integral gain", |m| &mut m.loop_integral).tunable(),
-            V::boolean_parameter("flow_feedforward", "Open the valve for the flow D_m theta_dot the moving shaft takes", |m| &mut m.feedforward),
-            V::parameter("J_load", "kg.m2", "Load inertia, for the natural-frequency output only", |m| &mut m.load_inertia),
-            V::boolean_parameter("redundancy", "Redundancy management: bypass a failed actuator, give its share to the healthy one", |m| &mut m.redundancy),
-            V::parameter("rtol", "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
-            V::input("torque_command", "N.m", "Commanded shaft torque", |m| &mut m.torque_command),
-            V::input("theta_dot", "rad/s", "Joint rate (flow taken by the moving actuators)", |m| &mut m.theta_dot),
+            V::parameter("P_s", 21e6, "Pa", "Supply pressure (21 MPa: 2100 N.m per actuator with D_m)", |m| &mut m.supply_pressure),
+            V::parameter("D_m", 1e-4, "m3", "Volumetric displacement per radian of each actuator [m3/rad]", |m| &mut m.displacement),
+            V::parameter("V_t", 2e-4, "m3", "Total trapped volume of each actuator", |m| &mut m.volume),
+            V::parameter("beta_e", 1.4e9, "Pa", "Effective bulk modulus of the oil", |m| &mut m.bulk_modulus),
+            V::parameter("C_tp", 1e-12, "", "Total leakage coefficient [m3/(s.Pa)]", |m| &mut m.leakage),
+            V::parameter("leak_factor", 20.0, "", "Leakage multiplier of fault 2", |m| &mut m.leak_factor),
+            V::parameter("C_bypass", 1e-9, "", "Leakage of a failed actuator's open bypass [m3/(s.Pa)]", |m| &mut m.bypass),
+            V::parameter("C_d", 0.61, "", "Orifice discharge coefficient", |m| &mut m.discharge),
+            V::parameter("w", 2.09e-3, "m", "Orifice area gradient of the spool", |m| &mut m.area_gradient),
+            V::parameter("x_max", 1e-3, "m", "Spool stroke at full command", |m| &mut m.stroke),
+            V::parameter("rho", 850.0, "kg/m3", "Oil density", |m| &mut m.density),
+            V::parameter("omega_v", 2.0 * std::f64::consts::PI * 50.0, "1/s", "Servo-valve natural frequency [rad/s]", |m| &mut m.valve_frequency),
+            V::parameter("zeta_v", 0.7, "", "Servo-valve damping ratio", |m| &mut m.valve_damping),
+            V::parameter("k_p", 0.5, "", "Pressure-loop proportional gain (valve fraction per supply pressure of error)", |m| &mut m.loop_gain).tunable(),
+            V::parameter("k_i", 100.0, "1/s", "Pressure-loop integral gain", |m| &mut m.loop_integral).tunable(),
+            V::boolean_parameter("flow_feedforward", true, "Open the valve for the flow D_m theta_dot the moving shaft takes", |m| &mut m.feedforward),
+            V::parameter("J_load", 38.5, "kg.m2", "Load inertia, for the natural-frequency output only", |m| &mut m.load_inertia),
+            V::boolean_parameter("redundancy", true, "Redundancy management: bypass a failed actuator, give its share to the healthy one", |m| &mut m.redundancy),
+            V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
+            V::input("torque_command", 0.0, "N.m", "Commanded shaft torque", |m| &mut m.torque_command),
+            V::input("theta_dot", 0.0, "rad/s", "Joint rate (flow taken by the moving actuators)", |m| &mut m.theta_dot),
         ];
         for (a, name) in ["A", "B"].into_iter().enumerate() {
-            vars.push(V::integer_input(format!("fault_{name}"), format!("Fault of actuator {name}: 0 none, 1 supply lost, 2 leakage, 3 valve stuck, 4 hard-over"), move |m| &mut m.fault[a]));
+            vars.push(V::enumeration_input(format!("fault_{name}"), ActuatorFault::None, format!("Fault of actuator {name}"), move |m| &mut m.fault[a]));
         }
         vars.push(V::output("torque", "N.m", "Delivered shaft torque, sum of both actuators", |m| &mut m.torque));
         for (a, name) in ["A", "B"].into_iter().enumerate() {
             vars.push(V::output(format!("P_{name}"), "Pa", format!("Load pressure of actuator {name}"), move |m| &mut m.pressure[a]));
             vars.push(V::output(format!("x_v_{name}"), "", format!("Spool position of actuator {name} (fraction of stroke)"), move |m| &mut m.spool[a]));
-            vars.push(V::boolean_output(format!("healthy_{name}"), format!("Actuator {name} has no fault"), move |m| &mut m.health[a]).depends_on(&[]));
+            vars.push(V::boolean_output(format!("healthy_{name}"), format!("Actuator {name} has no fault"), move |m| &mut m.health[a]).without_feedthrough());
         }
         vars.push(V::output("capacity", "N.m", "Torque capacity left: D_m P_s per healthy actuator", |m| &mut m.capacity));
         vars.push(V::output("omega_h", "1/s", "Hydraulic natural frequency of one actuator with J_load [rad/s]", |m| &mut m.natural_frequency));
@@ -227,9 +202,9 @@ impl Model for HydraulicJoint {
     fn update_outputs(&mut self) {
         let y = self.state;
         for a in 0..2 {
-            self.spool[a] = if self.fault[a] == 4 { 1.0 } else { y[PER * a].clamp(-1.0, 1.0) };
+            self.spool[a] = if self.fault[a] == ActuatorFault::HardOver { 1.0 } else { y[PER * a].clamp(-1.0, 1.0) };
             self.pressure[a] = y[PER * a + 2];
-            self.health[a] = self.fault[a] == 0;
+            self.health[a] = self.fault[a] == ActuatorFault::None;
         }
         self.torque = self.displacement * (self.pressure[0] + self.pressure[1]);
         self.capacity = self.health.iter().filter(|h| **h).count() as f64 * self.displacement * self.supply_pressure;
@@ -240,7 +215,7 @@ impl Model for HydraulicJoint {
         let (mut solver, mut y) = (self.solver, self.state);
         solver.integrate(|_, y| self.derivative(y), time, time + step, &mut y)?;
         for a in 0..2 {
-            if self.fault[a] == 4 {
+            if self.fault[a] == ActuatorFault::HardOver {
                 y[PER * a] = 1.0;
             }
             y[PER * a] = y[PER * a].clamp(-1.0, 1.0);
@@ -264,12 +239,12 @@ mod tests {
 
     #[test]
     fn one_actuator_is_2100_n_m_and_the_natural_frequency_is_85_rad_s() {
-        let mut j = HydraulicJoint::default();
+        let mut j = HydraulicJoint::new();
         j.update_outputs();
         assert!((j.displacement * j.supply_pressure - 2100.0).abs() < 1e-9);
         assert!((j.natural_frequency - 85.28).abs() < 0.05, "{}", j.natural_frequency);
         // Stalled (θ̇ = 0), actuator A failed and bypassed: B alone holds 2000 N.m.
-        let mut j = HydraulicJoint { torque_command: 2000.0, fault: [1, 0], ..Default::default() };
+        let mut j = HydraulicJoint { torque_command: 2000.0, fault: [ActuatorFault::SupplyLoss, ActuatorFault::None], ..HydraulicJoint::new() };
         let torque = run(&mut j, 0.5, 1e-3);
         assert!((torque.last().unwrap() - 2000.0).abs() < 20.0, "{}", torque.last().unwrap());
         assert_eq!(j.capacity, 2100.0);
@@ -278,7 +253,7 @@ mod tests {
     #[test]
     fn results_do_not_depend_on_the_communication_step() {
         let command = |h: f64| {
-            let mut j = HydraulicJoint { torque_command: 800.0, theta_dot: 0.3, ..Default::default() };
+            let mut j = HydraulicJoint { torque_command: 800.0, theta_dot: 0.3, ..HydraulicJoint::new() };
             run(&mut j, 0.6, h)
         };
         let (fine, coarse) = (command(1e-3), command(2e-3));
@@ -292,9 +267,9 @@ mod tests {
     #[test]
     fn redundancy_management_keeps_the_torque_after_a_supply_loss() {
         let after_loss = |redundancy: bool| {
-            let mut j = HydraulicJoint { torque_command: 1000.0, redundancy, ..Default::default() };
+            let mut j = HydraulicJoint { torque_command: 1000.0, redundancy, ..HydraulicJoint::new() };
             run(&mut j, 0.2, 1e-3);
-            j.fault[0] = 1;
+            j.fault[0] = ActuatorFault::SupplyLoss;
             *run_on(&mut j, 0.3, 1e-3).last().unwrap()
         };
         let (with, without) = (after_loss(true), after_loss(false));
@@ -304,18 +279,18 @@ mod tests {
 
     #[test]
     fn leakage_stuck_and_hard_over_faults_are_contained_by_the_healthy_actuator() {
-        for fault in [2, 3, 4] {
-            let mut j = HydraulicJoint { torque_command: 600.0, ..Default::default() };
+        for fault in [ActuatorFault::Leakage, ActuatorFault::ValveStuck, ActuatorFault::HardOver] {
+            let mut j = HydraulicJoint { torque_command: 600.0, ..HydraulicJoint::new() };
             run(&mut j, 0.2, 1e-3);
             j.fault[1] = fault;
             let torque = *run_on(&mut j, 0.5, 1e-3).last().unwrap();
-            assert!((torque - 600.0).abs() < 10.0, "fault {fault}: {torque}");
+            assert!((torque - 600.0).abs() < 10.0, "fault {fault:?}: {torque}");
             assert!(!j.health[1] && j.health[0]);
         }
         // Unmanaged, a hard-over valve drives its actuator to the supply pressure.
-        let mut j = HydraulicJoint { torque_command: 600.0, redundancy: false, ..Default::default() };
+        let mut j = HydraulicJoint { torque_command: 600.0, redundancy: false, ..HydraulicJoint::new() };
         run(&mut j, 0.2, 1e-3);
-        j.fault[1] = 4;
+        j.fault[1] = ActuatorFault::HardOver;
         run_on(&mut j, 0.5, 1e-3);
         assert!(j.pressure[1] > 0.9 * j.supply_pressure, "{}", j.pressure[1]);
     }

@@ -9,9 +9,9 @@
 //! the generator is part of the FMU state. The report gives no sensor data; the defaults are a
 //! 16-bit encoder (2π/65536 rad) with 1e-4 rad noise and a tachometer with 1e-3 rad/s noise.
 //!
-//! Faults, switchable at any time (a scenario overrides the Int32 inputs `fault_*`):
-//! 0 healthy, 1 stuck at the last reading, 2 reads zero, 3 bias jump (+ `fault_bias`),
-//! 4 noise increase (× `fault_noise_gain`).
+//! Faults, switchable at any time (a scenario overrides the enumeration inputs `fault_*`):
+//! none, stuck at the last reading, reads zero, bias jump (+ `fault_bias`), noise increase
+//! (× `fault_noise_gain`); see [`SensorFault`].
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use rand_chacha::rand_core::SeedableRng;
@@ -19,38 +19,56 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+fmu_abi::enumeration! {
+    /// What a joint sensor does wrong (the numbers of the first interface, still valid).
+    pub enum SensorFault: "SensorFault", "Fault of a joint sensor" {
+        #[default]
+        None = 0 => "none", "healthy",
+        Stuck = 1 => "stuck", "holds its last reading",
+        Zero = 2 => "zero", "reads zero",
+        BiasJump = 3 => "bias_jump", "adds fault_bias to the reading",
+        NoiseIncrease = 4 => "noise_increase", "noise multiplied by fault_noise_gain",
+    }
+}
+
 /// One sensor's settings, fault and reading.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Sensor {
     pub noise: f64,
     pub bias: f64,
-    pub fault: i32,
+    pub fault: SensorFault,
     pub fault_bias: f64,
     pub fault_noise_gain: f64,
     pub reading: f64,
 }
 
 impl Sensor {
-    fn new(noise: f64) -> Sensor {
-        Sensor { noise, bias: 0.0, fault: 0, fault_bias: 0.1, fault_noise_gain: 10.0, reading: 0.0 }
-    }
-
     /// The reading for a true value, with one standard-normal draw (always drawn, so that a
     /// fault of one sensor does not shift the noise of the others).
     fn measure(&mut self, truth: f64, draw: f64, quantum: f64) {
         let quantise = |x: f64| if quantum > 0.0 { (x / quantum).round() * quantum } else { x };
         let clean = truth + self.bias;
         self.reading = match self.fault {
-            1 => self.reading,
-            2 => 0.0,
-            3 => quantise(clean + self.fault_bias + self.noise * draw),
-            4 => quantise(clean + self.fault_noise_gain * self.noise * draw),
-            _ => quantise(clean + self.noise * draw),
+            SensorFault::Stuck => self.reading,
+            SensorFault::Zero => 0.0,
+            SensorFault::BiasJump => quantise(clean + self.fault_bias + self.noise * draw),
+            SensorFault::NoiseIncrease => quantise(clean + self.fault_noise_gain * self.noise * draw),
+            SensorFault::None => quantise(clean + self.noise * draw),
         };
     }
 }
 
+/// The noise generator, seeded at initialization (the default seed 0 is replaced then).
 #[derive(Clone, Debug, Serialize, Deserialize)]
+struct Noise(ChaCha8Rng);
+
+impl Default for Noise {
+    fn default() -> Self {
+        Noise(ChaCha8Rng::seed_from_u64(0))
+    }
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct JointSensors {
     pub seed: i32,
     pub resolution: f64,
@@ -58,27 +76,13 @@ pub struct JointSensors {
     pub theta_dot: [f64; 2],
     pub encoder: [Sensor; 2],
     pub tach: [Sensor; 2],
-    rng: ChaCha8Rng,
-}
-
-impl Default for JointSensors {
-    fn default() -> Self {
-        JointSensors {
-            seed: 1,
-            resolution: std::f64::consts::TAU / 65536.0,
-            theta: [0.0; 2],
-            theta_dot: [0.0; 2],
-            encoder: [Sensor::new(1e-4), Sensor::new(1e-4)],
-            tach: [Sensor::new(1e-3), Sensor::new(1e-3)],
-            rng: ChaCha8Rng::seed_from_u64(1),
-        }
-    }
+    rng: Noise,
 }
 
 impl JointSensors {
     fn sample(&mut self) {
         for i in 0..2 {
-            let (e, t): (f64, f64) = (StandardNormal.sample(&mut self.rng), StandardNormal.sample(&mut self.rng));
+            let (e, t): (f64, f64) = (StandardNormal.sample(&mut self.rng.0), StandardNormal.sample(&mut self.rng.0));
             self.encoder[i].measure(self.theta[i], e, self.resolution);
             self.tach[i].measure(self.theta_dot[i], t, 0.0);
         }
@@ -93,24 +97,24 @@ impl Model for JointSensors {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<JointSensors>;
         let mut vars = vec![
-            V::integer_parameter("seed", "Seed of the noise generator (same seed, same run)", |m| &mut m.seed),
-            V::parameter("resolution", "rad", "Encoder resolution per count (0: not quantised)", |m| &mut m.resolution),
+            V::integer_parameter("seed", 1, "Seed of the noise generator (same seed, same run)", |m| &mut m.seed),
+            V::parameter("resolution", std::f64::consts::TAU / 65536.0, "rad", "Encoder resolution per count (0: not quantised)", |m| &mut m.resolution),
         ];
         for i in 0..2 {
             let n = i + 1;
-            for (kind, unit, field) in [
-                ("encoder", "rad", (|m: &mut JointSensors, i: usize| &mut m.encoder[i]) as fn(&mut JointSensors, usize) -> &mut Sensor),
-                ("tach", "rad/s", |m: &mut JointSensors, i: usize| &mut m.tach[i]),
+            for (kind, unit, noise, field) in [
+                ("encoder", "rad", 1e-4, (|m: &mut JointSensors, i: usize| &mut m.encoder[i]) as fn(&mut JointSensors, usize) -> &mut Sensor),
+                ("tach", "rad/s", 1e-3, |m: &mut JointSensors, i: usize| &mut m.tach[i]),
             ] {
                 vars.extend([
-                    V::parameter(format!("{kind}_{n}_noise"), unit, format!("Standard deviation of the {kind} {n} noise"), move |m| &mut field(m, i).noise),
-                    V::parameter(format!("{kind}_{n}_bias"), unit, format!("Constant bias of the {kind} {n}"), move |m| &mut field(m, i).bias),
-                    V::parameter(format!("{kind}_{n}_fault_bias"), unit, format!("Bias added by fault 3 of the {kind} {n}"), move |m| &mut field(m, i).fault_bias).tunable(),
-                    V::parameter(format!("{kind}_{n}_fault_noise_gain"), "", format!("Noise factor of fault 4 of the {kind} {n}"), move |m| {
+                    V::parameter(format!("{kind}_{n}_noise"), noise, unit, format!("Standard deviation of the {kind} {n} noise"), move |m| &mut field(m, i).noise),
+                    V::parameter(format!("{kind}_{n}_bias"), 0.0, unit, format!("Constant bias of the {kind} {n}"), move |m| &mut field(m, i).bias),
+                    V::parameter(format!("{kind}_{n}_fault_bias"), 0.1, unit, format!("Bias added by fault 3 of the {kind} {n}"), move |m| &mut field(m, i).fault_bias).tunable(),
+                    V::parameter(format!("{kind}_{n}_fault_noise_gain"), 10.0, "", format!("Noise factor of fault 4 of the {kind} {n}"), move |m| {
                         &mut field(m, i).fault_noise_gain
                     })
                     .tunable(),
-                    V::integer_input(format!("fault_{kind}_{n}"), format!("Fault of the {kind} {n}: 0 none, 1 stuck, 2 zero, 3 bias jump, 4 noise increase"), move |m| {
+                    V::enumeration_input(format!("fault_{kind}_{n}"), SensorFault::None, format!("Fault of the {kind} {n}"), move |m| {
                         &mut field(m, i).fault
                     }),
                 ]);
@@ -118,8 +122,8 @@ impl Model for JointSensors {
         }
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::input(format!("theta_{n}"), "rad", format!("True angle of joint {n}"), move |m| &mut m.theta[i]));
-            vars.push(V::input(format!("theta_{n}_dot"), "rad/s", format!("True rate of joint {n}"), move |m| &mut m.theta_dot[i]));
+            vars.push(V::input(format!("theta_{n}"), 0.0, "rad", format!("True angle of joint {n}"), move |m| &mut m.theta[i]));
+            vars.push(V::input(format!("theta_{n}_dot"), 0.0, "rad/s", format!("True rate of joint {n}"), move |m| &mut m.theta_dot[i]));
         }
         for i in 0..2 {
             let n = i + 1;
@@ -138,7 +142,7 @@ impl Model for JointSensors {
         if !(self.resolution >= 0.0) {
             return Err(format!("resolution = {} must not be negative", self.resolution));
         }
-        self.rng = ChaCha8Rng::seed_from_u64(self.seed as u64);
+        self.rng = Noise(ChaCha8Rng::seed_from_u64(self.seed as u64));
         for i in 0..2 {
             self.encoder[i].reading = self.theta[i];
             self.tach[i].reading = self.theta_dot[i];
@@ -160,7 +164,7 @@ mod tests {
     use super::*;
 
     fn readings(seed: i32, steps: usize) -> Vec<[f64; 4]> {
-        let mut s = JointSensors { seed, theta: [0.3, -0.2], theta_dot: [1.0, 0.5], ..Default::default() };
+        let mut s = JointSensors { seed, theta: [0.3, -0.2], theta_dot: [1.0, 0.5], ..JointSensors::new() };
         s.initialize().unwrap();
         (0..steps)
             .map(|_| {
@@ -185,18 +189,18 @@ mod tests {
 
     #[test]
     fn faults_stick_zero_bias_and_amplify() {
-        let mut s = JointSensors { theta_dot: [1.0, 1.0], ..Default::default() };
+        let mut s = JointSensors { theta_dot: [1.0, 1.0], ..JointSensors::new() };
         s.initialize().unwrap();
         s.do_step(0.0, 1e-3).unwrap();
         let last = s.tach[1].reading;
-        s.tach[1].fault = 1;
+        s.tach[1].fault = SensorFault::Stuck;
         s.theta_dot[1] = 5.0;
         s.do_step(0.0, 1e-3).unwrap();
         assert_eq!(s.tach[1].reading, last, "stuck");
-        s.tach[1].fault = 2;
+        s.tach[1].fault = SensorFault::Zero;
         s.do_step(0.0, 1e-3).unwrap();
         assert_eq!(s.tach[1].reading, 0.0, "zero");
-        s.tach[1].fault = 3;
+        s.tach[1].fault = SensorFault::BiasJump;
         s.do_step(0.0, 1e-3).unwrap();
         assert!((s.tach[1].reading - 5.1).abs() < 0.01, "bias jump: {}", s.tach[1].reading);
         assert!((s.tach[0].reading - 1.0).abs() < 0.01, "the other tachometer is healthy");

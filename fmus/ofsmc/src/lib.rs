@@ -24,28 +24,21 @@ use serde::{Deserialize, Serialize};
 /// Largest design: n = 4 coordinates, r = 2 outputs (the two-link robot of Example 3).
 pub type CStar = SMatrix<f64, 4, 2>;
 
-/// Which design model the controller cancels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Design {
-    /// Example 1: x = [x1, x2], y = x1 (EQ 16-18 with the corrected second row).
-    TwoMass,
-    /// Example 2: x = [θ, q1], y = θ, the first mode of EQ 21 (leading 2×2 blocks of A-12..A-15).
-    BeamOneMode,
-    /// Example 3: x = [θ1, q1, θ2, q2], y = [θ1, θ2], the re-derived two-link flexible robot
-    /// (`arm_dynamics::flexible_two_link` with Table 6): N = M⁻¹(−c − K x), B = M⁻¹ B_τ.
-    TwoLink,
+fmu_abi::enumeration! {
+    /// Which design model the controller cancels.
+    pub enum Design: "OfsmcDesign", "The design model (N, B, C of EQ 3) the OFSMC law cancels" {
+        /// Example 1: x = [x1, x2], y = x1 (EQ 16-18 with the corrected second row).
+        #[default]
+        TwoMass = 1 => "two_mass", "Example 1: the two masses (EQ 16-18, corrected)",
+        /// Example 2: x = [θ, q1], y = θ, the first mode of EQ 21 (leading 2×2 blocks of A-12..A-15).
+        BeamOneMode = 2 => "beam_one_mode", "Example 2: the flexible beam truncated to its first mode (EQ 21)",
+        /// Example 3: x = [θ1, q1, θ2, q2], y = [θ1, θ2], the re-derived two-link flexible robot
+        /// (`arm_dynamics::flexible_two_link` with Table 6): N = M⁻¹(−c − K x), B = M⁻¹ B_τ.
+        TwoLink = 3 => "two_link", "Example 3: the two-link flexible robot re-derived from Table 6",
+    }
 }
 
 impl Design {
-    fn from_code(code: i32) -> Result<Design, String> {
-        match code {
-            1 => Ok(Design::TwoMass),
-            2 => Ok(Design::BeamOneMode),
-            3 => Ok(Design::TwoLink),
-            other => Err(format!("design = {other}: 1 is the two masses, 2 the one-mode beam, 3 the two-link robot")),
-        }
-    }
-
     /// Number of coordinates n and outputs r.
     pub fn size(self) -> (usize, usize) {
         match self {
@@ -55,9 +48,9 @@ impl Design {
     }
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Ofsmc {
-    pub design: i32,
+    pub design: Design,
     pub w: Matrix2<f64>,
     pub a: Matrix2<f64>,
     pub phi: f64,
@@ -90,36 +83,6 @@ pub struct Ofsmc {
     c_star_used: CStar,
     /// The two-link design model, prepared at initialization.
     two_link: Option<Dynamics>,
-}
-
-impl Default for Ofsmc {
-    fn default() -> Self {
-        Ofsmc {
-            design: 1,
-            w: Matrix2::new(table3::W, 0.0, 0.0, table3::W),
-            a: Matrix2::new(table3::A, 0.0, 0.0, table3::A),
-            phi: 0.0,
-            use_pinv: true,
-            c_star: CStar::zeros(),
-            m1: table2::M1,
-            m2: table2::M2,
-            damping: table2::C,
-            k_l: table2::K_L,
-            k_nl: table2::K_NL,
-            cb_override: 0.0,
-            rigid_cb: false,
-            y: Vector2::zeros(),
-            y_dot: Vector2::zeros(),
-            y_r: Vector2::zeros(),
-            y_r_dot: Vector2::zeros(),
-            y_r_ddot: Vector2::zeros(),
-            u: Vector2::zeros(),
-            s: Vector2::zeros(),
-            checked: None,
-            c_star_used: CStar::zeros(),
-            two_link: None,
-        }
-    }
 }
 
 /// sat(s/φ), or sgn(s) for φ = 0.
@@ -232,46 +195,47 @@ impl Model for Ofsmc {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Ofsmc>;
-        let mut vars = vec![V::integer_parameter("design", "Design model: 1 two masses (Example 1), 2 one-mode beam (Example 2), 3 two-link flexible robot (Example 3)", |m| &mut m.design)];
-        for (name, what, field) in [
-            ("W", "sliding-surface matrix of EQ 4 [1/s]", (|m: &mut Ofsmc| &mut m.w) as fn(&mut Ofsmc) -> &mut Matrix2<f64>),
-            ("A", "reaching matrix of EQ 9, positive for stability (errata) [1/s]", |m: &mut Ofsmc| &mut m.a),
+        let mut vars = vec![V::enumeration_parameter("design", Design::TwoMass, "The design model the law cancels (Examples 1, 2, 3)", |m| &mut m.design)];
+        for (name, diagonal, what, field) in [
+            ("W", table3::W, "sliding-surface matrix of EQ 4 [1/s]", (|m: &mut Ofsmc| &mut m.w) as fn(&mut Ofsmc) -> &mut Matrix2<f64>),
+            ("A", table3::A, "reaching matrix of EQ 9, positive for stability (errata) [1/s]", |m: &mut Ofsmc| &mut m.a),
         ] {
             for i in 0..2 {
                 for j in 0..2 {
                     let (r, c) = (i + 1, j + 1);
-                    vars.push(V::parameter(format!("{name}_{r}{c}"), "", format!("{name} row {r}, column {c}: {what}"), move |m| &mut field(m)[(i, j)]).tunable());
+                    let start = if i == j { diagonal } else { 0.0 };
+                    vars.push(V::parameter(format!("{name}_{r}{c}"), start, "", format!("{name} row {r}, column {c}: {what}"), move |m| &mut field(m)[(i, j)]).tunable());
                 }
             }
         }
-        vars.push(V::parameter("phi", "", "Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign", |m| &mut m.phi).tunable());
-        vars.push(V::boolean_parameter("use_pinv", "C* is the pseudo-inverse of C (EQ 7); false: the C_star parameters", |m| &mut m.use_pinv));
+        vars.push(V::parameter("phi", 0.0, "", "Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign", |m| &mut m.phi).tunable());
+        vars.push(V::boolean_parameter("use_pinv", true, "C* is the pseudo-inverse of C (EQ 7); false: the C_star parameters", |m| &mut m.use_pinv));
         for i in 0..4 {
             for j in 0..2 {
                 let (r, c) = (i + 1, j + 1);
-                vars.push(V::parameter(format!("C_star_{r}{c}"), "", format!("C* row {r}, column {c}: x_hat_{r} gets C*_{r}{c} y_{c} (EQ 7, Tables 5 and 7)"), move |m| {
+                vars.push(V::parameter(format!("C_star_{r}{c}"), 0.0, "", format!("C* row {r}, column {c}: x_hat_{r} gets C*_{r}{c} y_{c} (EQ 7, Tables 5 and 7)"), move |m| {
                     &mut m.c_star[(i, j)]
                 }));
             }
         }
         vars.extend([
-            V::parameter("m1", "kg", "Two-mass design: mass 1 (Table 2)", |m| &mut m.m1),
-            V::parameter("m2", "kg", "Two-mass design: mass 2 (Table 2)", |m| &mut m.m2),
-            V::parameter("C", "kg/s", "Two-mass design: damping (Table 2)", |m| &mut m.damping),
-            V::parameter("K_l", "N/m", "Two-mass design: linear spring (Table 2)", |m| &mut m.k_l),
-            V::parameter("K_nl", "N/m3", "Two-mass design: cubic spring (Table 2)", |m| &mut m.k_nl),
-            V::parameter("cb_override", "", "Beam design: C B used instead of the model's B[1] when positive", |m| &mut m.cb_override),
-            V::boolean_parameter("rigid_cb", "Two-link design: C B and C N from the rigid-body joint inertia (modes held)", |m| &mut m.rigid_cb),
+            V::parameter("m1", table2::M1, "kg", "Two-mass design: mass 1 (Table 2)", |m| &mut m.m1),
+            V::parameter("m2", table2::M2, "kg", "Two-mass design: mass 2 (Table 2)", |m| &mut m.m2),
+            V::parameter("C", table2::C, "kg/s", "Two-mass design: damping (Table 2)", |m| &mut m.damping),
+            V::parameter("K_l", table2::K_L, "N/m", "Two-mass design: linear spring (Table 2)", |m| &mut m.k_l),
+            V::parameter("K_nl", table2::K_NL, "N/m3", "Two-mass design: cubic spring (Table 2)", |m| &mut m.k_nl),
+            V::parameter("cb_override", 0.0, "", "Beam design: C B used instead of the model's B[1] when positive", |m| &mut m.cb_override),
+            V::boolean_parameter("rigid_cb", false, "Two-link design: C B and C N from the rigid-body joint inertia (modes held)", |m| &mut m.rigid_cb),
         ]);
         let mut inputs: Vec<&'static str> = Vec::new();
         for (i, names) in [["y_1", "y_1_dot", "y_r_1", "y_r_1_dot", "y_r_1_ddot"], ["y_2", "y_2_dot", "y_r_2", "y_r_2_dot", "y_r_2_ddot"]].into_iter().enumerate() {
             let n = i + 1;
             vars.extend([
-                V::input(names[0], "", format!("Measured output y_{n}"), move |m| &mut m.y[i]),
-                V::input(names[1], "", format!("Rate of y_{n}"), move |m| &mut m.y_dot[i]),
-                V::input(names[2], "", format!("Reference y_r_{n}"), move |m| &mut m.y_r[i]),
-                V::input(names[3], "", format!("Rate of the reference y_r_{n}"), move |m| &mut m.y_r_dot[i]),
-                V::input(names[4], "", format!("Acceleration of the reference y_r_{n}"), move |m| &mut m.y_r_ddot[i]),
+                V::input(names[0], 0.0, "", format!("Measured output y_{n}"), move |m| &mut m.y[i]),
+                V::input(names[1], 0.0, "", format!("Rate of y_{n}"), move |m| &mut m.y_dot[i]),
+                V::input(names[2], 0.0, "", format!("Reference y_r_{n}"), move |m| &mut m.y_r[i]),
+                V::input(names[3], 0.0, "", format!("Rate of the reference y_r_{n}"), move |m| &mut m.y_r_dot[i]),
+                V::input(names[4], 0.0, "", format!("Acceleration of the reference y_r_{n}"), move |m| &mut m.y_r_ddot[i]),
             ]);
             inputs.extend(names);
         }
@@ -284,7 +248,7 @@ impl Model for Ofsmc {
     }
 
     fn initialize(&mut self) -> Result<(), String> {
-        let design = Design::from_code(self.design)?;
+        let design = self.design;
         if !(self.phi >= 0.0) {
             return Err(format!("phi = {} must not be negative", self.phi));
         }
@@ -315,7 +279,7 @@ mod tests {
 
     #[test]
     fn two_mass_law_is_eq_9_with_the_corrected_terms() {
-        let mut c = Ofsmc { phi: 0.1, ..Default::default() };
+        let mut c = Ofsmc { phi: 0.1, ..Ofsmc::new() };
         c.initialize().unwrap();
         (c.y[0], c.y_dot[0], c.y_r[0], c.y_r_dot[0], c.y_r_ddot[0]) = (0.2, 0.3, 1.0, 0.1, 0.05);
         let (u, s) = c.control(Design::TwoMass);
@@ -330,7 +294,7 @@ mod tests {
 
     #[test]
     fn free_c_star_feeds_the_beam_model() {
-        let mut c = Ofsmc { design: 2, use_pinv: false, ..Default::default() };
+        let mut c = Ofsmc { design: Design::BeamOneMode, use_pinv: false, ..Ofsmc::new() };
         c.c_star[(0, 0)] = 0.694;
         c.c_star[(1, 0)] = -0.00651;
         c.initialize().unwrap();
@@ -350,16 +314,10 @@ mod tests {
     }
 
     #[test]
-    fn unknown_designs_are_refused_with_a_message() {
-        let mut c = Ofsmc { design: 7, ..Default::default() };
-        assert!(c.initialize().unwrap_err().contains("3 the two-link robot"));
-    }
-
-    #[test]
     fn two_link_law_decouples_the_joints_through_c_b() {
         // At rest with zero deflection estimates, U = (C B)⁻¹ (ÿ_r − A sgn(s)) − ... ; check
         // that C B U reproduces the right-hand side of EQ 9.
-        let mut c = Ofsmc { design: 3, phi: 1.0, ..Default::default() };
+        let mut c = Ofsmc { design: Design::TwoLink, phi: 1.0, ..Ofsmc::new() };
         c.initialize().unwrap();
         (c.y[0], c.y[1], c.y_r[0], c.y_r[1], c.y_r_ddot[0]) = (0.1, -0.2, 0.3, 0.1, 0.5);
         let (u, s) = c.control(Design::TwoLink);

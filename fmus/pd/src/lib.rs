@@ -21,16 +21,9 @@ pub struct Channel {
     pub u: f64,
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Pd {
     pub channels: [Channel; 2],
-}
-
-impl Default for Pd {
-    fn default() -> Self {
-        let channel = Channel { kp: table3::KP, kd: table3::KD, ..Default::default() };
-        Pd { channels: [channel.clone(), channel] }
-    }
 }
 
 impl Model for Pd {
@@ -45,20 +38,17 @@ impl Model for Pd {
             let n = i + 1;
             let inputs = [format!("y_{n}"), format!("y_{n}_dot"), format!("y_r_{n}"), format!("y_r_{n}_dot")];
             vars.extend([
-                V::parameter(format!("Kp_{n}"), "", format!("Proportional gain of channel {n} (EQ 20; Table 3: 5 kg/s2)"), move |m| &mut m.channels[i].kp).tunable(),
-                V::parameter(format!("Kd_{n}"), "", format!("Derivative gain of channel {n} (EQ 20; Table 3: 7 kg/s)"), move |m| &mut m.channels[i].kd).tunable(),
-                V::input(inputs[0].clone(), "", format!("Measured output y of channel {n}"), move |m| &mut m.channels[i].y),
-                V::input(inputs[1].clone(), "", format!("Rate of y of channel {n}"), move |m| &mut m.channels[i].y_dot),
-                V::input(inputs[2].clone(), "", format!("Reference y_r of channel {n}"), move |m| &mut m.channels[i].y_r),
-                V::input(inputs[3].clone(), "", format!("Rate of the reference of channel {n}"), move |m| &mut m.channels[i].y_r_dot),
+                V::parameter(format!("Kp_{n}"), table3::KP, "", format!("Proportional gain of channel {n} (EQ 20; Table 3: 5 kg/s2)"), move |m| &mut m.channels[i].kp).tunable(),
+                V::parameter(format!("Kd_{n}"), table3::KD, "", format!("Derivative gain of channel {n} (EQ 20; Table 3: 7 kg/s)"), move |m| &mut m.channels[i].kd).tunable(),
+                V::input(inputs[0].clone(), 0.0, "", format!("Measured output y of channel {n}"), move |m| &mut m.channels[i].y),
+                V::input(inputs[1].clone(), 0.0, "", format!("Rate of y of channel {n}"), move |m| &mut m.channels[i].y_dot),
+                V::input(inputs[2].clone(), 0.0, "", format!("Reference y_r of channel {n}"), move |m| &mut m.channels[i].y_r),
+                V::input(inputs[3].clone(), 0.0, "", format!("Rate of the reference of channel {n}"), move |m| &mut m.channels[i].y_r_dot),
             ]);
         }
         for i in 0..2 {
             let n = i + 1;
-            let deps: Vec<&'static str> = match n {
-                1 => vec!["y_1", "y_1_dot", "y_r_1", "y_r_1_dot"],
-                _ => vec!["y_2", "y_2_dot", "y_r_2", "y_r_2_dot"],
-            };
+            let deps = [format!("y_{n}"), format!("y_{n}_dot"), format!("y_r_{n}"), format!("y_r_{n}_dot")];
             vars.push(V::output(format!("u_{n}"), "", format!("Actuator command of channel {n}"), move |m| &mut m.channels[i].u).depends_on(&deps));
         }
         vars
@@ -79,7 +69,7 @@ mod tests {
 
     #[test]
     fn eq_20() {
-        let mut pd = Pd::default();
+        let mut pd = Pd::new();
         pd.channels[0] = Channel { kp: 5.0, kd: 7.0, y: 0.2, y_dot: -0.1, y_r: 1.0, y_r_dot: 0.5, u: 0.0 };
         pd.update_outputs();
         assert!((pd.channels[0].u - (5.0 * 0.8 + 7.0 * 0.6)).abs() < 1e-15);

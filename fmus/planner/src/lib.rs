@@ -7,42 +7,36 @@
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+fmu_abi::enumeration! {
+    /// The shape of a point-to-point reference; the values are the polynomial degrees (the
+    /// numbers of the first interface, still valid).
+    pub enum Profile: "Profile", "Shape of the point-to-point reference" {
+        Step = 0 => "step", "jump to the goal at t_start",
+        Cubic = 3 => "cubic", "clamped cubic 3u^2 - 2u^3: zero end rates",
+        #[default]
+        Quintic = 5 => "quintic", "10u^3 - 15u^4 + 6u^5: zero end rates and accelerations",
+    }
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Planner {
     pub start: [f64; 2],
     pub goal: [f64; 2],
     pub t_start: f64,
     pub duration: f64,
-    /// 0: step at t_start; 3: cubic; 5: quintic.
-    pub profile: i32,
+    pub profile: Profile,
     time: f64,
     pub y_r: [f64; 2],
     pub y_r_dot: [f64; 2],
     pub y_r_ddot: [f64; 2],
 }
 
-impl Default for Planner {
-    fn default() -> Self {
-        Planner {
-            start: [0.0; 2],
-            goal: [1.0; 2],
-            t_start: 0.0,
-            duration: 2.0,
-            profile: 5,
-            time: 0.0,
-            y_r: [0.0; 2],
-            y_r_dot: [0.0; 2],
-            y_r_ddot: [0.0; 2],
-        }
-    }
-}
-
 /// Normalised profile s(τ), ds/dτ, d²s/dτ² for τ in [0, 1].
-pub fn profile(kind: i32, tau: f64) -> (f64, f64, f64) {
+pub fn profile(kind: Profile, tau: f64) -> (f64, f64, f64) {
     let t = tau.clamp(0.0, 1.0);
     match kind {
-        3 if tau < 1.0 => (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t), 6.0 - 12.0 * t),
-        5 if tau < 1.0 => (
+        Profile::Cubic if tau < 1.0 => (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t), 6.0 - 12.0 * t),
+        Profile::Quintic if tau < 1.0 => (
             t.powi(3) * (10.0 - 15.0 * t + 6.0 * t * t),
             30.0 * t * t * (1.0 - t).powi(2),
             60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
@@ -61,12 +55,12 @@ impl Model for Planner {
         let mut vars = Vec::new();
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::parameter(format!("start_{n}"), "", format!("Reference of joint {n} before t_start"), move |m| &mut m.start[i]));
-            vars.push(V::parameter(format!("goal_{n}"), "", format!("Reference of joint {n} from t_start + duration on"), move |m| &mut m.goal[i]));
+            vars.push(V::parameter(format!("start_{n}"), 0.0, "", format!("Reference of joint {n} before t_start"), move |m| &mut m.start[i]));
+            vars.push(V::parameter(format!("goal_{n}"), 1.0, "", format!("Reference of joint {n} from t_start + duration on"), move |m| &mut m.goal[i]));
         }
-        vars.push(V::parameter("t_start", "s", "Start of the motion", |m| &mut m.t_start));
-        vars.push(V::parameter("duration", "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration));
-        vars.push(V::integer_parameter("profile", "0: step at t_start, 3: cubic, 5: quintic", |m| &mut m.profile));
+        vars.push(V::parameter("t_start", 0.0, "s", "Start of the motion", |m| &mut m.t_start));
+        vars.push(V::parameter("duration", 2.0, "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration));
+        vars.push(V::enumeration_parameter("profile", Profile::Quintic, "Shape of the reference from start to goal", |m| &mut m.profile));
         for i in 0..2 {
             let n = i + 1;
             vars.push(V::output(format!("y_r_{n}"), "", format!("Reference of joint {n}"), move |m| &mut m.y_r[i]));
@@ -79,10 +73,7 @@ impl Model for Planner {
     }
 
     fn initialize(&mut self) -> Result<(), String> {
-        if ![0, 3, 5].contains(&self.profile) {
-            return Err(format!("profile = {} must be 0 (step), 3 (cubic) or 5 (quintic)", self.profile));
-        }
-        if self.profile != 0 && !(self.duration > 0.0) {
+        if self.profile != Profile::Step && !(self.duration > 0.0) {
             return Err(format!("duration = {} s must be positive for a smooth profile", self.duration));
         }
         Ok(())
@@ -93,9 +84,10 @@ impl Model for Planner {
     }
 
     fn update_outputs(&mut self) {
-        let tau = if self.profile == 0 { self.time - self.t_start } else { (self.time - self.t_start) / self.duration };
+        let step = self.profile == Profile::Step;
+        let tau = if step { self.time - self.t_start } else { (self.time - self.t_start) / self.duration };
         let (s, ds, dds) = profile(self.profile, tau);
-        let rate = if self.profile == 0 { 0.0 } else { 1.0 / self.duration };
+        let rate = if step { 0.0 } else { 1.0 / self.duration };
         for i in 0..2 {
             let span = self.goal[i] - self.start[i];
             self.y_r[i] = self.start[i] + span * s;
@@ -118,7 +110,7 @@ mod tests {
 
     #[test]
     fn profiles_meet_their_boundary_conditions_and_derivatives_are_consistent() {
-        for kind in [3, 5] {
+        for kind in [Profile::Cubic, Profile::Quintic] {
             assert_eq!(profile(kind, 0.0).0, 0.0);
             assert_eq!(profile(kind, 1.0), (1.0, 0.0, 0.0));
             assert!(profile(kind, 0.0).1.abs() < 1e-15);
@@ -130,14 +122,14 @@ mod tests {
                 assert!(((d1 - d0) / h - a0).abs() < 1e-3, "kind {kind} tau {tau}");
             }
         }
-        assert_eq!(profile(5, 0.0).2, 0.0, "the quintic starts without a jerk in acceleration");
-        assert_eq!(profile(0, -0.1).0, 0.0);
-        assert_eq!(profile(0, 0.0).0, 1.0);
+        assert_eq!(profile(Profile::Quintic, 0.0).2, 0.0, "the quintic starts without a jerk in acceleration");
+        assert_eq!(profile(Profile::Step, -0.1).0, 0.0);
+        assert_eq!(profile(Profile::Step, 0.0).0, 1.0);
     }
 
     #[test]
     fn planner_slews_both_joints_in_the_given_time() {
-        let mut p = Planner { goal: [1.0, -0.5], duration: 2.0, ..Default::default() };
+        let mut p = Planner { goal: [1.0, -0.5], duration: 2.0, ..Planner::new() };
         p.initialize().unwrap();
         p.do_step(0.0, 1.0).unwrap();
         p.update_outputs();

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 type State = SVector<f64, 4>;
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct RigidTwoLink {
     pub arm: Arm,
     pub q0: [f64; 2],
@@ -24,23 +24,6 @@ pub struct RigidTwoLink {
     pub energy: f64,
 }
 
-impl Default for RigidTwoLink {
-    fn default() -> Self {
-        RigidTwoLink {
-            arm: Arm::default(),
-            q0: [0.0; 2],
-            v0: [0.0; 2],
-            rtol: 1e-10,
-            tau: [0.0; 2],
-            state: State::zeros(),
-            solver: Dopri5::new(1e-10, 1e-12),
-            q: [0.0; 2],
-            v: [0.0; 2],
-            energy: 0.0,
-        }
-    }
-}
-
 impl Model for RigidTwoLink {
     const NAME: &'static str = "RigidTwoLink";
     const DESCRIPTION: &'static str = "Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)";
@@ -48,16 +31,16 @@ impl Model for RigidTwoLink {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<RigidTwoLink>;
-        let mut vars = rigid_two_link::parameters(|m: &mut RigidTwoLink| &mut m.arm, "Arm");
+        let mut vars = V::parameters_of(rigid_two_link::parameters(), "Arm", |m: &mut RigidTwoLink| &mut m.arm);
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::parameter(format!("theta_{n}_0"), "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));
-            vars.push(V::parameter(format!("theta_{n}_dot_0"), "rad/s", format!("Initial rate of joint {n}"), move |m| &mut m.v0[i]));
+            vars.push(V::parameter(format!("theta_{n}_0"), 0.0, "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));
+            vars.push(V::parameter(format!("theta_{n}_dot_0"), 0.0, "rad/s", format!("Initial rate of joint {n}"), move |m| &mut m.v0[i]));
         }
-        vars.push(V::parameter("rtol", "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::input(format!("tau_{n}"), "N.m", format!("Torque at joint {n}"), move |m| &mut m.tau[i]));
+            vars.push(V::input(format!("tau_{n}"), 0.0, "N.m", format!("Torque at joint {n}"), move |m| &mut m.tau[i]));
         }
         for i in 0..2 {
             let n = i + 1;
@@ -107,7 +90,7 @@ mod tests {
     #[test]
     fn free_motion_without_friction_conserves_energy_also_under_gravity() {
         for g in [0.0, 9.81] {
-            let mut m = RigidTwoLink { q0: [0.3, -0.5], v0: [1.0, -2.0], ..Default::default() };
+            let mut m = RigidTwoLink { q0: [0.3, -0.5], v0: [1.0, -2.0], ..RigidTwoLink::new() };
             m.arm.g = g;
             m.initialize().unwrap();
             m.update_outputs();

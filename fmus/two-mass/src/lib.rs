@@ -18,7 +18,7 @@ use ode::Dopri5;
 use sand97::table2;
 use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct TwoMass {
     // Parameters (Table 2) and initial conditions.
     pub m1: f64,
@@ -47,34 +47,6 @@ pub struct TwoMass {
     pub z2_dot: f64,
 }
 
-impl Default for TwoMass {
-    fn default() -> Self {
-        TwoMass {
-            m1: table2::M1,
-            m2: table2::M2,
-            c: table2::C,
-            k_l: table2::K_L,
-            k_nl: table2::K_NL,
-            z1_0: 0.0,
-            z2_0: 0.0,
-            z1_dot_0: 0.0,
-            z2_dot_0: 0.0,
-            rtol: 1e-10,
-            force: 0.0,
-            state: Vector4::zeros(),
-            solver: Dopri5::new(1e-10, 1e-12),
-            x1: 0.0,
-            x1_dot: 0.0,
-            x2: 0.0,
-            x2_dot: 0.0,
-            z1: 0.0,
-            z2: 0.0,
-            z1_dot: 0.0,
-            z2_dot: 0.0,
-        }
-    }
-}
-
 impl TwoMass {
     /// Time derivative of [z1, z2, z1', z2'] under the force `f`.
     fn derivative(&self, z: &Vector4<f64>, f: f64) -> Vector4<f64> {
@@ -94,17 +66,17 @@ impl Model for TwoMass {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<TwoMass>;
         vec![
-            V::parameter("m1", "kg", "Mass 1, driven by F (Table 2)", |m| &mut m.m1),
-            V::parameter("m2", "kg", "Mass 2 (Table 2)", |m| &mut m.m2),
-            V::parameter("C", "kg/s", "Damping coefficient between the masses (Table 2)", |m| &mut m.c),
-            V::parameter("K_l", "N/m", "Linear spring constant (EQ 15, Table 2)", |m| &mut m.k_l),
-            V::parameter("K_nl", "N/m3", "Cubic hardening spring constant (EQ 15, Table 2)", |m| &mut m.k_nl),
-            V::parameter("z1_0", "m", "Initial position of mass 1", |m| &mut m.z1_0),
-            V::parameter("z2_0", "m", "Initial position of mass 2", |m| &mut m.z2_0),
-            V::parameter("z1_dot_0", "m/s", "Initial velocity of mass 1", |m| &mut m.z1_dot_0),
-            V::parameter("z2_dot_0", "m/s", "Initial velocity of mass 2 (the report's disturbance case)", |m| &mut m.z2_dot_0),
-            V::parameter("rtol", "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
-            V::input("F", "N", "Force on mass 1 (EQ 15), held over each communication step", |m| &mut m.force),
+            V::parameter("m1", table2::M1, "kg", "Mass 1, driven by F (Table 2)", |m| &mut m.m1),
+            V::parameter("m2", table2::M2, "kg", "Mass 2 (Table 2)", |m| &mut m.m2),
+            V::parameter("C", table2::C, "kg/s", "Damping coefficient between the masses (Table 2)", |m| &mut m.c),
+            V::parameter("K_l", table2::K_L, "N/m", "Linear spring constant (EQ 15, Table 2)", |m| &mut m.k_l),
+            V::parameter("K_nl", table2::K_NL, "N/m3", "Cubic hardening spring constant (EQ 15, Table 2)", |m| &mut m.k_nl),
+            V::parameter("z1_0", 0.0, "m", "Initial position of mass 1", |m| &mut m.z1_0),
+            V::parameter("z2_0", 0.0, "m", "Initial position of mass 2", |m| &mut m.z2_0),
+            V::parameter("z1_dot_0", 0.0, "m/s", "Initial velocity of mass 1", |m| &mut m.z1_dot_0),
+            V::parameter("z2_dot_0", 0.0, "m/s", "Initial velocity of mass 2 (the report's disturbance case)", |m| &mut m.z2_dot_0),
+            V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
+            V::input("F", 0.0, "N", "Force on mass 1 (EQ 15), held over each communication step", |m| &mut m.force),
             V::output("x1", "m", "Midpoint (z1 + z2)/2, the report's 'centre of mass' (EQ 16)", |m| &mut m.x1),
             V::output("x1_dot", "m/s", "Rate of x1", |m| &mut m.x1_dot),
             V::output("x2", "m", "Relative motion z1 - z2 (EQ 17)", |m| &mut m.x2),

@@ -4,9 +4,10 @@
 //! (written with a placeholder token), so any change of the interface changes the token and an
 //! importer holding an old description is refused at instantiation.
 
-use crate::instance::LOG_CATEGORIES;
+use crate::logging::LOG_CATEGORIES;
 use crate::units::base_unit;
-use crate::variable::{Access, Causality, Initial, Value, Variability, Variable};
+use crate::variable::{Access, Causality, EnumType, Initial, Value, Variability, Variable};
+use std::sync::Arc;
 use crate::Model;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
@@ -75,6 +76,20 @@ struct BaseUnitXml {
 }
 
 #[derive(Serialize)]
+struct ItemXml {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@value")]
+    value: i64,
+    #[serde(rename = "@description")]
+    description: String,
+}
+
+fn items(ty: &EnumType) -> Vec<ItemXml> {
+    ty.items.iter().map(|i| ItemXml { name: i.name.clone(), value: i.value, description: i.description.clone() }).collect()
+}
+
+#[derive(Serialize)]
 struct LogCategories {
     #[serde(rename = "Category")]
     categories: Vec<Category>,
@@ -120,6 +135,8 @@ struct Fmi2Description {
     co_simulation: Fmi2CoSimulation,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
     units: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    types: Option<Fmi2TypeDefinitions>,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategories,
     #[serde(rename = "DefaultExperiment")]
@@ -146,6 +163,28 @@ struct Fmi2CoSimulation {
     once_per_process: bool,
     #[serde(rename = "@providesDirectionalDerivative")]
     directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct Fmi2TypeDefinitions {
+    #[serde(rename = "SimpleType")]
+    types: Vec<Fmi2SimpleType>,
+}
+
+#[derive(Serialize)]
+struct Fmi2SimpleType {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "Enumeration")]
+    enumeration: Fmi2EnumerationItems,
+}
+
+#[derive(Serialize)]
+struct Fmi2EnumerationItems {
+    #[serde(rename = "Item")]
+    items: Vec<ItemXml>,
 }
 
 #[derive(Serialize)]
@@ -177,10 +216,13 @@ enum Fmi2Type {
     Real(TypedStart),
     Integer(TypedStart),
     Boolean(TypedStart),
+    Enumeration(TypedStart),
 }
 
 #[derive(Serialize)]
 struct TypedStart {
+    #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
+    declared_type: Option<String>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<String>,
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
@@ -229,6 +271,8 @@ struct Fmi3Description {
     co_simulation: Fmi3CoSimulation,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
     units: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    types: Option<Fmi3TypeDefinitions>,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategories,
     #[serde(rename = "DefaultExperiment")]
@@ -258,6 +302,22 @@ struct Fmi3CoSimulation {
 }
 
 #[derive(Serialize)]
+struct Fmi3TypeDefinitions {
+    #[serde(rename = "EnumerationType")]
+    types: Vec<Fmi3EnumerationType>,
+}
+
+#[derive(Serialize)]
+struct Fmi3EnumerationType {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "Item")]
+    items: Vec<ItemXml>,
+}
+
+#[derive(Serialize)]
 struct Fmi3Variables {
     #[serde(rename = "$value")]
     variables: Vec<Fmi3Variable>,
@@ -268,6 +328,7 @@ enum Fmi3Variable {
     Float64(Fmi3Scalar),
     Int32(Fmi3Scalar),
     Boolean(Fmi3Scalar),
+    Enumeration(Fmi3Scalar),
 }
 
 #[derive(Serialize)]
@@ -284,6 +345,8 @@ struct Fmi3Scalar {
     variability: &'static str,
     #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
     initial: Option<&'static str>,
+    #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
+    declared_type: Option<String>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<String>,
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
@@ -351,6 +414,7 @@ fn format_value(v: Value) -> String {
         Value::Float64(x) => format_f64(x),
         Value::Int32(i) => i.to_string(),
         Value::Boolean(b) => b.to_string(),
+        Value::Enumeration(i) => i.to_string(),
     }
 }
 
@@ -364,6 +428,7 @@ struct Row {
     variability: Variability,
     initial: Option<Initial>,
     type_name: &'static str,
+    enumeration: Option<Arc<EnumType>>,
     start: Option<String>,
     unit: Option<&'static str>,
     /// Value references of the inputs an output depends on.
@@ -372,7 +437,8 @@ struct Row {
 
 fn rows<M: Model>() -> Result<Vec<Row>, String> {
     let vars: Vec<Variable<M>> = M::variables();
-    let mut defaults = M::default();
+    let mut fresh = M::new();
+    let mut defaults = fresh.clone();
     defaults.initialize().map_err(|e| format!("{}: default parameters do not initialize: {e}", M::NAME))?;
     let mut out = vec![Row {
         vr: 0,
@@ -382,6 +448,7 @@ fn rows<M: Model>() -> Result<Vec<Row>, String> {
         variability: Variability::Continuous,
         initial: None,
         type_name: "Float64",
+        enumeration: None,
         start: None,
         unit: Some("s"),
         depends_on: vec![],
@@ -398,8 +465,30 @@ fn rows<M: Model>() -> Result<Vec<Row>, String> {
         if let Some(unit) = var.unit {
             base_unit(unit).ok_or_else(|| format!("{place}: unit \"{unit}\" is not in fmu_abi::units"))?;
         }
-        if matches!(var.access, Access::Int32(_) | Access::Boolean(_)) && var.variability == Variability::Continuous {
+        if !matches!(var.access, Access::Float64(_)) && var.variability == Variability::Continuous {
             return Err(format!("{place}: only Float64 variables can be continuous"));
+        }
+        if var.causality == Causality::Input && var.start.is_none() {
+            return Err(format!("{place}: an input needs a start value"));
+        }
+        let enumeration = match &var.access {
+            Access::Enumeration { ty, .. } => {
+                if ty.items.is_empty() {
+                    return Err(format!("{place}: enumeration {} has no items", ty.name));
+                }
+                if let Some(Value::Enumeration(v)) = var.start {
+                    ty.item(v).ok_or_else(|| format!("{place}: start {v} is not an item of {} ({})", ty.name, ty.listing()))?;
+                }
+                Some(ty.clone())
+            }
+            _ => None,
+        };
+        // The model starts where the table says (Model::new applies the starts).
+        if let Some(start) = var.start {
+            let held = var.read(&mut fresh);
+            if held != start && !matches!((held, start), (Value::Float64(a), Value::Float64(b)) if a.is_nan() && b.is_nan()) {
+                return Err(format!("{place}: the model holds {held:?} after Model::new, but the table's start is {start:?}"));
+            }
         }
         let mut depends_on = Vec::new();
         for input in &var.depends_on {
@@ -417,7 +506,8 @@ fn rows<M: Model>() -> Result<Vec<Row>, String> {
             variability: var.variability,
             initial: var.initial,
             type_name: var.access.type_name(),
-            start: var.has_start().then(|| format_value(var.read(&mut defaults))),
+            enumeration,
+            start: var.start.map(format_value),
             unit: var.unit,
             depends_on,
         });
@@ -442,6 +532,20 @@ fn unit_definitions<'a>(rows: impl Iterator<Item = &'a Row>) -> Option<UnitDefin
         })
         .collect();
     (!units.is_empty()).then_some(UnitDefinitions { units })
+}
+
+/// The enumeration types the variables use, each once; two different types of one name are
+/// an error.
+fn enumeration_types(rows: &[Row]) -> Result<Vec<Arc<EnumType>>, String> {
+    let mut types: Vec<Arc<EnumType>> = Vec::new();
+    for ty in rows.iter().filter_map(|r| r.enumeration.as_ref()) {
+        match types.iter().find(|t| t.name == ty.name) {
+            Some(known) if **known != **ty => return Err(format!("two different enumeration types are named {}", ty.name)),
+            Some(_) => {}
+            None => types.push(ty.clone()),
+        }
+    }
+    Ok(types)
 }
 
 fn log_categories() -> LogCategories {
@@ -473,7 +577,7 @@ fn join(numbers: impl Iterator<Item = u32>) -> String {
     numbers.map(|n| n.to_string()).collect::<Vec<_>>().join(" ")
 }
 
-fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
+fn fmi2_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi2Description {
     // FMI 2.0 does not need the independent variable, and FMI Library (libcosim's importer)
     // reports an FMI 2.0 `time` without a start value as an error although the standard
     // forbids one: leave it out. Variables are referred to by 1-based position, which is then
@@ -483,7 +587,7 @@ fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
     let variables = rows
         .iter()
         .map(|r| {
-            let typed = TypedStart { start: r.start.clone(), unit: r.unit };
+            let typed = TypedStart { declared_type: r.enumeration.as_ref().map(|t| t.name.clone()), start: r.start.clone(), unit: r.unit };
             Fmi2ScalarVariable {
                 name: r.name.clone(),
                 value_reference: r.vr,
@@ -494,6 +598,7 @@ fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
                 value: match r.type_name {
                     "Int32" => Fmi2Type::Integer(typed),
                     "Boolean" => Fmi2Type::Boolean(typed),
+                    "Enumeration" => Fmi2Type::Enumeration(typed),
                     _ => Fmi2Type::Real(typed),
                 },
             }
@@ -527,6 +632,16 @@ fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
             directional_derivative: false,
         },
         units: unit_definitions(rows.iter().copied()),
+        types: (!enumerations.is_empty()).then(|| Fmi2TypeDefinitions {
+            types: enumerations
+                .iter()
+                .map(|t| Fmi2SimpleType {
+                    name: t.name.clone(),
+                    description: t.description.clone(),
+                    enumeration: Fmi2EnumerationItems { items: items(t) },
+                })
+                .collect(),
+        }),
         log_categories: log_categories(),
         default_experiment: default_experiment::<M>(),
         variables: Fmi2Variables { variables },
@@ -537,7 +652,7 @@ fn fmi2_xml<M: Model>(rows: &[Row]) -> Fmi2Description {
     }
 }
 
-fn fmi3_xml<M: Model>(rows: &[Row]) -> Fmi3Description {
+fn fmi3_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi3Description {
     let variables = rows
         .iter()
         .map(|r| {
@@ -548,12 +663,14 @@ fn fmi3_xml<M: Model>(rows: &[Row]) -> Fmi3Description {
                 causality: causality(r.causality),
                 variability: variability(r.variability),
                 initial: initial(r.initial),
+                declared_type: r.enumeration.as_ref().map(|t| t.name.clone()),
                 start: r.start.clone(),
                 unit: r.unit,
             };
             match r.type_name {
                 "Int32" => Fmi3Variable::Int32(scalar),
                 "Boolean" => Fmi3Variable::Boolean(scalar),
+                "Enumeration" => Fmi3Variable::Enumeration(scalar),
                 _ => Fmi3Variable::Float64(scalar),
             }
         })
@@ -575,6 +692,12 @@ fn fmi3_xml<M: Model>(rows: &[Row]) -> Fmi3Description {
             event_mode: false,
         },
         units: unit_definitions(rows.iter()),
+        types: (!enumerations.is_empty()).then(|| Fmi3TypeDefinitions {
+            types: enumerations
+                .iter()
+                .map(|t| Fmi3EnumerationType { name: t.name.clone(), description: t.description.clone(), items: items(t) })
+                .collect(),
+        }),
         log_categories: log_categories(),
         default_experiment: default_experiment::<M>(),
         variables: Fmi3Variables { variables },
@@ -604,9 +727,10 @@ fn to_xml<T: Serialize>(value: &T) -> Result<String, String> {
 
 fn with_placeholder<M: Model>(version: FmiVersion) -> Result<String, String> {
     let rows = rows::<M>()?;
+    let enumerations = enumeration_types(&rows)?;
     match version {
-        FmiVersion::V2 => to_xml(&fmi2_xml::<M>(&rows)),
-        FmiVersion::V3 => to_xml(&fmi3_xml::<M>(&rows)),
+        FmiVersion::V2 => to_xml(&fmi2_xml::<M>(&rows, &enumerations)),
+        FmiVersion::V3 => to_xml(&fmi3_xml::<M>(&rows, &enumerations)),
     }
 }
 
@@ -640,10 +764,23 @@ pub unsafe fn write_to_buffer<M: Model>(major: i32, buffer: *mut std::ffi::c_cha
     };
     let needed = xml.len() + 1;
     if !buffer.is_null() && size >= needed {
-        std::ptr::copy_nonoverlapping(xml.as_ptr(), buffer as *mut u8, xml.len());
-        *buffer.add(xml.len()) = 0;
+        // SAFETY: the buffer holds `size` >= len + 1 writable bytes (caller's contract).
+        unsafe {
+            std::ptr::copy_nonoverlapping(xml.as_ptr(), buffer as *mut u8, xml.len());
+            *buffer.add(xml.len()) = 0;
+        }
     }
     needed
+}
+
+/// The committed `modeldescriptions/` folder, found from a crate's manifest directory (FMU
+/// crates sit at different depths).
+pub fn committed_root(manifest_dir: &str) -> std::path::PathBuf {
+    Path::new(manifest_dir)
+        .ancestors()
+        .map(|a| a.join("modeldescriptions"))
+        .find(|p| p.is_dir())
+        .unwrap_or_else(|| Path::new(manifest_dir).join("modeldescriptions"))
 }
 
 /// Test helper: the committed `root/fmi2/NAME.xml` and `root/fmi3/NAME.xml` equal what the code
@@ -672,6 +809,14 @@ mod tests {
     use crate::{DefaultExperiment, Variable};
     use serde::{Deserialize, Serialize};
 
+    crate::enumeration! {
+        enum Mode: "Mode", "how fast" {
+            #[default]
+            Slow = 0 => "slow", "slowly",
+            Fast = 2 => "fast", "quickly",
+        }
+    }
+
     /// A model whose table a test can break: `variant` picks the defect.
     #[derive(Clone, Default, Serialize, Deserialize)]
     struct Probe {
@@ -679,6 +824,7 @@ mod tests {
         b: f64,
         n: i32,
         flag: bool,
+        mode: Mode,
     }
 
     thread_local! {
@@ -694,17 +840,19 @@ mod tests {
             type V = Variable<Probe>;
             let defect = DEFECT.with(|d| d.get());
             let mut vars = vec![
-                V::parameter("a", "m", "a length", |m| &mut m.a),
-                V::integer_parameter("n", "a count", |m| &mut m.n),
+                V::parameter("a", 0.0, "m", "a length", |m| &mut m.a),
+                V::integer_parameter("n", 0, "a count", |m| &mut m.n),
                 V::boolean_output("flag", "a flag", |m| &mut m.flag),
-                V::input("u", "N", "a force", |m| &mut m.b),
+                V::input("u", 0.0, "N", "a force", |m| &mut m.b),
                 V::output("y", "m", "an output", |m| &mut m.a).depends_on(&["u"]),
+                V::enumeration_input("mode", Mode::Fast, "a mode", |m| &mut m.mode),
             ];
             match defect {
                 1 => vars.push(V::output("z", "m", "", |m| &mut m.a)),
                 2 => vars.push(V::output("z", "furlong", "unknown unit", |m| &mut m.a)),
                 3 => vars.push(V::output("z", "m", "depends on a parameter", |m| &mut m.a).depends_on(&["a"])),
                 4 => vars.push(V::output("a", "m", "a second a", |m| &mut m.a)),
+                5 => vars.push(V::parameter("a2", 3.0, "m", "a second start on the field of a", |m| &mut m.a)),
                 _ => {}
             }
             vars
@@ -725,10 +873,11 @@ mod tests {
     #[test]
     fn defects_in_a_table_are_errors_naming_the_variable() {
         let cases = [
-            (1, "variable \"z\" (vr 6) has no description"),
+            (1, "variable \"z\" (vr 7) has no description"),
             (2, "unit \"furlong\" is not in fmu_abi::units"),
             (3, "depends on \"a\", which is not an input"),
             (4, "the name is not unique"),
+            (5, "variable \"a\" (vr 1): the model holds Float64(3.0) after Model::new, but the table's start is Float64(0.0)"),
         ];
         for (defect, message) in cases {
             let err = with_defect(defect, || model_description::<Probe>(FmiVersion::V2)).unwrap_err();
@@ -761,6 +910,22 @@ mod tests {
         assert!(v3.contains("<Int32 name=\"n\""));
         assert!(v3.contains("<Boolean name=\"flag\" valueReference=\"3\" description=\"a flag\" causality=\"output\" variability=\"discrete\" initial=\"calculated\"/>"));
         assert!(v3.contains("<BaseUnit kg=\"1\" m=\"1\" s=\"-2\"/>"), "N in SI base units");
+    }
+
+    #[test]
+    fn enumerations_are_declared_types_with_named_items() {
+        let v2 = model_description::<Probe>(FmiVersion::V2).unwrap();
+        assert!(v2.contains("<SimpleType name=\"Mode\" description=\"how fast\">"), "{v2}");
+        assert!(v2.contains("<Item name=\"fast\" value=\"2\" description=\"quickly\"/>"), "{v2}");
+        assert!(v2.contains("<Enumeration declaredType=\"Mode\" start=\"2\"/>"), "{v2}");
+        let v3 = model_description::<Probe>(FmiVersion::V3).unwrap();
+        assert!(v3.contains("<EnumerationType name=\"Mode\" description=\"how fast\">"), "{v3}");
+        assert!(v3.contains("variability=\"discrete\" declaredType=\"Mode\" start=\"2\"/>"), "{v3}");
+        // TypeDefinitions sit between UnitDefinitions and LogCategories (both schemas).
+        for xml in [v2, v3] {
+            let (units, types, logs) = (xml.find("<UnitDefinitions").unwrap(), xml.find("<TypeDefinitions").unwrap(), xml.find("<LogCategories").unwrap());
+            assert!(units < types && types < logs);
+        }
     }
 
     #[test]

@@ -1,11 +1,11 @@
 //! Adaptive Dormand–Prince 5(4) integration (Hairer, Nørsett & Wanner, *Solving ODEs I*,
-//! Table 5.2) over fixed-size nalgebra vectors: no allocation per step, so an FMU can integrate
+//! Table 5.2) over fixed-size nalgebra vectors and matrices: no allocation per step, so an FMU can integrate
 //! inside `do_step` at any communication step and land exactly on its end.
 //!
 //! The accepted step size is kept between calls (and in FMU state, through serde), so short
 //! communication steps do not restart the step-size search every time.
 
-use nalgebra::SVector;
+use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
 /// Integrator settings and the last accepted step size.
@@ -50,6 +50,13 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 
+impl Default for Dopri5 {
+    /// The FMUs' default tolerance (`rtol` = 1e-10); `initialize` sets the one in use.
+    fn default() -> Self {
+        Dopri5::new(1e-10, 1e-12)
+    }
+}
+
 impl Dopri5 {
     pub fn new(rtol: f64, atol: f64) -> Self {
         Dopri5 { rtol, atol, max_step: 0.0, h: 0.0 }
@@ -65,13 +72,14 @@ impl Dopri5 {
         }
     }
 
-    /// Integrate `y' = f(t, y)` from `t0` to exactly `t1`, updating `y` in place.
-    pub fn integrate<const N: usize>(
+    /// Integrate `y' = f(t, y)` from `t0` to exactly `t1`, updating `y` in place. The state is
+    /// any fixed-size matrix (a vector, or columns such as [θ, θ̇] of an N-joint arm).
+    pub fn integrate<const ROWS: usize, const COLS: usize>(
         &mut self,
-        mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        mut f: impl FnMut(f64, &SMatrix<f64, ROWS, COLS>) -> SMatrix<f64, ROWS, COLS>,
         t0: f64,
         t1: f64,
-        y: &mut SVector<f64, N>,
+        y: &mut SMatrix<f64, ROWS, COLS>,
     ) -> Result<Stats, String> {
         let mut stats = Stats::default();
         if !(t1 > t0) {
@@ -100,11 +108,11 @@ impl Dopri5 {
             let k7 = f(t + h_try, &y_new);
             let err = (k1 * E[0] + k3 * E[2] + k4 * E[3] + k5 * E[4] + k6 * E[5] + k7 * E[6]) * h_try;
             let mut sum = 0.0;
-            for i in 0..N {
+            for i in 0..ROWS * COLS {
                 let scale = self.atol + self.rtol * y[i].abs().max(y_new[i].abs());
                 sum += (err[i] / scale).powi(2);
             }
-            let norm = (sum / N.max(1) as f64).sqrt();
+            let norm = (sum / (ROWS * COLS).max(1) as f64).sqrt();
             if norm.is_finite() && norm <= 1.0 {
                 stats.accepted += 1;
                 t = if last { t1 } else { t + h_try };

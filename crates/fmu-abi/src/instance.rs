@@ -6,6 +6,8 @@
 //! was. A model that fails (or panics) while initializing or stepping puts the instance into
 //! the `Error` state, from which only get, reset and free are allowed.
 
+use crate::description::FmiVersion;
+use crate::logging::{category_bit, emit, LogSink, LOG_ALL, LOG_CALLS, LOG_CATEGORIES, LOG_ERROR};
 use crate::variable::{Access, Causality, Variability, Variable};
 use crate::Model;
 use serde::{Deserialize, Serialize};
@@ -51,108 +53,153 @@ impl Failure {
 
 pub type Result<T> = std::result::Result<T, Failure>;
 
-/// The log categories every FMU declares (name, description).
-pub const LOG_CATEGORIES: [(&str, &str); 4] = [
-    ("logEvents", "Initialization, reset and termination"),
-    ("logStatusWarning", "Calls that returned a warning"),
-    ("logStatusError", "Calls that returned an error; always logged"),
-    ("logCalls", "Every call of the FMI interface"),
-];
-const LOG_ALL: u8 = 0b1111;
-const LOG_ERROR: u8 = 0b0100;
-const LOG_CALLS: u8 = 0b1000;
-
-fn category_bit(name: &str) -> Option<u8> {
-    LOG_CATEGORIES.iter().position(|(n, _)| *n == name).map(|i| 1 << i)
-}
-
-/// The host's logger. FMI 2.0's is variadic and takes the instance name; FMI 3.0's does not.
-#[derive(Clone, Copy)]
-pub enum LogSink {
-    None,
-    Fmi2 { callback: crate::fmi2::Fmi2Logger, environment: *mut c_void },
-    Fmi3 { callback: crate::fmi3::Fmi3LogMessage, environment: *mut c_void },
-}
-
-/// Send one message to the host's logger. FMI 2.0's logger is variadic: the message goes in as
-/// the argument of a "%s" format, never as the format itself. FMI 3.0's logger has no instance
-/// name, so the message starts with it.
-pub fn emit(sink: LogSink, instance_name: &CString, status: Status, category: &str, message: &str) {
-    let category = CString::new(category).unwrap_or_default();
-    match sink {
-        LogSink::None => {}
-        LogSink::Fmi2 { callback, environment } => {
-            let message = CString::new(message.replace('\0', "")).unwrap_or_default();
-            // Safety: the host gave us this callback for exactly this use.
-            unsafe {
-                callback(environment, instance_name.as_ptr(), status as c_int, category.as_ptr(), c"%s".as_ptr(), message.as_ptr())
-            }
-        }
-        LogSink::Fmi3 { callback, environment } => {
-            let text = format!("{}: {message}", instance_name.to_string_lossy());
-            let message = CString::new(text.replace('\0', "")).unwrap_or_default();
-            // Safety: as above.
-            unsafe { callback(environment, status as c_int, category.as_ptr(), message.as_ptr()) }
-        }
-    }
-}
-
-/// A model type plus the C-string conversions a scalar type needs for get/set.
-pub trait Scalar: Copy + std::fmt::Debug {
+/// How a get/set call of one C type reaches the variables: FMI 2.0 Integer also reads
+/// enumerations, FMI 3.0 reads them as Int64; Booleans are `int` in FMI 2.0 and `bool` in 3.0.
+pub trait Kind {
+    /// The element type of the C array.
+    type C: Copy + std::fmt::Debug;
     const TYPE: &'static str;
     /// "get <TYPE>" and "set <TYPE>", for messages without allocating per call.
     const GET: &'static str;
     const SET: &'static str;
-    fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut Self + Send + Sync)>;
-    /// The independent variable `time`, where this type can hold it.
-    fn from_time(_time: f64) -> Option<Self> {
+    fn accepts<M>(access: &Access<M>, version: FmiVersion) -> bool;
+    /// Only called where `accepts` holds.
+    fn read<M>(access: &Access<M>, model: &mut M) -> Self::C;
+    /// Why `value` may not be written to the variable, if it may not.
+    fn invalid<M>(_access: &Access<M>, _value: Self::C) -> Option<String> {
         None
     }
-    fn is_valid(self) -> bool {
-        true
+    fn write<M>(access: &Access<M>, model: &mut M, value: Self::C);
+    /// The independent variable `time`, where this type can hold it.
+    fn time(_time: f64) -> Option<Self::C> {
+        None
     }
 }
 
-impl Scalar for f64 {
-    const TYPE: &'static str = "Float64";
-    const GET: &'static str = "get Float64";
-    const SET: &'static str = "set Float64";
-    fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut f64 + Send + Sync)> {
-        match access {
-            Access::Float64(f) => Some(f.as_ref()),
-            _ => None,
-        }
-    }
-    fn from_time(time: f64) -> Option<Self> {
-        Some(time)
-    }
-    fn is_valid(self) -> bool {
-        self.is_finite()
-    }
-}
+pub mod kinds {
+    //! The C types of get/set calls.
+    use super::*;
 
-impl Scalar for i32 {
-    const TYPE: &'static str = "Int32";
-    const GET: &'static str = "get Int32";
-    const SET: &'static str = "set Int32";
-    fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut i32 + Send + Sync)> {
-        match access {
-            Access::Int32(f) => Some(f.as_ref()),
-            _ => None,
-        }
-    }
-}
+    pub struct Float64;
+    pub struct Int32;
+    pub struct Int64;
+    pub struct Fmi2Boolean;
+    pub struct Fmi3Boolean;
 
-impl Scalar for bool {
-    const TYPE: &'static str = "Boolean";
-    const GET: &'static str = "get Boolean";
-    const SET: &'static str = "set Boolean";
-    fn field<M>(access: &Access<M>) -> Option<&(dyn Fn(&mut M) -> &mut bool + Send + Sync)> {
+    fn not_an_item<M>(access: &Access<M>, value: i64) -> Option<String> {
         match access {
-            Access::Boolean(f) => Some(f.as_ref()),
+            Access::Enumeration { ty, .. } if ty.item(value).is_none() => {
+                Some(format!("{value} is not an item of enumeration {} ({})", ty.name, ty.listing()))
+            }
             _ => None,
         }
     }
+
+    impl Kind for Float64 {
+        type C = f64;
+        const TYPE: &'static str = "Float64";
+        const GET: &'static str = "get Float64";
+        const SET: &'static str = "set Float64";
+        fn accepts<M>(access: &Access<M>, _: FmiVersion) -> bool {
+            matches!(access, Access::Float64(_))
+        }
+        fn read<M>(access: &Access<M>, model: &mut M) -> f64 {
+            if let Access::Float64(f) = access {
+                *f(model)
+            } else {
+                f64::NAN
+            }
+        }
+        fn invalid<M>(_: &Access<M>, value: f64) -> Option<String> {
+            (!value.is_finite()).then(|| format!("{value} is not finite"))
+        }
+        fn write<M>(access: &Access<M>, model: &mut M, value: f64) {
+            if let Access::Float64(f) = access {
+                *f(model) = value;
+            }
+        }
+        fn time(time: f64) -> Option<f64> {
+            Some(time)
+        }
+    }
+
+    impl Kind for Int32 {
+        type C = i32;
+        const TYPE: &'static str = "Int32";
+        const GET: &'static str = "get Int32";
+        const SET: &'static str = "set Int32";
+        fn accepts<M>(access: &Access<M>, version: FmiVersion) -> bool {
+            matches!(access, Access::Int32(_)) || (version == FmiVersion::V2 && matches!(access, Access::Enumeration { .. }))
+        }
+        fn read<M>(access: &Access<M>, model: &mut M) -> i32 {
+            match access {
+                Access::Int32(f) => *f(model),
+                Access::Enumeration { get, .. } => get(model) as i32,
+                _ => 0,
+            }
+        }
+        fn invalid<M>(access: &Access<M>, value: i32) -> Option<String> {
+            not_an_item(access, value as i64)
+        }
+        fn write<M>(access: &Access<M>, model: &mut M, value: i32) {
+            match access {
+                Access::Int32(f) => *f(model) = value,
+                Access::Enumeration { set, .. } => set(model, value as i64),
+                _ => {}
+            }
+        }
+    }
+
+    impl Kind for Int64 {
+        type C = i64;
+        const TYPE: &'static str = "Int64";
+        const GET: &'static str = "get Int64";
+        const SET: &'static str = "set Int64";
+        fn accepts<M>(access: &Access<M>, version: FmiVersion) -> bool {
+            version == FmiVersion::V3 && matches!(access, Access::Enumeration { .. })
+        }
+        fn read<M>(access: &Access<M>, model: &mut M) -> i64 {
+            match access {
+                Access::Enumeration { get, .. } => get(model),
+                _ => 0,
+            }
+        }
+        fn invalid<M>(access: &Access<M>, value: i64) -> Option<String> {
+            not_an_item(access, value)
+        }
+        fn write<M>(access: &Access<M>, model: &mut M, value: i64) {
+            if let Access::Enumeration { set, .. } = access {
+                set(model, value)
+            }
+        }
+    }
+
+    macro_rules! boolean_kind {
+        ($kind:ident, $c:ty) => {
+            impl Kind for $kind {
+                type C = $c;
+                const TYPE: &'static str = "Boolean";
+                const GET: &'static str = "get Boolean";
+                const SET: &'static str = "set Boolean";
+                fn accepts<M>(access: &Access<M>, _: FmiVersion) -> bool {
+                    matches!(access, Access::Boolean(_))
+                }
+                fn read<M>(access: &Access<M>, model: &mut M) -> $c {
+                    match access {
+                        Access::Boolean(f) => *f(model) as $c,
+                        _ => 0,
+                    }
+                }
+                fn write<M>(access: &Access<M>, model: &mut M, value: $c) {
+                    if let Access::Boolean(f) = access {
+                        *f(model) = value != 0;
+                    }
+                }
+            }
+        };
+    }
+    boolean_kind!(Fmi2Boolean, c_int);
+    boolean_kind!(Fmi3Boolean, u8);
 }
 
 /// What an FMU state holds: everything that a step depends on.
@@ -165,13 +212,11 @@ pub struct Snapshot<M> {
     dirty: bool,
 }
 
-const MAGIC: u64 = 0x464d_5541_4249_2d31; // "FMUABI-1"
-
 /// One FMU instance.
 pub struct Instance<M: Model> {
-    magic: u64,
     pub name: String,
     pub(crate) c_name: CString,
+    pub version: FmiVersion,
     /// GUID (FMI 2.0) or instantiationToken (FMI 3.0) this instance was created with.
     token: String,
     vars: Vec<Variable<M>>,
@@ -186,19 +231,19 @@ pub struct Instance<M: Model> {
     pub resource_dir: Option<PathBuf>,
 }
 
-// The logger environment is an opaque pointer the host gave us; FMI allows calls from any
-// thread as long as one instance is not used by two threads at once.
+// SAFETY: the logger environment is an opaque pointer the host gave us for use from any thread;
+// FMI allows calls from any thread as long as one instance is not used by two at once.
 unsafe impl<M: Model> Send for Instance<M> {}
 
 impl<M: Model> Instance<M> {
-    pub fn new(name: &str, token: String, logger: LogSink, logging_on: bool, resource_dir: Option<PathBuf>) -> Box<Self> {
-        let mut model = M::default();
+    pub fn new(name: &str, version: FmiVersion, token: String, logger: LogSink, logging_on: bool, resource_dir: Option<PathBuf>) -> Box<Self> {
+        let mut model = M::new();
         let _ = model.initialize();
         model.update_outputs();
         Box::new(Instance {
-            magic: MAGIC,
             name: name.to_string(),
             c_name: CString::new(name.replace('\0', "")).unwrap_or_default(),
+            version,
             token,
             vars: M::variables(),
             model,
@@ -212,20 +257,6 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    /// The instance behind a C handle, or `None` for a null or foreign pointer.
-    ///
-    /// # Safety
-    /// `ptr` must be null or a pointer returned by this crate's instantiate functions.
-    pub unsafe fn from_handle<'a>(ptr: *mut c_void) -> Option<&'a mut Self> {
-        let inst = (ptr as *mut Self).as_mut()?;
-        (inst.magic == MAGIC).then_some(inst)
-    }
-
-    /// Invalidate the handle before it is dropped, so a use after free is caught by the magic.
-    pub fn free(mut self: Box<Self>) {
-        self.magic = 0;
-    }
-
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -237,9 +268,9 @@ impl<M: Model> Instance<M> {
     // ---- logging ---------------------------------------------------------------------------
 
     pub fn log(&self, status: Status, category: &str, message: &str) {
-        let enabled = category_bit(category).map_or(true, |bit| self.log_mask & bit != 0);
+        let enabled = category_bit(category).is_none_or(|bit| self.log_mask & bit != 0);
         if enabled || status >= Status::Error {
-            emit(self.logger, &self.c_name, status, category, message);
+            emit(self.logger, &self.c_name, status as c_int, category, message);
         }
     }
 
@@ -319,7 +350,7 @@ impl<M: Model> Instance<M> {
 
     /// Back to the state right after instantiation, time included.
     pub fn reset(&mut self) -> Result<()> {
-        self.model = M::default();
+        self.model = M::new();
         let _ = self.model.initialize();
         self.model.update_outputs();
         self.time = 0.0;
@@ -333,19 +364,14 @@ impl<M: Model> Instance<M> {
     pub fn do_step(&mut self, current_time: f64, step: f64) -> Result<()> {
         self.require("do step", &[State::StepMode])?;
         if !current_time.is_finite() || !step.is_finite() {
-            return Err(Failure::error(format!(
-                "do step: communication point {current_time} and step size {step} must be finite"
-            )));
+            return Err(Failure::error(format!("do step: communication point {current_time} and step size {step} must be finite")));
         }
         if step <= 0.0 {
             return Err(Failure::error(format!("do step: step size {step} must be positive")));
         }
         let tolerance = 1e-9 * self.time.abs().max(1.0);
         if (current_time - self.time).abs() > tolerance {
-            return Err(Failure::error(format!(
-                "do step: communication point {current_time} does not match the FMU's time {}",
-                self.time
-            )));
+            return Err(Failure::error(format!("do step: communication point {current_time} does not match the FMU's time {}", self.time)));
         }
         if let Err(message) = self.model.do_step(current_time, step) {
             self.state = State::Error;
@@ -359,16 +385,10 @@ impl<M: Model> Instance<M> {
 
     // ---- variables -------------------------------------------------------------------------
 
-    fn variable(&self, vr: u32) -> Result<&Variable<M>> {
-        lookup(&self.vars, vr)
-    }
-
     fn refresh(&mut self) -> Result<()> {
         if self.dirty {
             if matches!(self.state, State::Instantiated | State::InitializationMode) {
-                self.model
-                    .initialize()
-                    .map_err(|m| Failure::error(format!("initialization failed: {m}")))?;
+                self.model.initialize().map_err(|m| Failure::error(format!("initialization failed: {m}")))?;
             }
             self.model.update_outputs();
             self.dirty = false;
@@ -376,31 +396,34 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub const GET_STATES: [State; 5] =
-        [State::InitializationMode, State::StepMode, State::StepFailed, State::Terminated, State::Error];
+    pub const GET_STATES: [State; 5] = [State::InitializationMode, State::StepMode, State::StepFailed, State::Terminated, State::Error];
     pub const SET_STATES: [State; 3] = [State::Instantiated, State::InitializationMode, State::StepMode];
 
-    pub fn get<T: Scalar>(&mut self, vrs: &[u32], values: &mut [T]) -> Result<()> {
-        self.require(T::GET, &Self::GET_STATES)?;
+    /// The variable at `vr`, checked to be of kind `K`.
+    fn typed<K: Kind>(&self, vr: u32) -> Result<&Variable<M>> {
+        let var = lookup(&self.vars, vr)?;
+        if K::accepts(&var.access, self.version) {
+            Ok(var)
+        } else {
+            Err(Failure::error(format!("variable \"{}\" (vr {vr}) is of type {}, not {}", var.name, var.access.type_name(), K::TYPE)))
+        }
+    }
+
+    pub fn get<K: Kind>(&mut self, vrs: &[u32], values: &mut [K::C]) -> Result<()> {
+        self.require(K::GET, &Self::GET_STATES)?;
         if vrs.len() != values.len() {
-            return Err(Failure::error(format!(
-                "get {}: {} value references but room for {} values",
-                T::TYPE,
-                vrs.len(),
-                values.len()
-            )));
+            return Err(Failure::error(format!("get {}: {} value references but room for {} values", K::TYPE, vrs.len(), values.len())));
+        }
+        // Check every reference before computing anything.
+        for vr in vrs.iter().filter(|vr| **vr != 0) {
+            self.typed::<K>(*vr)?;
         }
         self.refresh()?;
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             *value = if *vr == 0 {
-                T::from_time(self.time)
-                    .ok_or_else(|| Failure::error(format!("value reference 0 (time) is not of type {}", T::TYPE)))?
+                K::time(self.time).ok_or_else(|| Failure::error(format!("value reference 0 (time) is not of type {}", K::TYPE)))?
             } else {
-                let var = lookup(&self.vars, *vr)?;
-                let field = T::field(&var.access).ok_or_else(|| {
-                    Failure::error(format!("variable \"{}\" (vr {vr}) is not of type {}", var.name, T::TYPE))
-                })?;
-                *field(&mut self.model)
+                K::read(&self.vars[*vr as usize - 1].access, &mut self.model)
             };
         }
         Ok(())
@@ -422,37 +445,26 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    pub fn set<T: Scalar>(&mut self, vrs: &[u32], values: &[T]) -> Result<()> {
-        self.require(T::SET, &Self::SET_STATES)?;
+    pub fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C]) -> Result<()> {
+        self.require(K::SET, &Self::SET_STATES)?;
         if vrs.len() != values.len() {
-            return Err(Failure::error(format!(
-                "set {}: {} value references but {} values",
-                T::TYPE,
-                vrs.len(),
-                values.len()
-            )));
+            return Err(Failure::error(format!("set {}: {} value references but {} values", K::TYPE, vrs.len(), values.len())));
         }
         // Check everything first so that a refused call changes nothing.
         for (vr, value) in vrs.iter().zip(values) {
             if *vr == 0 {
                 return Err(Failure::error("value reference 0 is the independent variable time and cannot be set"));
             }
-            let var = self.variable(*vr)?;
-            if T::field(&var.access).is_none() {
-                return Err(Failure::error(format!("variable \"{}\" (vr {vr}) is not of type {}", var.name, T::TYPE)));
-            }
+            let var = self.typed::<K>(*vr)?;
             if let Some(why) = self.refuse_set(*vr, var) {
                 return Err(Failure::error(why));
             }
-            if !value.is_valid() {
-                return Err(Failure::error(format!("value {value:?} for variable \"{}\" (vr {vr}) is not finite", var.name)));
+            if let Some(why) = K::invalid(&var.access, *value) {
+                return Err(Failure::error(format!("value for variable \"{}\" (vr {vr}): {why}", var.name)));
             }
         }
         for (vr, value) in vrs.iter().zip(values) {
-            let var = &self.vars[*vr as usize - 1];
-            if let Some(field) = T::field(&var.access) {
-                *field(&mut self.model) = *value;
-            }
+            K::write(&self.vars[*vr as usize - 1].access, &mut self.model, *value);
         }
         self.dirty = true;
         Ok(())
@@ -466,7 +478,7 @@ impl<M: Model> Instance<M> {
             None => Ok(()),
             Some(0) => Err(Failure::error(format!("{function}: value reference 0 (time) is not of type {type_name}"))),
             Some(&vr) => {
-                let var = self.variable(vr)?;
+                let var = lookup(&self.vars, vr)?;
                 Err(Failure::error(format!(
                     "{function}: variable \"{}\" (vr {vr}) is of type {}, not {type_name}",
                     var.name,
@@ -478,25 +490,15 @@ impl<M: Model> Instance<M> {
 
     // ---- FMU state -------------------------------------------------------------------------
 
+    const STATE_STATES: [State; 5] = [State::Instantiated, State::InitializationMode, State::StepMode, State::StepFailed, State::Terminated];
+
     pub fn snapshot(&self) -> Result<Box<Snapshot<M>>> {
-        self.require(
-            "get FMU state",
-            &[State::Instantiated, State::InitializationMode, State::StepMode, State::StepFailed, State::Terminated],
-        )?;
-        Ok(Box::new(Snapshot {
-            model: self.model.clone(),
-            time: self.time,
-            start_time: self.start_time,
-            state: self.state,
-            dirty: self.dirty,
-        }))
+        self.require("get FMU state", &Self::STATE_STATES)?;
+        Ok(Box::new(Snapshot { model: self.model.clone(), time: self.time, start_time: self.start_time, state: self.state, dirty: self.dirty }))
     }
 
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<()> {
-        self.require(
-            "set FMU state",
-            &[State::Instantiated, State::InitializationMode, State::StepMode, State::StepFailed, State::Terminated],
-        )?;
+        self.require("set FMU state", &Self::STATE_STATES)?;
         self.model = snapshot.model.clone();
         self.time = snapshot.time;
         self.start_time = snapshot.start_time;
@@ -508,35 +510,33 @@ impl<M: Model> Instance<M> {
     /// The serialized form: the instantiation token (so a state of another model or version is
     /// refused) followed by the snapshot.
     pub fn serialize(&self, snapshot: &Snapshot<M>) -> Result<Vec<u8>> {
-        postcard::to_stdvec(&(&self.token, snapshot))
-            .map_err(|e| Failure::error(format!("cannot serialize the FMU state: {e}")))
+        postcard::to_stdvec(&(&self.token, snapshot)).map_err(|e| Failure::error(format!("cannot serialize the FMU state: {e}")))
     }
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Box<Snapshot<M>>> {
         let (token, snapshot): (String, Snapshot<M>) = postcard::from_bytes(bytes)
             .map_err(|e| Failure::error(format!("serialized FMU state of {} bytes is not valid: {e}", bytes.len())))?;
         if token != self.token {
-            return Err(Failure::error(format!(
-                "serialized FMU state belongs to an FMU with token {token}, not {}",
-                self.token
-            )));
+            return Err(Failure::error(format!("serialized FMU state belongs to an FMU with token {token}, not {}", self.token)));
         }
         Ok(Box::new(snapshot))
     }
 }
 
 fn lookup<M>(vars: &[Variable<M>], vr: u32) -> Result<&Variable<M>> {
-    (vr as usize)
-        .checked_sub(1)
-        .and_then(|i| vars.get(i))
-        .ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))
+    (vr as usize).checked_sub(1).and_then(|i| vars.get(i)).ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))
 }
 
 /// Run one exported call on an instance: catch unwinding, log the failure, return the status.
-/// A panic puts the instance into the `Error` state.
-pub fn guard<M: Model>(handle: *mut c_void, function: &str, call: impl FnOnce(&mut Instance<M>) -> Result<Status>) -> Status {
-    // Safety: the host passes back the handle we returned; the magic check rejects the rest.
-    let Some(instance) = (unsafe { Instance::<M>::from_handle(handle) }) else {
+/// A panic puts the instance into the `Error` state. A handle that is not a live instance of
+/// this model (NULL, foreign, freed) is refused without being dereferenced.
+///
+/// # Safety
+/// The host must not call the same instance from two threads at once (FMI 2.0 §2.1.4,
+/// FMI 3.0 §2.2.1), so that the instance is borrowed exclusively here.
+pub unsafe fn guard<M: Model>(handle: *mut c_void, function: &str, call: impl FnOnce(&mut Instance<M>) -> Result<Status>) -> Status {
+    // SAFETY: exclusive use is the caller's contract.
+    let Some(instance) = (unsafe { crate::handle::get::<M>(handle) }) else {
         return Status::Error;
     };
     if instance.log_mask & LOG_CALLS != 0 {

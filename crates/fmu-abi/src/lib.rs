@@ -1,29 +1,35 @@
 //! The FMI 2.0 and FMI 3.0 co-simulation ABI for every FMU of this project, written once.
 //!
-//! A model is a Rust type implementing [`Model`]: its variables, its physics (`initialize`,
-//! `update_outputs`, `do_step`) and its state (`Clone + serde`, which gives FMU-state support).
-//! [`export_fmu!`] turns such a type into a shared library that exports the complete FMI 2.0
-//! co-simulation symbol set and the complete FMI 3.0 symbol set. Like the Modelica
-//! Association's Reference FMUs (`fmi2Functions.c`, `fmi3Functions.c`) the glue lives here and
-//! never in a model:
+//! A model is a Rust type implementing [`Model`]: one table of its variables (name, start, unit,
+//! description and the field it lives in), its physics (`initialize`, `update_outputs`,
+//! `do_step`) and its state (`Clone + serde`, which gives FMU-state support). [`export_fmu!`]
+//! turns such a type into a shared library that exports the complete FMI 2.0 co-simulation
+//! symbol set and the complete FMI 3.0 symbol set. Like the Modelica Association's Reference
+//! FMUs (`fmi2Functions.c`, `fmi3Functions.c`) the glue lives here and never in a model:
 //!
+//! - [`variable`]: the table a model declares, FMI enumerations ([`enumeration!`]);
 //! - [`instance`]: the version-independent instance: FMI state machine, get/set by value
-//!   reference with checks, stepping, FMU state, logging;
-//! - [`fmi2`], [`fmi3`]: the C types and the generic `extern "C"` bodies; every one catches
-//!   unwinding, checks its pointers and lengths and returns an error status instead of crashing;
-//! - [`description`]: modelDescription.xml for both versions, generated from the variable table,
-//!   and the GUID / instantiationToken derived from it;
-//! - [`units`]: the SI base-unit exponents of every unit a model may use.
+//!   reference with checks, stepping, FMU state; [`handle`]: the live-instance registry;
+//! - [`fmi2`], [`fmi3`]: the generic `extern "C"` bodies; every one catches unwinding, checks
+//!   its pointers and lengths and returns an error status instead of crashing;
+//! - [`description`]: modelDescription.xml for both versions, generated from the table, and
+//!   the GUID / instantiationToken derived from it;
+//! - [`logging`], [`ffi`], [`units`], [`resource`]: log categories and the host's logger, C
+//!   argument conversion, SI units, resource URIs.
 
 pub mod description;
+pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
+pub mod handle;
 pub mod instance;
+pub mod logging;
 pub mod resource;
 pub mod units;
 pub mod variable;
 
-pub use variable::{Access, Causality, Initial, Value, Variability, Variable};
+pub use fmi_types;
+pub use variable::{Access, Causality, EnumItem, EnumType, Enumeration, Initial, Value, Variability, Variable};
 
 /// The experiment a model suggests (`DefaultExperiment` in the model description).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,6 +40,10 @@ pub struct DefaultExperiment {
 }
 
 /// A co-simulation model: variables, physics and state. The FMI glue is generic over it.
+///
+/// `Default` gives the fields the table does not hold (internal state, zeroed: `initialize`
+/// derives them); [`Model::new`] is the model with every table start value applied, which is
+/// what an FMU instance starts from.
 pub trait Model: Default + Clone + serde::Serialize + serde::de::DeserializeOwned + Send + 'static {
     /// modelIdentifier and modelName (UpperCamelCase), also the shared library's file name.
     const NAME: &'static str;
@@ -45,6 +55,15 @@ pub trait Model: Default + Clone + serde::Serialize + serde::de::DeserializeOwne
 
     /// The variable table, in value-reference order (the first entry gets value reference 1).
     fn variables() -> Vec<Variable<Self>>;
+
+    /// The model with the table's start values: what an instance starts from.
+    fn new() -> Self {
+        let mut model = Self::default();
+        for variable in Self::variables() {
+            variable.apply_start(&mut model);
+        }
+        model
+    }
 
     /// Derive the initial state from the parameters and check them. Called in initialization
     /// mode whenever a value was set, and once more on leaving it.
@@ -79,13 +98,17 @@ macro_rules! export_fmu {
 
         /// Writes the model description for FMI major version `major` (2 or 3) into `buffer`
         /// (NUL-terminated) when `size` is large enough; returns the size needed, or 0 on error.
+        ///
+        /// # Safety
+        /// `buffer` must be null or hold `size` writable bytes.
         #[no_mangle]
         pub unsafe extern "C" fn fmu_abi_model_description(
             major: ::std::os::raw::c_int,
             buffer: *mut ::std::os::raw::c_char,
             size: usize,
         ) -> usize {
-            $crate::description::write_to_buffer::<$model>(major, buffer, size)
+            // SAFETY: the caller's contract is this function's.
+            unsafe { $crate::description::write_to_buffer::<$model>(major, buffer, size) }
         }
 
         #[cfg(test)]
@@ -95,9 +118,25 @@ macro_rules! export_fmu {
             /// The committed modelDescriptions/ files are what this code generates.
             #[test]
             fn committed_model_descriptions_match_the_code() {
-                let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modeldescriptions");
-                $crate::description::assert_committed::<$model>(::std::path::Path::new(root));
+                $crate::description::assert_committed::<$model>(&$crate::description::committed_root(env!("CARGO_MANIFEST_DIR")));
             }
         }
+    };
+}
+
+/// Export one C function, check its type against the `fmi_types` signature, and run its body.
+/// The SAFETY of every body: the host passes FMI arguments, which each body checks as far as C
+/// allows (NULL, counts, handles) before using them.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_fn {
+    ($name:ident: $ty:ty = ($($arg:ident: $argty:ty),*) $(-> $ret:ty)? $body:block) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $name($($arg: $argty),*) $(-> $ret)? {
+            // SAFETY: see the macro's comment.
+            #[allow(unused_unsafe)]
+            unsafe { $body }
+        }
+        const _: $ty = $name;
     };
 }

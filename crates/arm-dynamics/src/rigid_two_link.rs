@@ -10,6 +10,7 @@
 //! test-bed (2100 N·m per joint): link 1 25 kg × 1.0 m, link 2 15 kg × 0.8 m; every value is a
 //! parameter.
 
+use crate::{row, ParameterRow};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -106,20 +107,17 @@ mod tests {
     }
 }
 
-/// The arm's parameters as FMU variables (`m_i`, `l_i`, `b_i`, `g`), for every FMU that holds
-/// an [`Arm`]: the plant and the controllers' and filters' own copies. `whose` starts each
-/// description ("Arm", "Controller model", ...).
-pub fn parameters<M: 'static>(field: fn(&mut M) -> &mut Arm, whose: &'static str) -> Vec<fmu_abi::Variable<M>> {
-    use fmu_abi::Variable as V;
-    let mut vars = Vec::new();
+/// The arm's parameters (`m_i`, `l_i`, `b_i`, `g`) as rows for every FMU that holds an [`Arm`]:
+/// the plant and the controllers' and filters' own copies.
+pub fn parameters() -> Vec<ParameterRow<Arm>> {
+    let mut rows: Vec<ParameterRow<Arm>> = Vec::new();
+    let defaults = Arm::default();
     for i in 0..2 {
         let n = i + 1;
-        vars.extend([
-            V::parameter(format!("m_{n}"), "kg", format!("{whose}: mass of link {n} (uniform rod)"), move |m| &mut field(m).m[i]),
-            V::parameter(format!("l_{n}"), "m", format!("{whose}: length of link {n}"), move |m| &mut field(m).l[i]),
-            V::parameter(format!("b_{n}"), "", format!("{whose}: viscous friction of joint {n} [N.m.s/rad]"), move |m| &mut field(m).friction[i]),
-        ]);
+        rows.push(row::<Arm>(format!("m_{n}"), defaults.m[i], "kg", format!("mass of link {n} (uniform rod)"), move |a| &mut a.m[i]));
+        rows.push(row::<Arm>(format!("l_{n}"), defaults.l[i], "m", format!("length of link {n}"), move |a| &mut a.l[i]));
+        rows.push(row::<Arm>(format!("b_{n}"), defaults.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| &mut a.friction[i]));
     }
-    vars.push(V::parameter("g", "m/s2", format!("{whose}: gravity in the plane of motion (0: horizontal plane)"), move |m| &mut field(m).g));
-    vars
+    rows.push(row::<Arm>("g".into(), defaults.g, "m/s2", "gravity in the plane of motion (0: horizontal plane)".into(), |a| &mut a.g));
+    rows
 }

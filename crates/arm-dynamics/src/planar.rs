@@ -1,0 +1,252 @@
+//! A planar serial arm of N revolute joints (the FDI example's two-link arm, the redundant
+//! three-link arm of the optimal-design section). Joint angle θ_i is link i relative to link
+//! i−1 (θ_1 to the x axis); gravity g acts along −y of the plane (g = 0: a horizontal plane).
+//! Link i has mass m_i, length l_i, its centre of mass at lc_i along the link and inertia I_i
+//! about it; joint i has viscous friction b_i.
+//!
+//!   M(θ) θ̈ + c(θ, θ̇) + G(θ) + B θ̇ = τ
+//!
+//! Inverse dynamics by the recursive Newton-Euler algorithm in the plane (O(N)): accelerations
+//! outward from a base accelerating upward at g (which is gravity), forces and moments inward.
+//! M is the inverse dynamics of unit accelerations with θ̇ = 0 and g = 0, column by column; the
+//! bias c + G + B θ̇ that of θ̈ = 0.
+
+use crate::{row, ParameterRow};
+use nalgebra::{SMatrix, SVector, Vector2};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlanarArm<const N: usize> {
+    /// Link masses [kg].
+    pub m: SVector<f64, N>,
+    /// Link lengths [m].
+    pub l: SVector<f64, N>,
+    /// Distance of each link's centre of mass from its joint [m].
+    pub lc: SVector<f64, N>,
+    /// Inertia of each link about its centre of mass [kg·m²].
+    pub inertia: SVector<f64, N>,
+    /// Viscous joint friction [N·m·s/rad].
+    pub friction: SVector<f64, N>,
+    /// Gravity along −y of the plane [m/s²].
+    pub g: f64,
+}
+
+impl<const N: usize> Default for PlanarArm<N> {
+    fn default() -> Self {
+        PlanarArm::uniform(Self::DEFAULT_MASSES, Self::DEFAULT_LENGTHS)
+    }
+}
+
+fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// The vector a rotation rate ω turns r into: ω × r in the plane.
+fn perp(r: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-r.y, r.x)
+}
+
+impl<const N: usize> PlanarArm<N> {
+    /// Defaults: for two links the FDI example's arm (25 kg × 1 m, 15 kg × 0.8 m, as
+    /// `rigid_two_link`); for three, 0.8 m each (the design section's Σl = 2.4 m) of 20, 15 and
+    /// 10 kg. The report gives no masses.
+    const DEFAULT_MASSES: [f64; N] = default_row(&[25.0, 15.0], &[20.0, 15.0, 10.0], 10.0);
+    const DEFAULT_LENGTHS: [f64; N] = default_row(&[1.0, 0.8], &[0.8, 0.8, 0.8], 0.8);
+
+    /// Uniform rods: centre of mass at mid-length, inertia m l² / 12; no friction, no gravity.
+    pub fn uniform(m: [f64; N], l: [f64; N]) -> Self {
+        let (m, l) = (SVector::from(m), SVector::from(l));
+        PlanarArm {
+            m,
+            l,
+            lc: l * 0.5,
+            inertia: m.component_mul(&l.component_mul(&l)) / 12.0,
+            friction: SVector::zeros(),
+            g: 0.0,
+        }
+    }
+
+    /// Make links uniform rods of their current mass and length.
+    pub fn make_uniform(&mut self) {
+        self.lc = self.l * 0.5;
+        self.inertia = self.m.component_mul(&self.l.component_mul(&self.l)) / 12.0;
+    }
+
+    pub fn check(&self) -> Result<(), String> {
+        for i in 0..N {
+            let n = i + 1;
+            if !(self.m[i] > 0.0 && self.l[i] > 0.0) {
+                return Err(format!("link {n}: mass {} kg and length {} m must be positive", self.m[i], self.l[i]));
+            }
+            if !(self.inertia[i] >= 0.0 && self.lc[i].is_finite()) {
+                return Err(format!("link {n}: inertia {} kg.m2 must not be negative", self.inertia[i]));
+            }
+        }
+        Ok(())
+    }
+
+    /// Absolute link angles φ_i = θ_1 + … + θ_i.
+    fn absolute(q: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut phi = SVector::zeros();
+        let mut sum = 0.0;
+        for i in 0..N {
+            sum += q[i];
+            phi[i] = sum;
+        }
+        phi
+    }
+
+    /// Joint torques for the motion (θ, θ̇, θ̈), with gravity `g` and friction if `friction`.
+    fn inverse(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, a: &SVector<f64, N>, g: f64, friction: bool) -> SVector<f64, N> {
+        let phi = Self::absolute(q);
+        let (mut omega, mut alpha) = (0.0, 0.0);
+        let mut a_joint = Vector2::new(0.0, g);
+        let mut a_com = [Vector2::zeros(); N];
+        let mut alphas = [0.0; N];
+        let mut rc = [Vector2::zeros(); N];
+        let mut rl = [Vector2::zeros(); N];
+        for i in 0..N {
+            omega += v[i];
+            alpha += a[i];
+            let e = Vector2::new(phi[i].cos(), phi[i].sin());
+            (rc[i], rl[i]) = (e * self.lc[i], e * self.l[i]);
+            a_com[i] = a_joint + perp(rc[i]) * alpha - rc[i] * (omega * omega);
+            a_joint += perp(rl[i]) * alpha - rl[i] * (omega * omega);
+            alphas[i] = alpha;
+        }
+        let (mut f_next, mut n_next) = (Vector2::zeros(), 0.0);
+        let mut tau = SVector::zeros();
+        for i in (0..N).rev() {
+            let f = a_com[i] * self.m[i] + f_next;
+            let n = n_next + self.inertia[i] * alphas[i] + cross(rc[i], f) + cross(rl[i] - rc[i], f_next);
+            tau[i] = n + if friction { self.friction[i] * v[i] } else { 0.0 };
+            (f_next, n_next) = (f, n);
+        }
+        tau
+    }
+
+    /// The inverse dynamics τ(θ, θ̇, θ̈) with gravity and friction.
+    pub fn torque(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, a: &SVector<f64, N>) -> SVector<f64, N> {
+        self.inverse(q, v, a, self.g, true)
+    }
+
+    /// The mass matrix M(θ).
+    pub fn mass(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        let zero = SVector::zeros();
+        SMatrix::from_fn(|r, c| self.inverse(q, &zero, &SVector::from_fn(|k, _| (k == c) as u8 as f64), 0.0, false)[r])
+    }
+
+    /// Velocity terms c(θ, θ̇) plus gravity G(θ) plus friction B θ̇.
+    pub fn bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+        self.inverse(q, v, &SVector::zeros(), self.g, true)
+    }
+
+    /// θ̈ for torques τ (NaN where M is not positive definite).
+    pub fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
+        self.mass(q).cholesky().map(|c| c.solve(&(tau - self.bias(q, v)))).unwrap_or_else(|| SVector::from_element(f64::NAN))
+    }
+
+    /// The end of the last link in the plane [m].
+    pub fn tip(&self, q: &SVector<f64, N>) -> Vector2<f64> {
+        let phi = Self::absolute(q);
+        (0..N).map(|i| Vector2::new(phi[i].cos(), phi[i].sin()) * self.l[i]).sum()
+    }
+
+    /// Kinetic plus potential energy [J].
+    pub fn energy(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> f64 {
+        let phi = Self::absolute(q);
+        let (mut y, mut height) = (0.0, 0.0);
+        for i in 0..N {
+            height += self.m[i] * (y + self.lc[i] * phi[i].sin());
+            y += self.l[i] * phi[i].sin();
+        }
+        0.5 * v.dot(&(self.mass(q) * v)) + self.g * height
+    }
+
+    /// The parameters as rows (`m_i`, `l_i`, `lc_i`, `I_i`, `b_i`, `g`) for the FMUs that
+    /// hold a planar arm.
+    pub fn parameters() -> Vec<ParameterRow<Self>> {
+        let d = Self::default();
+        let mut rows: Vec<ParameterRow<Self>> = Vec::new();
+        for i in 0..N {
+            let n = i + 1;
+            rows.push(row::<Self>(format!("m_{n}"), d.m[i], "kg", format!("mass of link {n}"), move |a| &mut a.m[i]));
+            rows.push(row::<Self>(format!("l_{n}"), d.l[i], "m", format!("length of link {n}"), move |a| &mut a.l[i]));
+            rows.push(row::<Self>(
+                format!("lc_{n}"),
+                d.lc[i],
+                "m",
+                format!("centre of mass of link {n} from its joint (ignored for uniform links)"),
+                move |a| &mut a.lc[i],
+            ));
+            rows.push(row::<Self>(
+                format!("I_{n}"),
+                d.inertia[i],
+                "kg.m2",
+                format!("inertia of link {n} about its centre of mass (ignored for uniform links)"),
+                move |a| &mut a.inertia[i],
+            ));
+            rows.push(row::<Self>(format!("b_{n}"), d.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| &mut a.friction[i]));
+        }
+        rows.push(row::<Self>("g".into(), d.g, "m/s2", "gravity along -y of the plane of motion (0: horizontal plane)".into(), |a| &mut a.g));
+        rows
+    }
+}
+
+/// The first N entries of `two` (N = 2) or `three` (N = 3), else `fill` repeated.
+const fn default_row<const N: usize>(two: &[f64; 2], three: &[f64; 3], fill: f64) -> [f64; N] {
+    let mut out = [fill; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = match N {
+            2 => two[i],
+            3 => three[i],
+            _ => fill,
+        };
+        i += 1;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rigid_two_link::Arm;
+    use nalgebra::{Vector2, Vector3};
+
+    #[test]
+    fn two_links_are_the_closed_form_arm_of_the_fdi_example() {
+        let (closed, mut recursive) = (Arm { g: 9.81, friction: [0.3, 0.2], ..Arm::default() }, PlanarArm::<2>::default());
+        recursive.g = 9.81;
+        recursive.friction = Vector2::new(0.3, 0.2);
+        for (q, v) in [([0.4, -1.1], [0.7, 1.9]), ([2.0, 0.3], [-1.0, 0.2])] {
+            let (q, v) = (Vector2::from(q), Vector2::from(v));
+            assert!((recursive.mass(&q) - closed.mass(&q)).norm() < 1e-12, "M at {q:?}");
+            assert!((recursive.bias(&q, &v) - closed.bias(&q, &v)).norm() < 1e-12, "bias at {q:?}");
+            assert!((recursive.energy(&q, &v) - closed.energy(&q, &v)).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn the_power_balance_holds_for_three_links() {
+        // d/dt (T + V) = θ̇ᵀ (τ − B θ̇): check with a central difference along a motion.
+        let mut arm = PlanarArm::<3>::default();
+        arm.g = 9.81;
+        arm.friction = Vector3::new(0.5, 0.2, 0.1);
+        let (q, v, a) = (Vector3::new(0.3, -0.7, 1.2), Vector3::new(0.9, -0.4, 1.3), Vector3::new(-0.5, 2.0, 0.7));
+        let tau = arm.torque(&q, &v, &a);
+        let h = 1e-6;
+        let energy = |t: f64| arm.energy(&(q + v * t + a * (0.5 * t * t)), &(v + a * t));
+        let power = (energy(h) - energy(-h)) / (2.0 * h);
+        let expected = v.dot(&tau) - v.dot(&arm.friction.component_mul(&v));
+        assert!((power - expected).abs() < 1e-6 * expected.abs().max(1.0), "{power} vs {expected}");
+        assert!((arm.acceleration(&q, &v, &tau) - a).norm() < 1e-10, "forward dynamics inverts the inverse");
+    }
+
+    #[test]
+    fn the_tip_of_a_straight_arm_is_at_its_length() {
+        let arm = PlanarArm::<3>::default();
+        let tip = arm.tip(&Vector3::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+        assert!((tip - Vector2::new(0.0, 2.4)).norm() < 1e-12);
+    }
+}

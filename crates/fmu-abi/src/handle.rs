@@ -1,0 +1,95 @@
+//! The live-instance registry: the handle a host holds is the address of a slot in a static
+//! table, never of the instance itself. Checking a handle is arithmetic on that address and
+//! one atomic load, so a NULL, foreign or freed handle is refused without reading memory that
+//! is not ours (`fmi2FreeInstance` empties the slot before the instance is dropped).
+//!
+//! Slots are handed out in order and reused first-in first-out only once all 65 536 have been
+//! used, so a stale handle meets a new instance only after that many instantiations. The table
+//! is zero-initialised (.bss): only the pages of slots in use are ever touched.
+
+use crate::instance::Instance;
+use crate::Model;
+use std::collections::VecDeque;
+use std::ffi::c_void;
+use std::sync::atomic::{AtomicPtr, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Instances alive at once per FMU library.
+pub const CAPACITY: usize = 1 << 16;
+
+struct Slot {
+    instance: AtomicPtr<c_void>,
+    /// Which model the instance is (its NAME's address): a test binary may hold several.
+    model: AtomicUsize,
+}
+
+#[allow(clippy::declare_interior_mutable_const)] // the template of each slot, on purpose
+const EMPTY: Slot = Slot { instance: AtomicPtr::new(std::ptr::null_mut()), model: AtomicUsize::new(0) };
+static SLOTS: [Slot; CAPACITY] = [EMPTY; CAPACITY];
+
+struct Free {
+    /// Slots below this index have been used.
+    fresh: usize,
+    released: VecDeque<usize>,
+}
+
+static FREE: Mutex<Free> = Mutex::new(Free { fresh: 0, released: VecDeque::new() });
+
+fn model_tag<M: Model>() -> usize {
+    M::NAME.as_ptr() as usize
+}
+
+fn index(handle: *mut c_void) -> Option<usize> {
+    let offset = (handle as usize).wrapping_sub(SLOTS.as_ptr() as usize);
+    let size = size_of::<Slot>();
+    (offset % size == 0 && offset / size < CAPACITY).then_some(offset / size)
+}
+
+/// Give an instance a handle; `None` when all slots are taken.
+pub fn register<M: Model>(instance: Box<Instance<M>>) -> Option<*mut c_void> {
+    let i = {
+        let mut free = FREE.lock().unwrap_or_else(|e| e.into_inner());
+        if free.fresh < CAPACITY {
+            free.fresh += 1;
+            free.fresh - 1
+        } else {
+            free.released.pop_front()?
+        }
+    };
+    let slot = &SLOTS[i];
+    slot.model.store(model_tag::<M>(), Ordering::Relaxed);
+    slot.instance.store(Box::into_raw(instance) as *mut c_void, Ordering::Release);
+    Some(slot as *const Slot as *mut c_void)
+}
+
+/// The live instance behind a handle, or `None` for a null, foreign or freed handle.
+///
+/// # Safety
+/// No other reference to the same instance may be in use: FMI forbids calling one instance
+/// from two threads at once.
+pub unsafe fn get<'a, M: Model>(handle: *mut c_void) -> Option<&'a mut Instance<M>> {
+    let slot = &SLOTS[index(handle)?];
+    let ptr = slot.instance.load(Ordering::Acquire) as *mut Instance<M>;
+    if ptr.is_null() || slot.model.load(Ordering::Relaxed) != model_tag::<M>() {
+        return None;
+    }
+    // SAFETY: a non-null slot holds a live Box<Instance<M>> of this model (register), and the
+    // caller guarantees exclusive use.
+    Some(unsafe { &mut *ptr })
+}
+
+/// Take the instance out of its slot (freeing the slot); `None` if the handle is not live.
+pub fn release<M: Model>(handle: *mut c_void) -> Option<Box<Instance<M>>> {
+    let i = index(handle)?;
+    let slot = &SLOTS[i];
+    if slot.model.load(Ordering::Relaxed) != model_tag::<M>() {
+        return None;
+    }
+    let ptr = slot.instance.swap(std::ptr::null_mut(), Ordering::AcqRel) as *mut Instance<M>;
+    if ptr.is_null() {
+        return None;
+    }
+    FREE.lock().unwrap_or_else(|e| e.into_inner()).released.push_back(i);
+    // SAFETY: the slot held this Box (register) and the swap made us its only owner.
+    Some(unsafe { Box::from_raw(ptr) })
+}

@@ -1,0 +1,96 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="RigidArm3" instantiationToken="{91378b60-f1f9-685b-b556-b645af118cc4}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="RigidArm3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="20" unit="kg"/>
+    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="lc_1" valueReference="3" description="Arm: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
+    <Float64 name="I_1" valueReference="4" description="Arm: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="1.0666666666666669" unit="kg.m2"/>
+    <Float64 name="b_1" valueReference="5" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="m_2" valueReference="6" description="Arm: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
+    <Float64 name="l_2" valueReference="7" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="lc_2" valueReference="8" description="Arm: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
+    <Float64 name="I_2" valueReference="9" description="Arm: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2"/>
+    <Float64 name="b_2" valueReference="10" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="m_3" valueReference="11" description="Arm: mass of link 3" causality="parameter" variability="fixed" initial="exact" start="10" unit="kg"/>
+    <Float64 name="l_3" valueReference="12" description="Arm: length of link 3" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="lc_3" valueReference="13" description="Arm: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
+    <Float64 name="I_3" valueReference="14" description="Arm: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5333333333333334" unit="kg.m2"/>
+    <Float64 name="b_3" valueReference="15" description="Arm: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="g" valueReference="16" description="Arm: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Boolean name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="theta_1_0" valueReference="18" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="theta_1_dot_0" valueReference="19" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="theta_2_0" valueReference="20" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="theta_2_dot_0" valueReference="21" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="theta_3_0" valueReference="22" description="Initial angle of joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="theta_3_dot_0" valueReference="23" description="Initial rate of joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="rtol" valueReference="24" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
+    <Float64 name="tau_1" valueReference="25" description="Torque at joint 1" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="tau_2" valueReference="26" description="Torque at joint 2" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="tau_3" valueReference="27" description="Torque at joint 3" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="theta_1" valueReference="28" description="Angle of joint 1 (to the x axis)" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="theta_1_dot" valueReference="29" description="Rate of joint 1" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="theta_2" valueReference="30" description="Angle of joint 2 (relative to the previous link)" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="theta_2_dot" valueReference="31" description="Rate of joint 2" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="theta_3" valueReference="32" description="Angle of joint 3 (relative to the previous link)" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="theta_3_dot" valueReference="33" description="Rate of joint 3" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="tip_x" valueReference="34" description="Tip of the last link, x" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="tip_y" valueReference="35" description="Tip of the last link, y (gravity along -y)" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="energy" valueReference="36" description="Kinetic plus potential energy [J]" causality="output" variability="continuous" initial="calculated"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="28" dependencies=""/>
+    <Output valueReference="29" dependencies=""/>
+    <Output valueReference="30" dependencies=""/>
+    <Output valueReference="31" dependencies=""/>
+    <Output valueReference="32" dependencies=""/>
+    <Output valueReference="33" dependencies=""/>
+    <Output valueReference="34" dependencies=""/>
+    <Output valueReference="35" dependencies=""/>
+    <Output valueReference="36" dependencies=""/>
+    <InitialUnknown valueReference="28"/>
+    <InitialUnknown valueReference="29"/>
+    <InitialUnknown valueReference="30"/>
+    <InitialUnknown valueReference="31"/>
+    <InitialUnknown valueReference="32"/>
+    <InitialUnknown valueReference="33"/>
+    <InitialUnknown valueReference="34"/>
+    <InitialUnknown valueReference="35"/>
+    <InitialUnknown valueReference="36"/>
+  </ModelStructure>
+</fmiModelDescription>
