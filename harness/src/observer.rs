@@ -1,10 +1,77 @@
-//! Observers: what a run records. CSV follows the fmi-cross-check layout: a header of quoted
-//! names, `"time"` first and `"instance.variable"` after, then one row per observed tick. Rows
-//! are written as they come, so a run that fails keeps everything up to the failure.
+//! Observation: what a run records. [`Probes`] say where each recorded column reads (a
+//! published output's slot, or what an input is given); sinks take the rows. CSV follows the
+//! fmi-cross-check layout: a header of quoted names, `"time"` first and `"instance.variable"`
+//! after, then one row per observed tick. Rows are written as they come, so a run that fails
+//! keeps everything up to the failure.
 
+use crate::loading::Causality;
+use crate::wiring::{type_index, Network};
 use crate::Error;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+
+/// What an observed column reads.
+enum Probe {
+    Slot(usize),
+    Input { node: usize, ty: usize, index: usize },
+}
+
+/// The recorded columns of a run and where each reads.
+pub struct Probes {
+    pub columns: Vec<String>,
+    probes: Vec<Probe>,
+    row: Vec<f64>,
+}
+
+impl Probes {
+    /// Resolve "instance.variable" names (`None`: every output of every component) against
+    /// the network, publishing the outputs and adding the inputs they need.
+    pub fn new(observe: Option<&[String]>, network: &mut Network) -> Result<Probes, Error> {
+        let wanted: Vec<String> = match observe {
+            Some(list) => list.to_vec(),
+            None => network
+                .names
+                .iter()
+                .zip(&network.nodes)
+                .flat_map(|(n, node)| {
+                    node.instance
+                        .fmu
+                        .info
+                        .variables
+                        .iter()
+                        .filter(|v| v.causality == Causality::Output && type_index(v.ty).is_some() && !v.is_array)
+                        .map(move |v| format!("{n}.{}", v.name))
+                })
+                .collect(),
+        };
+        let mut probes = Vec::with_capacity(wanted.len());
+        for full in &wanted {
+            let bad = |message: String| Error::Observe { variable: full.clone(), message };
+            let (node, var) = network.split(full).ok_or_else(|| bad(format!("no instance of that name (instances: {})", network.names.join(", "))))?;
+            let v = network.variable(node, &var).ok_or_else(|| bad(format!("{} has no variable \"{var}\"", network.names[node])))?;
+            let ty = type_index(v.ty).ok_or_else(|| bad(format!("it has type {}, which cannot be recorded", v.type_name)))?;
+            probes.push(match v.causality {
+                Causality::Output => Probe::Slot(network.output_slot(node, ty, v.vr)),
+                Causality::Input => Probe::Input { node, ty, index: network.nodes[node].ports[ty].input(v.vr) },
+                other => return Err(bad(format!("it is a {other}; outputs and inputs can be observed"))),
+            });
+        }
+        let row = vec![0.0; probes.len()];
+        Ok(Probes { columns: wanted, probes, row })
+    }
+
+    /// The current row.
+    #[inline]
+    pub fn read(&mut self, network: &Network) -> &[f64] {
+        for (value, probe) in self.row.iter_mut().zip(&self.probes) {
+            *value = match *probe {
+                Probe::Slot(slot) => network.values[slot],
+                Probe::Input { node, ty, index } => network.nodes[node].ports[ty].input_value(index, &network.values),
+            };
+        }
+        &self.row
+    }
+}
 
 pub trait Observer {
     /// Called once with the names of the observed variables (without "time").
@@ -24,12 +91,12 @@ pub struct CsvObserver {
 
 impl CsvObserver {
     pub fn create(path: &Path) -> Result<CsvObserver, Error> {
-        let file = std::fs::File::create(path).map_err(|e| Error::Config(format!("cannot write {}: {e}", path.display())))?;
+        let file = std::fs::File::create(path).map_err(Error::io("creating", path))?;
         Ok(CsvObserver { path: path.to_path_buf(), out: BufWriter::with_capacity(1 << 16, file), line: String::new() })
     }
 
     fn io(&self, e: std::io::Error) -> Error {
-        Error::Config(format!("writing {}: {e}", self.path.display()))
+        Error::Io { action: "writing", path: self.path.clone(), source: e }
     }
 }
 
@@ -71,6 +138,24 @@ impl MemoryObserver {
     pub fn series(&self, column: &str) -> Option<Vec<f64>> {
         let i = self.columns.iter().position(|c| c == column)?;
         Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+
+    /// The same record with only `columns`, in that order.
+    pub fn select(&self, columns: &[String]) -> Result<MemoryObserver, Error> {
+        let index: Vec<usize> = columns
+            .iter()
+            .map(|w| {
+                self.columns
+                    .iter()
+                    .position(|c| c == w)
+                    .ok_or_else(|| Error::Observe { variable: w.clone(), message: "it is not recorded (add it to the observed variables)".into() })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(MemoryObserver {
+            columns: columns.to_vec(),
+            time: self.time.clone(),
+            rows: self.rows.iter().map(|r| index.iter().map(|i| r[*i]).collect()).collect(),
+        })
     }
 }
 

@@ -16,7 +16,7 @@ fn register_font() {
 /// One panel per column of `record`, stacked, sharing the time axis.
 pub fn write_png(path: &Path, record: &MemoryObserver, title: &str) -> Result<(), Error> {
     register_font();
-    let fail = |e: String| Error::Config(format!("plotting {}: {e}", path.display()));
+    let fail = |message: String| Error::Plot { path: path.to_path_buf(), message };
     if record.time.len() < 2 || record.columns.is_empty() {
         return Err(fail("nothing to plot".into()));
     }

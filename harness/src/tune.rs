@@ -1,15 +1,12 @@
-//! Choosing controller parameters as the report does (Examples 2 and 3): minimise a cost
-//! computed from repeated co-simulations. The instances are reset (fmi2Reset / fmi3Reset)
-//! between runs, not reloaded; the search is Nelder-Mead (argmin), derivative-free, with the
-//! parameters clamped to their bounds.
-//!
-//! Built-in costs, integrated by the trapezoid rule over recorded rows in [t0, tf]:
-//! - EQ 22: α ∫ (θ_ref − θ)² dt + β ∫ q1² dt (α = β = 1 in the report);
-//! - EQ 24: Σ_i ∫ (q_i)² dt.
+//! Choosing parameters by minimising a cost computed from repeated co-simulations. The
+//! instances are reset (fmi2Reset / fmi3Reset) between runs, not reloaded; the search is
+//! Nelder-Mead (argmin), derivative-free, with the parameters clamped to their bounds. The cost
+//! is any function of the recorded columns (the report's EQ 22 and EQ 24 live in the
+//! `experiments` crate).
 
-use crate::algorithm::{Settings, Simulation};
+use crate::execution::{Settings, Simulation};
 use crate::observer::MemoryObserver;
-use crate::system::System;
+use crate::system::{ParameterValue, System};
 use crate::Error;
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::neldermead::NelderMead;
@@ -41,44 +38,24 @@ impl Parameter {
     }
 }
 
-/// A cost of a recorded run.
-#[derive(Clone, Debug)]
-pub enum Cost {
-    /// EQ 22 on (reference, angle, mode) columns, weights α and β.
-    Eq22 { reference: String, angle: String, mode: String, alpha: f64, beta: f64, t0: f64, tf: f64 },
-    /// EQ 24 on the listed modal-coordinate columns.
-    Eq24 { modes: Vec<String>, t0: f64, tf: f64 },
+/// A cost of a recorded run: the columns it reads and how.
+pub trait Cost {
+    /// The recorded columns the cost reads ("instance.variable").
+    fn columns(&self) -> Vec<String>;
+    /// The cost of a run recorded with `columns()` as its columns.
+    fn evaluate(&self, record: &MemoryObserver) -> f64;
 }
 
-impl Cost {
-    /// The columns the cost reads.
-    pub fn columns(&self) -> Vec<String> {
-        match self {
-            Cost::Eq22 { reference, angle, mode, .. } => vec![reference.clone(), angle.clone(), mode.clone()],
-            Cost::Eq24 { modes, .. } => modes.clone(),
+/// ∫ f(row) dt over the rows whose interval lies in [t0, tf], by the trapezoid rule.
+pub fn integrate(record: &MemoryObserver, t0: f64, tf: f64, f: impl Fn(&[f64]) -> f64) -> f64 {
+    let mut total = 0.0;
+    for k in 1..record.time.len() {
+        let (a, b) = (record.time[k - 1], record.time[k]);
+        if a >= t0 - 1e-12 && b <= tf + 1e-12 {
+            total += 0.5 * (b - a) * (f(&record.rows[k - 1]) + f(&record.rows[k]));
         }
     }
-
-    /// The cost of a run recorded with `columns()` as its columns.
-    pub fn evaluate(&self, record: &MemoryObserver) -> f64 {
-        let (t0, tf) = match self {
-            Cost::Eq22 { t0, tf, .. } | Cost::Eq24 { t0, tf, .. } => (*t0, *tf),
-        };
-        let integrate = |f: &dyn Fn(&[f64]) -> f64| -> f64 {
-            let mut total = 0.0;
-            for k in 1..record.time.len() {
-                let (a, b) = (record.time[k - 1], record.time[k]);
-                if a >= t0 - 1e-12 && b <= tf + 1e-12 {
-                    total += 0.5 * (b - a) * (f(&record.rows[k - 1]) + f(&record.rows[k]));
-                }
-            }
-            total
-        };
-        match self {
-            Cost::Eq22 { alpha, beta, .. } => alpha * integrate(&|r| (r[0] - r[1]).powi(2)) + beta * integrate(&|r| r[2] * r[2]),
-            Cost::Eq24 { .. } => integrate(&|r| r.iter().map(|q| q * q).sum()),
-        }
-    }
+    total
 }
 
 /// The result of a search.
@@ -97,7 +74,7 @@ struct Problem<'a> {
     system: &'a System,
     simulation: RefCell<Simulation>,
     parameters: &'a [Parameter],
-    cost: &'a Cost,
+    cost: &'a dyn Cost,
     evaluations: RefCell<usize>,
 }
 
@@ -111,7 +88,7 @@ impl Problem<'_> {
         let mut sim = self.simulation.borrow_mut();
         sim.reset(self.system)?;
         for (p, v) in self.parameters.iter().zip(self.clamp(values)) {
-            sim.set(&p.instance, &p.variable, v)?;
+            sim.set(&p.instance, &p.variable, &ParameterValue::Real(v))?;
         }
         let mut record = MemoryObserver::default();
         sim.run(&mut record, |_, _| {})?;
@@ -133,13 +110,11 @@ impl CostFunction for Borrowed<'_, '_> {
 }
 
 /// Minimise `cost` over `parameters` with at most `max_evaluations` runs of `system`.
-pub fn tune(system: &System, settings: &Settings, parameters: &[Parameter], cost: &Cost, max_evaluations: usize) -> Result<Tuned, Error> {
+pub fn tune(system: &System, settings: &Settings, parameters: &[Parameter], cost: &dyn Cost, max_evaluations: usize) -> Result<Tuned, Error> {
     if parameters.is_empty() {
-        return Err(Error::Config("tune: no parameters to tune".into()));
+        return Err(Error::Tune("no parameters to tune".into()));
     }
-    let mut quiet = settings.clone();
-    quiet.echo_log = false;
-    let simulation = Simulation::new(system, &quiet, Some(&cost.columns()), None)?;
+    let simulation = Simulation::new(system, settings, Some(&cost.columns()), None)?;
     let problem = Problem { system, simulation: RefCell::new(simulation), parameters, cost, evaluations: RefCell::new(0) };
     let start: Vec<f64> = parameters.iter().map(|p| p.start).collect();
     let start_cost = problem.run(&start)?;
@@ -153,12 +128,12 @@ pub fn tune(system: &System, settings: &Settings, parameters: &[Parameter], cost
     }
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(1e-10)
-        .map_err(|e| Error::Config(format!("tune: {e}")))?;
+        .map_err(|e| Error::Tune(e.to_string()))?;
     let iterations = max_evaluations as u64 / 2;
     let result = Executor::new(Borrowed(&problem), solver)
         .configure(|state| state.max_iters(iterations))
         .run()
-        .map_err(|e| Error::Config(format!("tune: {e}")))?;
+        .map_err(|e| Error::Tune(e.to_string()))?;
     let best = result.state().get_best_param().cloned().unwrap_or(start);
     let values = problem.clamp(&best);
     let cost = problem.run(&values)?;
@@ -179,16 +154,10 @@ mod tests {
     }
 
     #[test]
-    fn eq_22_integrates_over_its_window_only() {
-        let record = MemoryObserver {
-            columns: vec!["r".into(), "x".into(), "q".into()],
-            time: vec![0.0, 1.0, 2.0, 3.0],
-            rows: vec![vec![1.0, 0.0, 0.0], vec![1.0, 0.5, 1.0], vec![1.0, 1.0, 2.0], vec![1.0, 1.0, 2.0]],
-        };
-        let cost = Cost::Eq22 { reference: "r".into(), angle: "x".into(), mode: "q".into(), alpha: 1.0, beta: 2.0, t0: 1.0, tf: 3.0 };
-        // (r - x)^2: 0.25, 0, 0 over [1, 3] -> 0.125; q^2: 1, 4, 4 -> 2.5 + 4 = 6.5, times 2.
-        assert!((cost.evaluate(&record) - (0.125 + 13.0)).abs() < 1e-12);
-        let eq24 = Cost::Eq24 { modes: vec!["q".into()], t0: 0.0, tf: 1.0 };
-        assert!((eq24.evaluate(&MemoryObserver { columns: vec!["q".into()], time: vec![0.0, 1.0], rows: vec![vec![1.0], vec![3.0]] }) - 5.0).abs() < 1e-12);
+    fn the_trapezoid_rule_keeps_to_its_window() {
+        let record = MemoryObserver { columns: vec!["q".into()], time: vec![0.0, 1.0, 2.0, 3.0], rows: vec![vec![0.0], vec![1.0], vec![2.0], vec![2.0]] };
+        // q over [1, 3]: (1 + 2)/2 + (2 + 2)/2 = 3.5; over [0, 1]: 0.5.
+        assert!((integrate(&record, 1.0, 3.0, |r| r[0]) - 3.5).abs() < 1e-12);
+        assert!((integrate(&record, 0.0, 1.0, |r| r[0]) - 0.5).abs() < 1e-12);
     }
 }

@@ -1,9 +1,9 @@
 //! Stepping allocates nothing: a run of 2000 steps makes exactly as many allocations as a run
 //! of 20 (everything is set up before the first step). Counted with a global allocator.
 
-use harness::algorithm::{Settings, Simulation};
+use harness::execution::{Settings, Simulation};
 use harness::observer::Observer;
-use harness::system::{Connection, System};
+use harness::system::System;
 use std::alloc::{GlobalAlloc, Layout, System as Heap};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -42,20 +42,13 @@ fn fmu(version: &str, model: &str) -> PathBuf {
 
 /// Allocations made by `run` alone, for a closed loop of TwoMass (FMI 3.0) and Gain (FMI 2.0).
 fn allocations_while_running(steps: u32) -> usize {
-    let mut system = System::single(&fmu("fmi3", "TwoMass"));
-    let mut gain = System::single(&fmu("fmi2", "Gain")).components.remove(0);
-    gain.name = "ctrl".into();
-    system.components.push(gain);
-    let link = |from: (&str, &str), to: (&str, &str)| Connection {
-        from: (from.0.into(), from.1.into()),
-        to: (to.0.into(), to.1.into()),
-        factor: -5.0,
-        offset: 0.0,
-        line: 0,
-    };
-    system.connections = vec![link(("TwoMass", "x1"), ("ctrl", "u")), link(("ctrl", "y"), ("TwoMass", "F"))];
-    let mut settings = Settings::new(0.0, steps as f64 * 1e-3, 1e-3);
-    settings.echo_log = false;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let system = System::new("loop", root)
+        .component("TwoMass", fmu("fmi3", "TwoMass").to_str().unwrap(), &[])
+        .component("ctrl", fmu("fmi2", "Gain").to_str().unwrap(), &[])
+        .connect_linear("TwoMass.x1", "ctrl.u", -5.0, 0.0)
+        .connect_linear("ctrl.y", "TwoMass.F", -5.0, 0.0);
+    let settings = Settings::new(0.0, steps as f64 * 1e-3, 1e-3);
     let mut simulation = Simulation::new(&system, &settings, None, None).unwrap();
     simulation.initialize().unwrap();
     let mut observer = Discard(0);

@@ -1,17 +1,50 @@
-//! Packaging of this workspace's FMUs.
+//! Packaging of this workspace's FMUs, and the files generated from them.
 //!
-//! `cargo run -p xtask -- package [DIST]` reads each built library's model description from
-//! the library itself (`fmu_abi_model_description`, so the packaged XML is exactly what the
-//! binary checks the GUID against) and writes `DIST/fmi2/<Model>.fmu` and `DIST/fmi3/<Model>.fmu`.
-//! `cargo run -p xtask -- descriptions` writes the same XML to `modeldescriptions/`.
+//! - `cargo run -p xtask -- package [DIST]` reads each built library's model description from
+//!   the library itself (`fmu_abi_model_description`, so the packaged XML is exactly what the
+//!   binary checks the GUID against) and writes `DIST/fmi2/<Model>.fmu` and `DIST/fmi3/<Model>.fmu`;
+//! - `descriptions` writes the same XML to `modeldescriptions/`;
+//! - `systems [--check]` writes (or compares) `systems/*.ssd` from `systems.rs`.
+//!
+//! The FMUs are the workspace's cdylib crates under `fmus/`, as `cargo metadata` lists them:
+//! adding an FMU crate to the workspace is all it takes to package it.
+
+mod systems;
 
 use anyhow::{bail, Context, Result};
 use std::ffi::{c_char, c_int};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The FMU crates' library names (Cargo turns `two-mass` into `libtwo_mass.so`).
-const LIBRARIES: &[&str] = &["two_mass", "flexible_beam", "gain", "pd", "planner", "ofsmc", "flexible_two_link", "rigid_two_link", "computed_torque_pd", "joint_sensors", "hydraulic_joint", "ekf_fdi"];
+/// The FMU libraries' names (Cargo turns `two-mass` into `libtwo_mass.so`): every cdylib of a
+/// workspace package under `fmus/`.
+fn libraries() -> Result<Vec<String>> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let out = std::process::Command::new(cargo)
+        .args(["metadata", "--format-version", "1", "--no-deps"])
+        .current_dir(workspace_root())
+        .output()
+        .context("running cargo metadata")?;
+    if !out.status.success() {
+        bail!("cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let metadata: serde_json::Value = serde_json::from_slice(&out.stdout)?;
+    let fmus = workspace_root().join("fmus");
+    let mut names = Vec::new();
+    for package in metadata["packages"].as_array().context("cargo metadata has no packages")? {
+        let manifest = Path::new(package["manifest_path"].as_str().unwrap_or_default());
+        if !manifest.starts_with(&fmus) {
+            continue;
+        }
+        for target in package["targets"].as_array().into_iter().flatten() {
+            if target["crate_types"].as_array().into_iter().flatten().any(|k| k == "cdylib") {
+                names.push(target["name"].as_str().unwrap_or_default().replace('-', "_"));
+            }
+        }
+    }
+    names.sort();
+    Ok(names)
+}
 
 struct Platform {
     major: c_int,
@@ -36,15 +69,18 @@ fn library_path(name: &str) -> PathBuf {
 /// The model description a built library generates for FMI `major`.
 fn description(library: &Path, major: c_int) -> Result<String> {
     type Describe = unsafe extern "C" fn(c_int, *mut c_char, usize) -> usize;
-    // Safety: loading our own FMU library, whose initialisers do nothing.
+    // SAFETY: loading our own FMU library, whose initialisers do nothing.
     let lib = unsafe { libloading::Library::new(library) }.with_context(|| format!("loading {}", library.display()))?;
+    // SAFETY: fmu-abi exports this symbol with this type (export_fmu!).
     let describe: libloading::Symbol<Describe> = unsafe { lib.get(b"fmu_abi_model_description") }
         .with_context(|| format!("{} does not export fmu_abi_model_description", library.display()))?;
+    // SAFETY: a NULL buffer asks for the size only.
     let needed = unsafe { describe(major, std::ptr::null_mut(), 0) };
     if needed == 0 {
         bail!("{} could not generate its FMI {major} model description", library.display());
     }
     let mut buffer = vec![0u8; needed];
+    // SAFETY: the buffer holds the `needed` bytes asked for.
     unsafe { describe(major, buffer.as_mut_ptr() as *mut c_char, buffer.len()) };
     buffer.pop(); // the NUL
     Ok(String::from_utf8(buffer)?)
@@ -57,8 +93,8 @@ fn model_identifier(xml: &str) -> Result<String> {
 }
 
 fn package(dist: &Path) -> Result<()> {
-    for name in LIBRARIES {
-        let library = library_path(name);
+    for name in libraries()? {
+        let library = library_path(&name);
         if !library.exists() {
             bail!("{} is missing: run `cargo build --release` first", library.display());
         }
@@ -84,8 +120,8 @@ fn package(dist: &Path) -> Result<()> {
 }
 
 fn descriptions(root: &Path) -> Result<()> {
-    for name in LIBRARIES {
-        let library = library_path(name);
+    for name in libraries()? {
+        let library = library_path(&name);
         for platform in &PLATFORMS {
             let xml = description(&library, platform.major)?;
             let path = root.join(platform.dir).join(format!("{}.xml", model_identifier(&xml)?));
@@ -102,6 +138,14 @@ fn main() -> Result<()> {
     match args.first().map(String::as_str) {
         Some("package") => package(&args.get(1).map(PathBuf::from).unwrap_or_else(|| workspace_root().join("dist"))),
         Some("descriptions") => descriptions(&workspace_root().join("modeldescriptions")),
-        _ => bail!("usage: cargo run -p xtask -- package [DIST] | descriptions"),
+        Some("systems") => {
+            let check = args.get(1).map(String::as_str) == Some("--check");
+            let differing = systems::write(&workspace_root().join("systems"), check)?;
+            if !differing.is_empty() {
+                bail!("{} differ from what xtask/src/systems.rs writes; run `cargo run -p xtask -- systems`", differing.join(", "));
+            }
+            Ok(())
+        }
+        _ => bail!("usage: cargo run -p xtask -- package [DIST] | descriptions | systems [--check]"),
     }
 }

@@ -8,13 +8,116 @@ use serde::Deserialize;
 /// Variable types the master can exchange.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
-    /// FMI 2.0 Real, FMI 3.0 Float64 (and Float32, read through Float64 is not allowed: see `Other`).
+    /// FMI 2.0 Real, FMI 3.0 Float64.
     Real,
-    /// FMI 2.0 Integer / Enumeration, FMI 3.0 Int32.
+    /// FMI 2.0 Integer, FMI 3.0 Int32.
     Integer,
+    /// An enumeration: FMI 2.0 through the Integer functions, FMI 3.0 through the Int64 ones.
+    Enumeration,
     Boolean,
     /// Anything else (String, Binary, Clock, other widths): listed, never connected.
     Other,
+}
+
+/// FMI causality, the same words in FMI 2.0 and 3.0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    StructuralParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+impl Causality {
+    fn parse(text: &str) -> Option<Causality> {
+        Some(match text {
+            "parameter" => Causality::Parameter,
+            "calculatedParameter" => Causality::CalculatedParameter,
+            "structuralParameter" => Causality::StructuralParameter,
+            "input" => Causality::Input,
+            "output" => Causality::Output,
+            "local" => Causality::Local,
+            "independent" => Causality::Independent,
+            _ => return None,
+        })
+    }
+
+    /// The word of the model description.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::StructuralParameter => "structuralParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+            Causality::Independent => "independent",
+        }
+    }
+}
+
+impl std::fmt::Display for Causality {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// FMI variability.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    fn parse(text: &str) -> Option<Variability> {
+        Some(match text {
+            "constant" => Variability::Constant,
+            "fixed" => Variability::Fixed,
+            "tunable" => Variability::Tunable,
+            "discrete" => Variability::Discrete,
+            "continuous" => Variability::Continuous,
+            _ => return None,
+        })
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// An enumeration type of the model description: items (name, value).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnumerationType {
+    pub name: String,
+    pub items: Vec<(String, i64)>,
+}
+
+impl EnumerationType {
+    pub fn value_of(&self, item: &str) -> Option<i64> {
+        self.items.iter().find(|(n, _)| n == item).map(|(_, v)| *v)
+    }
+
+    pub fn name_of(&self, value: i64) -> Option<&str> {
+        self.items.iter().find(|(_, v)| *v == value).map(|(n, _)| n.as_str())
+    }
+
+    /// "0 none, 1 stuck, ..." for messages.
+    pub fn listing(&self) -> String {
+        self.items.iter().map(|(n, v)| format!("{v} {n}")).collect::<Vec<_>>().join(", ")
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -24,8 +127,10 @@ pub struct VarInfo {
     pub ty: VarType,
     /// The element name as written (Real, Float64, Int16, ...), for messages.
     pub type_name: String,
-    pub causality: String,
-    pub variability: String,
+    /// The declared type (an enumeration's name), if any.
+    pub declared_type: Option<String>,
+    pub causality: Causality,
+    pub variability: Variability,
     pub initial: Option<String>,
     pub start: Option<String>,
     pub unit: Option<String>,
@@ -53,6 +158,7 @@ pub struct ModelInfo {
     pub can_serialize_state: bool,
     pub default_experiment: Option<DefaultExperiment>,
     pub variables: Vec<VarInfo>,
+    pub enumerations: Vec<EnumerationType>,
     /// ModelStructure outputs: value reference and, where declared, the value references of
     /// the variables it depends on (`None`: depends on everything).
     pub outputs: Vec<(u32, Option<Vec<u32>>)>,
@@ -63,9 +169,15 @@ impl ModelInfo {
         self.variables.iter().find(|v| v.name == name)
     }
 
+    /// The enumeration type of a variable, if it has one.
+    pub fn enumeration(&self, var: &VarInfo) -> Option<&EnumerationType> {
+        let name = var.declared_type.as_deref()?;
+        self.enumerations.iter().find(|e| e.name == name)
+    }
+
     /// Whether output `vr` depends on an input within the same step (direct feedthrough).
     pub fn has_feedthrough(&self, vr: u32) -> bool {
-        let inputs: Vec<u32> = self.variables.iter().filter(|v| v.causality == "input").map(|v| v.vr).collect();
+        let inputs: Vec<u32> = self.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.vr).collect();
         match self.outputs.iter().find(|(o, _)| *o == vr) {
             Some((_, Some(deps))) => deps.iter().any(|d| inputs.contains(d)),
             _ => !inputs.is_empty(),
@@ -87,6 +199,8 @@ struct Root {
     co_simulation: Option<CoSimulation>,
     #[serde(rename = "DefaultExperiment")]
     default_experiment: Option<Experiment>,
+    #[serde(rename = "TypeDefinitions")]
+    types: Option<TypeDefinitions>,
     #[serde(rename = "ModelVariables")]
     variables: Option<Variables>,
     #[serde(rename = "ModelStructure")]
@@ -113,6 +227,40 @@ struct Experiment {
     stop_time: Option<f64>,
     #[serde(rename = "@stepSize")]
     step_size: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct TypeDefinitions {
+    /// FMI 2.0: `SimpleType` with an `Enumeration` child.
+    #[serde(rename = "SimpleType", default)]
+    simple: Vec<SimpleType>,
+    /// FMI 3.0.
+    #[serde(rename = "EnumerationType", default)]
+    enumerations: Vec<EnumerationElement>,
+}
+
+#[derive(Deserialize)]
+struct SimpleType {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<EnumerationElement>,
+}
+
+#[derive(Deserialize)]
+struct EnumerationElement {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "Item", default)]
+    items: Vec<Item>,
+}
+
+#[derive(Deserialize)]
+struct Item {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "@value")]
+    value: Option<i64>,
 }
 
 #[derive(Deserialize)]
@@ -158,6 +306,8 @@ struct Attributes {
     initial: Option<String>,
     #[serde(rename = "@description")]
     description: Option<String>,
+    #[serde(rename = "@declaredType")]
+    declared_type: Option<String>,
     // FMI 3.0 keeps these on the variable element, FMI 2.0 on its type child.
     #[serde(rename = "@start")]
     start: Option<String>,
@@ -179,6 +329,8 @@ struct Attributes {
 
 #[derive(Deserialize)]
 struct TypeAttributes {
+    #[serde(rename = "@declaredType")]
+    declared_type: Option<String>,
     #[serde(rename = "@start")]
     start: Option<String>,
     #[serde(rename = "@unit")]
@@ -269,24 +421,51 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
         let typed = a.real.as_ref().or(a.integer.as_ref()).or(a.boolean.as_ref()).or(a.string.as_ref()).or(a.enumeration.as_ref());
         let ty = match type_name {
             "Real" | "Float64" => VarType::Real,
-            "Integer" | "Enumeration" if fmi_major == 2 => VarType::Integer,
-            "Int32" => VarType::Integer,
+            "Integer" | "Int32" => VarType::Integer,
+            "Enumeration" => VarType::Enumeration,
             "Boolean" => VarType::Boolean,
             _ => VarType::Other,
+        };
+        let causality = match a.causality.as_deref() {
+            None => Causality::Local,
+            Some(c) => Causality::parse(c).ok_or_else(|| bad(format!("variable \"{name}\": causality \"{c}\" is not an FMI causality")))?,
+        };
+        let default_variability = if matches!(ty, VarType::Real) { Variability::Continuous } else { Variability::Discrete };
+        let variability = match a.variability.as_deref() {
+            None => default_variability,
+            Some(v) => Variability::parse(v).ok_or_else(|| bad(format!("variable \"{name}\": variability \"{v}\" is not an FMI variability")))?,
         };
         variables.push(VarInfo {
             name,
             vr,
             ty,
             type_name: type_name.to_string(),
-            causality: a.causality.clone().unwrap_or_else(|| "local".into()),
-            variability: a.variability.clone().unwrap_or_else(|| if ty == VarType::Real { "continuous" } else { "discrete" }.into()),
+            declared_type: a.declared_type.clone().or_else(|| typed.and_then(|t| t.declared_type.clone())),
+            causality,
+            variability,
             initial: a.initial.clone(),
             start: a.start.clone().or_else(|| typed.and_then(|t| t.start.clone())),
             unit: a.unit.clone().or_else(|| typed.and_then(|t| t.unit.clone())),
             description: a.description.clone(),
             is_array: !a.dimensions.is_empty(),
         });
+    }
+    let mut enumerations = Vec::new();
+    if let Some(types) = root.types {
+        let named = types.simple.into_iter().filter_map(|s| s.enumeration.map(|e| (s.name, e)));
+        let fmi3 = types.enumerations.into_iter().map(|e| (e.name.clone(), e));
+        for (name, e) in named.chain(fmi3) {
+            let name = name.ok_or_else(|| bad("an enumeration type has no name".into()))?;
+            let items = e
+                .items
+                .into_iter()
+                .map(|i| match (i.name, i.value) {
+                    (Some(n), Some(v)) => Ok((n, v)),
+                    _ => Err(bad(format!("enumeration {name}: an Item lacks its name or integer value"))),
+                })
+                .collect::<Result<_, _>>()?;
+            enumerations.push(EnumerationType { name, items });
+        }
     }
     let mut outputs = Vec::new();
     if let Some(structure) = root.structure {
@@ -330,6 +509,7 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
             step_size: e.step_size,
         }),
         variables,
+        enumerations,
         outputs,
     })
 }
@@ -358,6 +538,7 @@ mod tests {
         let u = m.variable("u").unwrap();
         assert_eq!((u.vr, u.ty, u.start.as_deref(), u.unit.as_deref()), (7, VarType::Real, Some("1.5"), Some("N")));
         assert_eq!(m.variable("n").unwrap().ty, VarType::Integer);
+        assert_eq!(m.variable("n").unwrap().causality, Causality::Parameter);
         assert_eq!(m.variable("s").unwrap().ty, VarType::Other);
         assert_eq!(m.outputs, vec![(3, Some(vec![7]))]);
         assert!(m.has_feedthrough(3));
@@ -386,6 +567,27 @@ mod tests {
         assert_eq!(m.outputs, vec![(1, Some(vec![])), (4, None)]);
         assert!(!m.has_feedthrough(1));
         assert_eq!(m.default_experiment.unwrap().step_size, Some(0.001));
+    }
+
+    #[test]
+    fn enumerations_of_both_versions_are_read_with_their_items() {
+        let fmi2 = FMI2.replace(
+            "<ModelVariables>",
+            r#"<TypeDefinitions><SimpleType name="Fault"><Enumeration><Item name="none" value="0"/><Item name="zero" value="2"/></Enumeration></SimpleType></TypeDefinitions>
+            <ModelVariables><ScalarVariable name="f" valueReference="9" causality="input"><Enumeration declaredType="Fault" start="0"/></ScalarVariable>"#,
+        );
+        let m = parse(&fmi2, "m.fmu").unwrap();
+        let f = m.variable("f").unwrap();
+        assert_eq!((f.ty, f.declared_type.as_deref()), (VarType::Enumeration, Some("Fault")));
+        assert_eq!(m.enumeration(f).unwrap().value_of("zero"), Some(2));
+        let fmi3 = r#"<fmiModelDescription fmiVersion="3.0" instantiationToken="{t}"><CoSimulation modelIdentifier="M"/>
+            <TypeDefinitions><EnumerationType name="Mode"><Item name="off" value="1"/><Item name="on" value="7"/></EnumerationType></TypeDefinitions>
+            <ModelVariables><Enumeration name="mode" valueReference="1" causality="parameter" variability="fixed" declaredType="Mode" start="7"/></ModelVariables>
+        </fmiModelDescription>"#;
+        let m = parse(fmi3, "m3.fmu").unwrap();
+        let mode = m.variable("mode").unwrap();
+        assert_eq!(m.enumeration(mode).unwrap().name_of(7), Some("on"));
+        assert_eq!(m.enumeration(mode).unwrap().listing(), "1 off, 7 on");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! ticks, Jacobi against Gauss-Seidel, multi-rate, connections with a linear transformation,
 //! scenarios, and every kind of bad input.
 
+use harness::system::{ParameterValue, System};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -46,36 +47,27 @@ fn harness(dir: &Path, args: &[&str]) -> Run {
     }
 }
 
-fn component(name: &str, fmu: &Path, params: &[(&str, f64)]) -> String {
-    let mut bindings = String::new();
-    if !params.is_empty() {
-        bindings.push_str("<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version=\"1.0\" name=\"p\"><ssv:Parameters>");
-        for (n, v) in params {
-            bindings.push_str(&format!("<ssv:Parameter name=\"{n}\"><ssv:Real value=\"{v}\"/></ssv:Parameter>"));
-        }
-        bindings.push_str("</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>");
-    }
-    format!("      <ssd:Component name=\"{name}\" source=\"{}\">{bindings}</ssd:Component>\n", fmu.display())
-}
-
-fn connection(from: &str, to: &str, extra: &str) -> String {
-    let (a, x) = from.split_once('.').unwrap();
-    let (b, y) = to.split_once('.').unwrap();
-    format!("      <ssd:Connection startElement=\"{a}\" startConnector=\"{x}\" endElement=\"{b}\" endConnector=\"{y}\">{extra}</ssd:Connection>\n")
-}
-
-fn ssd(dir: &Path, components: &[String], connections: &[String], stop: f64) -> PathBuf {
-    let text = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
-         xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"t\">\n\
-         <ssd:System name=\"t\">\n    <ssd:Elements>\n{}    </ssd:Elements>\n    <ssd:Connections>\n{}    </ssd:Connections>\n  </ssd:System>\n\
-         <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n",
-        components.concat(),
-        connections.concat()
-    );
+/// A system written by the library's own SSD writer (connectors from the FMUs' descriptions).
+fn ssd(dir: &Path, system: System, stop: f64) -> PathBuf {
+    let mut system = system;
+    system.stop_time = Some(stop);
+    system.start_time = Some(0.0);
     let path = dir.join("system.ssd");
-    std::fs::write(&path, text).unwrap();
+    std::fs::write(&path, system.to_ssd().unwrap()).unwrap();
     path
+}
+
+fn new_system(dir: &Path) -> System {
+    System::new("t", dir)
+}
+
+fn params<'a>(values: &[(&'a str, f64)]) -> Vec<(&'a str, ParameterValue)> {
+    values.iter().map(|(n, v)| (*n, ParameterValue::Real(*v))).collect()
+}
+
+/// The 1-based line of the first line of `path` that contains `needle`.
+fn line_of(path: &Path, needle: &str) -> usize {
+    std::fs::read_to_string(path).unwrap().lines().position(|l| l.contains(needle)).unwrap() + 1
 }
 
 fn scenario(dir: &Path, json: &str) -> PathBuf {
@@ -87,10 +79,15 @@ fn scenario(dir: &Path, json: &str) -> PathBuf {
 /// g1 (k = 2) -> g2 (k = 3) -> g3 (k = 1), g1.u stepped from 1 to 5 at t = 0.5 s.
 fn chain(dir: &Path, version: &str) -> (PathBuf, PathBuf) {
     let gain = dist(version, "Gain");
+    let gain = gain.to_str().unwrap();
     let system = ssd(
         dir,
-        &[component("g1", &gain, &[("k", 2.0), ("u", 1.0)]), component("g2", &gain, &[("k", 3.0)]), component("g3", &gain, &[])],
-        &[connection("g1.y", "g2.u", ""), connection("g2.y", "g3.u", "")],
+        new_system(dir)
+            .component("g1", gain, &params(&[("k", 2.0), ("u", 1.0)]))
+            .component("g2", gain, &params(&[("k", 3.0)]))
+            .component("g3", gain, &[])
+            .connect("g1.y", "g2.u")
+            .connect("g2.y", "g3.u"),
         1.0,
     );
     let step = scenario(dir, r#"{"events": [{"time": 0.5, "model": "g1", "variable": "u", "action": "override", "value": 5}]}"#);
@@ -145,10 +142,10 @@ fn a_slow_component_steps_every_nth_tick_and_publishes_at_the_end_of_its_step() 
 fn linear_transformations_and_output_modifiers_act_on_what_others_see() {
     let dir = tempfile::tempdir().unwrap();
     let gain = dist("fmi3", "Gain");
+    let gain = gain.to_str().unwrap();
     let system = ssd(
         dir.path(),
-        &[component("a", &gain, &[("u", 1.0)]), component("b", &gain, &[])],
-        &[connection("a.y", "b.u", "<ssc:LinearTransformation factor=\"2\" offset=\"0.5\"/>")],
+        new_system(dir.path()).component("a", gain, &params(&[("u", 1.0)])).component("b", gain, &[]).connect_linear("a.y", "b.u", 2.0, 0.5),
         0.1,
     );
     let events = scenario(
@@ -222,9 +219,11 @@ fn a_model_description_missing_what_is_required_is_named() {
 fn a_connection_to_an_unknown_variable_names_file_line_and_variable() {
     let dir = tempfile::tempdir().unwrap();
     let gain = dist("fmi2", "Gain");
-    let system = ssd(dir.path(), &[component("a", &gain, &[]), component("b", &gain, &[])], &[connection("a.y", "b.nope", "")], 1.0);
+    let gain = gain.to_str().unwrap();
+    let system = ssd(dir.path(), new_system(dir.path()).component("a", gain, &[]).component("b", gain, &[]).connect("a.y", "b.nope"), 1.0);
     let run = harness(dir.path(), &[system.to_str().unwrap()]);
-    expect_failure(&run, &["system.ssd:9", "b has no variable \"nope\""]);
+    let line = line_of(&system, "endConnector=\"nope\"");
+    expect_failure(&run, &[&format!("system.ssd:{line}"), "b has no variable \"nope\""]);
 }
 
 #[test]
@@ -240,19 +239,28 @@ fn a_type_mismatch_in_a_connection_is_refused() {
         },
         true,
     );
-    let system = ssd(dir.path(), &[component("a", &dist("fmi3", "Gain"), &[]), component("b", &boolean_input, &[])], &[connection("a.y", "b.u", "")], 1.0);
+    let system = ssd(
+        dir.path(),
+        new_system(dir.path()).component("a", dist("fmi3", "Gain").to_str().unwrap(), &[]).component("b", boolean_input.to_str().unwrap(), &[]).connect("a.y", "b.u"),
+        1.0,
+    );
     let run = harness(dir.path(), &[system.to_str().unwrap()]);
-    expect_failure(&run, &["system.ssd:9", "type mismatch: a.y is Float64, b.u is Boolean"]);
+    let line = line_of(&system, "<ssd:Connection ");
+    expect_failure(&run, &[&format!("system.ssd:{line}"), "type mismatch: a.y is Float64, b.u is Boolean"]);
 }
 
 #[test]
 fn a_feedthrough_cycle_is_an_algebraic_loop_for_gauss_seidel_and_a_non_converging_one_for_jacobi() {
     let dir = tempfile::tempdir().unwrap();
     let gain = dist("fmi2", "Gain");
+    let gain = gain.to_str().unwrap();
     let system = ssd(
         dir.path(),
-        &[component("a", &gain, &[("k", 2.0)]), component("b", &gain, &[("k", 1.0)])],
-        &[connection("a.y", "b.u", ""), connection("b.y", "a.u", "<ssc:LinearTransformation offset=\"1\"/>")],
+        new_system(dir.path())
+            .component("a", gain, &params(&[("k", 2.0)]))
+            .component("b", gain, &params(&[("k", 1.0)]))
+            .connect("a.y", "b.u")
+            .connect_linear("b.y", "a.u", 1.0, 1.0),
         1.0,
     );
     let gs = harness(dir.path(), &[system.to_str().unwrap(), "--algorithm", "gauss-seidel"]);
@@ -278,7 +286,12 @@ fn an_fmu_error_at_half_a_second_stops_the_run_and_keeps_the_results() {
     for (version, hook, what) in [("fmi2", "fail_at_time", "fail_at_time = 0.5 s reached"), ("fmi3", "panic_at_time", "the model panicked")] {
         let dir = tempfile::tempdir().unwrap();
         let gain = dist(version, "Gain");
-        let system = ssd(dir.path(), &[component("source", &gain, &[("u", 1.0)]), component("faulty", &gain, &[(hook, 0.5)])], &[connection("source.y", "faulty.u", "")], 1.0);
+        let gain = gain.to_str().unwrap();
+        let system = ssd(
+            dir.path(),
+            new_system(dir.path()).component("source", gain, &params(&[("u", 1.0)])).component("faulty", gain, &params(&[(hook, 0.5)])).connect("source.y", "faulty.u"),
+            1.0,
+        );
         let run = harness(dir.path(), &[system.to_str().unwrap()]);
         expect_failure(&run, &["instance \"faulty\"", "DoStep returned Error at t = 0.5 s", what, "results up to the failure are in"]);
         // Rows for t = 0 .. 0.5 s were written before the failing step.

@@ -1,19 +1,23 @@
-//! `harness`: the command line of the master algorithm. All the work is in the library.
+//! `harness`: the command line of the master algorithm. It parses arguments and prints; the
+//! work is in the `harness` library (and the report's measures in `experiments`).
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use harness::algorithm::{Method, Settings, Simulation};
-use harness::description::VarType;
-use harness::fmu::Fmu;
+use harness::execution::{Method, Settings, Simulation};
+use harness::loading::{self, ModelInfo, VarType};
+use harness::manipulator::Scenario;
 use harness::observer::{CsvObserver, MemoryObserver, Observer, Observers};
-use harness::scenario::Scenario;
 use harness::system::{ParameterValue, System};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(name = "harness", version, about = "Couple FMI 2.0 / 3.0 co-simulation FMUs: run SSP systems on integer ticks, inject faults")]
 struct Cli {
+    /// Log filter for stderr, as RUST_LOG: a level (error, warn, info, debug) or target=level
+    /// pairs; an FMU's messages have the target fmu::<instance>, e.g. --log warn,fmu::joint1=info
+    #[arg(long, global = true)]
+    log: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -24,6 +28,15 @@ enum Algorithm {
     Jacobi,
     /// Components step in connection order, reading the fresh outputs of those before them.
     GaussSeidel,
+}
+
+impl From<Algorithm> for Method {
+    fn from(a: Algorithm) -> Method {
+        match a {
+            Algorithm::Jacobi => Method::Jacobi,
+            Algorithm::GaussSeidel => Method::GaussSeidel,
+        }
+    }
 }
 
 #[derive(clap::Args)]
@@ -59,13 +72,14 @@ struct RunArgs {
     /// Multi-rate: instance=N steps that instance every N communication steps
     #[arg(long, value_parser = parse_rate)]
     rate: Vec<(String, u32)>,
-    /// Set a parameter or start value before initialization: instance.variable=value
+    /// Set a parameter or start value before initialization: instance.variable=value (a
+    /// number, true/false, or an enumeration item's name)
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
     /// Record every n-th communication point
     #[arg(long, default_value_t = 1)]
     output_every: u64,
-    /// Do not print the FMUs' log messages
+    /// Do not print the FMUs' log messages below warnings
     #[arg(long)]
     quiet: bool,
     /// Print the wall time of the run (initialization and stepping) per FMU-step
@@ -114,10 +128,8 @@ struct TuneArgs {
 enum Command {
     /// Simulate a system (or one FMU) and record the results
     Run(RunArgs),
-    /// Show an FMU's variables and capabilities
-    Inspect {
-        fmu: PathBuf,
-    },
+    /// Show an FMU's variables, enumerations and capabilities (reads only its description)
+    Inspect { fmu: PathBuf },
     /// Choose parameters by minimising a cost over repeated runs (instances reset, not reloaded)
     Tune(TuneArgs),
     /// Write a system (or one FMU) as an SSP 1.0 archive that other masters can run
@@ -133,24 +145,17 @@ enum Command {
     },
 }
 
-impl From<Algorithm> for Method {
-    fn from(a: Algorithm) -> Method {
-        match a {
-            Algorithm::Jacobi => Method::Jacobi,
-            Algorithm::GaussSeidel => Method::GaussSeidel,
-        }
-    }
-}
-
 /// `--set instance.variable=value`: an extra parameter binding of that component.
 fn apply_sets(system: &mut System, sets: &[(String, String, String)]) -> Result<()> {
     for (instance, variable, value) in sets {
+        let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
+        let known = names.join(", ");
         let c = system
             .components
             .iter_mut()
             .find(|c| c.name == *instance)
-            .with_context(|| format!("--set {instance}.{variable}: no instance \"{instance}\""))?;
-        c.parameters.push((variable.clone(), parameter_value(value)));
+            .with_context(|| format!("--set {instance}.{variable}: no instance \"{instance}\" (instances: {known})"))?;
+        c.parameters.push((variable.clone(), ParameterValue::parse_cli(value)));
     }
     Ok(())
 }
@@ -178,42 +183,18 @@ fn load_system(path: &Path) -> Result<System> {
     }
 }
 
-/// Default experiment from the system, else from the FMUs' DefaultExperiment.
-fn defaults(system: &System) -> Result<(f64, f64, f64)> {
-    let mut fmu_step: Option<f64> = None;
-    let mut fmu_stop: Option<f64> = None;
-    if system.step_size.is_none() || system.stop_time.is_none() {
-        for c in &system.components {
-            let fmu = Fmu::load(&c.path)?;
-            if let Some(e) = &fmu.info.default_experiment {
-                fmu_step = e.step_size.map(|h| fmu_step.map_or(h, |m: f64| m.min(h))).or(fmu_step);
-                fmu_stop = e.stop_time.map(|t| fmu_stop.map_or(t, |m: f64| m.max(t))).or(fmu_stop);
-            }
-        }
-    }
-    let start = system.start_time.unwrap_or(0.0);
-    Ok((start, system.stop_time.or(fmu_stop).unwrap_or(1.0), system.step_size.or(fmu_step).unwrap_or(1e-3)))
-}
-
-fn parameter_value(raw: &str) -> ParameterValue {
-    match raw {
-        "true" => ParameterValue::Boolean(true),
-        "false" => ParameterValue::Boolean(false),
-        _ => raw.parse().map(ParameterValue::Real).unwrap_or_else(|_| ParameterValue::String(raw.to_string())),
-    }
-}
-
 fn run(args: RunArgs) -> Result<()> {
     let mut system = load_system(&args.system)?;
     apply_sets(&mut system, &args.set)?;
     let scenario = args.scenario.as_deref().map(Scenario::read).transpose()?;
-    let (start, stop, step) = defaults(&system)?;
-    let stop = args.stop_time.or(scenario.as_ref().and_then(|s| s.end).filter(|_| system.stop_time.is_none())).unwrap_or(stop);
-    let mut settings = Settings::new(args.start_time.unwrap_or(start), stop, args.step_size.unwrap_or(step));
+    let mut settings = Settings::for_system(&system)?;
+    let scenario_end = scenario.as_ref().and_then(|s| s.end).filter(|_| system.stop_time.is_none());
+    settings.stop_time = args.stop_time.or(scenario_end).unwrap_or(settings.stop_time);
+    settings.start_time = args.start_time.unwrap_or(settings.start_time);
+    settings.step_size = args.step_size.unwrap_or(settings.step_size);
     settings.method = args.algorithm.into();
     settings.rates = args.rate.clone();
     settings.output_every = args.output_every;
-    settings.echo_log = !args.quiet;
     let mut simulation = Simulation::new(&system, &settings, args.observe.as_deref(), scenario.as_ref())?;
 
     let mut csv = args.output.as_deref().map(CsvObserver::create).transpose()?;
@@ -256,36 +237,31 @@ fn run(args: RunArgs) -> Result<()> {
     }
     if let Some(path) = &args.plot {
         let wanted: Vec<String> = args.plot_vars.clone().unwrap_or_else(|| memory.columns.iter().take(6).cloned().collect());
-        let mut chosen = MemoryObserver { columns: wanted.clone(), time: memory.time.clone(), rows: vec![] };
-        let index: Vec<usize> = wanted
-            .iter()
-            .map(|w| memory.columns.iter().position(|c| c == w).with_context(|| format!("--plot-vars: {w} is not recorded (add it to --observe)")))
-            .collect::<Result<_>>()?;
-        chosen.rows = memory.rows.iter().map(|r| index.iter().map(|i| r[*i]).collect()).collect();
-        harness::plot::write_png(path, &chosen, &system.name)?;
+        harness::plot::write_png(path, &memory.select(&wanted)?, &system.name)?;
     }
     if let Some(path) = &args.output {
-        eprintln!("{} rows to t = {} s written to {}", simulation.ticks() / args.output_every.max(1) + 1, simulation.time_at(simulation.ticks()), path.display());
+        let rows = simulation.ticks() / args.output_every.max(1) + 1;
+        eprintln!("{rows} rows to t = {} s written to {}", simulation.time_at(simulation.ticks()), path.display());
     }
     Ok(())
 }
 
 fn tune(args: TuneArgs) -> Result<()> {
-    use harness::tune::Cost;
     let mut system = load_system(&args.system)?;
     apply_sets(&mut system, &args.set)?;
-    let (start, stop, step) = defaults(&system)?;
-    let mut settings = Settings::new(start, args.stop_time.unwrap_or(stop), args.step_size.unwrap_or(step));
+    let mut settings = Settings::for_system(&system)?;
+    settings.stop_time = args.stop_time.unwrap_or(settings.stop_time);
+    settings.step_size = args.step_size.unwrap_or(settings.step_size);
     settings.method = args.algorithm.into();
     let (t0, tf) = (args.window[0], args.window[1]);
-    let cost = match args.cost {
+    let cost: Box<dyn harness::tune::Cost> = match args.cost {
         CostKind::Eq22 => {
             let [reference, angle, mode] = &args.columns[..] else { bail!("--cost eq22 needs --columns REFERENCE,ANGLE,MODE") };
-            Cost::Eq22 { reference: reference.clone(), angle: angle.clone(), mode: mode.clone(), alpha: 1.0, beta: 1.0, t0, tf }
+            Box::new(experiments::Eq22 { reference: reference.clone(), angle: angle.clone(), mode: mode.clone(), alpha: 1.0, beta: 1.0, t0, tf })
         }
-        CostKind::Eq24 => Cost::Eq24 { modes: args.columns.clone(), t0, tf },
+        CostKind::Eq24 => Box::new(experiments::Eq24 { modes: args.columns.clone(), t0, tf }),
     };
-    let tuned = harness::tune::tune(&system, &settings, &args.params, &cost, args.max_evaluations)?;
+    let tuned = harness::tune::tune(&system, &settings, &args.params, cost.as_ref(), args.max_evaluations)?;
     println!("{:<24} {:>14} {:>14}", "parameter", "start", "tuned");
     for (p, v) in args.params.iter().zip(&tuned.values) {
         println!("{:<24} {:>14.6} {:>14.6}", format!("{}.{}", p.instance, p.variable), p.start, v);
@@ -297,67 +273,80 @@ fn tune(args: TuneArgs) -> Result<()> {
 }
 
 fn inspect(path: &Path) -> Result<()> {
-    let fmu = Fmu::load(path)?;
-    let i = &fmu.info;
-    println!("{} (FMI {}.0 co-simulation, model identifier {})", i.model_name, i.fmi_major, i.model_identifier);
-    println!("token: {}", i.token);
-    println!(
+    let i: ModelInfo = loading::read_description(path)?;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{} (FMI {}.0 co-simulation, model identifier {})", i.model_name, i.fmi_major, i.model_identifier)?;
+    writeln!(out, "token: {}", i.token)?;
+    writeln!(
+        out,
         "capabilities: canHandleVariableCommunicationStepSize={} canGetAndSetFMUstate={} canSerializeFMUstate={}",
         i.can_handle_variable_step, i.can_get_and_set_state, i.can_serialize_state
-    );
+    )?;
     if let Some(e) = &i.default_experiment {
-        println!("default experiment: start {:?} stop {:?} step {:?}", e.start_time, e.stop_time, e.step_size);
+        writeln!(out, "default experiment: start {:?} stop {:?} step {:?}", e.start_time, e.stop_time, e.step_size)?;
     }
-    println!("{:<24} {:>5} {:<8} {:<20} {:<11} {:<10} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit");
+    for e in &i.enumerations {
+        writeln!(out, "enumeration {}: {}", e.name, e.listing())?;
+    }
+    writeln!(out, "{:<24} {:>5} {:<26} {:<20} {:<11} {:<14} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit")?;
     for v in &i.variables {
-        println!(
-            "{:<24} {:>5} {:<8} {:<20} {:<11} {:<10} {:<10} {}",
+        let enumeration = i.enumeration(v);
+        let ty = match (v.ty, enumeration) {
+            (VarType::Enumeration, Some(e)) => format!("Enumeration({})", e.name),
+            _ => v.type_name.clone(),
+        };
+        // An enumeration's start shows as its item's name.
+        let start = match (enumeration, v.start.as_deref().and_then(|s| s.parse::<i64>().ok())) {
+            (Some(e), Some(value)) => e.name_of(value).map(str::to_string).unwrap_or_else(|| value.to_string()),
+            _ => v.start.clone().unwrap_or_default(),
+        };
+        writeln!(
+            out,
+            "{:<24} {:>5} {:<26} {:<20} {:<11} {:<14} {:<10} {}",
             v.name,
             v.vr,
-            v.type_name,
-            v.causality,
-            v.variability,
-            v.start.as_deref().unwrap_or(""),
+            ty,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            start,
             v.unit.as_deref().unwrap_or(""),
             v.description.as_deref().unwrap_or("")
-        );
+        )?;
     }
     Ok(())
 }
 
 fn export_ssp(path: &Path, out: &Path, stop: Option<f64>, step: Option<f64>) -> Result<()> {
     let mut system = load_system(path)?;
-    let (_, default_stop, default_step) = defaults(&system)?;
-    system.stop_time = Some(stop.or(system.stop_time).unwrap_or(default_stop));
-    system.step_size = Some(step.or(system.step_size).unwrap_or(default_step));
-    let mut infos = std::collections::HashMap::new();
-    for c in &system.components {
-        if !infos.contains_key(&c.path) {
-            infos.insert(c.path.clone(), Fmu::load(&c.path)?.info);
-        }
-    }
-    let connectors = |c: &harness::system::Component| -> Vec<(String, String, String)> {
-        infos[&c.path]
-            .variables
-            .iter()
-            .filter(|v| matches!(v.causality.as_str(), "input" | "output") && v.ty != VarType::Other)
-            .map(|v| {
-                let ty = match v.ty {
-                    VarType::Integer => "Integer",
-                    VarType::Boolean => "Boolean",
-                    _ => "Real",
-                };
-                (v.name.clone(), v.causality.clone(), ty.to_string())
-            })
-            .collect()
-    };
-    system.write_ssp(out, &connectors)?;
+    let defaults = Settings::for_system(&system)?;
+    system.stop_time = Some(stop.or(system.stop_time).unwrap_or(defaults.stop_time));
+    system.step_size = Some(step.or(system.step_size).unwrap_or(defaults.step_size));
+    system.write_ssp(out)?;
     eprintln!("{} written ({} components, {} connections)", out.display(), system.components.len(), system.connections.len());
     Ok(())
 }
 
+/// stderr logging: FMU messages at info unless `quiet`, the harness's at info; `--log` or
+/// RUST_LOG override.
+fn init_logging(filter: Option<&str>, quiet: bool) {
+    let default = if quiet { "warn" } else { "info" };
+    let filter = filter.map(str::to_string).or_else(|| std::env::var("RUST_LOG").ok()).unwrap_or_else(|| default.into());
+    let _ = env_logger::Builder::new()
+        .parse_filters(&filter)
+        .format(|buf, record| {
+            if record.target().starts_with("fmu::") {
+                writeln!(buf, "{}", record.args())
+            } else {
+                writeln!(buf, "{}: {}", record.level().as_str().to_lowercase(), record.args())
+            }
+        })
+        .try_init();
+}
+
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
+    let quiet = matches!(&cli.command, Command::Run(args) if args.quiet) || matches!(cli.command, Command::Tune(_));
+    init_logging(cli.log.as_deref(), quiet);
     let result = match cli.command {
         Command::Run(args) => run(args),
         Command::Inspect { fmu } => inspect(&fmu),
@@ -367,6 +356,10 @@ fn main() -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
+            // A closed pipe (inspect | head) is not an error worth a message.
+            if e.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) {
+                return std::process::ExitCode::SUCCESS;
+            }
             eprintln!("error: {e:#}");
             std::process::ExitCode::FAILURE
         }

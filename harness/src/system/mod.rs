@@ -8,10 +8,12 @@
 //! (communication step, a component's rate) travel in an `Annotation` of type
 //! [`ANNOTATION_TYPE`], which other tools ignore.
 
-use crate::xml::{self, Element};
+pub mod xml;
+
+use crate::loading::{self, Causality, VarType};
 use crate::Error;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use xml::Element;
 
 pub const ANNOTATION_TYPE: &str = "org.self-repairing-arm.harness";
 
@@ -22,6 +24,20 @@ pub enum ParameterValue {
     Integer(i64),
     Boolean(bool),
     String(String),
+    /// An enumeration item by name (SSP's `ssv:Enumeration`), resolved against the FMU.
+    Enumeration(String),
+}
+
+impl ParameterValue {
+    /// A value as a user types it on the command line: true/false, a number, else a name (an
+    /// enumeration item, or a string).
+    pub fn parse_cli(raw: &str) -> ParameterValue {
+        match raw {
+            "true" => ParameterValue::Boolean(true),
+            "false" => ParameterValue::Boolean(false),
+            _ => raw.parse().map(ParameterValue::Real).unwrap_or_else(|_| ParameterValue::Enumeration(raw.to_string())),
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -95,7 +111,12 @@ fn parameter_set(file: &Path, set: &Element) -> Result<Vec<(String, ParameterVal
             let bad = || system_error(file, Some(typed.line), format!("parameter \"{name}\": \"{raw}\" is not a valid {}", typed.name));
             let value = match typed.name.as_str() {
                 "Real" => ParameterValue::Real(raw.trim().parse().map_err(|_| bad())?),
-                "Integer" | "Enumeration" => ParameterValue::Integer(raw.trim().parse().map_err(|_| bad())?),
+                "Integer" => ParameterValue::Integer(raw.trim().parse().map_err(|_| bad())?),
+                // SSP writes an enumeration's item name; a number is accepted as its value.
+                "Enumeration" => match raw.trim().parse() {
+                    Ok(v) => ParameterValue::Integer(v),
+                    Err(_) => ParameterValue::Enumeration(raw.trim().to_string()),
+                },
                 "Boolean" => ParameterValue::Boolean(match raw.trim() {
                     "true" | "1" => true,
                     "false" | "0" => false,
@@ -122,9 +143,9 @@ impl System {
     pub fn read(path: &Path) -> Result<System, Error> {
         let is_archive = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
         let (ssd, unpacked) = if is_archive {
-            let file = std::fs::File::open(path).map_err(|e| system_error(path, None, e.to_string()))?;
+            let file = std::fs::File::open(path).map_err(Error::io("opening", path))?;
             let mut archive = zip::ZipArchive::new(file).map_err(|e| system_error(path, None, format!("not a zip archive: {e}")))?;
-            let dir = tempfile::Builder::new().prefix("harness-ssp-").tempdir()?;
+            let dir = tempfile::Builder::new().prefix("harness-ssp-").tempdir().map_err(Error::io("creating a directory for", path))?;
             archive.extract(dir.path()).map_err(|e| system_error(path, None, format!("cannot unpack: {e}")))?;
             let ssd = dir.path().join("SystemStructure.ssd");
             if !ssd.exists() {
@@ -134,7 +155,7 @@ impl System {
         } else {
             (path.to_path_buf(), None)
         };
-        let text = std::fs::read_to_string(&ssd).map_err(|e| system_error(path, None, e.to_string()))?;
+        let text = std::fs::read_to_string(&ssd).map_err(Error::io("reading", &ssd))?;
         let mut system = Self::parse(&text, path, ssd.parent().unwrap_or(Path::new(".")))?;
         system._unpacked = unpacked;
         Ok(system)
@@ -268,97 +289,135 @@ impl System {
         }
     }
 
-    /// The SSD text of this system; component sources become `resources/<file name>`.
-    /// `connectors(component)` lists (name, kind, type) of each component's connectors.
-    pub fn to_ssd(&self, connectors: &dyn Fn(&Component) -> Vec<(String, String, String)>) -> String {
-        let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;");
-        let mut x = String::new();
-        let _ = writeln!(x, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
-        let _ = writeln!(
-            x,
-            "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
-             xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
-             xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{}\">",
-            esc(&self.name)
-        );
-        let _ = writeln!(x, "  <ssd:System name=\"{}\">", esc(&self.name));
-        let _ = writeln!(x, "    <ssd:Elements>");
+    /// A system with no components yet (to be built with [`System::component`] and
+    /// [`System::connect`]); `base` is the folder component sources are relative to.
+    pub fn new(name: &str, base: &Path) -> System {
+        System {
+            name: name.to_string(),
+            file: base.join(format!("{name}.ssd")),
+            components: vec![],
+            connections: vec![],
+            start_time: None,
+            stop_time: None,
+            step_size: None,
+            _unpacked: None,
+        }
+    }
+
+    /// Add a component; `source` is written as given and resolved against the system's folder.
+    pub fn component(mut self, name: &str, source: &str, parameters: &[(&str, ParameterValue)]) -> System {
+        let base = self.file.parent().unwrap_or(Path::new(".")).to_path_buf();
+        self.components.push(Component {
+            name: name.to_string(),
+            source: source.to_string(),
+            path: base.join(source),
+            parameters: parameters.iter().map(|(n, v)| (n.to_string(), v.clone())).collect(),
+            rate: 1,
+            line: 0,
+        });
+        self
+    }
+
+    /// Connect `from` ("instance.output") to `to` ("instance.input").
+    pub fn connect(self, from: &str, to: &str) -> System {
+        self.connect_linear(from, to, 1.0, 0.0)
+    }
+
+    /// Connect with `to = factor * from + offset` (SSP LinearTransformation).
+    pub fn connect_linear(mut self, from: &str, to: &str, factor: f64, offset: f64) -> System {
+        let split = |s: &str| {
+            let (a, b) = s.split_once('.').unwrap_or((s, ""));
+            (a.to_string(), b.to_string())
+        };
+        self.connections.push(Connection { from: split(from), to: split(to), factor, offset, line: 0 });
+        self
+    }
+
+    /// The SSD text of this system, component sources as they are. Every component declares
+    /// its connectors (the inputs and outputs its FMU has that SSP can type), read from the
+    /// FMU's model description.
+    pub fn to_ssd(&self) -> Result<String, Error> {
+        let mut root = Element::new("ssd:SystemStructureDescription")
+            .with("xmlns:ssc", "http://ssp-standard.org/SSP1/SystemStructureCommon")
+            .with("xmlns:ssd", "http://ssp-standard.org/SSP1/SystemStructureDescription")
+            .with("xmlns:ssv", "http://ssp-standard.org/SSP1/SystemStructureParameterValues")
+            .with("version", "1.0")
+            .with("name", &self.name);
+        let system = root.push(Element::new("ssd:System").with("name", &self.name));
+        let elements = system.push(Element::new("ssd:Elements"));
+        let mut infos: Vec<(PathBuf, loading::ModelInfo)> = Vec::new();
         for c in &self.components {
-            let file = Self::resource_name(c);
-            let _ = writeln!(x, "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}\">", esc(&c.name), esc(&file));
-            let list = connectors(c);
-            if !list.is_empty() {
-                let _ = writeln!(x, "        <ssd:Connectors>");
-                for (name, kind, ty) in list {
-                    let _ = writeln!(x, "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{ty}/></ssd:Connector>", esc(&name));
+            if !infos.iter().any(|(p, _)| *p == c.path) {
+                infos.push((c.path.clone(), loading::read_description(&c.path)?));
+            }
+            let info = &infos.iter().find(|(p, _)| *p == c.path).unwrap_or_else(|| unreachable!("just read")).1;
+            let component = elements.push(
+                Element::new("ssd:Component").with("name", &c.name).with("type", "application/x-fmu-sharedlibrary").with("source", &c.source),
+            );
+            let connectors = component.push(Element::new("ssd:Connectors"));
+            for v in info.variables.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Output) && !v.is_array) {
+                let ty = match v.ty {
+                    VarType::Real => "ssc:Real",
+                    VarType::Integer => "ssc:Integer",
+                    VarType::Enumeration => "ssc:Enumeration",
+                    VarType::Boolean => "ssc:Boolean",
+                    VarType::Other => continue,
+                };
+                let mut typed = Element::new(ty);
+                if let (VarType::Enumeration, Some(name)) = (v.ty, &v.declared_type) {
+                    typed = typed.with("name", name);
                 }
-                let _ = writeln!(x, "        </ssd:Connectors>");
+                connectors.push(Element::new("ssd:Connector").with("name", &v.name).with("kind", v.causality.as_str()).containing(typed));
             }
             if !c.parameters.is_empty() {
-                let _ = writeln!(x, "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>");
-                let _ = writeln!(x, "              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>", esc(&c.name));
+                let mut parameters = Element::new("ssv:Parameters");
                 for (name, value) in &c.parameters {
-                    let (ty, v) = match value {
-                        ParameterValue::Real(r) => ("Real", format!("{r:?}")),
-                        ParameterValue::Integer(i) => ("Integer", i.to_string()),
-                        ParameterValue::Boolean(b) => ("Boolean", b.to_string()),
-                        ParameterValue::String(s) => ("String", esc(s)),
+                    let typed = match value {
+                        ParameterValue::Real(r) => Element::new("ssv:Real").with("value", format!("{r:?}")),
+                        ParameterValue::Integer(i) => Element::new("ssv:Integer").with("value", i),
+                        ParameterValue::Boolean(b) => Element::new("ssv:Boolean").with("value", b),
+                        ParameterValue::String(s) => Element::new("ssv:String").with("value", s),
+                        ParameterValue::Enumeration(s) => Element::new("ssv:Enumeration").with("value", s),
                     };
-                    let _ = writeln!(x, "                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{v}\"/></ssv:Parameter>", esc(name));
+                    parameters.push(Element::new("ssv:Parameter").with("name", name).containing(typed));
                 }
-                let _ = writeln!(x, "                </ssv:Parameters>\n              </ssv:ParameterSet>");
-                let _ = writeln!(x, "            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>");
+                let set = Element::new("ssv:ParameterSet").with("version", "1.0").with("name", &c.name).containing(parameters);
+                component.push(
+                    Element::new("ssd:ParameterBindings")
+                        .containing(Element::new("ssd:ParameterBinding").containing(Element::new("ssd:ParameterValues").containing(set))),
+                );
             }
             if c.rate != 1 {
-                let _ = writeln!(
-                    x,
-                    "        <ssd:Annotations><ssc:Annotation type=\"{ANNOTATION_TYPE}\"><Harness rate=\"{}\"/></ssc:Annotation></ssd:Annotations>",
-                    c.rate
-                );
+                component.push(annotation(Element::new("Harness").with("rate", c.rate)));
             }
-            let _ = writeln!(x, "      </ssd:Component>");
         }
-        let _ = writeln!(x, "    </ssd:Elements>");
         if !self.connections.is_empty() {
-            let _ = writeln!(x, "    <ssd:Connections>");
+            let list = system.push(Element::new("ssd:Connections"));
             for c in &self.connections {
-                let _ = write!(
-                    x,
-                    "      <ssd:Connection startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"",
-                    esc(&c.from.0),
-                    esc(&c.from.1),
-                    esc(&c.to.0),
-                    esc(&c.to.1)
+                let connection = list.push(
+                    Element::new("ssd:Connection")
+                        .with("startElement", &c.from.0)
+                        .with("startConnector", &c.from.1)
+                        .with("endElement", &c.to.0)
+                        .with("endConnector", &c.to.1),
                 );
                 if c.factor != 1.0 || c.offset != 0.0 {
-                    let _ = writeln!(x, ">\n        <ssc:LinearTransformation factor=\"{:?}\" offset=\"{:?}\"/>\n      </ssd:Connection>", c.factor, c.offset);
-                } else {
-                    let _ = writeln!(x, "/>");
+                    connection.push(Element::new("ssc:LinearTransformation").with("factor", format!("{:?}", c.factor)).with("offset", format!("{:?}", c.offset)));
                 }
             }
-            let _ = writeln!(x, "    </ssd:Connections>");
         }
-        let _ = writeln!(x, "  </ssd:System>");
-        let mut experiment = String::from("  <ssd:DefaultExperiment");
+        let mut experiment = Element::new("ssd:DefaultExperiment");
         if let Some(t) = self.start_time {
-            let _ = write!(experiment, " startTime=\"{t:?}\"");
+            experiment = experiment.with("startTime", format!("{t:?}"));
         }
         if let Some(t) = self.stop_time {
-            let _ = write!(experiment, " stopTime=\"{t:?}\"");
+            experiment = experiment.with("stopTime", format!("{t:?}"));
         }
-        match self.step_size {
-            Some(h) => {
-                let _ = writeln!(
-                    x,
-                    "{experiment}>\n    <ssd:Annotations><ssc:Annotation type=\"{ANNOTATION_TYPE}\"><Harness stepSize=\"{h:?}\"/></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>"
-                );
-            }
-            None => {
-                let _ = writeln!(x, "{experiment}/>");
-            }
+        if let Some(h) = self.step_size {
+            experiment.push(annotation(Element::new("Harness").with("stepSize", format!("{h:?}"))));
         }
-        let _ = writeln!(x, "</ssd:SystemStructureDescription>");
-        x
+        root.push(experiment);
+        Ok(root.to_document())
     }
 
     /// The file name a component's FMU gets under `resources/` (shared by instances of one FMU).
@@ -366,29 +425,54 @@ impl System {
         c.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| format!("{}.fmu", c.name))
     }
 
-    /// Write an `.ssp` archive: SystemStructure.ssd plus every FMU under resources/.
-    pub fn write_ssp(&self, out: &Path, connectors: &dyn Fn(&Component) -> Vec<(String, String, String)>) -> Result<(), Error> {
+    /// Write an `.ssp` archive: SystemStructure.ssd plus every FMU under resources/ (sources
+    /// become `resources/<file name>`).
+    pub fn write_ssp(&self, out: &Path) -> Result<(), Error> {
         use std::io::Write;
-        let io = |e: std::io::Error| system_error(out, None, e.to_string());
+        let io = Error::io("writing", out);
         let zip_error = |e: zip::result::ZipError| system_error(out, None, e.to_string());
-        let mut zip = zip::ZipWriter::new(std::fs::File::create(out).map_err(io)?);
+        let mut packed = self.clone_structure();
+        for c in &mut packed.components {
+            c.source = format!("resources/{}", Self::resource_name(c));
+        }
+        let ssd = packed.to_ssd()?;
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(out).map_err(Error::io("creating", out))?);
         let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("SystemStructure.ssd", options).map_err(zip_error)?;
-        zip.write_all(self.to_ssd(connectors).as_bytes()).map_err(io)?;
+        zip.write_all(ssd.as_bytes()).map_err(io)?;
         let mut written = Vec::new();
         for c in &self.components {
             let name = Self::resource_name(c);
             if written.contains(&name) {
                 continue;
             }
-            let bytes = std::fs::read(&c.path).map_err(|e| system_error(&c.path, None, e.to_string()))?;
+            let bytes = std::fs::read(&c.path).map_err(Error::io("reading", &c.path))?;
             zip.start_file(format!("resources/{name}"), options).map_err(zip_error)?;
-            zip.write_all(&bytes).map_err(io)?;
+            zip.write_all(&bytes).map_err(Error::io("writing", out))?;
             written.push(name);
         }
         zip.finish().map_err(zip_error)?;
         Ok(())
     }
+
+    /// The system without its unpacked archive (which only the original owns).
+    fn clone_structure(&self) -> System {
+        System {
+            name: self.name.clone(),
+            file: self.file.clone(),
+            components: self.components.clone(),
+            connections: self.connections.clone(),
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            step_size: self.step_size,
+            _unpacked: None,
+        }
+    }
+}
+
+/// An annotation of the harness's type around `settings`.
+fn annotation(settings: Element) -> Element {
+    Element::new("ssd:Annotations").containing(Element::new("ssc:Annotation").with("type", ANNOTATION_TYPE).containing(settings))
 }
 
 #[cfg(test)]
@@ -455,9 +539,24 @@ mod tests {
 
     #[test]
     fn written_ssd_reads_back_the_same() {
-        let s = System::parse(SSD, Path::new("s.ssd"), Path::new("/x")).unwrap();
-        let text = s.to_ssd(&|_| vec![("u".into(), "input".into(), "Real".into())]);
-        let back = System::parse(&text, Path::new("back.ssd"), Path::new("/x")).unwrap();
+        // The writer reads each FMU's description for the connectors: give it a minimal FMU.
+        let dir = tempfile::tempdir().unwrap();
+        let fmu = dir.path().join("resources").join("Gain.fmu");
+        std::fs::create_dir_all(fmu.parent().unwrap()).unwrap();
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&fmu).unwrap());
+        zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+        std::io::Write::write_all(
+            &mut zip,
+            br#"<fmiModelDescription fmiVersion="2.0" guid="g"><CoSimulation modelIdentifier="Gain"/><ModelVariables>
+                <ScalarVariable name="u" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
+                <ScalarVariable name="y" valueReference="2" causality="output"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>"#,
+        )
+        .unwrap();
+        zip.finish().unwrap();
+        let s = System::parse(SSD, Path::new("s.ssd"), dir.path()).unwrap();
+        let text = s.to_ssd().unwrap();
+        assert!(text.contains(r#"<ssd:Connector name="u" kind="input">"#), "{text}");
+        let back = System::parse(&text, Path::new("back.ssd"), dir.path()).unwrap();
         assert_eq!(back.components[0].parameters, s.components[0].parameters);
         assert_eq!(back.components[0].rate, 2);
         assert_eq!(back.connections[0].factor, 2.0);

@@ -1,7 +1,8 @@
 //! `tune` on the report's Example 2 (systems/example2_ofsmc.ssd): a run after a reset equals a
 //! fresh run to the bit, and Nelder-Mead finds a lower EQ 22 cost than Table 5's parameters.
 
-use harness::algorithm::{Method, Settings, Simulation};
+use experiments::Eq22;
+use harness::execution::{Method, Settings, Simulation};
 use harness::observer::MemoryObserver;
 use harness::system::System;
 use harness::tune::{tune, Cost, Parameter};
@@ -14,12 +15,11 @@ fn example2() -> System {
 fn settings() -> Settings {
     let mut s = Settings::new(0.0, 4.0, 1e-3);
     s.method = Method::GaussSeidel;
-    s.echo_log = false;
     s
 }
 
-fn eq22() -> Cost {
-    Cost::Eq22 { reference: "reference.y_r_1".into(), angle: "plant.theta".into(), mode: "plant.q1".into(), alpha: 1.0, beta: 1.0, t0: 2.0, tf: 4.0 }
+fn eq22() -> Eq22 {
+    Eq22 { reference: "reference.y_r_1".into(), angle: "plant.theta".into(), mode: "plant.q1".into(), alpha: 1.0, beta: 1.0, t0: 2.0, tf: 4.0 }
 }
 
 #[test]

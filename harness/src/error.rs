@@ -1,0 +1,63 @@
+//! Everything that can go wrong, each variant naming what failed and where.
+
+use std::path::PathBuf;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Reading or writing a file.
+    #[error("{action} {}: {source}", path.display())]
+    Io { action: &'static str, path: PathBuf, source: std::io::Error },
+    /// An FMU archive or binary that cannot be used.
+    #[error("{}: {message}", path.display())]
+    Load { path: PathBuf, message: String },
+    /// A model description that cannot be read.
+    #[error("{file}: modelDescription.xml: {message}")]
+    Description { file: String, message: String },
+    /// A system file (SSD, SSP, SSV) that cannot be read or resolved, with the line.
+    #[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    System { file: String, line: Option<usize>, message: String },
+    /// A scenario file or event.
+    #[error("{file}: {message}")]
+    Scenario { file: String, message: String },
+    /// A call of an FMU instance that did not return OK or Warning.
+    #[error("instance \"{instance}\": {function} returned {status}{}{}",
+        time.map(|t| format!(" at t = {t} s")).unwrap_or_default(),
+        if log.is_empty() { String::new() } else { format!("; its log:\n  {}", log.join("\n  ")) })]
+    Fmu { instance: String, function: String, status: String, time: Option<f64>, log: Vec<String> },
+    /// Something an FMU does not offer (a function, a capability).
+    #[error("instance \"{instance}\": {what}")]
+    Unsupported { instance: String, what: String },
+    /// Run settings that do not fit the system: times, step, rates, `--set` assignments.
+    #[error("{0}")]
+    Settings(String),
+    /// A variable asked to be recorded that cannot be.
+    #[error("observed variable \"{variable}\": {message}")]
+    Observe { variable: String, message: String },
+    /// Initialization or stepping that cannot go on (an algebraic loop that does not settle).
+    #[error("{}{message}", time.map(|t| format!("at t = {t} s: ")).unwrap_or_default())]
+    Algorithm { time: Option<f64>, message: String },
+    /// A plot that cannot be drawn.
+    #[error("plotting {}: {message}", path.display())]
+    Plot { path: PathBuf, message: String },
+    /// A parameter search that cannot run.
+    #[error("tune: {0}")]
+    Tune(String),
+}
+
+impl Error {
+    /// The same error, stamped with the simulation time it happened at.
+    pub fn at(self, t: f64) -> Error {
+        match self {
+            Error::Fmu { instance, function, status, time: None, log } => Error::Fmu { instance, function, status, time: Some(t), log },
+            Error::Algorithm { time: None, message } => Error::Algorithm { time: Some(t), message },
+            other => other,
+        }
+    }
+
+    pub(crate) fn io(action: &'static str, path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Error {
+        let path = path.into();
+        move |source| Error::Io { action, path, source }
+    }
+}
+
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,414 @@
+//! Coupling: initialization and fixed-step stepping of a system on integer ticks.
+//!
+//! Time is `start + k·h` for the tick count k, never a running sum: 10 s at 1 ms is exactly
+//! 10 000 steps and ends at exactly 10.0.
+//!
+//! | | Jacobi | Gauss-Seidel |
+//! |---|---|---|
+//! | inputs of step k→k+1 | outputs at t_k of every component | outputs at t_k+1 of the components earlier in the order, t_k of the rest |
+//! | order | any (all read, then all step) | sources before sinks; a feedback loop is cut at a component without direct feedthrough |
+//! | delay per connection | one step | none along the order, one step on the cut edge |
+//! | same as | libcosim, fmpy `simulate_ssp` | the sequential master of most textbooks |
+//!
+//! A component with rate m > 1 steps once every m ticks with step m·h; its inputs are taken at
+//! the start of its step and its outputs published at its end.
+
+use crate::loading::{self, Fmu, Instance};
+use crate::manipulator::{Manipulator, Scenario};
+use crate::observer::{Observer, Probes};
+use crate::system::{ParameterValue, System};
+use crate::wiring::{apply_parameters, get_one, parameter_number, set_one, Network, Node, TYPES};
+use crate::Error;
+use std::collections::HashMap;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Jacobi,
+    GaussSeidel,
+}
+
+#[derive(Clone, Debug)]
+pub struct Settings {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    pub method: Method,
+    /// Rates by component name, over those in the system file.
+    pub rates: Vec<(String, u32)>,
+    /// Record every n-th tick (1: all).
+    pub output_every: u64,
+    /// Initialization: rounds of output-to-input propagation before giving up.
+    pub max_init_iterations: usize,
+}
+
+impl Settings {
+    pub fn new(start_time: f64, stop_time: f64, step_size: f64) -> Settings {
+        Settings { start_time, stop_time, step_size, method: Method::Jacobi, rates: vec![], output_every: 1, max_init_iterations: 100 }
+    }
+
+    /// The system's own experiment: its DefaultExperiment and step, else from its FMUs'
+    /// DefaultExperiments (the smallest step, the latest stop; descriptions only, no binary is
+    /// loaded), else 0 to 1 s at 1 ms.
+    pub fn for_system(system: &System) -> Result<Settings, Error> {
+        let (mut fmu_step, mut fmu_stop): (Option<f64>, Option<f64>) = (None, None);
+        if system.step_size.is_none() || system.stop_time.is_none() {
+            let mut seen = Vec::new();
+            for c in &system.components {
+                if seen.contains(&&c.path) {
+                    continue;
+                }
+                seen.push(&c.path);
+                if let Some(e) = loading::read_description(&c.path)?.default_experiment {
+                    fmu_step = e.step_size.map(|h| fmu_step.map_or(h, |m| m.min(h))).or(fmu_step);
+                    fmu_stop = e.stop_time.map(|t| fmu_stop.map_or(t, |m| m.max(t))).or(fmu_stop);
+                }
+            }
+        }
+        let start = system.start_time.unwrap_or(0.0);
+        Ok(Settings::new(start, system.stop_time.or(fmu_stop).unwrap_or(1.0), system.step_size.or(fmu_step).unwrap_or(1e-3)))
+    }
+}
+
+/// A system ready to run: instances created, wiring resolved to value references and slots.
+pub struct Simulation {
+    network: Network,
+    order: Vec<usize>,
+    method: Method,
+    start: f64,
+    step: f64,
+    ticks: u64,
+    output_every: u64,
+    max_init_iterations: usize,
+    probes: Probes,
+    manipulator: Manipulator,
+    initialized: bool,
+}
+
+impl Simulation {
+    /// Load and instantiate every component, resolve connections, observed variables and
+    /// scenario events. `observe`: "instance.variable" names; `None` means every output.
+    pub fn new(system: &System, settings: &Settings, observe: Option<&[String]>, scenario: Option<&Scenario>) -> Result<Simulation, Error> {
+        let (start, stop, step) = (settings.start_time, settings.stop_time, settings.step_size);
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(Error::Settings(format!("step size {step} s must be positive")));
+        }
+        if !(start.is_finite() && stop.is_finite() && stop >= start) {
+            return Err(Error::Settings(format!("stop time {stop} s must not be before start time {start} s")));
+        }
+        let n = (stop - start) / step;
+        let ticks = n.round() as u64;
+        if (n - ticks as f64).abs() > 1e-9 * n.max(1.0) {
+            return Err(Error::Settings(format!("the interval {start}..{stop} s is not a whole number of steps of {step} s")));
+        }
+        if system.components.is_empty() {
+            return Err(Error::System { file: system.file.display().to_string(), line: None, message: "the system has no components".into() });
+        }
+
+        // Load each FMU once, instantiate each component.
+        let mut loaded: HashMap<std::path::PathBuf, Fmu> = HashMap::new();
+        let mut nodes = Vec::new();
+        for c in &system.components {
+            let fmu = match loaded.get(&c.path) {
+                Some(f) => f.clone(),
+                None => {
+                    let f = Fmu::load(&c.path).map_err(|e| match e {
+                        Error::Load { path, message } if c.line > 0 => Error::System {
+                            file: system.file.display().to_string(),
+                            line: Some(c.line),
+                            message: format!("component \"{}\": {}: {message}", c.name, path.display()),
+                        },
+                        other => other,
+                    })?;
+                    loaded.insert(c.path.clone(), f.clone());
+                    f
+                }
+            };
+            let rate = settings.rates.iter().find(|(n, _)| *n == c.name).map(|(_, r)| *r).unwrap_or(c.rate).max(1) as u64;
+            if ticks % rate != 0 {
+                return Err(Error::Settings(format!("component \"{}\": rate {rate} does not divide the {ticks} steps of the run", c.name)));
+            }
+            nodes.push(Node::new(Instance::instantiate(&fmu, &c.name)?, rate));
+        }
+        let mut network = Network::new(system, nodes)?;
+        apply_parameters(system, &mut network.nodes)?;
+        let manipulator = match scenario {
+            Some(s) => Manipulator::new(s, &mut network, start, step)?,
+            None => Manipulator::default(),
+        };
+        let probes = Probes::new(observe, &mut network)?;
+        network.finish();
+        let order = match settings.method {
+            Method::Jacobi => (0..network.nodes.len()).collect(),
+            Method::GaussSeidel => gauss_seidel_order(system, &network)?,
+        };
+        Ok(Simulation {
+            network,
+            order,
+            method: settings.method,
+            start,
+            step,
+            ticks,
+            output_every: settings.output_every.max(1),
+            max_init_iterations: settings.max_init_iterations,
+            probes,
+            manipulator,
+            initialized: false,
+        })
+    }
+
+    pub fn columns(&self) -> &[String] {
+        &self.probes.columns
+    }
+
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    pub fn time_at(&self, tick: u64) -> f64 {
+        self.start + tick as f64 * self.step
+    }
+
+    /// The Gauss-Seidel order, by instance name.
+    pub fn order(&self) -> Vec<&str> {
+        self.order.iter().map(|i| self.network.names[*i].as_str()).collect()
+    }
+
+    /// Enter initialization, propagate outputs to inputs until nothing changes, exit.
+    pub fn initialize(&mut self) -> Result<(), Error> {
+        let t0 = self.start;
+        let stop = Some(self.time_at(self.ticks));
+        for node in &mut self.network.nodes {
+            node.instance.enter_initialization_mode(t0, stop).map_err(|e| e.at(t0))?;
+            // An unconnected input (observed, or modified by the scenario) keeps the value the
+            // FMU has now: its start value or a parameter binding's.
+            for (ty, p) in node.ports.iter_mut().enumerate() {
+                for i in 0..p.in_vrs.len() {
+                    if p.sources[i].is_none() {
+                        p.base[i] = get_one(&mut node.instance, p.in_vrs[i], TYPES[ty]).map_err(|e| e.at(t0))?;
+                    }
+                }
+            }
+        }
+        let network = &mut self.network;
+        let mut converged = false;
+        for _ in 0..self.max_init_iterations.max(1) {
+            for node in &mut network.nodes {
+                node.get_outputs(&mut network.values).map_err(|e| e.at(t0))?;
+            }
+            let mut changed = false;
+            for node in &mut network.nodes {
+                changed |= node.set_inputs::<true>(&network.values).map_err(|e| e.at(t0))?;
+            }
+            if !changed {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            let looping: Vec<String> = network
+                .nodes
+                .iter()
+                .zip(&network.names)
+                .flat_map(|(node, name)| {
+                    let info = &node.instance.fmu.info;
+                    node.ports[0].in_vrs.iter().filter_map(move |vr| info.variables.iter().find(|v| v.vr == *vr).map(|v| format!("{name}.{}", v.name)))
+                })
+                .collect();
+            return Err(Error::Algorithm {
+                time: Some(t0),
+                message: format!(
+                    "initialization: the outputs did not settle after {} rounds of propagation: an algebraic loop that does not converge (inputs: {})",
+                    self.max_init_iterations,
+                    looping.join(", ")
+                ),
+            });
+        }
+        for node in &mut network.nodes {
+            node.instance.exit_initialization_mode().map_err(|e| e.at(t0))?;
+        }
+        for node in &mut network.nodes {
+            node.get_outputs(&mut network.values).map_err(|e| e.at(t0))?;
+        }
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn observe(&mut self, tick: u64, observer: &mut dyn Observer) -> Result<(), Error> {
+        let time = self.time_at(tick);
+        observer.observe(time, self.probes.read(&self.network))
+    }
+
+    /// One communication step from tick `k` to `k + 1`. Scenario events of tick k were applied
+    /// before it (and before tick k was observed), so a row shows what holds from its time on.
+    #[inline]
+    fn step(&mut self, k: u64) -> Result<(), Error> {
+        let t = self.time_at(k);
+        let network = &mut self.network;
+        match self.method {
+            Method::Jacobi => {
+                for node in &mut network.nodes {
+                    if node.starts(k) {
+                        node.set_inputs::<false>(&network.values).map_err(|e| e.at(t))?;
+                    }
+                }
+                for node in &mut network.nodes {
+                    if node.starts(k) {
+                        node.instance.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
+                    }
+                }
+                for node in &mut network.nodes {
+                    if node.ends(k) {
+                        node.get_outputs(&mut network.values).map_err(|e| e.at(t))?;
+                    }
+                }
+            }
+            Method::GaussSeidel => {
+                for &i in &self.order {
+                    let node = &mut network.nodes[i];
+                    if node.starts(k) {
+                        node.set_inputs::<false>(&network.values).map_err(|e| e.at(t))?;
+                        node.instance.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
+                    }
+                    if node.ends(k) {
+                        node.get_outputs(&mut network.values).map_err(|e| e.at(t))?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Initialize (unless done) and run to the stop time, recording into `observer`. On error
+    /// the observer is finished first, so what was recorded is kept.
+    pub fn run(&mut self, observer: &mut dyn Observer, mut progress: impl FnMut(u64, u64)) -> Result<(), Error> {
+        observer.start(&self.probes.columns)?;
+        let result = (|| {
+            if !self.initialized {
+                self.initialize()?;
+            }
+            self.manipulator.apply(0, &mut self.network).map_err(|e| e.at(self.start))?;
+            self.observe(0, observer)?;
+            // Countdowns instead of a division per tick.
+            let every = (self.ticks / 200).max(1);
+            let (mut to_output, mut to_progress) = (self.output_every, every);
+            for k in 0..self.ticks {
+                self.step(k)?;
+                if self.manipulator.pending() {
+                    let t = self.time_at(k + 1);
+                    self.manipulator.apply(k + 1, &mut self.network).map_err(|e| e.at(t))?;
+                }
+                to_output -= 1;
+                if to_output == 0 {
+                    to_output = self.output_every;
+                    self.observe(k + 1, observer)?;
+                }
+                to_progress -= 1;
+                if to_progress == 0 {
+                    to_progress = every;
+                    progress(k + 1, self.ticks);
+                }
+            }
+            Ok(())
+        })();
+        let finished = observer.finish();
+        result.and(finished)
+    }
+
+    /// Back to the state after `new`: every instance reset (fmi2Reset / fmi3Reset, no reload),
+    /// the system's parameter bindings set again, the scenario rewound. Then `set` overrides
+    /// and `run` (which initializes) can start a fresh run.
+    pub fn reset(&mut self, system: &System) -> Result<(), Error> {
+        for node in &mut self.network.nodes {
+            node.instance.reset()?;
+            for p in &mut node.ports {
+                p.in_buf.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+        }
+        apply_parameters(system, &mut self.network.nodes)?;
+        self.network.values.iter_mut().for_each(|v| *v = 0.0);
+        self.manipulator.rewind();
+        self.initialized = false;
+        Ok(())
+    }
+
+    /// Set `instance.variable` before initialization (after `new` or `reset`).
+    pub fn set(&mut self, instance: &str, variable: &str, value: &ParameterValue) -> Result<(), Error> {
+        let node = self.network.node(instance)?;
+        let v = self.network.variable(node, variable).ok_or_else(|| Error::Settings(format!("{instance} has no variable \"{variable}\"")))?;
+        let number = parameter_number(&v, &self.network.nodes[node].instance, value).map_err(|m| Error::Settings(format!("{instance}.{variable}: {m}")))?;
+        set_one(&mut self.network.nodes[node].instance, v.vr, v.ty, number)
+    }
+
+    /// Terminate every instance (after a successful run).
+    pub fn terminate(&mut self) -> Result<(), Error> {
+        let t = self.time_at(self.ticks);
+        for node in &mut self.network.nodes {
+            node.instance.terminate().map_err(|e| e.at(t))?;
+        }
+        Ok(())
+    }
+}
+
+/// Sources before sinks (Kahn's algorithm on the connection graph, O(components +
+/// connections)). A feedback loop is cut at its first component, in the system's order, whose
+/// outputs do not depend directly on its inputs (a plant); a loop of direct-feedthrough
+/// components is an algebraic loop: an error.
+fn gauss_seidel_order(system: &System, network: &Network) -> Result<Vec<usize>, Error> {
+    let n = network.names.len();
+    let index: HashMap<&str, usize> = network.names.iter().enumerate().map(|(i, name)| (name.as_str(), i)).collect();
+    let mut edges = vec![Vec::new(); n];
+    let mut in_degree = vec![0usize; n];
+    let mut seen = std::collections::HashSet::new();
+    for c in &system.connections {
+        let (a, b) = (index.get(c.from.0.as_str()).copied().unwrap_or(0), index.get(c.to.0.as_str()).copied().unwrap_or(0));
+        if a != b && seen.insert((a, b)) {
+            edges[a].push(b);
+            in_degree[b] += 1;
+        }
+    }
+    let feedthrough: Vec<bool> = network
+        .nodes
+        .iter()
+        .map(|node| {
+            let info = &node.instance.fmu.info;
+            info.variables.iter().filter(|v| v.causality == loading::Causality::Output).any(|v| info.has_feedthrough(v.vr))
+        })
+        .collect();
+    let mut placed = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    // Ready nodes in system order; `cut` scans once for loop cuts, `scan` once for ready nodes.
+    let mut ready = std::collections::BTreeSet::new();
+    ready.extend((0..n).filter(|&j| in_degree[j] == 0));
+    let mut cut = 0;
+    while order.len() < n {
+        let next = match ready.pop_first() {
+            Some(j) => j,
+            None => {
+                while cut < n && (placed[cut] || feedthrough[cut]) {
+                    cut += 1;
+                }
+                if cut == n {
+                    let remaining: Vec<&str> = (0..n).filter(|&j| !placed[j]).map(|j| network.names[j].as_str()).collect();
+                    return Err(Error::System {
+                        file: system.file.display().to_string(),
+                        line: None,
+                        message: format!(
+                            "algebraic loop: the connections between {} form a cycle of direct feedthrough, which Gauss-Seidel cannot order (use Jacobi, or break the loop)",
+                            remaining.join(", ")
+                        ),
+                    });
+                }
+                cut
+            }
+        };
+        placed[next] = true;
+        order.push(next);
+        for &b in &edges[next] {
+            in_degree[b] -= 1;
+            if in_degree[b] == 0 && !placed[b] {
+                ready.insert(b);
+            }
+        }
+    }
+    Ok(order)
+}

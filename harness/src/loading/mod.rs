@@ -1,0 +1,175 @@
+//! Loading FMI 2.0 and 3.0 co-simulation FMUs of any exporter.
+//!
+//! An [`Fmu`] is an archive unpacked into a private temporary directory (removed when the last
+//! instance is gone), its parsed description and its loaded binary. An [`Instance`] is one
+//! instantiation of it. [`read_description`] reads only the XML, loading no binary.
+
+pub mod description;
+mod instance;
+
+pub use description::{Causality, ModelInfo, VarInfo, VarType, Variability};
+pub use instance::{Instance, SavedState};
+
+use crate::Error;
+use fmi_types::{fmi2, fmi3};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Function pointers of one interface, loaded by name; `optional` ones may be missing.
+macro_rules! api {
+    ($name:ident { $($field:ident : $sym:literal : $ty:ty),* $(,)? } optional { $($ofield:ident : $osym:literal : $oty:ty),* $(,)? }) => {
+        pub(crate) struct $name {
+            $(pub(crate) $field: $ty,)*
+            $(pub(crate) $ofield: Option<$oty>,)*
+        }
+        impl $name {
+            /// # Safety
+            /// The library must export these symbols with these types (the FMI headers, which
+            /// `fmi_types` declares).
+            unsafe fn load(lib: &libloading::Library, binary: &Path) -> Result<Self, Error> {
+                Ok($name {
+                    // SAFETY: the caller's contract: the symbol has the header's type.
+                    $($field: *unsafe { lib.get::<$ty>(concat!($sym, "\0").as_bytes()) }.map_err(|_| Error::Load {
+                        path: binary.to_path_buf(),
+                        message: format!("does not export {}", $sym),
+                    })?,)*
+                    // SAFETY: as above.
+                    $($ofield: unsafe { lib.get::<$oty>(concat!($osym, "\0").as_bytes()) }.ok().map(|s| *s),)*
+                })
+            }
+        }
+    };
+}
+
+api!(Fmi2Api {
+    instantiate: "fmi2Instantiate": fmi2::Instantiate,
+    free_instance: "fmi2FreeInstance": fmi2::FreeInstance,
+    setup_experiment: "fmi2SetupExperiment": fmi2::SetupExperiment,
+    enter_initialization_mode: "fmi2EnterInitializationMode": fmi2::ComponentCall,
+    exit_initialization_mode: "fmi2ExitInitializationMode": fmi2::ComponentCall,
+    terminate: "fmi2Terminate": fmi2::ComponentCall,
+    get_real: "fmi2GetReal": fmi2::GetReal,
+    set_real: "fmi2SetReal": fmi2::SetReal,
+    get_integer: "fmi2GetInteger": fmi2::GetInteger,
+    set_integer: "fmi2SetInteger": fmi2::SetInteger,
+    get_boolean: "fmi2GetBoolean": fmi2::GetBoolean,
+    set_boolean: "fmi2SetBoolean": fmi2::SetBoolean,
+    do_step: "fmi2DoStep": fmi2::DoStep,
+} optional {
+    reset: "fmi2Reset": fmi2::ComponentCall,
+    get_state: "fmi2GetFMUstate": fmi2::GetFmuState,
+    set_state: "fmi2SetFMUstate": fmi2::SetFmuState,
+    free_state: "fmi2FreeFMUstate": fmi2::FreeFmuState,
+});
+
+api!(Fmi3Api {
+    instantiate: "fmi3InstantiateCoSimulation": fmi3::InstantiateCoSimulation,
+    free_instance: "fmi3FreeInstance": fmi3::FreeInstance,
+    enter_initialization_mode: "fmi3EnterInitializationMode": fmi3::EnterInitializationMode,
+    exit_initialization_mode: "fmi3ExitInitializationMode": fmi3::InstanceCall,
+    terminate: "fmi3Terminate": fmi3::InstanceCall,
+    get_float64: "fmi3GetFloat64": fmi3::Getter<f64>,
+    set_float64: "fmi3SetFloat64": fmi3::Setter<f64>,
+    get_int32: "fmi3GetInt32": fmi3::Getter<i32>,
+    set_int32: "fmi3SetInt32": fmi3::Setter<i32>,
+    get_boolean: "fmi3GetBoolean": fmi3::Getter<fmi3::Boolean>,
+    set_boolean: "fmi3SetBoolean": fmi3::Setter<fmi3::Boolean>,
+    do_step: "fmi3DoStep": fmi3::DoStep,
+} optional {
+    get_int64: "fmi3GetInt64": fmi3::Getter<i64>,
+    set_int64: "fmi3SetInt64": fmi3::Setter<i64>,
+    reset: "fmi3Reset": fmi3::InstanceCall,
+    get_state: "fmi3GetFMUState": fmi3::GetFmuState,
+    set_state: "fmi3SetFMUState": fmi3::SetFmuState,
+    free_state: "fmi3FreeFMUState": fmi3::FreeFmuState,
+});
+
+pub(crate) enum Api {
+    V2(Fmi2Api),
+    V3(Fmi3Api),
+}
+
+/// The unpacked archive and the loaded binary; shared by the instances.
+pub(crate) struct Loaded {
+    pub(crate) api: Api,
+    // Dropped after `api` (field order): the functions must not outlive the library, nor the
+    // library its directory.
+    _lib: libloading::Library,
+    pub(crate) dir: tempfile::TempDir,
+}
+
+/// A loaded FMU, ready to instantiate.
+#[derive(Clone)]
+pub struct Fmu {
+    pub info: Arc<ModelInfo>,
+    pub path: PathBuf,
+    pub(crate) loaded: Arc<Loaded>,
+}
+
+fn platform_dir(fmi_major: u8) -> &'static str {
+    if fmi_major == 2 {
+        "linux64"
+    } else {
+        "x86_64-linux"
+    }
+}
+
+fn archive(path: &Path) -> Result<zip::ZipArchive<std::fs::File>, Error> {
+    let file = std::fs::File::open(path).map_err(Error::io("opening", path))?;
+    zip::ZipArchive::new(file).map_err(|e| Error::Load { path: path.to_path_buf(), message: format!("not a zip archive: {e}") })
+}
+
+/// The model description of an FMU, read from the archive without unpacking it or loading its
+/// binary (what `inspect` and SSP export need).
+pub fn read_description(path: &Path) -> Result<ModelInfo, Error> {
+    let mut zip = archive(path)?;
+    let mut entry = zip
+        .by_name("modelDescription.xml")
+        .map_err(|e| Error::Load { path: path.to_path_buf(), message: format!("no modelDescription.xml: {e}") })?;
+    let mut xml = String::new();
+    entry.read_to_string(&mut xml).map_err(Error::io("reading modelDescription.xml of", path))?;
+    description::parse(&xml, &path.display().to_string())
+}
+
+impl Fmu {
+    /// Unpack `path` into a private temporary directory, read its description, load its binary.
+    pub fn load(path: &Path) -> Result<Fmu, Error> {
+        let load_error = |message: String| Error::Load { path: path.to_path_buf(), message };
+        let mut zip = archive(path)?;
+        let dir = tempfile::Builder::new().prefix("harness-fmu-").tempdir().map_err(Error::io("creating a directory for", path))?;
+        zip.extract(dir.path()).map_err(|e| load_error(format!("cannot unpack: {e}")))?;
+        let mut xml = String::new();
+        std::fs::File::open(dir.path().join("modelDescription.xml"))
+            .and_then(|mut f| f.read_to_string(&mut xml))
+            .map_err(|e| load_error(format!("no readable modelDescription.xml: {e}")))?;
+        let info = description::parse(&xml, &path.display().to_string())?;
+        let platform = platform_dir(info.fmi_major);
+        let binary = dir.path().join("binaries").join(platform).join(format!("{}.so", info.model_identifier));
+        if !binary.exists() {
+            let present: Vec<String> = std::fs::read_dir(dir.path().join("binaries"))
+                .map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+                .unwrap_or_default();
+            return Err(load_error(format!(
+                "has no binary binaries/{platform}/{}.so (platforms present: {})",
+                info.model_identifier,
+                if present.is_empty() { "none".into() } else { present.join(", ") }
+            )));
+        }
+        // SAFETY: loading an FMU binary runs its initialisers, which is what every importer does.
+        let lib = unsafe { libloading::Library::new(&binary) }.map_err(|e| Error::Load { path: binary.clone(), message: e.to_string() })?;
+        // SAFETY: an FMU of this version exports these symbols with the header's types.
+        let api = unsafe {
+            if info.fmi_major == 2 {
+                Api::V2(Fmi2Api::load(&lib, &binary)?)
+            } else {
+                Api::V3(Fmi3Api::load(&lib, &binary)?)
+            }
+        };
+        Ok(Fmu { info: Arc::new(info), path: path.to_path_buf(), loaded: Arc::new(Loaded { api, _lib: lib, dir }) })
+    }
+
+    pub(crate) fn resources(&self) -> PathBuf {
+        self.loaded.dir.path().join("resources")
+    }
+}

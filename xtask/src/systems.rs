@@ -1,0 +1,295 @@
+//! The report's experiments as SSP systems: `cargo run -p xtask -- systems` writes
+//! `systems/<name>.ssd` from these definitions, with the master's own writer (connectors from
+//! the FMUs' descriptions, so `make fmus` first). Sources are the packaged FMI 2.0 FMUs,
+//! relative to `systems/`.
+
+use harness::system::{ParameterValue as P, System};
+use std::path::Path;
+
+/// `("name", value)` pairs of a component's parameter bindings.
+type Bindings<'a> = &'a [(&'a str, P)];
+
+fn fmu(model: &str) -> String {
+    format!("../dist/fmi2/{model}.fmu")
+}
+
+fn real(x: f64) -> P {
+    P::Real(x)
+}
+
+fn item(name: &str) -> P {
+    P::Enumeration(name.into())
+}
+
+/// Reference → controller, plant output → controller, controller → plant.
+fn feedback(system: System, controller: &str, output: &str, velocity: &str, command: &str, plant_input: &str, references: &[&str]) -> System {
+    let mut system = system;
+    for r in references {
+        system = system.connect(&format!("reference.{r}"), &format!("{controller}.{r}"));
+    }
+    system
+        .connect(&format!("plant.{output}"), &format!("{controller}.y_1"))
+        .connect(&format!("plant.{velocity}"), &format!("{controller}.y_1_dot"))
+        .connect(&format!("{controller}.{command}"), &format!("plant.{plant_input}"))
+}
+
+struct Experiment {
+    system: System,
+    comment: &'static str,
+}
+
+fn experiment(name: &str, comment: &'static str, stop: f64, step: f64, components: &[(&str, &str, Bindings)], dir: &Path) -> Experiment {
+    let mut system = System::new(name, dir);
+    for (instance, model, bindings) in components {
+        system = system.component(instance, &fmu(model), bindings);
+    }
+    system.start_time = Some(0.0);
+    system.stop_time = Some(stop);
+    system.step_size = Some(step);
+    Experiment { system, comment }
+}
+
+/// The joint-space loop of the two-link examples: reference → controller ← plant, controller → plant.
+fn two_joint_loop(system: System, controller: &str) -> System {
+    let mut s = system;
+    for j in 1..=2 {
+        for d in ["", "_dot", "_ddot"] {
+            s = s.connect(&format!("reference.y_r_{j}{d}"), &format!("{controller}.y_r_{j}{d}"));
+        }
+    }
+    s
+}
+
+fn all(dir: &Path) -> Vec<Experiment> {
+    let step_reference = [("profile", item("step")), ("goal_1", real(1.0))];
+    let slew = [("profile", item("quintic")), ("goal_1", real(1.0)), ("duration", real(2.0))];
+    let two_joints = [("profile", item("quintic")), ("goal_1", real(1.0)), ("goal_2", real(1.0)), ("duration", real(2.0))];
+    let slew23 = [("profile", item("quintic")), ("goal_1", real(23f64.to_radians())), ("goal_2", real(23f64.to_radians())), ("duration", real(3.0))];
+    let mut out = Vec::new();
+
+    let mut e = experiment(
+        "example1_pd",
+        "SAND97-0522 Example 1: PD (EQ 20, Table 3) on the two masses, step of the midpoint reference x1 to 1 m",
+        20.0,
+        1e-3,
+        &[("reference", "Planner", &step_reference), ("plant", "TwoMass", &[]), ("pd", "Pd", &[])],
+        dir,
+    );
+    e.system = feedback(e.system, "pd", "x1", "x1_dot", "u_1", "F", &["y_r_1", "y_r_1_dot"]);
+    out.push(e);
+
+    let mut e = experiment(
+        "example1_ofsmc",
+        "SAND97-0522 Example 1: OFSMC (EQ 4, 9 corrected; Table 3 with A positive) on the two masses, boundary layer phi = 0.5",
+        20.0,
+        1e-3,
+        &[("reference", "Planner", &step_reference), ("plant", "TwoMass", &[]), ("ofsmc", "Ofsmc", &[("design", item("two_mass")), ("phi", real(0.5))])],
+        dir,
+    );
+    e.system = feedback(e.system, "ofsmc", "x1", "x1_dot", "u_1", "F", &["y_r_1", "y_r_1_dot", "y_r_1_ddot"]);
+    out.push(e);
+
+    let table5 = [
+        ("design", item("beam_one_mode")),
+        ("W_11", real(100.07)),
+        ("A_11", real(100.04)),
+        ("use_pinv", P::Boolean(false)),
+        ("C_star_11", real(0.694)),
+        ("C_star_21", real(-0.00651)),
+    ];
+    let mut e = experiment(
+        "example2_ofsmc",
+        "SAND97-0522 Example 2: OFSMC with the report's Table 5 (W, A, free C*), one-mode design model, slew 0 to 1 rad in 2 s",
+        4.0,
+        1e-3,
+        &[("reference", "Planner", &slew), ("plant", "FlexibleBeam", &[]), ("ofsmc", "Ofsmc", &table5)],
+        dir,
+    );
+    e.system = feedback(e.system, "ofsmc", "theta", "theta_dot", "u_1", "tau", &["y_r_1", "y_r_1_dot", "y_r_1_ddot"]);
+    out.push(e);
+
+    // A consistent design: C B from the rigid-body inertia the printed matrices imply (1/0.1648),
+    // x_hat = C* y with the pseudo-inverse, re-tuned W, A, phi; 0.1 ms steps, because the printed
+    // B[1] = 4233.8 rad/s2 per N.m makes any useful gain unstable when sampled at 1 ms.
+    let consistent = [("design", item("beam_one_mode")), ("W_11", real(8.0)), ("A_11", real(4.0)), ("phi", real(0.3)), ("cb_override", real(6.068))];
+    let mut e = experiment(
+        "example2_consistent",
+        "SAND97-0522 Example 2 with a consistent OFSMC design: CB = 1/J of the rigid body, pseudo-inverse C*, W = 8, A = 4, phi = 0.3",
+        4.0,
+        1e-4,
+        &[("reference", "Planner", &slew), ("plant", "FlexibleBeam", &[]), ("ofsmc", "Ofsmc", &consistent)],
+        dir,
+    );
+    e.system = feedback(e.system, "ofsmc", "theta", "theta_dot", "u_1", "tau", &["y_r_1", "y_r_1_dot", "y_r_1_ddot"]);
+    out.push(e);
+
+    // Example 3: both joints 0 -> 1 rad (joint 2 relative to joint 1), quintic over 2 s.
+    let flexible_loop = |s: System| {
+        let mut s = two_joint_loop(s, "ofsmc");
+        for j in 1..=2 {
+            s = s.connect(&format!("plant.theta_{j}"), &format!("ofsmc.y_{j}"));
+        }
+        for j in 1..=2 {
+            s = s.connect(&format!("plant.theta_{j}_dot"), &format!("ofsmc.y_{j}_dot"));
+        }
+        for j in 1..=2 {
+            s = s.connect(&format!("ofsmc.u_{j}"), &format!("plant.tau_{j}"));
+        }
+        s
+    };
+    // Table 7 lists C* as 2 x 4; EQ 7's C* is 4 x 2, its transpose (errata).
+    let table7 = [
+        ("design", item("two_link")),
+        ("W_11", real(10.0)),
+        ("W_22", real(10.0)),
+        ("A_11", real(10.0)),
+        ("A_22", real(10.0)),
+        ("use_pinv", P::Boolean(false)),
+        ("C_star_11", real(1.153)),
+        ("C_star_21", real(2.83e-06)),
+        ("C_star_32", real(1.105)),
+        ("C_star_42", real(1.06e-04)),
+    ];
+    let mut e = experiment(
+        "example3_ofsmc",
+        "SAND97-0522 Example 3: OFSMC with Table 7 (C* transposed) on the re-derived two-link flexible robot, both joints 0 to 1 rad",
+        4.0,
+        1e-3,
+        &[("reference", "Planner", &two_joints), ("plant", "FlexibleTwoLink", &[]), ("ofsmc", "Ofsmc", &table7)],
+        dir,
+    );
+    e.system = flexible_loop(e.system);
+    out.push(e);
+
+    // A consistent design for Example 3: pseudo-inverse C*, C B and C N from the rigid-body joint
+    // inertia (the modes held), W = 4, A = 2, phi = 0.5.
+    let consistent3 = [
+        ("design", item("two_link")),
+        ("W_11", real(4.0)),
+        ("W_22", real(4.0)),
+        ("A_11", real(2.0)),
+        ("A_22", real(2.0)),
+        ("phi", real(0.5)),
+        ("rigid_cb", P::Boolean(true)),
+    ];
+    let mut e = experiment(
+        "example3_consistent",
+        "SAND97-0522 Example 3 with a consistent OFSMC design: rigid-body C B, pseudo-inverse C*, W = 4, A = 2, phi = 0.5",
+        4.0,
+        1e-3,
+        &[("reference", "Planner", &two_joints), ("plant", "FlexibleTwoLink", &[]), ("ofsmc", "Ofsmc", &consistent3)],
+        dir,
+    );
+    e.system = flexible_loop(e.system);
+    out.push(e);
+
+    // The FDI example's manoeuvre: both joints 0 -> 23 degrees, computed torque + PD on the rigid arm.
+    let mut e = experiment(
+        "fdi_ctpd_rigid",
+        "SAND97-0522 FDI example, healthy: computed torque + PD (Kp = 100, Kd = 20) on the rigid two-link arm, both joints 0 to 23 degrees",
+        4.0,
+        1e-3,
+        &[("reference", "Planner", &slew23), ("plant", "RigidTwoLink", &[]), ("ctpd", "ComputedTorquePd", &[])],
+        dir,
+    );
+    let mut s = two_joint_loop(e.system, "ctpd");
+    for j in 1..=2 {
+        for d in ["", "_dot"] {
+            s = s.connect(&format!("plant.theta_{j}{d}"), &format!("ctpd.y_{j}{d}"));
+        }
+    }
+    for j in 1..=2 {
+        s = s.connect(&format!("ctpd.tau_{j}"), &format!("plant.tau_{j}"));
+    }
+    e.system = s;
+    out.push(e);
+
+    // The whole FDI-example loop: planner -> CT-PD -> hydraulic joint x 2 -> rigid arm, measured
+    // by encoders and tachometers (which feed the CT-PD directly, or the EKF bank first).
+    let hydraulic = |name: &str, comment: &'static str, with_fdi: bool| {
+        let mut components: Vec<(&str, &str, Bindings)> = vec![
+            ("reference", "Planner", &slew23),
+            ("plant", "RigidTwoLink", &[]),
+            ("ctpd", "ComputedTorquePd", &[]),
+            ("joint1", "HydraulicJoint", &[("J_load", P::Real(38.5))]),
+            ("joint2", "HydraulicJoint", &[("J_load", P::Real(3.2))]),
+            ("sensors", "JointSensors", &[("seed", P::Integer(1))]),
+        ];
+        if with_fdi {
+            components.push(("fdi", "EkfFdi", &[]));
+        }
+        let mut e = experiment(name, comment, 4.0, 1e-3, &components, dir);
+        let mut s = two_joint_loop(e.system, "ctpd");
+        for j in 1..=2 {
+            s = s.connect(&format!("ctpd.tau_{j}"), &format!("joint{j}.torque_command"));
+        }
+        for j in 1..=2 {
+            s = s.connect(&format!("joint{j}.torque"), &format!("plant.tau_{j}"));
+        }
+        for j in 1..=2 {
+            s = s.connect(&format!("plant.theta_{j}_dot"), &format!("joint{j}.theta_dot"));
+        }
+        for j in 1..=2 {
+            for d in ["", "_dot"] {
+                s = s.connect(&format!("plant.theta_{j}{d}"), &format!("sensors.theta_{j}{d}"));
+            }
+        }
+        if with_fdi {
+            for j in 1..=2 {
+                for sensor in ["encoder", "tach"] {
+                    s = s.connect(&format!("sensors.{sensor}_{j}"), &format!("fdi.{sensor}_{j}"));
+                }
+            }
+            for j in 1..=2 {
+                s = s.connect(&format!("joint{j}.torque"), &format!("fdi.tau_{j}"));
+            }
+            for j in 1..=2 {
+                s = s.connect(&format!("fdi.use_encoder_{j}"), &format!("ctpd.y_{j}"));
+            }
+            for j in 1..=2 {
+                s = s.connect(&format!("fdi.use_tach_{j}"), &format!("ctpd.y_{j}_dot"));
+            }
+        } else {
+            for j in 1..=2 {
+                s = s.connect(&format!("sensors.encoder_{j}"), &format!("ctpd.y_{j}"));
+            }
+            for j in 1..=2 {
+                s = s.connect(&format!("sensors.tach_{j}"), &format!("ctpd.y_{j}_dot"));
+            }
+        }
+        e.system = s;
+        e
+    };
+    out.push(hydraulic(
+        "fdi_hydraulic",
+        "SAND97-0522 FDI example without FDI: CT-PD, two redundant hydraulic joints, rigid arm, encoders and tachometers; both joints 0 to 23 degrees",
+        false,
+    ));
+    out.push(hydraulic(
+        "fdi_ekf",
+        "SAND97-0522 FDI example with the EKF bank in the loop: sensors -> EkfFdi -> CT-PD, two hydraulic joints, rigid arm; both joints 0 to 23 degrees",
+        true,
+    ));
+    out
+}
+
+/// Write every experiment's SSD into `dir`; with `check`, only compare and list what differs.
+pub fn write(dir: &Path, check: bool) -> anyhow::Result<Vec<String>> {
+    let mut differing = Vec::new();
+    for e in all(dir) {
+        let text = e.system.to_ssd()?;
+        // The comment goes after the XML declaration.
+        let (declaration, rest) = text.split_once('\n').unwrap_or((&text, ""));
+        let text = format!("{declaration}\n<!-- {} -->\n{rest}", e.comment);
+        let path = dir.join(format!("{}.ssd", e.system.name));
+        if check {
+            if std::fs::read_to_string(&path).unwrap_or_default() != text {
+                differing.push(path.display().to_string());
+            }
+        } else {
+            std::fs::write(&path, text)?;
+            println!("{}", path.display());
+        }
+    }
+    Ok(differing)
+}
