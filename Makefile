@@ -6,8 +6,9 @@ PYTHON := $(VENV)/bin/python
 CARGO  ?= cargo
 DIST   := dist
 OUT    := out
+XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb build fmus descriptions test test-rust test-python demo figures bench clean
+.PHONY: all setup python libclang libtbb build fmus descriptions systems lint test test-rust test-python demo figures bench bench-full clean
 
 all: fmus
 
@@ -36,16 +37,24 @@ libtbb:
 # The FMUs: release libraries packaged as dist/fmi2/<Model>.fmu and dist/fmi3/<Model>.fmu.
 fmus:
 	$(CARGO) build --release
-	$(CARGO) run --release --quiet -p xtask -- package $(DIST)
+	$(XTASK) package $(DIST)
 
-# Regenerate the committed modeldescriptions/ from the built libraries.
+# Regenerate the committed modeldescriptions/ and systems/ from the built libraries.
 descriptions: fmus
-	$(CARGO) run --release --quiet -p xtask -- descriptions
+	$(XTASK) descriptions
+systems: fmus
+	$(XTASK) systems
+
+# The gates: formatting and every clippy warning, on every target of the workspace.
+lint: libclang
+	$(CARGO) fmt --all --check
+	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 
 # One release build of the whole workspace, reused by every test below.
 test: setup
 	$(CARGO) build --release --workspace
-	$(CARGO) run --release --quiet -p xtask -- package $(DIST)
+	$(XTASK) package $(DIST)
+	$(XTASK) systems --check
 	$(MAKE) --no-print-directory test-rust test-python
 
 test-rust:
@@ -81,8 +90,12 @@ figures: fmus
 	$(HARNESS_RUN) systems/fdi_ekf.ssd --scenario systems/tach2_dead.json \
 		--observe fdi.metric_tach_2,fdi.flag_tach_2,fdi.flag_encoder_2,fdi.isolated,sensors.tach_2,fdi.use_tach_2 --plot $(OUT)/figure16_flags.png
 
-# Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table).
+# Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table). `bench` is
+# the reduced table CI prints; `bench-full` the one README quotes.
 bench: python libtbb fmus
+	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 3
+
+bench-full: python libtbb fmus
 	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 5
 
 clean:

@@ -101,7 +101,11 @@ impl Simulation {
             return Err(Error::Settings(format!("the interval {start}..{stop} s is not a whole number of steps of {step} s")));
         }
         if system.components.is_empty() {
-            return Err(Error::System { file: system.file.display().to_string(), line: None, message: "the system has no components".into() });
+            return Err(Error::System {
+                file: system.file.display().to_string(),
+                line: None,
+                message: "the system has no components".into(),
+            });
         }
 
         // Load each FMU once, instantiate each component.
@@ -124,7 +128,7 @@ impl Simulation {
                 }
             };
             let rate = settings.rates.iter().find(|(n, _)| *n == c.name).map(|(_, r)| *r).unwrap_or(c.rate).max(1) as u64;
-            if ticks % rate != 0 {
+            if !ticks.is_multiple_of(rate) {
                 return Err(Error::Settings(format!("component \"{}\": rate {rate} does not divide the {ticks} steps of the run", c.name)));
             }
             nodes.push(Node::new(Instance::instantiate(&fmu, &c.name)?, rate));
@@ -211,7 +215,10 @@ impl Simulation {
                 .zip(&network.names)
                 .flat_map(|(node, name)| {
                     let info = &node.instance.fmu.info;
-                    node.ports[0].in_vrs.iter().filter_map(move |vr| info.variables.iter().find(|v| v.vr == *vr).map(|v| format!("{name}.{}", v.name)))
+                    node.ports[0]
+                        .in_vrs
+                        .iter()
+                        .filter_map(move |vr| info.variables.iter().find(|v| v.vr == *vr).map(|v| format!("{name}.{}", v.name)))
                 })
                 .collect();
             return Err(Error::Algorithm {
@@ -334,8 +341,10 @@ impl Simulation {
     /// Set `instance.variable` before initialization (after `new` or `reset`).
     pub fn set(&mut self, instance: &str, variable: &str, value: &ParameterValue) -> Result<(), Error> {
         let node = self.network.node(instance)?;
-        let v = self.network.variable(node, variable).ok_or_else(|| Error::Settings(format!("{instance} has no variable \"{variable}\"")))?;
-        let number = parameter_number(&v, &self.network.nodes[node].instance, value).map_err(|m| Error::Settings(format!("{instance}.{variable}: {m}")))?;
+        let v =
+            self.network.variable(node, variable).ok_or_else(|| Error::Settings(format!("{instance} has no variable \"{variable}\"")))?;
+        let number = parameter_number(&v, &self.network.nodes[node].instance, value)
+            .map_err(|m| Error::Settings(format!("{instance}.{variable}: {m}")))?;
         set_one(&mut self.network.nodes[node].instance, v.vr, v.ty, number)
     }
 

@@ -151,22 +151,30 @@ impl Manipulator {
     pub fn new(scenario: &Scenario, network: &mut Network, start: f64, step: f64) -> Result<Manipulator, Error> {
         let mut events = Vec::new();
         for e in &scenario.events {
-            let bad = |m: String| Error::Scenario { file: scenario.file.clone(), message: format!("event {} (t = {} s): {m}", e.index, e.time) };
-            let node = network.index(&e.model).ok_or_else(|| bad(format!("instance \"{}\" is not in the system (instances: {})", e.model, network.names.join(", "))))?;
+            let bad =
+                |m: String| Error::Scenario { file: scenario.file.clone(), message: format!("event {} (t = {} s): {m}", e.index, e.time) };
+            let node = network
+                .index(&e.model)
+                .ok_or_else(|| bad(format!("instance \"{}\" is not in the system (instances: {})", e.model, network.names.join(", "))))?;
             let v = network.variable(node, &e.variable).ok_or_else(|| bad(format!("{} has no variable \"{}\"", e.model, e.variable)))?;
             let k = (e.time - start) / step;
             let tick = k.round();
             if tick < 0.0 || (k - tick).abs() > 1e-6 {
                 return Err(bad(format!("the time is not on the communication grid (start {start} s, step {step} s)")));
             }
-            let ty = type_index(v.ty).ok_or_else(|| bad(format!("{}.{} has type {}, which cannot be modified", e.model, e.variable, v.type_name)))?;
+            let ty = type_index(v.ty)
+                .ok_or_else(|| bad(format!("{}.{} has type {}, which cannot be modified", e.model, e.variable, v.type_name)))?;
             let number = |value: &EventValue| -> Result<f64, Error> {
                 match value {
                     EventValue::Number(x) => Ok(*x),
                     EventValue::Item(item) => {
                         let info = network.nodes[node].instance.fmu.info.clone();
-                        let en = info.enumeration(&v).ok_or_else(|| bad(format!("{}.{} is not an enumeration: \"{item}\" names nothing", e.model, e.variable)))?;
-                        en.value_of(item).map(|x| x as f64).ok_or_else(|| bad(format!("\"{item}\" is not an item of {} ({})", en.name, en.listing())))
+                        let en = info
+                            .enumeration(&v)
+                            .ok_or_else(|| bad(format!("{}.{} is not an enumeration: \"{item}\" names nothing", e.model, e.variable)))?;
+                        en.value_of(item)
+                            .map(|x| x as f64)
+                            .ok_or_else(|| bad(format!("\"{item}\" is not an item of {} ({})", en.name, en.listing())))
                     }
                 }
             };
@@ -182,7 +190,9 @@ impl Manipulator {
                     let index = network.nodes[node].ports[ty].out_vrs.iter().position(|x| *x == v.vr).unwrap_or(0);
                     Target::Output { ty, index }
                 }
-                other if matches!(e.action, Action::Reset) => return Err(bad(format!("reset applies to inputs and outputs; {} is a {other}", e.variable))),
+                other if matches!(e.action, Action::Reset) => {
+                    return Err(bad(format!("reset applies to inputs and outputs; {} is a {other}", e.variable)))
+                }
                 _ => Target::Parameter { vr: v.vr, ty: v.ty },
             };
             events.push(Resolved { tick: tick as u64, node, target, modifier, bias });

@@ -47,7 +47,8 @@ impl Probes {
         let mut probes = Vec::with_capacity(wanted.len());
         for full in &wanted {
             let bad = |message: String| Error::Observe { variable: full.clone(), message };
-            let (node, var) = network.split(full).ok_or_else(|| bad(format!("no instance of that name (instances: {})", network.names.join(", "))))?;
+            let (node, var) =
+                network.split(full).ok_or_else(|| bad(format!("no instance of that name (instances: {})", network.names.join(", "))))?;
             let v = network.variable(node, &var).ok_or_else(|| bad(format!("{} has no variable \"{var}\"", network.names[node])))?;
             let ty = type_index(v.ty).ok_or_else(|| bad(format!("it has type {}, which cannot be recorded", v.type_name)))?;
             probes.push(match v.causality {
@@ -145,10 +146,10 @@ impl MemoryObserver {
         let index: Vec<usize> = columns
             .iter()
             .map(|w| {
-                self.columns
-                    .iter()
-                    .position(|c| c == w)
-                    .ok_or_else(|| Error::Observe { variable: w.clone(), message: "it is not recorded (add it to the observed variables)".into() })
+                self.columns.iter().position(|c| c == w).ok_or_else(|| Error::Observe {
+                    variable: w.clone(),
+                    message: "it is not recorded (add it to the observed variables)".into(),
+                })
             })
             .collect::<Result<_, _>>()?;
         Ok(MemoryObserver {

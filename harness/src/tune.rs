@@ -27,7 +27,8 @@ impl Parameter {
     pub fn parse(text: &str) -> Result<Parameter, String> {
         let (name, range) = text.split_once('=').ok_or("expected instance.variable=start:lower:upper")?;
         let (instance, variable) = name.split_once('.').ok_or("expected instance.variable=start:lower:upper")?;
-        let numbers: Vec<f64> = range.split(':').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| format!("{range}: {e}"))?;
+        let numbers: Vec<f64> =
+            range.split(':').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| format!("{range}: {e}"))?;
         let [start, lower, upper] = numbers[..] else {
             return Err(format!("{range}: expected start:lower:upper"));
         };
@@ -110,7 +111,13 @@ impl CostFunction for Borrowed<'_, '_> {
 }
 
 /// Minimise `cost` over `parameters` with at most `max_evaluations` runs of `system`.
-pub fn tune(system: &System, settings: &Settings, parameters: &[Parameter], cost: &dyn Cost, max_evaluations: usize) -> Result<Tuned, Error> {
+pub fn tune(
+    system: &System,
+    settings: &Settings,
+    parameters: &[Parameter],
+    cost: &dyn Cost,
+    max_evaluations: usize,
+) -> Result<Tuned, Error> {
     if parameters.is_empty() {
         return Err(Error::Tune("no parameters to tune".into()));
     }
@@ -126,9 +133,7 @@ pub fn tune(system: &System, settings: &Settings, parameters: &[Parameter], cost
         v[i] = if p.start + delta <= p.upper { p.start + delta } else { p.start - delta };
         simplex.push(v);
     }
-    let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(1e-10)
-        .map_err(|e| Error::Tune(e.to_string()))?;
+    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-10).map_err(|e| Error::Tune(e.to_string()))?;
     let iterations = max_evaluations as u64 / 2;
     let result = Executor::new(Borrowed(&problem), solver)
         .configure(|state| state.max_iters(iterations))
@@ -155,7 +160,11 @@ mod tests {
 
     #[test]
     fn the_trapezoid_rule_keeps_to_its_window() {
-        let record = MemoryObserver { columns: vec!["q".into()], time: vec![0.0, 1.0, 2.0, 3.0], rows: vec![vec![0.0], vec![1.0], vec![2.0], vec![2.0]] };
+        let record = MemoryObserver {
+            columns: vec!["q".into()],
+            time: vec![0.0, 1.0, 2.0, 3.0],
+            rows: vec![vec![0.0], vec![1.0], vec![2.0], vec![2.0]],
+        };
         // q over [1, 3]: (1 + 2)/2 + (2 + 2)/2 = 3.5; over [0, 1]: 0.5.
         assert!((integrate(&record, 1.0, 3.0, |r| r[0]) - 3.5).abs() < 1e-12);
         assert!((integrate(&record, 0.0, 1.0, |r| r[0]) - 0.5).abs() < 1e-12);

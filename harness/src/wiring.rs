@@ -105,13 +105,13 @@ impl Node {
     /// Whether the node starts a step at tick k (no division for the common rate 1).
     #[inline]
     pub fn starts(&self, k: u64) -> bool {
-        self.rate == 1 || k % self.rate == 0
+        self.rate == 1 || k.is_multiple_of(self.rate)
     }
 
     /// Whether a step of the node ends at tick k + 1.
     #[inline]
     pub fn ends(&self, k: u64) -> bool {
-        self.rate == 1 || (k + 1) % self.rate == 0
+        self.rate == 1 || (k + 1).is_multiple_of(self.rate)
     }
 
     fn set(instance: &mut Instance, ty: usize, p: &mut Ports) -> Result<(), Error> {
@@ -164,12 +164,11 @@ impl Node {
     /// Read every published output into `values`.
     #[inline]
     pub fn get_outputs(&mut self, values: &mut [f64]) -> Result<(), Error> {
-        for ty in 0..self.types_used {
-            let p = &mut self.ports[ty];
+        for (p, kind) in self.ports.iter_mut().zip(TYPES).take(self.types_used) {
             if p.out_vrs.is_empty() {
                 continue;
             }
-            match TYPES[ty] {
+            match kind {
                 VarType::Real => self.instance.get_real(&p.out_vrs, &mut p.out_buf)?,
                 VarType::Integer => {
                     p.int_scratch.resize(p.out_vrs.len(), 0);
@@ -217,17 +216,23 @@ impl Network {
         let sys_err = |line: usize, message: String| Error::System { file: system.file.display().to_string(), line: Some(line), message };
         for c in &system.connections {
             let (a, b) = (network.index(&c.from.0).unwrap_or(0), network.index(&c.to.0).unwrap_or(0));
-            let va = network
-                .variable(a, &c.from.1)
-                .ok_or_else(|| sys_err(c.line, format!("connection from {}.{}: {} has no variable \"{}\"", c.from.0, c.from.1, c.from.0, c.from.1)))?;
-            let vb = network
-                .variable(b, &c.to.1)
-                .ok_or_else(|| sys_err(c.line, format!("connection to {}.{}: {} has no variable \"{}\"", c.to.0, c.to.1, c.to.0, c.to.1)))?;
+            let va = network.variable(a, &c.from.1).ok_or_else(|| {
+                sys_err(c.line, format!("connection from {}.{}: {} has no variable \"{}\"", c.from.0, c.from.1, c.from.0, c.from.1))
+            })?;
+            let vb = network.variable(b, &c.to.1).ok_or_else(|| {
+                sys_err(c.line, format!("connection to {}.{}: {} has no variable \"{}\"", c.to.0, c.to.1, c.to.0, c.to.1))
+            })?;
             if va.causality != Causality::Output {
-                return Err(sys_err(c.line, format!("{}.{} is {} {}, not an output", c.from.0, c.from.1, article(va.causality.as_str()), va.causality)));
+                return Err(sys_err(
+                    c.line,
+                    format!("{}.{} is {} {}, not an output", c.from.0, c.from.1, article(va.causality.as_str()), va.causality),
+                ));
             }
             if vb.causality != Causality::Input {
-                return Err(sys_err(c.line, format!("{}.{} is {} {}, not an input", c.to.0, c.to.1, article(vb.causality.as_str()), vb.causality)));
+                return Err(sys_err(
+                    c.line,
+                    format!("{}.{} is {} {}, not an input", c.to.0, c.to.1, article(vb.causality.as_str()), vb.causality),
+                ));
             }
             if va.ty != vb.ty || va.ty == VarType::Other || va.is_array || vb.is_array {
                 return Err(sys_err(
@@ -322,7 +327,8 @@ pub fn apply_parameters(system: &System, nodes: &mut [Node]) -> Result<(), Error
                 sys_err(c.line, format!("component \"{}\": {place} names \"{name}\", which {} does not have", c.name, info.model_name))
             })?;
             let number = parameter_number(v, &node.instance, value).map_err(|m| sys_err(c.line, format!("{}.{name}: {m}", c.name)))?;
-            set_one(&mut node.instance, v.vr, v.ty, number).map_err(|e| sys_err(c.line, format!("setting {}.{name} = {number}: {e}", c.name)))?;
+            set_one(&mut node.instance, v.vr, v.ty, number)
+                .map_err(|e| sys_err(c.line, format!("setting {}.{name} = {number}: {e}", c.name)))?;
         }
     }
     Ok(())
@@ -334,7 +340,10 @@ pub fn set_one(instance: &mut Instance, vr: u32, ty: VarType, value: f64) -> Res
         VarType::Integer => instance.set_integer(&[vr], &[value.round() as i32]),
         VarType::Enumeration => instance.set_enumeration(&[vr], &[value.round() as i64]),
         VarType::Boolean => instance.set_boolean(&[vr], &[value != 0.0]),
-        VarType::Other => Err(Error::Unsupported { instance: instance.name.clone(), what: format!("value reference {vr} has a type the harness cannot set") }),
+        VarType::Other => Err(Error::Unsupported {
+            instance: instance.name.clone(),
+            what: format!("value reference {vr} has a type the harness cannot set"),
+        }),
     }
 }
 
@@ -360,6 +369,9 @@ pub fn get_one(instance: &mut Instance, vr: u32, ty: VarType) -> Result<f64, Err
             instance.get_boolean(&[vr], &mut v)?;
             Ok(v[0] as u8 as f64)
         }
-        VarType::Other => Err(Error::Unsupported { instance: instance.name.clone(), what: format!("value reference {vr} has a type the harness cannot get") }),
+        VarType::Other => Err(Error::Unsupported {
+            instance: instance.name.clone(),
+            what: format!("value reference {vr} has a type the harness cannot get"),
+        }),
     }
 }

@@ -11,13 +11,16 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+// SAFETY: every call is forwarded unchanged to the system allocator, which upholds the contract.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        Heap.alloc(layout)
+        // SAFETY: the caller's layout, forwarded.
+        unsafe { Heap.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        Heap.dealloc(ptr, layout)
+        // SAFETY: a pointer this allocator (the system's) gave out, with its layout.
+        unsafe { Heap.dealloc(ptr, layout) }
     }
 }
 

@@ -6,7 +6,8 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DIST = pathlib.Path(os.environ.get("FMU_DIST", ROOT / "dist"))
-MODELS = ["TwoMass", "FlexibleBeam", "Gain", "Pd", "Planner", "Ofsmc", "FlexibleTwoLink", "RigidTwoLink", "ComputedTorquePd", "JointSensors", "HydraulicJoint", "EkfFdi"]
+# Every packaged FMU (the workspace decides which there are; `make fmus` packages them all).
+MODELS = sorted(p.stem for p in (DIST / "fmi2").glob("*.fmu"))
 VERSIONS = ["fmi2", "fmi3"]
 
 

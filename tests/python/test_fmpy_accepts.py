@@ -20,13 +20,19 @@ EXCITATION = {
     "Ofsmc": ({"phi": 0.5}, "y_r_1", 0.2),
     "FlexibleTwoLink": ({"q1_0": 0.01}, "tau_1", 0.1),
     "RigidTwoLink": ({"theta_2_dot_0": 0.5}, "tau_1", 10.0),
+    "RigidArm2": ({"theta_2_dot_0": 0.5, "g": 9.81}, "tau_1", 10.0),
+    "RigidArm3": ({"theta_3_dot_0": 0.5, "g": 9.81}, "tau_2", 10.0),
     "ComputedTorquePd": ({"Kp_1": 50.0}, "y_r_1", 0.2),
     "JointSensors": ({"tach_1_noise": 2e-3}, "theta_1_dot", 1.0),
     "HydraulicJoint": ({"k_i": 80.0}, "torque_command", 500.0),
     "EkfFdi": ({"q_accel": 0.02}, "tau_1", 5.0),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "JointSensors", "HydraulicJoint", "EkfFdi"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "RigidArm2", "RigidArm3", "JointSensors", "HydraulicJoint", "EkfFdi"}
+
+
+def test_every_fmu_of_the_workspace_is_tested():
+    assert len(MODELS) >= 14 and set(MODELS) == set(EXCITATION), "a new FMU needs an excitation here"
 
 
 @pytest.mark.parametrize("version,model", CASES)

@@ -22,7 +22,15 @@ fn item(name: &str) -> P {
 }
 
 /// Reference → controller, plant output → controller, controller → plant.
-fn feedback(system: System, controller: &str, output: &str, velocity: &str, command: &str, plant_input: &str, references: &[&str]) -> System {
+fn feedback(
+    system: System,
+    controller: &str,
+    output: &str,
+    velocity: &str,
+    command: &str,
+    plant_input: &str,
+    references: &[&str],
+) -> System {
     let mut system = system;
     for r in references {
         system = system.connect(&format!("reference.{r}"), &format!("{controller}.{r}"));
@@ -64,7 +72,8 @@ fn all(dir: &Path) -> Vec<Experiment> {
     let step_reference = [("profile", item("step")), ("goal_1", real(1.0))];
     let slew = [("profile", item("quintic")), ("goal_1", real(1.0)), ("duration", real(2.0))];
     let two_joints = [("profile", item("quintic")), ("goal_1", real(1.0)), ("goal_2", real(1.0)), ("duration", real(2.0))];
-    let slew23 = [("profile", item("quintic")), ("goal_1", real(23f64.to_radians())), ("goal_2", real(23f64.to_radians())), ("duration", real(3.0))];
+    let slew23 =
+        [("profile", item("quintic")), ("goal_1", real(23f64.to_radians())), ("goal_2", real(23f64.to_radians())), ("duration", real(3.0))];
     let mut out = Vec::new();
 
     let mut e = experiment(
@@ -83,7 +92,11 @@ fn all(dir: &Path) -> Vec<Experiment> {
         "SAND97-0522 Example 1: OFSMC (EQ 4, 9 corrected; Table 3 with A positive) on the two masses, boundary layer phi = 0.5",
         20.0,
         1e-3,
-        &[("reference", "Planner", &step_reference), ("plant", "TwoMass", &[]), ("ofsmc", "Ofsmc", &[("design", item("two_mass")), ("phi", real(0.5))])],
+        &[
+            ("reference", "Planner", &step_reference),
+            ("plant", "TwoMass", &[]),
+            ("ofsmc", "Ofsmc", &[("design", item("two_mass")), ("phi", real(0.5))]),
+        ],
         dir,
     );
     e.system = feedback(e.system, "ofsmc", "x1", "x1_dot", "u_1", "F", &["y_r_1", "y_r_1_dot", "y_r_1_ddot"]);
@@ -111,7 +124,8 @@ fn all(dir: &Path) -> Vec<Experiment> {
     // A consistent design: C B from the rigid-body inertia the printed matrices imply (1/0.1648),
     // x_hat = C* y with the pseudo-inverse, re-tuned W, A, phi; 0.1 ms steps, because the printed
     // B[1] = 4233.8 rad/s2 per N.m makes any useful gain unstable when sampled at 1 ms.
-    let consistent = [("design", item("beam_one_mode")), ("W_11", real(8.0)), ("A_11", real(4.0)), ("phi", real(0.3)), ("cb_override", real(6.068))];
+    let consistent =
+        [("design", item("beam_one_mode")), ("W_11", real(8.0)), ("A_11", real(4.0)), ("phi", real(0.3)), ("cb_override", real(6.068))];
     let mut e = experiment(
         "example2_consistent",
         "SAND97-0522 Example 2 with a consistent OFSMC design: CB = 1/J of the rigid body, pseudo-inverse C*, W = 8, A = 4, phi = 0.3",

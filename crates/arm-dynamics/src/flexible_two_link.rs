@@ -169,7 +169,8 @@ impl Dynamics {
 
     /// The right-hand side B τ − c − K x − D ẋ, for the velocity terms `bias` = c(x, ẋ).
     pub fn force(&self, x: &Vector4<f64>, v: &Vector4<f64>, bias: &Vector4<f64>, tau: [f64; 2]) -> Vector4<f64> {
-        Vector4::new(tau[0], -self.k[0] * x[1] - self.links.damping[0] * v[1], tau[1], -self.k[1] * x[3] - self.links.damping[1] * v[3]) - bias
+        Vector4::new(tau[0], -self.k[0] * x[1] - self.links.damping[0] * v[1], tau[1], -self.k[1] * x[3] - self.links.damping[1] * v[3])
+            - bias
     }
 
     /// Kinetic plus elastic energy at (x, ẋ).

@@ -56,14 +56,7 @@ impl<const N: usize> PlanarArm<N> {
     /// Uniform rods: centre of mass at mid-length, inertia m l² / 12; no friction, no gravity.
     pub fn uniform(m: [f64; N], l: [f64; N]) -> Self {
         let (m, l) = (SVector::from(m), SVector::from(l));
-        PlanarArm {
-            m,
-            l,
-            lc: l * 0.5,
-            inertia: m.component_mul(&l.component_mul(&l)) / 12.0,
-            friction: SVector::zeros(),
-            g: 0.0,
-        }
+        PlanarArm { m, l, lc: l * 0.5, inertia: m.component_mul(&l.component_mul(&l)) / 12.0, friction: SVector::zeros(), g: 0.0 }
     }
 
     /// Make links uniform rods of their current mass and length.
@@ -186,9 +179,13 @@ impl<const N: usize> PlanarArm<N> {
                 format!("inertia of link {n} about its centre of mass (ignored for uniform links)"),
                 move |a| &mut a.inertia[i],
             ));
-            rows.push(row::<Self>(format!("b_{n}"), d.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| &mut a.friction[i]));
+            rows.push(row::<Self>(format!("b_{n}"), d.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| {
+                &mut a.friction[i]
+            }));
         }
-        rows.push(row::<Self>("g".into(), d.g, "m/s2", "gravity along -y of the plane of motion (0: horizontal plane)".into(), |a| &mut a.g));
+        rows.push(row::<Self>("g".into(), d.g, "m/s2", "gravity along -y of the plane of motion (0: horizontal plane)".into(), |a| {
+            &mut a.g
+        }));
         rows
     }
 }
@@ -216,9 +213,8 @@ mod tests {
 
     #[test]
     fn two_links_are_the_closed_form_arm_of_the_fdi_example() {
-        let (closed, mut recursive) = (Arm { g: 9.81, friction: [0.3, 0.2], ..Arm::default() }, PlanarArm::<2>::default());
-        recursive.g = 9.81;
-        recursive.friction = Vector2::new(0.3, 0.2);
+        let closed = Arm { g: 9.81, friction: [0.3, 0.2], ..Arm::default() };
+        let recursive = PlanarArm::<2> { g: 9.81, friction: Vector2::new(0.3, 0.2), ..Default::default() };
         for (q, v) in [([0.4, -1.1], [0.7, 1.9]), ([2.0, 0.3], [-1.0, 0.2])] {
             let (q, v) = (Vector2::from(q), Vector2::from(v));
             assert!((recursive.mass(&q) - closed.mass(&q)).norm() < 1e-12, "M at {q:?}");
@@ -230,9 +226,7 @@ mod tests {
     #[test]
     fn the_power_balance_holds_for_three_links() {
         // d/dt (T + V) = θ̇ᵀ (τ − B θ̇): check with a central difference along a motion.
-        let mut arm = PlanarArm::<3>::default();
-        arm.g = 9.81;
-        arm.friction = Vector3::new(0.5, 0.2, 0.1);
+        let arm = PlanarArm::<3> { g: 9.81, friction: Vector3::new(0.5, 0.2, 0.1), ..Default::default() };
         let (q, v, a) = (Vector3::new(0.3, -0.7, 1.2), Vector3::new(0.9, -0.4, 1.3), Vector3::new(-0.5, 2.0, 0.7));
         let tau = arm.torque(&q, &v, &a);
         let h = 1e-6;

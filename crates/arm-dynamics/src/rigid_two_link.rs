@@ -79,6 +79,23 @@ impl Arm {
     }
 }
 
+/// The arm's parameters (`m_i`, `l_i`, `b_i`, `g`) as rows for every FMU that holds an [`Arm`]:
+/// the plant and the controllers' and filters' own copies.
+pub fn parameters() -> Vec<ParameterRow<Arm>> {
+    let mut rows: Vec<ParameterRow<Arm>> = Vec::new();
+    let defaults = Arm::default();
+    for i in 0..2 {
+        let n = i + 1;
+        rows.push(row::<Arm>(format!("m_{n}"), defaults.m[i], "kg", format!("mass of link {n} (uniform rod)"), move |a| &mut a.m[i]));
+        rows.push(row::<Arm>(format!("l_{n}"), defaults.l[i], "m", format!("length of link {n}"), move |a| &mut a.l[i]));
+        rows.push(row::<Arm>(format!("b_{n}"), defaults.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| {
+            &mut a.friction[i]
+        }));
+    }
+    rows.push(row::<Arm>("g".into(), defaults.g, "m/s2", "gravity in the plane of motion (0: horizontal plane)".into(), |a| &mut a.g));
+    rows
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -98,26 +115,12 @@ mod tests {
                     Vector2::new(-s * q[0].sin(), s * q[0].cos()) * v[0]
                 } else {
                     let a = q[0] + q[1];
-                    Vector2::new(-arm.l[0] * q[0].sin(), arm.l[0] * q[0].cos()) * v[0] + Vector2::new(-s * a.sin(), s * a.cos()) * (v[0] + v[1])
+                    Vector2::new(-arm.l[0] * q[0].sin(), arm.l[0] * q[0].cos()) * v[0]
+                        + Vector2::new(-s * a.sin(), s * a.cos()) * (v[0] + v[1])
                 };
                 t += 0.5 * mu * vel.norm_squared() * l / n as f64;
             }
         }
         assert!((t - 0.5 * v.dot(&(arm.mass(&q) * v))).abs() < 1e-6 * t);
     }
-}
-
-/// The arm's parameters (`m_i`, `l_i`, `b_i`, `g`) as rows for every FMU that holds an [`Arm`]:
-/// the plant and the controllers' and filters' own copies.
-pub fn parameters() -> Vec<ParameterRow<Arm>> {
-    let mut rows: Vec<ParameterRow<Arm>> = Vec::new();
-    let defaults = Arm::default();
-    for i in 0..2 {
-        let n = i + 1;
-        rows.push(row::<Arm>(format!("m_{n}"), defaults.m[i], "kg", format!("mass of link {n} (uniform rod)"), move |a| &mut a.m[i]));
-        rows.push(row::<Arm>(format!("l_{n}"), defaults.l[i], "m", format!("length of link {n}"), move |a| &mut a.l[i]));
-        rows.push(row::<Arm>(format!("b_{n}"), defaults.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| &mut a.friction[i]));
-    }
-    rows.push(row::<Arm>("g".into(), defaults.g, "m/s2", "gravity in the plane of motion (0: horizontal plane)".into(), |a| &mut a.g));
-    rows
 }

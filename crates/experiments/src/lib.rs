@@ -24,7 +24,8 @@ impl Cost for Eq22 {
     }
 
     fn evaluate(&self, record: &MemoryObserver) -> f64 {
-        self.alpha * integrate(record, self.t0, self.tf, |r| (r[0] - r[1]).powi(2)) + self.beta * integrate(record, self.t0, self.tf, |r| r[2] * r[2])
+        self.alpha * integrate(record, self.t0, self.tf, |r| (r[0] - r[1]).powi(2))
+            + self.beta * integrate(record, self.t0, self.tf, |r| r[2] * r[2])
     }
 }
 

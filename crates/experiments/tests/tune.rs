@@ -19,7 +19,15 @@ fn settings() -> Settings {
 }
 
 fn eq22() -> Eq22 {
-    Eq22 { reference: "reference.y_r_1".into(), angle: "plant.theta".into(), mode: "plant.q1".into(), alpha: 1.0, beta: 1.0, t0: 2.0, tf: 4.0 }
+    Eq22 {
+        reference: "reference.y_r_1".into(),
+        angle: "plant.theta".into(),
+        mode: "plant.q1".into(),
+        alpha: 1.0,
+        beta: 1.0,
+        t0: 2.0,
+        tf: 4.0,
+    }
 }
 
 #[test]

@@ -122,5 +122,6 @@ pub type GetStates = unsafe extern "C" fn(Instance, *mut Float64, usize) -> Stat
 /// GetNumberOfEventIndicators, GetNumberOfContinuousStates.
 pub type GetCount = unsafe extern "C" fn(Instance, *mut usize) -> Status;
 pub type GetOutputDerivatives = unsafe extern "C" fn(Instance, *const ValueReference, usize, *const Int32, *mut Float64, usize) -> Status;
-pub type DoStep = unsafe extern "C" fn(Instance, Float64, Float64, Boolean, *mut Boolean, *mut Boolean, *mut Boolean, *mut Float64) -> Status;
+pub type DoStep =
+    unsafe extern "C" fn(Instance, Float64, Float64, Boolean, *mut Boolean, *mut Boolean, *mut Boolean, *mut Float64) -> Status;
 pub type ActivateModelPartition = unsafe extern "C" fn(Instance, ValueReference, Float64) -> Status;

@@ -7,11 +7,11 @@
 use crate::logging::LOG_CATEGORIES;
 use crate::units::base_unit;
 use crate::variable::{Access, Causality, EnumType, Initial, Value, Variability, Variable};
-use std::sync::Arc;
 use crate::Model;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::Path;
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FmiVersion {
@@ -527,7 +527,8 @@ fn unit_definitions<'a>(rows: impl Iterator<Item = &'a Row>) -> Option<UnitDefin
         .into_iter()
         .map(|name| {
             let b = base_unit(name).unwrap_or_default();
-            let base = BaseUnitXml { kg: nz(b.kg), m: nz(b.m), s: nz(b.s), a: nz(b.a), k: nz(b.k), mol: nz(b.mol), cd: nz(b.cd), rad: nz(b.rad) };
+            let base =
+                BaseUnitXml { kg: nz(b.kg), m: nz(b.m), s: nz(b.s), a: nz(b.a), k: nz(b.k), mol: nz(b.mol), cd: nz(b.cd), rad: nz(b.rad) };
             UnitXml { name, base }
         })
         .collect();
@@ -555,11 +556,7 @@ fn log_categories() -> LogCategories {
 
 fn default_experiment<M: Model>() -> DefaultExperimentXml {
     let e = M::DEFAULT_EXPERIMENT;
-    DefaultExperimentXml {
-        start_time: format_f64(e.start_time),
-        stop_time: format_f64(e.stop_time),
-        step_size: format_f64(e.step_size),
-    }
+    DefaultExperimentXml { start_time: format_f64(e.start_time), stop_time: format_f64(e.stop_time), step_size: format_f64(e.step_size) }
 }
 
 /// Outputs, and what FMI calls initial unknowns: outputs with initial approx or calculated, and
@@ -569,8 +566,7 @@ fn is_output(r: &Row) -> bool {
 }
 
 fn is_initial_unknown(r: &Row) -> bool {
-    (is_output(r) && matches!(r.initial, Some(Initial::Approx | Initial::Calculated)))
-        || r.causality == Causality::CalculatedParameter
+    (is_output(r) && matches!(r.initial, Some(Initial::Approx | Initial::Calculated))) || r.causality == Causality::CalculatedParameter
 }
 
 fn join(numbers: impl Iterator<Item = u32>) -> String {
@@ -609,11 +605,8 @@ fn fmi2_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi2Descr
         .filter(|r| is_output(r))
         .map(|r| Fmi2Unknown { index: index(r.vr), dependencies: Some(join(r.depends_on.iter().map(|d| index(*d)))) })
         .collect();
-    let initial_unknowns: Vec<Fmi2Unknown> = rows
-        .iter()
-        .filter(|r| is_initial_unknown(r))
-        .map(|r| Fmi2Unknown { index: index(r.vr), dependencies: None })
-        .collect();
+    let initial_unknowns: Vec<Fmi2Unknown> =
+        rows.iter().filter(|r| is_initial_unknown(r)).map(|r| Fmi2Unknown { index: index(r.vr), dependencies: None }).collect();
     Fmi2Description {
         fmi_version: "2.0",
         model_name: M::NAME,
@@ -718,8 +711,7 @@ fn fmi3_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi3Descr
 
 fn to_xml<T: Serialize>(value: &T) -> Result<String, String> {
     let mut body = String::new();
-    let mut serializer = quick_xml::se::Serializer::with_root(&mut body, Some("fmiModelDescription"))
-        .map_err(|e| e.to_string())?;
+    let mut serializer = quick_xml::se::Serializer::with_root(&mut body, Some("fmiModelDescription")).map_err(|e| e.to_string())?;
     serializer.indent(' ', 2);
     value.serialize(serializer).map_err(|e| e.to_string())?;
     Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
@@ -795,11 +787,7 @@ pub fn assert_committed<M: Model>(root: &Path) {
             continue;
         }
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            committed == generated,
-            "{} differs from the generated description; run `make descriptions` and commit it",
-            path.display()
-        );
+        assert!(committed == generated, "{} differs from the generated description; run `make descriptions` and commit it", path.display());
     }
 }
 
@@ -923,7 +911,8 @@ mod tests {
         assert!(v3.contains("variability=\"discrete\" declaredType=\"Mode\" start=\"2\"/>"), "{v3}");
         // TypeDefinitions sit between UnitDefinitions and LogCategories (both schemas).
         for xml in [v2, v3] {
-            let (units, types, logs) = (xml.find("<UnitDefinitions").unwrap(), xml.find("<TypeDefinitions").unwrap(), xml.find("<LogCategories").unwrap());
+            let (units, types, logs) =
+                (xml.find("<UnitDefinitions").unwrap(), xml.find("<TypeDefinitions").unwrap(), xml.find("<LogCategories").unwrap());
             assert!(units < types && types < logs);
         }
     }

@@ -69,7 +69,8 @@ pub unsafe fn instantiate<M: Model>(
         };
         let instance = Instance::<M>::new(&name, FmiVersion::V2, token, sink, logging_on != 0, resources);
         instance.log(Status::Ok, "logEvents", "instantiated (FMI 2.0 co-simulation)");
-        handle::register(instance).ok_or_else(|| fail(format!("fmi2Instantiate: {} instances are alive, the most one library holds", handle::CAPACITY)))
+        handle::register(instance)
+            .ok_or_else(|| fail(format!("fmi2Instantiate: {} instances are alive, the most one library holds", handle::CAPACITY)))
     }));
     match attempt {
         Ok(Ok(component)) => component,

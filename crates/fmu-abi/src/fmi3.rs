@@ -74,8 +74,9 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         };
         let instance = Instance::<M>::new(&name, FmiVersion::V3, expected, sink, logging_on != 0, resources);
         instance.log(Status::Ok, "logEvents", "instantiated (FMI 3.0 co-simulation)");
-        handle::register(instance)
-            .ok_or_else(|| fail(format!("fmi3InstantiateCoSimulation: {} instances are alive, the most one library holds", handle::CAPACITY)))
+        handle::register(instance).ok_or_else(|| {
+            fail(format!("fmi3InstantiateCoSimulation: {} instances are alive, the most one library holds", handle::CAPACITY))
+        })
     }));
     match attempt {
         Ok(Ok(instance)) => instance,
@@ -116,7 +117,12 @@ pub unsafe fn set_debug_logging<M: Model>(c: fmi3::Instance, on: Boolean, n: usi
 
 /// # Safety
 /// FMI 3.0 arguments.
-pub unsafe fn enter_initialization_mode<M: Model>(c: fmi3::Instance, start_time: f64, stop_time_defined: Boolean, stop_time: f64) -> fmi3::Status {
+pub unsafe fn enter_initialization_mode<M: Model>(
+    c: fmi3::Instance,
+    start_time: f64,
+    stop_time_defined: Boolean,
+    stop_time: f64,
+) -> fmi3::Status {
     let stop = (stop_time_defined != 0).then_some(stop_time);
     // SAFETY: the handle is checked by `call`.
     unsafe {
@@ -138,7 +144,14 @@ pub unsafe fn lifecycle<M: Model>(c: fmi3::Instance, function: &str, body: fn(&m
 
 /// # Safety
 /// FMI 3.0 arguments.
-pub unsafe fn get<M: Model, K: Kind>(c: fmi3::Instance, function: &str, vr: *const u32, nvr: usize, v: *mut K::C, nv: usize) -> fmi3::Status {
+pub unsafe fn get<M: Model, K: Kind>(
+    c: fmi3::Instance,
+    function: &str,
+    vr: *const u32,
+    nvr: usize,
+    v: *mut K::C,
+    nv: usize,
+) -> fmi3::Status {
     // SAFETY: the arrays hold `nvr` / `nv` elements by the caller's contract; NULL is refused.
     unsafe {
         call::<M>(c, function, |i| {
@@ -150,7 +163,14 @@ pub unsafe fn get<M: Model, K: Kind>(c: fmi3::Instance, function: &str, vr: *con
 
 /// # Safety
 /// FMI 3.0 arguments.
-pub unsafe fn set<M: Model, K: Kind>(c: fmi3::Instance, function: &str, vr: *const u32, nvr: usize, v: *const K::C, nv: usize) -> fmi3::Status {
+pub unsafe fn set<M: Model, K: Kind>(
+    c: fmi3::Instance,
+    function: &str,
+    vr: *const u32,
+    nvr: usize,
+    v: *const K::C,
+    nv: usize,
+) -> fmi3::Status {
     // SAFETY: as in `get`.
     unsafe {
         call::<M>(c, function, |i| {
@@ -164,7 +184,14 @@ pub unsafe fn set<M: Model, K: Kind>(c: fmi3::Instance, function: &str, vr: *con
 ///
 /// # Safety
 /// FMI 3.0 arguments.
-pub unsafe fn other_type<M: Model>(c: fmi3::Instance, function: &str, type_name: &str, vr: *const u32, nvr: usize, get: bool) -> fmi3::Status {
+pub unsafe fn other_type<M: Model>(
+    c: fmi3::Instance,
+    function: &str,
+    type_name: &str,
+    vr: *const u32,
+    nvr: usize,
+    get: bool,
+) -> fmi3::Status {
     let states: &[State] = if get { &Instance::<M>::GET_STATES } else { &Instance::<M>::SET_STATES };
     // SAFETY: `vr` holds `nvr` elements by the caller's contract.
     unsafe { call::<M>(c, function, |i| ok(i.reject_type(function, slice(vr, nvr, "valueReferences")?, type_name, states))) }
@@ -333,13 +360,13 @@ macro_rules! export_fmi3 {
             $crate::__fmi3_refuse!($m, fmi3EnterConfigurationMode: t::InstanceCall = () "no structural parameters");
             $crate::__fmi3_refuse!($m, fmi3ExitConfigurationMode: t::InstanceCall = () "no structural parameters");
             $crate::__fmi3_refuse!($m, fmi3GetIntervalDecimal: t::GetIntervalDecimal = (_vr: *const Vr, _n: usize, _i: *mut f64, _q: *mut i32) "no clocks");
-            $crate::__fmi3_refuse!($m, fmi3GetIntervalFraction: t::GetIntervalFraction = (_vr: *const Vr, _n: usize, _c: *mut u64, _r: *mut u64, _q: *mut i32) "no clocks");
+            $crate::__fmi3_refuse!($m, fmi3GetIntervalFraction: t::GetIntervalFraction = (_vr: *const Vr, _n: usize, _counters: *mut u64, _r: *mut u64, _q: *mut i32) "no clocks");
             $crate::__fmi3_refuse!($m, fmi3GetShiftDecimal: t::GetShiftDecimal = (_vr: *const Vr, _n: usize, _s: *mut f64) "no clocks");
-            $crate::__fmi3_refuse!($m, fmi3GetShiftFraction: t::GetShiftFraction = (_vr: *const Vr, _n: usize, _c: *mut u64, _r: *mut u64) "no clocks");
+            $crate::__fmi3_refuse!($m, fmi3GetShiftFraction: t::GetShiftFraction = (_vr: *const Vr, _n: usize, _counters: *mut u64, _r: *mut u64) "no clocks");
             $crate::__fmi3_refuse!($m, fmi3SetIntervalDecimal: t::SetIntervalDecimal = (_vr: *const Vr, _n: usize, _i: *const f64) "no clocks");
-            $crate::__fmi3_refuse!($m, fmi3SetIntervalFraction: t::SetIntervalFraction = (_vr: *const Vr, _n: usize, _c: *const u64, _r: *const u64) "no clocks");
+            $crate::__fmi3_refuse!($m, fmi3SetIntervalFraction: t::SetIntervalFraction = (_vr: *const Vr, _n: usize, _counters: *const u64, _r: *const u64) "no clocks");
             $crate::__fmi3_refuse!($m, fmi3SetShiftDecimal: t::SetShiftDecimal = (_vr: *const Vr, _n: usize, _s: *const f64) "no clocks");
-            $crate::__fmi3_refuse!($m, fmi3SetShiftFraction: t::SetShiftFraction = (_vr: *const Vr, _n: usize, _c: *const u64, _r: *const u64) "no clocks");
+            $crate::__fmi3_refuse!($m, fmi3SetShiftFraction: t::SetShiftFraction = (_vr: *const Vr, _n: usize, _counters: *const u64, _r: *const u64) "no clocks");
             $crate::__fmi3_refuse!($m, fmi3EvaluateDiscreteStates: t::InstanceCall = () "hasEventMode is false");
             $crate::__fmi3_refuse!($m, fmi3UpdateDiscreteStates: t::UpdateDiscreteStates = (_need: *mut B, _term: *mut B, _nom: *mut B, _val: *mut B, _next_def: *mut B, _next: *mut f64)
                 "hasEventMode is false");

@@ -42,7 +42,7 @@ fn model_tag<M: Model>() -> usize {
 fn index(handle: *mut c_void) -> Option<usize> {
     let offset = (handle as usize).wrapping_sub(SLOTS.as_ptr() as usize);
     let size = size_of::<Slot>();
-    (offset % size == 0 && offset / size < CAPACITY).then_some(offset / size)
+    (offset.is_multiple_of(size) && offset / size < CAPACITY).then_some(offset / size)
 }
 
 /// Give an instance a handle; `None` when all slots are taken.

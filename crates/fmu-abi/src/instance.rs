@@ -236,7 +236,14 @@ pub struct Instance<M: Model> {
 unsafe impl<M: Model> Send for Instance<M> {}
 
 impl<M: Model> Instance<M> {
-    pub fn new(name: &str, version: FmiVersion, token: String, logger: LogSink, logging_on: bool, resource_dir: Option<PathBuf>) -> Box<Self> {
+    pub fn new(
+        name: &str,
+        version: FmiVersion,
+        token: String,
+        logger: LogSink,
+        logging_on: bool,
+        resource_dir: Option<PathBuf>,
+    ) -> Box<Self> {
         let mut model = M::new();
         let _ = model.initialize();
         model.update_outputs();
@@ -490,11 +497,18 @@ impl<M: Model> Instance<M> {
 
     // ---- FMU state -------------------------------------------------------------------------
 
-    const STATE_STATES: [State; 5] = [State::Instantiated, State::InitializationMode, State::StepMode, State::StepFailed, State::Terminated];
+    const STATE_STATES: [State; 5] =
+        [State::Instantiated, State::InitializationMode, State::StepMode, State::StepFailed, State::Terminated];
 
     pub fn snapshot(&self) -> Result<Box<Snapshot<M>>> {
         self.require("get FMU state", &Self::STATE_STATES)?;
-        Ok(Box::new(Snapshot { model: self.model.clone(), time: self.time, start_time: self.start_time, state: self.state, dirty: self.dirty }))
+        Ok(Box::new(Snapshot {
+            model: self.model.clone(),
+            time: self.time,
+            start_time: self.start_time,
+            state: self.state,
+            dirty: self.dirty,
+        }))
     }
 
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<()> {

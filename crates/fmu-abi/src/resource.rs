@@ -5,9 +5,7 @@ use std::path::PathBuf;
 
 /// The local path of an FMI 2.0 `fmuResourceLocation`.
 pub fn path_from_uri(uri: &str) -> Result<PathBuf, String> {
-    let rest = uri
-        .strip_prefix("file:")
-        .ok_or_else(|| format!("fmuResourceLocation \"{uri}\" is not a file: URI"))?;
+    let rest = uri.strip_prefix("file:").ok_or_else(|| format!("fmuResourceLocation \"{uri}\" is not a file: URI"))?;
     // file:///path and file://localhost/path have an (empty) authority; file:/path has none.
     let path = match rest.strip_prefix("//") {
         Some(after) => {

@@ -130,6 +130,9 @@ macro_rules! enumeration {
 
 /// Field accessor of a variable of Rust type `T`.
 pub type Field<M, T> = Box<dyn Fn(&mut M) -> &mut T + Send + Sync>;
+/// An enumeration's value, read and written as its integer.
+pub type EnumGet<M> = Box<dyn Fn(&mut M) -> i64 + Send + Sync>;
+pub type EnumSet<M> = Box<dyn Fn(&mut M, i64) + Send + Sync>;
 
 /// Where a variable's value lives in the model, and so its FMI type.
 pub enum Access<M> {
@@ -138,7 +141,11 @@ pub enum Access<M> {
     Boolean(Field<M, bool>),
     /// An enumeration: read and written as its integer value, which `set` is only given once
     /// it was checked to be an item of `ty`.
-    Enumeration { ty: Arc<EnumType>, get: Box<dyn Fn(&mut M) -> i64 + Send + Sync>, set: Box<dyn Fn(&mut M, i64) + Send + Sync> },
+    Enumeration {
+        ty: Arc<EnumType>,
+        get: EnumGet<M>,
+        set: EnumSet<M>,
+    },
 }
 
 impl<M> Access<M> {

@@ -40,15 +40,7 @@ const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 1
 /// Fifth-order weights (also the last stage: first same as last).
 const B: [f64; 6] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0];
 /// Fifth minus fourth order weights, for the error estimate.
-const E: [f64; 7] = [
-    71.0 / 57600.0,
-    0.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-];
+const E: [f64; 7] = [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 
 impl Default for Dopri5 {
     /// The FMUs' default tolerance (`rtol` = 1e-10); `initialize` sets the one in use.
@@ -100,10 +92,7 @@ impl Dopri5 {
             let k3 = f(t + C[1] * h_try, &(*y + (k1 * A3[0] + k2 * A3[1]) * h_try));
             let k4 = f(t + C[2] * h_try, &(*y + (k1 * A4[0] + k2 * A4[1] + k3 * A4[2]) * h_try));
             let k5 = f(t + C[3] * h_try, &(*y + (k1 * A5[0] + k2 * A5[1] + k3 * A5[2] + k4 * A5[3]) * h_try));
-            let k6 = f(
-                t + C[4] * h_try,
-                &(*y + (k1 * A6[0] + k2 * A6[1] + k3 * A6[2] + k4 * A6[3] + k5 * A6[4]) * h_try),
-            );
+            let k6 = f(t + C[4] * h_try, &(*y + (k1 * A6[0] + k2 * A6[1] + k3 * A6[2] + k4 * A6[3] + k5 * A6[4]) * h_try));
             let y_new = *y + (k1 * B[0] + k3 * B[2] + k4 * B[3] + k5 * B[4] + k6 * B[5]) * h_try;
             let k7 = f(t + h_try, &y_new);
             let err = (k1 * E[0] + k3 * E[2] + k4 * E[3] + k5 * E[4] + k6 * E[5] + k7 * E[6]) * h_try;

@@ -34,8 +34,7 @@ pub fn beta_l(mode: usize) -> f64 {
 /// The unnormalised corrected shape φ̃ at χ for β L = `bl` on a link of length `l`.
 pub fn shape(bl: f64, l: f64, chi: f64) -> f64 {
     let b = bl / l;
-    (bl.sin() + bl.sinh()) * ((b * chi).cos() - (b * chi).cosh())
-        - (bl.cos() + bl.cosh()) * ((b * chi).sin() - (b * chi).sinh())
+    (bl.sin() + bl.sinh()) * ((b * chi).cos() - (b * chi).cosh()) - (bl.cos() + bl.cosh()) * ((b * chi).sin() - (b * chi).sinh())
 }
 
 /// First and second derivatives of [`shape`] with respect to χ.

@@ -29,7 +29,9 @@ pub struct ComputedTorquePd {
 impl ComputedTorquePd {
     pub fn torque(&self) -> Vector2<f64> {
         let (q, v) = (Vector2::from(self.y), Vector2::from(self.y_dot));
-        let a = Vector2::from_fn(|i, _| self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - self.y_dot[i]) + self.kp[i] * (self.y_r[i] - self.y[i]));
+        let a = Vector2::from_fn(|i, _| {
+            self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - self.y_dot[i]) + self.kp[i] * (self.y_r[i] - self.y[i])
+        });
         self.arm.mass(&q) * a + self.arm.bias(&q, &v)
     }
 }
@@ -68,7 +70,9 @@ impl Model for ComputedTorquePd {
         }
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::output(format!("tau_{n}"), "N.m", format!("Torque command of joint {n}"), move |m| &mut m.tau[i]).depends_on(&INPUTS));
+            vars.push(
+                V::output(format!("tau_{n}"), "N.m", format!("Torque command of joint {n}"), move |m| &mut m.tau[i]).depends_on(&INPUTS),
+            );
         }
         vars
     }

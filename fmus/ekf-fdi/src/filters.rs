@@ -84,7 +84,13 @@ impl SimpsonWindow {
         // Oldest first; weights 1, 4, 2, 4, ..., 4, 1 over n − 1 intervals of unit length.
         let mut sum = 0.0;
         for k in 0..n {
-            let w = if k == 0 || k == n - 1 { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if k == 0 || k == n - 1 {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             sum += w * self.samples[(self.next + k) % n];
         }
         sum / 3.0 / (n - 1) as f64

@@ -170,7 +170,11 @@ impl EkfFdi {
 /// The `isolated` output's items: none, then one per sensor.
 fn isolated_sensor() -> EnumType {
     let sensors = SENSORS.iter().enumerate().map(|(s, name)| (name.to_string(), s as i64 + 1, format!("{name} failed")));
-    EnumType::new("IsolatedSensor", "The sensor the FDI isolated", std::iter::once(("none".to_string(), 0, "no sensor isolated".to_string())).chain(sensors))
+    EnumType::new(
+        "IsolatedSensor",
+        "The sensor the FDI isolated",
+        std::iter::once(("none".to_string(), 0, "no sensor isolated".to_string())).chain(sensors),
+    )
 }
 
 impl Model for EkfFdi {
@@ -192,7 +196,9 @@ impl Model for EkfFdi {
             V::parameter("arming_time", 0.3, "s", "No flag before this time (the filters converge)", |m| &mut m.arming_time),
             V::parameter("sigma_encoder", 1e-4, "rad", "Encoder noise the filters assume", |m| &mut m.sigma[0]),
             V::parameter("sigma_tach", 1e-3, "rad/s", "Tachometer noise the filters assume", |m| &mut m.sigma[1]),
-            V::parameter("q_accel", 1e-2, "", "Process noise spectral density on the joint accelerations [rad2/s3]", |m| &mut m.process_noise),
+            V::parameter("q_accel", 1e-2, "", "Process noise spectral density on the joint accelerations [rad2/s3]", |m| {
+                &mut m.process_noise
+            }),
             V::boolean_parameter("replace", true, "Replace the isolated sensor's signal by its estimate", |m| &mut m.replace),
         ]);
         for (s, name) in SENSORS.iter().enumerate() {
@@ -205,14 +211,24 @@ impl Model for EkfFdi {
         }
         for (s, name) in SENSORS.iter().enumerate() {
             let unit = if s % 2 == 0 { "rad" } else { "rad/s" };
-            vars.push(V::output(format!("metric_{name}"), unit, format!("Window metric of the {name} residual"), move |m| &mut m.metric[s]));
-            vars.push(V::boolean_output(format!("flag_{name}"), format!("The {name} metric is above its threshold"), move |m| &mut m.flag[s]));
-            vars.push(V::output(format!("consistency_no_{name}"), "", format!("Windowed normalised innovation of the filter without {name}"), move |m| {
-                &mut m.consistency[s]
+            vars.push(V::output(format!("metric_{name}"), unit, format!("Window metric of the {name} residual"), move |m| {
+                &mut m.metric[s]
             }));
-            vars.push(V::output(format!("use_{name}"), unit, format!("The {name} signal to use: measured, or estimated once isolated"), move |m| {
-                &mut m.signal[s]
+            vars.push(V::boolean_output(format!("flag_{name}"), format!("The {name} metric is above its threshold"), move |m| {
+                &mut m.flag[s]
             }));
+            vars.push(V::output(
+                format!("consistency_no_{name}"),
+                "",
+                format!("Windowed normalised innovation of the filter without {name}"),
+                move |m| &mut m.consistency[s],
+            ));
+            vars.push(V::output(
+                format!("use_{name}"),
+                unit,
+                format!("The {name} signal to use: measured, or estimated once isolated"),
+                move |m| &mut m.signal[s],
+            ));
         }
         vars.push(V::boolean_output("detected", "Any flag is raised", |m| &mut m.detected));
         vars.push(V::enumeration_output_of("isolated", isolated_sensor(), "The isolated sensor, latched", |m| &mut m.isolated));
@@ -220,9 +236,12 @@ impl Model for EkfFdi {
         for (f, filter) in FILTERS.iter().enumerate() {
             for (i, state) in STATES.iter().enumerate() {
                 let unit = if i < 2 { "rad" } else { "rad/s" };
-                vars.push(V::output(format!("est_{filter}_{state}"), unit, format!("Estimate of {state} by the filter with {filter} sensors"), move |m| {
-                    &mut m.estimates[f][i]
-                }));
+                vars.push(V::output(
+                    format!("est_{filter}_{state}"),
+                    unit,
+                    format!("Estimate of {state} by the filter with {filter} sensors"),
+                    move |m| &mut m.estimates[f][i],
+                ));
             }
         }
         vars
@@ -230,7 +249,11 @@ impl Model for EkfFdi {
 
     fn initialize(&mut self) -> Result<(), String> {
         self.arm.check()?;
-        if !(self.sample_period > 0.0) || self.window < 3 || self.bw_order < 1 || !(self.bw_cutoff > 0.0 && self.bw_cutoff < 0.5 / self.sample_period) {
+        if !(self.sample_period > 0.0)
+            || self.window < 3
+            || self.bw_order < 1
+            || !(self.bw_cutoff > 0.0 && self.bw_cutoff < 0.5 / self.sample_period)
+        {
             return Err(format!(
                 "sample_period = {} s, window = {}, bw_order = {}, bw_cutoff = {} Hz (below Nyquist) are out of range",
                 self.sample_period, self.window, self.bw_order, self.bw_cutoff
@@ -265,11 +288,7 @@ impl Model for EkfFdi {
             self.estimates[f] = [ekf.x[0], ekf.x[1], ekf.x[2], ekf.x[3]];
         }
         for s in 0..4 {
-            self.signal[s] = if self.replace && self.isolated == s as i64 + 1 {
-                self.bank[s + 1].x[MEASURES[s]]
-            } else {
-                self.z[s]
-            };
+            self.signal[s] = if self.replace && self.isolated == s as i64 + 1 { self.bank[s + 1].x[MEASURES[s]] } else { self.z[s] };
         }
     }
 

@@ -119,23 +119,17 @@ impl Model for FlexibleBeam {
         }
         for i in 0..4 {
             let (name, unit) = if i == 0 { ("theta", "rad/s") } else { (COORDINATES[i], "1/s") };
-            vars.push(V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| {
-                &mut m.x_dot0[i]
-            }));
+            vars.push(V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| &mut m.x_dot0[i]));
         }
         vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
         vars.push(V::input("tau", 0.0, "N.m", "Hub torque (EQ 21), held over each communication step", |m| &mut m.tau));
         vars.push(V::output("theta", "rad", "Hub angle", |m| &mut m.x[0]));
         vars.push(V::output("theta_dot", "rad/s", "Hub angular rate", |m| &mut m.x_dot[0]));
         for i in 1..4 {
-            vars.push(V::output(COORDINATES[i], "", format!("Modal coordinate of flexible mode {i} (A-1)"), move |m| {
-                &mut m.x[i]
-            }));
+            vars.push(V::output(COORDINATES[i], "", format!("Modal coordinate of flexible mode {i} (A-1)"), move |m| &mut m.x[i]));
         }
         for i in 1..4 {
-            vars.push(V::output(format!("q{i}_dot"), "1/s", format!("Rate of modal coordinate q{i}"), move |m| {
-                &mut m.x_dot[i]
-            }));
+            vars.push(V::output(format!("q{i}_dot"), "1/s", format!("Rate of modal coordinate q{i}"), move |m| &mut m.x_dot[i]));
         }
         vars.push(V::output(
             "tip_deflection",
@@ -150,10 +144,7 @@ impl Model for FlexibleBeam {
     fn initialize(&mut self) -> Result<(), String> {
         let m_o = self.rho * self.width * self.thickness;
         if !(m_o > 0.0 && self.length > 0.0) {
-            return Err(format!(
-                "rho, w, h and L must be positive (rho w h = {m_o} kg/m, L = {} m)",
-                self.length
-            ));
+            return Err(format!("rho, w, h and L must be positive (rho w h = {m_o} kg/m, L = {} m)", self.length));
         }
         for i in 0..3 {
             self.phi_tip[i] = modes::tip_value(i + 1, m_o, self.length);
@@ -188,11 +179,7 @@ mod tests {
 
     /// Flexible-mode frequencies [Hz] of the linearisation about rest: sqrt of K_lin's eigenvalues.
     fn frequencies(k: &Matrix4<f64>) -> Vec<f64> {
-        let mut f: Vec<f64> = k
-            .complex_eigenvalues()
-            .iter()
-            .map(|l| l.re.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
-            .collect();
+        let mut f: Vec<f64> = k.complex_eigenvalues().iter().map(|l| l.re.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
         f.sort_by(|a, b| a.partial_cmp(b).unwrap());
         f
     }

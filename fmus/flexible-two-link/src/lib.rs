@@ -49,13 +49,23 @@ impl Model for FlexibleTwoLink {
                 V::parameter(format!("L_{n}"), d.l[i], "m", format!("Length of link {n} (Table 6)"), move |m| &mut m.links.l[i]),
                 V::parameter(format!("w_{n}"), d.w[i], "m", format!("Width of link {n} (Table 6)"), move |m| &mut m.links.w[i]),
                 V::parameter(format!("h_{n}"), d.h[i], "m", format!("Thickness of link {n} (Table 6)"), move |m| &mut m.links.h[i]),
-                V::parameter(format!("phi_tip_{n}"), d.phi_tip[i], "", format!("Tip value of link {n}'s mode shape (normalisation; -1.32 fits the printed M)"), move |m| {
-                    &mut m.links.phi_tip[i]
+                V::parameter(
+                    format!("phi_tip_{n}"),
+                    d.phi_tip[i],
+                    "",
+                    format!("Tip value of link {n}'s mode shape (normalisation; -1.32 fits the printed M)"),
+                    move |m| &mut m.links.phi_tip[i],
+                ),
+                V::parameter(
+                    format!("K_{n}"),
+                    d.k_override[i],
+                    "",
+                    format!("Modal stiffness of link {n}; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)"),
+                    move |m| &mut m.links.k_override[i],
+                ),
+                V::parameter(format!("d_{n}"), d.damping[i], "", format!("Modal damping of link {n}: force -d q_dot"), move |m| {
+                    &mut m.links.damping[i]
                 }),
-                V::parameter(format!("K_{n}"), d.k_override[i], "", format!("Modal stiffness of link {n}; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)"), move |m| {
-                    &mut m.links.k_override[i]
-                }),
-                V::parameter(format!("d_{n}"), d.damping[i], "", format!("Modal damping of link {n}: force -d q_dot"), move |m| &mut m.links.damping[i]),
             ]);
         }
         for (i, name) in COORDINATES.iter().enumerate() {
@@ -124,7 +134,6 @@ impl Model for FlexibleTwoLink {
 }
 
 fmu_abi::export_fmu!(FlexibleTwoLink);
-
 
 #[cfg(test)]
 mod tests {

@@ -30,8 +30,12 @@ impl Model for Gain {
         type V = Variable<Gain>;
         vec![
             V::parameter("k", 1.0, "", "Gain", |m| &mut m.k).tunable(),
-            V::parameter("fail_at_time", -1.0, "s", "A step starting at or after this time returns an error; negative: never", |m| &mut m.fail_at_time),
-            V::parameter("panic_at_time", -1.0, "s", "A step starting at or after this time panics in the model; negative: never", |m| &mut m.panic_at_time),
+            V::parameter("fail_at_time", -1.0, "s", "A step starting at or after this time returns an error; negative: never", |m| {
+                &mut m.fail_at_time
+            }),
+            V::parameter("panic_at_time", -1.0, "s", "A step starting at or after this time panics in the model; negative: never", |m| {
+                &mut m.panic_at_time
+            }),
             V::input("u", 0.0, "", "Input", |m| &mut m.u),
             V::output("y", "", "Output k u", |m| &mut m.y).depends_on(&["u"]),
         ]

@@ -9,13 +9,14 @@
 //!   torque        T_a = D_m P_L,   shaft torque T = T_A + T_B.
 //!
 //! An inner pressure loop turns the torque command into valve commands: each actuator is asked
-//! for a load pressure P*_a (half the command each), e = (P*_a − P_L) / P_s, u = k_p e + k_i ∫e
-//! + D_m θ̇ / Q_rated (load-flow feedforward: the flow the moving shaft takes, so that the
-//! loop only makes up for leakage and compressibility; the integral is clamped so that k_i ∫e
-//! stays within the valve's stroke). Redundancy
-//! management (`redundancy` on): a failed actuator's bypass opens (its leakage becomes
-//! `C_bypass`) and the healthy one takes the whole command less what the failed one still
-//! pushes; off, the targets stay half the command each.
+//! for a load pressure P*_a (half the command each), e = (P*_a − P_L) / P_s,
+//! u = k_p e + k_i ∫e + D_m θ̇ / Q_rated (load-flow feedforward: the flow the moving shaft
+//! takes, so that the loop only makes up for leakage and compressibility; the integral is
+//! clamped so that k_i ∫e stays within the valve's stroke).
+//!
+//! Redundancy management (`redundancy` on): a failed actuator's bypass opens (its leakage
+//! becomes `C_bypass`) and the healthy one takes the whole command less what the failed one
+//! still pushes; off, the targets stay half the command each.
 //!
 //! Faults per actuator (enumeration inputs `fault_A`, `fault_B`, switchable by scenario events):
 //! loss of supply pressure, internal leakage × `leak_factor`, valve stuck where it is, valve
@@ -114,11 +115,13 @@ impl HydraulicJoint {
             let error = (targets[a] - p) / self.supply_pressure;
             // Load-flow feedforward: open the valve for the flow the moving shaft takes, so that
             // the loop only has to make up for leakage and compressibility.
-            let rated = self.discharge * self.area_gradient * self.stroke * ((supply - self.theta_dot.signum() * p).max(0.0) / self.density).sqrt();
+            let rated =
+                self.discharge * self.area_gradient * self.stroke * ((supply - self.theta_dot.signum() * p).max(0.0) / self.density).sqrt();
             let feedforward = if self.feedforward && rated > 0.0 { self.displacement * self.theta_dot / rated } else { 0.0 };
             let command = (self.loop_gain * error + self.loop_integral * z + feedforward).clamp(-1.0, 1.0);
             // Anti-windup: stop integrating once the integral alone opens the valve fully.
-            let dz = if (self.loop_integral * z >= 1.0 && error > 0.0) || (self.loop_integral * z <= -1.0 && error < 0.0) { 0.0 } else { error };
+            let dz =
+                if (self.loop_integral * z >= 1.0 && error > 0.0) || (self.loop_integral * z <= -1.0 && error < 0.0) { 0.0 } else { error };
             let (dx, dv) = match fault {
                 ActuatorFault::ValveStuck | ActuatorFault::HardOver => (0.0, 0.0),
                 _ => {
@@ -146,7 +149,8 @@ impl HydraulicJoint {
 
 impl Model for HydraulicJoint {
     const NAME: &'static str = "HydraulicJoint";
-    const DESCRIPTION: &'static str = "One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management";
+    const DESCRIPTION: &'static str =
+        "One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management";
     const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3 };
 
     fn variables() -> Vec<Variable<Self>> {
@@ -163,33 +167,60 @@ impl Model for HydraulicJoint {
             V::parameter("w", 2.09e-3, "m", "Orifice area gradient of the spool", |m| &mut m.area_gradient),
             V::parameter("x_max", 1e-3, "m", "Spool stroke at full command", |m| &mut m.stroke),
             V::parameter("rho", 850.0, "kg/m3", "Oil density", |m| &mut m.density),
-            V::parameter("omega_v", 2.0 * std::f64::consts::PI * 50.0, "1/s", "Servo-valve natural frequency [rad/s]", |m| &mut m.valve_frequency),
+            V::parameter("omega_v", 2.0 * std::f64::consts::PI * 50.0, "1/s", "Servo-valve natural frequency [rad/s]", |m| {
+                &mut m.valve_frequency
+            }),
             V::parameter("zeta_v", 0.7, "", "Servo-valve damping ratio", |m| &mut m.valve_damping),
-            V::parameter("k_p", 0.5, "", "Pressure-loop proportional gain (valve fraction per supply pressure of error)", |m| &mut m.loop_gain).tunable(),
+            V::parameter("k_p", 0.5, "", "Pressure-loop proportional gain (valve fraction per supply pressure of error)", |m| {
+                &mut m.loop_gain
+            })
+            .tunable(),
             V::parameter("k_i", 100.0, "1/s", "Pressure-loop integral gain", |m| &mut m.loop_integral).tunable(),
-            V::boolean_parameter("flow_feedforward", true, "Open the valve for the flow D_m theta_dot the moving shaft takes", |m| &mut m.feedforward),
+            V::boolean_parameter("flow_feedforward", true, "Open the valve for the flow D_m theta_dot the moving shaft takes", |m| {
+                &mut m.feedforward
+            }),
             V::parameter("J_load", 38.5, "kg.m2", "Load inertia, for the natural-frequency output only", |m| &mut m.load_inertia),
-            V::boolean_parameter("redundancy", true, "Redundancy management: bypass a failed actuator, give its share to the healthy one", |m| &mut m.redundancy),
+            V::boolean_parameter(
+                "redundancy",
+                true,
+                "Redundancy management: bypass a failed actuator, give its share to the healthy one",
+                |m| &mut m.redundancy,
+            ),
             V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
             V::input("torque_command", 0.0, "N.m", "Commanded shaft torque", |m| &mut m.torque_command),
             V::input("theta_dot", 0.0, "rad/s", "Joint rate (flow taken by the moving actuators)", |m| &mut m.theta_dot),
         ];
         for (a, name) in ["A", "B"].into_iter().enumerate() {
-            vars.push(V::enumeration_input(format!("fault_{name}"), ActuatorFault::None, format!("Fault of actuator {name}"), move |m| &mut m.fault[a]));
+            vars.push(V::enumeration_input(format!("fault_{name}"), ActuatorFault::None, format!("Fault of actuator {name}"), move |m| {
+                &mut m.fault[a]
+            }));
         }
         vars.push(V::output("torque", "N.m", "Delivered shaft torque, sum of both actuators", |m| &mut m.torque));
         for (a, name) in ["A", "B"].into_iter().enumerate() {
             vars.push(V::output(format!("P_{name}"), "Pa", format!("Load pressure of actuator {name}"), move |m| &mut m.pressure[a]));
-            vars.push(V::output(format!("x_v_{name}"), "", format!("Spool position of actuator {name} (fraction of stroke)"), move |m| &mut m.spool[a]));
-            vars.push(V::boolean_output(format!("healthy_{name}"), format!("Actuator {name} has no fault"), move |m| &mut m.health[a]).without_feedthrough());
+            vars.push(V::output(format!("x_v_{name}"), "", format!("Spool position of actuator {name} (fraction of stroke)"), move |m| {
+                &mut m.spool[a]
+            }));
+            vars.push(
+                V::boolean_output(format!("healthy_{name}"), format!("Actuator {name} has no fault"), move |m| &mut m.health[a])
+                    .without_feedthrough(),
+            );
         }
         vars.push(V::output("capacity", "N.m", "Torque capacity left: D_m P_s per healthy actuator", |m| &mut m.capacity));
-        vars.push(V::output("omega_h", "1/s", "Hydraulic natural frequency of one actuator with J_load [rad/s]", |m| &mut m.natural_frequency));
+        vars.push(V::output("omega_h", "1/s", "Hydraulic natural frequency of one actuator with J_load [rad/s]", |m| {
+            &mut m.natural_frequency
+        }));
         vars
     }
 
     fn initialize(&mut self) -> Result<(), String> {
-        for (name, value) in [("P_s", self.supply_pressure), ("D_m", self.displacement), ("V_t", self.volume), ("beta_e", self.bulk_modulus), ("rho", self.density)] {
+        for (name, value) in [
+            ("P_s", self.supply_pressure),
+            ("D_m", self.displacement),
+            ("V_t", self.volume),
+            ("beta_e", self.bulk_modulus),
+            ("rho", self.density),
+        ] {
             if !(value > 0.0) {
                 return Err(format!("{name} = {value} must be positive"));
             }
@@ -244,7 +275,8 @@ mod tests {
         assert!((j.displacement * j.supply_pressure - 2100.0).abs() < 1e-9);
         assert!((j.natural_frequency - 85.28).abs() < 0.05, "{}", j.natural_frequency);
         // Stalled (θ̇ = 0), actuator A failed and bypassed: B alone holds 2000 N.m.
-        let mut j = HydraulicJoint { torque_command: 2000.0, fault: [ActuatorFault::SupplyLoss, ActuatorFault::None], ..HydraulicJoint::new() };
+        let mut j =
+            HydraulicJoint { torque_command: 2000.0, fault: [ActuatorFault::SupplyLoss, ActuatorFault::None], ..HydraulicJoint::new() };
         let torque = run(&mut j, 0.5, 1e-3);
         assert!((torque.last().unwrap() - 2000.0).abs() < 20.0, "{}", torque.last().unwrap());
         assert_eq!(j.capacity, 2100.0);

@@ -91,28 +91,55 @@ impl JointSensors {
 
 impl Model for JointSensors {
     const NAME: &'static str = "JointSensors";
-    const DESCRIPTION: &'static str = "Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)";
+    const DESCRIPTION: &'static str =
+        "Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)";
     const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 2e-3 };
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<JointSensors>;
         let mut vars = vec![
             V::integer_parameter("seed", 1, "Seed of the noise generator (same seed, same run)", |m| &mut m.seed),
-            V::parameter("resolution", std::f64::consts::TAU / 65536.0, "rad", "Encoder resolution per count (0: not quantised)", |m| &mut m.resolution),
+            V::parameter("resolution", std::f64::consts::TAU / 65536.0, "rad", "Encoder resolution per count (0: not quantised)", |m| {
+                &mut m.resolution
+            }),
         ];
         for i in 0..2 {
             let n = i + 1;
             for (kind, unit, noise, field) in [
-                ("encoder", "rad", 1e-4, (|m: &mut JointSensors, i: usize| &mut m.encoder[i]) as fn(&mut JointSensors, usize) -> &mut Sensor),
+                (
+                    "encoder",
+                    "rad",
+                    1e-4,
+                    (|m: &mut JointSensors, i: usize| &mut m.encoder[i]) as fn(&mut JointSensors, usize) -> &mut Sensor,
+                ),
                 ("tach", "rad/s", 1e-3, |m: &mut JointSensors, i: usize| &mut m.tach[i]),
             ] {
                 vars.extend([
-                    V::parameter(format!("{kind}_{n}_noise"), noise, unit, format!("Standard deviation of the {kind} {n} noise"), move |m| &mut field(m, i).noise),
-                    V::parameter(format!("{kind}_{n}_bias"), 0.0, unit, format!("Constant bias of the {kind} {n}"), move |m| &mut field(m, i).bias),
-                    V::parameter(format!("{kind}_{n}_fault_bias"), 0.1, unit, format!("Bias added by fault 3 of the {kind} {n}"), move |m| &mut field(m, i).fault_bias).tunable(),
-                    V::parameter(format!("{kind}_{n}_fault_noise_gain"), 10.0, "", format!("Noise factor of fault 4 of the {kind} {n}"), move |m| {
-                        &mut field(m, i).fault_noise_gain
-                    })
+                    V::parameter(
+                        format!("{kind}_{n}_noise"),
+                        noise,
+                        unit,
+                        format!("Standard deviation of the {kind} {n} noise"),
+                        move |m| &mut field(m, i).noise,
+                    ),
+                    V::parameter(format!("{kind}_{n}_bias"), 0.0, unit, format!("Constant bias of the {kind} {n}"), move |m| {
+                        &mut field(m, i).bias
+                    }),
+                    V::parameter(
+                        format!("{kind}_{n}_fault_bias"),
+                        0.1,
+                        unit,
+                        format!("Bias added by fault 3 of the {kind} {n}"),
+                        move |m| &mut field(m, i).fault_bias,
+                    )
+                    .tunable(),
+                    V::parameter(
+                        format!("{kind}_{n}_fault_noise_gain"),
+                        10.0,
+                        "",
+                        format!("Noise factor of fault 4 of the {kind} {n}"),
+                        move |m| &mut field(m, i).fault_noise_gain,
+                    )
                     .tunable(),
                     V::enumeration_input(format!("fault_{kind}_{n}"), SensorFault::None, format!("Fault of the {kind} {n}"), move |m| {
                         &mut field(m, i).fault
@@ -127,7 +154,9 @@ impl Model for JointSensors {
         }
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::output(format!("encoder_{n}"), "rad", format!("Encoder reading of joint {n}"), move |m| &mut m.encoder[i].reading));
+            vars.push(V::output(format!("encoder_{n}"), "rad", format!("Encoder reading of joint {n}"), move |m| {
+                &mut m.encoder[i].reading
+            }));
             vars.push(V::output(format!("tach_{n}"), "rad/s", format!("Tachometer reading of joint {n}"), move |m| &mut m.tach[i].reading));
         }
         vars

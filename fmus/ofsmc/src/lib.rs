@@ -108,7 +108,13 @@ impl Ofsmc {
     }
 
     /// N(x, ẋ) and B(x) of the design model; `mass_bias` is the two-link M(x) and c(x, ẋ).
-    fn model(&self, design: Design, x: &Vector4<f64>, x_dot: &Vector4<f64>, mass_bias: Option<&(Matrix4<f64>, Vector4<f64>)>) -> (Vector4<f64>, SMatrix<f64, 4, 2>) {
+    fn model(
+        &self,
+        design: Design,
+        x: &Vector4<f64>,
+        x_dot: &Vector4<f64>,
+        mass_bias: Option<&(Matrix4<f64>, Vector4<f64>)>,
+    ) -> (Vector4<f64>, SMatrix<f64, 4, 2>) {
         let mut n = Vector4::zeros();
         let mut b = SMatrix::<f64, 4, 2>::zeros();
         match design {
@@ -195,7 +201,10 @@ impl Model for Ofsmc {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Ofsmc>;
-        let mut vars = vec![V::enumeration_parameter("design", Design::TwoMass, "The design model the law cancels (Examples 1, 2, 3)", |m| &mut m.design)];
+        let mut vars =
+            vec![V::enumeration_parameter("design", Design::TwoMass, "The design model the law cancels (Examples 1, 2, 3)", |m| {
+                &mut m.design
+            })];
         for (name, diagonal, what, field) in [
             ("W", table3::W, "sliding-surface matrix of EQ 4 [1/s]", (|m: &mut Ofsmc| &mut m.w) as fn(&mut Ofsmc) -> &mut Matrix2<f64>),
             ("A", table3::A, "reaching matrix of EQ 9, positive for stability (errata) [1/s]", |m: &mut Ofsmc| &mut m.a),
@@ -204,18 +213,31 @@ impl Model for Ofsmc {
                 for j in 0..2 {
                     let (r, c) = (i + 1, j + 1);
                     let start = if i == j { diagonal } else { 0.0 };
-                    vars.push(V::parameter(format!("{name}_{r}{c}"), start, "", format!("{name} row {r}, column {c}: {what}"), move |m| &mut field(m)[(i, j)]).tunable());
+                    vars.push(
+                        V::parameter(format!("{name}_{r}{c}"), start, "", format!("{name} row {r}, column {c}: {what}"), move |m| {
+                            &mut field(m)[(i, j)]
+                        })
+                        .tunable(),
+                    );
                 }
             }
         }
-        vars.push(V::parameter("phi", 0.0, "", "Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign", |m| &mut m.phi).tunable());
-        vars.push(V::boolean_parameter("use_pinv", true, "C* is the pseudo-inverse of C (EQ 7); false: the C_star parameters", |m| &mut m.use_pinv));
+        vars.push(
+            V::parameter("phi", 0.0, "", "Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign", |m| &mut m.phi).tunable(),
+        );
+        vars.push(V::boolean_parameter("use_pinv", true, "C* is the pseudo-inverse of C (EQ 7); false: the C_star parameters", |m| {
+            &mut m.use_pinv
+        }));
         for i in 0..4 {
             for j in 0..2 {
                 let (r, c) = (i + 1, j + 1);
-                vars.push(V::parameter(format!("C_star_{r}{c}"), 0.0, "", format!("C* row {r}, column {c}: x_hat_{r} gets C*_{r}{c} y_{c} (EQ 7, Tables 5 and 7)"), move |m| {
-                    &mut m.c_star[(i, j)]
-                }));
+                vars.push(V::parameter(
+                    format!("C_star_{r}{c}"),
+                    0.0,
+                    "",
+                    format!("C* row {r}, column {c}: x_hat_{r} gets C*_{r}{c} y_{c} (EQ 7, Tables 5 and 7)"),
+                    move |m| &mut m.c_star[(i, j)],
+                ));
             }
         }
         vars.extend([
@@ -225,10 +247,15 @@ impl Model for Ofsmc {
             V::parameter("K_l", table2::K_L, "N/m", "Two-mass design: linear spring (Table 2)", |m| &mut m.k_l),
             V::parameter("K_nl", table2::K_NL, "N/m3", "Two-mass design: cubic spring (Table 2)", |m| &mut m.k_nl),
             V::parameter("cb_override", 0.0, "", "Beam design: C B used instead of the model's B[1] when positive", |m| &mut m.cb_override),
-            V::boolean_parameter("rigid_cb", false, "Two-link design: C B and C N from the rigid-body joint inertia (modes held)", |m| &mut m.rigid_cb),
+            V::boolean_parameter("rigid_cb", false, "Two-link design: C B and C N from the rigid-body joint inertia (modes held)", |m| {
+                &mut m.rigid_cb
+            }),
         ]);
         let mut inputs: Vec<&'static str> = Vec::new();
-        for (i, names) in [["y_1", "y_1_dot", "y_r_1", "y_r_1_dot", "y_r_1_ddot"], ["y_2", "y_2_dot", "y_r_2", "y_r_2_dot", "y_r_2_ddot"]].into_iter().enumerate() {
+        for (i, names) in [["y_1", "y_1_dot", "y_r_1", "y_r_1_dot", "y_r_1_ddot"], ["y_2", "y_2_dot", "y_r_2", "y_r_2_dot", "y_r_2_ddot"]]
+            .into_iter()
+            .enumerate()
+        {
             let n = i + 1;
             vars.extend([
                 V::input(names[0], 0.0, "", format!("Measured output y_{n}"), move |m| &mut m.y[i]),

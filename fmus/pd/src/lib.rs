@@ -38,8 +38,22 @@ impl Model for Pd {
             let n = i + 1;
             let inputs = [format!("y_{n}"), format!("y_{n}_dot"), format!("y_r_{n}"), format!("y_r_{n}_dot")];
             vars.extend([
-                V::parameter(format!("Kp_{n}"), table3::KP, "", format!("Proportional gain of channel {n} (EQ 20; Table 3: 5 kg/s2)"), move |m| &mut m.channels[i].kp).tunable(),
-                V::parameter(format!("Kd_{n}"), table3::KD, "", format!("Derivative gain of channel {n} (EQ 20; Table 3: 7 kg/s)"), move |m| &mut m.channels[i].kd).tunable(),
+                V::parameter(
+                    format!("Kp_{n}"),
+                    table3::KP,
+                    "",
+                    format!("Proportional gain of channel {n} (EQ 20; Table 3: 5 kg/s2)"),
+                    move |m| &mut m.channels[i].kp,
+                )
+                .tunable(),
+                V::parameter(
+                    format!("Kd_{n}"),
+                    table3::KD,
+                    "",
+                    format!("Derivative gain of channel {n} (EQ 20; Table 3: 7 kg/s)"),
+                    move |m| &mut m.channels[i].kd,
+                )
+                .tunable(),
                 V::input(inputs[0].clone(), 0.0, "", format!("Measured output y of channel {n}"), move |m| &mut m.channels[i].y),
                 V::input(inputs[1].clone(), 0.0, "", format!("Rate of y of channel {n}"), move |m| &mut m.channels[i].y_dot),
                 V::input(inputs[2].clone(), 0.0, "", format!("Reference y_r of channel {n}"), move |m| &mut m.channels[i].y_r),
@@ -49,7 +63,10 @@ impl Model for Pd {
         for i in 0..2 {
             let n = i + 1;
             let deps = [format!("y_{n}"), format!("y_{n}_dot"), format!("y_r_{n}"), format!("y_r_{n}_dot")];
-            vars.push(V::output(format!("u_{n}"), "", format!("Actuator command of channel {n}"), move |m| &mut m.channels[i].u).depends_on(&deps));
+            vars.push(
+                V::output(format!("u_{n}"), "", format!("Actuator command of channel {n}"), move |m| &mut m.channels[i].u)
+                    .depends_on(&deps),
+            );
         }
         vars
     }

@@ -36,11 +36,9 @@ pub fn profile(kind: Profile, tau: f64) -> (f64, f64, f64) {
     let t = tau.clamp(0.0, 1.0);
     match kind {
         Profile::Cubic if tau < 1.0 => (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t), 6.0 - 12.0 * t),
-        Profile::Quintic if tau < 1.0 => (
-            t.powi(3) * (10.0 - 15.0 * t + 6.0 * t * t),
-            30.0 * t * t * (1.0 - t).powi(2),
-            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t),
-        ),
+        Profile::Quintic if tau < 1.0 => {
+            (t.powi(3) * (10.0 - 15.0 * t + 6.0 * t * t), 30.0 * t * t * (1.0 - t).powi(2), 60.0 * t * (1.0 - t) * (1.0 - 2.0 * t))
+        }
         _ => (if tau >= 0.0 { 1.0 } else { 0.0 }, 0.0, 0.0),
     }
 }
@@ -55,8 +53,12 @@ impl Model for Planner {
         let mut vars = Vec::new();
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::parameter(format!("start_{n}"), 0.0, "", format!("Reference of joint {n} before t_start"), move |m| &mut m.start[i]));
-            vars.push(V::parameter(format!("goal_{n}"), 1.0, "", format!("Reference of joint {n} from t_start + duration on"), move |m| &mut m.goal[i]));
+            vars.push(V::parameter(format!("start_{n}"), 0.0, "", format!("Reference of joint {n} before t_start"), move |m| {
+                &mut m.start[i]
+            }));
+            vars.push(V::parameter(format!("goal_{n}"), 1.0, "", format!("Reference of joint {n} from t_start + duration on"), move |m| {
+                &mut m.goal[i]
+            }));
         }
         vars.push(V::parameter("t_start", 0.0, "s", "Start of the motion", |m| &mut m.t_start));
         vars.push(V::parameter("duration", 2.0, "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration));

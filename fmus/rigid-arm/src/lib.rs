@@ -62,13 +62,16 @@ impl<const N: usize> Model for RigidArm<N> {
         3 => "RigidArm3",
         _ => "RigidArm",
     };
-    const DESCRIPTION: &'static str = "Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option";
+    const DESCRIPTION: &'static str =
+        "Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option";
     const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 1e-3 };
 
     fn variables() -> Vec<Variable<Self>> {
         type V<const N: usize> = Variable<RigidArm<N>>;
         let mut vars = V::parameters_of(PlanarArm::<N>::parameters(), "Arm", |m: &mut Self| &mut m.arm);
-        vars.push(V::boolean_parameter("uniform_links", true, "Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12", |m| &mut m.uniform_links));
+        vars.push(V::boolean_parameter("uniform_links", true, "Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12", |m| {
+            &mut m.uniform_links
+        }));
         for i in 0..N {
             let n = i + 1;
             vars.push(V::parameter(format!("theta_{n}_0"), 0.0, "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));

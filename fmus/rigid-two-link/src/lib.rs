@@ -44,7 +44,9 @@ impl Model for RigidTwoLink {
         }
         for i in 0..2 {
             let n = i + 1;
-            vars.push(V::output(format!("theta_{n}"), "rad", format!("Angle of joint {n} (joint 2 relative to link 1)"), move |m| &mut m.q[i]));
+            vars.push(V::output(format!("theta_{n}"), "rad", format!("Angle of joint {n} (joint 2 relative to link 1)"), move |m| {
+                &mut m.q[i]
+            }));
             vars.push(V::output(format!("theta_{n}_dot"), "rad/s", format!("Rate of joint {n}"), move |m| &mut m.v[i]));
         }
         vars.push(V::output("energy", "", "Kinetic plus potential energy [J]", |m| &mut m.energy));

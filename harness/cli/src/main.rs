@@ -257,7 +257,15 @@ fn tune(args: TuneArgs) -> Result<()> {
     let cost: Box<dyn harness::tune::Cost> = match args.cost {
         CostKind::Eq22 => {
             let [reference, angle, mode] = &args.columns[..] else { bail!("--cost eq22 needs --columns REFERENCE,ANGLE,MODE") };
-            Box::new(experiments::Eq22 { reference: reference.clone(), angle: angle.clone(), mode: mode.clone(), alpha: 1.0, beta: 1.0, t0, tf })
+            Box::new(experiments::Eq22 {
+                reference: reference.clone(),
+                angle: angle.clone(),
+                mode: mode.clone(),
+                alpha: 1.0,
+                beta: 1.0,
+                t0,
+                tf,
+            })
         }
         CostKind::Eq24 => Box::new(experiments::Eq24 { modes: args.columns.clone(), t0, tf }),
     };
@@ -267,7 +275,8 @@ fn tune(args: TuneArgs) -> Result<()> {
         println!("{:<24} {:>14.6} {:>14.6}", format!("{}.{}", p.instance, p.variable), p.start, v);
     }
     println!("cost: {:.6e} -> {:.6e} after {} runs", tuned.start_cost, tuned.cost, tuned.evaluations);
-    let sets: Vec<String> = args.params.iter().zip(&tuned.values).map(|(p, v)| format!("--set {}.{}={v}", p.instance, p.variable)).collect();
+    let sets: Vec<String> =
+        args.params.iter().zip(&tuned.values).map(|(p, v)| format!("--set {}.{}={v}", p.instance, p.variable)).collect();
     println!("rerun with: {}", sets.join(" "));
     Ok(())
 }
@@ -288,7 +297,11 @@ fn inspect(path: &Path) -> Result<()> {
     for e in &i.enumerations {
         writeln!(out, "enumeration {}: {}", e.name, e.listing())?;
     }
-    writeln!(out, "{:<24} {:>5} {:<26} {:<20} {:<11} {:<14} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit")?;
+    writeln!(
+        out,
+        "{:<24} {:>5} {:<26} {:<20} {:<11} {:<14} {:<10} description",
+        "name", "vr", "type", "causality", "variability", "start", "unit"
+    )?;
     for v in &i.variables {
         let enumeration = i.enumeration(v);
         let ty = match (v.ty, enumeration) {

@@ -23,7 +23,8 @@ struct Run {
 impl Run {
     /// The column `name` as numbers.
     fn column(&self, name: &str) -> Vec<f64> {
-        let i = self.csv[0].iter().position(|c| c == &format!("\"{name}\"")).unwrap_or_else(|| panic!("no column {name}: {:?}", self.csv[0]));
+        let i =
+            self.csv[0].iter().position(|c| c == &format!("\"{name}\"")).unwrap_or_else(|| panic!("no column {name}: {:?}", self.csv[0]));
         self.csv[1..].iter().map(|r| r[i].parse().unwrap()).collect()
     }
 }
@@ -31,14 +32,7 @@ impl Run {
 fn harness(dir: &Path, args: &[&str]) -> Run {
     let csv = dir.join("out.csv");
     let _ = std::fs::remove_file(&csv);
-    let out = Command::new(env!("CARGO_BIN_EXE_harness"))
-        .arg("run")
-        .args(args)
-        .arg("--output")
-        .arg(&csv)
-        .arg("--quiet")
-        .output()
-        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_harness")).arg("run").args(args).arg("--output").arg(&csv).arg("--quiet").output().unwrap();
     let text = std::fs::read_to_string(&csv).unwrap_or_default();
     Run {
         ok: out.status.success(),
@@ -110,7 +104,15 @@ fn jacobi_delays_each_connection_by_one_step_and_gauss_seidel_does_not() {
     for version in ["fmi2", "fmi3"] {
         let dir = tempfile::tempdir().unwrap();
         let (system, step) = chain(dir.path(), version);
-        let args = |algorithm: &'static str| vec![system.to_str().unwrap().to_string(), "--algorithm".into(), algorithm.into(), "--scenario".into(), step.to_str().unwrap().into()];
+        let args = |algorithm: &'static str| {
+            vec![
+                system.to_str().unwrap().to_string(),
+                "--algorithm".into(),
+                algorithm.into(),
+                "--scenario".into(),
+                step.to_str().unwrap().into(),
+            ]
+        };
         let jacobi = harness(dir.path(), &args("jacobi").iter().map(String::as_str).collect::<Vec<_>>());
         assert!(jacobi.ok, "{}", jacobi.stderr);
         let gs = harness(dir.path(), &args("gauss-seidel").iter().map(String::as_str).collect::<Vec<_>>());
@@ -145,7 +147,10 @@ fn linear_transformations_and_output_modifiers_act_on_what_others_see() {
     let gain = gain.to_str().unwrap();
     let system = ssd(
         dir.path(),
-        new_system(dir.path()).component("a", gain, &params(&[("u", 1.0)])).component("b", gain, &[]).connect_linear("a.y", "b.u", 2.0, 0.5),
+        new_system(dir.path())
+            .component("a", gain, &params(&[("u", 1.0)]))
+            .component("b", gain, &[])
+            .connect_linear("a.y", "b.u", 2.0, 0.5),
         0.1,
     );
     let events = scenario(
@@ -172,7 +177,8 @@ fn expect_failure(run: &Run, messages: &[&str]) {
 fn malformed_system_xml_names_the_file_and_line() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.ssd");
-    std::fs::write(&path, "<ssd:SystemStructureDescription xmlns:ssd=\"x\">\n<ssd:System name=\"s\">\n<ssd:Elements>\n</ssd:System>\n").unwrap();
+    std::fs::write(&path, "<ssd:SystemStructureDescription xmlns:ssd=\"x\">\n<ssd:System name=\"s\">\n<ssd:Elements>\n</ssd:System>\n")
+        .unwrap();
     let run = harness(dir.path(), &[path.to_str().unwrap()]);
     expect_failure(&run, &["bad.ssd", "line 4", "not well-formed"]);
 }
@@ -241,7 +247,10 @@ fn a_type_mismatch_in_a_connection_is_refused() {
     );
     let system = ssd(
         dir.path(),
-        new_system(dir.path()).component("a", dist("fmi3", "Gain").to_str().unwrap(), &[]).component("b", boolean_input.to_str().unwrap(), &[]).connect("a.y", "b.u"),
+        new_system(dir.path())
+            .component("a", dist("fmi3", "Gain").to_str().unwrap(), &[])
+            .component("b", boolean_input.to_str().unwrap(), &[])
+            .connect("a.y", "b.u"),
         1.0,
     );
     let run = harness(dir.path(), &[system.to_str().unwrap()]);
@@ -273,23 +282,29 @@ fn a_feedthrough_cycle_is_an_algebraic_loop_for_gauss_seidel_and_a_non_convergin
 fn a_scenario_naming_a_missing_instance_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let (system, _) = chain(dir.path(), "fmi2");
-    let events = scenario(dir.path(), r#"{"events": [{"time": 0.1, "model": "ghost", "variable": "u", "action": "override", "value": 1}]}"#);
+    let events =
+        scenario(dir.path(), r#"{"events": [{"time": 0.1, "model": "ghost", "variable": "u", "action": "override", "value": 1}]}"#);
     let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", events.to_str().unwrap()]);
     expect_failure(&run, &["scenario.json", "event 1 (t = 0.1 s)", "instance \"ghost\" is not in the system (instances: g1, g2, g3)"]);
-    let off_grid = scenario(dir.path(), r#"{"events": [{"time": 0.0005, "model": "g1", "variable": "u", "action": "override", "value": 1}]}"#);
+    let off_grid =
+        scenario(dir.path(), r#"{"events": [{"time": 0.0005, "model": "g1", "variable": "u", "action": "override", "value": 1}]}"#);
     let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", off_grid.to_str().unwrap()]);
     expect_failure(&run, &["not on the communication grid"]);
 }
 
 #[test]
 fn an_fmu_error_at_half_a_second_stops_the_run_and_keeps_the_results() {
-    for (version, hook, what) in [("fmi2", "fail_at_time", "fail_at_time = 0.5 s reached"), ("fmi3", "panic_at_time", "the model panicked")] {
+    for (version, hook, what) in [("fmi2", "fail_at_time", "fail_at_time = 0.5 s reached"), ("fmi3", "panic_at_time", "the model panicked")]
+    {
         let dir = tempfile::tempdir().unwrap();
         let gain = dist(version, "Gain");
         let gain = gain.to_str().unwrap();
         let system = ssd(
             dir.path(),
-            new_system(dir.path()).component("source", gain, &params(&[("u", 1.0)])).component("faulty", gain, &params(&[(hook, 0.5)])).connect("source.y", "faulty.u"),
+            new_system(dir.path())
+                .component("source", gain, &params(&[("u", 1.0)]))
+                .component("faulty", gain, &params(&[(hook, 0.5)]))
+                .connect("source.y", "faulty.u"),
             1.0,
         );
         let run = harness(dir.path(), &[system.to_str().unwrap()]);
@@ -311,7 +326,8 @@ fn inspect_lists_variables_and_capabilities_and_export_writes_an_ssp_that_runs_t
 
     let (system, step) = chain(dir.path(), "fmi2");
     let ssp = dir.path().join("chain.ssp");
-    let export = Command::new(env!("CARGO_BIN_EXE_harness")).args(["export-ssp", system.to_str().unwrap(), ssp.to_str().unwrap()]).output().unwrap();
+    let export =
+        Command::new(env!("CARGO_BIN_EXE_harness")).args(["export-ssp", system.to_str().unwrap(), ssp.to_str().unwrap()]).output().unwrap();
     assert!(export.status.success(), "{}", String::from_utf8_lossy(&export.stderr));
     let a = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", step.to_str().unwrap()]);
     let b = harness(dir.path(), &[ssp.to_str().unwrap(), "--scenario", step.to_str().unwrap()]);

@@ -415,9 +415,7 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
             E::Unknown => ("Unknown", Attributes::default()),
         };
         let name = a.name.clone().ok_or_else(|| bad(format!("variable #{} ({type_name}) has no name", i + 1)))?;
-        let vr = a
-            .value_reference
-            .ok_or_else(|| bad(format!("variable \"{name}\" has no valueReference")))?;
+        let vr = a.value_reference.ok_or_else(|| bad(format!("variable \"{name}\" has no valueReference")))?;
         let typed = a.real.as_ref().or(a.integer.as_ref()).or(a.boolean.as_ref()).or(a.string.as_ref()).or(a.enumeration.as_ref());
         let ty = match type_name {
             "Real" | "Float64" => VarType::Real,
@@ -433,7 +431,9 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
         let default_variability = if matches!(ty, VarType::Real) { Variability::Continuous } else { Variability::Discrete };
         let variability = match a.variability.as_deref() {
             None => default_variability,
-            Some(v) => Variability::parse(v).ok_or_else(|| bad(format!("variable \"{name}\": variability \"{v}\" is not an FMI variability")))?,
+            Some(v) => {
+                Variability::parse(v).ok_or_else(|| bad(format!("variable \"{name}\": variability \"{v}\" is not an FMI variability")))?
+            }
         };
         variables.push(VarInfo {
             name,
@@ -473,7 +473,8 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
             // FMI 2.0: 1-based indices into ModelVariables.
             let at = |index: u32| variables.get(index as usize - 1).map(|v: &VarInfo| v.vr);
             let index = u.index.ok_or_else(|| bad("ModelStructure/Outputs/Unknown has no index".into()))?;
-            let vr = (index >= 1).then(|| at(index)).flatten().ok_or_else(|| bad(format!("Outputs/Unknown index {index} names no variable")))?;
+            let vr =
+                (index >= 1).then(|| at(index)).flatten().ok_or_else(|| bad(format!("Outputs/Unknown index {index} names no variable")))?;
             let deps = match u.dependencies {
                 None => None,
                 Some(d) => Some(

@@ -31,7 +31,13 @@ unsafe extern "C" fn free(p: *mut c_void) {
 
 /// Called by the C trampoline with the formatted message.
 #[no_mangle]
-unsafe extern "C" fn harness_fmi2_log(env: *mut c_void, _instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn harness_fmi2_log(
+    env: *mut c_void,
+    _instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     // SAFETY: env is the LogContext we registered; the strings are the FMU's, NUL-terminated.
     let _ = std::panic::catch_unwind(|| unsafe { record(env, status, category, message) });
 }
@@ -204,8 +210,9 @@ impl Instance {
 
     pub fn terminate(&mut self) -> Result<(), Error> {
         // SAFETY: a live handle.
-        let (function, status) =
-            unsafe { on_api!(&self.fmu.loaded.api, api => ("fmi2Terminate", (api.terminate)(self.handle)), ("fmi3Terminate", (api.terminate)(self.handle))) };
+        let (function, status) = unsafe {
+            on_api!(&self.fmu.loaded.api, api => ("fmi2Terminate", (api.terminate)(self.handle)), ("fmi3Terminate", (api.terminate)(self.handle)))
+        };
         self.check(function, status)
     }
 

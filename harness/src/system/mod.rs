@@ -92,8 +92,7 @@ fn number(file: &Path, e: &Element, attribute: &str) -> Result<Option<f64>, Erro
 }
 
 fn required<'a>(file: &Path, e: &'a Element, attribute: &str) -> Result<&'a str, Error> {
-    e.attribute(attribute)
-        .ok_or_else(|| system_error(file, Some(e.line), format!("<{}> has no {attribute} attribute", e.name)))
+    e.attribute(attribute).ok_or_else(|| system_error(file, Some(e.line), format!("<{}> has no {attribute} attribute", e.name)))
 }
 
 /// Parameters of an `ssv:ParameterSet` element (or of the document root of an `.ssv`).
@@ -131,11 +130,7 @@ fn parameter_set(file: &Path, set: &Element) -> Result<Vec<(String, ParameterVal
 }
 
 fn harness_settings(e: &Element) -> Option<&Element> {
-    e.child("Annotations")?
-        .children_named("Annotation")
-        .find(|a| a.attribute("type") == Some(ANNOTATION_TYPE))?
-        .children
-        .first()
+    e.child("Annotations")?.children_named("Annotation").find(|a| a.attribute("type") == Some(ANNOTATION_TYPE))?.children.first()
 }
 
 impl System {
@@ -167,9 +162,7 @@ impl System {
         if root.name != "SystemStructureDescription" {
             return Err(system_error(file, Some(root.line), format!("root element is <{}>, not <SystemStructureDescription>", root.name)));
         }
-        let sys = root
-            .child("System")
-            .ok_or_else(|| system_error(file, Some(root.line), "no <System> element"))?;
+        let sys = root.child("System").ok_or_else(|| system_error(file, Some(root.line), "no <System> element"))?;
         let mut components = Vec::new();
         if let Some(elements) = sys.child("Elements") {
             for e in &elements.children {
@@ -185,7 +178,11 @@ impl System {
                 }
                 if let Some(kind) = e.attribute("type") {
                     if kind != "application/x-fmu-sharedlibrary" {
-                        return Err(system_error(file, Some(e.line), format!("component \"{name}\" has type {kind}; only FMUs are supported")));
+                        return Err(system_error(
+                            file,
+                            Some(e.line),
+                            format!("component \"{name}\" has type {kind}; only FMUs are supported"),
+                        ));
                     }
                 }
                 let source = required(file, e, "source")?.to_string();
@@ -197,8 +194,9 @@ impl System {
                         let values = match binding.attribute("source") {
                             Some(ssv) => {
                                 let ssv_path = base.join(ssv);
-                                let text = std::fs::read_to_string(&ssv_path)
-                                    .map_err(|err| system_error(file, Some(binding.line), format!("parameter file {}: {err}", ssv_path.display())))?;
+                                let text = std::fs::read_to_string(&ssv_path).map_err(|err| {
+                                    system_error(file, Some(binding.line), format!("parameter file {}: {err}", ssv_path.display()))
+                                })?;
                                 let ssv_root = xml::parse(&text).map_err(|m| system_error(&ssv_path, None, m))?;
                                 parameter_set(&ssv_path, &ssv_root)?
                             }
@@ -233,10 +231,18 @@ impl System {
                     let e = c.attribute(element).unwrap_or("");
                     let k = required(file, c, connector)?;
                     if e.is_empty() {
-                        return Err(system_error(file, Some(c.line), format!("connection {k}: connectors of the system itself are not supported")));
+                        return Err(system_error(
+                            file,
+                            Some(c.line),
+                            format!("connection {k}: connectors of the system itself are not supported"),
+                        ));
                     }
                     if !components.iter().any(|x| x.name == e) {
-                        return Err(system_error(file, Some(c.line), format!("connection names component \"{e}\", which is not in the system")));
+                        return Err(system_error(
+                            file,
+                            Some(c.line),
+                            format!("connection names component \"{e}\", which is not in the system"),
+                        ));
                     }
                     Ok((e.to_string(), k.to_string()))
                 };
@@ -352,7 +358,10 @@ impl System {
             }
             let info = &infos.iter().find(|(p, _)| *p == c.path).unwrap_or_else(|| unreachable!("just read")).1;
             let component = elements.push(
-                Element::new("ssd:Component").with("name", &c.name).with("type", "application/x-fmu-sharedlibrary").with("source", &c.source),
+                Element::new("ssd:Component")
+                    .with("name", &c.name)
+                    .with("type", "application/x-fmu-sharedlibrary")
+                    .with("source", &c.source),
             );
             let connectors = component.push(Element::new("ssd:Connectors"));
             for v in info.variables.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Output) && !v.is_array) {
@@ -402,7 +411,11 @@ impl System {
                         .with("endConnector", &c.to.1),
                 );
                 if c.factor != 1.0 || c.offset != 0.0 {
-                    connection.push(Element::new("ssc:LinearTransformation").with("factor", format!("{:?}", c.factor)).with("offset", format!("{:?}", c.offset)));
+                    connection.push(
+                        Element::new("ssc:LinearTransformation")
+                            .with("factor", format!("{:?}", c.factor))
+                            .with("offset", format!("{:?}", c.offset)),
+                    );
                 }
             }
         }
@@ -531,7 +544,10 @@ mod tests {
             r#"<ssd:Component name="b" source="resources/Gain.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="gains.ssv" prefix="b."/></ssd:ParameterBindings></ssd:Component>"#,
         );
         let s = System::parse(&text, Path::new("s.ssd"), dir.path()).unwrap();
-        assert_eq!(s.components[1].parameters, vec![("k".into(), ParameterValue::Real(-3.0)), ("on".into(), ParameterValue::Boolean(true))]);
+        assert_eq!(
+            s.components[1].parameters,
+            vec![("k".into(), ParameterValue::Real(-3.0)), ("on".into(), ParameterValue::Boolean(true))]
+        );
         let missing = text.replace("gains.ssv", "nothere.ssv");
         let err = System::parse(&missing, Path::new("s.ssd"), dir.path()).unwrap_err().to_string();
         assert!(err.contains("s.ssd:14: parameter file") && err.contains("nothere.ssv"), "{err}");

@@ -109,10 +109,7 @@ fn element(lines: &mut Lines, position: usize, start: &quick_xml::events::BytesS
         if key == "xmlns" || key.starts_with("xmlns:") {
             continue;
         }
-        let value = attribute
-            .unescape_value()
-            .map_err(|e| format!("line {}: bad attribute value: {e}", lines.at(position)))?
-            .into_owned();
+        let value = attribute.unescape_value().map_err(|e| format!("line {}: bad attribute value: {e}", lines.at(position)))?.into_owned();
         attributes.push((local(key.as_bytes()), value));
     }
     Ok(Element { name: local(start.name().as_ref()), attributes, children: Vec::new(), line: lines.at(position) })

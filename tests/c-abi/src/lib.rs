@@ -32,23 +32,10 @@ extern "C" {
     pub fn fmi3_test_logger(env: *mut c_void, status: c_int, category: *const c_char, message: *const c_char);
 }
 
-/// `fmi2CallbackFunctions` as a host lays it out.
-#[repr(C)]
-pub struct Fmi2Callbacks {
-    pub logger: unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
-    pub allocate: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    pub free: Option<unsafe extern "C" fn(*mut c_void)>,
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    pub env: *mut c_void,
-}
-
-pub const OK: c_int = 0;
-pub const ERROR: c_int = 3;
+pub use fmi_types::status::{ERROR, OK};
 
 pub fn dist() -> PathBuf {
-    std::env::var_os("FMU_DIST")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../dist"))
+    std::env::var_os("FMU_DIST").map(PathBuf::from).unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../dist"))
 }
 
 /// An extracted FMU with its binary loaded.
@@ -57,6 +44,10 @@ pub struct Fmu {
     /// GUID or instantiationToken.
     pub token: CString,
     vrs: HashMap<String, u32>,
+    /// Every variable of the description, in order.
+    pub variables: Vec<Variable>,
+    /// The first item value of each enumeration type, and one past its last.
+    pub enumerations: HashMap<String, (i64, i64)>,
     pub resources: CString,
     _dir: tempfile::TempDir,
 }
@@ -82,14 +73,33 @@ impl Fmu {
         }
         let platform = if version == "fmi2" { "linux64" } else { "x86_64-linux" };
         let binary = dir.path().join("binaries").join(platform).join(format!("{model}.so"));
-        // Safety: our own FMU binary.
+        // SAFETY: our own FMU binary.
         let lib = unsafe { libloading::Library::new(&binary) }.unwrap();
         let resources = if version == "fmi2" {
             format!("file://{}/resources", dir.path().display())
         } else {
             format!("{}/resources/", dir.path().display())
         };
-        Fmu { lib, token: CString::new(token).unwrap(), vrs, resources: CString::new(resources).unwrap(), _dir: dir }
+        let (variables, enumerations) = variables(&xml);
+        Fmu {
+            lib,
+            token: CString::new(token).unwrap(),
+            vrs,
+            variables,
+            enumerations,
+            resources: CString::new(resources).unwrap(),
+            _dir: dir,
+        }
+    }
+
+    /// Every model in `dist/<version>/`, by name.
+    pub fn all(version: &str) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dist().join(version))
+            .unwrap_or_else(|e| panic!("{}: {e} (run `make fmus`)", dist().join(version).display()))
+            .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".fmu").map(str::to_string))
+            .collect();
+        names.sort();
+        names
     }
 
     pub fn vr(&self, name: &str) -> u32 {
@@ -101,8 +111,73 @@ impl Fmu {
     /// # Safety
     /// `T` must be the function's true type.
     pub unsafe fn get<T: Copy>(&self, name: &str) -> T {
-        *self.lib.get::<T>(name.as_bytes()).unwrap_or_else(|e| panic!("{name}: {e}"))
+        // SAFETY: the caller's contract.
+        *unsafe { self.lib.get::<T>(name.as_bytes()) }.unwrap_or_else(|e| panic!("{name}: {e}"))
     }
+}
+
+/// A variable as the C-ABI tests need it.
+#[derive(Clone, Debug)]
+pub struct Variable {
+    pub name: String,
+    pub vr: u32,
+    /// Real, Integer, Boolean, Enumeration (FMI 2.0) or Float64, Int32, Boolean, Enumeration (3.0).
+    pub ty: String,
+    pub causality: String,
+    pub declared_type: Option<String>,
+}
+
+/// The variables and enumeration ranges of a model description, read with quick-xml.
+fn variables(xml: &str) -> (Vec<Variable>, HashMap<String, (i64, i64)>) {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let (mut out, mut enums) = (Vec::new(), HashMap::new());
+    let mut current: Option<Variable> = None;
+    let mut enum_name: Option<String> = None;
+    let attr = |e: &quick_xml::events::BytesStart, key: &str| {
+        e.attributes().flatten().find(|a| a.key.as_ref() == key.as_bytes()).map(|a| a.unescape_value().unwrap().into_owned())
+    };
+    loop {
+        match reader.read_event().unwrap() {
+            Event::Start(e) | Event::Empty(e) => {
+                let tag = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+                match tag.as_str() {
+                    "SimpleType" | "EnumerationType" => enum_name = attr(&e, "name"),
+                    "Item" => {
+                        let v: i64 = attr(&e, "value").unwrap().parse().unwrap();
+                        let range = enums.entry(enum_name.clone().unwrap()).or_insert((v, v + 1));
+                        *range = (range.0.min(v), range.1.max(v + 1));
+                    }
+                    "ScalarVariable" => {
+                        current = Some(Variable {
+                            name: attr(&e, "name").unwrap(),
+                            vr: attr(&e, "valueReference").unwrap().parse().unwrap(),
+                            ty: String::new(),
+                            causality: attr(&e, "causality").unwrap_or_else(|| "local".into()),
+                            declared_type: None,
+                        });
+                    }
+                    "Real" | "Integer" | "Boolean" | "Enumeration" if current.is_some() => {
+                        let mut v = current.take().unwrap();
+                        v.ty = tag;
+                        v.declared_type = attr(&e, "declaredType");
+                        out.push(v);
+                    }
+                    "Float64" | "Int32" | "Boolean" | "Enumeration" if attr(&e, "valueReference").is_some() => out.push(Variable {
+                        name: attr(&e, "name").unwrap(),
+                        vr: attr(&e, "valueReference").unwrap().parse().unwrap(),
+                        ty: tag,
+                        causality: attr(&e, "causality").unwrap_or_else(|| "local".into()),
+                        declared_type: attr(&e, "declaredType"),
+                    }),
+                    _ => {}
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    (out, enums)
 }
 
 fn attribute(text: &str, key: &str) -> Option<String> {
@@ -122,5 +197,6 @@ pub fn cstr(s: &str) -> CString {
 /// # Safety
 /// `p` must be a NUL-terminated string.
 pub unsafe fn string(p: *const c_char) -> String {
-    CStr::from_ptr(p).to_string_lossy().into_owned()
+    // SAFETY: the caller's contract.
+    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
 }

@@ -4,21 +4,11 @@
 use c_abi_tests::*;
 use std::ffi::{c_char, c_int, c_void};
 
-type Instantiate = unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Fmi2Callbacks, c_int, c_int) -> *mut c_void;
-type Call = unsafe extern "C" fn(*mut c_void) -> c_int;
-type GetReal = unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut f64) -> c_int;
-type SetReal = unsafe extern "C" fn(*mut c_void, *const u32, usize, *const f64) -> c_int;
-type DoStep = unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
-type Setup = unsafe extern "C" fn(*mut c_void, c_int, f64, f64, c_int, f64) -> c_int;
-type Free = unsafe extern "C" fn(*mut c_void);
-type Logging = unsafe extern "C" fn(*mut c_void, c_int, usize, *const *const c_char) -> c_int;
-type GetState = unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> c_int;
-type SetState = unsafe extern "C" fn(*mut c_void, *mut c_void) -> c_int;
-type FreeState = unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> c_int;
-type StateSize = unsafe extern "C" fn(*mut c_void, *mut c_void, *mut usize) -> c_int;
-type Serialize = unsafe extern "C" fn(*mut c_void, *mut c_void, *mut c_char, usize) -> c_int;
-type Deserialize = unsafe extern "C" fn(*mut c_void, *const c_char, usize, *mut *mut c_void) -> c_int;
-type GetString = unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut *const c_char) -> c_int;
+use fmi_types::fmi2::{
+    CallbackFunctions as Fmi2Callbacks, ComponentCall as Call, DeSerializeFmuState as Deserialize, DoStep, FreeFmuState as FreeState,
+    FreeInstance as Free, GetFmuState as GetState, GetReal, GetString, Instantiate, SerializeFmuState as Serialize,
+    SerializedFmuStateSize as StateSize, SetDebugLogging as Logging, SetFmuState as SetState, SetReal, SetupExperiment as Setup,
+};
 
 struct Host {
     fmu: Fmu,
@@ -31,7 +21,13 @@ impl Host {
     fn new(model: &str) -> Host {
         let fmu = Fmu::load("fmi2", model);
         let mut log = LogBuffer::new();
-        let callbacks = Box::new(Fmi2Callbacks { logger: fmi2_test_logger, allocate: None, free: None, step_finished: None, env: log.env() });
+        let callbacks = Box::new(Fmi2Callbacks {
+            logger: Some(fmi2_test_logger),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: log.env(),
+        });
         let mut host = Host { fmu, log, callbacks, c: std::ptr::null_mut() };
         let guid = host.fmu.token.clone();
         host.c = host.instantiate(guid.as_ptr(), 1);
@@ -41,6 +37,7 @@ impl Host {
 
     fn instantiate(&self, guid: *const c_char, fmu_type: c_int) -> *mut c_void {
         let name = cstr("inst");
+        // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
         unsafe {
             let f: Instantiate = self.fmu.get("fmi2Instantiate");
             f(name.as_ptr(), fmu_type, guid, self.fmu.resources.as_ptr(), &*self.callbacks, 0, 0)
@@ -48,10 +45,12 @@ impl Host {
     }
 
     fn call(&self, name: &str) -> c_int {
+        // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
         unsafe { self.fmu.get::<Call>(name)(self.c) }
     }
 
     fn init(&self) {
+        // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
         unsafe { assert_eq!(self.fmu.get::<Setup>("fmi2SetupExperiment")(self.c, 0, 0.0, 0.0, 0, 0.0), OK) };
         assert_eq!(self.call("fmi2EnterInitializationMode"), OK);
         assert_eq!(self.call("fmi2ExitInitializationMode"), OK, "{}", self.log.text());
@@ -59,16 +58,19 @@ impl Host {
 
     fn get(&self, name: &str) -> f64 {
         let (vr, mut value) = (self.fmu.vr(name), f64::NAN);
+        // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
         unsafe { assert_eq!(self.fmu.get::<GetReal>("fmi2GetReal")(self.c, &vr, 1, &mut value), OK) };
         value
     }
 
     fn set(&self, name: &str, value: f64) -> c_int {
         let vr = self.fmu.vr(name);
+        // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
         unsafe { self.fmu.get::<SetReal>("fmi2SetReal")(self.c, &vr, 1, &value) }
     }
 
     fn step(&self, t: f64, h: f64) -> c_int {
+        // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
         unsafe { self.fmu.get::<DoStep>("fmi2DoStep")(self.c, t, h, 1) }
     }
 
@@ -80,6 +82,7 @@ impl Host {
 
 impl Drop for Host {
     fn drop(&mut self) {
+        // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
         unsafe { self.fmu.get::<Free>("fmi2FreeInstance")(self.c) }
     }
 }
@@ -106,9 +109,11 @@ fn an_unknown_value_reference_is_an_error_and_changes_nothing() {
     let host = Host::new("Gain");
     host.init();
     let (vrs, mut out) = ([host.fmu.vr("y"), 99], [0.0; 2]);
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     unsafe { assert_eq!(host.fmu.get::<GetReal>("fmi2GetReal")(host.c, vrs.as_ptr(), 2, out.as_mut_ptr()), ERROR) };
     assert!(host.logged("unknown value reference 99"), "{}", host.log.text());
     let (vrs, values) = ([host.fmu.vr("u"), 99], [5.0, 1.0]);
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     unsafe { assert_eq!(host.fmu.get::<SetReal>("fmi2SetReal")(host.c, vrs.as_ptr(), 2, values.as_ptr()), ERROR) };
     assert_eq!(host.get("u"), 0.0, "a refused set must not write its valid part");
     assert_eq!(host.step(0.0, 1e-3), OK, "the instance stays usable");
@@ -122,6 +127,7 @@ fn calls_out_of_order_are_illegal_call_sequences_not_crashes() {
     assert_eq!(host.call("fmi2ExitInitializationMode"), ERROR);
     let mut value = 0.0;
     let vr = host.fmu.vr("y");
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     unsafe { assert_eq!(host.fmu.get::<GetReal>("fmi2GetReal")(host.c, &vr, 1, &mut value), ERROR) };
     host.init();
     assert_eq!(host.call("fmi2EnterInitializationMode"), ERROR);
@@ -192,6 +198,7 @@ fn null_pointers_and_short_arrays_are_refused() {
     let host = Host::new("Gain");
     host.init();
     let mut value = 0.0;
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     unsafe {
         let get: GetReal = host.fmu.get("fmi2GetReal");
         assert_eq!(get(host.c, std::ptr::null(), 1, &mut value), ERROR);
@@ -217,8 +224,10 @@ fn causality_and_variability_decide_what_may_be_set() {
     assert_eq!(host.set("u", 2.0), OK);
     assert_eq!(host.get("y"), 6.0);
     let vr = [0u32];
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     unsafe { assert_eq!(host.fmu.get::<SetReal>("fmi2SetReal")(host.c, vr.as_ptr(), 1, &1.0), ERROR) };
     let mut s = std::ptr::null();
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     unsafe { assert_eq!(host.fmu.get::<GetString>("fmi2GetString")(host.c, &host.fmu.vr("y"), 1, &mut s), ERROR) };
     assert!(host.logged("is of type Float64, not String"), "{}", host.log.text());
 }
@@ -226,9 +235,11 @@ fn causality_and_variability_decide_what_may_be_set() {
 #[test]
 fn debug_logging_categories_are_declared_and_honoured() {
     let host = Host::new("Gain");
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     let set: Logging = unsafe { host.fmu.get("fmi2SetDebugLogging") };
     let bogus = [cstr("logNothingOfThatName")];
     let ptrs: Vec<*const c_char> = bogus.iter().map(|c| c.as_ptr()).collect();
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     assert_eq!(unsafe { set(host.c, 1, 1, ptrs.as_ptr()) }, ERROR);
     assert!(host.logged("unknown log category"), "{}", host.log.text());
     let before = host.log.count;
@@ -236,6 +247,7 @@ fn debug_logging_categories_are_declared_and_honoured() {
     assert_eq!(host.log.count, before, "logging is off: nothing but errors");
     let calls = [cstr("logCalls")];
     let ptrs: Vec<*const c_char> = calls.iter().map(|c| c.as_ptr()).collect();
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     assert_eq!(unsafe { set(host.c, 1, 1, ptrs.as_ptr()) }, OK);
     assert_eq!(host.step(0.0, 1e-3), OK);
     assert!(host.logged("[inst|logCalls|0] fmi2DoStep"), "{}", host.log.text());
@@ -247,6 +259,7 @@ fn a_serialized_state_of_garbage_or_of_another_model_is_refused() {
     let two_mass = Host::new("TwoMass");
     gain.init();
     two_mass.init();
+    // SAFETY: the FMU's C ABI with the header's types; bad arguments are bad on purpose, for the FMU to refuse
     unsafe {
         let mut state = std::ptr::null_mut();
         assert_eq!(two_mass.fmu.get::<GetState>("fmi2GetFMUstate")(two_mass.c, &mut state), OK);

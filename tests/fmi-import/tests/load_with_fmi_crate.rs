@@ -17,7 +17,9 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 fn fmu(version: &str) -> PathBuf {
-    let dist = std::env::var_os("FMU_DIST").map(PathBuf::from).unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../dist")));
+    let dist = std::env::var_os("FMU_DIST")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../dist")));
     dist.join(version).join("TwoMass.fmu")
 }
 
@@ -29,8 +31,7 @@ const STEPS: usize = 2000;
 /// (z1_dot, z2_dot, x2) after each 1 ms step, through FMI 2.0.
 fn run_fmi2() -> Vec<[f64; 3]> {
     let import: Fmi2Import = fmi::import::from_path(fmu("fmi2")).unwrap();
-    let vr: HashMap<String, u32> =
-        import.model_description().get_model_variables().map(|v| (v.name.clone(), v.value_reference)).collect();
+    let vr: HashMap<String, u32> = import.model_description().get_model_variables().map(|v| (v.name.clone(), v.value_reference)).collect();
     let mut cs = import.instantiate_cs("two_mass", false, true).unwrap();
     cs.setup_experiment(None, 0.0, None).unwrap();
     cs.set_real(&[vr["z2_dot_0"]], &[V0]).unwrap();
@@ -87,12 +88,8 @@ fn run_fmi3() -> Vec<[f64; 3]> {
     let copy = dir.path().join("TwoMass.fmu");
     without_variable_units(&fmu("fmi3"), &copy);
     let import: Fmi3Import = fmi::import::from_path(&copy).unwrap();
-    let vr: HashMap<String, u32> = import
-        .model_description()
-        .model_variables
-        .iter_abstract()
-        .map(|v| (v.name().to_string(), v.value_reference()))
-        .collect();
+    let vr: HashMap<String, u32> =
+        import.model_description().model_variables.iter_abstract().map(|v| (v.name().to_string(), v.value_reference())).collect();
     let mut cs = import.instantiate_cs("two_mass", false, true, false, false, &[]).unwrap();
     cs.set_float64(&[vr["z2_dot_0"]], &[V0]).unwrap();
     cs.enter_initialization_mode(None, 0.0, None).unwrap();
@@ -121,4 +118,60 @@ fn two_mass_runs_through_the_fmi_crate_and_conserves_momentum() {
         assert!((momentum - M2 * V0).abs() < 1e-9, "momentum {momentum}");
     }
     assert!(fmi2.iter().any(|[_, _, x2]| x2.abs() > 0.01), "the masses oscillate");
+}
+
+/// Every packaged FMU's file names in `dist/<version>`.
+fn all(version: &str) -> Vec<PathBuf> {
+    let dir = fmu(version).parent().unwrap().to_path_buf();
+    let mut paths: Vec<PathBuf> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "fmu")).collect();
+    paths.sort();
+    paths
+}
+
+#[test]
+fn every_fmi2_fmu_instantiates_initializes_and_steps_through_the_fmi_crate() {
+    use fmi::fmi2::schema::ScalarVariableElement;
+    for path in all("fmi2") {
+        let import: Fmi2Import = fmi::import::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let reals: Vec<u32> = import
+            .model_description()
+            .get_model_variables()
+            .filter(|v| matches!(v.elem, ScalarVariableElement::Real(_)))
+            .map(|v| v.value_reference)
+            .collect();
+        let mut cs = import.instantiate_cs("every", false, true).unwrap();
+        cs.setup_experiment(None, 0.0, None).unwrap();
+        cs.enter_initialization_mode().unwrap();
+        cs.exit_initialization_mode().unwrap();
+        for k in 0..10 {
+            cs.do_step(k as f64 * 1e-3, 1e-3, true).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+        let mut values = vec![f64::NAN; reals.len()];
+        cs.get_real(&reals, &mut values).unwrap();
+        assert!(values.iter().all(|v| v.is_finite()), "{}", path.display());
+        cs.terminate().unwrap();
+    }
+}
+
+#[test]
+fn every_fmi3_fmu_instantiates_initializes_and_steps_through_the_fmi_crate() {
+    for path in all("fmi3") {
+        let dir = tempfile::tempdir().unwrap();
+        let copy = dir.path().join(path.file_name().unwrap());
+        without_variable_units(&path, &copy);
+        let import: Fmi3Import = fmi::import::from_path(&copy).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let reals: Vec<u32> = import.model_description().model_variables.float64().into_iter().map(|v| v.value_reference).collect();
+        let mut cs = import.instantiate_cs("every", false, true, false, false, &[]).unwrap();
+        cs.enter_initialization_mode(None, 0.0, None).unwrap();
+        cs.exit_initialization_mode().unwrap();
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+        for k in 0..10 {
+            cs.do_step(k as f64 * 1e-3, 1e-3, true, &mut event, &mut terminate, &mut early, &mut last)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+        let mut values = vec![f64::NAN; reals.len()];
+        cs.get_float64(&reals, &mut values).unwrap();
+        assert!(values.iter().all(|v| v.is_finite()), "{}", path.display());
+    }
 }

@@ -1,0 +1,279 @@
+//! Every packaged FMU, FMI 2.0 and 3.0, through the same faulty-host sequence: calls out of
+//! order, NULL arrays with huge counts on every getter and setter, values that are not items
+//! of an enumeration, a run of steps with every variable read by its own type, FMU state
+//! restored and serialized, and a call on a freed handle. Each bad call returns Error and the
+//! process survives.
+
+use c_abi_tests::*;
+use fmi_types::{fmi2, fmi3};
+use std::ffi::c_void;
+
+const HUGE: usize = 1 << 44;
+
+struct Fmi2Host {
+    fmu: Fmu,
+    log: Box<LogBuffer>,
+    _callbacks: Box<fmi2::CallbackFunctions>,
+    c: *mut c_void,
+}
+
+impl Fmi2Host {
+    fn new(model: &str) -> Fmi2Host {
+        let fmu = Fmu::load("fmi2", model);
+        let mut log = LogBuffer::new();
+        let callbacks = Box::new(fmi2::CallbackFunctions {
+            logger: Some(fmi2_test_logger),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: log.env(),
+        });
+        let name = cstr("sweep");
+        // SAFETY: FMI 2.0 arguments that live through the call.
+        let c = unsafe {
+            fmu.get::<fmi2::Instantiate>("fmi2Instantiate")(
+                name.as_ptr(),
+                fmi2::CO_SIMULATION,
+                fmu.token.as_ptr(),
+                fmu.resources.as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null(), "{model}: {}", log.text());
+        Fmi2Host { fmu, log, _callbacks: callbacks, c }
+    }
+
+    /// Read every variable with the getter of its type; return the Real ones.
+    fn read_all(&self, model: &str) -> Vec<f64> {
+        let mut reals = Vec::new();
+        for v in &self.fmu.variables {
+            // SAFETY: one value reference and one value slot of the right C type.
+            let status = unsafe {
+                match v.ty.as_str() {
+                    "Real" => {
+                        let mut x = f64::NAN;
+                        let s = self.fmu.get::<fmi2::GetReal>("fmi2GetReal")(self.c, &v.vr, 1, &mut x);
+                        assert!(x.is_finite(), "{model}.{} = {x}", v.name);
+                        reals.push(x);
+                        s
+                    }
+                    "Integer" | "Enumeration" => {
+                        let mut x = 0;
+                        self.fmu.get::<fmi2::GetInteger>("fmi2GetInteger")(self.c, &v.vr, 1, &mut x)
+                    }
+                    _ => {
+                        let mut x = 7;
+                        let s = self.fmu.get::<fmi2::GetBoolean>("fmi2GetBoolean")(self.c, &v.vr, 1, &mut x);
+                        assert!(x == 0 || x == 1, "{model}.{}", v.name);
+                        s
+                    }
+                }
+            };
+            assert_eq!(status, OK, "{model}: get {}: {}", v.name, self.log.text());
+        }
+        reals
+    }
+
+    fn step(&self, t: f64, h: f64) -> i32 {
+        // SAFETY: a live instance.
+        unsafe { self.fmu.get::<fmi2::DoStep>("fmi2DoStep")(self.c, t, h, 1) }
+    }
+}
+
+#[test]
+fn every_fmi2_fmu_survives_a_faulty_host() {
+    for model in Fmu::all("fmi2") {
+        let host = Fmi2Host::new(&model);
+        let f = &host.fmu;
+        let c = host.c;
+        // SAFETY: every call below passes the FMI 2.0 types; the bad ones are bad on purpose
+        // (NULL with huge counts), which the FMU must refuse without touching memory.
+        unsafe {
+            assert_eq!(host.step(0.0, 1e-3), ERROR, "{model}: a step before initialization");
+            assert_eq!(f.get::<fmi2::GetReal>("fmi2GetReal")(c, std::ptr::null(), HUGE, std::ptr::null_mut()), ERROR, "{model}");
+            assert_eq!(f.get::<fmi2::GetInteger>("fmi2GetInteger")(c, std::ptr::null(), HUGE, std::ptr::null_mut()), ERROR, "{model}");
+            assert_eq!(f.get::<fmi2::GetBoolean>("fmi2GetBoolean")(c, std::ptr::null(), HUGE, std::ptr::null_mut()), ERROR, "{model}");
+            assert_eq!(f.get::<fmi2::GetString>("fmi2GetString")(c, std::ptr::null(), HUGE, std::ptr::null_mut()), ERROR, "{model}");
+            assert_eq!(f.get::<fmi2::SetReal>("fmi2SetReal")(c, std::ptr::null(), HUGE, std::ptr::null()), ERROR, "{model}");
+            assert_eq!(f.get::<fmi2::SetInteger>("fmi2SetInteger")(c, std::ptr::null(), HUGE, std::ptr::null()), ERROR, "{model}");
+            assert_eq!(f.get::<fmi2::SetBoolean>("fmi2SetBoolean")(c, std::ptr::null(), HUGE, std::ptr::null()), ERROR, "{model}");
+            assert_eq!(f.get::<fmi2::SetString>("fmi2SetString")(c, std::ptr::null(), HUGE, std::ptr::null()), ERROR, "{model}");
+            for v in f.variables.iter().filter(|v| v.ty == "Enumeration" && v.causality != "output") {
+                let (_, past) = f.enumerations[v.declared_type.as_ref().unwrap()];
+                let bad = past as i32 + 100;
+                assert_eq!(f.get::<fmi2::SetInteger>("fmi2SetInteger")(c, &v.vr, 1, &bad), ERROR, "{model}.{}", v.name);
+                assert!(host.log.text().contains("is not an item of enumeration"), "{model}: {}", host.log.text());
+            }
+            assert_eq!(f.get::<fmi2::SetupExperiment>("fmi2SetupExperiment")(c, 0, 0.0, 0.0, 0, 0.0), OK, "{model}");
+            assert_eq!(f.get::<fmi2::ComponentCall>("fmi2EnterInitializationMode")(c), OK, "{model}");
+            assert_eq!(f.get::<fmi2::ComponentCall>("fmi2ExitInitializationMode")(c), OK, "{model}: {}", host.log.text());
+            for k in 0..10 {
+                assert_eq!(host.step(k as f64 * 1e-3, 1e-3), OK, "{model}: {}", host.log.text());
+            }
+            host.read_all(&model);
+            // FMU state: restored, five more steps give the same outputs as the first time.
+            let mut state = std::ptr::null_mut();
+            assert_eq!(f.get::<fmi2::GetFmuState>("fmi2GetFMUstate")(c, &mut state), OK, "{model}");
+            for k in 10..15 {
+                host.step(k as f64 * 1e-3, 1e-3);
+            }
+            let first = host.read_all(&model);
+            let mut size = 0;
+            assert_eq!(f.get::<fmi2::SerializedFmuStateSize>("fmi2SerializedFMUstateSize")(c, state, &mut size), OK, "{model}");
+            let mut bytes = vec![0i8; size];
+            assert_eq!(f.get::<fmi2::SerializeFmuState>("fmi2SerializeFMUstate")(c, state, bytes.as_mut_ptr(), size), OK, "{model}");
+            let mut copy = std::ptr::null_mut();
+            assert_eq!(f.get::<fmi2::DeSerializeFmuState>("fmi2DeSerializeFMUstate")(c, bytes.as_ptr(), size, &mut copy), OK, "{model}");
+            for restore in [state, copy] {
+                assert_eq!(f.get::<fmi2::SetFmuState>("fmi2SetFMUstate")(c, restore), OK, "{model}");
+                for k in 10..15 {
+                    host.step(k as f64 * 1e-3, 1e-3);
+                }
+                assert_eq!(host.read_all(&model), first, "{model}: a restored state repeats the run bit for bit");
+            }
+            f.get::<fmi2::FreeFmuState>("fmi2FreeFMUstate")(c, &mut state);
+            f.get::<fmi2::FreeFmuState>("fmi2FreeFMUstate")(c, &mut copy);
+            assert!(state.is_null() && copy.is_null());
+            f.get::<fmi2::FreeInstance>("fmi2FreeInstance")(c);
+            // The handle is dead: refused, not dereferenced.
+            assert_eq!(host.step(0.015, 1e-3), ERROR, "{model}: a call on a freed instance");
+        }
+        std::mem::forget(host); // already freed
+    }
+}
+
+struct Fmi3Host {
+    fmu: Fmu,
+    log: Box<LogBuffer>,
+    c: *mut c_void,
+}
+
+impl Fmi3Host {
+    fn new(model: &str) -> Fmi3Host {
+        let fmu = Fmu::load("fmi3", model);
+        let mut log = LogBuffer::new();
+        let name = cstr("sweep3");
+        let logger: fmi3::LogMessageCallback = fmi3_test_logger;
+        // SAFETY: FMI 3.0 arguments that live through the call.
+        let c = unsafe {
+            fmu.get::<fmi3::InstantiateCoSimulation>("fmi3InstantiateCoSimulation")(
+                name.as_ptr(),
+                fmu.token.as_ptr(),
+                fmu.resources.as_ptr(),
+                0,
+                0,
+                0,
+                0,
+                std::ptr::null(),
+                0,
+                log.env(),
+                Some(logger),
+                None,
+            )
+        };
+        assert!(!c.is_null(), "{model}: {}", log.text());
+        Fmi3Host { fmu, log, c }
+    }
+
+    fn read_all(&self, model: &str) -> Vec<f64> {
+        let mut reals = Vec::new();
+        for v in &self.fmu.variables {
+            // SAFETY: one value reference and one value slot of the right C type.
+            let status = unsafe {
+                match v.ty.as_str() {
+                    "Float64" => {
+                        let mut x = f64::NAN;
+                        let s = self.fmu.get::<fmi3::Getter<f64>>("fmi3GetFloat64")(self.c, &v.vr, 1, &mut x, 1);
+                        assert!(x.is_finite(), "{model}.{} = {x}", v.name);
+                        reals.push(x);
+                        s
+                    }
+                    "Int32" => {
+                        let mut x = 0;
+                        self.fmu.get::<fmi3::Getter<i32>>("fmi3GetInt32")(self.c, &v.vr, 1, &mut x, 1)
+                    }
+                    "Enumeration" => {
+                        let mut x = 0;
+                        self.fmu.get::<fmi3::Getter<i64>>("fmi3GetInt64")(self.c, &v.vr, 1, &mut x, 1)
+                    }
+                    _ => {
+                        let mut x = 7;
+                        let s = self.fmu.get::<fmi3::Getter<u8>>("fmi3GetBoolean")(self.c, &v.vr, 1, &mut x, 1);
+                        assert!(x <= 1, "{model}.{}", v.name);
+                        s
+                    }
+                }
+            };
+            assert_eq!(status, OK, "{model}: get {}: {}", v.name, self.log.text());
+        }
+        reals
+    }
+
+    fn step(&self, t: f64, h: f64) -> i32 {
+        let (mut event, mut terminate, mut early, mut last) = (0, 0, 0, 0.0);
+        // SAFETY: a live instance and writable out arguments.
+        unsafe { self.fmu.get::<fmi3::DoStep>("fmi3DoStep")(self.c, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) }
+    }
+}
+
+#[test]
+fn every_fmi3_fmu_survives_a_faulty_host() {
+    for model in Fmu::all("fmi3") {
+        let host = Fmi3Host::new(&model);
+        let f = &host.fmu;
+        let c = host.c;
+        // SAFETY: FMI 3.0 types throughout; the NULL/huge calls are bad on purpose.
+        unsafe {
+            assert_eq!(host.step(0.0, 1e-3), ERROR, "{model}: a step before initialization");
+            macro_rules! null_calls {
+                ($($name:literal: $t:ty),*) => {$(
+                    assert_eq!(f.get::<fmi3::Getter<$t>>(concat!("fmi3Get", $name))(c, std::ptr::null(), HUGE, std::ptr::null_mut(), HUGE), ERROR, "{model}: Get{}", $name);
+                    assert_eq!(f.get::<fmi3::Setter<$t>>(concat!("fmi3Set", $name))(c, std::ptr::null(), HUGE, std::ptr::null(), HUGE), ERROR, "{model}: Set{}", $name);
+                )*};
+            }
+            null_calls!("Float32": f32, "Float64": f64, "Int8": i8, "UInt8": u8, "Int16": i16, "UInt16": u16, "Int32": i32, "UInt32": u32,
+                "Int64": i64, "UInt64": u64, "Boolean": u8, "String": fmi3::String);
+            for v in f.variables.iter().filter(|v| v.ty == "Enumeration" && v.causality != "output") {
+                let (_, past) = f.enumerations[v.declared_type.as_ref().unwrap()];
+                let bad = past + 100;
+                assert_eq!(f.get::<fmi3::Setter<i64>>("fmi3SetInt64")(c, &v.vr, 1, &bad, 1), ERROR, "{model}.{}", v.name);
+                assert!(host.log.text().contains("is not an item of enumeration"), "{model}: {}", host.log.text());
+                // FMI 3.0 enumerations are Int64: the Int32 functions refuse them.
+                let narrow = 0i32;
+                assert_eq!(f.get::<fmi3::Setter<i32>>("fmi3SetInt32")(c, &v.vr, 1, &narrow, 1), ERROR, "{model}.{}", v.name);
+            }
+            assert_eq!(f.get::<fmi3::EnterInitializationMode>("fmi3EnterInitializationMode")(c, 0, 0.0, 0.0, 0, 0.0), OK, "{model}");
+            assert_eq!(f.get::<fmi3::InstanceCall>("fmi3ExitInitializationMode")(c), OK, "{model}: {}", host.log.text());
+            for k in 0..10 {
+                assert_eq!(host.step(k as f64 * 1e-3, 1e-3), OK, "{model}: {}", host.log.text());
+            }
+            host.read_all(&model);
+            let mut state = std::ptr::null_mut();
+            assert_eq!(f.get::<fmi3::GetFmuState>("fmi3GetFMUState")(c, &mut state), OK, "{model}");
+            for k in 10..15 {
+                host.step(k as f64 * 1e-3, 1e-3);
+            }
+            let first = host.read_all(&model);
+            let mut size = 0;
+            assert_eq!(f.get::<fmi3::SerializedFmuStateSize>("fmi3SerializedFMUStateSize")(c, state, &mut size), OK, "{model}");
+            let mut bytes = vec![0u8; size];
+            assert_eq!(f.get::<fmi3::SerializeFmuState>("fmi3SerializeFMUState")(c, state, bytes.as_mut_ptr(), size), OK, "{model}");
+            let mut copy = std::ptr::null_mut();
+            assert_eq!(f.get::<fmi3::DeserializeFmuState>("fmi3DeserializeFMUState")(c, bytes.as_ptr(), size, &mut copy), OK, "{model}");
+            for restore in [state, copy] {
+                assert_eq!(f.get::<fmi3::SetFmuState>("fmi3SetFMUState")(c, restore), OK, "{model}");
+                for k in 10..15 {
+                    host.step(k as f64 * 1e-3, 1e-3);
+                }
+                assert_eq!(host.read_all(&model), first, "{model}: a restored state repeats the run bit for bit");
+            }
+            f.get::<fmi3::FreeFmuState>("fmi3FreeFMUState")(c, &mut state);
+            f.get::<fmi3::FreeFmuState>("fmi3FreeFMUState")(c, &mut copy);
+            f.get::<fmi3::FreeInstance>("fmi3FreeInstance")(c);
+            assert_eq!(host.step(0.015, 1e-3), ERROR, "{model}: a call on a freed instance");
+        }
+        std::mem::forget(host);
+    }
+}
