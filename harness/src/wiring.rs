@@ -37,6 +37,9 @@ pub struct Source {
 /// The FMI types the master exchanges, in port order.
 pub const TYPES: [VarType; 4] = [VarType::Real, VarType::Integer, VarType::Boolean, VarType::Enumeration];
 
+// The hot path (set_inputs, get_outputs) treats port type 0 as Real.
+const _: () = assert!(matches!(TYPES[0], VarType::Real));
+
 pub fn type_index(t: VarType) -> Option<usize> {
     TYPES.iter().position(|x| *x == t)
 }
@@ -114,9 +117,12 @@ impl Node {
         self.rate == 1 || (k + 1).is_multiple_of(self.rate)
     }
 
-    fn set(instance: &mut Instance, ty: usize, p: &mut Ports) -> Result<(), Error> {
+    /// Set the inputs of a discrete type (Integer, Boolean, Enumeration) from their buffer:
+    /// out of the hot path, which is Real.
+    #[cold]
+    #[inline(never)]
+    fn set_discrete(instance: &mut Instance, ty: usize, p: &mut Ports) -> Result<(), Error> {
         match TYPES[ty] {
-            VarType::Real => instance.set_real(&p.in_vrs, &p.in_buf),
             VarType::Integer => {
                 p.int_scratch.clear();
                 p.int_scratch.extend(p.in_buf.iter().map(|v| v.round() as i32));
@@ -133,6 +139,30 @@ impl Node {
                 instance.set_boolean(&p.in_vrs, &p.bool_scratch)
             }
         }
+    }
+
+    /// Read the outputs of a discrete type into their buffer (as numbers).
+    #[cold]
+    #[inline(never)]
+    fn get_discrete(instance: &mut Instance, ty: usize, p: &mut Ports) -> Result<(), Error> {
+        match TYPES[ty] {
+            VarType::Integer => {
+                p.int_scratch.resize(p.out_vrs.len(), 0);
+                instance.get_integer(&p.out_vrs, &mut p.int_scratch)?;
+                p.out_buf.iter_mut().zip(&p.int_scratch).for_each(|(o, i)| *o = *i as f64);
+            }
+            VarType::Enumeration => {
+                p.wide_scratch.resize(p.out_vrs.len(), 0);
+                instance.get_enumeration(&p.out_vrs, &mut p.wide_scratch)?;
+                p.out_buf.iter_mut().zip(&p.wide_scratch).for_each(|(o, i)| *o = *i as f64);
+            }
+            _ => {
+                p.bool_scratch.resize(p.out_vrs.len(), false);
+                instance.get_boolean(&p.out_vrs, &mut p.bool_scratch)?;
+                p.out_buf.iter_mut().zip(&p.bool_scratch).for_each(|(o, b)| *o = *b as u8 as f64);
+            }
+        }
+        Ok(())
     }
 
     /// Set every input from the published values. With `TRACK`, returns whether any input
@@ -156,7 +186,11 @@ impl Node {
                 }
                 p.in_buf[i] = v;
             }
-            Self::set(&mut self.instance, ty, p)?;
+            if ty == 0 {
+                self.instance.set_real(&p.in_vrs, &p.in_buf)?;
+            } else {
+                Self::set_discrete(&mut self.instance, ty, p)?;
+            }
         }
         Ok(changed)
     }
@@ -164,27 +198,15 @@ impl Node {
     /// Read every published output into `values`.
     #[inline]
     pub fn get_outputs(&mut self, values: &mut [f64]) -> Result<(), Error> {
-        for (p, kind) in self.ports.iter_mut().zip(TYPES).take(self.types_used) {
+        for ty in 0..self.types_used {
+            let p = &mut self.ports[ty];
             if p.out_vrs.is_empty() {
                 continue;
             }
-            match kind {
-                VarType::Real => self.instance.get_real(&p.out_vrs, &mut p.out_buf)?,
-                VarType::Integer => {
-                    p.int_scratch.resize(p.out_vrs.len(), 0);
-                    self.instance.get_integer(&p.out_vrs, &mut p.int_scratch)?;
-                    p.out_buf.iter_mut().zip(&p.int_scratch).for_each(|(o, i)| *o = *i as f64);
-                }
-                VarType::Enumeration => {
-                    p.wide_scratch.resize(p.out_vrs.len(), 0);
-                    self.instance.get_enumeration(&p.out_vrs, &mut p.wide_scratch)?;
-                    p.out_buf.iter_mut().zip(&p.wide_scratch).for_each(|(o, i)| *o = *i as f64);
-                }
-                _ => {
-                    p.bool_scratch.resize(p.out_vrs.len(), false);
-                    self.instance.get_boolean(&p.out_vrs, &mut p.bool_scratch)?;
-                    p.out_buf.iter_mut().zip(&p.bool_scratch).for_each(|(o, b)| *o = *b as u8 as f64);
-                }
+            if ty == 0 {
+                self.instance.get_real(&p.out_vrs, &mut p.out_buf)?;
+            } else {
+                Self::get_discrete(&mut self.instance, ty, p)?;
             }
             for ((slot, modifier), raw) in p.out_slots.iter().zip(&p.out_mods).zip(&p.out_buf) {
                 values[*slot] = modifier.apply(*raw);

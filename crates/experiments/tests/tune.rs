@@ -9,7 +9,7 @@ use harness::tune::{tune, Cost, Parameter};
 use std::path::Path;
 
 fn example2() -> System {
-    System::read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../systems/example2_ofsmc.ssd")).unwrap()
+    System::read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../systems/example2_ofsmc.ssd")).unwrap()
 }
 
 fn settings() -> Settings {

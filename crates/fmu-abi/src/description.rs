@@ -371,27 +371,6 @@ struct Fmi3Unknown {
 
 // ---- building ----------------------------------------------------------------------------
 
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
 fn initial(i: Option<Initial>) -> Option<&'static str> {
     i.map(|i| match i {
         Initial::Exact => "exact",
@@ -588,8 +567,8 @@ fn fmi2_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi2Descr
                 name: r.name.clone(),
                 value_reference: r.vr,
                 description: r.description.clone(),
-                causality: causality(r.causality),
-                variability: variability(r.variability),
+                causality: r.causality.as_str(),
+                variability: r.variability.as_str(),
                 initial: initial(r.initial),
                 value: match r.type_name {
                     "Int32" => Fmi2Type::Integer(typed),
@@ -653,8 +632,8 @@ fn fmi3_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi3Descr
                 name: r.name.clone(),
                 value_reference: r.vr,
                 description: r.description.clone(),
-                causality: causality(r.causality),
-                variability: variability(r.variability),
+                causality: r.causality.as_str(),
+                variability: r.variability.as_str(),
                 initial: initial(r.initial),
                 declared_type: r.enumeration.as_ref().map(|t| t.name.clone()),
                 start: r.start.clone(),

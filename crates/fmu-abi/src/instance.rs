@@ -408,12 +408,7 @@ impl<M: Model> Instance<M> {
 
     /// The variable at `vr`, checked to be of kind `K`.
     fn typed<K: Kind>(&self, vr: u32) -> Result<&Variable<M>> {
-        let var = lookup(&self.vars, vr)?;
-        if K::accepts(&var.access, self.version) {
-            Ok(var)
-        } else {
-            Err(Failure::error(format!("variable \"{}\" (vr {vr}) is of type {}, not {}", var.name, var.access.type_name(), K::TYPE)))
-        }
+        typed::<M, K>(&self.vars, self.version, vr)
     }
 
     pub fn get<K: Kind>(&mut self, vrs: &[u32], values: &mut [K::C]) -> Result<()> {
@@ -421,16 +416,15 @@ impl<M: Model> Instance<M> {
         if vrs.len() != values.len() {
             return Err(Failure::error(format!("get {}: {} value references but room for {} values", K::TYPE, vrs.len(), values.len())));
         }
-        // Check every reference before computing anything.
-        for vr in vrs.iter().filter(|vr| **vr != 0) {
-            self.typed::<K>(*vr)?;
-        }
+        // One pass: a bad reference fails the call, and what was written before it is only
+        // the caller's buffer (the instance is unchanged).
         self.refresh()?;
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             *value = if *vr == 0 {
                 K::time(self.time).ok_or_else(|| Failure::error(format!("value reference 0 (time) is not of type {}", K::TYPE)))?
             } else {
-                K::read(&self.vars[*vr as usize - 1].access, &mut self.model)
+                let var = typed::<M, K>(&self.vars, self.version, *vr)?;
+                K::read(&var.access, &mut self.model)
             };
         }
         Ok(())
@@ -537,6 +531,18 @@ impl<M: Model> Instance<M> {
     }
 }
 
+/// The variable at `vr`, checked to be of kind `K`.
+#[inline]
+fn typed<M, K: Kind>(vars: &[Variable<M>], version: FmiVersion, vr: u32) -> Result<&Variable<M>> {
+    let var = lookup(vars, vr)?;
+    if K::accepts(&var.access, version) {
+        Ok(var)
+    } else {
+        Err(Failure::error(format!("variable \"{}\" (vr {vr}) is of type {}, not {}", var.name, var.access.type_name(), K::TYPE)))
+    }
+}
+
+#[inline]
 fn lookup<M>(vars: &[Variable<M>], vr: u32) -> Result<&Variable<M>> {
     (vr as usize).checked_sub(1).and_then(|i| vars.get(i)).ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))
 }

@@ -11,26 +11,7 @@
 
 use std::sync::Arc;
 
-/// FMI causality, the same words in FMI 2.0 and 3.0.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-/// FMI variability.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
+pub use fmi_types::{Causality, Variability};
 
 /// FMI `initial` attribute.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

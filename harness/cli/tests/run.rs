@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn dist(version: &str, model: &str) -> PathBuf {
-    let root = std::env::var_os("FMU_DIST").map(PathBuf::from).unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"));
+    let root = std::env::var_os("FMU_DIST").map(PathBuf::from).unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../dist"));
     let path = root.join(version).join(format!("{model}.fmu"));
     assert!(path.exists(), "{} is missing: run `make fmus`", path.display());
     path.canonicalize().unwrap()
@@ -333,4 +333,81 @@ fn inspect_lists_variables_and_capabilities_and_export_writes_an_ssp_that_runs_t
     let b = harness(dir.path(), &[ssp.to_str().unwrap(), "--scenario", step.to_str().unwrap()]);
     assert!(a.ok && b.ok, "{}{}", a.stderr, b.stderr);
     assert_eq!(a.csv, b.csv);
+}
+
+fn systems(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../systems").join(name)
+}
+
+#[test]
+fn enumeration_items_are_named_in_scenarios_settings_and_inspect_and_numbers_stay_valid() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = systems("fdi_hydraulic.ssd");
+    let run_with = |value: &str, sets: &[&str]| {
+        let events = scenario(
+            dir.path(),
+            &format!(
+                r#"{{"events": [{{"time": 0.5, "model": "sensors", "variable": "fault_tach_2", "action": "override", "value": {value}}}]}}"#
+            ),
+        );
+        let mut args = vec![
+            system.to_str().unwrap(),
+            "--algorithm",
+            "gauss-seidel",
+            "--stop-time",
+            "0.8",
+            "--observe",
+            "sensors.tach_2,plant.theta_2",
+        ];
+        let events = events.to_str().unwrap().to_string();
+        args.extend(["--scenario", &events]);
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        harness(dir.path(), &args)
+    };
+    let by_name = run_with("\"zero\"", &["reference.profile=cubic"]);
+    let by_number = run_with("2", &["reference.profile=3"]);
+    assert!(by_name.ok && by_number.ok, "{}{}", by_name.stderr, by_number.stderr);
+    assert_eq!(by_name.csv, by_number.csv, "an item's name and its value are the same");
+    assert!(by_name.column("sensors.tach_2")[501..].iter().all(|v| *v == 0.0), "the tachometer reads zero after the fault");
+    let wrong = run_with("\"broken\"", &[]);
+    expect_failure(&wrong, &["\"broken\" is not an item of SensorFault (0 none, 1 stuck, 2 zero, 3 bias_jump, 4 noise_increase)"]);
+    let wrong_set = run_with("2", &["reference.profile=wobbly"]);
+    expect_failure(&wrong_set, &["reference.profile", "\"wobbly\" is not an item of Profile"]);
+
+    let out =
+        Command::new(env!("CARGO_BIN_EXE_harness")).args(["inspect", dist("fmi3", "JointSensors").to_str().unwrap()]).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("enumeration SensorFault: 0 none, 1 stuck, 2 zero, 3 bias_jump, 4 noise_increase"), "{text}");
+    assert!(
+        text.lines().any(|l| l.starts_with("fault_tach_2") && l.contains("Enumeration(SensorFault)") && l.contains(" none ")),
+        "{text}"
+    );
+}
+
+#[test]
+fn fmu_messages_go_to_the_log_with_the_instance_as_target() {
+    let dir = tempfile::tempdir().unwrap();
+    let gain = dist("fmi2", "Gain");
+    let gain = gain.to_str().unwrap();
+    let system = ssd(
+        dir.path(),
+        new_system(dir.path())
+            .component("quiet", gain, &[])
+            .component("faulty", gain, &params(&[("fail_at_time", 0.1)]))
+            .connect("quiet.y", "faulty.u"),
+        1.0,
+    );
+    let run = |filter: &str| {
+        Command::new(env!("CARGO_BIN_EXE_harness")).args(["--log", filter, "run", system.to_str().unwrap()]).output().unwrap()
+    };
+    let shown = String::from_utf8_lossy(&run("fmu::faulty=error").stderr).into_owned();
+    assert!(shown.lines().any(|l| l.starts_with("[faulty] Error (logStatusError): fmi2DoStep")), "{shown}");
+    let hidden = String::from_utf8_lossy(&run("off").stderr).into_owned();
+    assert!(!hidden.lines().any(|l| l.starts_with("[faulty]")), "{hidden}");
+    assert!(
+        hidden.contains("error: instance \"faulty\": fmi2DoStep returned Error at t = 0.1 s"),
+        "the error itself is always reported: {hidden}"
+    );
 }
