@@ -8,11 +8,11 @@ DIST   := dist
 OUT    := out
 XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb build fmus descriptions systems lint test test-rust test-python demo figures bench bench-full clean
+.PHONY: all setup python libclang libtbb valgrind build fmus descriptions systems lint test test-rust test-python demo figures bench bench-full clean
 
 all: fmus
 
-setup: python libclang
+setup: python libclang valgrind
 
 python: $(VENV)/.installed
 $(VENV)/.installed: requirements.txt
@@ -27,7 +27,15 @@ libclang:
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null; \
 	fi
 
+# The use-after-free test runs a host under valgrind.
+valgrind:
+	@if ! command -v valgrind >/dev/null; then \
+		echo "installing valgrind for the use-after-free test"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null; \
+	fi
+
 # ecos (ecospy, a peer in the benchmark) needs Debian's libtbb12.
+
 libtbb:
 	@if ! ldconfig -p | grep -q 'libtbb\.so\.12'; then \
 		echo "installing libtbb12 for ecospy"; \
@@ -94,9 +102,12 @@ figures: fmus
 # the reduced table CI prints; `bench-full` the one README quotes.
 bench: python libtbb fmus
 	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 3
+	$(PYTHON) bench/scale.py --sizes 10000
 
 bench-full: python libtbb fmus
 	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 5
+	$(PYTHON) bench/scale.py --sizes 1000,10000,50000
+
 
 clean:
 	rm -rf $(DIST) $(OUT)

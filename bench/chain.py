@@ -47,7 +47,7 @@ def chain_ssd(n: int, directory: Path) -> Path:
     ssd = directory / f"chain{n}.ssd"
     ssd.write_text(text)
     ssp = directory / f"chain{n}.ssp"
-    out = subprocess.run([HARNESS, "export-ssp", ssd, ssp, "--step-size", str(STEP)], capture_output=True, text=True)
+    out = subprocess.run([HARNESS, "export-ssp", ssd, ssp, "--allow-outside-sources", "--step-size", str(STEP)], capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(out.stderr)
     return ssp

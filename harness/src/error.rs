@@ -42,6 +42,9 @@ pub enum Error {
     /// A parameter search that cannot run.
     #[error("tune: {0}")]
     Tune(String),
+    /// The run was stopped by a signal (SIGINT, SIGTERM, SIGHUP) at a step boundary.
+    #[error("stopped by signal {signal} at t = {time} s")]
+    Interrupted { signal: i32, time: f64 },
 }
 
 impl Error {

@@ -20,11 +20,44 @@ use crate::system::{ParameterValue, System};
 use crate::wiring::{apply_parameters, get_one, parameter_number, set_one, Network, Node, TYPES};
 use crate::Error;
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     Jacobi,
     GaussSeidel,
+}
+
+impl Method {
+    /// The word of the SSD annotation and the command line.
+    pub fn parse(word: &str) -> Option<Method> {
+        match word {
+            "jacobi" => Some(Method::Jacobi),
+            "gauss-seidel" => Some(Method::GaussSeidel),
+            _ => None,
+        }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Jacobi => "jacobi",
+            Method::GaussSeidel => "gauss-seidel",
+        }
+    }
+}
+
+/// The most steps a run takes unless the user raises the limit: more is almost always a wrong
+/// step size (an FMU's 1e-5 s default over its 1e8 s stop time, say).
+pub const DEFAULT_MAX_TICKS: u64 = 100_000_000;
+
+/// What a caller may watch and change while a run goes on, from another thread or a signal
+/// handler: set `stop` to a non-zero signal number to end the run at the next step boundary;
+/// `tick` is the step in progress.
+#[derive(Clone, Default, Debug)]
+pub struct Control {
+    pub stop: Arc<AtomicUsize>,
+    pub tick: Arc<AtomicU64>,
 }
 
 #[derive(Clone, Debug)]
@@ -39,11 +72,25 @@ pub struct Settings {
     pub output_every: u64,
     /// Initialization: rounds of output-to-input propagation before giving up.
     pub max_init_iterations: usize,
+    /// Refuse runs of more steps than this.
+    pub max_ticks: u64,
+    /// Cap on what each FMU archive unpacks to [bytes].
+    pub max_unpacked_size: u64,
 }
 
 impl Settings {
     pub fn new(start_time: f64, stop_time: f64, step_size: f64) -> Settings {
-        Settings { start_time, stop_time, step_size, method: Method::Jacobi, rates: vec![], output_every: 1, max_init_iterations: 100 }
+        Settings {
+            start_time,
+            stop_time,
+            step_size,
+            method: Method::Jacobi,
+            rates: vec![],
+            output_every: 1,
+            max_init_iterations: 100,
+            max_ticks: DEFAULT_MAX_TICKS,
+            max_unpacked_size: loading::archive::DEFAULT_MAX_UNPACKED,
+        }
     }
 
     /// The system's own experiment: its DefaultExperiment and step, else from its FMUs'
@@ -65,7 +112,16 @@ impl Settings {
             }
         }
         let start = system.start_time.unwrap_or(0.0);
-        Ok(Settings::new(start, system.stop_time.or(fmu_stop).unwrap_or(1.0), system.step_size.or(fmu_step).unwrap_or(1e-3)))
+        let mut settings =
+            Settings::new(start, system.stop_time.or(fmu_stop).unwrap_or(1.0), system.step_size.or(fmu_step).unwrap_or(1e-3));
+        if let Some(word) = &system.algorithm {
+            settings.method = Method::parse(word).ok_or_else(|| Error::System {
+                file: system.file.display().to_string(),
+                line: None,
+                message: format!("the harness annotation's algorithm \"{word}\" is not jacobi or gauss-seidel"),
+            })?;
+        }
+        Ok(settings)
     }
 }
 
@@ -73,6 +129,8 @@ impl Settings {
 pub struct Simulation {
     network: Network,
     order: Vec<usize>,
+    /// Sources before sinks (the Gauss-Seidel order, or the system's where there is none).
+    init_order: Vec<usize>,
     method: Method,
     start: f64,
     step: f64,
@@ -82,6 +140,7 @@ pub struct Simulation {
     probes: Probes,
     manipulator: Manipulator,
     initialized: bool,
+    control: Control,
 }
 
 impl Simulation {
@@ -96,16 +155,36 @@ impl Simulation {
             return Err(Error::Settings(format!("stop time {stop} s must not be before start time {start} s")));
         }
         let n = (stop - start) / step;
+        if n > settings.max_ticks as f64 + 0.5 {
+            return Err(Error::Settings(format!(
+                "the run has {n:.3e} steps ({start}..{stop} s at {step} s), more than the limit of {} (a wrong step size? raise the limit with --max-steps)",
+                settings.max_ticks
+            )));
+        }
         let ticks = n.round() as u64;
         if (n - ticks as f64).abs() > 1e-9 * n.max(1.0) {
             return Err(Error::Settings(format!("the interval {start}..{stop} s is not a whole number of steps of {step} s")));
         }
+
         if system.components.is_empty() {
             return Err(Error::System {
                 file: system.file.display().to_string(),
                 line: None,
                 message: "the system has no components".into(),
             });
+        }
+        for (name, _) in &settings.rates {
+            if !system.components.iter().any(|c| c.name == *name) {
+                return Err(Error::Settings(format!("rate for \"{name}\": no such instance in the system")));
+            }
+        }
+        if let Some(s) = scenario {
+            if let Some(late) = s.events.iter().find(|e| e.time > stop + 1e-9 * step) {
+                return Err(Error::Scenario {
+                    file: s.file.clone(),
+                    message: format!("event {} is at t = {} s, after the stop time {stop} s: it would never happen", late.index, late.time),
+                });
+            }
         }
 
         // Load each FMU once, instantiate each component.
@@ -115,7 +194,7 @@ impl Simulation {
             let fmu = match loaded.get(&c.path) {
                 Some(f) => f.clone(),
                 None => {
-                    let f = Fmu::load(&c.path).map_err(|e| match e {
+                    let f = Fmu::load_with_limit(&c.path, settings.max_unpacked_size).map_err(|e| match e {
                         Error::Load { path, message } if c.line > 0 => Error::System {
                             file: system.file.display().to_string(),
                             line: Some(c.line),
@@ -141,13 +220,23 @@ impl Simulation {
         };
         let probes = Probes::new(observe, &mut network)?;
         network.finish();
-        let order = match settings.method {
-            Method::Jacobi => (0..network.nodes.len()).collect(),
-            Method::GaussSeidel => gauss_seidel_order(system, &network)?,
+        // Initialization propagates along sources-before-sinks whatever the algorithm, so that a
+        // chain of any length settles in one round (a feedthrough cycle falls back to the
+        // system's order and to as many rounds as it needs).
+        let (order, init_order) = match settings.method {
+            Method::Jacobi => (
+                (0..network.nodes.len()).collect(),
+                gauss_seidel_order(system, &network).unwrap_or_else(|_| (0..network.nodes.len()).collect()),
+            ),
+            Method::GaussSeidel => {
+                let order = gauss_seidel_order(system, &network)?;
+                (order.clone(), order)
+            }
         };
         Ok(Simulation {
             network,
             order,
+            init_order,
             method: settings.method,
             start,
             step,
@@ -157,7 +246,13 @@ impl Simulation {
             probes,
             manipulator,
             initialized: false,
+            control: Control::default(),
         })
+    }
+
+    /// The handles to stop the run and to watch its progress (see [`Control`]).
+    pub fn control(&self) -> Control {
+        self.control.clone()
     }
 
     pub fn columns(&self) -> &[String] {
@@ -195,25 +290,30 @@ impl Simulation {
         }
         let network = &mut self.network;
         let mut converged = false;
+        for node in &mut network.nodes {
+            node.get_outputs(&mut network.values).map_err(|e| e.at(t0))?;
+        }
+        let mut moving = vec![false; network.nodes.len()];
         for _ in 0..self.max_init_iterations.max(1) {
-            for node in &mut network.nodes {
+            for &i in &self.init_order {
+                let node = &mut network.nodes[i];
+                moving[i] = node.set_inputs::<true>(&network.values).map_err(|e| e.at(t0))?;
                 node.get_outputs(&mut network.values).map_err(|e| e.at(t0))?;
             }
-            let mut changed = false;
-            for node in &mut network.nodes {
-                changed |= node.set_inputs::<true>(&network.values).map_err(|e| e.at(t0))?;
-            }
-            if !changed {
+            if !moving.contains(&true) {
                 converged = true;
                 break;
             }
         }
         if !converged {
-            let looping: Vec<String> = network
+            // The inputs of the components whose inputs still changed in the last round.
+            let mut looping: Vec<String> = network
                 .nodes
                 .iter()
                 .zip(&network.names)
-                .flat_map(|(node, name)| {
+                .zip(&moving)
+                .filter(|(_, m)| **m)
+                .flat_map(|((node, name), _)| {
                     let info = &node.instance.fmu.info;
                     node.ports[0]
                         .in_vrs
@@ -221,8 +321,14 @@ impl Simulation {
                         .filter_map(move |vr| info.variables.iter().find(|v| v.vr == *vr).map(|v| format!("{name}.{}", v.name)))
                 })
                 .collect();
+            if looping.len() > 10 {
+                let more = looping.len() - 10;
+                looping.truncate(10);
+                looping.push(format!("and {more} more"));
+            }
             return Err(Error::Algorithm {
                 time: Some(t0),
+
                 message: format!(
                     "initialization: the outputs did not settle after {} rounds of propagation: an algebraic loop that does not converge (inputs: {})",
                     self.max_init_iterations,
@@ -299,6 +405,11 @@ impl Simulation {
             let every = (self.ticks / 200).max(1);
             let (mut to_output, mut to_progress) = (self.output_every, every);
             for k in 0..self.ticks {
+                let signal = self.control.stop.load(Ordering::Relaxed);
+                if signal != 0 {
+                    return Err(Error::Interrupted { signal: signal as i32, time: self.time_at(k) });
+                }
+                self.control.tick.store(k, Ordering::Relaxed);
                 self.step(k)?;
                 if self.manipulator.pending() {
                     let t = self.time_at(k + 1);

@@ -75,6 +75,13 @@ struct FileJson {
 
 impl Scenario {
     pub fn read(path: &Path) -> Result<Scenario, Error> {
+        let metadata = std::fs::metadata(path).map_err(Error::io("opening", path))?;
+        if !metadata.is_file() {
+            return Err(Error::Scenario {
+                file: path.display().to_string(),
+                message: "is not a regular file (a directory, a FIFO or a device)".into(),
+            });
+        }
         let text = std::fs::read_to_string(path).map_err(Error::io("reading", path))?;
         Self::parse(&text, &path.display().to_string())
     }

@@ -84,26 +84,61 @@ pub trait Observer {
     }
 }
 
+/// A CSV file written as `<path>.partial` and renamed to `<path>` when the run ends (also a
+/// failed or interrupted one), so a reader never takes a half-written file for a result. The
+/// buffer is flushed at least every [`CsvObserver::FLUSH_EVERY`], so a process killed hard
+/// loses at most that much of its rows (they are in the `.partial` file).
 pub struct CsvObserver {
     path: PathBuf,
+    partial: PathBuf,
     out: BufWriter<std::fs::File>,
     line: String,
+    /// Rows until the clock is read again, and how many rows that is each time: adapted so that
+    /// the clock is read about every 10 ms whatever the row rate.
+    until_check: u32,
+    check_every: u32,
+    checked: std::time::Instant,
+    flushed: std::time::Instant,
+}
+
+/// A CSV field: quoted, inner quotes doubled (RFC 4180).
+fn quoted(field: &str) -> String {
+    format!("\"{}\"", field.replace('"', "\"\""))
 }
 
 impl CsvObserver {
+    pub const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
+
     pub fn create(path: &Path) -> Result<CsvObserver, Error> {
-        let file = std::fs::File::create(path).map_err(Error::io("creating", path))?;
-        Ok(CsvObserver { path: path.to_path_buf(), out: BufWriter::with_capacity(1 << 16, file), line: String::new() })
+        let mut partial = path.as_os_str().to_owned();
+        partial.push(".partial");
+        let partial = PathBuf::from(partial);
+        let file = std::fs::File::create(&partial).map_err(Error::io("creating", &partial))?;
+        Ok(CsvObserver {
+            path: path.to_path_buf(),
+            partial,
+            out: BufWriter::with_capacity(1 << 16, file),
+            line: String::new(),
+            until_check: 1,
+            check_every: 1,
+            checked: std::time::Instant::now(),
+            flushed: std::time::Instant::now(),
+        })
+    }
+
+    /// Where the rows are while the run goes on.
+    pub fn partial_path(&self) -> &Path {
+        &self.partial
     }
 
     fn io(&self, e: std::io::Error) -> Error {
-        Error::Io { action: "writing", path: self.path.clone(), source: e }
+        Error::Io { action: "writing", path: self.partial.clone(), source: e }
     }
 }
 
 impl Observer for CsvObserver {
     fn start(&mut self, columns: &[String]) -> Result<(), Error> {
-        let header: Vec<String> = std::iter::once("time").chain(columns.iter().map(String::as_str)).map(|c| format!("\"{c}\"")).collect();
+        let header: Vec<String> = std::iter::once("time").chain(columns.iter().map(String::as_str)).map(quoted).collect();
         writeln!(self.out, "{}", header.join(",")).map_err(|e| self.io(e))
     }
 
@@ -118,11 +153,24 @@ impl Observer for CsvObserver {
         let line = std::mem::take(&mut self.line);
         let result = self.out.write_all(line.as_bytes()).map_err(|e| self.io(e));
         self.line = line;
+        self.until_check -= 1;
+        if self.until_check == 0 {
+            let now = std::time::Instant::now();
+            let since = now - self.checked;
+            self.check_every =
+                if since < std::time::Duration::from_millis(10) { (self.check_every * 2).min(4096) } else { (self.check_every / 2).max(1) };
+            (self.until_check, self.checked) = (self.check_every, now);
+            if now - self.flushed >= Self::FLUSH_EVERY {
+                self.out.flush().map_err(|e| self.io(e))?;
+                self.flushed = now;
+            }
+        }
         result
     }
 
     fn finish(&mut self) -> Result<(), Error> {
-        self.out.flush().map_err(|e| self.io(e))
+        self.out.flush().map_err(|e| self.io(e))?;
+        std::fs::rename(&self.partial, &self.path).map_err(Error::io("renaming the results to", &self.path))
     }
 }
 
@@ -187,5 +235,16 @@ impl Observer for Observers<'_> {
         // Finish all, report the first failure.
         let results: Vec<_> = self.0.iter_mut().map(|o| o.finish()).collect();
         results.into_iter().collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_names_are_quoted_with_inner_quotes_doubled() {
+        assert_eq!(quoted("a.y"), "\"a.y\"");
+        assert_eq!(quoted("odd\",\"name.y"), "\"odd\"\",\"\"name.y\"");
     }
 }

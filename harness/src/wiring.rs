@@ -125,12 +125,19 @@ impl Node {
         match TYPES[ty] {
             VarType::Integer => {
                 p.int_scratch.clear();
-                p.int_scratch.extend(p.in_buf.iter().map(|v| v.round() as i32));
+                for v in &p.in_buf {
+                    p.int_scratch
+                        .push(int32(*v).map_err(|m| Error::Settings(format!("instance \"{}\": an Integer input: {m}", instance.name)))?);
+                }
                 instance.set_integer(&p.in_vrs, &p.int_scratch)
             }
             VarType::Enumeration => {
                 p.wide_scratch.clear();
-                p.wide_scratch.extend(p.in_buf.iter().map(|v| v.round() as i64));
+                for v in &p.in_buf {
+                    p.wide_scratch.push(
+                        int64(*v).map_err(|m| Error::Settings(format!("instance \"{}\": an Enumeration input: {m}", instance.name)))?,
+                    );
+                }
                 instance.set_enumeration(&p.in_vrs, &p.wide_scratch)
             }
             _ => {
@@ -226,6 +233,7 @@ impl Node {
 pub struct Network {
     pub nodes: Vec<Node>,
     pub names: Vec<String>,
+    by_name: std::collections::HashMap<String, usize>,
     /// One value per published output.
     pub values: Vec<f64>,
 }
@@ -234,7 +242,8 @@ impl Network {
     /// Resolve the system's connections against the instances (one per component, in order).
     pub fn new(system: &System, nodes: Vec<Node>) -> Result<Network, Error> {
         let names: Vec<String> = system.components.iter().map(|c| c.name.clone()).collect();
-        let mut network = Network { nodes, names, values: Vec::new() };
+        let by_name = names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+        let mut network = Network { nodes, names, by_name, values: Vec::new() };
         let sys_err = |line: usize, message: String| Error::System { file: system.file.display().to_string(), line: Some(line), message };
         for c in &system.connections {
             let (a, b) = (network.index(&c.from.0).unwrap_or(0), network.index(&c.to.0).unwrap_or(0));
@@ -270,7 +279,7 @@ impl Network {
     }
 
     pub fn index(&self, name: &str) -> Option<usize> {
-        self.names.iter().position(|n| n == name)
+        self.by_name.get(name).copied()
     }
 
     /// The description of variable `name` of node `node`.
@@ -305,14 +314,10 @@ impl Network {
         }
     }
 
-    /// Find `instance.variable` in a dotted name: the longest instance name that prefixes it.
+    /// Find `instance.variable` in a dotted name: the longest instance name that prefixes it
+    /// (instance names may contain dots too).
     pub fn split(&self, full: &str) -> Option<(usize, String)> {
-        self.names
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| full.len() > n.len() && full.starts_with(n.as_str()) && full.as_bytes()[n.len()] == b'.')
-            .max_by_key(|(_, n)| n.len())
-            .map(|(i, n)| (i, full[n.len() + 1..].to_string()))
+        full.match_indices('.').rev().find_map(|(at, _)| self.index(&full[..at]).map(|i| (i, full[at + 1..].to_string())))
     }
 }
 
@@ -333,34 +338,68 @@ pub fn parameter_number(var: &VarInfo, instance: &Instance, value: &ParameterVal
         ParameterValue::Enumeration(name) | ParameterValue::String(name) => match instance.fmu.info.enumeration(var) {
             Some(e) => e.value_of(name).ok_or_else(|| format!("\"{name}\" is not an item of {} ({})", e.name, e.listing()))? as f64,
             None if var.ty == VarType::Other => return Err(format!("{} parameters are not supported", var.type_name)),
-            None => return Err(format!("\"{name}\" is not a value of a {} variable", var.type_name)),
+            None if var.ty == VarType::Boolean => return Err(format!("\"{name}\" is not true or false ({} is Boolean)", var.name)),
+            None => return Err(format!("\"{name}\" is not a number ({} is {})", var.name, var.type_name)),
         },
     })
 }
 
-/// Set every component's parameter bindings (in the instantiated state).
+/// Set every component's parameter bindings, then the user's overrides (`--set`), in the
+/// instantiated state. A binding's error names the SSD line, an override's the `--set`.
 pub fn apply_parameters(system: &System, nodes: &mut [Node]) -> Result<(), Error> {
-    let sys_err = |line: usize, message: String| Error::System { file: system.file.display().to_string(), line: Some(line), message };
     for (c, node) in system.components.iter().zip(nodes.iter_mut()) {
+        let binding = |message: String| Error::System { file: system.file.display().to_string(), line: Some(c.line), message };
+        let info = node.instance.fmu.info.clone();
         for (name, value) in &c.parameters {
-            let info = node.instance.fmu.info.clone();
             let v = info.variable(name).ok_or_else(|| {
-                let place = if c.line > 0 { "parameter binding" } else { "setting" };
-                sys_err(c.line, format!("component \"{}\": {place} names \"{name}\", which {} does not have", c.name, info.model_name))
+                binding(format!("component \"{}\": parameter binding names \"{name}\", which {} does not have", c.name, info.model_name))
             })?;
-            let number = parameter_number(v, &node.instance, value).map_err(|m| sys_err(c.line, format!("{}.{name}: {m}", c.name)))?;
-            set_one(&mut node.instance, v.vr, v.ty, number)
-                .map_err(|e| sys_err(c.line, format!("setting {}.{name} = {number}: {e}", c.name)))?;
+            let number = parameter_number(v, &node.instance, value).map_err(|m| binding(format!("{}.{name}: {m}", c.name)))?;
+            set_one(&mut node.instance, v.vr, v.ty, number).map_err(|e| binding(format!("setting {}.{name} = {number}: {e}", c.name)))?;
+        }
+        for (name, value) in &c.overrides {
+            let set = |message: String| Error::Settings(format!("--set {}.{name}: {message}", c.name));
+            let v = info.variable(name).ok_or_else(|| set(format!("{} has no variable \"{name}\"", info.model_name)))?;
+            let number = parameter_number(v, &node.instance, value).map_err(set)?;
+            set_one(&mut node.instance, v.vr, v.ty, number).map_err(|e| set(e.to_string()))?;
         }
     }
     Ok(())
 }
 
+/// `value` as an Int32, or why it is not one (a fraction is rounded, not refused).
+fn int32(value: f64) -> Result<i32, String> {
+    let r = value.round();
+    if r >= i32::MIN as f64 && r <= i32::MAX as f64 {
+        Ok(r as i32)
+    } else {
+        Err(format!("{value} is outside the Int32 range"))
+    }
+}
+
+/// `value` as an Int64, or why it is not one.
+fn int64(value: f64) -> Result<i64, String> {
+    let r = value.round();
+    // 2^63 is the first double past i64::MAX.
+    if (-9.223_372_036_854_776e18..9.223_372_036_854_776e18).contains(&r) {
+        Ok(r as i64)
+    } else {
+        Err(format!("{value} is outside the Int64 range"))
+    }
+}
+
 pub fn set_one(instance: &mut Instance, vr: u32, ty: VarType, value: f64) -> Result<(), Error> {
+    let range = |m: String| Error::Settings(format!("instance \"{}\", value reference {vr}: {m}", instance.name));
     match ty {
         VarType::Real => instance.set_real(&[vr], &[value]),
-        VarType::Integer => instance.set_integer(&[vr], &[value.round() as i32]),
-        VarType::Enumeration => instance.set_enumeration(&[vr], &[value.round() as i64]),
+        VarType::Integer => {
+            let v = int32(value).map_err(range)?;
+            instance.set_integer(&[vr], &[v])
+        }
+        VarType::Enumeration => {
+            let v = int64(value).map_err(range)?;
+            instance.set_enumeration(&[vr], &[v])
+        }
         VarType::Boolean => instance.set_boolean(&[vr], &[value != 0.0]),
         VarType::Other => Err(Error::Unsupported {
             instance: instance.name.clone(),

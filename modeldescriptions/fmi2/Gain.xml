@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{033ea603-12bc-e28b-6e66-3f252a5898f3}" description="Test FMU: y = k u with direct feedthrough, and hooks that fail or panic a step" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{cab034db-1b1e-2de6-7602-6e4a8152b6b4}" description="Test FMU: y = k u with direct feedthrough, and hooks that fail or panic a step" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Gain" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -28,6 +28,9 @@
     </ScalarVariable>
     <ScalarVariable name="y" valueReference="5" description="Output k u" causality="output" variability="continuous" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="exit_at_time" valueReference="6" description="A step starting at or after this time calls exit(0), ending the host; negative: never" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1" unit="s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -117,13 +117,18 @@ def test_a_pythonfmu_fmu_couples_with_ours(tmp_path):
     # pythonfmu's binary expects the host to have libpython loaded and its package importable.
     libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
     env = dict(os.environ, LD_PRELOAD=str(libpython), PYTHONPATH=sysconfig.get_paths()["purelib"])
-    run = harness("run", tmp_path / "s.ssd", "--step-size", 1e-3, "--output", tmp_path / "out.csv", "--quiet", env=env)
+    run = harness("run", tmp_path / "s.ssd", "--allow-outside-sources", "--step-size", 1e-3, "--output", tmp_path / "out.csv", "--quiet", env=env)
     assert run.returncode == 0, run.stderr
     out = read_csv(tmp_path / "out.csv")
     # Jacobi: scale.y = 2 * gain.y(t_k) + 1 = 7 from the first step on; it starts at its own 0.
     assert out["gain.y"][0] == 3.0
     assert out["scale.y"][0] == 0.0
     assert np.all(out["scale.y"][1:] == 7.0)
+    # Without libpython preloaded, the harness says what is missing and how to fix it.
+    plain = harness("run", tmp_path / "s.ssd", "--allow-outside-sources", "--step-size", 1e-3, "--quiet")
+    assert plain.returncode != 0
+    assert "undefined symbol: _Py" in plain.stderr and "needs libpython" in plain.stderr and "LD_PRELOAD" in plain.stderr, plain.stderr
+
 
 
 def closed_loop(tmp_path):
@@ -132,7 +137,7 @@ def closed_loop(tmp_path):
     (tmp_path / "loop.ssd").write_text(ssd(
         [("plant", fmu_path("fmi2", "TwoMass"), {"z2_dot_0": 0.5}), ("ctrl", fmu_path("fmi2", "Gain"), {"k": -5.0})],
         [("plant.x1", "ctrl.u"), ("ctrl.y", "plant.F")], 2.0))
-    export = harness("export-ssp", tmp_path / "loop.ssd", tmp_path / "loop.ssp", "--step-size", 1e-3)
+    export = harness("export-ssp", tmp_path / "loop.ssd", tmp_path / "loop.ssp", "--allow-outside-sources", "--step-size", 1e-3)
     assert export.returncode == 0, export.stderr
     return tmp_path / "loop.ssp"
 

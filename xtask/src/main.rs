@@ -114,6 +114,12 @@ fn package(dist: &Path) -> Result<()> {
             zip.write_all(&binary)?;
             zip.finish()?;
             println!("{} ({} kB)", path.display(), std::fs::metadata(&path)?.len() / 1024);
+            if platform.major == 2 {
+                // The shipped systems' copy, inside their folder (see systems.rs).
+                let copies = workspace_root().join("systems").join("fmus");
+                std::fs::create_dir_all(&copies)?;
+                std::fs::copy(&path, copies.join(format!("{model}.fmu")))?;
+            }
         }
     }
     Ok(())

@@ -1,7 +1,10 @@
 //! The report's experiments as SSP systems: `cargo run -p xtask -- systems` writes
 //! `systems/<name>.ssd` from these definitions, with the master's own writer (connectors from
-//! the FMUs' descriptions, so `make fmus` first). Sources are the packaged FMI 2.0 FMUs,
-//! relative to `systems/`.
+//! the FMUs' descriptions, so `make fmus` first). Sources are the packaged FMI 2.0 FMUs that
+//! `xtask package` also puts into `systems/fmus/`, so that each system's sources stay inside
+//! its folder (the harness refuses sources outside it unless told otherwise). Every system
+//! names the algorithm it was tested with (Gauss-Seidel: the hydraulic joints' stiff torque
+//! loops are not stable under Jacobi at 1 ms).
 
 use harness::system::{ParameterValue as P, System};
 use std::path::Path;
@@ -10,7 +13,7 @@ use std::path::Path;
 type Bindings<'a> = &'a [(&'a str, P)];
 
 fn fmu(model: &str) -> String {
-    format!("../dist/fmi2/{model}.fmu")
+    format!("fmus/{model}.fmu")
 }
 
 fn real(x: f64) -> P {
@@ -54,6 +57,7 @@ fn experiment(name: &str, comment: &'static str, stop: f64, step: f64, component
     system.start_time = Some(0.0);
     system.stop_time = Some(stop);
     system.step_size = Some(step);
+    system.algorithm = Some("gauss-seidel".into());
     Experiment { system, comment }
 }
 

@@ -711,9 +711,20 @@ fn token_of(xml: &str) -> String {
     format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
 }
 
-/// The GUID (FMI 2.0) or instantiationToken (FMI 3.0) of a model.
+/// The GUID (FMI 2.0) or instantiationToken (FMI 3.0) of a model, computed once per model and
+/// version (instantiation checks it; a system of 10 000 instances must not hash 10 000 times).
 pub fn token<M: Model>(version: FmiVersion) -> Result<String, String> {
-    Ok(token_of(&with_placeholder::<M>(version)?))
+    type Cache = std::sync::Mutex<Vec<(std::any::TypeId, FmiVersion, String)>>;
+    static CACHE: Cache = std::sync::Mutex::new(Vec::new());
+    let key = std::any::TypeId::of::<M>();
+    let cached =
+        |c: &Vec<(std::any::TypeId, FmiVersion, String)>| c.iter().find(|(k, v, _)| *k == key && *v == version).map(|(_, _, t)| t.clone());
+    if let Some(t) = cached(&CACHE.lock().unwrap_or_else(|e| e.into_inner())) {
+        return Ok(t);
+    }
+    let t = token_of(&with_placeholder::<M>(version)?);
+    CACHE.lock().unwrap_or_else(|e| e.into_inner()).push((key, version, t.clone()));
+    Ok(t)
 }
 
 /// The complete modelDescription.xml of a model.

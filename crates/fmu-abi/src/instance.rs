@@ -380,6 +380,8 @@ impl<M: Model> Instance<M> {
         if (current_time - self.time).abs() > tolerance {
             return Err(Failure::error(format!("do step: communication point {current_time} does not match the FMU's time {}", self.time)));
         }
+        // A step the model refuses up front changes nothing (the instance stays in step mode).
+        self.model.check_step(current_time, step).map_err(|m| Failure::error(format!("do step: {m}")))?;
         if let Err(message) = self.model.do_step(current_time, step) {
             self.state = State::Error;
             return Err(Failure::error(format!("step from t = {current_time} s failed: {message}")));

@@ -78,6 +78,12 @@ pub trait Model: Default + Clone + serde::Serialize + serde::de::DeserializeOwne
     /// Compute the outputs from the state and the inputs.
     fn update_outputs(&mut self) {}
 
+    /// Refuse a step the model would not finish in bounded work (too many internal samples,
+    /// say), before anything changes: the instance stays usable. The default takes any step.
+    fn check_step(&self, _time: f64, _step: f64) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Advance the state from `time` to `time + step` with the inputs held constant. Static
     /// maps (controllers without state) keep the default, which does nothing.
     fn do_step(&mut self, _time: f64, _step: f64) -> Result<(), String> {

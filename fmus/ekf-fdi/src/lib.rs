@@ -27,6 +27,9 @@ use fmu_abi::{DefaultExperiment, EnumType, Model, Variable};
 use nalgebra::{Matrix4, Vector2, Vector4};
 use serde::{Deserialize, Serialize};
 
+/// The most filter samples one doStep takes (200 s at 500 Hz): bounded work per call.
+pub const MAX_SAMPLES_PER_STEP: u64 = 100_000;
+
 /// Sensor names, in measurement order, and the state index each measures (x = [θ1, θ2, θ̇1, θ̇2]).
 pub const SENSORS: [&str; 4] = ["encoder_1", "tach_1", "encoder_2", "tach_2"];
 const MEASURES: [usize; 4] = [0, 2, 1, 3];
@@ -290,6 +293,19 @@ impl Model for EkfFdi {
         for s in 0..4 {
             self.signal[s] = if self.replace && self.isolated == s as i64 + 1 { self.bank[s + 1].x[MEASURES[s]] } else { self.z[s] };
         }
+    }
+
+    /// Bounded work per call: a step longer than MAX_SAMPLES_PER_STEP samples is refused before
+    /// any sample is taken.
+    fn check_step(&self, time: f64, step: f64) -> Result<(), String> {
+        let needed = ((time + step - self.start) / self.sample_period).ceil() - self.samples as f64;
+        if needed > MAX_SAMPLES_PER_STEP as f64 {
+            return Err(format!(
+                "a step of {step} s needs {needed:.0} filter samples at {} s; one doStep takes at most {MAX_SAMPLES_PER_STEP}",
+                self.sample_period
+            ));
+        }
+        Ok(())
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {

@@ -1,9 +1,10 @@
 //! A minimal test FMU: `y = k·u` with direct feedthrough. It is not part of the arm; it exists
 //! to test importers (ours and other tools') and to benchmark masters on a µs-scale FMU.
 //!
-//! Two test hooks make a faulty FMU on purpose: a step that starts at or after `fail_at_time`
+//! Three test hooks make a faulty FMU on purpose: a step that starts at or after `fail_at_time`
 //! returns an error, one at or after `panic_at_time` panics inside the model (which the ABI
-//! must turn into an error status). Negative values, the default, switch them off.
+//! must turn into an error status), one at or after `exit_at_time` ends the host process with
+//! `exit(0)` (which a master must report). Negative values, the default, switch them off.
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use serde::{Deserialize, Serialize};
@@ -13,6 +14,7 @@ pub struct Gain {
     pub k: f64,
     pub fail_at_time: f64,
     pub panic_at_time: f64,
+    pub exit_at_time: f64,
     pub u: f64,
     pub y: f64,
 }
@@ -38,6 +40,13 @@ impl Model for Gain {
             }),
             V::input("u", 0.0, "", "Input", |m| &mut m.u),
             V::output("y", "", "Output k u", |m| &mut m.y).depends_on(&["u"]),
+            V::parameter(
+                "exit_at_time",
+                -1.0,
+                "s",
+                "A step starting at or after this time calls exit(0), ending the host; negative: never",
+                |m| &mut m.exit_at_time,
+            ),
         ]
     }
 
@@ -48,6 +57,9 @@ impl Model for Gain {
     fn do_step(&mut self, time: f64, _step: f64) -> Result<(), String> {
         if reached(time, self.panic_at_time) {
             panic!("test hook: panic_at_time = {} s reached", self.panic_at_time);
+        }
+        if reached(time, self.exit_at_time) {
+            std::process::exit(0);
         }
         if reached(time, self.fail_at_time) {
             return Err(format!("test hook: fail_at_time = {} s reached", self.fail_at_time));

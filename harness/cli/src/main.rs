@@ -39,10 +39,29 @@ impl From<Algorithm> for Method {
     }
 }
 
+/// How far the harness trusts what it is given.
+#[derive(clap::Args, Clone)]
+struct Trust {
+    /// Let a system's component and parameter-file sources point outside its folder or archive
+    #[arg(long)]
+    allow_outside_sources: bool,
+    /// Cap on what one FMU or SSP archive may unpack to [bytes]
+    #[arg(long, default_value_t = harness::loading::archive::DEFAULT_MAX_UNPACKED)]
+    max_unpacked_size: u64,
+}
+
+impl Trust {
+    fn read_options(&self) -> harness::system::ReadOptions {
+        harness::system::ReadOptions { allow_outside_sources: self.allow_outside_sources, max_unpacked: self.max_unpacked_size }
+    }
+}
+
 #[derive(clap::Args)]
 struct RunArgs {
     /// An SSP archive (.ssp), an SSD file (.ssd) with its folder, or a single FMU (.fmu)
     system: PathBuf,
+    #[command(flatten)]
+    trust: Trust,
     /// Start time [s] (default: the system's, or 0)
     #[arg(long)]
     start_time: Option<f64>,
@@ -52,8 +71,15 @@ struct RunArgs {
     /// Communication step [s] (default: the system's, the smallest FMU default, or 0.001)
     #[arg(long)]
     step_size: Option<f64>,
-    #[arg(long, value_enum, default_value = "jacobi")]
-    algorithm: Algorithm,
+    /// Coupling (default: what the system's harness annotation says, else jacobi)
+    #[arg(long, value_enum)]
+    algorithm: Option<Algorithm>,
+    /// Refuse runs of more communication steps than this
+    #[arg(long, default_value_t = harness::execution::DEFAULT_MAX_TICKS)]
+    max_steps: u64,
+    /// When stderr is not a terminal, a progress line every this many seconds of wall time
+    #[arg(long, default_value_t = 10.0)]
+    progress_every: f64,
     /// Fault-injection scenario (libcosim's JSON format)
     #[arg(long)]
     scenario: Option<PathBuf>,
@@ -114,8 +140,11 @@ struct TuneArgs {
     stop_time: Option<f64>,
     #[arg(long)]
     step_size: Option<f64>,
-    #[arg(long, value_enum, default_value = "gauss-seidel")]
-    algorithm: Algorithm,
+    /// Coupling (default: what the system's harness annotation says, else gauss-seidel)
+    #[arg(long, value_enum)]
+    algorithm: Option<Algorithm>,
+    #[command(flatten)]
+    trust: Trust,
     /// Set a parameter before every run: instance.variable=value
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
@@ -136,6 +165,8 @@ enum Command {
     ExportSsp {
         system: PathBuf,
         out: PathBuf,
+        #[command(flatten)]
+        trust: Trust,
         /// Stop time to write into the DefaultExperiment
         #[arg(long)]
         stop_time: Option<f64>,
@@ -145,7 +176,7 @@ enum Command {
     },
 }
 
-/// `--set instance.variable=value`: an extra parameter binding of that component.
+/// `--set instance.variable=value`: an override of that component's value for this run.
 fn apply_sets(system: &mut System, sets: &[(String, String, String)]) -> Result<()> {
     for (instance, variable, value) in sets {
         let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
@@ -155,7 +186,7 @@ fn apply_sets(system: &mut System, sets: &[(String, String, String)]) -> Result<
             .iter_mut()
             .find(|c| c.name == *instance)
             .with_context(|| format!("--set {instance}.{variable}: no instance \"{instance}\" (instances: {known})"))?;
-        c.parameters.push((variable.clone(), ParameterValue::parse_cli(value)));
+        c.overrides.push((variable.clone(), ParameterValue::parse_cli(value)));
     }
     Ok(())
 }
@@ -175,16 +206,55 @@ fn parse_assignment(s: &str) -> Result<(String, String, String), String> {
     Ok((instance.to_string(), variable.to_string(), value.to_string()))
 }
 
-fn load_system(path: &Path) -> Result<System> {
+fn load_system(path: &Path, trust: &Trust) -> Result<System> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("fmu") => Ok(System::single(path)),
-        Some("ssp") | Some("ssd") => Ok(System::read(path)?),
+        Some("ssp") | Some("ssd") => Ok(System::read_with(path, &trust.read_options())?),
         _ => bail!("{}: expected an .ssp, .ssd or .fmu file", path.display()),
     }
 }
 
+/// A path to compare with others: canonical where it exists (its folder where only that does).
+fn identity(path: &Path) -> PathBuf {
+    path.canonicalize().unwrap_or_else(|_| match (path.parent(), path.file_name()) {
+        (Some(dir), Some(name)) => dir.canonicalize().map(|d| d.join(name)).unwrap_or_else(|_| path.to_path_buf()),
+        _ => path.to_path_buf(),
+    })
+}
+
+/// Refuse writing results over a file the run reads.
+fn check_output(output: &Path, inputs: &[&Path]) -> Result<()> {
+    let out = identity(output);
+    if let Some(clash) = inputs.iter().find(|p| identity(p) == out) {
+        bail!("--output {} is one of the run's inputs ({}): refusing to overwrite it", output.display(), clash.display());
+    }
+    Ok(())
+}
+
+/// What the atexit handler needs to report an FMU that ends the process with exit().
+struct ExitWatch {
+    control: harness::execution::Control,
+    start: f64,
+    step: f64,
+    partial: Option<PathBuf>,
+}
+
+static EXIT_WATCH: std::sync::Mutex<Option<ExitWatch>> = std::sync::Mutex::new(None);
+
+extern "C" fn on_exit() {
+    // Only while a run is going on (the watch is taken away when it ends).
+    let Ok(guard) = EXIT_WATCH.try_lock() else { return };
+    if let Some(w) = guard.as_ref() {
+        let t = w.start + w.step * w.control.tick.load(std::sync::atomic::Ordering::Relaxed) as f64;
+        let kept = w.partial.as_ref().map(|p| format!("; results up to then are in {}", p.display())).unwrap_or_default();
+        eprintln!("error: an FMU ended the process with exit() during the step from t = {t} s{kept}");
+        // SAFETY: _exit ends the process at once, which is what an exit already under way does.
+        unsafe { libc::_exit(70) };
+    }
+}
+
 fn run(args: RunArgs) -> Result<()> {
-    let mut system = load_system(&args.system)?;
+    let mut system = load_system(&args.system, &args.trust)?;
     apply_sets(&mut system, &args.set)?;
     let scenario = args.scenario.as_deref().map(Scenario::read).transpose()?;
     let mut settings = Settings::for_system(&system)?;
@@ -192,12 +262,37 @@ fn run(args: RunArgs) -> Result<()> {
     settings.stop_time = args.stop_time.or(scenario_end).unwrap_or(settings.stop_time);
     settings.start_time = args.start_time.unwrap_or(settings.start_time);
     settings.step_size = args.step_size.unwrap_or(settings.step_size);
-    settings.method = args.algorithm.into();
+    if let Some(a) = args.algorithm {
+        settings.method = a.into();
+    }
     settings.rates = args.rate.clone();
     settings.output_every = args.output_every;
+    settings.max_ticks = args.max_steps;
+    settings.max_unpacked_size = args.trust.max_unpacked_size;
+    if let Some(out) = &args.output {
+        let mut inputs: Vec<&Path> = vec![&args.system];
+        inputs.extend(args.scenario.as_deref());
+        inputs.extend(system.components.iter().map(|c| c.path.as_path()));
+        check_output(out, &inputs)?;
+    } else if args.plot.is_none() {
+        log::warn!(target: "harness", "no --output: the results are not written anywhere (add --output FILE.csv)");
+    }
     let mut simulation = Simulation::new(&system, &settings, args.observe.as_deref(), scenario.as_ref())?;
 
     let mut csv = args.output.as_deref().map(CsvObserver::create).transpose()?;
+    let control = simulation.control();
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
+        signal_hook::flag::register_usize(signal, control.stop.clone(), signal as usize)?;
+    }
+    *EXIT_WATCH.lock().unwrap_or_else(|e| e.into_inner()) = Some(ExitWatch {
+        control: control.clone(),
+        start: settings.start_time,
+        step: settings.step_size,
+        partial: csv.as_ref().map(|c| c.partial_path().to_path_buf()),
+    });
+    // SAFETY: registering a handler with no arguments; it only reads a mutex-guarded value.
+    unsafe { libc::atexit(on_exit) };
+
     let mut memory = MemoryObserver::default();
     let mut observers: Vec<&mut dyn Observer> = Vec::new();
     if let Some(csv) = csv.as_mut() {
@@ -207,14 +302,35 @@ fn run(args: RunArgs) -> Result<()> {
         observers.push(&mut memory);
     }
     let mut all = Observers(observers);
-    let bar = (std::io::stderr().is_terminal() && simulation.ticks() >= 10_000).then(|| indicatif::ProgressBar::new(simulation.ticks()));
+    let ticks = simulation.ticks();
+    let bar = (std::io::stderr().is_terminal() && ticks >= 10_000).then(|| {
+        let bar = indicatif::ProgressBar::new(ticks);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
     let clock = std::time::Instant::now();
-    let result = simulation.run(&mut all, |done, _| {
-        if let Some(bar) = &bar {
-            bar.set_position(done);
+    let mut last_line = clock;
+    let (start, step) = (settings.start_time, settings.step_size);
+    let result = simulation.run(&mut all, |done, total| {
+        let t = start + done as f64 * step;
+        let wall = clock.elapsed().as_secs_f64();
+        let rate = (t - start) / wall.max(1e-9);
+        match &bar {
+            Some(bar) => {
+                bar.set_position(done);
+                bar.set_message(format!("t = {t:.3} s, {rate:.0}x real time"));
+            }
+            None if last_line.elapsed().as_secs_f64() >= args.progress_every => {
+                last_line = std::time::Instant::now();
+                log::info!(target: "harness", "t = {t:.3} s of {:.3} s ({:.0} %), {rate:.0}x real time", start + total as f64 * step, 100.0 * done as f64 / total as f64);
+            }
+            None => {}
         }
     });
     let elapsed = clock.elapsed().as_secs_f64();
+    EXIT_WATCH.lock().unwrap_or_else(|e| e.into_inner()).take();
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
@@ -227,10 +343,10 @@ fn run(args: RunArgs) -> Result<()> {
     }
     simulation.terminate()?;
     if args.timing {
-        let fmu_steps = simulation.ticks() as f64 * system.components.len() as f64;
+        let fmu_steps = ticks as f64 * system.components.len() as f64;
         eprintln!(
             "timing: {} steps x {} instances in {elapsed:.6} s = {:.4} us per FMU-step",
-            simulation.ticks(),
+            ticks,
             system.components.len(),
             elapsed * 1e6 / fmu_steps.max(1.0)
         );
@@ -240,19 +356,20 @@ fn run(args: RunArgs) -> Result<()> {
         harness::plot::write_png(path, &memory.select(&wanted)?, &system.name)?;
     }
     if let Some(path) = &args.output {
-        let rows = simulation.ticks() / args.output_every.max(1) + 1;
-        eprintln!("{rows} rows to t = {} s written to {}", simulation.time_at(simulation.ticks()), path.display());
+        let rows = ticks / args.output_every.max(1) + 1;
+        eprintln!("{rows} rows to t = {} s written to {}", simulation.time_at(ticks), path.display());
     }
     Ok(())
 }
 
 fn tune(args: TuneArgs) -> Result<()> {
-    let mut system = load_system(&args.system)?;
+    let mut system = load_system(&args.system, &args.trust)?;
     apply_sets(&mut system, &args.set)?;
     let mut settings = Settings::for_system(&system)?;
     settings.stop_time = args.stop_time.unwrap_or(settings.stop_time);
     settings.step_size = args.step_size.unwrap_or(settings.step_size);
-    settings.method = args.algorithm.into();
+    settings.method =
+        args.algorithm.map(Method::from).unwrap_or(if system.algorithm.is_some() { settings.method } else { Method::GaussSeidel });
     let (t0, tf) = (args.window[0], args.window[1]);
     let cost: Box<dyn harness::tune::Cost> = match args.cost {
         CostKind::Eq22 => {
@@ -329,8 +446,11 @@ fn inspect(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn export_ssp(path: &Path, out: &Path, stop: Option<f64>, step: Option<f64>) -> Result<()> {
-    let mut system = load_system(path)?;
+fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: Option<f64>) -> Result<()> {
+    let mut system = load_system(path, trust)?;
+    let mut inputs: Vec<&Path> = vec![path];
+    inputs.extend(system.components.iter().map(|c| c.path.as_path()));
+    check_output(out, &inputs)?;
     let defaults = Settings::for_system(&system)?;
     system.stop_time = Some(stop.or(system.stop_time).unwrap_or(defaults.stop_time));
     system.step_size = Some(step.or(system.step_size).unwrap_or(defaults.step_size));
@@ -342,7 +462,9 @@ fn export_ssp(path: &Path, out: &Path, stop: Option<f64>, step: Option<f64>) -> 
 /// stderr logging: FMU messages at info unless `quiet`, the harness's at info; `--log` or
 /// RUST_LOG override.
 fn init_logging(filter: Option<&str>, quiet: bool) {
-    let default = if quiet { "warn" } else { "info" };
+    // Quiet: the FMUs' own messages from warnings up; the harness's progress stays.
+    let default = if quiet { "info,fmu=warn" } else { "info" };
+
     let filter = filter.map(str::to_string).or_else(|| std::env::var("RUST_LOG").ok()).unwrap_or_else(|| default.into());
     let _ = env_logger::Builder::new()
         .parse_filters(&filter)
@@ -364,11 +486,16 @@ fn main() -> std::process::ExitCode {
         Command::Run(args) => run(args),
         Command::Inspect { fmu } => inspect(&fmu),
         Command::Tune(args) => tune(args),
-        Command::ExportSsp { system, out, stop_time, step_size } => export_ssp(&system, &out, stop_time, step_size),
+        Command::ExportSsp { system, out, trust, stop_time, step_size } => export_ssp(&system, &out, &trust, stop_time, step_size),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
+            // Stopped by a signal: the shell's convention, 128 + the signal's number.
+            if let Some(harness::Error::Interrupted { signal, .. }) = e.downcast_ref::<harness::Error>() {
+                eprintln!("error: {e:#}");
+                return std::process::ExitCode::from((128 + signal) as u8);
+            }
             // A closed pipe (inspect | head) is not an error worth a message.
             if e.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) {
                 return std::process::ExitCode::SUCCESS;

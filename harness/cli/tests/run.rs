@@ -32,7 +32,17 @@ impl Run {
 fn harness(dir: &Path, args: &[&str]) -> Run {
     let csv = dir.join("out.csv");
     let _ = std::fs::remove_file(&csv);
-    let out = Command::new(env!("CARGO_BIN_EXE_harness")).arg("run").args(args).arg("--output").arg(&csv).arg("--quiet").output().unwrap();
+    // The systems of these tests point at dist/ from a temporary folder: allowed here, refused
+    // by default (tested in harness/cli/tests/hostile.rs).
+    let out = Command::new(env!("CARGO_BIN_EXE_harness"))
+        .arg("run")
+        .args(args)
+        .arg("--output")
+        .arg(&csv)
+        .args(["--quiet", "--allow-outside-sources"])
+        .output()
+        .unwrap();
+
     let text = std::fs::read_to_string(&csv).unwrap_or_default();
     Run {
         ok: out.status.success(),
@@ -326,8 +336,10 @@ fn inspect_lists_variables_and_capabilities_and_export_writes_an_ssp_that_runs_t
 
     let (system, step) = chain(dir.path(), "fmi2");
     let ssp = dir.path().join("chain.ssp");
-    let export =
-        Command::new(env!("CARGO_BIN_EXE_harness")).args(["export-ssp", system.to_str().unwrap(), ssp.to_str().unwrap()]).output().unwrap();
+    let export = Command::new(env!("CARGO_BIN_EXE_harness"))
+        .args(["export-ssp", system.to_str().unwrap(), ssp.to_str().unwrap(), "--allow-outside-sources"])
+        .output()
+        .unwrap();
     assert!(export.status.success(), "{}", String::from_utf8_lossy(&export.stderr));
     let a = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", step.to_str().unwrap()]);
     let b = harness(dir.path(), &[ssp.to_str().unwrap(), "--scenario", step.to_str().unwrap()]);
@@ -400,7 +412,10 @@ fn fmu_messages_go_to_the_log_with_the_instance_as_target() {
         1.0,
     );
     let run = |filter: &str| {
-        Command::new(env!("CARGO_BIN_EXE_harness")).args(["--log", filter, "run", system.to_str().unwrap()]).output().unwrap()
+        Command::new(env!("CARGO_BIN_EXE_harness"))
+            .args(["--log", filter, "run", system.to_str().unwrap(), "--allow-outside-sources"])
+            .output()
+            .unwrap()
     };
     let shown = String::from_utf8_lossy(&run("fmu::faulty=error").stderr).into_owned();
     assert!(shown.lines().any(|l| l.starts_with("[faulty] Error (logStatusError): fmi2DoStep")), "{shown}");

@@ -304,8 +304,17 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
         .ok_or_else(|| bad(format!("fmiModelDescription has no {}", if fmi_major == 2 { "guid" } else { "instantiationToken" })))?;
     let cs = root.co_simulation.ok_or_else(|| bad("no CoSimulation element: this is not a co-simulation FMU".into()))?;
     let model_identifier = cs.model_identifier.ok_or_else(|| bad("CoSimulation has no modelIdentifier".into()))?;
+    // It names the binary: a path or anything but a C identifier would load something else.
+    let identifier = |s: &str| {
+        let mut chars = s.chars();
+        chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    };
+    if !identifier(&model_identifier) {
+        return Err(bad(format!("modelIdentifier \"{model_identifier}\" is not a C identifier (it names the binary to load)")));
+    }
     let elements = root.variables.ok_or_else(|| bad("no ModelVariables element".into()))?.variables;
     let mut variables = Vec::with_capacity(elements.len());
+    let mut seen = std::collections::HashSet::new();
     for (i, element) in elements.into_iter().enumerate() {
         use VariableElement as E;
         let (type_name, a) = match element {
@@ -338,6 +347,9 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
             E::Unknown => ("Unknown", Attributes::default()),
         };
         let name = a.name.clone().ok_or_else(|| bad(format!("variable #{} ({type_name}) has no name", i + 1)))?;
+        if !seen.insert(name.clone()) {
+            return Err(bad(format!("variable name \"{name}\" is used twice (variable #{})", i + 1)));
+        }
         let vr = a.value_reference.ok_or_else(|| bad(format!("variable \"{name}\" has no valueReference")))?;
         let typed = a.real.as_ref().or(a.integer.as_ref()).or(a.boolean.as_ref()).or(a.string.as_ref()).or(a.enumeration.as_ref());
         let ty = match type_name {

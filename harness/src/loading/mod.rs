@@ -4,6 +4,7 @@
 //! instance is gone), its parsed description and its loaded binary. An [`Instance`] is one
 //! instantiation of it. [`read_description`] reads only the XML, loading no binary.
 
+pub mod archive;
 pub mod description;
 mod instance;
 
@@ -115,36 +116,57 @@ fn platform_dir(fmi_major: u8) -> &'static str {
     }
 }
 
-fn archive(path: &Path) -> Result<zip::ZipArchive<std::fs::File>, Error> {
-    let file = std::fs::File::open(path).map_err(Error::io("opening", path))?;
-    zip::ZipArchive::new(file).map_err(|e| Error::Load { path: path.to_path_buf(), message: format!("not a zip archive: {e}") })
-}
-
 /// The model description of an FMU, read from the archive without unpacking it or loading its
 /// binary (what `inspect` and SSP export need).
 pub fn read_description(path: &Path) -> Result<ModelInfo, Error> {
-    let mut zip = archive(path)?;
-    let mut entry = zip
-        .by_name("modelDescription.xml")
-        .map_err(|e| Error::Load { path: path.to_path_buf(), message: format!("no modelDescription.xml: {e}") })?;
-    let mut xml = String::new();
-    entry.read_to_string(&mut xml).map_err(Error::io("reading modelDescription.xml of", path))?;
-    description::parse(&xml, &path.display().to_string())
+    let mut zip = archive::open(path)?;
+    description::parse(&archive::description_text(path, &mut zip)?, &path.display().to_string())
+}
+
+/// The machine an ELF shared library is for, if it is not this one (x86-64, 64 bit, little
+/// endian): dlopen's own message for a foreign binary says only "No such file".
+fn foreign_elf(binary: &Path) -> Option<String> {
+    let mut header = [0u8; 20];
+    std::fs::File::open(binary).ok()?.read_exact(&mut header).ok()?;
+    if &header[..4] != b"\x7fELF" {
+        return Some("it is not an ELF shared library".into());
+    }
+    let machine = u16::from_le_bytes([header[18], header[19]]);
+    let name = match machine {
+        0x3e => return (header[4] != 2).then(|| "it is a 32-bit ELF library".into()),
+        0x03 => "x86 (32 bit)",
+        0x28 => "ARM (32 bit)",
+        0xb7 => "AArch64",
+        0xf3 => "RISC-V",
+        _ => "another machine",
+    };
+    Some(format!("it is an ELF library for {name} (e_machine 0x{machine:x}), not x86-64"))
+}
+
+/// dlopen's message, with what usually fixes it.
+fn load_hint(message: &str) -> String {
+    if message.contains("undefined symbol: Py") || message.contains("undefined symbol: _Py") {
+        format!("{message} (the binary needs libpython loaded in the host: run with LD_PRELOAD=<path of libpython3.x.so>, as pythonfmu's FMUs do)")
+    } else {
+        message.to_string()
+    }
 }
 
 impl Fmu {
-    /// Unpack `path` into a private temporary directory, read its description, load its binary.
+    /// Unpack `path` into a private temporary directory, read its description, load its binary
+    /// (at most [`archive::DEFAULT_MAX_UNPACKED`] bytes unpacked).
     pub fn load(path: &Path) -> Result<Fmu, Error> {
+        Self::load_with_limit(path, archive::DEFAULT_MAX_UNPACKED)
+    }
+
+    /// As [`Fmu::load`], with a cap on the bytes unpacked.
+    pub fn load_with_limit(path: &Path, max_unpacked: u64) -> Result<Fmu, Error> {
         let load_error = |message: String| Error::Load { path: path.to_path_buf(), message };
-        let mut zip = archive(path)?;
-        let dir = tempfile::Builder::new().prefix("harness-fmu-").tempdir().map_err(Error::io("creating a directory for", path))?;
-        zip.extract(dir.path()).map_err(|e| load_error(format!("cannot unpack: {e}")))?;
-        let mut xml = String::new();
-        std::fs::File::open(dir.path().join("modelDescription.xml"))
-            .and_then(|mut f| f.read_to_string(&mut xml))
-            .map_err(|e| load_error(format!("no readable modelDescription.xml: {e}")))?;
-        let info = description::parse(&xml, &path.display().to_string())?;
+        let mut zip = archive::open(path)?;
+        let info = description::parse(&archive::description_text(path, &mut zip)?, &path.display().to_string())?;
         let platform = platform_dir(info.fmi_major);
+        let dir = tempfile::Builder::new().prefix("harness-fmu-").tempdir().map_err(Error::io("creating a directory for", path))?;
+        archive::unpack(path, &mut zip, dir.path(), max_unpacked, |p| archive::fmu_part(p, platform))?;
         let binary = dir.path().join("binaries").join(platform).join(format!("{}.so", info.model_identifier));
         if !binary.exists() {
             let present: Vec<String> = std::fs::read_dir(dir.path().join("binaries"))
@@ -156,8 +178,12 @@ impl Fmu {
                 if present.is_empty() { "none".into() } else { present.join(", ") }
             )));
         }
+        if let Some(why) = foreign_elf(&binary) {
+            return Err(load_error(format!("binaries/{platform}/{}.so cannot be loaded here: {why}", info.model_identifier)));
+        }
         // SAFETY: loading an FMU binary runs its initialisers, which is what every importer does.
-        let lib = unsafe { libloading::Library::new(&binary) }.map_err(|e| Error::Load { path: binary.clone(), message: e.to_string() })?;
+        let lib = unsafe { libloading::Library::new(&binary) }
+            .map_err(|e| Error::Load { path: binary.clone(), message: load_hint(&e.to_string()) })?;
         // SAFETY: an FMU of this version exports these symbols with the header's types.
         let api = unsafe {
             if info.fmi_major == 2 {

@@ -48,6 +48,8 @@ pub struct Component {
     /// The resolved FMU file.
     pub path: PathBuf,
     pub parameters: Vec<(String, ParameterValue)>,
+    /// Values the user gives for this run (`--set`), applied after the bindings.
+    pub overrides: Vec<(String, ParameterValue)>,
     /// Steps once every `rate` base steps (multi-rate); 1 by default.
     pub rate: u32,
     pub line: usize,
@@ -73,6 +75,8 @@ pub struct System {
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
     pub step_size: Option<f64>,
+    /// The coupling the system needs ("jacobi" or "gauss-seidel"), from the harness annotation.
+    pub algorithm: Option<String>,
     /// An unpacked `.ssp` lives here as long as the system.
     _unpacked: Option<tempfile::TempDir>,
 }
@@ -83,10 +87,9 @@ fn system_error(file: &Path, line: Option<usize>, message: impl Into<String>) ->
 
 fn number(file: &Path, e: &Element, attribute: &str) -> Result<Option<f64>, Error> {
     e.attribute(attribute)
-        .map(|v| {
-            v.trim()
-                .parse::<f64>()
-                .map_err(|_| system_error(file, Some(e.line), format!("<{}> {attribute}=\"{v}\" is not a number", e.name)))
+        .map(|v| match v.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(system_error(file, Some(e.line), format!("<{}> {attribute}=\"{v}\" is not a finite number", e.name))),
         })
         .transpose()
 }
@@ -133,37 +136,111 @@ fn harness_settings(e: &Element) -> Option<&Element> {
     e.child("Annotations")?.children_named("Annotation").find(|a| a.attribute("type") == Some(ANNOTATION_TYPE))?.children.first()
 }
 
+/// How far a system file is trusted.
+#[derive(Clone, Debug)]
+pub struct ReadOptions {
+    /// Let component and parameter-file sources point outside the SSD's folder (or the SSP
+    /// archive): absolute paths, `../`, symbolic links leading out. Off by default: a system
+    /// from elsewhere must not load an FMU from anywhere.
+    pub allow_outside_sources: bool,
+    /// Cap on what an `.ssp` archive unpacks to.
+    pub max_unpacked: u64,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        ReadOptions { allow_outside_sources: false, max_unpacked: loading::archive::DEFAULT_MAX_UNPACKED }
+    }
+}
+
+/// A path without `.` and with each `..` applied to what came before (no file system access).
+fn normalized(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for part in path.components() {
+        match part {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => {
+                if !out.pop() {
+                    out.push("..");
+                }
+            }
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// Where a source of the system file resolves, checked to stay inside `base` unless allowed.
+fn resolve(base: &Path, source: &str, options: &ReadOptions) -> Result<PathBuf, String> {
+    let relative = source.strip_prefix("file:").unwrap_or(source);
+    let path = normalized(&base.join(relative));
+    if options.allow_outside_sources {
+        return Ok(path);
+    }
+    let root = normalized(base);
+    // Lexically inside, and still inside once symbolic links are followed.
+    let inside = path.starts_with(&root)
+        && match (path.canonicalize(), root.canonicalize()) {
+            (Ok(real), Ok(real_root)) => real.starts_with(real_root),
+            _ => true,
+        };
+    if inside {
+        Ok(path)
+    } else {
+        Err(format!(
+            "source \"{source}\" resolves to {}, outside the system's folder {} (pass --allow-outside-sources to allow it)",
+            path.display(),
+            root.display()
+        ))
+    }
+}
+
 impl System {
-    /// Read an `.ssp` archive or an `.ssd` file.
+    /// Read an `.ssp` archive or an `.ssd` file, sources kept inside its folder.
     pub fn read(path: &Path) -> Result<System, Error> {
+        Self::read_with(path, &ReadOptions::default())
+    }
+
+    /// Read an `.ssp` archive or an `.ssd` file.
+    pub fn read_with(path: &Path, options: &ReadOptions) -> Result<System, Error> {
         let is_archive = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
         let (ssd, unpacked) = if is_archive {
-            let file = std::fs::File::open(path).map_err(Error::io("opening", path))?;
-            let mut archive = zip::ZipArchive::new(file).map_err(|e| system_error(path, None, format!("not a zip archive: {e}")))?;
+            let mut archive = loading::archive::open(path)?;
             let dir = tempfile::Builder::new().prefix("harness-ssp-").tempdir().map_err(Error::io("creating a directory for", path))?;
-            archive.extract(dir.path()).map_err(|e| system_error(path, None, format!("cannot unpack: {e}")))?;
+            loading::archive::unpack(path, &mut archive, dir.path(), options.max_unpacked, |_| true)?;
             let ssd = dir.path().join("SystemStructure.ssd");
-            if !ssd.exists() {
+            if !ssd.is_file() {
                 return Err(system_error(path, None, "the archive has no SystemStructure.ssd"));
             }
             (ssd, Some(dir))
         } else {
+            let metadata = std::fs::metadata(path).map_err(Error::io("opening", path))?;
+            if !metadata.is_file() {
+                return Err(system_error(path, None, "is not a regular file (a directory, a FIFO or a device)"));
+            }
             (path.to_path_buf(), None)
         };
         let text = std::fs::read_to_string(&ssd).map_err(Error::io("reading", &ssd))?;
-        let mut system = Self::parse(&text, path, ssd.parent().unwrap_or(Path::new(".")))?;
+        let mut system = Self::parse_with(&text, path, ssd.parent().unwrap_or(Path::new(".")), options)?;
         system._unpacked = unpacked;
         Ok(system)
     }
 
-    /// Parse SSD text; component sources resolve against `base`. `file` names the file in errors.
+    /// Parse SSD text; component sources resolve against `base` and must stay inside it.
+    /// `file` names the file in errors.
     pub fn parse(text: &str, file: &Path, base: &Path) -> Result<System, Error> {
+        Self::parse_with(text, file, base, &ReadOptions::default())
+    }
+
+    /// As [`System::parse`], with `options`.
+    pub fn parse_with(text: &str, file: &Path, base: &Path, options: &ReadOptions) -> Result<System, Error> {
         let root = xml::parse(text).map_err(|m| system_error(file, None, m))?;
         if root.name != "SystemStructureDescription" {
             return Err(system_error(file, Some(root.line), format!("root element is <{}>, not <SystemStructureDescription>", root.name)));
         }
         let sys = root.child("System").ok_or_else(|| system_error(file, Some(root.line), "no <System> element"))?;
         let mut components = Vec::new();
+        let mut names = std::collections::HashSet::new();
         if let Some(elements) = sys.child("Elements") {
             for e in &elements.children {
                 match e.name.as_str() {
@@ -173,7 +250,7 @@ impl System {
                     other => return Err(system_error(file, Some(e.line), format!("element <{other}> is not supported"))),
                 }
                 let name = required(file, e, "name")?.to_string();
-                if components.iter().any(|c: &Component| c.name == name) {
+                if !names.insert(name.clone()) {
                     return Err(system_error(file, Some(e.line), format!("component name \"{name}\" is used twice")));
                 }
                 if let Some(kind) = e.attribute("type") {
@@ -186,14 +263,16 @@ impl System {
                     }
                 }
                 let source = required(file, e, "source")?.to_string();
-                let path = base.join(source.strip_prefix("file:").unwrap_or(&source).trim_start_matches("./"));
+                let path =
+                    resolve(base, &source, options).map_err(|m| system_error(file, Some(e.line), format!("component \"{name}\": {m}")))?;
                 let mut parameters = Vec::new();
                 if let Some(bindings) = e.child("ParameterBindings") {
                     for binding in bindings.children_named("ParameterBinding") {
                         let prefix = binding.attribute("prefix").unwrap_or("");
                         let values = match binding.attribute("source") {
                             Some(ssv) => {
-                                let ssv_path = base.join(ssv);
+                                let ssv_path = resolve(base, ssv, options)
+                                    .map_err(|m| system_error(file, Some(binding.line), format!("parameter file: {m}")))?;
                                 let text = std::fs::read_to_string(&ssv_path).map_err(|err| {
                                     system_error(file, Some(binding.line), format!("parameter file {}: {err}", ssv_path.display()))
                                 })?;
@@ -221,10 +300,11 @@ impl System {
                     })?,
                     None => 1,
                 };
-                components.push(Component { name, source, path, parameters, rate, line: e.line });
+                components.push(Component { name, source, path, parameters, overrides: vec![], rate, line: e.line });
             }
         }
         let mut connections = Vec::new();
+        let mut connected = std::collections::HashSet::new();
         if let Some(list) = sys.child("Connections") {
             for c in list.children_named("Connection") {
                 let end = |element: &str, connector: &str| -> Result<(String, String), Error> {
@@ -237,7 +317,7 @@ impl System {
                             format!("connection {k}: connectors of the system itself are not supported"),
                         ));
                     }
-                    if !components.iter().any(|x| x.name == e) {
+                    if !names.contains(e) {
                         return Err(system_error(
                             file,
                             Some(c.line),
@@ -253,7 +333,7 @@ impl System {
                     factor = number(file, t, "factor")?.unwrap_or(1.0);
                     offset = number(file, t, "offset")?.unwrap_or(0.0);
                 }
-                if connections.iter().any(|x: &Connection| x.to == to) {
+                if !connected.insert(to.clone()) {
                     return Err(system_error(file, Some(c.line), format!("input {}.{} is connected twice", to.0, to.1)));
                 }
                 connections.push(Connection { from, to, factor, offset, line: c.line });
@@ -269,6 +349,7 @@ impl System {
             start_time: experiment.map(|e| number(file, e, "startTime")).transpose()?.flatten(),
             stop_time: experiment.map(|e| number(file, e, "stopTime")).transpose()?.flatten(),
             step_size: settings.map(|s| number(file, s, "stepSize")).transpose()?.flatten(),
+            algorithm: settings.and_then(|s| s.attribute("algorithm")).map(str::to_string),
             _unpacked: None,
         })
     }
@@ -284,6 +365,7 @@ impl System {
                 source: fmu.display().to_string(),
                 path: fmu.to_path_buf(),
                 parameters: vec![],
+                overrides: vec![],
                 rate: 1,
                 line: 0,
             }],
@@ -291,6 +373,7 @@ impl System {
             start_time: None,
             stop_time: None,
             step_size: None,
+            algorithm: None,
             _unpacked: None,
         }
     }
@@ -306,6 +389,7 @@ impl System {
             start_time: None,
             stop_time: None,
             step_size: None,
+            algorithm: None,
             _unpacked: None,
         }
     }
@@ -318,6 +402,7 @@ impl System {
             source: source.to_string(),
             path: base.join(source),
             parameters: parameters.iter().map(|(n, v)| (n.to_string(), v.clone())).collect(),
+            overrides: vec![],
             rate: 1,
             line: 0,
         });
@@ -426,8 +511,15 @@ impl System {
         if let Some(t) = self.stop_time {
             experiment = experiment.with("stopTime", format!("{t:?}"));
         }
-        if let Some(h) = self.step_size {
-            experiment.push(annotation(Element::new("Harness").with("stepSize", format!("{h:?}"))));
+        if self.step_size.is_some() || self.algorithm.is_some() {
+            let mut settings = Element::new("Harness");
+            if let Some(h) = self.step_size {
+                settings = settings.with("stepSize", format!("{h:?}"));
+            }
+            if let Some(a) = &self.algorithm {
+                settings = settings.with("algorithm", a);
+            }
+            experiment.push(annotation(settings));
         }
         root.push(experiment);
         Ok(root.to_document())
@@ -478,6 +570,7 @@ impl System {
             start_time: self.start_time,
             stop_time: self.stop_time,
             step_size: self.step_size,
+            algorithm: self.algorithm.clone(),
             _unpacked: None,
         }
     }

@@ -113,7 +113,17 @@ fn every_fmi2_fmu_survives_a_faulty_host() {
                 assert_eq!(host.step(k as f64 * 1e-3, 1e-3), OK, "{model}: {}", host.log.text());
             }
             host.read_all(&model);
+            // A huge step does bounded work: it returns (done or refused) and never hangs.
+            let clock = std::time::Instant::now();
+            let mut state = std::ptr::null_mut();
+            assert_eq!(f.get::<fmi2::GetFmuState>("fmi2GetFMUstate")(c, &mut state), OK, "{model}");
+            let huge = host.step(0.01, 1e6);
+            assert!(huge == OK || huge == ERROR, "{model}: {huge}");
+            assert!(clock.elapsed().as_secs_f64() < 10.0, "{model}: a step of 1e6 s took {:?}", clock.elapsed());
+            assert_eq!(f.get::<fmi2::SetFmuState>("fmi2SetFMUstate")(c, state), OK, "{model}: {}", host.log.text());
+            f.get::<fmi2::FreeFmuState>("fmi2FreeFMUstate")(c, &mut state);
             // FMU state: restored, five more steps give the same outputs as the first time.
+
             let mut state = std::ptr::null_mut();
             assert_eq!(f.get::<fmi2::GetFmuState>("fmi2GetFMUstate")(c, &mut state), OK, "{model}");
             for k in 10..15 {
@@ -250,7 +260,16 @@ fn every_fmi3_fmu_survives_a_faulty_host() {
                 assert_eq!(host.step(k as f64 * 1e-3, 1e-3), OK, "{model}: {}", host.log.text());
             }
             host.read_all(&model);
+            let clock = std::time::Instant::now();
+            let mut saved = std::ptr::null_mut();
+            assert_eq!(f.get::<fmi3::GetFmuState>("fmi3GetFMUState")(c, &mut saved), OK, "{model}");
+            let huge = host.step(0.01, 1e6);
+            assert!(huge == OK || huge == ERROR, "{model}: {huge}");
+            assert!(clock.elapsed().as_secs_f64() < 10.0, "{model}: a step of 1e6 s took {:?}", clock.elapsed());
+            assert_eq!(f.get::<fmi3::SetFmuState>("fmi3SetFMUState")(c, saved), OK, "{model}: {}", host.log.text());
+            f.get::<fmi3::FreeFmuState>("fmi3FreeFMUState")(c, &mut saved);
             let mut state = std::ptr::null_mut();
+
             assert_eq!(f.get::<fmi3::GetFmuState>("fmi3GetFMUState")(c, &mut state), OK, "{model}");
             for k in 10..15 {
                 host.step(k as f64 * 1e-3, 1e-3);
