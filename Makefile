@@ -8,11 +8,11 @@ DIST   := dist
 OUT    := out
 XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb valgrind build fmus descriptions systems lint test test-rust test-python demo figures bench bench-full clean
+.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures bench bench-full clean
 
 all: fmus
 
-setup: python libclang valgrind
+setup: python libclang valgrind gcc
 
 python: $(VENV)/.installed
 $(VENV)/.installed: requirements.txt
@@ -20,27 +20,28 @@ $(VENV)/.installed: requirements.txt
 	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r requirements.txt
 	touch $@
 
-# bindgen (used by the `fmi` crate in tests/fmi-import) needs libclang; root installs it.
-libclang:
-	@if ! ldconfig -p | grep -q 'libclang\(-[0-9.]*\)\?\.so'; then \
-		echo "installing libclang-dev for the fmi crate's bindings"; \
-		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null; \
+# Debian packages a target needs, installed (as root) when missing:
+# $(call apt,PROBE,PACKAGES,WHY) runs PROBE and installs PACKAGES when it fails.
+apt = @if ! $(1) >/dev/null 2>&1; then \
+		echo "installing $(2) $(3)"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) >/dev/null; \
 	fi
+
+# bindgen (used by the `fmi` crate in tests/fmi-import) needs libclang.
+libclang:
+	$(call apt,ldconfig -p | grep -q 'libclang\(-[0-9.]*\)\?\.so',libclang-dev,for the fmi crate's bindings)
 
 # The use-after-free test runs a host under valgrind.
 valgrind:
-	@if ! command -v valgrind >/dev/null; then \
-		echo "installing valgrind for the use-after-free test"; \
-		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null; \
-	fi
+	$(call apt,command -v valgrind,valgrind,for the use-after-free test)
+
+# The tests build a C test FMU (tests/c-fmu) with gcc.
+gcc:
+	$(call apt,command -v gcc,gcc,for the C test FMU)
 
 # ecos (ecospy, a peer in the benchmark) needs Debian's libtbb12.
-
 libtbb:
-	@if ! ldconfig -p | grep -q 'libtbb\.so\.12'; then \
-		echo "installing libtbb12 for ecospy"; \
-		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libtbb12 unzip >/dev/null; \
-	fi
+	$(call apt,ldconfig -p | grep -q 'libtbb\.so\.12',libtbb12 unzip,for ecospy)
 
 # The FMUs: release libraries packaged as dist/fmi2/<Model>.fmu and dist/fmi3/<Model>.fmu.
 fmus:
@@ -68,7 +69,7 @@ test: setup
 test-rust:
 	$(CARGO) test --release --workspace
 
-test-python: python
+test-python: python gcc
 	FMU_DIST=$(abspath $(DIST)) $(PYTHON) -m pytest -q tests/python
 
 # The main job, for now: the report's Figure 7 experiment (bang-bang hub torque on the

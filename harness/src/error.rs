@@ -42,6 +42,10 @@ pub enum Error {
     /// A parameter search that cannot run.
     #[error("tune: {0}")]
     Tune(String),
+    /// An output that is NaN or infinite, named by the instance that produced it.
+    #[error("instance \"{instance}\": output {variable} is {value}{} (pass --allow-non-finite to let it through)",
+        time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
+    NonFinite { instance: String, variable: String, value: f64, time: Option<f64> },
     /// The run was stopped by a signal (SIGINT, SIGTERM, SIGHUP) at a step boundary.
     #[error("stopped by signal {signal} at t = {time} s")]
     Interrupted { signal: i32, time: f64 },
@@ -53,6 +57,7 @@ impl Error {
         match self {
             Error::Fmu { instance, function, status, time: None, log } => Error::Fmu { instance, function, status, time: Some(t), log },
             Error::Algorithm { time: None, message } => Error::Algorithm { time: Some(t), message },
+            Error::NonFinite { instance, variable, value, time: None } => Error::NonFinite { instance, variable, value, time: Some(t) },
             other => other,
         }
     }

@@ -13,11 +13,11 @@
 //! A component with rate m > 1 steps once every m ticks with step m·h; its inputs are taken at
 //! the start of its step and its outputs published at its end.
 
-use crate::loading::{self, Fmu, Instance};
+use crate::loading::{self, Fmu, Instance, StepEnd};
 use crate::manipulator::{Manipulator, Scenario};
-use crate::observer::{Observer, Probes};
+use crate::observer::{Column, Observer, Probes};
 use crate::system::{ParameterValue, System};
-use crate::wiring::{apply_parameters, get_one, parameter_number, set_one, Network, Node, TYPES};
+use crate::wiring::{apply_parameters, parameter_value, set_one, Network, Node};
 use crate::Error;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -76,6 +76,20 @@ pub struct Settings {
     pub max_ticks: u64,
     /// Cap on what each FMU archive unpacks to [bytes].
     pub max_unpacked_size: u64,
+    /// Let NaN and infinite outputs through (else they stop the run, naming the producer).
+    pub allow_non_finite: bool,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ended {
+    /// The last tick reached: the stop time's, or the one at which an FMU asked to end.
+    pub tick: u64,
+    /// Rows given to the observer.
+    pub rows: u64,
+    /// The instance that asked to end the simulation (FMI 3.0 terminateSimulation, FMI 2.0
+    /// fmi2Discard with fmi2Terminated) and the last time it reached.
+    pub requested_by: Option<(String, f64)>,
 }
 
 impl Settings {
@@ -90,6 +104,7 @@ impl Settings {
             max_init_iterations: 100,
             max_ticks: DEFAULT_MAX_TICKS,
             max_unpacked_size: loading::archive::DEFAULT_MAX_UNPACKED,
+            allow_non_finite: false,
         }
     }
 
@@ -210,7 +225,9 @@ impl Simulation {
             if !ticks.is_multiple_of(rate) {
                 return Err(Error::Settings(format!("component \"{}\": rate {rate} does not divide the {ticks} steps of the run", c.name)));
             }
-            nodes.push(Node::new(Instance::instantiate(&fmu, &c.name)?, rate));
+            let mut node = Node::new(Instance::instantiate(&fmu, &c.name)?, rate);
+            node.allow_non_finite = settings.allow_non_finite;
+            nodes.push(node);
         }
         let mut network = Network::new(system, nodes)?;
         apply_parameters(system, &mut network.nodes)?;
@@ -255,7 +272,7 @@ impl Simulation {
         self.control.clone()
     }
 
-    pub fn columns(&self) -> &[String] {
+    pub fn columns(&self) -> &[Column] {
         &self.probes.columns
     }
 
@@ -280,25 +297,19 @@ impl Simulation {
             node.instance.enter_initialization_mode(t0, stop).map_err(|e| e.at(t0))?;
             // An unconnected input (observed, or modified by the scenario) keeps the value the
             // FMU has now: its start value or a parameter binding's.
-            for (ty, p) in node.ports.iter_mut().enumerate() {
-                for i in 0..p.in_vrs.len() {
-                    if p.sources[i].is_none() {
-                        p.base[i] = get_one(&mut node.instance, p.in_vrs[i], TYPES[ty]).map_err(|e| e.at(t0))?;
-                    }
-                }
-            }
+            node.read_bases().map_err(|e| e.at(t0))?;
         }
         let network = &mut self.network;
         let mut converged = false;
         for node in &mut network.nodes {
-            node.get_outputs(&mut network.values).map_err(|e| e.at(t0))?;
+            node.get_outputs(&mut network.values, &mut network.exact).map_err(|e| e.at(t0))?;
         }
         let mut moving = vec![false; network.nodes.len()];
         for _ in 0..self.max_init_iterations.max(1) {
             for &i in &self.init_order {
                 let node = &mut network.nodes[i];
-                moving[i] = node.set_inputs::<true>(&network.values).map_err(|e| e.at(t0))?;
-                node.get_outputs(&mut network.values).map_err(|e| e.at(t0))?;
+                moving[i] = node.set_inputs::<true>(&network.values, &network.exact).map_err(|e| e.at(t0))?;
+                node.get_outputs(&mut network.values, &mut network.exact).map_err(|e| e.at(t0))?;
             }
             if !moving.contains(&true) {
                 converged = true;
@@ -313,13 +324,7 @@ impl Simulation {
                 .zip(&network.names)
                 .zip(&moving)
                 .filter(|(_, m)| **m)
-                .flat_map(|((node, name), _)| {
-                    let info = &node.instance.fmu.info;
-                    node.ports[0]
-                        .in_vrs
-                        .iter()
-                        .filter_map(move |vr| info.variables.iter().find(|v| v.vr == *vr).map(|v| format!("{name}.{}", v.name)))
-                })
+                .flat_map(|((node, name), _)| node.input_names().into_iter().map(move |v| format!("{name}.{v}")))
                 .collect();
             if looping.len() > 10 {
                 let more = looping.len() - 10;
@@ -340,7 +345,7 @@ impl Simulation {
             node.instance.exit_initialization_mode().map_err(|e| e.at(t0))?;
         }
         for node in &mut network.nodes {
-            node.get_outputs(&mut network.values).map_err(|e| e.at(t0))?;
+            node.get_outputs(&mut network.values, &mut network.exact).map_err(|e| e.at(t0))?;
         }
         self.initialized = true;
         Ok(())
@@ -353,25 +358,31 @@ impl Simulation {
 
     /// One communication step from tick `k` to `k + 1`. Scenario events of tick k were applied
     /// before it (and before tick k was observed), so a row shows what holds from its time on.
+    /// The step is finished by every component also when one asks to end the simulation; the
+    /// first to ask is returned, with the last time it reached.
     #[inline]
-    fn step(&mut self, k: u64) -> Result<(), Error> {
-        let t = self.time_at(k);
+    fn step(&mut self, k: u64) -> Result<Option<(usize, f64)>, Error> {
+        // Outputs are read at the step's end: their errors carry that time.
+        let (t, t1) = (self.time_at(k), self.time_at(k + 1));
         let network = &mut self.network;
+        let mut ask = None;
         match self.method {
             Method::Jacobi => {
                 for node in &mut network.nodes {
                     if node.starts(k) {
-                        node.set_inputs::<false>(&network.values).map_err(|e| e.at(t))?;
+                        node.set_inputs::<false>(&network.values, &network.exact).map_err(|e| e.at(t))?;
                     }
                 }
-                for node in &mut network.nodes {
+                for (i, node) in network.nodes.iter_mut().enumerate() {
                     if node.starts(k) {
-                        node.instance.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
+                        if let StepEnd::Terminate { at } = node.instance.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))? {
+                            ask = ask.or(Some((i, at)));
+                        }
                     }
                 }
                 for node in &mut network.nodes {
                     if node.ends(k) {
-                        node.get_outputs(&mut network.values).map_err(|e| e.at(t))?;
+                        node.get_outputs(&mut network.values, &mut network.exact).map_err(|e| e.at(t1))?;
                     }
                 }
             }
@@ -379,28 +390,33 @@ impl Simulation {
                 for &i in &self.order {
                     let node = &mut network.nodes[i];
                     if node.starts(k) {
-                        node.set_inputs::<false>(&network.values).map_err(|e| e.at(t))?;
-                        node.instance.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
+                        node.set_inputs::<false>(&network.values, &network.exact).map_err(|e| e.at(t))?;
+                        if let StepEnd::Terminate { at } = node.instance.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))? {
+                            ask = ask.or(Some((i, at)));
+                        }
                     }
                     if node.ends(k) {
-                        node.get_outputs(&mut network.values).map_err(|e| e.at(t))?;
+                        node.get_outputs(&mut network.values, &mut network.exact).map_err(|e| e.at(t1))?;
                     }
                 }
             }
         }
-        Ok(())
+        Ok(ask)
     }
 
-    /// Initialize (unless done) and run to the stop time, recording into `observer`. On error
-    /// the observer is finished first, so what was recorded is kept.
-    pub fn run(&mut self, observer: &mut dyn Observer, mut progress: impl FnMut(u64, u64)) -> Result<(), Error> {
+    /// Initialize (unless done) and run to the stop time, or to where an FMU asks to end the
+    /// simulation, recording into `observer`. On error the observer is finished first, so what
+    /// was recorded is kept.
+    pub fn run(&mut self, observer: &mut dyn Observer, mut progress: impl FnMut(u64, u64)) -> Result<Ended, Error> {
         observer.start(&self.probes.columns)?;
+        let mut rows = 0;
         let result = (|| {
             if !self.initialized {
                 self.initialize()?;
             }
             self.manipulator.apply(0, &mut self.network).map_err(|e| e.at(self.start))?;
             self.observe(0, observer)?;
+            rows += 1;
             // Countdowns instead of a division per tick.
             let every = (self.ticks / 200).max(1);
             let (mut to_output, mut to_progress) = (self.output_every, every);
@@ -410,15 +426,28 @@ impl Simulation {
                     return Err(Error::Interrupted { signal: signal as i32, time: self.time_at(k) });
                 }
                 self.control.tick.store(k, Ordering::Relaxed);
-                self.step(k)?;
+                let ask = self.step(k)?;
                 if self.manipulator.pending() {
                     let t = self.time_at(k + 1);
                     self.manipulator.apply(k + 1, &mut self.network).map_err(|e| e.at(t))?;
                 }
                 to_output -= 1;
+                if let Some((node, at)) = ask {
+                    // The step reached its end (or the FMU says where it stopped short: then
+                    // t_k, already recorded, is the last common time).
+                    let t = self.time_at(k + 1);
+                    let reached = (at - t).abs() <= 1e-6 * self.step;
+                    if reached {
+                        self.observe(k + 1, observer)?;
+                        rows += 1;
+                    }
+                    let last = if reached { k + 1 } else { k };
+                    return Ok(Ended { tick: last, rows, requested_by: Some((self.network.names[node].clone(), at)) });
+                }
                 if to_output == 0 {
                     to_output = self.output_every;
                     self.observe(k + 1, observer)?;
+                    rows += 1;
                 }
                 to_progress -= 1;
                 if to_progress == 0 {
@@ -426,10 +455,13 @@ impl Simulation {
                     progress(k + 1, self.ticks);
                 }
             }
-            Ok(())
+            Ok(Ended { tick: self.ticks, rows, requested_by: None })
         })();
         let finished = observer.finish();
-        result.and(finished)
+        match (result, finished) {
+            (Ok(ended), Ok(())) => Ok(ended),
+            (Err(e), _) | (Ok(_), Err(e)) => Err(e),
+        }
     }
 
     /// Back to the state after `new`: every instance reset (fmi2Reset / fmi3Reset, no reload),
@@ -438,12 +470,11 @@ impl Simulation {
     pub fn reset(&mut self, system: &System) -> Result<(), Error> {
         for node in &mut self.network.nodes {
             node.instance.reset()?;
-            for p in &mut node.ports {
-                p.in_buf.iter_mut().for_each(|v| *v = f64::NAN);
-            }
+            node.clear_inputs();
         }
         apply_parameters(system, &mut self.network.nodes)?;
         self.network.values.iter_mut().for_each(|v| *v = 0.0);
+        self.network.exact.iter_mut().for_each(|v| *v = loading::Value::Number(0.0));
         self.manipulator.rewind();
         self.initialized = false;
         Ok(())
@@ -454,9 +485,9 @@ impl Simulation {
         let node = self.network.node(instance)?;
         let v =
             self.network.variable(node, variable).ok_or_else(|| Error::Settings(format!("{instance} has no variable \"{variable}\"")))?;
-        let number = parameter_number(&v, &self.network.nodes[node].instance, value)
+        let value = parameter_value(&v, &self.network.nodes[node].instance.fmu.info, value)
             .map_err(|m| Error::Settings(format!("{instance}.{variable}: {m}")))?;
-        set_one(&mut self.network.nodes[node].instance, v.vr, v.ty, number)
+        set_one(&mut self.network.nodes[node].instance, &v, &value)
     }
 
     /// Terminate every instance (after a successful run).

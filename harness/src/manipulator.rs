@@ -12,17 +12,30 @@
 //! other FMUs and the observers see; on a parameter, `override` and `bias` set it once. A value
 //! is a number, true/false, or the name of an item of the variable's enumeration.
 
-use crate::loading::{Causality, VarType};
-use crate::wiring::{get_one, set_one, type_index, Modifier, Network};
+use crate::loading::{Causality, Value, VarInfo, VarType};
+use crate::system::ParameterValue;
+use crate::wiring::{get_one, is_exact, parameter_value, set_one, ExactModifier, Modifier, Network};
 use crate::Error;
 use serde::Deserialize;
 use std::path::Path;
 
-/// An event's value: a number, or an enumeration item's name (resolved against the FMU).
+/// An event's value: a number (a whole one kept exact, for Int64 and UInt64), or text: an
+/// enumeration item's name, a String's value, a Binary's hex bytes (resolved against the FMU).
 #[derive(Clone, Debug, PartialEq)]
 pub enum EventValue {
     Number(f64),
+    Integer(i128),
     Item(String),
+}
+
+impl EventValue {
+    fn as_parameter(&self) -> ParameterValue {
+        match self {
+            EventValue::Number(x) => ParameterValue::Real(*x),
+            EventValue::Integer(i) => ParameterValue::Integer(*i),
+            EventValue::Item(text) => ParameterValue::Enumeration(text.clone()),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -103,10 +116,13 @@ impl Scenario {
             }
             let value = || -> Result<EventValue, Error> {
                 match &e.value {
-                    Some(serde_json::Value::Number(n)) => {
-                        n.as_f64().map(EventValue::Number).ok_or_else(|| bad(format!("event {index}: value {n} is not a number")))
-                    }
-                    Some(serde_json::Value::Bool(b)) => Ok(EventValue::Number(*b as i32 as f64)),
+                    Some(serde_json::Value::Number(n)) => match (n.as_i64(), n.as_u64(), n.as_f64()) {
+                        (Some(i), _, _) => Ok(EventValue::Integer(i as i128)),
+                        (_, Some(u), _) => Ok(EventValue::Integer(u as i128)),
+                        (_, _, Some(x)) => Ok(EventValue::Number(x)),
+                        _ => Err(bad(format!("event {index}: value {n} is not a number"))),
+                    },
+                    Some(serde_json::Value::Bool(b)) => Ok(EventValue::Integer(*b as i128)),
                     Some(serde_json::Value::String(item)) => Ok(EventValue::Item(item.clone())),
                     Some(other) => Err(bad(format!("event {index}: value {other} is neither a number, true/false nor an item name"))),
                     None => Err(bad(format!("event {index}: action \"{action}\" needs a value"))),
@@ -116,6 +132,7 @@ impl Scenario {
                 "override" => Action::Override(value()?),
                 "bias" => match value()? {
                     EventValue::Number(b) => Action::Bias(b),
+                    EventValue::Integer(b) => Action::Bias(b as f64),
                     EventValue::Item(item) => return Err(bad(format!("event {index}: a bias needs a number, not \"{item}\""))),
                 },
                 "reset" => Action::Reset,
@@ -128,11 +145,19 @@ impl Scenario {
     }
 }
 
-/// Where a resolved event acts.
+/// Where a resolved event acts: values `index..index + count` of a port, or a parameter.
 enum Target {
-    Input { ty: usize, index: usize },
-    Output { ty: usize, index: usize },
-    Parameter { vr: u32, ty: VarType },
+    Input { port: usize, index: usize, count: usize },
+    Output { port: usize, index: usize, count: usize },
+    ExactInput { port: usize, index: usize, count: usize },
+    ExactOutput { port: usize, index: usize, count: usize },
+    Parameter { var: VarInfo },
+}
+
+/// What a resolved event does.
+enum Change {
+    Number(Modifier),
+    Exact(ExactModifier),
 }
 
 /// A scenario event resolved against the network.
@@ -140,7 +165,7 @@ struct Resolved {
     tick: u64,
     node: usize,
     target: Target,
-    modifier: Modifier,
+    change: Change,
     /// For a parameter: bias (add to the current value) rather than override.
     bias: bool,
 }
@@ -154,7 +179,8 @@ pub struct Manipulator {
 
 impl Manipulator {
     /// Resolve every event to a tick of the grid `start + k·step` and to the ports it changes
-    /// (adding unconnected inputs and unpublished outputs to the network as needed).
+    /// (adding unconnected inputs and unpublished outputs to the network as needed). An event
+    /// on a whole array changes every element; on `y[2]`, that one.
     pub fn new(scenario: &Scenario, network: &mut Network, start: f64, step: f64) -> Result<Manipulator, Error> {
         let mut events = Vec::new();
         for e in &scenario.events {
@@ -163,46 +189,64 @@ impl Manipulator {
             let node = network
                 .index(&e.model)
                 .ok_or_else(|| bad(format!("instance \"{}\" is not in the system (instances: {})", e.model, network.names.join(", "))))?;
-            let v = network.variable(node, &e.variable).ok_or_else(|| bad(format!("{} has no variable \"{}\"", e.model, e.variable)))?;
+            let target = network.target(node, &e.variable).map_err(&bad)?;
+            let v = &target.var;
             let k = (e.time - start) / step;
             let tick = k.round();
             if tick < 0.0 || (k - tick).abs() > 1e-6 {
                 return Err(bad(format!("the time is not on the communication grid (start {start} s, step {step} s)")));
             }
-            let ty = type_index(v.ty)
-                .ok_or_else(|| bad(format!("{}.{} has type {}, which cannot be modified", e.model, e.variable, v.type_name)))?;
-            let number = |value: &EventValue| -> Result<f64, Error> {
-                match value {
-                    EventValue::Number(x) => Ok(*x),
-                    EventValue::Item(item) => {
-                        let info = network.nodes[node].instance.fmu.info.clone();
-                        let en = info
-                            .enumeration(&v)
-                            .ok_or_else(|| bad(format!("{}.{} is not an enumeration: \"{item}\" names nothing", e.model, e.variable)))?;
-                        en.value_of(item)
-                            .map(|x| x as f64)
-                            .ok_or_else(|| bad(format!("\"{item}\" is not an item of {} ({})", en.name, en.listing())))
+            if v.ty == VarType::Other {
+                return Err(bad(format!("{}.{} has type {}, which cannot be modified", e.model, e.variable, v.type_name)));
+            }
+            let info = network.nodes[node].instance.fmu.info.clone();
+            let exact = is_exact(v.ty);
+            let change = match &e.action {
+                Action::Override(value) => {
+                    let value =
+                        parameter_value(v, &info, &value.as_parameter()).map_err(|m| bad(format!("{}.{}: {m}", e.model, e.variable)))?;
+                    match (exact, value.number()) {
+                        (false, Some(x)) => Change::Number(Modifier::Override(x)),
+                        _ => Change::Exact(ExactModifier::Override(value)),
                     }
                 }
+                Action::Bias(_) if matches!(v.ty, VarType::String | VarType::Binary | VarType::Boolean | VarType::Enumeration) => {
+                    return Err(bad(format!("a bias applies to numbers; {}.{} is {}", e.model, e.variable, v.type_name)))
+                }
+                Action::Bias(b) if exact => Change::Exact(ExactModifier::Bias(*b)),
+                Action::Bias(b) => Change::Number(Modifier::Bias(*b)),
+                Action::Reset if exact => Change::Exact(ExactModifier::None),
+                Action::Reset => Change::Number(Modifier::None),
             };
-            let (modifier, bias) = match &e.action {
-                Action::Override(value) => (Modifier::Override(number(value)?), false),
-                Action::Bias(b) => (Modifier::Bias(*b), true),
-                Action::Reset => (Modifier::None, false),
-            };
+            let (first, count) = (target.first, target.count);
+            let n = &mut network.nodes[node];
             let target = match v.causality {
-                Causality::Input => Target::Input { ty, index: network.nodes[node].ports[ty].input(v.vr) },
+                Causality::Input if exact => {
+                    let port = n.exact_port(v.ty);
+                    Target::ExactInput { port, index: n.exact_ports[port].input(v.vr, target.total) + first, count }
+                }
+                Causality::Input => {
+                    let port = n.number_port(v.ty);
+                    Target::Input { port, index: n.ports[port].input(v.vr, target.total) + first, count }
+                }
                 Causality::Output => {
-                    network.output_slot(node, ty, v.vr);
-                    let index = network.nodes[node].ports[ty].out_vrs.iter().position(|x| *x == v.vr).unwrap_or(0);
-                    Target::Output { ty, index }
+                    network.publish(node, v, target.total);
+                    let n = &network.nodes[node];
+                    if exact {
+                        let port = n.exact_ports.iter().position(|p| p.ty == Some(v.ty)).unwrap_or(0);
+                        Target::ExactOutput { port, index: n.exact_ports[port].output(v.vr).unwrap_or(0) + first, count }
+                    } else {
+                        let port = n.ports.iter().position(|p| p.ty == Some(v.ty)).unwrap_or(0);
+                        Target::Output { port, index: n.ports[port].output(v.vr).unwrap_or(0) + first, count }
+                    }
                 }
                 other if matches!(e.action, Action::Reset) => {
                     return Err(bad(format!("reset applies to inputs and outputs; {} is a {other}", e.variable)))
                 }
-                _ => Target::Parameter { vr: v.vr, ty: v.ty },
+                _ if v.is_array() => return Err(bad(format!("{} is an array parameter, which a scenario cannot set", e.variable))),
+                _ => Target::Parameter { var: v.clone() },
             };
-            events.push(Resolved { tick: tick as u64, node, target, modifier, bias });
+            events.push(Resolved { tick: tick as u64, node, target, change, bias: matches!(e.action, Action::Bias(_)) });
         }
         Ok(Manipulator { events, next: 0 })
     }
@@ -217,17 +261,42 @@ impl Manipulator {
     pub fn apply(&mut self, tick: u64, network: &mut Network) -> Result<(), Error> {
         while let Some(e) = self.events.get(self.next).filter(|e| e.tick == tick) {
             let node = &mut network.nodes[e.node];
-            match e.target {
-                Target::Input { ty, index } => node.ports[ty].in_mods[index] = e.modifier,
-                Target::Output { ty, index } => {
-                    let p = &mut node.ports[ty];
-                    p.out_mods[index] = e.modifier;
-                    network.values[p.out_slots[index]] = e.modifier.apply(p.out_buf[index]);
+            match (&e.target, &e.change) {
+                (&Target::Input { port, index, count }, Change::Number(m)) => node.ports[port].in_mods[index..index + count].fill(*m),
+                (&Target::ExactInput { port, index, count }, Change::Exact(m)) => {
+                    node.exact_ports[port].in_mods[index..index + count].fill(m.clone())
                 }
-                Target::Parameter { vr, ty } => {
-                    let value = if e.bias { e.modifier.apply(get_one(&mut node.instance, vr, ty)?) } else { e.modifier.apply(0.0) };
-                    set_one(&mut node.instance, vr, ty, value)?;
+                (&Target::Output { port, index, count }, Change::Number(m)) => {
+                    let p = &mut node.ports[port];
+                    for i in index..index + count {
+                        p.out_mods[i] = *m;
+                        network.values[p.out_slots[i]] = m.apply(p.out_buf[i]);
+                    }
                 }
+                (&Target::ExactOutput { port, index, count }, Change::Exact(m)) => {
+                    let p = &mut node.exact_ports[port];
+                    for i in index..index + count {
+                        p.out_mods[i] = m.clone();
+                        m.apply_to(&p.out_buf[i], &mut network.exact[p.out_slots[i]]);
+                    }
+                }
+                (Target::Parameter { var }, change) => {
+                    let value = match change {
+                        Change::Number(m) if e.bias => match get_one(&mut node.instance, var)? {
+                            Value::Number(x) => Value::Number(m.apply(x)),
+                            other => other,
+                        },
+                        Change::Number(m) => Value::Number(m.apply(0.0)),
+                        Change::Exact(m) => {
+                            let current = get_one(&mut node.instance, var)?;
+                            let mut out = Value::Number(0.0);
+                            m.apply_to(&current, &mut out);
+                            out
+                        }
+                    };
+                    set_one(&mut node.instance, var, &value)?;
+                }
+                _ => unreachable!("a change is resolved for its target's kind"),
             }
             self.next += 1;
         }
@@ -255,7 +324,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.events.len(), 3);
-        assert_eq!((s.events[0].model.as_str(), &s.events[0].action), ("s", &Action::Override(EventValue::Number(0.0))));
+        assert_eq!((s.events[0].model.as_str(), &s.events[0].action), ("s", &Action::Override(EventValue::Integer(0))));
         assert_eq!((s.events[1].model.as_str(), &s.events[1].action), ("m", &Action::Bias(1.0)));
         assert_eq!(s.events[2].action, Action::Reset);
         assert_eq!(s.end, Some(4.0));

@@ -1,31 +1,57 @@
 //! Observation: what a run records. [`Probes`] say where each recorded column reads (a
 //! published output's slot, or what an input is given); sinks take the rows. CSV follows the
-//! fmi-cross-check layout: a header of quoted names, `"time"` first and `"instance.variable"`
-//! after, then one row per observed tick. Rows are written as they come, so a run that fails
-//! keeps everything up to the failure.
+//! fmi-cross-check rules: a header of quoted names, `"time"` first and `"instance.variable"`
+//! after (an array's elements as `"instance.y[1]"`, `"instance.y[2]"`, …, 1-based, row-major
+//! `A[1,2]` for more dimensions), then one row per observed tick. Each column is written as its
+//! type reads back exactly: Float64 shortest round-trip, Float32 as the shortest decimal of the
+//! float32, integers and enumerations as whole numbers (every digit of Int64 and UInt64),
+//! Booleans as `0`/`1` (the cross-check rules' convention, which CSV compare tools and fmpy
+//! read), Strings quoted (RFC 4180), Binary as `0x` and lowercase hex (so no reader takes it for
+//! a number). Rows are written as they come, so a run that fails keeps everything up to the
+//! failure.
 
-use crate::loading::Causality;
-use crate::wiring::{type_index, Network};
+use crate::loading::{Causality, Value, VarType};
+use crate::wiring::{element_name, is_exact, Network};
 use crate::Error;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// A recorded column: its name and FMI type.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub ty: VarType,
+}
+
+/// One row of the observed values: a number per column (for an Int64 or UInt64 column the
+/// nearest f64, for String and Binary NaN), and the exact value of each column of an exact type
+/// (Int64, UInt64, String, Binary), in column order.
+#[derive(Clone, Copy, Debug)]
+pub struct Row<'a> {
+    pub numbers: &'a [f64],
+    pub exact: &'a [Value],
+}
+
 /// What an observed column reads.
 enum Probe {
     Slot(usize),
-    Input { node: usize, ty: usize, index: usize },
+    Input { node: usize, port: usize, index: usize },
+    Exact { slot: usize, shadow: Option<usize> },
+    ExactInput { node: usize, port: usize, index: usize },
 }
 
 /// The recorded columns of a run and where each reads.
 pub struct Probes {
-    pub columns: Vec<String>,
+    pub columns: Vec<Column>,
     probes: Vec<Probe>,
-    row: Vec<f64>,
+    numbers: Vec<f64>,
+    exact: Vec<Value>,
 }
 
 impl Probes {
     /// Resolve "instance.variable" names (`None`: every output of every component) against
-    /// the network, publishing the outputs and adding the inputs they need.
+    /// the network, publishing the outputs and adding the inputs they need. A whole array is
+    /// one column per element.
     pub fn new(observe: Option<&[String]>, network: &mut Network) -> Result<Probes, Error> {
         let wanted: Vec<String> = match observe {
             Some(list) => list.to_vec(),
@@ -39,60 +65,113 @@ impl Probes {
                         .info
                         .variables
                         .iter()
-                        .filter(|v| v.causality == Causality::Output && type_index(v.ty).is_some() && !v.is_array)
+                        .filter(|v| v.causality == Causality::Output && v.ty != VarType::Other)
                         .map(move |v| format!("{n}.{}", v.name))
                 })
                 .collect(),
         };
-        let mut probes = Vec::with_capacity(wanted.len());
+        let (mut columns, mut probes) = (Vec::with_capacity(wanted.len()), Vec::with_capacity(wanted.len()));
         for full in &wanted {
             let bad = |message: String| Error::Observe { variable: full.clone(), message };
             let (node, var) =
                 network.split(full).ok_or_else(|| bad(format!("no instance of that name (instances: {})", network.names.join(", "))))?;
-            let v = network.variable(node, &var).ok_or_else(|| bad(format!("{} has no variable \"{var}\"", network.names[node])))?;
-            let ty = type_index(v.ty).ok_or_else(|| bad(format!("it has type {}, which cannot be recorded", v.type_name)))?;
-            probes.push(match v.causality {
-                Causality::Output => Probe::Slot(network.output_slot(node, ty, v.vr)),
-                Causality::Input => Probe::Input { node, ty, index: network.nodes[node].ports[ty].input(v.vr) },
+            let target = network.target(node, &var).map_err(bad)?;
+            let v = &target.var;
+            if v.ty == VarType::Other {
+                return Err(bad(format!("it has type {}, which cannot be recorded", v.type_name)));
+            }
+            let info = network.nodes[node].instance.fmu.info.clone();
+            let instance = &network.names[node];
+            for e in target.first..target.first + target.count {
+                let name =
+                    if v.is_array() && target.count > 1 { format!("{instance}.{}", element_name(&info, v, e)) } else { full.clone() };
+                columns.push(Column { name, ty: v.ty });
+            }
+            match v.causality {
+                Causality::Output => {
+                    let first = network.publish(node, v, target.total);
+                    let n = &network.nodes[node];
+                    for e in target.first..target.first + target.count {
+                        probes.push(if is_exact(v.ty) {
+                            let p = n.exact_ports.iter().find(|p| p.ty == Some(v.ty));
+                            let shadow = p.and_then(|p| p.shadow(first + e));
+                            Probe::Exact { slot: first + e, shadow }
+                        } else {
+                            Probe::Slot(first + e)
+                        });
+                    }
+                }
+                Causality::Input => {
+                    let n = &mut network.nodes[node];
+                    for e in target.first..target.first + target.count {
+                        probes.push(if is_exact(v.ty) {
+                            let port = n.exact_port(v.ty);
+                            Probe::ExactInput { node, port, index: n.exact_ports[port].input(v.vr, target.total) + e }
+                        } else {
+                            let port = n.number_port(v.ty);
+                            Probe::Input { node, port, index: n.ports[port].input(v.vr, target.total) + e }
+                        });
+                    }
+                }
                 other => return Err(bad(format!("it is a {other}; outputs and inputs can be observed"))),
-            });
+            }
         }
-        let row = vec![0.0; probes.len()];
-        Ok(Probes { columns: wanted, probes, row })
+        let exact = vec![Value::Number(f64::NAN); columns.iter().filter(|c| is_exact(c.ty)).count()];
+        Ok(Probes { numbers: vec![0.0; columns.len()], columns, probes, exact })
     }
 
     /// The current row.
     #[inline]
-    pub fn read(&mut self, network: &Network) -> &[f64] {
-        for (value, probe) in self.row.iter_mut().zip(&self.probes) {
+    pub fn read(&mut self, network: &Network) -> Row<'_> {
+        let mut j = 0;
+        for (value, probe) in self.numbers.iter_mut().zip(&self.probes) {
             *value = match *probe {
                 Probe::Slot(slot) => network.values[slot],
-                Probe::Input { node, ty, index } => network.nodes[node].ports[ty].input_value(index, &network.values),
+                Probe::Input { node, port, index } => network.nodes[node].ports[port].input_value(index, &network.values),
+                Probe::Exact { slot, shadow } => {
+                    self.exact[j].clone_from(&network.exact[slot]);
+                    j += 1;
+                    shadow.map_or(f64::NAN, |s| network.values[s])
+                }
+                Probe::ExactInput { node, port, index } => {
+                    let p = &network.nodes[node].exact_ports[port];
+                    // A value that does not fit is reported when it is set; here it shows as is.
+                    let _ = p.input_value(index, &network.values, &network.exact, &mut self.exact[j]);
+                    j += 1;
+                    self.exact[j - 1].number().unwrap_or(f64::NAN)
+                }
             };
         }
-        &self.row
+        Row { numbers: &self.numbers, exact: &self.exact }
     }
 }
 
 pub trait Observer {
-    /// Called once with the names of the observed variables (without "time").
-    fn start(&mut self, columns: &[String]) -> Result<(), Error>;
-    fn observe(&mut self, time: f64, values: &[f64]) -> Result<(), Error>;
+    /// Called once with the observed columns (without "time").
+    fn start(&mut self, columns: &[Column]) -> Result<(), Error>;
+    fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error>;
     /// Called at the end of a run, also one that failed.
     fn finish(&mut self) -> Result<(), Error> {
         Ok(())
     }
 }
 
-/// A CSV file written as `<path>.partial` and renamed to `<path>` when the run ends (also a
-/// failed or interrupted one), so a reader never takes a half-written file for a result. The
-/// buffer is flushed at least every [`CsvObserver::FLUSH_EVERY`], so a process killed hard
-/// loses at most that much of its rows (they are in the `.partial` file).
+/// A CSV file written as `<path>.partial` and renamed to `<path>` by [`CsvObserver::commit`]
+/// (or when dropped) after the run ended (also a failed or interrupted one), so a reader never
+/// takes a half-written file for a result. The buffer is flushed at least every
+/// [`CsvObserver::FLUSH_EVERY`], so a process killed hard loses at most that much of its rows
+/// (they are in the `.partial` file).
 pub struct CsvObserver {
     path: PathBuf,
     partial: PathBuf,
+    /// The run ended (the rows are flushed); the file is renamed.
+    finished: bool,
+    committed: bool,
     out: BufWriter<std::fs::File>,
     line: String,
+    formats: Vec<Format>,
+    /// Every column Float64: the plain loop.
+    all_real: bool,
     /// Rows until the clock is read again, and how many rows that is each time: adapted so that
     /// the clock is read about every 10 ms whatever the row rate.
     until_check: u32,
@@ -106,6 +185,53 @@ fn quoted(field: &str) -> String {
     format!("\"{}\"", field.replace('"', "\"\""))
 }
 
+/// How a column's values are written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Format {
+    Float64,
+    Float32,
+    /// Integers (up to 32 bits), Booleans, enumerations: exact in the f64.
+    Whole,
+    /// Int64, UInt64, String, Binary: from the exact values.
+    Exact,
+}
+
+impl Format {
+    fn of(ty: VarType) -> Format {
+        match ty {
+            VarType::Real => Format::Float64,
+            VarType::Float32 => Format::Float32,
+            t if is_exact(t) => Format::Exact,
+            _ => Format::Whole,
+        }
+    }
+}
+
+/// The fields of a row with columns of several types.
+#[cold]
+fn write_typed(line: &mut String, formats: &[Format], row: Row<'_>) {
+    use std::fmt::Write as _;
+    let mut exact = row.exact.iter();
+    for (format, v) in formats.iter().zip(row.numbers) {
+        let _ = match format {
+            Format::Float64 => write!(line, ",{v:?}"),
+            Format::Float32 => write!(line, ",{:?}", *v as f32),
+            Format::Whole if v.is_finite() => write!(line, ",{}", *v as i64),
+            Format::Whole => write!(line, ",{v:?}"),
+            Format::Exact => match exact.next() {
+                Some(Value::Integer(i)) => write!(line, ",{i}"),
+                Some(Value::Text(t)) => write!(line, ",{}", quoted(t)),
+                Some(Value::Bytes(b)) => {
+                    line.push_str(",0x");
+                    b.iter().try_for_each(|x| write!(line, "{x:02x}"))
+                }
+                Some(Value::Number(x)) => write!(line, ",{x:?}"),
+                None => write!(line, ","),
+            },
+        };
+    }
+}
+
 impl CsvObserver {
     pub const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
 
@@ -117,8 +243,12 @@ impl CsvObserver {
         Ok(CsvObserver {
             path: path.to_path_buf(),
             partial,
+            finished: false,
+            committed: false,
             out: BufWriter::with_capacity(1 << 16, file),
             line: String::new(),
+            formats: vec![],
+            all_real: true,
             until_check: 1,
             check_every: 1,
             checked: std::time::Instant::now(),
@@ -137,17 +267,23 @@ impl CsvObserver {
 }
 
 impl Observer for CsvObserver {
-    fn start(&mut self, columns: &[String]) -> Result<(), Error> {
-        let header: Vec<String> = std::iter::once("time").chain(columns.iter().map(String::as_str)).map(quoted).collect();
+    fn start(&mut self, columns: &[Column]) -> Result<(), Error> {
+        let header: Vec<String> = std::iter::once("time").chain(columns.iter().map(|c| c.name.as_str())).map(quoted).collect();
+        self.formats = columns.iter().map(|c| Format::of(c.ty)).collect();
+        self.all_real = self.formats.iter().all(|f| *f == Format::Float64);
         writeln!(self.out, "{}", header.join(",")).map_err(|e| self.io(e))
     }
 
-    fn observe(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
+    fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
         use std::fmt::Write as _;
         self.line.clear();
         let _ = write!(self.line, "{time:?}");
-        for v in values {
-            let _ = write!(self.line, ",{v:?}");
+        if self.all_real {
+            for v in row.numbers {
+                let _ = write!(self.line, ",{v:?}");
+            }
+        } else {
+            write_typed(&mut self.line, &self.formats, row);
         }
         self.line.push('\n');
         let line = std::mem::take(&mut self.line);
@@ -170,11 +306,33 @@ impl Observer for CsvObserver {
 
     fn finish(&mut self) -> Result<(), Error> {
         self.out.flush().map_err(|e| self.io(e))?;
-        std::fs::rename(&self.partial, &self.path).map_err(Error::io("renaming the results to", &self.path))
+        self.finished = true;
+        Ok(())
     }
 }
 
-/// Keeps every observed row in memory (tests, tuning, plots).
+impl CsvObserver {
+    /// Give the finished file its name (kept out of `finish`, so that a run's timing does not
+    /// include the file system's rename).
+    pub fn commit(&mut self) -> Result<(), Error> {
+        if self.finished && !self.committed {
+            self.committed = true;
+            std::fs::rename(&self.partial, &self.path).map_err(Error::io("renaming the results to", &self.path))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for CsvObserver {
+    fn drop(&mut self) {
+        if let Err(e) = self.commit() {
+            log::error!(target: "harness", "{e}");
+        }
+    }
+}
+
+/// Keeps every observed row in memory (tests, tuning, plots): the numbers of each row (an
+/// Int64 or UInt64 as the nearest f64, a String or Binary as NaN).
 #[derive(Default, Debug)]
 pub struct MemoryObserver {
     pub columns: Vec<String>,
@@ -209,14 +367,14 @@ impl MemoryObserver {
 }
 
 impl Observer for MemoryObserver {
-    fn start(&mut self, columns: &[String]) -> Result<(), Error> {
-        self.columns = columns.to_vec();
+    fn start(&mut self, columns: &[Column]) -> Result<(), Error> {
+        self.columns = columns.iter().map(|c| c.name.clone()).collect();
         Ok(())
     }
 
-    fn observe(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
+    fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
         self.time.push(time);
-        self.rows.push(values.to_vec());
+        self.rows.push(row.numbers.to_vec());
         Ok(())
     }
 }
@@ -225,11 +383,11 @@ impl Observer for MemoryObserver {
 pub struct Observers<'a>(pub Vec<&'a mut dyn Observer>);
 
 impl Observer for Observers<'_> {
-    fn start(&mut self, columns: &[String]) -> Result<(), Error> {
+    fn start(&mut self, columns: &[Column]) -> Result<(), Error> {
         self.0.iter_mut().try_for_each(|o| o.start(columns))
     }
-    fn observe(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
-        self.0.iter_mut().try_for_each(|o| o.observe(time, values))
+    fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
+        self.0.iter_mut().try_for_each(|o| o.observe(time, row))
     }
     fn finish(&mut self) -> Result<(), Error> {
         // Finish all, report the first failure.
@@ -241,6 +399,28 @@ impl Observer for Observers<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_type_is_written_as_it_reads_back() {
+        let formats: Vec<Format> = [
+            VarType::Real,
+            VarType::Float32,
+            VarType::UInt8,
+            VarType::Boolean,
+            VarType::Enumeration,
+            VarType::UInt64,
+            VarType::String,
+            VarType::Binary,
+        ]
+        .into_iter()
+        .map(Format::of)
+        .collect();
+        let numbers = [0.1, 0.1f32 as f64, 255.0, 1.0, 3.0, 1.8446744073709552e19, f64::NAN, f64::NAN];
+        let exact = [Value::Integer(u64::MAX as i128), Value::Text("a,\"b\"".into()), Value::Bytes(vec![0, 0xab])];
+        let mut line = String::new();
+        write_typed(&mut line, &formats, Row { numbers: &numbers, exact: &exact });
+        assert_eq!(line, ",0.1,0.1,255,1,3,18446744073709551615,\"a,\"\"b\"\"\",0x00ab");
+    }
 
     #[test]
     fn header_names_are_quoted_with_inner_quotes_doubled() {

@@ -1,15 +1,22 @@
-//! A system resolved for stepping: every published output gets a slot in one `values` array;
-//! every input knows the slot it reads (with its linear transformation) and the modifier a
-//! scenario put on it. Per component and FMI type, the inputs are set and the outputs got in one
-//! call each, through buffers allocated here, before the first step.
+//! A system resolved for stepping.
+//!
+//! Every published output value (each element of an array) has a slot in `values`, an f64,
+//! which holds every FMI type but three exactly: Float64, Float32, the integers up to 32 bits,
+//! Boolean (0/1) and enumerations. Int64 and UInt64 (which f64 would round past 2^53), String
+//! and Binary outputs have their slot in `exact` instead, and the 64-bit integers an f64 shadow
+//! in `values` too, read only by a connection that transforms them. Every input knows the slot
+//! it reads (with its linear transformation) and the modifier a scenario put on it. Per
+//! component and type, inputs are set and outputs got in one call each, through buffers
+//! allocated here, before the first step.
 
-use crate::loading::{Causality, Instance, VarInfo, VarType};
+use crate::loading::{Causality, Instance, ModelInfo, Value, VarInfo, VarType};
 use crate::system::{ParameterValue, System};
 use crate::Error;
 
-/// What a scenario event does to a value.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What a scenario event does to a number.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Modifier {
+    #[default]
     None,
     Override(f64),
     Bias(f64),
@@ -26,44 +33,160 @@ impl Modifier {
     }
 }
 
-/// Where a connected input reads from: `factor · values[slot] + offset`.
-#[derive(Clone, Copy)]
+/// What a scenario event does to an exact value (Int64, UInt64, String, Binary).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum ExactModifier {
+    #[default]
+    None,
+    Override(Value),
+    Bias(f64),
+}
+
+impl ExactModifier {
+    /// `raw` modified, into `out` (whose buffer is reused).
+    pub fn apply_to(&self, raw: &Value, out: &mut Value) {
+        match self {
+            ExactModifier::None => out.clone_from(raw),
+            ExactModifier::Override(v) => out.clone_from(v),
+            ExactModifier::Bias(b) => {
+                *out = match raw {
+                    // A whole bias keeps every digit; a fraction goes through f64.
+                    Value::Integer(i) if b.fract() == 0.0 && b.abs() < 1e30 => Value::Integer(i + *b as i128),
+                    other => Value::Integer((other.number().unwrap_or(0.0) + b).round() as i128),
+                }
+            }
+        }
+    }
+}
+
+/// Where a connected number input reads: `factor · values[slot] + offset`.
+#[derive(Clone, Copy, Debug)]
 pub struct Source {
     pub slot: usize,
     pub factor: f64,
     pub offset: f64,
 }
 
-/// The FMI types the master exchanges, in port order.
-pub const TYPES: [VarType; 4] = [VarType::Real, VarType::Integer, VarType::Boolean, VarType::Enumeration];
-
-// The hot path (set_inputs, get_outputs) treats port type 0 as Real.
-const _: () = assert!(matches!(TYPES[0], VarType::Real));
-
-pub fn type_index(t: VarType) -> Option<usize> {
-    TYPES.iter().position(|x| *x == t)
+/// Where a connected exact input reads: the same type's exact slot, or (through a
+/// transformation) a number slot.
+#[derive(Clone, Copy, Debug)]
+pub enum ExactSource {
+    Same(usize),
+    Number(Source),
 }
 
-/// The inputs and outputs of one type of one component.
-#[derive(Default)]
-pub struct Ports {
+/// Whether a type's values live in `exact` rather than `values`.
+pub fn is_exact(ty: VarType) -> bool {
+    matches!(ty, VarType::Int64 | VarType::UInt64 | VarType::String | VarType::Binary)
+}
+
+/// The inputs and outputs of one type of one component. Variables are listed once each; their
+/// values (one per array element) are the per-value vectors, variable i's from `first[i]`.
+pub struct Ports<T, S, M> {
+    pub ty: Option<VarType>,
     pub in_vrs: Vec<u32>,
-    /// Where each input comes from (`None`: unconnected, kept at `base`).
-    pub sources: Vec<Option<Source>>,
-    pub base: Vec<f64>,
-    pub in_mods: Vec<Modifier>,
-    pub in_buf: Vec<f64>,
+    in_first: Vec<usize>,
+    /// Where each input value comes from (`None`: unconnected, kept at `base`).
+    pub sources: Vec<Option<S>>,
+    pub base: Vec<T>,
+    pub in_mods: Vec<M>,
+    pub in_buf: Vec<T>,
     pub out_vrs: Vec<u32>,
+    out_first: Vec<usize>,
+    /// The slot of each output value (contiguous per variable).
     pub out_slots: Vec<usize>,
-    pub out_mods: Vec<Modifier>,
-    pub out_buf: Vec<f64>,
-    int_scratch: Vec<i32>,
-    wide_scratch: Vec<i64>,
-    bool_scratch: Vec<bool>,
+    pub out_mods: Vec<M>,
+    pub out_buf: Vec<T>,
+    /// Int64/UInt64 outputs: each value's f64 shadow slot.
+    shadows: Vec<usize>,
 }
 
-impl Ports {
-    /// The value input `i` is given: its source (or base) with its modifier.
+/// Ports of the types `values` holds.
+pub type NumberPorts = Ports<f64, Source, Modifier>;
+/// Ports of the types `exact` holds.
+pub type ExactPorts = Ports<Value, ExactSource, ExactModifier>;
+
+impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
+    fn of(ty: VarType) -> Self {
+        Ports {
+            ty: Some(ty),
+            in_vrs: vec![],
+            in_first: vec![],
+            sources: vec![],
+            base: vec![],
+            in_mods: vec![],
+            in_buf: vec![],
+            out_vrs: vec![],
+            out_first: vec![],
+            out_slots: vec![],
+            out_mods: vec![],
+            out_buf: vec![],
+            shadows: vec![],
+        }
+    }
+
+    /// The index of the first value of input `vr` (of `count` values), added unconnected if
+    /// it is not there yet.
+    pub fn input(&mut self, vr: u32, count: usize) -> usize {
+        if let Some(i) = self.in_vrs.iter().position(|x| *x == vr) {
+            return self.in_first[i];
+        }
+        let first = self.sources.len();
+        self.in_vrs.push(vr);
+        self.in_first.push(first);
+        self.sources.resize(first + count, None);
+        self.base.resize(first + count, T::default());
+        self.in_mods.resize(first + count, M::default());
+        self.in_buf.resize(first + count, T::default());
+        first
+    }
+
+    /// Connect the input values from `first` on; whether any was connected already.
+    fn connect(&mut self, first: usize, sources: impl Iterator<Item = S>) -> bool {
+        let mut already = false;
+        for (slot, source) in self.sources[first..].iter_mut().zip(sources) {
+            already |= slot.replace(source).is_some();
+        }
+        already
+    }
+
+    /// The index of the first value of output `vr`, if it is published.
+    pub fn output(&self, vr: u32) -> Option<usize> {
+        self.out_vrs.iter().position(|x| *x == vr).map(|i| self.out_first[i])
+    }
+
+    fn add_output(&mut self, vr: u32, first_slot: usize, count: usize) -> usize {
+        let first = self.out_slots.len();
+        self.out_vrs.push(vr);
+        self.out_first.push(first);
+        self.out_slots.extend(first_slot..first_slot + count);
+        self.out_mods.resize(first + count, M::default());
+        self.out_buf.resize(first + count, T::default());
+        first
+    }
+
+    /// The variable an input value belongs to (for messages).
+    fn input_vr(&self, value: usize) -> u32 {
+        self.in_vrs[self.in_first.partition_point(|f| *f <= value).saturating_sub(1)]
+    }
+
+    fn output_vr(&self, value: usize) -> u32 {
+        self.out_vrs[self.out_first.partition_point(|f| *f <= value).saturating_sub(1)]
+    }
+
+    /// The value ranges of the inputs, variable by variable.
+    fn input_ranges(&self) -> impl Iterator<Item = (u32, std::ops::Range<usize>)> + '_ {
+        let ends = self.in_first.iter().skip(1).copied().chain(std::iter::once(self.sources.len()));
+        self.in_vrs.iter().zip(self.in_first.iter().zip(ends)).map(|(vr, (a, b))| (*vr, *a..b))
+    }
+
+    fn is_empty(&self) -> bool {
+        self.in_vrs.is_empty() && self.out_vrs.is_empty()
+    }
+}
+
+impl NumberPorts {
+    /// The value input value `i` is given: its source (or base) with its modifier.
     #[inline]
     pub fn input_value(&self, i: usize, values: &[f64]) -> f64 {
         let raw = match self.sources[i] {
@@ -73,36 +196,105 @@ impl Ports {
         self.in_mods[i].apply(raw)
     }
 
-    /// The index of input `vr`, added unconnected if it is not there yet.
-    pub fn input(&mut self, vr: u32) -> usize {
-        match self.in_vrs.iter().position(|x| *x == vr) {
-            Some(i) => i,
-            None => self.add_input(vr, None),
+    /// Compute every input value into `in_buf`, fitted to the type by `fit`; with `TRACK`,
+    /// whether any changed.
+    #[inline(always)]
+    fn fill<const TRACK: bool>(&mut self, values: &[f64], fit: impl Fn(f64) -> Result<f64, String>) -> Result<bool, (usize, String)> {
+        let mut changed = false;
+        for (i, (source, modifier)) in self.sources.iter().zip(&self.in_mods).enumerate() {
+            let raw = match source {
+                Some(s) => values[s.slot] * s.factor + s.offset,
+                None => self.base[i],
+            };
+            let v = fit(modifier.apply(raw)).map_err(|m| (i, m))?;
+            if TRACK {
+                changed |= v.to_bits() != self.in_buf[i].to_bits();
+            }
+            self.in_buf[i] = v;
         }
-    }
-
-    fn add_input(&mut self, vr: u32, source: Option<Source>) -> usize {
-        self.in_vrs.push(vr);
-        self.sources.push(source);
-        self.base.push(0.0);
-        self.in_mods.push(Modifier::None);
-        self.in_buf.push(f64::NAN);
-        self.in_vrs.len() - 1
+        Ok(changed)
     }
 }
 
-/// One component: its instance, rate and ports by type.
+impl ExactPorts {
+    /// The f64 shadow of exact output slot `slot` (Int64 and UInt64 have one).
+    pub fn shadow(&self, slot: usize) -> Option<usize> {
+        self.out_slots.iter().position(|s| *s == slot).and_then(|i| self.shadows.get(i)).copied()
+    }
+
+    /// The value exact input value `i` is given (into `out`).
+    pub fn input_value(&self, i: usize, values: &[f64], exact: &[Value], out: &mut Value) -> Result<(), String> {
+        let ty = self.ty.unwrap_or(VarType::Int64);
+        let converted;
+        let source: &Value = match self.sources[i] {
+            Some(ExactSource::Same(slot)) => &exact[slot],
+            Some(ExactSource::Number(s)) => {
+                converted = integer_value(ty, values[s.slot] * s.factor + s.offset)?;
+                &converted
+            }
+            None => &self.base[i],
+        };
+        self.in_mods[i].apply_to(source, out);
+        if let Value::Integer(v) = out {
+            check_range(ty, *v)?;
+        }
+        Ok(())
+    }
+}
+
+/// A number as a value of integer type `ty` (rounded), or why it is not one.
+fn integer_value(ty: VarType, x: f64) -> Result<Value, String> {
+    if !x.is_finite() {
+        return Err(format!("{x} is not a whole number"));
+    }
+    let v = x.round() as i128;
+    check_range(ty, v)?;
+    Ok(Value::Integer(v))
+}
+
+fn check_range(ty: VarType, v: i128) -> Result<(), String> {
+    match ty.integer_range() {
+        Some((lo, hi)) if v < lo || v > hi => Err(format!("{v} is outside the {} range {lo}..={hi}", ty.name())),
+        _ => Ok(()),
+    }
+}
+
+/// A number as the type `ty` takes it: Float32 in range, integers rounded and in range,
+/// Booleans 0 or 1. A fraction given to an integer is rounded, not refused.
+pub fn fit(ty: VarType, x: f64) -> Result<f64, String> {
+    match ty {
+        VarType::Real => Ok(x),
+        VarType::Float32 if x.is_finite() && x.abs() > f32::MAX as f64 => Err(format!("{x} is outside the Float32 range")),
+        VarType::Float32 => Ok(x as f32 as f64),
+        VarType::Boolean => Ok((x != 0.0) as u8 as f64),
+        _ => match integer_value(ty, x)? {
+            Value::Integer(v) => Ok(v as f64),
+            _ => unreachable!("integer_value gives integers"),
+        },
+    }
+}
+
+/// The index of the ports of type `ty` in `ports`, created on first use.
+fn port_of<T: Clone + Default, S: Copy, M: Clone + Default>(ports: &mut Vec<Ports<T, S, M>>, ty: VarType) -> usize {
+    ports.iter().position(|p| p.ty == Some(ty)).unwrap_or_else(|| {
+        ports.push(Ports::of(ty));
+        ports.len() - 1
+    })
+}
+
+/// One component: its instance, rate and ports by type (`ports[0]` is Float64).
 pub struct Node {
     pub instance: Instance,
     pub rate: u64,
-    pub ports: [Ports; 4],
-    /// 1 + the highest port type in use (1: Real only).
-    types_used: usize,
+    pub ports: Vec<NumberPorts>,
+    pub exact_ports: Vec<ExactPorts>,
+    /// Let NaN and infinite outputs through instead of stopping the run.
+    pub allow_non_finite: bool,
 }
 
 impl Node {
     pub fn new(instance: Instance, rate: u64) -> Node {
-        Node { instance, rate, ports: Default::default(), types_used: TYPES.len() }
+        Node { instance, rate, ports: vec![NumberPorts::of(VarType::Real)], exact_ports: vec![], allow_non_finite: false }
     }
 
     /// Whether the node starts a step at tick k (no division for the common rate 1).
@@ -117,116 +309,264 @@ impl Node {
         self.rate == 1 || (k + 1).is_multiple_of(self.rate)
     }
 
-    /// Set the inputs of a discrete type (Integer, Boolean, Enumeration) from their buffer:
-    /// out of the hot path, which is Real.
-    #[cold]
-    #[inline(never)]
-    fn set_discrete(instance: &mut Instance, ty: usize, p: &mut Ports) -> Result<(), Error> {
-        match TYPES[ty] {
-            VarType::Integer => {
-                p.int_scratch.clear();
-                for v in &p.in_buf {
-                    p.int_scratch
-                        .push(int32(*v).map_err(|m| Error::Settings(format!("instance \"{}\": an Integer input: {m}", instance.name)))?);
-                }
-                instance.set_integer(&p.in_vrs, &p.int_scratch)
-            }
-            VarType::Enumeration => {
-                p.wide_scratch.clear();
-                for v in &p.in_buf {
-                    p.wide_scratch.push(
-                        int64(*v).map_err(|m| Error::Settings(format!("instance \"{}\": an Enumeration input: {m}", instance.name)))?,
-                    );
-                }
-                instance.set_enumeration(&p.in_vrs, &p.wide_scratch)
-            }
-            _ => {
-                p.bool_scratch.clear();
-                p.bool_scratch.extend(p.in_buf.iter().map(|v| *v != 0.0));
-                instance.set_boolean(&p.in_vrs, &p.bool_scratch)
-            }
+    /// The number ports of type `ty` (index), created on first use.
+    pub fn number_port(&mut self, ty: VarType) -> usize {
+        port_of(&mut self.ports, ty)
+    }
+
+    /// The exact ports of type `ty` (index), created on first use.
+    pub fn exact_port(&mut self, ty: VarType) -> usize {
+        port_of(&mut self.exact_ports, ty)
+    }
+
+    fn variable_name(&self, vr: u32, causality: Causality) -> String {
+        let info = &self.instance.fmu.info;
+        info.variables.iter().find(|v| v.vr == vr && v.causality == causality).map_or_else(|| format!("#{vr}"), |v| v.name.clone())
+    }
+
+    fn bad_input(&self, what: &str, vr: u32, message: String) -> Error {
+        Error::Algorithm {
+            time: None,
+            message: format!("instance \"{}\": {what} \"{}\": {message}", self.instance.name, self.variable_name(vr, Causality::Input)),
         }
     }
 
-    /// Read the outputs of a discrete type into their buffer (as numbers).
+    /// Set the inputs of a type other than Float64 (out of the hot path).
     #[cold]
     #[inline(never)]
-    fn get_discrete(instance: &mut Instance, ty: usize, p: &mut Ports) -> Result<(), Error> {
-        match TYPES[ty] {
-            VarType::Integer => {
-                p.int_scratch.resize(p.out_vrs.len(), 0);
-                instance.get_integer(&p.out_vrs, &mut p.int_scratch)?;
-                p.out_buf.iter_mut().zip(&p.int_scratch).for_each(|(o, i)| *o = *i as f64);
+    fn set_other_numbers<const TRACK: bool>(&mut self, port: usize, values: &[f64]) -> Result<bool, Error> {
+        let p = &mut self.ports[port];
+        let ty = p.ty.unwrap_or(VarType::Real);
+        let changed = match p.fill::<TRACK>(values, |x| fit(ty, x)) {
+            Ok(c) => c,
+            Err((i, m)) => {
+                let vr = self.ports[port].input_vr(i);
+                return Err(self.bad_input("input", vr, m));
             }
-            VarType::Enumeration => {
-                p.wide_scratch.resize(p.out_vrs.len(), 0);
-                instance.get_enumeration(&p.out_vrs, &mut p.wide_scratch)?;
-                p.out_buf.iter_mut().zip(&p.wide_scratch).for_each(|(o, i)| *o = *i as f64);
+        };
+        let p = &self.ports[port];
+        self.instance.set_numbers(ty, &p.in_vrs, &p.in_buf)?;
+        Ok(changed)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn set_exact<const TRACK: bool>(&mut self, values: &[f64], exact: &[Value]) -> Result<bool, Error> {
+        let mut changed = false;
+        for port in 0..self.exact_ports.len() {
+            let p = &mut self.exact_ports[port];
+            if p.in_vrs.is_empty() {
+                continue;
             }
-            _ => {
-                p.bool_scratch.resize(p.out_vrs.len(), false);
-                instance.get_boolean(&p.out_vrs, &mut p.bool_scratch)?;
-                p.out_buf.iter_mut().zip(&p.bool_scratch).for_each(|(o, b)| *o = *b as u8 as f64);
+            let mut buf = std::mem::take(&mut p.in_buf);
+            let mut failed = None;
+            for (i, slot) in buf.iter_mut().enumerate() {
+                let before = TRACK.then(|| slot.clone());
+                if let Err(m) = p.input_value(i, values, exact, slot) {
+                    failed = Some((p.input_vr(i), m));
+                    break;
+                }
+                changed |= before.is_some_and(|b| b != *slot);
             }
+            p.in_buf = buf;
+            if let Some((vr, m)) = failed {
+                return Err(self.bad_input("input", vr, m));
+            }
+            let p = &self.exact_ports[port];
+            let ty = p.ty.unwrap_or(VarType::String);
+            self.instance.set_values(ty, &p.in_vrs, &p.in_buf)?;
         }
-        Ok(())
+        Ok(changed)
     }
 
     /// Set every input from the published values. With `TRACK`, returns whether any input
     /// changed (initialization); stepping does not need to know.
     #[inline]
-    pub fn set_inputs<const TRACK: bool>(&mut self, values: &[f64]) -> Result<bool, Error> {
+    pub fn set_inputs<const TRACK: bool>(&mut self, values: &[f64], exact: &[Value]) -> Result<bool, Error> {
         let mut changed = false;
-        for ty in 0..self.types_used {
-            let p = &mut self.ports[ty];
-            if p.in_vrs.is_empty() {
-                continue;
+        // The hot path: Float64, which needs no fitting.
+        let p = &mut self.ports[0];
+        if !p.in_vrs.is_empty() {
+            changed |= p.fill::<TRACK>(values, Ok).unwrap_or_default();
+            self.instance.set_real(&p.in_vrs, &p.in_buf)?;
+        }
+        for port in 1..self.ports.len() {
+            if !self.ports[port].in_vrs.is_empty() {
+                changed |= self.set_other_numbers::<TRACK>(port, values)?;
             }
-            for (i, (source, modifier)) in p.sources.iter().zip(&p.in_mods).enumerate() {
-                let raw = match source {
-                    Some(s) => values[s.slot] * s.factor + s.offset,
-                    None => p.base[i],
-                };
-                let v = modifier.apply(raw);
-                if TRACK {
-                    changed |= v.to_bits() != p.in_buf[i].to_bits();
-                }
-                p.in_buf[i] = v;
-            }
-            if ty == 0 {
-                self.instance.set_real(&p.in_vrs, &p.in_buf)?;
-            } else {
-                Self::set_discrete(&mut self.instance, ty, p)?;
-            }
+        }
+        if !self.exact_ports.is_empty() {
+            changed |= self.set_exact::<TRACK>(values, exact)?;
         }
         Ok(changed)
     }
 
-    /// Read every published output into `values`.
-    #[inline]
-    pub fn get_outputs(&mut self, values: &mut [f64]) -> Result<(), Error> {
-        for ty in 0..self.types_used {
-            let p = &mut self.ports[ty];
+    /// A NaN or infinite output stops the run, naming who produced it.
+    #[cold]
+    #[inline(never)]
+    fn non_finite(&self, port: usize, value: usize) -> Error {
+        let p = &self.ports[port];
+        let vr = p.output_vr(value);
+        let first = p.output(vr).unwrap_or(value);
+        let name = self.variable_name(vr, Causality::Output);
+        let info = &self.instance.fmu.info;
+        let element = match info.variables.iter().find(|v| v.vr == vr && v.is_array()) {
+            Some(v) => element_name(info, v, value - first),
+            None => name,
+        };
+        Error::NonFinite { instance: self.instance.name.clone(), variable: element, value: p.out_buf[value], time: None }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn get_other(&mut self, values: &mut [f64], exact: &mut [Value]) -> Result<(), Error> {
+        for port in 1..self.ports.len() {
+            let p = &mut self.ports[port];
             if p.out_vrs.is_empty() {
                 continue;
             }
-            if ty == 0 {
-                self.instance.get_real(&p.out_vrs, &mut p.out_buf)?;
-            } else {
-                Self::get_discrete(&mut self.instance, ty, p)?;
+            let ty = p.ty.unwrap_or(VarType::Real);
+            self.instance.get_numbers(ty, &p.out_vrs, &mut p.out_buf)?;
+            if ty == VarType::Float32 && !self.allow_non_finite {
+                if let Some(i) = p.out_buf.iter().position(|x| !x.is_finite()) {
+                    return Err(self.non_finite(port, i));
+                }
             }
+            let p = &self.ports[port];
             for ((slot, modifier), raw) in p.out_slots.iter().zip(&p.out_mods).zip(&p.out_buf) {
                 values[*slot] = modifier.apply(*raw);
+            }
+        }
+        for p in &mut self.exact_ports {
+            if p.out_vrs.is_empty() {
+                continue;
+            }
+            let ty = p.ty.unwrap_or(VarType::String);
+            self.instance.get_values(ty, &p.out_vrs, &mut p.out_buf)?;
+            for (i, (slot, modifier)) in p.out_slots.iter().zip(&p.out_mods).enumerate() {
+                modifier.apply_to(&p.out_buf[i], &mut exact[*slot]);
+                if let Some(shadow) = p.shadows.get(i) {
+                    values[*shadow] = exact[*slot].number().unwrap_or(f64::NAN);
+                }
             }
         }
         Ok(())
     }
 
-    /// Only the port types in use are looked at while stepping.
-    fn finish(&mut self) {
-        self.types_used =
-            (0..TYPES.len()).rev().find(|&t| !self.ports[t].in_vrs.is_empty() || !self.ports[t].out_vrs.is_empty()).map_or(1, |t| t + 1);
+    /// Read every published output into `values` and `exact`.
+    #[inline]
+    pub fn get_outputs(&mut self, values: &mut [f64], exact: &mut [Value]) -> Result<(), Error> {
+        let p = &mut self.ports[0];
+        if !p.out_vrs.is_empty() {
+            self.instance.get_real(&p.out_vrs, &mut p.out_buf)?;
+            let p = &self.ports[0];
+            for (i, ((slot, modifier), raw)) in p.out_slots.iter().zip(&p.out_mods).zip(&p.out_buf).enumerate() {
+                if !raw.is_finite() && !self.allow_non_finite {
+                    return Err(self.non_finite(0, i));
+                }
+                values[*slot] = modifier.apply(*raw);
+            }
+        }
+        if self.ports.len() > 1 || !self.exact_ports.is_empty() {
+            self.get_other(values, exact)?;
+        }
+        Ok(())
     }
+
+    /// Keep every unconnected input at the value the FMU has now (its start value or a
+    /// parameter binding's): called in initialization mode.
+    pub fn read_bases(&mut self) -> Result<(), Error> {
+        for p in &mut self.ports {
+            let ty = p.ty.unwrap_or(VarType::Real);
+            let ranges: Vec<_> = p.input_ranges().collect();
+            for (vr, range) in ranges {
+                if p.sources[range.clone()].iter().any(Option::is_none) {
+                    self.instance.get_numbers(ty, &[vr], &mut p.base[range])?;
+                }
+            }
+        }
+        for p in &mut self.exact_ports {
+            let ty = p.ty.unwrap_or(VarType::String);
+            let ranges: Vec<_> = p.input_ranges().collect();
+            for (vr, range) in ranges {
+                if p.sources[range.clone()].iter().any(Option::is_none) {
+                    self.instance.get_values(ty, &[vr], &mut p.base[range])?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Forget the inputs last given (a new run compares against nothing).
+    pub fn clear_inputs(&mut self) {
+        self.ports.iter_mut().for_each(|p| p.in_buf.iter_mut().for_each(|v| *v = f64::NAN));
+        self.exact_ports.iter_mut().for_each(|p| p.in_buf.iter_mut().for_each(|v| *v = Value::Number(f64::NAN)));
+    }
+
+    /// The names of the inputs (for messages).
+    pub fn input_names(&self) -> Vec<String> {
+        let vrs = self.ports.iter().flat_map(|p| &p.in_vrs).chain(self.exact_ports.iter().flat_map(|p| &p.in_vrs));
+        vrs.map(|vr| self.variable_name(*vr, Causality::Input)).collect()
+    }
+
+    /// Drop the port types nobody uses (but Float64's, the hot path's).
+    fn finish(&mut self) {
+        let mut first = true;
+        self.ports.retain(|p| std::mem::take(&mut first) || !p.is_empty());
+        self.exact_ports.retain(|p| !p.is_empty());
+    }
+}
+
+/// A variable or one element of it, as a name resolves: `y` (all its values) or `y[2]`.
+#[derive(Clone, Debug)]
+pub struct Target {
+    pub var: VarInfo,
+    /// Which values: the first (0-based) and how many.
+    pub first: usize,
+    pub count: usize,
+    /// Values the whole variable has.
+    pub total: usize,
+}
+
+/// Resolve `name` against a model: a variable's own name (FMI 2.0 structured names such as
+/// `y[2]` are variables of their own), else `array[i]` or `array[i,j]` (1-based, row-major:
+/// the fmi-cross-check rules' and FMI 2.0 structured naming's convention).
+/// `owner` names the model in messages (the instance, or the model's name).
+pub fn resolve(info: &ModelInfo, owner: &str, name: &str) -> Result<Target, String> {
+    let total_of = |v: &VarInfo| info.element_count(v);
+    if let Some(v) = info.variable(name) {
+        let total = total_of(v)?;
+        return Ok(Target { var: v.clone(), first: 0, count: total, total });
+    }
+    let no = || format!("{owner} has no variable \"{name}\"");
+    let (base, rest) = name.split_once('[').ok_or_else(no)?;
+    let indices = rest.strip_suffix(']').ok_or_else(no)?;
+    let v = info.variable(base).filter(|v| v.is_array()).ok_or_else(no)?;
+    let sizes = dimension_sizes(info, v)?;
+    let index: Vec<usize> = indices.split(',').map(|s| s.trim().parse::<usize>()).collect::<Result<_, _>>().map_err(|_| no())?;
+    if index.len() != sizes.len() || index.iter().zip(&sizes).any(|(i, n)| *i == 0 || i > n) {
+        let shape: Vec<String> = sizes.iter().map(|n| format!("1..={n}")).collect();
+        return Err(format!("{name}: {base} has indices [{}]", shape.join(",")));
+    }
+    let first = index.iter().zip(&sizes).fold(0, |acc, (i, n)| acc * n + (i - 1));
+    Ok(Target { var: v.clone(), first, count: 1, total: total_of(v)? })
+}
+
+fn dimension_sizes(info: &ModelInfo, v: &VarInfo) -> Result<Vec<usize>, String> {
+    v.dimensions.iter().map(|d| info.element_count(&VarInfo { dimensions: vec![*d], ..v.clone() })).collect()
+}
+
+/// The name of element `index` (0-based, row-major) of array `v`: `y[1]`, `A[2,1]`.
+pub fn element_name(info: &ModelInfo, v: &VarInfo, index: usize) -> String {
+    let sizes = dimension_sizes(info, v).unwrap_or_default();
+    let mut rest = index;
+    let mut parts = vec![0; sizes.len()];
+    for (part, n) in parts.iter_mut().zip(&sizes).rev() {
+        *part = rest % n.max(&1) + 1;
+        rest /= n.max(&1);
+    }
+    let parts: Vec<String> = parts.iter().map(|p| p.to_string()).collect();
+    format!("{}[{}]", v.name, parts.join(","))
 }
 
 /// The system's components and the published values they exchange.
@@ -234,8 +574,23 @@ pub struct Network {
     pub nodes: Vec<Node>,
     pub names: Vec<String>,
     by_name: std::collections::HashMap<String, usize>,
-    /// One value per published output.
+    /// One number per published output value.
     pub values: Vec<f64>,
+    /// One exact value per published Int64, UInt64, String or Binary output value.
+    pub exact: Vec<Value>,
+}
+
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+/// Types a LinearTransformation may convert between.
+fn is_arithmetic(ty: VarType) -> bool {
+    ty.is_integer() || matches!(ty, VarType::Real | VarType::Float32)
 }
 
 impl Network {
@@ -243,37 +598,77 @@ impl Network {
     pub fn new(system: &System, nodes: Vec<Node>) -> Result<Network, Error> {
         let names: Vec<String> = system.components.iter().map(|c| c.name.clone()).collect();
         let by_name = names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
-        let mut network = Network { nodes, names, by_name, values: Vec::new() };
+        let mut network = Network { nodes, names, by_name, values: Vec::new(), exact: Vec::new() };
         let sys_err = |line: usize, message: String| Error::System { file: system.file.display().to_string(), line: Some(line), message };
         for c in &system.connections {
             let (a, b) = (network.index(&c.from.0).unwrap_or(0), network.index(&c.to.0).unwrap_or(0));
-            let va = network.variable(a, &c.from.1).ok_or_else(|| {
-                sys_err(c.line, format!("connection from {}.{}: {} has no variable \"{}\"", c.from.0, c.from.1, c.from.0, c.from.1))
-            })?;
-            let vb = network.variable(b, &c.to.1).ok_or_else(|| {
-                sys_err(c.line, format!("connection to {}.{}: {} has no variable \"{}\"", c.to.0, c.to.1, c.to.0, c.to.1))
-            })?;
-            if va.causality != Causality::Output {
+            let from =
+                network.target(a, &c.from.1).map_err(|m| sys_err(c.line, format!("connection from {}.{}: {m}", c.from.0, c.from.1)))?;
+            let to = network.target(b, &c.to.1).map_err(|m| sys_err(c.line, format!("connection to {}.{}: {m}", c.to.0, c.to.1)))?;
+            let (va, vb) = (&from.var, &to.var);
+            for (v, want, end) in [(va, Causality::Output, &c.from), (vb, Causality::Input, &c.to)] {
+                if v.causality != want {
+                    return Err(sys_err(
+                        c.line,
+                        format!(
+                            "{}.{} is {} {}, not {} {want}",
+                            end.0,
+                            end.1,
+                            article(v.causality.as_str()),
+                            v.causality,
+                            article(want.as_str())
+                        ),
+                    ));
+                }
+            }
+            let mismatch =
+                || format!("type mismatch: {}.{} is {}, {}.{} is {}", c.from.0, c.from.1, va.type_name, c.to.0, c.to.1, vb.type_name);
+            if va.ty == VarType::Other || vb.ty == VarType::Other {
+                return Err(sys_err(c.line, mismatch()));
+            }
+            if va.ty != vb.ty {
+                if !(is_arithmetic(va.ty) && is_arithmetic(vb.ty)) {
+                    return Err(sys_err(c.line, mismatch()));
+                }
+                if !c.transformed {
+                    return Err(sys_err(
+                        c.line,
+                        format!("{}; numbers of different types connect only through an explicit LinearTransformation", mismatch()),
+                    ));
+                }
+            } else if c.transformed && !is_arithmetic(va.ty) {
+                return Err(sys_err(c.line, format!("a LinearTransformation does not apply to {} connections", va.type_name)));
+            }
+            if from.count != to.count {
                 return Err(sys_err(
                     c.line,
-                    format!("{}.{} is {} {}, not an output", c.from.0, c.from.1, article(va.causality.as_str()), va.causality),
+                    format!(
+                        "{}.{} has {} values, {}.{} has {}: connect them whole or element by element",
+                        c.from.0, c.from.1, from.count, c.to.0, c.to.1, to.count
+                    ),
                 ));
             }
-            if vb.causality != Causality::Input {
-                return Err(sys_err(
-                    c.line,
-                    format!("{}.{} is {} {}, not an input", c.to.0, c.to.1, article(vb.causality.as_str()), vb.causality),
-                ));
+            let src_first = network.publish(a, va, from.total) + from.first;
+            let linear = |slot: usize| Source { slot, factor: c.factor, offset: c.offset };
+            let numbers: Vec<Source> = (0..to.count).map(|e| linear(network.shadow_of(a, va, src_first + e))).collect();
+            let dst = &mut network.nodes[b];
+            let already = if is_exact(vb.ty) {
+                let port = dst.exact_port(vb.ty);
+                let p = &mut dst.exact_ports[port];
+                let first = p.input(vb.vr, to.total) + to.first;
+                let same = va.ty == vb.ty && !c.transformed;
+                let sources =
+                    numbers.iter().enumerate().map(|(e, n)| if same { ExactSource::Same(src_first + e) } else { ExactSource::Number(*n) });
+                p.connect(first, sources)
+            } else {
+                let port = dst.number_port(vb.ty);
+                let p = &mut dst.ports[port];
+                let first = p.input(vb.vr, to.total) + to.first;
+                p.connect(first, numbers.into_iter())
+            };
+            if already {
+                return Err(sys_err(c.line, format!("{}.{} is connected twice (an input takes one source)", c.to.0, c.to.1)));
             }
-            if va.ty != vb.ty || va.ty == VarType::Other || va.is_array || vb.is_array {
-                return Err(sys_err(
-                    c.line,
-                    format!("type mismatch: {}.{} is {}, {}.{} is {}", c.from.0, c.from.1, va.type_name, c.to.0, c.to.1, vb.type_name),
-                ));
-            }
-            let ty = type_index(va.ty).unwrap_or(0);
-            let slot = network.output_slot(a, ty, va.vr);
-            network.nodes[b].ports[ty].add_input(vb.vr, Some(Source { slot, factor: c.factor, offset: c.offset }));
         }
         Ok(network)
     }
@@ -282,9 +677,14 @@ impl Network {
         self.by_name.get(name).copied()
     }
 
-    /// The description of variable `name` of node `node`.
+    /// The description of variable `name` of node `node` (no element syntax).
     pub fn variable(&self, node: usize, name: &str) -> Option<VarInfo> {
         self.nodes[node].instance.fmu.info.variable(name).cloned()
+    }
+
+    /// Variable or element `name` of node `node`.
+    pub fn target(&self, node: usize, name: &str) -> Result<Target, String> {
+        resolve(&self.nodes[node].instance.fmu.info, &self.names[node], name)
     }
 
     /// The node of an instance, or an error listing the instances.
@@ -292,19 +692,45 @@ impl Network {
         self.index(name).ok_or_else(|| Error::Settings(format!("no instance \"{name}\" (instances: {})", self.names.join(", "))))
     }
 
-    /// The slot output `vr` of type `ty` of `node` publishes into, created on first use.
-    pub fn output_slot(&mut self, node: usize, ty: usize, vr: u32) -> usize {
-        let p = &mut self.nodes[node].ports[ty];
-        if let Some(i) = p.out_vrs.iter().position(|v| *v == vr) {
-            return p.out_slots[i];
+    /// Publish output `var` (of `count` values) of `node`, once: the first of its slots, in
+    /// `exact` for the exact types, in `values` for the others.
+    pub fn publish(&mut self, node: usize, var: &VarInfo, count: usize) -> usize {
+        let n = &mut self.nodes[node];
+        if is_exact(var.ty) {
+            let port = n.exact_port(var.ty);
+            let p = &mut n.exact_ports[port];
+            if let Some(i) = p.output(var.vr) {
+                return p.out_slots[i];
+            }
+            let first = self.exact.len();
+            self.exact.resize(first + count, Value::Number(0.0));
+            p.add_output(var.vr, first, count);
+            if matches!(var.ty, VarType::Int64 | VarType::UInt64) {
+                let shadow = self.values.len();
+                self.values.resize(shadow + count, 0.0);
+                p.shadows.extend(shadow..shadow + count);
+            }
+            first
+        } else {
+            let port = n.number_port(var.ty);
+            let p = &mut n.ports[port];
+            if let Some(i) = p.output(var.vr) {
+                return p.out_slots[i];
+            }
+            let first = self.values.len();
+            self.values.resize(first + count, 0.0);
+            p.add_output(var.vr, first, count);
+            first
         }
-        let slot = self.values.len();
-        self.values.push(0.0);
-        p.out_vrs.push(vr);
-        p.out_slots.push(slot);
-        p.out_mods.push(Modifier::None);
-        p.out_buf.push(0.0);
-        slot
+    }
+
+    /// The number slot of published output value `slot` of `var` (its shadow for Int64 and
+    /// UInt64; String and Binary have none, and are refused before this is asked).
+    fn shadow_of(&self, node: usize, var: &VarInfo, slot: usize) -> usize {
+        if !is_exact(var.ty) {
+            return slot;
+        }
+        self.nodes[node].exact_ports.iter().find(|p| p.ty == Some(var.ty)).and_then(|p| p.shadow(slot)).unwrap_or(0)
     }
 
     /// Done adding ports.
@@ -321,27 +747,70 @@ impl Network {
     }
 }
 
-fn article(word: &str) -> &'static str {
-    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
-        "an"
-    } else {
-        "a"
+/// A parameter value as the value variable `var` takes: numbers fitted to its type, items of
+/// an enumeration by name, command-line text read by the type.
+pub fn parameter_value(var: &VarInfo, info: &ModelInfo, value: &ParameterValue) -> Result<Value, String> {
+    let ty = var.ty;
+    let not_a = |what: &str| format!("{what} is not a value of {} ({} is {})", var.name, var.name, var.type_name);
+    let number = |x: f64| -> Result<Value, String> {
+        match ty {
+            VarType::String | VarType::Binary | VarType::Other => Err(not_a(&x.to_string())),
+            VarType::Int64 | VarType::UInt64 => integer_value(ty, x),
+            _ => fit(ty, x).map(Value::Number),
+        }
+    };
+    match value {
+        ParameterValue::Real(r) => number(*r),
+        ParameterValue::Integer(i) => match ty {
+            VarType::Int64 | VarType::UInt64 => check_range(ty, *i).map(|_| Value::Integer(*i)),
+            _ if ty.is_integer() || ty == VarType::Enumeration => check_range(ty, *i).map(|_| Value::Number(*i as f64)),
+            _ => number(*i as f64),
+        },
+        ParameterValue::Boolean(b) => number(*b as u8 as f64),
+        ParameterValue::Enumeration(text) | ParameterValue::String(text) | ParameterValue::Cli(text) => {
+            let cli = matches!(value, ParameterValue::Cli(_));
+            match ty {
+                VarType::String => Ok(Value::Text(text.clone())),
+                VarType::Binary => {
+                    hex_bytes(text).map(Value::Bytes).ok_or_else(|| format!("\"{text}\" is not hexadecimal bytes ({} is Binary)", var.name))
+                }
+                VarType::Enumeration => match info.enumeration(var) {
+                    Some(e) => match e.value_of(text.trim()) {
+                        Some(v) => Ok(Value::Number(v as f64)),
+                        None => match text.trim().parse::<i128>() {
+                            Ok(i) if cli => check_range(ty, i).map(|_| Value::Number(i as f64)),
+                            _ => Err(format!("\"{text}\" is not an item of {} ({})", e.name, e.listing())),
+                        },
+                    },
+                    None => Err(format!("\"{text}\" names nothing: {} has no enumeration type", var.name)),
+                },
+                VarType::Boolean if cli => match text.trim() {
+                    "true" | "1" => Ok(Value::Number(1.0)),
+                    "false" | "0" => Ok(Value::Number(0.0)),
+                    _ => Err(format!("\"{text}\" is not true or false ({} is Boolean)", var.name)),
+                },
+                VarType::Boolean => Err(format!("\"{text}\" is not true or false ({} is Boolean)", var.name)),
+                VarType::Other => Err(format!("{} parameters are not supported", var.type_name)),
+                _ if cli => match text.trim().parse::<i128>() {
+                    Ok(i) => parameter_value(var, info, &ParameterValue::Integer(i)),
+                    Err(_) => match text.trim().parse::<f64>() {
+                        Ok(x) => number(x),
+                        Err(_) => Err(format!("\"{text}\" is not a number ({} is {})", var.name, var.type_name)),
+                    },
+                },
+                _ => Err(format!("\"{text}\" is not a number ({} is {})", var.name, var.type_name)),
+            }
+        }
     }
 }
 
-/// A parameter value as the number the master passes (enumeration items by name resolved).
-pub fn parameter_number(var: &VarInfo, instance: &Instance, value: &ParameterValue) -> Result<f64, String> {
-    Ok(match value {
-        ParameterValue::Real(r) => *r,
-        ParameterValue::Integer(i) => *i as f64,
-        ParameterValue::Boolean(b) => *b as u8 as f64,
-        ParameterValue::Enumeration(name) | ParameterValue::String(name) => match instance.fmu.info.enumeration(var) {
-            Some(e) => e.value_of(name).ok_or_else(|| format!("\"{name}\" is not an item of {} ({})", e.name, e.listing()))? as f64,
-            None if var.ty == VarType::Other => return Err(format!("{} parameters are not supported", var.type_name)),
-            None if var.ty == VarType::Boolean => return Err(format!("\"{name}\" is not true or false ({} is Boolean)", var.name)),
-            None => return Err(format!("\"{name}\" is not a number ({} is {})", var.name, var.type_name)),
-        },
-    })
+/// `"0a1B"` as bytes [0x0a, 0x1b] (an optional `0x` first).
+pub fn hex_bytes(text: &str) -> Option<Vec<u8>> {
+    let digits = text.trim().trim_start_matches("0x");
+    if !digits.len().is_multiple_of(2) {
+        return None;
+    }
+    (0..digits.len()).step_by(2).map(|i| u8::from_str_radix(digits.get(i..i + 2)?, 16).ok()).collect()
 }
 
 /// Set every component's parameter bindings, then the user's overrides (`--set`), in the
@@ -354,85 +823,87 @@ pub fn apply_parameters(system: &System, nodes: &mut [Node]) -> Result<(), Error
             let v = info.variable(name).ok_or_else(|| {
                 binding(format!("component \"{}\": parameter binding names \"{name}\", which {} does not have", c.name, info.model_name))
             })?;
-            let number = parameter_number(v, &node.instance, value).map_err(|m| binding(format!("{}.{name}: {m}", c.name)))?;
-            set_one(&mut node.instance, v.vr, v.ty, number).map_err(|e| binding(format!("setting {}.{name} = {number}: {e}", c.name)))?;
+            let value = parameter_value(v, &info, value).map_err(|m| binding(format!("{}.{name}: {m}", c.name)))?;
+            set_one(&mut node.instance, v, &value).map_err(|e| binding(format!("setting {}.{name} = {}: {e}", c.name, value.text())))?;
         }
         for (name, value) in &c.overrides {
             let set = |message: String| Error::Settings(format!("--set {}.{name}: {message}", c.name));
             let v = info.variable(name).ok_or_else(|| set(format!("{} has no variable \"{name}\"", info.model_name)))?;
-            let number = parameter_number(v, &node.instance, value).map_err(set)?;
-            set_one(&mut node.instance, v.vr, v.ty, number).map_err(|e| set(e.to_string()))?;
+            let value = parameter_value(v, &info, value).map_err(set)?;
+            set_one(&mut node.instance, v, &value).map_err(|e| set(e.to_string()))?;
         }
     }
     Ok(())
 }
 
-/// `value` as an Int32, or why it is not one (a fraction is rounded, not refused).
-fn int32(value: f64) -> Result<i32, String> {
-    let r = value.round();
-    if r >= i32::MIN as f64 && r <= i32::MAX as f64 {
-        Ok(r as i32)
-    } else {
-        Err(format!("{value} is outside the Int32 range"))
-    }
-}
-
-/// `value` as an Int64, or why it is not one.
-fn int64(value: f64) -> Result<i64, String> {
-    let r = value.round();
-    // 2^63 is the first double past i64::MAX.
-    if (-9.223_372_036_854_776e18..9.223_372_036_854_776e18).contains(&r) {
-        Ok(r as i64)
-    } else {
-        Err(format!("{value} is outside the Int64 range"))
-    }
-}
-
-pub fn set_one(instance: &mut Instance, vr: u32, ty: VarType, value: f64) -> Result<(), Error> {
-    let range = |m: String| Error::Settings(format!("instance \"{}\", value reference {vr}: {m}", instance.name));
-    match ty {
-        VarType::Real => instance.set_real(&[vr], &[value]),
-        VarType::Integer => {
-            let v = int32(value).map_err(range)?;
-            instance.set_integer(&[vr], &[v])
-        }
-        VarType::Enumeration => {
-            let v = int64(value).map_err(range)?;
-            instance.set_enumeration(&[vr], &[v])
-        }
-        VarType::Boolean => instance.set_boolean(&[vr], &[value != 0.0]),
-        VarType::Other => Err(Error::Unsupported {
+fn scalar_only(instance: &Instance, var: &VarInfo) -> Result<(), Error> {
+    if var.is_array() {
+        return Err(Error::Unsupported {
             instance: instance.name.clone(),
-            what: format!("value reference {vr} has a type the harness cannot set"),
-        }),
+            what: format!("{} is an array: set it from a connection", var.name),
+        });
+    }
+    Ok(())
+}
+
+/// Set one scalar variable.
+pub fn set_one(instance: &mut Instance, var: &VarInfo, value: &Value) -> Result<(), Error> {
+    scalar_only(instance, var)?;
+    if is_exact(var.ty) {
+        instance.set_values(var.ty, &[var.vr], std::slice::from_ref(value))
+    } else {
+        let x = value
+            .number()
+            .ok_or_else(|| Error::Unsupported { instance: instance.name.clone(), what: format!("{} takes a number", var.name) })?;
+        instance.set_numbers(var.ty, &[var.vr], &[x])
     }
 }
 
-pub fn get_one(instance: &mut Instance, vr: u32, ty: VarType) -> Result<f64, Error> {
-    match ty {
-        VarType::Real => {
-            let mut v = [0.0];
-            instance.get_real(&[vr], &mut v)?;
-            Ok(v[0])
-        }
-        VarType::Integer => {
-            let mut v = [0];
-            instance.get_integer(&[vr], &mut v)?;
-            Ok(v[0] as f64)
-        }
-        VarType::Enumeration => {
-            let mut v = [0];
-            instance.get_enumeration(&[vr], &mut v)?;
-            Ok(v[0] as f64)
-        }
-        VarType::Boolean => {
-            let mut v = [false];
-            instance.get_boolean(&[vr], &mut v)?;
-            Ok(v[0] as u8 as f64)
-        }
-        VarType::Other => Err(Error::Unsupported {
-            instance: instance.name.clone(),
-            what: format!("value reference {vr} has a type the harness cannot get"),
-        }),
+/// Get one scalar variable.
+pub fn get_one(instance: &mut Instance, var: &VarInfo) -> Result<Value, Error> {
+    scalar_only(instance, var)?;
+    if is_exact(var.ty) {
+        let mut out = [Value::Number(0.0)];
+        instance.get_values(var.ty, &[var.vr], &mut out)?;
+        let [v] = out;
+        Ok(v)
+    } else {
+        let mut out = [0.0];
+        instance.get_numbers(var.ty, &[var.vr], &mut out)?;
+        Ok(Value::Number(out[0]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_fit_their_types() {
+        assert_eq!(fit(VarType::UInt8, 254.6), Ok(255.0));
+        assert!(fit(VarType::UInt8, 255.6).unwrap_err().contains("outside the UInt8 range 0..=255"));
+        assert!(fit(VarType::Int8, -129.0).is_err());
+        assert_eq!(fit(VarType::Boolean, -2.0), Ok(1.0));
+        assert_eq!(fit(VarType::Float32, 0.1), Ok(0.1f32 as f64));
+        assert!(fit(VarType::Float32, 1e39).is_err());
+        assert_eq!(fit(VarType::Float32, f64::NAN).map(f64::is_nan), Ok(true));
+        assert!(fit(VarType::Integer, f64::INFINITY).is_err());
+        assert_eq!(integer_value(VarType::UInt64, 18446744073709549568.0), Ok(Value::Integer(18446744073709549568)));
+        assert!(integer_value(VarType::UInt64, -1.0).is_err());
+    }
+
+    #[test]
+    fn exact_bias_keeps_every_digit() {
+        let mut out = Value::Number(0.0);
+        ExactModifier::Bias(1.0).apply_to(&Value::Integer(9007199254740993), &mut out);
+        assert_eq!(out, Value::Integer(9007199254740994));
+    }
+
+    #[test]
+    fn hex_reads_bytes() {
+        assert_eq!(hex_bytes("0x0a1B"), Some(vec![0x0a, 0x1b]));
+        assert_eq!(hex_bytes(""), Some(vec![]));
+        assert_eq!(hex_bytes("abc"), None);
+        assert_eq!(hex_bytes("zz"), None);
     }
 }

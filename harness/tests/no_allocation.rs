@@ -2,7 +2,7 @@
 //! of 20 (everything is set up before the first step). Counted with a global allocator.
 
 use harness::execution::{Settings, Simulation};
-use harness::observer::Observer;
+use harness::observer::{Column, Observer, Row};
 use harness::system::System;
 use std::alloc::{GlobalAlloc, Layout, System as Heap};
 use std::path::{Path, PathBuf};
@@ -30,10 +30,10 @@ static GLOBAL: Counting = Counting;
 /// Counts calls and keeps nothing.
 struct Discard(usize);
 impl Observer for Discard {
-    fn start(&mut self, _: &[String]) -> Result<(), harness::Error> {
+    fn start(&mut self, _: &[Column]) -> Result<(), harness::Error> {
         Ok(())
     }
-    fn observe(&mut self, _: f64, _: &[f64]) -> Result<(), harness::Error> {
+    fn observe(&mut self, _: f64, _: Row<'_>) -> Result<(), harness::Error> {
         self.0 += 1;
         Ok(())
     }

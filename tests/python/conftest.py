@@ -1,7 +1,10 @@
-"""Shared fixtures: where the packaged FMUs are (`make fmus` writes them)."""
+"""Shared fixtures: where the packaged FMUs are (`make fmus` writes them), the harness binary."""
+import csv
 import os
 import pathlib
+import subprocess
 
+import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -16,3 +19,22 @@ def fmu_path(version: str, model: str) -> str:
     if not path.exists():
         pytest.fail(f"{path} is missing: run `make fmus` first")
     return str(path)
+
+
+HARNESS = os.environ.get("HARNESS", str(ROOT / "target" / "release" / "harness"))
+
+
+def harness(*args, env=None, cwd=None):
+    """Run the harness with these arguments (captured, text)."""
+    if not pathlib.Path(HARNESS).exists():
+        pytest.fail(f"{HARNESS} is missing: run `cargo build --release`")
+    return subprocess.run([HARNESS, *map(str, args)], capture_output=True, text=True, env=env, cwd=cwd)
+
+
+def read_csv(path):
+    """A harness CSV of numbers as {column: array}."""
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    names = rows[0]
+    data = np.array([[float(x) for x in r] for r in rows[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}

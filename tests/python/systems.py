@@ -2,7 +2,7 @@
 import subprocess
 
 from conftest import ROOT
-from test_harness_cross_tool import HARNESS, read_csv
+from conftest import HARNESS, read_csv
 
 
 def run_system(tmp_path, system, observe, sets=(), extra=(), name="out"):

@@ -3,7 +3,6 @@
 - an FMU exported by pythonfmu (another vendor) runs coupled with ours;
 - the same SSP of FMI 2.0 FMUs gives the same trajectories in the harness (Jacobi), libcosim
   (libcosimpy) and fmpy's simulate_ssp."""
-import csv
 import os
 import shutil
 import subprocess
@@ -15,24 +14,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT, VERSIONS, fmu_path
-
-HARNESS = os.environ.get("HARNESS", str(ROOT / "target" / "release" / "harness"))
-
-
-def harness(*args, env=None):
-    if not Path(HARNESS).exists():
-        pytest.fail(f"{HARNESS} is missing: run `cargo build --release`")
-    return subprocess.run([HARNESS, *map(str, args)], capture_output=True, text=True, env=env)
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = rows[0]
-    data = np.array([[float(x) for x in r] for r in rows[1:]])
-    return {n: data[:, i] for i, n in enumerate(names)}
-
+from conftest import ROOT, VERSIONS, fmu_path, harness, read_csv
 
 CASES = {
     "TwoMass": ({"z2_dot_0": 0.5, "F": 0.3}, ["x1", "x2", "z1_dot", "z2_dot"]),

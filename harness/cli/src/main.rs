@@ -98,13 +98,18 @@ struct RunArgs {
     /// Multi-rate: instance=N steps that instance every N communication steps
     #[arg(long, value_parser = parse_rate)]
     rate: Vec<(String, u32)>,
-    /// Set a parameter or start value before initialization: instance.variable=value (a
-    /// number, true/false, or an enumeration item's name)
+    /// Set a parameter or start value before initialization: instance.variable=value, read by
+    /// the variable's type (a number, true/false, an enumeration item's name, a string, hex
+    /// bytes for a Binary)
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
     /// Record every n-th communication point
     #[arg(long, default_value_t = 1)]
     output_every: u64,
+    /// Let NaN and infinite outputs through into the results (else the run stops, naming the
+    /// instance, output and time)
+    #[arg(long)]
+    allow_non_finite: bool,
     /// Do not print the FMUs' log messages below warnings
     #[arg(long)]
     quiet: bool,
@@ -267,6 +272,7 @@ fn run(args: RunArgs) -> Result<()> {
     }
     settings.rates = args.rate.clone();
     settings.output_every = args.output_every;
+    settings.allow_non_finite = args.allow_non_finite;
     settings.max_ticks = args.max_steps;
     settings.max_unpacked_size = args.trust.max_unpacked_size;
     if let Some(out) = &args.output {
@@ -335,18 +341,28 @@ fn run(args: RunArgs) -> Result<()> {
         bar.finish_and_clear();
     }
     drop(all);
-    if let Err(e) = result {
-        if let Some(path) = &args.output {
-            eprintln!("results up to the failure are in {}", path.display());
+    let committed = csv.as_mut().map_or(Ok(()), |c| c.commit());
+    let ended = match result {
+        Ok(ended) => ended,
+        Err(e) => {
+            match (&args.output, committed) {
+                (Some(path), Ok(())) => eprintln!("results up to the failure are in {}", path.display()),
+                (_, Err(c)) => eprintln!("error: {c}"),
+                _ => {}
+            }
+            return Err(e.into());
         }
-        return Err(e.into());
+    };
+    committed?;
+    if let Some((instance, t)) = &ended.requested_by {
+        eprintln!("note: instance \"{instance}\" asked to end the simulation at t = {t} s; the run ends there");
     }
     simulation.terminate()?;
     if args.timing {
-        let fmu_steps = ticks as f64 * system.components.len() as f64;
+        let fmu_steps = ended.tick as f64 * system.components.len() as f64;
         eprintln!(
             "timing: {} steps x {} instances in {elapsed:.6} s = {:.4} us per FMU-step",
-            ticks,
+            ended.tick,
             system.components.len(),
             elapsed * 1e6 / fmu_steps.max(1.0)
         );
@@ -356,8 +372,7 @@ fn run(args: RunArgs) -> Result<()> {
         harness::plot::write_png(path, &memory.select(&wanted)?, &system.name)?;
     }
     if let Some(path) = &args.output {
-        let rows = ticks / args.output_every.max(1) + 1;
-        eprintln!("{rows} rows to t = {} s written to {}", simulation.time_at(ticks), path.display());
+        eprintln!("{} rows to t = {} s written to {}", ended.rows, simulation.time_at(ended.tick), path.display());
     }
     Ok(())
 }

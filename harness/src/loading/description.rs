@@ -6,17 +6,93 @@ use crate::Error;
 use serde::Deserialize;
 
 /// Variable types the master can exchange.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum VarType {
     /// FMI 2.0 Real, FMI 3.0 Float64.
     Real,
+    Float32,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
     /// FMI 2.0 Integer, FMI 3.0 Int32.
     Integer,
+    UInt32,
+    Int64,
+    UInt64,
+    Boolean,
+    String,
+    Binary,
     /// An enumeration: FMI 2.0 through the Integer functions, FMI 3.0 through the Int64 ones.
     Enumeration,
-    Boolean,
-    /// Anything else (String, Binary, Clock, other widths): listed, never connected.
+    /// What the master does not exchange (FMI 3.0 Clock): listed, never connected.
     Other,
+}
+
+impl VarType {
+    /// The FMI 3.0 name of the type (FMI 2.0's Real is Float64, its Integer Int32), for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Float64",
+            VarType::Float32 => "Float32",
+            VarType::Int8 => "Int8",
+            VarType::UInt8 => "UInt8",
+            VarType::Int16 => "Int16",
+            VarType::UInt16 => "UInt16",
+            VarType::Integer => "Int32",
+            VarType::UInt32 => "UInt32",
+            VarType::Int64 => "Int64",
+            VarType::UInt64 => "UInt64",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+            VarType::Binary => "Binary",
+            VarType::Enumeration => "Enumeration",
+            VarType::Other => "Clock",
+        }
+    }
+
+    /// Whole numbers, whatever their width.
+    pub fn is_integer(self) -> bool {
+        matches!(
+            self,
+            VarType::Int8
+                | VarType::UInt8
+                | VarType::Int16
+                | VarType::UInt16
+                | VarType::Integer
+                | VarType::UInt32
+                | VarType::Int64
+                | VarType::UInt64
+        )
+    }
+
+    /// Numbers of any kind (a Boolean and an enumeration count as numbers).
+    pub fn is_numeric(self) -> bool {
+        self.is_integer() || matches!(self, VarType::Real | VarType::Float32 | VarType::Boolean | VarType::Enumeration)
+    }
+
+    /// The range of an integer type.
+    pub fn integer_range(self) -> Option<(i128, i128)> {
+        Some(match self {
+            VarType::Int8 => (i8::MIN as i128, i8::MAX as i128),
+            VarType::UInt8 => (0, u8::MAX as i128),
+            VarType::Int16 => (i16::MIN as i128, i16::MAX as i128),
+            VarType::UInt16 => (0, u16::MAX as i128),
+            VarType::Integer => (i32::MIN as i128, i32::MAX as i128),
+            VarType::UInt32 => (0, u32::MAX as i128),
+            VarType::Int64 | VarType::Enumeration => (i64::MIN as i128, i64::MAX as i128),
+            VarType::UInt64 => (0, u64::MAX as i128),
+            _ => return None,
+        })
+    }
+}
+
+/// The size of one dimension of an array variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dimension {
+    Fixed(u64),
+    /// The value of a structural parameter (its value reference).
+    Parameter(u32),
 }
 
 pub use fmi_types::{Causality, Variability};
@@ -58,7 +134,14 @@ pub struct VarInfo {
     pub start: Option<String>,
     pub unit: Option<String>,
     pub description: Option<String>,
-    pub is_array: bool,
+    /// Array dimensions (FMI 3.0 `<Dimension>`); empty for a scalar.
+    pub dimensions: Vec<Dimension>,
+}
+
+impl VarInfo {
+    pub fn is_array(&self) -> bool {
+        !self.dimensions.is_empty()
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -92,6 +175,34 @@ impl ModelInfo {
         self.variables.iter().find(|v| v.name == name)
     }
 
+    /// How many values an array variable holds (1 for a scalar). A dimension given by a
+    /// structural parameter takes that parameter's start value (the harness does not enter
+    /// configuration mode to change it).
+    pub fn element_count(&self, var: &VarInfo) -> Result<usize, String> {
+        let mut count: u64 = 1;
+        for d in &var.dimensions {
+            let n = match *d {
+                Dimension::Fixed(n) => n,
+                Dimension::Parameter(vr) => {
+                    let p = self.variables.iter().find(|v| v.vr == vr).ok_or_else(|| {
+                        format!("variable \"{}\": its dimension names value reference {vr}, which no variable has", var.name)
+                    })?;
+                    p.start.as_deref().and_then(|s| s.trim().parse::<u64>().ok()).ok_or_else(|| {
+                        format!(
+                            "variable \"{}\": its dimension is structural parameter \"{}\", which has no integer start",
+                            var.name, p.name
+                        )
+                    })?
+                }
+            };
+            count = count
+                .checked_mul(n)
+                .filter(|c| *c <= 1 << 24)
+                .ok_or_else(|| format!("variable \"{}\": more than 2^24 elements", var.name))?;
+        }
+        Ok(count as usize)
+    }
+
     /// The enumeration type of a variable, if it has one.
     pub fn enumeration(&self, var: &VarInfo) -> Option<&EnumerationType> {
         let name = var.declared_type.as_deref()?;
@@ -120,6 +231,10 @@ struct Root {
     token: Option<String>,
     #[serde(rename = "CoSimulation")]
     co_simulation: Option<CoSimulation>,
+    #[serde(rename = "ModelExchange")]
+    model_exchange: Option<serde::de::IgnoredAny>,
+    #[serde(rename = "ScheduledExecution")]
+    scheduled_execution: Option<serde::de::IgnoredAny>,
     #[serde(rename = "DefaultExperiment")]
     default_experiment: Option<Experiment>,
     #[serde(rename = "TypeDefinitions")]
@@ -237,7 +352,10 @@ struct Attributes {
     #[serde(rename = "@unit")]
     unit: Option<String>,
     #[serde(rename = "Dimension", default)]
-    dimensions: Vec<serde::de::IgnoredAny>,
+    dimensions: Vec<DimensionElement>,
+    /// FMI 3.0 String and Binary starts are child elements.
+    #[serde(rename = "Start", default)]
+    starts: Vec<StartElement>,
     #[serde(rename = "Real")]
     real: Option<TypeAttributes>,
     #[serde(rename = "Integer")]
@@ -248,6 +366,20 @@ struct Attributes {
     string: Option<TypeAttributes>,
     #[serde(rename = "Enumeration")]
     enumeration: Option<TypeAttributes>,
+}
+
+#[derive(Deserialize)]
+struct DimensionElement {
+    #[serde(rename = "@start")]
+    start: Option<u64>,
+    #[serde(rename = "@valueReference")]
+    value_reference: Option<u32>,
+}
+
+#[derive(Deserialize)]
+struct StartElement {
+    #[serde(rename = "@value")]
+    value: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -302,7 +434,19 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
     };
     let token = if fmi_major == 2 { root.guid } else { root.token }
         .ok_or_else(|| bad(format!("fmiModelDescription has no {}", if fmi_major == 2 { "guid" } else { "instantiationToken" })))?;
-    let cs = root.co_simulation.ok_or_else(|| bad("no CoSimulation element: this is not a co-simulation FMU".into()))?;
+    let cs = root.co_simulation.ok_or_else(|| {
+        let offered: Vec<&str> =
+            [(root.model_exchange.is_some(), "ModelExchange"), (root.scheduled_execution.is_some(), "ScheduledExecution")]
+                .into_iter()
+                .filter_map(|(has, name)| has.then_some(name))
+                .collect();
+        let model = root.model_name.clone().unwrap_or_else(|| "the FMU".into());
+        bad(if offered.is_empty() {
+            format!("{model} declares no interface (no CoSimulation element); the harness drives CoSimulation")
+        } else {
+            format!("{model} offers only {}; the harness drives CoSimulation", offered.join(" and "))
+        })
+    })?;
     let model_identifier = cs.model_identifier.ok_or_else(|| bad("CoSimulation has no modelIdentifier".into()))?;
     // It names the binary: a path or anything but a C identifier would load something else.
     let identifier = |s: &str| {
@@ -354,11 +498,30 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
         let typed = a.real.as_ref().or(a.integer.as_ref()).or(a.boolean.as_ref()).or(a.string.as_ref()).or(a.enumeration.as_ref());
         let ty = match type_name {
             "Real" | "Float64" => VarType::Real,
+            "Float32" => VarType::Float32,
+            "Int8" => VarType::Int8,
+            "UInt8" => VarType::UInt8,
+            "Int16" => VarType::Int16,
+            "UInt16" => VarType::UInt16,
             "Integer" | "Int32" => VarType::Integer,
+            "UInt32" => VarType::UInt32,
+            "Int64" => VarType::Int64,
+            "UInt64" => VarType::UInt64,
             "Enumeration" => VarType::Enumeration,
             "Boolean" => VarType::Boolean,
+            "String" => VarType::String,
+            "Binary" => VarType::Binary,
             _ => VarType::Other,
         };
+        let dimensions = a
+            .dimensions
+            .iter()
+            .map(|d| match (d.start, d.value_reference) {
+                (Some(n), _) => Ok(Dimension::Fixed(n)),
+                (None, Some(vr)) => Ok(Dimension::Parameter(vr)),
+                (None, None) => Err(bad(format!("variable \"{name}\": a <Dimension> has neither start nor valueReference"))),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let causality = match a.causality.as_deref() {
             None => Causality::Local,
             Some(c) => Causality::parse(c).ok_or_else(|| bad(format!("variable \"{name}\": causality \"{c}\" is not an FMI causality")))?,
@@ -379,10 +542,14 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
             causality,
             variability,
             initial: a.initial.clone(),
-            start: a.start.clone().or_else(|| typed.and_then(|t| t.start.clone())),
+            start: a
+                .start
+                .clone()
+                .or_else(|| typed.and_then(|t| t.start.clone()))
+                .or_else(|| a.starts.first().and_then(|s| s.value.clone())),
             unit: a.unit.clone().or_else(|| typed.and_then(|t| t.unit.clone())),
             description: a.description.clone(),
-            is_array: !a.dimensions.is_empty(),
+            dimensions,
         });
     }
     let mut enumerations = Vec::new();
@@ -475,7 +642,7 @@ mod tests {
         assert_eq!((u.vr, u.ty, u.start.as_deref(), u.unit.as_deref()), (7, VarType::Real, Some("1.5"), Some("N")));
         assert_eq!(m.variable("n").unwrap().ty, VarType::Integer);
         assert_eq!(m.variable("n").unwrap().causality, Causality::Parameter);
-        assert_eq!(m.variable("s").unwrap().ty, VarType::Other);
+        assert_eq!(m.variable("s").unwrap().ty, VarType::String);
         assert_eq!(m.outputs, vec![(3, Some(vec![7]))]);
         assert!(m.has_feedthrough(3));
         assert!(m.can_get_and_set_state && m.can_handle_variable_step);
@@ -497,9 +664,10 @@ mod tests {
         </fmiModelDescription>"#;
         let m = parse(xml, "m3.fmu").unwrap();
         assert_eq!(m.fmi_major, 3);
-        assert!(m.variable("x").unwrap().is_array);
+        assert!(m.variable("x").unwrap().is_array());
+        assert_eq!(m.element_count(m.variable("x").unwrap()), Ok(3));
         assert_eq!(m.variable("k").unwrap().start.as_deref(), Some("4"));
-        assert_eq!(m.variable("w").unwrap().ty, VarType::Other);
+        assert_eq!(m.variable("w").unwrap().ty, VarType::UInt16);
         assert_eq!(m.outputs, vec![(1, Some(vec![])), (4, None)]);
         assert!(!m.has_feedthrough(1));
         assert_eq!(m.default_experiment.unwrap().step_size, Some(0.001));
@@ -527,10 +695,31 @@ mod tests {
     }
 
     #[test]
+    fn an_fmu_without_co_simulation_is_refused_by_what_it_offers() {
+        let xml = r#"<fmiModelDescription fmiVersion="3.0" modelName="Clocks" instantiationToken="{t}"><ScheduledExecution modelIdentifier="Clocks"/><ModelVariables/></fmiModelDescription>"#;
+        let err = parse(xml, "c.fmu").unwrap_err().to_string();
+        assert!(err.contains("Clocks offers only ScheduledExecution; the harness drives CoSimulation"), "{err}");
+    }
+
+    #[test]
+    fn structural_parameters_size_arrays_and_strings_have_child_starts() {
+        let xml = r#"<fmiModelDescription fmiVersion="3.0" instantiationToken="{t}"><CoSimulation modelIdentifier="M"/>
+          <ModelVariables>
+            <UInt64 name="n" valueReference="1" causality="structuralParameter" variability="fixed" start="4"/>
+            <Float64 name="y" valueReference="2" causality="output"><Dimension valueReference="1"/><Dimension start="2"/></Float64>
+            <String name="s" valueReference="3" causality="parameter" variability="fixed"><Start value="hello"/></String>
+          </ModelVariables></fmiModelDescription>"#;
+        let m = parse(xml, "m.fmu").unwrap();
+        assert_eq!(m.element_count(m.variable("y").unwrap()), Ok(8));
+        assert_eq!(m.variable("s").unwrap().start.as_deref(), Some("hello"));
+        assert_eq!(m.variable("n").unwrap().causality, Causality::StructuralParameter);
+    }
+
+    #[test]
     fn missing_required_parts_are_errors_naming_them() {
         let cases = [
             ("<fmiModelDescription fmiVersion=\"2.0\"><CoSimulation modelIdentifier=\"M\"/><ModelVariables/></fmiModelDescription>", "no guid"),
-            ("<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><ModelVariables/></fmiModelDescription>", "no CoSimulation"),
+            ("<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><ModelVariables/></fmiModelDescription>", "declares no interface (no CoSimulation element)"),
             ("<fmiModelDescription fmiVersion=\"1.0\" guid=\"g\"/>", "not supported"),
             ("<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><CoSimulation modelIdentifier=\"M\"/><ModelVariables><ScalarVariable name=\"a\"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>", "\"a\" has no valueReference"),
             ("<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><CoSimulation", "not a readable model description"),

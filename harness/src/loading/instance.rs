@@ -1,9 +1,9 @@
 //! One FMU instance and its calls. Its log messages go to the `log` facade (target
 //! `fmu::<instance>`, field `instance`), and the last ones are kept for error messages.
 
-use super::{Api, Fmu};
+use super::{Api, Fmu, VarType};
 use crate::Error;
-use fmi_types::{fmi2, status};
+use fmi_types::{fmi2, fmi3, status};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::Path;
 use std::sync::Mutex;
@@ -87,6 +87,71 @@ fn file_uri(path: &Path) -> String {
     uri
 }
 
+/// A value outside the f64 fast path: exact 64-bit integers, strings, binaries (and numbers,
+/// where one API takes any type).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Number(f64),
+    Integer(i128),
+    Text(String),
+    Bytes(Vec<u8>),
+}
+
+impl Default for Value {
+    fn default() -> Value {
+        Value::Number(0.0)
+    }
+}
+
+impl Value {
+    /// The value as text, for messages.
+    pub fn text(&self) -> String {
+        match self {
+            Value::Number(x) => x.to_string(),
+            Value::Integer(i) => i.to_string(),
+            Value::Text(t) => format!("{t:?}"),
+            Value::Bytes(b) => format!("0x{}", b.iter().map(|x| format!("{x:02x}")).collect::<String>()),
+        }
+    }
+
+    /// The value as a number, where it is one.
+    pub fn number(&self) -> Option<f64> {
+        match self {
+            Value::Number(x) => Some(*x),
+            Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+}
+
+/// How a step ended: done, or done with the FMU asking to end the simulation at `at` (FMI 3.0
+/// `terminateSimulation`, FMI 2.0 `fmi2Discard` with `fmi2Terminated`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepEnd {
+    Done,
+    Terminate { at: f64 },
+}
+
+/// Element types of FMI 3.0 arrays that a number (f64) holds exactly.
+trait Native: Copy + Default {
+    fn to_f64(self) -> f64;
+    fn from_f64(x: f64) -> Self;
+}
+
+macro_rules! native {
+    ($($t:ty),*) => {$(
+        impl Native for $t {
+            fn to_f64(self) -> f64 {
+                self as f64
+            }
+            fn from_f64(x: f64) -> Self {
+                x as $t
+            }
+        }
+    )*};
+}
+native!(f32, i8, u8, i16, u16, i32, u32, i64, u64);
+
 /// One FMU instance.
 pub struct Instance {
     pub name: String,
@@ -100,6 +165,12 @@ pub struct Instance {
     flags3: Vec<u8>,
     /// Enumeration buffer (FMI 3.0 Int64).
     wide: Vec<i64>,
+    /// Raw room for any FMI 3.0 element type (8-byte aligned), reused: no allocation per step.
+    raw: Vec<u64>,
+    /// String and binary call buffers.
+    pointers: Vec<*const c_char>,
+    sizes: Vec<usize>,
+    texts: Vec<CString>,
 }
 
 // SAFETY: one instance is used by one thread at a time, as FMI requires; the handle and the
@@ -152,6 +223,10 @@ impl Instance {
             flags2: Vec::new(),
             flags3: Vec::new(),
             wide: Vec::new(),
+            raw: Vec::new(),
+            pointers: Vec::new(),
+            sizes: Vec::new(),
+            texts: Vec::new(),
         };
         if handle.is_null() {
             return Err(instance.failure("instantiate", status::ERROR));
@@ -337,19 +412,315 @@ impl Instance {
     }
 
     #[inline]
-    pub fn do_step(&mut self, time: f64, step: f64) -> Result<(), Error> {
-        // SAFETY: a live handle; the FMI 3.0 out arguments are locals.
-        let (function, status) = unsafe {
-            on_api!(&self.fmu.loaded.api, api => ("fmi2DoStep", (api.do_step)(self.handle, time, step, 1)), {
-                let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
-                let s = (api.do_step)(self.handle, time, step, 1, &mut event, &mut terminate, &mut early, &mut last);
-                if s <= status::WARNING && terminate != 0 {
-                    return Err(Error::Algorithm { time: Some(last), message: format!("{} asked to terminate the simulation", self.name) });
+    pub fn do_step(&mut self, time: f64, step: f64) -> Result<StepEnd, Error> {
+        match &self.fmu.loaded.api {
+            Api::V2(api) => {
+                // SAFETY: a live handle.
+                let s = unsafe { (api.do_step)(self.handle, time, step, 1) };
+                if s == status::DISCARD {
+                    if let Some(at) = self.fmi2_terminated(api) {
+                        return Ok(StepEnd::Terminate { at: at.unwrap_or(time + step) });
+                    }
                 }
-                ("fmi3DoStep", s)
-            })
-        };
-        self.check(function, status)
+                self.check("fmi2DoStep", s).map(|_| StepEnd::Done)
+            }
+            Api::V3(api) => {
+                let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, time + step);
+                // SAFETY: a live handle; the out arguments are locals.
+                let s = unsafe { (api.do_step)(self.handle, time, step, 1, &mut event, &mut terminate, &mut early, &mut last) };
+                self.check("fmi3DoStep", s)?;
+                // Without an early return the step reached its end, whatever lastSuccessfulTime says
+                // (the harness does not allow early returns; fmpy reads it the same way).
+                Ok(if terminate != 0 { StepEnd::Terminate { at: if early != 0 { last } else { time + step } } } else { StepEnd::Done })
+            }
+        }
+    }
+
+    /// After fmi2Discard: `Some(last successful time, if it says)` when the FMU asks to end
+    /// the simulation (fmi2GetBooleanStatus(fmi2Terminated)), `None` for a plain discard.
+    #[cold]
+    fn fmi2_terminated(&self, api: &super::Fmi2Api) -> Option<Option<f64>> {
+        let get = api.get_boolean_status?;
+        let mut terminated = 0;
+        // SAFETY: a live handle and a local out argument.
+        let s = unsafe { get(self.handle, fmi2::TERMINATED, &mut terminated) };
+        if s > status::WARNING || terminated == 0 {
+            return None;
+        }
+        let mut last = f64::NAN;
+        let known = api.get_real_status.is_some_and(|f| {
+            // SAFETY: as above.
+            unsafe { f(self.handle, fmi2::LAST_SUCCESSFUL_TIME, &mut last) <= status::WARNING }
+        });
+        Some(known.then_some(last))
+    }
+
+    fn no_type(&self, ty: VarType) -> Error {
+        self.unsupported(format!("FMI {}.0 has no {} variables", self.fmi_major(), ty.name()))
+    }
+
+    /// An FMI 3.0 getter of element type `T` into numbers. `n` values in all (arrays count
+    /// their elements).
+    ///
+    /// # Safety
+    /// `f` must be this instance's function of type `T`.
+    unsafe fn get3<T: Native>(&mut self, f: Option<fmi3::Getter<T>>, name: &str, vrs: &[u32], out: &mut [f64]) -> Result<(), Error> {
+        let f = f.ok_or_else(|| self.unsupported(format!("the FMU does not export {name}")))?;
+        self.raw.resize(out.len(), 0);
+        let p = self.raw.as_mut_ptr() as *mut T;
+        // SAFETY: raw holds out.len() elements of 8 bytes, room for as many T (size <= 8, align
+        // <= 8); f is the FMU's getter of T (caller's contract).
+        let s = unsafe { f(self.handle, vrs.as_ptr(), vrs.len(), p, out.len()) };
+        self.check(name, s)?;
+        for (i, o) in out.iter_mut().enumerate() {
+            // SAFETY: the getter wrote out.len() values of T.
+            *o = unsafe { *p.add(i) }.to_f64();
+        }
+        Ok(())
+    }
+
+    /// # Safety
+    /// `f` must be this instance's setter of type `T`.
+    unsafe fn set3<T: Native>(&mut self, f: Option<fmi3::Setter<T>>, name: &str, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
+        let f = f.ok_or_else(|| self.unsupported(format!("the FMU does not export {name}")))?;
+        self.raw.resize(values.len(), 0);
+        let p = self.raw.as_mut_ptr() as *mut T;
+        for (i, v) in values.iter().enumerate() {
+            // SAFETY: raw holds values.len() slots of 8 bytes (see get3).
+            unsafe { *p.add(i) = T::from_f64(*v) };
+        }
+        // SAFETY: f is the FMU's setter of T; p holds values.len() values.
+        let s = unsafe { f(self.handle, vrs.as_ptr(), vrs.len(), p, values.len()) };
+        self.check(name, s)
+    }
+
+    /// Get variables of one type that numbers hold exactly (every type but Int64, UInt64,
+    /// String and Binary); `out` has one slot per value (array elements included).
+    pub fn get_numbers(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> Result<(), Error> {
+        match (&self.fmu.loaded.api, ty) {
+            (_, VarType::Real) => self.get_real(vrs, out),
+            (Api::V2(_), VarType::Integer | VarType::Enumeration) | (Api::V3(_), VarType::Integer) => {
+                self.flags2.resize(out.len(), 0);
+                let mut ints = std::mem::take(&mut self.flags2);
+                let r = self.get_integer(vrs, &mut ints);
+                out.iter_mut().zip(&ints).for_each(|(o, i)| *o = *i as f64);
+                self.flags2 = ints;
+                r
+            }
+            (_, VarType::Boolean) => {
+                let mut flags = vec![false; out.len()];
+                self.get_boolean(vrs, &mut flags)?;
+                out.iter_mut().zip(&flags).for_each(|(o, b)| *o = *b as u8 as f64);
+                Ok(())
+            }
+            (Api::V3(_), VarType::Enumeration) => {
+                let mut wide = vec![0i64; out.len()];
+                self.get_enumeration(vrs, &mut wide)?;
+                out.iter_mut().zip(&wide).for_each(|(o, i)| *o = *i as f64);
+                Ok(())
+            }
+            (Api::V3(api), _) => {
+                let (f32_, i8_, u8_, i16_, u16_, u32_) =
+                    (api.get_float32, api.get_int8, api.get_uint8, api.get_int16, api.get_uint16, api.get_uint32);
+                // SAFETY: each getter is the FMU's function of its type.
+                unsafe {
+                    match ty {
+                        VarType::Float32 => self.get3(f32_, "fmi3GetFloat32", vrs, out),
+                        VarType::Int8 => self.get3(i8_, "fmi3GetInt8", vrs, out),
+                        VarType::UInt8 => self.get3(u8_, "fmi3GetUInt8", vrs, out),
+                        VarType::Int16 => self.get3(i16_, "fmi3GetInt16", vrs, out),
+                        VarType::UInt16 => self.get3(u16_, "fmi3GetUInt16", vrs, out),
+                        VarType::UInt32 => self.get3(u32_, "fmi3GetUInt32", vrs, out),
+                        _ => Err(self.no_type(ty)),
+                    }
+                }
+            }
+            (Api::V2(_), _) => Err(self.no_type(ty)),
+        }
+    }
+
+    /// Set variables of one type from numbers (already checked to fit the type).
+    pub fn set_numbers(&mut self, ty: VarType, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
+        match (&self.fmu.loaded.api, ty) {
+            (_, VarType::Real) => self.set_real(vrs, values),
+            (Api::V2(_), VarType::Integer | VarType::Enumeration) | (Api::V3(_), VarType::Integer) => {
+                let ints: Vec<i32> = values.iter().map(|v| *v as i32).collect();
+                self.set_integer(vrs, &ints)
+            }
+            (_, VarType::Boolean) => {
+                let flags: Vec<bool> = values.iter().map(|v| *v != 0.0).collect();
+                self.set_boolean(vrs, &flags)
+            }
+            (Api::V3(_), VarType::Enumeration) => {
+                let wide: Vec<i64> = values.iter().map(|v| *v as i64).collect();
+                self.set_enumeration(vrs, &wide)
+            }
+            (Api::V3(api), _) => {
+                let (f32_, i8_, u8_, i16_, u16_, u32_) =
+                    (api.set_float32, api.set_int8, api.set_uint8, api.set_int16, api.set_uint16, api.set_uint32);
+                // SAFETY: each setter is the FMU's function of its type.
+                unsafe {
+                    match ty {
+                        VarType::Float32 => self.set3(f32_, "fmi3SetFloat32", vrs, values),
+                        VarType::Int8 => self.set3(i8_, "fmi3SetInt8", vrs, values),
+                        VarType::UInt8 => self.set3(u8_, "fmi3SetUInt8", vrs, values),
+                        VarType::Int16 => self.set3(i16_, "fmi3SetInt16", vrs, values),
+                        VarType::UInt16 => self.set3(u16_, "fmi3SetUInt16", vrs, values),
+                        VarType::UInt32 => self.set3(u32_, "fmi3SetUInt32", vrs, values),
+                        _ => Err(self.no_type(ty)),
+                    }
+                }
+            }
+            (Api::V2(_), _) => Err(self.no_type(ty)),
+        }
+    }
+
+    /// Get Int64, UInt64 (exactly), String or Binary variables; `out` has one slot per value.
+    /// Strings and binaries are copied into the slots' own buffers (reused across calls).
+    pub fn get_values(&mut self, ty: VarType, vrs: &[u32], out: &mut [Value]) -> Result<(), Error> {
+        let n = out.len();
+        match (&self.fmu.loaded.api, ty) {
+            (Api::V3(api), VarType::Int64 | VarType::UInt64) => {
+                let (get64, getu64) = (api.get_int64, api.get_uint64);
+                let (name, f) = if ty == VarType::Int64 {
+                    ("fmi3GetInt64", get64.map(|f| f as usize))
+                } else {
+                    ("fmi3GetUInt64", getu64.map(|f| f as usize))
+                };
+                let f = f.ok_or_else(|| self.unsupported(format!("the FMU does not export {name}")))?;
+                self.raw.resize(n, 0);
+                // SAFETY: both getters have the same C signature over 8-byte values; f is the
+                // FMU's getter for this type; raw holds n of them.
+                let s = unsafe {
+                    let f: fmi3::Getter<u64> = std::mem::transmute::<usize, fmi3::Getter<u64>>(f);
+                    f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_mut_ptr(), n)
+                };
+                self.check(name, s)?;
+                for (o, r) in out.iter_mut().zip(&self.raw) {
+                    *o = Value::Integer(if ty == VarType::Int64 { *r as i64 as i128 } else { *r as i128 });
+                }
+                Ok(())
+            }
+            (_, VarType::String) => {
+                self.pointers.clear();
+                self.pointers.resize(n, std::ptr::null());
+                // SAFETY: a live handle; pointers holds n slots for the FMU's strings.
+                let s = unsafe {
+                    on_api!(&self.fmu.loaded.api, api => match api.get_string {
+                        Some(f) => f(self.handle, vrs.as_ptr(), vrs.len(), self.pointers.as_mut_ptr()),
+                        None => return Err(self.unsupported("the FMU does not export fmi2GetString".into())),
+                    }, match api.get_string {
+                        Some(f) => f(self.handle, vrs.as_ptr(), vrs.len(), self.pointers.as_mut_ptr(), n),
+                        None => return Err(self.unsupported("the FMU does not export fmi3GetString".into())),
+                    })
+                };
+                self.check("get String", s)?;
+                for (o, p) in out.iter_mut().zip(&self.pointers) {
+                    // SAFETY: the FMU's strings are NUL-terminated and valid until its next call.
+                    let text = if p.is_null() { "".into() } else { unsafe { CStr::from_ptr(*p) }.to_string_lossy() };
+                    match o {
+                        Value::Text(t) => {
+                            t.clear();
+                            t.push_str(&text);
+                        }
+                        other => *other = Value::Text(text.into_owned()),
+                    }
+                }
+                Ok(())
+            }
+            (Api::V3(api), VarType::Binary) => {
+                let f = api.get_binary.ok_or_else(|| self.unsupported("the FMU does not export fmi3GetBinary".into()))?;
+                self.pointers.clear();
+                self.pointers.resize(n, std::ptr::null());
+                self.sizes.clear();
+                self.sizes.resize(n, 0);
+                // SAFETY: a live handle; sizes and pointers hold n slots.
+                let s = unsafe {
+                    f(self.handle, vrs.as_ptr(), vrs.len(), self.sizes.as_mut_ptr(), self.pointers.as_mut_ptr() as *mut *const u8, n)
+                };
+                self.check("fmi3GetBinary", s)?;
+                for ((o, p), size) in out.iter_mut().zip(&self.pointers).zip(&self.sizes) {
+                    // SAFETY: the FMU's bytes, `size` of them, valid until its next call.
+                    let bytes = if p.is_null() { &[][..] } else { unsafe { std::slice::from_raw_parts(*p as *const u8, *size) } };
+                    match o {
+                        Value::Bytes(b) => {
+                            b.clear();
+                            b.extend_from_slice(bytes);
+                        }
+                        other => *other = Value::Bytes(bytes.to_vec()),
+                    }
+                }
+                Ok(())
+            }
+            _ => Err(self.no_type(ty)),
+        }
+    }
+
+    /// Set Int64, UInt64, String or Binary variables (Int64/UInt64 already checked to fit).
+    pub fn set_values(&mut self, ty: VarType, vrs: &[u32], values: &[Value]) -> Result<(), Error> {
+        let n = values.len();
+        match (&self.fmu.loaded.api, ty) {
+            (Api::V3(api), VarType::Int64 | VarType::UInt64) => {
+                let (name, f) = if ty == VarType::Int64 {
+                    ("fmi3SetInt64", api.set_int64.map(|f| f as usize))
+                } else {
+                    ("fmi3SetUInt64", api.set_uint64.map(|f| f as usize))
+                };
+                let f = f.ok_or_else(|| self.unsupported(format!("the FMU does not export {name}")))?;
+                self.raw.clear();
+                self.raw.extend(values.iter().map(|v| match v {
+                    Value::Integer(i) => *i as u64,
+                    other => other.number().unwrap_or(0.0) as i64 as u64,
+                }));
+                // SAFETY: both setters have the same C signature over 8-byte values (see get).
+                let s = unsafe {
+                    let f: fmi3::Setter<u64> = std::mem::transmute::<usize, fmi3::Setter<u64>>(f);
+                    f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_ptr(), n)
+                };
+                self.check(name, s)
+            }
+            (_, VarType::String) => {
+                self.texts.clear();
+                for v in values {
+                    let text = match v {
+                        Value::Text(t) => t.as_str(),
+                        _ => "",
+                    };
+                    self.texts.push(CString::new(text.replace('\0', "")).unwrap_or_default());
+                }
+                self.pointers.clear();
+                self.pointers.extend(self.texts.iter().map(|t| t.as_ptr()));
+                // SAFETY: a live handle; the strings live until the call returns.
+                let s = unsafe {
+                    on_api!(&self.fmu.loaded.api, api => match api.set_string {
+                        Some(f) => f(self.handle, vrs.as_ptr(), vrs.len(), self.pointers.as_ptr()),
+                        None => return Err(self.unsupported("the FMU does not export fmi2SetString".into())),
+                    }, match api.set_string {
+                        Some(f) => f(self.handle, vrs.as_ptr(), vrs.len(), self.pointers.as_ptr(), n),
+                        None => return Err(self.unsupported("the FMU does not export fmi3SetString".into())),
+                    })
+                };
+                self.check("set String", s)
+            }
+            (Api::V3(api), VarType::Binary) => {
+                let f = api.set_binary.ok_or_else(|| self.unsupported("the FMU does not export fmi3SetBinary".into()))?;
+                let empty: &[u8] = &[];
+                let bytes: Vec<&[u8]> = values
+                    .iter()
+                    .map(|v| match v {
+                        Value::Bytes(b) => b.as_slice(),
+                        _ => empty,
+                    })
+                    .collect();
+                self.sizes.clear();
+                self.sizes.extend(bytes.iter().map(|b| b.len()));
+                let pointers: Vec<*const u8> = bytes.iter().map(|b| b.as_ptr()).collect();
+                // SAFETY: a live handle; the bytes live until the call returns.
+                let s = unsafe { f(self.handle, vrs.as_ptr(), vrs.len(), self.sizes.as_ptr(), pointers.as_ptr(), n) };
+                self.check("fmi3SetBinary", s)
+            }
+            _ => Err(self.no_type(ty)),
+        }
     }
 
     /// Save the instance's state (needs canGetAndSetFMUstate).

@@ -9,7 +9,7 @@ pub mod description;
 mod instance;
 
 pub use description::{Causality, ModelInfo, VarInfo, VarType, Variability};
-pub use instance::{Instance, SavedState};
+pub use instance::{Instance, SavedState, StepEnd, Value};
 
 use crate::Error;
 use fmi_types::{fmi2, fmi3};
@@ -59,6 +59,10 @@ api!(Fmi2Api {
     do_step: "fmi2DoStep": fmi2::DoStep,
 } optional {
     reset: "fmi2Reset": fmi2::ComponentCall,
+    get_string: "fmi2GetString": fmi2::GetString,
+    set_string: "fmi2SetString": fmi2::SetString,
+    get_boolean_status: "fmi2GetBooleanStatus": fmi2::GetBooleanStatus,
+    get_real_status: "fmi2GetRealStatus": fmi2::GetRealStatus,
     get_state: "fmi2GetFMUstate": fmi2::GetFmuState,
     set_state: "fmi2SetFMUstate": fmi2::SetFmuState,
     free_state: "fmi2FreeFMUstate": fmi2::FreeFmuState,
@@ -80,6 +84,24 @@ api!(Fmi3Api {
 } optional {
     get_int64: "fmi3GetInt64": fmi3::Getter<i64>,
     set_int64: "fmi3SetInt64": fmi3::Setter<i64>,
+    get_float32: "fmi3GetFloat32": fmi3::Getter<f32>,
+    set_float32: "fmi3SetFloat32": fmi3::Setter<f32>,
+    get_int8: "fmi3GetInt8": fmi3::Getter<i8>,
+    set_int8: "fmi3SetInt8": fmi3::Setter<i8>,
+    get_uint8: "fmi3GetUInt8": fmi3::Getter<u8>,
+    set_uint8: "fmi3SetUInt8": fmi3::Setter<u8>,
+    get_int16: "fmi3GetInt16": fmi3::Getter<i16>,
+    set_int16: "fmi3SetInt16": fmi3::Setter<i16>,
+    get_uint16: "fmi3GetUInt16": fmi3::Getter<u16>,
+    set_uint16: "fmi3SetUInt16": fmi3::Setter<u16>,
+    get_uint32: "fmi3GetUInt32": fmi3::Getter<u32>,
+    set_uint32: "fmi3SetUInt32": fmi3::Setter<u32>,
+    get_uint64: "fmi3GetUInt64": fmi3::Getter<u64>,
+    set_uint64: "fmi3SetUInt64": fmi3::Setter<u64>,
+    get_string: "fmi3GetString": fmi3::Getter<fmi3::String>,
+    set_string: "fmi3SetString": fmi3::Setter<fmi3::String>,
+    get_binary: "fmi3GetBinary": fmi3::GetBinary,
+    set_binary: "fmi3SetBinary": fmi3::SetBinary,
     reset: "fmi3Reset": fmi3::InstanceCall,
     get_state: "fmi3GetFMUState": fmi3::GetFmuState,
     set_state: "fmi3SetFMUState": fmi3::SetFmuState,

@@ -21,22 +21,21 @@ pub const ANNOTATION_TYPE: &str = "org.self-repairing-arm.harness";
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParameterValue {
     Real(f64),
-    Integer(i64),
+    /// Wide enough for every Int64 and UInt64.
+    Integer(i128),
     Boolean(bool),
     String(String),
     /// An enumeration item by name (SSP's `ssv:Enumeration`), resolved against the FMU.
     Enumeration(String),
+    /// Text as the user typed it on the command line, read by the variable's type: a number,
+    /// true/false, an enumeration item, a string, hex bytes.
+    Cli(String),
 }
 
 impl ParameterValue {
-    /// A value as a user types it on the command line: true/false, a number, else a name (an
-    /// enumeration item, or a string).
+    /// A value as a user types it on the command line (`--set`).
     pub fn parse_cli(raw: &str) -> ParameterValue {
-        match raw {
-            "true" => ParameterValue::Boolean(true),
-            "false" => ParameterValue::Boolean(false),
-            _ => raw.parse().map(ParameterValue::Real).unwrap_or_else(|_| ParameterValue::Enumeration(raw.to_string())),
-        }
+        ParameterValue::Cli(raw.to_string())
     }
 }
 
@@ -62,6 +61,9 @@ pub struct Connection {
     /// `to = factor * from + offset` (SSP LinearTransformation).
     pub factor: f64,
     pub offset: f64,
+    /// Whether the connection has a LinearTransformation (which numbers of different types
+    /// need, even with factor 1 and offset 0).
+    pub transformed: bool,
     pub line: usize,
 }
 
@@ -92,6 +94,12 @@ fn number(file: &Path, e: &Element, attribute: &str) -> Result<Option<f64>, Erro
             _ => Err(system_error(file, Some(e.line), format!("<{}> {attribute}=\"{v}\" is not a finite number", e.name))),
         })
         .transpose()
+}
+
+/// "instance.variable" as its two parts (a builder's argument).
+fn split_end(end: &str) -> (String, String) {
+    let (a, b) = end.split_once('.').unwrap_or((end, ""));
+    (a.to_string(), b.to_string())
 }
 
 fn required<'a>(file: &Path, e: &'a Element, attribute: &str) -> Result<&'a str, Error> {
@@ -329,14 +337,15 @@ impl System {
                 let from = end("startElement", "startConnector")?;
                 let to = end("endElement", "endConnector")?;
                 let (mut factor, mut offset) = (1.0, 0.0);
-                if let Some(t) = c.child("LinearTransformation") {
+                let transformation = c.child("LinearTransformation");
+                if let Some(t) = transformation {
                     factor = number(file, t, "factor")?.unwrap_or(1.0);
                     offset = number(file, t, "offset")?.unwrap_or(0.0);
                 }
                 if !connected.insert(to.clone()) {
                     return Err(system_error(file, Some(c.line), format!("input {}.{} is connected twice", to.0, to.1)));
                 }
-                connections.push(Connection { from, to, factor, offset, line: c.line });
+                connections.push(Connection { from, to, factor, offset, transformed: transformation.is_some(), line: c.line });
             }
         }
         let experiment = root.child("DefaultExperiment");
@@ -410,17 +419,21 @@ impl System {
     }
 
     /// Connect `from` ("instance.output") to `to` ("instance.input").
-    pub fn connect(self, from: &str, to: &str) -> System {
-        self.connect_linear(from, to, 1.0, 0.0)
+    pub fn connect(mut self, from: &str, to: &str) -> System {
+        self.connections.push(Connection {
+            from: split_end(from),
+            to: split_end(to),
+            factor: 1.0,
+            offset: 0.0,
+            transformed: false,
+            line: 0,
+        });
+        self
     }
 
     /// Connect with `to = factor * from + offset` (SSP LinearTransformation).
     pub fn connect_linear(mut self, from: &str, to: &str, factor: f64, offset: f64) -> System {
-        let split = |s: &str| {
-            let (a, b) = s.split_once('.').unwrap_or((s, ""));
-            (a.to_string(), b.to_string())
-        };
-        self.connections.push(Connection { from: split(from), to: split(to), factor, offset, line: 0 });
+        self.connections.push(Connection { from: split_end(from), to: split_end(to), factor, offset, transformed: true, line: 0 });
         self
     }
 
@@ -449,13 +462,17 @@ impl System {
                     .with("source", &c.source),
             );
             let connectors = component.push(Element::new("ssd:Connectors"));
-            for v in info.variables.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Output) && !v.is_array) {
+            // SSP 1.0 connector types; FMI 3.0's narrower numbers map to the nearest (arrays
+            // and clocks SSP 1.0 cannot type).
+            for v in info.variables.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Output) && !v.is_array()) {
                 let ty = match v.ty {
-                    VarType::Real => "ssc:Real",
-                    VarType::Integer => "ssc:Integer",
+                    VarType::Real | VarType::Float32 => "ssc:Real",
                     VarType::Enumeration => "ssc:Enumeration",
                     VarType::Boolean => "ssc:Boolean",
+                    VarType::String => "ssc:String",
+                    VarType::Binary => "ssc:Binary",
                     VarType::Other => continue,
+                    _ => "ssc:Integer",
                 };
                 let mut typed = Element::new(ty);
                 if let (VarType::Enumeration, Some(name)) = (v.ty, &v.declared_type) {
@@ -470,7 +487,7 @@ impl System {
                         ParameterValue::Real(r) => Element::new("ssv:Real").with("value", format!("{r:?}")),
                         ParameterValue::Integer(i) => Element::new("ssv:Integer").with("value", i),
                         ParameterValue::Boolean(b) => Element::new("ssv:Boolean").with("value", b),
-                        ParameterValue::String(s) => Element::new("ssv:String").with("value", s),
+                        ParameterValue::String(s) | ParameterValue::Cli(s) => Element::new("ssv:String").with("value", s),
                         ParameterValue::Enumeration(s) => Element::new("ssv:Enumeration").with("value", s),
                     };
                     parameters.push(Element::new("ssv:Parameter").with("name", name).containing(typed));
@@ -495,7 +512,7 @@ impl System {
                         .with("endElement", &c.to.0)
                         .with("endConnector", &c.to.1),
                 );
-                if c.factor != 1.0 || c.offset != 0.0 {
+                if c.transformed {
                     connection.push(
                         Element::new("ssc:LinearTransformation")
                             .with("factor", format!("{:?}", c.factor))
@@ -683,5 +700,22 @@ mod tests {
         let bad_value = SSD.replace("value=\"2.5\"", "value=\"two\"");
         let err = System::parse(&bad_value, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
         assert!(err.contains("s.ssd:8: parameter \"a.k\": \"two\" is not a valid Real"), "{err}");
+        for factor in ["NaN", "inf", "-INF"] {
+            let bad = SSD.replace("factor=\"2\"", &format!("factor=\"{factor}\""));
+            let err = System::parse(&bad, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
+            assert_eq!(err, format!("s.ssd:18: <LinearTransformation> factor=\"{factor}\" is not a finite number"));
+        }
+        let bad = SSD.replace("offset=\"-1\"", "offset=\"nan\"");
+        let err = System::parse(&bad, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
+        assert!(err.starts_with("s.ssd:18: <LinearTransformation> offset=\"nan\""), "{err}");
+    }
+
+    #[test]
+    fn a_transformation_is_kept_even_when_it_is_the_identity() {
+        let identity = SSD.replace("factor=\"2\" offset=\"-1\"", "");
+        let s = System::parse(&identity, Path::new("s.ssd"), Path::new(".")).unwrap();
+        assert!(s.connections[0].transformed && s.connections[0].factor == 1.0);
+        let bare = SSD.replace("<ssc:LinearTransformation factor=\"2\" offset=\"-1\"/>", "");
+        assert!(!System::parse(&bare, Path::new("s.ssd"), Path::new(".")).unwrap().connections[0].transformed);
     }
 }
