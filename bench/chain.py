@@ -7,8 +7,10 @@ project's export layer; g1.y -> g2.u -> ... -> gN.u), 10 s at 1 ms, in
 
 Each number is the best of REPEAT runs, in µs per FMU-step (wall time / (steps · N)). Every
 master's result is checked: the chain's last output must equal the first input (all k = 1).
+A second table puts each FMU in a process of its own: the harness's workers (`--isolate`) beside
+ecos's proxyfmu, with the in-process numbers of both in the same run.
 
-Usage: python bench/chain.py [--sizes 2,8,32] [--repeat 3]
+Usage: python bench/chain.py [--sizes 2,8,32] [--isolated-sizes 1,4] [--repeat 3]
 """
 import argparse
 import json
@@ -53,10 +55,10 @@ def chain_ssd(n: int, directory: Path) -> Path:
     return ssp
 
 
-def harness(n: int, ssp: Path, work: Path) -> float:
+def harness(n: int, ssp: Path, work: Path, *extra: str) -> float:
     csv = work / f"h{n}.csv"
     out = subprocess.run([HARNESS, "run", ssp, "--timing", "--quiet", "--observe", f"g{n}.y", "--output-every", str(STEPS),
-                          "--output", csv], capture_output=True, text=True)
+                          "--output", csv, *extra], capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(out.stderr)
     last = float(csv.read_text().splitlines()[-1].split(",")[1])
@@ -86,7 +88,7 @@ def libcosim(n: int, ssp: Path, work: Path) -> float:
     return elapsed * 1e6 / (STEPS * n)
 
 
-def ecos(n: int, ssp: Path, work: Path) -> float:
+def ecos(n: int, ssp: Path, work: Path, proxy: bool = False) -> float:
     from ecospy import EcosSimulation
     from ecospy.lib import EcosLib
     EcosLib.set_log_level("err")
@@ -94,6 +96,14 @@ def ecos(n: int, ssp: Path, work: Path) -> float:
     shutil.rmtree(directory, ignore_errors=True)
     with zipfile.ZipFile(ssp) as z:
         z.extractall(directory)
+    if proxy:
+        # Each FMU in a proxyfmu process of its own (ecos's isolation). pip drops the executable
+        # bit of the proxyfmu binary ecospy ships: give it back.
+        import ecospy
+        server = Path(ecospy.__file__).parent / "binaries" / "proxyfmu"
+        server.chmod(server.stat().st_mode | 0o111)
+        ssd = directory / "SystemStructure.ssd"
+        ssd.write_text(ssd.read_text().replace('source="resources/', 'source="proxyfmu://localhost?file=resources/'))
     with EcosSimulation(ssp_path=str(directory), step_size=STEP) as sim:
         sim.init()
         # ecos does not apply the components' inline parameter bindings: set the input.
@@ -173,6 +183,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sizes", default="2,8,32")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--isolated-sizes", default="1,4")
     args = parser.parse_args()
     for path in (GAIN, HARNESS):
         if not path.exists():
@@ -184,18 +195,32 @@ def main() -> None:
         "ecos": ecos,
         "libcosim": libcosim,
     }
-    results = {}
+    # Each FMU in a process of its own: the harness's workers beside ecos's proxyfmu.
+    isolated = {
+        "harness": lambda n, ssp, work: harness(n, ssp, work),
+        "harness isolated": lambda n, ssp, work: harness(n, ssp, work, "--isolate"),
+        "ecos": ecos,
+        "ecos proxyfmu": lambda n, ssp, work: ecos(n, ssp, work, proxy=True),
+    }
+    isolated_sizes = [int(s) for s in args.isolated_sizes.split(",")]
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        for n in sizes:
-            ssp = chain_ssd(n, work)
-            for name, run in masters.items():
-                try:
-                    results[(name, n)] = min(run(n, ssp, work) for _ in range(args.repeat))
-                except Exception as e:  # a peer that cannot run here is reported, not fatal
-                    results[(name, n)] = f"failed: {type(e).__name__}: {e}"[:60]
-    print(f"\nµs per FMU-step, chain of N Gain FMUs (FMI 2.0), {STOP:g} s at {STEP * 1e3:g} ms, best of {args.repeat}")
-    header = f"{'master':<16}" + "".join(f"{'N = ' + str(n):>14}" for n in sizes)
+        table(f"chain of N Gain FMUs (FMI 2.0), {STOP:g} s at {STEP * 1e3:g} ms, best of {args.repeat}", masters, sizes, work, args.repeat)
+        table(f"the same, each FMU in a process of its own ({os.cpu_count()} cores: N workers beside the master)", isolated,
+              isolated_sizes, work, args.repeat)
+
+
+def table(title, masters, sizes, work, repeat):
+    results = {}
+    for n in sizes:
+        ssp = chain_ssd(n, work)
+        for name, run in masters.items():
+            try:
+                results[(name, n)] = min(run(n, ssp, work) for _ in range(repeat))
+            except Exception as e:  # a peer that cannot run here is reported, not fatal
+                results[(name, n)] = f"failed: {type(e).__name__}: {e}"[:60]
+    print(f"\nµs per FMU-step, {title}")
+    header = f"{'master':<18}" + "".join(f"{'N = ' + str(n):>14}" for n in sizes)
     print(header)
     print("-" * len(header))
     for name in masters:
@@ -203,7 +228,7 @@ def main() -> None:
         for n in sizes:
             r = results[(name, n)]
             cells.append(f"{r:>14.4f}" if isinstance(r, float) else f"  {r}")
-        print(f"{name:<16}" + "".join(cells))
+        print(f"{name:<18}" + "".join(cells))
 
 
 if __name__ == "__main__":

@@ -42,6 +42,12 @@ pub enum Error {
     /// A parameter search that cannot run.
     #[error("tune: {0}")]
     Tune(String),
+    /// An isolated instance's worker process that ended (a crash, an exit, a kill after the call
+    /// timeout) while the master waited for `function`.
+    #[error("instance \"{instance}\" died ({how}) in {function}{}{}",
+        time.map(|t| format!(" at t = {t} s")).unwrap_or_default(),
+        if log.is_empty() { String::new() } else { format!("; its last log lines:\n  {}", log.join("\n  ")) })]
+    Died { instance: String, function: String, how: String, time: Option<f64>, log: Vec<String> },
     /// An output that is NaN or infinite, named by the instance that produced it.
     #[error("instance \"{instance}\": output {variable} is {value}{} (pass --allow-non-finite to let it through)",
         time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
@@ -58,6 +64,7 @@ impl Error {
             Error::Fmu { instance, function, status, time: None, log } => Error::Fmu { instance, function, status, time: Some(t), log },
             Error::Algorithm { time: None, message } => Error::Algorithm { time: Some(t), message },
             Error::NonFinite { instance, variable, value, time: None } => Error::NonFinite { instance, variable, value, time: Some(t) },
+            Error::Died { instance, function, how, time: None, log } => Error::Died { instance, function, how, time: Some(t), log },
             other => other,
         }
     }

@@ -13,7 +13,7 @@
 //! A component with rate m > 1 steps once every m ticks with step m·h; its inputs are taken at
 //! the start of its step and its outputs published at its end.
 
-use crate::loading::{self, Fmu, Instance, StepEnd};
+use crate::loading::{self, Fmu, Instance, Isolation, StepEnd};
 use crate::manipulator::{Manipulator, Scenario};
 use crate::observer::{Column, Observer, Probes};
 use crate::system::{ParameterValue, System};
@@ -78,6 +78,12 @@ pub struct Settings {
     pub max_unpacked_size: u64,
     /// Let NaN and infinite outputs through (else they stop the run, naming the producer).
     pub allow_non_finite: bool,
+    /// Run every component in a worker process of its own (else those whose SSD annotation
+    /// says `isolate="true"`).
+    pub isolate: bool,
+    /// A call to an isolated component that does not return within this long [s] kills its
+    /// worker and ends the run (over the SSD annotation's `callTimeout`). Implies isolation.
+    pub call_timeout: Option<f64>,
 }
 
 /// How a run ended.
@@ -105,6 +111,8 @@ impl Settings {
             max_ticks: DEFAULT_MAX_TICKS,
             max_unpacked_size: loading::archive::DEFAULT_MAX_UNPACKED,
             allow_non_finite: false,
+            isolate: false,
+            call_timeout: None,
         }
     }
 
@@ -166,6 +174,9 @@ impl Simulation {
         if !(step > 0.0 && step.is_finite()) {
             return Err(Error::Settings(format!("step size {step} s must be positive")));
         }
+        if let Some(t) = settings.call_timeout.filter(|t| !(*t > 0.0 && t.is_finite())) {
+            return Err(Error::Settings(format!("call timeout {t} s must be positive")));
+        }
         if !(start.is_finite() && stop.is_finite() && stop >= start) {
             return Err(Error::Settings(format!("stop time {stop} s must not be before start time {start} s")));
         }
@@ -202,30 +213,40 @@ impl Simulation {
             }
         }
 
+        let control = Control::default();
         // Load each FMU once, instantiate each component.
         let mut loaded: HashMap<std::path::PathBuf, Fmu> = HashMap::new();
         let mut nodes = Vec::new();
         for c in &system.components {
-            let fmu = match loaded.get(&c.path) {
-                Some(f) => f.clone(),
-                None => {
-                    let f = Fmu::load_with_limit(&c.path, settings.max_unpacked_size).map_err(|e| match e {
-                        Error::Load { path, message } if c.line > 0 => Error::System {
-                            file: system.file.display().to_string(),
-                            line: Some(c.line),
-                            message: format!("component \"{}\": {}: {message}", c.name, path.display()),
-                        },
-                        other => other,
-                    })?;
-                    loaded.insert(c.path.clone(), f.clone());
-                    f
-                }
+            let at_line = |e: Error| match e {
+                Error::Load { path, message } if c.line > 0 => Error::System {
+                    file: system.file.display().to_string(),
+                    line: Some(c.line),
+                    message: format!("component \"{}\": {}: {message}", c.name, path.display()),
+                },
+                other => other,
             };
             let rate = settings.rates.iter().find(|(n, _)| *n == c.name).map(|(_, r)| *r).unwrap_or(c.rate).max(1) as u64;
             if !ticks.is_multiple_of(rate) {
                 return Err(Error::Settings(format!("component \"{}\": rate {rate} does not divide the {ticks} steps of the run", c.name)));
             }
-            let mut node = Node::new(Instance::instantiate(&fmu, &c.name)?, rate);
+            let timeout = settings.call_timeout.or(c.call_timeout);
+            let instance = if settings.isolate || c.isolate || timeout.is_some() {
+                let call_timeout = timeout.map(|s| std::time::Duration::try_from_secs_f64(s).unwrap_or(std::time::Duration::MAX));
+                let isolation = Isolation { call_timeout, max_unpacked: settings.max_unpacked_size, stop: Some(control.stop.clone()) };
+                Instance::isolated(&c.path, &c.name, &isolation).map_err(at_line)?
+            } else {
+                let fmu = match loaded.get(&c.path) {
+                    Some(f) => f.clone(),
+                    None => {
+                        let f = Fmu::load_with_limit(&c.path, settings.max_unpacked_size).map_err(at_line)?;
+                        loaded.insert(c.path.clone(), f.clone());
+                        f
+                    }
+                };
+                Instance::instantiate(&fmu, &c.name)?
+            };
+            let mut node = Node::new(instance, rate);
             node.allow_non_finite = settings.allow_non_finite;
             nodes.push(node);
         }
@@ -263,7 +284,7 @@ impl Simulation {
             probes,
             manipulator,
             initialized: false,
-            control: Control::default(),
+            control,
         })
     }
 
@@ -368,19 +389,20 @@ impl Simulation {
         let mut ask = None;
         match self.method {
             Method::Jacobi => {
+                // The published values change only in the second loop: every component reads
+                // t_k's. Isolated components step in parallel between the two loops.
                 for node in &mut network.nodes {
                     if node.starts(k) {
                         node.set_inputs::<false>(&network.values, &network.exact).map_err(|e| e.at(t))?;
+                        node.instance.begin_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
                     }
                 }
                 for (i, node) in network.nodes.iter_mut().enumerate() {
                     if node.starts(k) {
-                        if let StepEnd::Terminate { at } = node.instance.do_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))? {
+                        if let StepEnd::Terminate { at } = node.instance.end_step().map_err(|e| e.at(t))? {
                             ask = ask.or(Some((i, at)));
                         }
                     }
-                }
-                for node in &mut network.nodes {
                     if node.ends(k) {
                         node.get_outputs(&mut network.values, &mut network.exact).map_err(|e| e.at(t1))?;
                     }
@@ -485,7 +507,7 @@ impl Simulation {
         let node = self.network.node(instance)?;
         let v =
             self.network.variable(node, variable).ok_or_else(|| Error::Settings(format!("{instance} has no variable \"{variable}\"")))?;
-        let value = parameter_value(&v, &self.network.nodes[node].instance.fmu.info, value)
+        let value = parameter_value(&v, &self.network.nodes[node].instance.info, value)
             .map_err(|m| Error::Settings(format!("{instance}.{variable}: {m}")))?;
         set_one(&mut self.network.nodes[node].instance, &v, &value)
     }
@@ -521,7 +543,7 @@ fn gauss_seidel_order(system: &System, network: &Network) -> Result<Vec<usize>, 
         .nodes
         .iter()
         .map(|node| {
-            let info = &node.instance.fmu.info;
+            let info = &node.instance.info;
             info.variables.iter().filter(|v| v.causality == loading::Causality::Output).any(|v| info.has_feedthrough(v.vr))
         })
         .collect();

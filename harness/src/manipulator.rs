@@ -199,7 +199,7 @@ impl Manipulator {
             if v.ty == VarType::Other {
                 return Err(bad(format!("{}.{} has type {}, which cannot be modified", e.model, e.variable, v.type_name)));
             }
-            let info = network.nodes[node].instance.fmu.info.clone();
+            let info = network.nodes[node].instance.info.clone();
             let exact = is_exact(v.ty);
             let change = match &e.action {
                 Action::Override(value) => {

@@ -61,7 +61,6 @@ impl Probes {
                 .zip(&network.nodes)
                 .flat_map(|(n, node)| {
                     node.instance
-                        .fmu
                         .info
                         .variables
                         .iter()
@@ -80,7 +79,7 @@ impl Probes {
             if v.ty == VarType::Other {
                 return Err(bad(format!("it has type {}, which cannot be recorded", v.type_name)));
             }
-            let info = network.nodes[node].instance.fmu.info.clone();
+            let info = network.nodes[node].instance.info.clone();
             let instance = &network.names[node];
             for e in target.first..target.first + target.count {
                 let name =

@@ -320,7 +320,7 @@ impl Node {
     }
 
     fn variable_name(&self, vr: u32, causality: Causality) -> String {
-        let info = &self.instance.fmu.info;
+        let info = &self.instance.info;
         info.variables.iter().find(|v| v.vr == vr && v.causality == causality).map_or_else(|| format!("#{vr}"), |v| v.name.clone())
     }
 
@@ -409,7 +409,7 @@ impl Node {
         let vr = p.output_vr(value);
         let first = p.output(vr).unwrap_or(value);
         let name = self.variable_name(vr, Causality::Output);
-        let info = &self.instance.fmu.info;
+        let info = &self.instance.info;
         let element = match info.variables.iter().find(|v| v.vr == vr && v.is_array()) {
             Some(v) => element_name(info, v, value - first),
             None => name,
@@ -679,12 +679,12 @@ impl Network {
 
     /// The description of variable `name` of node `node` (no element syntax).
     pub fn variable(&self, node: usize, name: &str) -> Option<VarInfo> {
-        self.nodes[node].instance.fmu.info.variable(name).cloned()
+        self.nodes[node].instance.info.variable(name).cloned()
     }
 
     /// Variable or element `name` of node `node`.
     pub fn target(&self, node: usize, name: &str) -> Result<Target, String> {
-        resolve(&self.nodes[node].instance.fmu.info, &self.names[node], name)
+        resolve(&self.nodes[node].instance.info, &self.names[node], name)
     }
 
     /// The node of an instance, or an error listing the instances.
@@ -818,7 +818,7 @@ pub fn hex_bytes(text: &str) -> Option<Vec<u8>> {
 pub fn apply_parameters(system: &System, nodes: &mut [Node]) -> Result<(), Error> {
     for (c, node) in system.components.iter().zip(nodes.iter_mut()) {
         let binding = |message: String| Error::System { file: system.file.display().to_string(), line: Some(c.line), message };
-        let info = node.instance.fmu.info.clone();
+        let info = node.instance.info.clone();
         for (name, value) in &c.parameters {
             let v = info.variable(name).ok_or_else(|| {
                 binding(format!("component \"{}\": parameter binding names \"{name}\", which {} does not have", c.name, info.model_name))

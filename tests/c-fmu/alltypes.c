@@ -12,18 +12,16 @@
  *   UInt64 = in - k         Boolean = in xor (k odd)    String = in + " " + k
  *   Binary = in bytes + byte k                          Enumeration = (in - 1 + k) mod 3 + 1
  *   y[i] = (i + 1) u[i] + t
- * The headers are not used: the types are declared here as the standard defines them. */
+ */
 #include <math.h>
-#include <stdarg.h>
-#include <stdbool.h>
-#include <stdint.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
+
+#include "fmi.h"
 
 #define N 3 /* the structural parameter n's only value */
 
 typedef struct {
+    Logging log;
     double time, terminate_at, nan_at;
     long k;
     bool terminate;
@@ -43,9 +41,6 @@ typedef struct {
     size_t bin_in_n, bin_out_n;
     int64_t e_in, e_out;
     double u[N], y[N];
-    char name[64];
-    void *env;
-    void *logger;
 } Model;
 
 static void reset(Model *m) {
@@ -104,7 +99,7 @@ static void step(Model *m, double t, double h) {
 static Model *create(const char *name) {
     Model *m = calloc(1, sizeof(Model));
     if (!m) return NULL;
-    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
+    snprintf(m->log.name, sizeof m->log.name, "%s", name ? name : "");
     reset(m);
     calculate(m);
     return m;
@@ -125,29 +120,6 @@ __attribute__((unused)) static int set_bytes(Model *m, const uint8_t *bytes, siz
 
 #if FMI_VERSION == 3
 /* ---------------------------------------------------------------- FMI 3.0 */
-typedef void *fmi3Instance;
-typedef uint32_t fmi3ValueReference;
-typedef const char *fmi3String;
-typedef const uint8_t *fmi3Binary;
-typedef enum { fmi3OK, fmi3Warning, fmi3Discard, fmi3Error, fmi3Fatal } fmi3Status;
-typedef void (*fmi3Log)(void *env, fmi3Status status, fmi3String category, fmi3String message);
-#define EXPORT __attribute__((visibility("default")))
-
-static fmi3Status fail(Model *m, const char *fmt, ...) {
-    char text[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
-    va_end(ap);
-    if (m && m->logger) ((fmi3Log)m->logger)(m->env, fmi3Error, "logStatusError", text);
-    return fmi3Error;
-}
-
-EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
-EXPORT fmi3Status fmi3SetDebugLogging(fmi3Instance i, bool on, size_t n, const fmi3String c[]) {
-    (void)i; (void)on; (void)n; (void)c;
-    return fmi3OK;
-}
 EXPORT fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3String resources, bool visible, bool loggingOn,
                                                 bool eventModeUsed, bool earlyReturnAllowed, const fmi3ValueReference required[],
                                                 size_t nRequired, void *env, fmi3Log log, void *intermediate) {
@@ -159,14 +131,11 @@ EXPORT fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String toke
     }
     Model *m = create(name);
     if (m) {
-        m->env = env;
-        m->logger = (void *)log;
+        m->log.env = env;
+        m->log.logger = (void *)log;
     }
     return m;
 }
-EXPORT fmi3Instance fmi3InstantiateModelExchange(void) { return NULL; }
-EXPORT fmi3Instance fmi3InstantiateScheduledExecution(void) { return NULL; }
-EXPORT void fmi3FreeInstance(fmi3Instance i) { free(i); }
 EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance i, bool tolDefined, double tol, double start, bool stopDefined, double stop) {
     (void)tolDefined; (void)tol; (void)stopDefined; (void)stop;
     Model *m = i;
@@ -362,89 +331,18 @@ EXPORT fmi3Status fmi3SetBinary(fmi3Instance i, const fmi3ValueReference vr[], s
     return fmi3OK;
 }
 
-/* The rest of the API, which this FMU does not implement (exported: importers bind them all). */
-#define UNSUPPORTED(name) \
-    EXPORT fmi3Status name(fmi3Instance i) { return fail(i, #name " is not supported"); }
-UNSUPPORTED(fmi3EnterEventMode)
-UNSUPPORTED(fmi3GetClock)
-UNSUPPORTED(fmi3SetClock)
-UNSUPPORTED(fmi3GetNumberOfVariableDependencies)
-UNSUPPORTED(fmi3GetVariableDependencies)
-UNSUPPORTED(fmi3GetFMUState)
-UNSUPPORTED(fmi3SetFMUState)
-UNSUPPORTED(fmi3FreeFMUState)
-UNSUPPORTED(fmi3SerializedFMUStateSize)
-UNSUPPORTED(fmi3SerializeFMUState)
-UNSUPPORTED(fmi3DeserializeFMUState)
-UNSUPPORTED(fmi3GetDirectionalDerivative)
-UNSUPPORTED(fmi3GetAdjointDerivative)
-UNSUPPORTED(fmi3EnterConfigurationMode)
-UNSUPPORTED(fmi3ExitConfigurationMode)
-UNSUPPORTED(fmi3GetIntervalDecimal)
-UNSUPPORTED(fmi3GetIntervalFraction)
-UNSUPPORTED(fmi3GetShiftDecimal)
-UNSUPPORTED(fmi3GetShiftFraction)
-UNSUPPORTED(fmi3SetIntervalDecimal)
-UNSUPPORTED(fmi3SetIntervalFraction)
-UNSUPPORTED(fmi3SetShiftDecimal)
-UNSUPPORTED(fmi3SetShiftFraction)
-UNSUPPORTED(fmi3EvaluateDiscreteStates)
-UNSUPPORTED(fmi3UpdateDiscreteStates)
-UNSUPPORTED(fmi3EnterContinuousTimeMode)
-UNSUPPORTED(fmi3CompletedIntegratorStep)
-UNSUPPORTED(fmi3SetTime)
-UNSUPPORTED(fmi3SetContinuousStates)
-UNSUPPORTED(fmi3GetContinuousStateDerivatives)
-UNSUPPORTED(fmi3GetEventIndicators)
-UNSUPPORTED(fmi3GetContinuousStates)
-UNSUPPORTED(fmi3GetNominalsOfContinuousStates)
-UNSUPPORTED(fmi3GetNumberOfEventIndicators)
-UNSUPPORTED(fmi3GetNumberOfContinuousStates)
-UNSUPPORTED(fmi3GetOutputDerivatives)
-UNSUPPORTED(fmi3ActivateModelPartition)
+#include "stubs.h"
 
 #else
 /* ---------------------------------------------------------------- FMI 2.0 */
-typedef void *fmi2Component;
-typedef unsigned int fmi2ValueReference;
-typedef int fmi2Boolean;
-typedef const char *fmi2String;
-typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
-typedef enum { fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated } fmi2StatusKind;
-typedef struct {
-    void (*logger)(void *env, fmi2String instance, fmi2Status status, fmi2String category, fmi2String message, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
-#define EXPORT __attribute__((visibility("default")))
-
-static fmi2Status fail(Model *m, const char *fmt, ...) {
-    char text[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
-    va_end(ap);
-    if (m && m->logger) ((const fmi2CallbackFunctions *)m->logger)->logger(((const fmi2CallbackFunctions *)m->logger)->componentEnvironment, m->name, fmi2Error, "logStatusError", "%s", text);
-    return fmi2Error;
-}
-
-EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
-EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
-EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[]) {
-    (void)c; (void)on; (void)n; (void)cat;
-    return fmi2OK;
-}
 EXPORT fmi2Component fmi2Instantiate(fmi2String name, int type, fmi2String guid, fmi2String resources, const fmi2CallbackFunctions *f,
                                      fmi2Boolean visible, fmi2Boolean loggingOn) {
     (void)resources; (void)visible; (void)loggingOn;
     if (type != 1 || !guid || strcmp(guid, "{8c4e810f-3df3-4a00-8276-176fa3c9f002}") != 0) return NULL;
     Model *m = create(name);
-    if (m) m->logger = (void *)f; /* the callbacks outlive the instance (FMI 2.0) */
+    if (m) m->log.logger = (void *)f; /* the callbacks outlive the instance (FMI 2.0) */
     return m;
 }
-EXPORT void fmi2FreeInstance(fmi2Component c) { free(c); }
 EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDefined, double tol, double start, fmi2Boolean stopDefined, double stop) {
     (void)tolDefined; (void)tol; (void)stopDefined; (void)stop;
     ((Model *)c)->time = start;
@@ -561,26 +459,5 @@ EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], 
     return fmi2OK;
 }
 
-#define UNSUPPORTED(name) \
-    EXPORT fmi2Status name(fmi2Component c) { return fail(c, #name " is not supported"); }
-UNSUPPORTED(fmi2GetFMUstate)
-UNSUPPORTED(fmi2SetFMUstate)
-UNSUPPORTED(fmi2FreeFMUstate)
-UNSUPPORTED(fmi2SerializedFMUstateSize)
-UNSUPPORTED(fmi2SerializeFMUstate)
-UNSUPPORTED(fmi2DeSerializeFMUstate)
-UNSUPPORTED(fmi2GetDirectionalDerivative)
-UNSUPPORTED(fmi2EnterEventMode)
-UNSUPPORTED(fmi2NewDiscreteStates)
-UNSUPPORTED(fmi2EnterContinuousTimeMode)
-UNSUPPORTED(fmi2CompletedIntegratorStep)
-UNSUPPORTED(fmi2SetTime)
-UNSUPPORTED(fmi2SetContinuousStates)
-UNSUPPORTED(fmi2GetDerivatives)
-UNSUPPORTED(fmi2GetEventIndicators)
-UNSUPPORTED(fmi2GetContinuousStates)
-UNSUPPORTED(fmi2GetNominalsOfContinuousStates)
-UNSUPPORTED(fmi2SetRealInputDerivatives)
-UNSUPPORTED(fmi2GetRealOutputDerivatives)
-UNSUPPORTED(fmi2CancelStep)
+#include "stubs.h"
 #endif

@@ -3,6 +3,7 @@ import csv
 import os
 import pathlib
 import subprocess
+import zipfile
 
 import numpy as np
 import pytest
@@ -38,3 +39,25 @@ def read_csv(path):
     names = rows[0]
     data = np.array([[float(x) for x in r] for r in rows[1:]])
     return {n: data[:, i] for i, n in enumerate(names)}
+
+
+C_FMUS = ROOT / "tests" / "c-fmu"
+
+
+def build_c_fmu(model, identifier, version, directory, defines=()):
+    """Build the C test FMU `model` (tests/c-fmu/<model>.c and <model><version>.xml, whose
+    modelIdentifier is `identifier`) for FMI `version` with gcc into `directory`/<identifier>.fmu;
+    `defines` are extra -D flags."""
+    platform = "x86_64-linux" if version == 3 else "linux64"
+    directory.mkdir(parents=True, exist_ok=True)
+    binary = directory / f"{identifier}.so"
+    gcc = subprocess.run(["gcc", "-std=c99", "-D_DEFAULT_SOURCE", "-O1", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC",
+                          "-fvisibility=hidden", f"-DFMI_VERSION={version}", *[f"-D{d}" for d in defines], C_FMUS / f"{model}.c",
+                          "-o", binary, "-lm"], capture_output=True, text=True)
+    assert gcc.returncode == 0, gcc.stderr
+    fmu = directory / f"{identifier}.fmu"
+    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as z:
+        z.write(C_FMUS / f"{model}{version}.xml", "modelDescription.xml")
+        z.write(binary, f"binaries/{platform}/{identifier}.so")
+    binary.unlink()
+    return fmu

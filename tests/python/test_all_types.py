@@ -1,5 +1,5 @@
 """Every FMI type through the harness, on AllTypes: a test FMU shaped like the Reference FMUs'
-Feedthrough, written in C for these tests (tests/c-fmu) and built here with gcc, FMI 3.0 and FMI 2.0.
+Feedthrough, written in C for these tests (tests/c-fmu/alltypes.c) and built with gcc, FMI 3.0 and FMI 2.0.
 
 - The harness and fmpy give the same values, column by column, and the same last time: fmpy's
   simulate_fmu for the types its recorder keeps, fmpy's FMU classes stepped by hand for String and
@@ -12,8 +12,6 @@ Feedthrough, written in C for these tests (tests/c-fmu) and built here with gcc,
   the Jacobi relations computed here.
 - The CSV read back by pandas with the right dtype per column.
 """
-import subprocess
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -24,9 +22,8 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT, fmu_path, harness
+from conftest import build_c_fmu, fmu_path, harness
 
-SOURCE = ROOT / "tests" / "c-fmu"
 STOP, STEP = 1.0, 0.1
 TICKS = round(STOP / STEP)
 # A few ulp of the largest value (about 10) of a Float64, and of a Float32 (whose sum in + (float)t
@@ -39,16 +36,8 @@ FLOAT32_ULPS = 2 * np.finfo(np.float32).eps * 10
 def alltypes(tmp_path_factory):
     """Build AllTypes.fmu for FMI 2.0 and 3.0: {2: path, 3: path}."""
     built = {}
-    for version, platform in [(2, "linux64"), (3, "x86_64-linux")]:
-        work = tmp_path_factory.mktemp(f"alltypes{version}")
-        binary = work / "AllTypes.so"
-        gcc = subprocess.run(["gcc", "-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-fvisibility=hidden",
-                              f"-DFMI_VERSION={version}", SOURCE / "alltypes.c", "-o", binary, "-lm"], capture_output=True, text=True)
-        assert gcc.returncode == 0, gcc.stderr
-        fmu = work / "AllTypes.fmu"
-        with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as z:
-            z.write(SOURCE / f"modelDescription{version}.xml", "modelDescription.xml")
-            z.write(binary, f"binaries/{platform}/AllTypes.so")
+    for version in (2, 3):
+        fmu = build_c_fmu("alltypes", "AllTypes", version, tmp_path_factory.mktemp(f"alltypes{version}"))
         assert validate_fmu(str(fmu)) == [], f"fmpy finds the FMI {version}.0 test FMU invalid"
         built[version] = fmu
     return built

@@ -110,6 +110,14 @@ struct RunArgs {
     /// instance, output and time)
     #[arg(long)]
     allow_non_finite: bool,
+    /// Run every FMU in a worker process of its own: a crash, an exit() or a hang becomes an
+    /// error message (slower per step; the SSD annotation isolate="true" picks components)
+    #[arg(long)]
+    isolate: bool,
+    /// Kill an isolated FMU whose call does not return within this many seconds, and end the
+    /// run with an error (implies --isolate)
+    #[arg(long)]
+    call_timeout: Option<f64>,
     /// Do not print the FMUs' log messages below warnings
     #[arg(long)]
     quiet: bool,
@@ -273,6 +281,8 @@ fn run(args: RunArgs) -> Result<()> {
     settings.rates = args.rate.clone();
     settings.output_every = args.output_every;
     settings.allow_non_finite = args.allow_non_finite;
+    settings.isolate = args.isolate;
+    settings.call_timeout = args.call_timeout;
     settings.max_ticks = args.max_steps;
     settings.max_unpacked_size = args.trust.max_unpacked_size;
     if let Some(out) = &args.output {

@@ -3,10 +3,10 @@
 //! an error naming the file and the element.
 
 use crate::Error;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Variable types the master can exchange.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum VarType {
     /// FMI 2.0 Real, FMI 3.0 Float64.
     Real,
@@ -30,6 +30,25 @@ pub enum VarType {
 }
 
 impl VarType {
+    /// Every type, in declaration order (`ALL[t as usize] == t`).
+    pub const ALL: [VarType; 15] = [
+        VarType::Real,
+        VarType::Float32,
+        VarType::Int8,
+        VarType::UInt8,
+        VarType::Int16,
+        VarType::UInt16,
+        VarType::Integer,
+        VarType::UInt32,
+        VarType::Int64,
+        VarType::UInt64,
+        VarType::Boolean,
+        VarType::String,
+        VarType::Binary,
+        VarType::Enumeration,
+        VarType::Other,
+    ];
+
     /// The FMI 3.0 name of the type (FMI 2.0's Real is Float64, its Integer Int32), for messages.
     pub fn name(self) -> &'static str {
         match self {
@@ -620,6 +639,11 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_type_is_listed_at_its_index() {
+        assert!(VarType::ALL.iter().enumerate().all(|(i, t)| *t as usize == i));
+    }
 
     const FMI2: &str = r#"<?xml version="1.0"?>
 <fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}" vendorThing="ignored">

@@ -5,11 +5,16 @@
 //! instantiation of it. [`read_description`] reads only the XML, loading no binary.
 
 pub mod archive;
+mod channel;
 pub mod description;
 mod instance;
+mod isolated;
+mod local;
+pub mod worker;
 
 pub use description::{Causality, ModelInfo, VarInfo, VarType, Variability};
 pub use instance::{Instance, SavedState, StepEnd, Value};
+pub use isolated::Isolation;
 
 use crate::Error;
 use fmi_types::{fmi2, fmi3};
@@ -66,6 +71,9 @@ api!(Fmi2Api {
     get_state: "fmi2GetFMUstate": fmi2::GetFmuState,
     set_state: "fmi2SetFMUstate": fmi2::SetFmuState,
     free_state: "fmi2FreeFMUstate": fmi2::FreeFmuState,
+    serialized_state_size: "fmi2SerializedFMUstateSize": fmi2::SerializedFmuStateSize,
+    serialize_state: "fmi2SerializeFMUstate": fmi2::SerializeFmuState,
+    deserialize_state: "fmi2DeSerializeFMUstate": fmi2::DeSerializeFmuState,
 });
 
 api!(Fmi3Api {
@@ -106,6 +114,9 @@ api!(Fmi3Api {
     get_state: "fmi3GetFMUState": fmi3::GetFmuState,
     set_state: "fmi3SetFMUState": fmi3::SetFmuState,
     free_state: "fmi3FreeFMUState": fmi3::FreeFmuState,
+    serialized_state_size: "fmi3SerializedFMUStateSize": fmi3::SerializedFmuStateSize,
+    serialize_state: "fmi3SerializeFMUState": fmi3::SerializeFmuState,
+    deserialize_state: "fmi3DeserializeFMUState": fmi3::DeserializeFmuState,
 });
 
 pub(crate) enum Api {
@@ -119,7 +130,23 @@ pub(crate) struct Loaded {
     // Dropped after `api` (field order): the functions must not outlive the library, nor the
     // library its directory.
     _lib: libloading::Library,
-    pub(crate) dir: tempfile::TempDir,
+    pub(crate) dir: Unpacked,
+}
+
+/// Where an FMU is unpacked: a temporary directory of its own, or one its owner removes (an
+/// isolated instance's, which the master removes after the worker is gone).
+pub(crate) enum Unpacked {
+    Own(tempfile::TempDir),
+    Given(PathBuf),
+}
+
+impl Unpacked {
+    fn path(&self) -> &Path {
+        match self {
+            Unpacked::Own(d) => d.path(),
+            Unpacked::Given(p) => p,
+        }
+    }
 }
 
 /// A loaded FMU, ready to instantiate.
@@ -183,11 +210,20 @@ impl Fmu {
 
     /// As [`Fmu::load`], with a cap on the bytes unpacked.
     pub fn load_with_limit(path: &Path, max_unpacked: u64) -> Result<Fmu, Error> {
+        let dir = tempfile::Builder::new().prefix("harness-fmu-").tempdir().map_err(Error::io("creating a directory for", path))?;
+        Self::load_unpacked(path, Unpacked::Own(dir), max_unpacked)
+    }
+
+    /// As [`Fmu::load_with_limit`], unpacked into `dir` (empty), which the caller removes.
+    pub fn load_into(path: &Path, dir: &Path, max_unpacked: u64) -> Result<Fmu, Error> {
+        Self::load_unpacked(path, Unpacked::Given(dir.to_path_buf()), max_unpacked)
+    }
+
+    fn load_unpacked(path: &Path, dir: Unpacked, max_unpacked: u64) -> Result<Fmu, Error> {
         let load_error = |message: String| Error::Load { path: path.to_path_buf(), message };
         let mut zip = archive::open(path)?;
         let info = description::parse(&archive::description_text(path, &mut zip)?, &path.display().to_string())?;
         let platform = platform_dir(info.fmi_major);
-        let dir = tempfile::Builder::new().prefix("harness-fmu-").tempdir().map_err(Error::io("creating a directory for", path))?;
         archive::unpack(path, &mut zip, dir.path(), max_unpacked, |p| archive::fmu_part(p, platform))?;
         let binary = dir.path().join("binaries").join(platform).join(format!("{}.so", info.model_identifier));
         if !binary.exists() {

@@ -51,6 +51,11 @@ pub struct Component {
     pub overrides: Vec<(String, ParameterValue)>,
     /// Steps once every `rate` base steps (multi-rate); 1 by default.
     pub rate: u32,
+    /// Runs in a worker process of its own (annotation `isolate="true"`).
+    pub isolate: bool,
+    /// A call that does not return within this long [s] kills its worker (annotation
+    /// `callTimeout`; implies isolation).
+    pub call_timeout: Option<f64>,
     pub line: usize,
 }
 
@@ -302,13 +307,30 @@ impl System {
                         }
                     }
                 }
-                let rate = match harness_settings(e).and_then(|s| s.attribute("rate")) {
-                    Some(r) => r.parse().ok().filter(|r| *r >= 1).ok_or_else(|| {
-                        system_error(file, Some(e.line), format!("component \"{name}\": rate \"{r}\" is not a positive integer"))
-                    })?,
+                let settings = harness_settings(e);
+                let setting = |key: &str| settings.and_then(|s| s.attribute(key));
+                let bad = |key: &str, value: &str, what: &str| {
+                    system_error(file, Some(e.line), format!("component \"{name}\": {key} \"{value}\" is not {what}"))
+                };
+                let rate = match setting("rate") {
+                    Some(r) => r.parse().ok().filter(|r| *r >= 1).ok_or_else(|| bad("rate", r, "a positive integer"))?,
                     None => 1,
                 };
-                components.push(Component { name, source, path, parameters, overrides: vec![], rate, line: e.line });
+                let isolate = match setting("isolate") {
+                    Some("true") => true,
+                    Some("false") | None => false,
+                    Some(other) => return Err(bad("isolate", other, "true or false")),
+                };
+                let call_timeout = match setting("callTimeout") {
+                    Some(t) => Some(
+                        t.parse::<f64>()
+                            .ok()
+                            .filter(|t| *t > 0.0 && t.is_finite())
+                            .ok_or_else(|| bad("callTimeout", t, "a positive number of seconds"))?,
+                    ),
+                    None => None,
+                };
+                components.push(Component { name, source, path, parameters, overrides: vec![], rate, isolate, call_timeout, line: e.line });
             }
         }
         let mut connections = Vec::new();
@@ -376,6 +398,8 @@ impl System {
                 parameters: vec![],
                 overrides: vec![],
                 rate: 1,
+                isolate: false,
+                call_timeout: None,
                 line: 0,
             }],
             connections: vec![],
@@ -413,6 +437,8 @@ impl System {
             parameters: parameters.iter().map(|(n, v)| (n.to_string(), v.clone())).collect(),
             overrides: vec![],
             rate: 1,
+            isolate: false,
+            call_timeout: None,
             line: 0,
         });
         self
@@ -498,8 +524,18 @@ impl System {
                         .containing(Element::new("ssd:ParameterBinding").containing(Element::new("ssd:ParameterValues").containing(set))),
                 );
             }
-            if c.rate != 1 {
-                component.push(annotation(Element::new("Harness").with("rate", c.rate)));
+            if c.rate != 1 || c.isolate || c.call_timeout.is_some() {
+                let mut settings = Element::new("Harness");
+                if c.rate != 1 {
+                    settings = settings.with("rate", c.rate);
+                }
+                if c.isolate {
+                    settings = settings.with("isolate", "true");
+                }
+                if let Some(t) = c.call_timeout {
+                    settings = settings.with("callTimeout", format!("{t:?}"));
+                }
+                component.push(annotation(settings));
             }
         }
         if !self.connections.is_empty() {
@@ -613,7 +649,7 @@ mod tests {
             <ssv:Parameter name="a.n"><ssv:Integer value="3"/></ssv:Parameter>
           </ssv:Parameters></ssv:ParameterSet>
         </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
-        <ssd:Annotations><ssc:Annotation type="org.self-repairing-arm.harness"><Harness rate="2"/></ssc:Annotation></ssd:Annotations>
+        <ssd:Annotations><ssc:Annotation type="org.self-repairing-arm.harness"><Harness rate="2" isolate="true" callTimeout="2.5"/></ssc:Annotation></ssd:Annotations>
       </ssd:Component>
       <ssd:Component name="b" source="resources/Gain.fmu"/>
     </ssd:Elements>
@@ -633,7 +669,8 @@ mod tests {
         let a = &s.components[0];
         assert_eq!(a.path, Path::new("/x/resources/Gain.fmu"));
         assert_eq!(a.parameters, vec![("k".into(), ParameterValue::Real(2.5)), ("n".into(), ParameterValue::Integer(3))]);
-        assert_eq!(a.rate, 2);
+        assert_eq!((a.rate, a.isolate, a.call_timeout), (2, true, Some(2.5)));
+        assert!(!s.components[1].isolate);
         let c = &s.connections[0];
         assert_eq!((c.factor, c.offset, c.line), (2.0, -1.0, 17));
         assert_eq!((s.start_time, s.stop_time), (Some(0.0), Some(2.0)));
@@ -685,6 +722,7 @@ mod tests {
         let back = System::parse(&text, Path::new("back.ssd"), dir.path()).unwrap();
         assert_eq!(back.components[0].parameters, s.components[0].parameters);
         assert_eq!(back.components[0].rate, 2);
+        assert_eq!((back.components[0].isolate, back.components[0].call_timeout), (true, Some(2.5)));
         assert_eq!(back.connections[0].factor, 2.0);
         assert_eq!(back.stop_time, Some(2.0));
     }

@@ -1,0 +1,213 @@
+"""Isolated FMUs (--isolate, the SSD annotation isolate="true", --call-timeout): each in a worker
+process of its own, so that whatever the FMU does becomes an error message of the harness.
+
+Misbehave (tests/c-fmu/misbehave.c, built here with gcc, FMI 2.0 and 3.0) misbehaves at the step
+from t = 0.5 s as its `mode` parameter says; every way is checked for the message, the exit code,
+the CSV rows up to the failure, no temporary directory left and no worker process left, alone
+and inside a system next to an in-process Gain. Then: the shipped systems, AllTypes, a chain of
+four Gains (both algorithms, multi-rate) give byte-identical CSVs isolated and in process."""
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, build_c_fmu, fmu_path, harness
+
+sys.path.insert(0, str(ROOT / "tests"))
+from runs_unchanged import RUNS  # noqa: E402  (every shipped system and the scenarios the tests use)
+
+
+@pytest.fixture(scope="session")
+def misbehave(tmp_path_factory):
+    """{2: FMI 2.0 FMU, 3: FMI 3.0 FMU, "constructor": one whose library constructor aborts}."""
+    root = tmp_path_factory.mktemp("misbehave")
+    built = {v: build_c_fmu("misbehave", "Misbehave", v, root / f"v{v}") for v in (2, 3)}
+    built["constructor"] = build_c_fmu("misbehave", "Misbehave", 2, root / "constructor", defines=["FAIL_CONSTRUCTOR"])
+    return built
+
+
+def workers():
+    """The harness-worker processes alive now."""
+    out = subprocess.run(["pgrep", "-x", "harness-worker"], capture_output=True, text=True)
+    return out.stdout.split()
+
+
+def run_isolated(fmu_or_system, tmp_path, *args):
+    """Run with a private TMPDIR; assert that nothing is left in it and no worker survives."""
+    private = tmp_path / "tmp"
+    private.mkdir(exist_ok=True)
+    env = dict(os.environ, TMPDIR=str(private))
+    out = tmp_path / "out.csv"
+    result = harness("run", fmu_or_system, "--step-size", 0.1, "--stop-time", 1, "--output", out, *args, env=env)
+    assert list(private.iterdir()) == [], "a temporary directory was left behind"
+    assert workers() == [], "a worker process outlived the run"
+    return result, out
+
+
+def rows(path):
+    return path.read_text().splitlines()[1:]
+
+
+# mode -> what the message says (FMI version filled in)
+DEATHS = {
+    "segfault": "died (SIGSEGV) in fmi{v}DoStep at t = 0.5 s",
+    "abort": "died (SIGABRT) in fmi{v}DoStep at t = 0.5 s",
+    "exit0": "died (exit code 0) in fmi{v}DoStep at t = 0.5 s",
+    "exit3": "died (exit code 3) in fmi{v}DoStep at t = 0.5 s",
+    "hang": "died (killed: no answer within 1 s) in fmi{v}DoStep at t = 0.5 s",
+    "error": "fmi{v}DoStep returned Error at t = 0.5 s",
+    "fatal": "fmi{v}DoStep returned Fatal at t = 0.5 s",
+    "discard": "fmi{v}DoStep returned Discard at t = 0.5 s",
+}
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("mode", list(DEATHS) + ["stack_overflow"])
+def test_a_misbehaving_fmu_is_an_error_message(misbehave, version, mode, tmp_path):
+    extra = ["--call-timeout", 1] if mode == "hang" else ["--isolate"]
+    result, out = run_isolated(misbehave[version], tmp_path, "--set", f"Misbehave.mode={mode}", "--quiet", *extra)
+    assert result.returncode == 1, result.stderr
+    if mode == "stack_overflow":
+        # Rust's guard-page handler in the worker reports it and aborts.
+        assert f'instance "Misbehave" died (SIGABRT) in fmi{version}DoStep at t = 0.5 s' in result.stderr, result.stderr
+        assert "has overflowed its stack" in result.stderr.split("died")[1], "the worker's last words are in the message"
+    else:
+        assert f'instance "Misbehave"' in result.stderr and DEATHS[mode].format(v=version) in result.stderr, result.stderr
+    if mode in ("error", "fatal", "discard"):
+        # The FMU's own log, forwarded from the worker with the instance's name.
+        assert "[Misbehave]" in result.stderr and "misbehaving on purpose" in result.stderr
+    # Rows up to the last completed step: t = 0 ... 0.5.
+    assert [float(r.split(",")[0]) for r in rows(out)] == pytest.approx([0.1 * k for k in range(6)])
+
+
+def test_a_failing_library_constructor_is_an_error_message(misbehave, tmp_path):
+    result, _ = run_isolated(misbehave["constructor"], tmp_path, "--isolate")
+    assert result.returncode == 1
+    assert 'instance "Misbehave" died (SIGABRT) in loading the FMU and fmi2Instantiate' in result.stderr, result.stderr
+
+
+def test_megabytes_of_log_pass_through(misbehave, tmp_path):
+    result, out = run_isolated(misbehave[3], tmp_path, "--isolate", "--set", "Misbehave.mode=log_flood")
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert len(result.stderr) > 20e6, "every one of the 25 000 messages of 0.9 kB reached the master's log"
+    assert len(rows(out)) == 11
+
+
+HEADER = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" version="1.0" name="test">
+"""
+SYSTEM = HEADER + """  <ssd:System name="mixed">
+    <ssd:Elements>
+      <ssd:Component name="m" source="Misbehave.fmu">
+        <ssd:Annotations><ssc:Annotation type="org.self-repairing-arm.harness"><Harness isolate="true"/></ssc:Annotation></ssd:Annotations>
+      </ssd:Component>
+      <ssd:Component name="gain" source="Gain.fmu"/>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="m" startConnector="y" endElement="gain" endConnector="u"/>
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>
+"""
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_inside_a_system_the_others_are_unharmed(misbehave, version, tmp_path):
+    (tmp_path / "Misbehave.fmu").write_bytes(misbehave[version].read_bytes())
+    (tmp_path / "Gain.fmu").write_bytes(Path(fmu_path(f"fmi{version}", "Gain")).read_bytes())
+    ssd = tmp_path / "mixed.ssd"
+    ssd.write_text(SYSTEM)
+    result, out = run_isolated(ssd, tmp_path, "--set", "m.mode=segfault", "--set", "m.u=1", "--observe", "m.y,gain.y")
+    assert result.returncode == 1
+    assert f'instance "m" died (SIGSEGV) in fmi{version}DoStep at t = 0.5 s' in result.stderr, result.stderr
+    data = [[float(x) for x in r.split(",")] for r in rows(out)]
+    assert [t for t, _, _ in data] == pytest.approx([0.1 * k for k in range(6)])
+    for k, (t, y, gain_y) in enumerate(data):
+        assert y == pytest.approx(1 + t)
+        # The in-process Gain (k = 1) kept stepping correctly: Jacobi gives it m.y of the step's start.
+        assert gain_y == pytest.approx(data[max(k - 1, 0)][1])
+
+
+def runs():
+    """(name, arguments) of every run compared isolated and in process."""
+    cases = []
+    for system, scenario in RUNS:
+        args = [ROOT / "systems" / f"{system}.ssd", "--algorithm", "gauss-seidel"]
+        if scenario:
+            args += ["--scenario", ROOT / "systems" / f"{scenario}.json"]
+        cases.append((system + (f"+{scenario}" if scenario else ""), args))
+    cases.append(("example1_ofsmc jacobi", [ROOT / "systems" / "example1_ofsmc.ssd", "--algorithm", "jacobi"]))
+    return cases
+
+
+@pytest.mark.parametrize("name,args", runs(), ids=[n for n, _ in runs()])
+def test_isolated_and_in_process_runs_are_byte_identical(name, args, tmp_path):
+    outputs = []
+    for isolate in ([], ["--isolate"]):
+        out = tmp_path / f"out{len(outputs)}.csv"
+        result = harness("run", *args, "--output", out, "--quiet", *isolate)
+        assert result.returncode == 0, result.stderr
+        outputs.append(out.read_bytes())
+    assert outputs[0] == outputs[1], f"{name}: the isolated run differs"
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+def test_four_isolated_gains_multi_rate_and_every_type(algorithm, tmp_path, tmp_path_factory):
+    gain = fmu_path("fmi2", "Gain")
+    ssd = tmp_path / "chain.ssd"
+    components = "".join(f'<ssd:Component name="g{i}" source="{gain}"/>' for i in range(1, 5))
+    connections = "".join(f'<ssd:Connection startElement="g{i}" startConnector="y" endElement="g{i + 1}" endConnector="u"/>' for i in range(1, 4))
+    ssd.write_text(HEADER + f'<ssd:System name="chain"><ssd:Elements>{components}</ssd:Elements>'
+                   f'<ssd:Connections>{connections}</ssd:Connections></ssd:System></ssd:SystemStructureDescription>')
+    alltypes = build_c_fmu("alltypes", "AllTypes", 3, tmp_path_factory.mktemp("alltypes"))
+    cases = [([ssd, "--allow-outside-sources", "--algorithm", algorithm, "--rate", "g3=2", "--set", "g1.u=2", "--step-size", 0.01]),
+             ([alltypes, "--step-size", 0.1, "--set", "AllTypes.terminate_at=0.5", "--set", "AllTypes.String_input=isolated"])]
+    for args in cases:
+        outputs = []
+        for isolate in ([], ["--isolate"]):
+            out = tmp_path / "out.csv"
+            result = harness("run", *args, "--output", out, "--quiet", *isolate)
+            assert result.returncode == 0, result.stderr
+            outputs.append(out.read_bytes())
+        assert outputs[0] == outputs[1], args[0]
+
+
+def start_hanging(fmu, tmp_path):
+    """A run whose worker hangs at t = 0.5 s: the process, its output and its private TMPDIR."""
+    private = tmp_path / "tmp"
+    private.mkdir()
+    out = tmp_path / "out.csv"
+    env = dict(os.environ, TMPDIR=str(private))
+    process = subprocess.Popen([os.environ.get("HARNESS", str(ROOT / "target" / "release" / "harness")), "run", str(fmu), "--isolate",
+                                "--set", "Misbehave.mode=hang", "--step-size", "0.1", "--output", str(out), "--quiet"],
+                               stderr=subprocess.PIPE, text=True, env=env)
+    for _ in range(500):
+        if workers() and out.with_name("out.csv.partial").exists():
+            break
+        time.sleep(0.01)
+    time.sleep(0.2)  # into the hanging step
+    return process, out, private
+
+
+def test_a_worker_killed_from_outside_is_reported(misbehave, tmp_path):
+    process, out, private = start_hanging(misbehave[2], tmp_path)
+    (worker,) = workers()
+    os.kill(int(worker), signal.SIGKILL)
+    _, stderr = process.communicate(timeout=20)
+    assert process.returncode == 1
+    assert 'instance "Misbehave" died (SIGKILL) in fmi2DoStep at t = 0.5 s' in stderr, stderr
+    assert len(rows(out)) == 6 and list(private.iterdir()) == [] and workers() == []
+
+
+def test_ctrl_c_ends_a_hang(misbehave, tmp_path):
+    process, out, private = start_hanging(misbehave[3], tmp_path)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=20)
+    assert process.returncode != 0
+    assert "killed: the run was stopped by signal 2" in stderr, stderr
+    assert len(rows(out)) == 6 and list(private.iterdir()) == [] and workers() == []
