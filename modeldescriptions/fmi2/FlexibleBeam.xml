@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleBeam" guid="{c99d463e-a80e-e1b5-cb3e-fb9897b45570}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleBeam" guid="{5c8c79fe-8f0e-3f27-f8e6-204b91fa9309}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FlexibleBeam" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s2">
@@ -10,6 +10,9 @@
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -27,6 +30,20 @@
       <BaseUnit m="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="BeamMatrices" description="Where the matrices of EQ 21 come from">
+      <Enumeration>
+        <Item name="printed" value="1" description="A-12..A-15 as printed, or as the K_lin, K_cent, D and B parameters set them"/>
+        <Item name="table4" value="2" description="Appendix A rebuilt from Table 4 (rho, E, w, h, L, zeta) and the clamped-free modes"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="TipNormalisation" description="How the modal coordinates scale the tip deflection">
+      <Enumeration>
+        <Item name="from_matrices" value="1" description="mode amplitudes derived from the mass matrix the matrices in use imply"/>
+        <Item name="unit_modal_mass" value="2" description="A-11 as written: unit modal mass on Table 4's link"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -194,100 +211,112 @@
     <ScalarVariable name="rho" valueReference="53" description="Density of the link (Table 4), for the mode shapes" causality="parameter" variability="fixed" initial="exact">
       <Real start="2700" unit="kg/m3"/>
     </ScalarVariable>
-    <ScalarVariable name="w" valueReference="54" description="Width of the link (Table 4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="E" valueReference="54" description="Young's modulus of the link (Table 4), for the rebuild" causality="parameter" variability="fixed" initial="exact">
+      <Real start="70000000000" unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="w" valueReference="55" description="Width of the link (Table 4)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0762" unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="h" valueReference="55" description="Thickness of the link (Table 4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="h" valueReference="56" description="Thickness of the link (Table 4)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0016" unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="L" valueReference="56" description="Length of the link (Table 4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L" valueReference="57" description="Length of the link (Table 4)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1" unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_0" valueReference="57" description="Initial value of theta" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="zeta" valueReference="58" description="Modal damping ratio of the rebuild (the report's 0.2 %)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.002"/>
+    </ScalarVariable>
+    <ScalarVariable name="matrices" valueReference="59" description="Where the matrices of EQ 21 come from" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="BeamMatrices" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="tip_normalisation" valueReference="60" description="How the modal coordinates scale the tip deflection" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="TipNormalisation" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_0" valueReference="61" description="Initial value of theta" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q1_0" valueReference="58" description="Initial value of q1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q1_0" valueReference="62" description="Initial value of q1" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="q2_0" valueReference="59" description="Initial value of q2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q2_0" valueReference="63" description="Initial value of q2" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="q3_0" valueReference="60" description="Initial value of q3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q3_0" valueReference="64" description="Initial value of q3" causality="parameter" variability="fixed" initial="exact">
       <Real start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_dot_0" valueReference="61" description="Initial rate of theta" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="theta_dot_0" valueReference="65" description="Initial rate of theta" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q1_dot_0" valueReference="62" description="Initial rate of q1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q1_dot_0" valueReference="66" description="Initial rate of q1" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q2_dot_0" valueReference="63" description="Initial rate of q2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q2_dot_0" valueReference="67" description="Initial rate of q2" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q3_dot_0" valueReference="64" description="Initial rate of q3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q3_dot_0" valueReference="68" description="Initial rate of q3" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="rtol" valueReference="65" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rtol" valueReference="69" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-10"/>
     </ScalarVariable>
-    <ScalarVariable name="tau" valueReference="66" description="Hub torque (EQ 21), held over each communication step" causality="input" variability="continuous">
+    <ScalarVariable name="tau" valueReference="70" description="Hub torque (EQ 21), held over each communication step" causality="input" variability="continuous">
       <Real start="0" unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="theta" valueReference="67" description="Hub angle" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="theta" valueReference="71" description="Hub angle" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_dot" valueReference="68" description="Hub angular rate" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="theta_dot" valueReference="72" description="Hub angular rate" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q1" valueReference="69" description="Modal coordinate of flexible mode 1 (A-1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q1" valueReference="73" description="Modal coordinate of flexible mode 1 (A-1)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="q2" valueReference="70" description="Modal coordinate of flexible mode 2 (A-1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q2" valueReference="74" description="Modal coordinate of flexible mode 2 (A-1)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="q3" valueReference="71" description="Modal coordinate of flexible mode 3 (A-1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q3" valueReference="75" description="Modal coordinate of flexible mode 3 (A-1)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="q1_dot" valueReference="72" description="Rate of modal coordinate q1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q1_dot" valueReference="76" description="Rate of modal coordinate q1" causality="output" variability="continuous" initial="calculated">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q2_dot" valueReference="73" description="Rate of modal coordinate q2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q2_dot" valueReference="77" description="Rate of modal coordinate q2" causality="output" variability="continuous" initial="calculated">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q3_dot" valueReference="74" description="Rate of modal coordinate q3" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q3_dot" valueReference="78" description="Rate of modal coordinate q3" causality="output" variability="continuous" initial="calculated">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <ScalarVariable name="tip_deflection" valueReference="75" description="Tip deflection from the rotating frame, sum of phi_i(L) q_i (corrected A-10, A-11 normalisation)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tip_deflection" valueReference="79" description="Tip deflection from the rotating frame, sum of c_i phi_i(L) q_i (corrected A-10; c_i per tip_normalisation)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="tip_deflection_rate" valueReference="76" description="Rate of the tip deflection" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tip_deflection_rate" valueReference="80" description="Rate of the tip deflection" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="67" dependencies=""/>
-      <Unknown index="68" dependencies=""/>
-      <Unknown index="69" dependencies=""/>
-      <Unknown index="70" dependencies=""/>
       <Unknown index="71" dependencies=""/>
       <Unknown index="72" dependencies=""/>
       <Unknown index="73" dependencies=""/>
       <Unknown index="74" dependencies=""/>
       <Unknown index="75" dependencies=""/>
       <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
       <Unknown index="71"/>
       <Unknown index="72"/>
       <Unknown index="73"/>
       <Unknown index="74"/>
       <Unknown index="75"/>
       <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

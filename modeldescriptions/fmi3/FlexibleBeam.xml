@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="FlexibleBeam" instantiationToken="{5fd870f7-b55e-0acb-295d-9ff480f0b47a}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="FlexibleBeam" instantiationToken="{d078d028-9547-ac98-d793-309994d4e69b}" description="Slewing flexible link with quadratic modes and centrifugal stiffening (SAND97-0522 Example 2, EQ 21, Appendix A)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="FlexibleBeam" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -13,6 +13,9 @@
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
     </Unit>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -30,6 +33,16 @@
       <BaseUnit m="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="BeamMatrices" description="Where the matrices of EQ 21 come from">
+      <Item name="printed" value="1" description="A-12..A-15 as printed, or as the K_lin, K_cent, D and B parameters set them"/>
+      <Item name="table4" value="2" description="Appendix A rebuilt from Table 4 (rho, E, w, h, L, zeta) and the clamped-free modes"/>
+    </EnumerationType>
+    <EnumerationType name="TipNormalisation" description="How the modal coordinates scale the tip deflection">
+      <Item name="from_matrices" value="1" description="mode amplitudes derived from the mass matrix the matrices in use imply"/>
+      <Item name="unit_modal_mass" value="2" description="A-11 as written: unit modal mass on Table 4's link"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
     <Category name="logStatusWarning" description="Calls that returned a warning"/>
@@ -92,50 +105,54 @@
     <Float64 name="B_3" valueReference="51" description="B row 3: acceleration of q2 per unit hub torque (EQ 21, A-15)" causality="parameter" variability="fixed" initial="exact" start="674.5"/>
     <Float64 name="B_4" valueReference="52" description="B row 4: acceleration of q3 per unit hub torque (EQ 21, A-15)" causality="parameter" variability="fixed" initial="exact" start="240.4"/>
     <Float64 name="rho" valueReference="53" description="Density of the link (Table 4), for the mode shapes" causality="parameter" variability="fixed" initial="exact" start="2700" unit="kg/m3"/>
-    <Float64 name="w" valueReference="54" description="Width of the link (Table 4)" causality="parameter" variability="fixed" initial="exact" start="0.0762" unit="m"/>
-    <Float64 name="h" valueReference="55" description="Thickness of the link (Table 4)" causality="parameter" variability="fixed" initial="exact" start="0.0016" unit="m"/>
-    <Float64 name="L" valueReference="56" description="Length of the link (Table 4)" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="theta_0" valueReference="57" description="Initial value of theta" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="q1_0" valueReference="58" description="Initial value of q1" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="q2_0" valueReference="59" description="Initial value of q2" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="q3_0" valueReference="60" description="Initial value of q3" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="theta_dot_0" valueReference="61" description="Initial rate of theta" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="q1_dot_0" valueReference="62" description="Initial rate of q1" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
-    <Float64 name="q2_dot_0" valueReference="63" description="Initial rate of q2" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
-    <Float64 name="q3_dot_0" valueReference="64" description="Initial rate of q3" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
-    <Float64 name="rtol" valueReference="65" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
-    <Float64 name="tau" valueReference="66" description="Hub torque (EQ 21), held over each communication step" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="theta" valueReference="67" description="Hub angle" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="theta_dot" valueReference="68" description="Hub angular rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="q1" valueReference="69" description="Modal coordinate of flexible mode 1 (A-1)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="q2" valueReference="70" description="Modal coordinate of flexible mode 2 (A-1)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="q3" valueReference="71" description="Modal coordinate of flexible mode 3 (A-1)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="q1_dot" valueReference="72" description="Rate of modal coordinate q1" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
-    <Float64 name="q2_dot" valueReference="73" description="Rate of modal coordinate q2" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
-    <Float64 name="q3_dot" valueReference="74" description="Rate of modal coordinate q3" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
-    <Float64 name="tip_deflection" valueReference="75" description="Tip deflection from the rotating frame, sum of phi_i(L) q_i (corrected A-10, A-11 normalisation)" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="tip_deflection_rate" valueReference="76" description="Rate of the tip deflection" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="E" valueReference="54" description="Young's modulus of the link (Table 4), for the rebuild" causality="parameter" variability="fixed" initial="exact" start="70000000000" unit="Pa"/>
+    <Float64 name="w" valueReference="55" description="Width of the link (Table 4)" causality="parameter" variability="fixed" initial="exact" start="0.0762" unit="m"/>
+    <Float64 name="h" valueReference="56" description="Thickness of the link (Table 4)" causality="parameter" variability="fixed" initial="exact" start="0.0016" unit="m"/>
+    <Float64 name="L" valueReference="57" description="Length of the link (Table 4)" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
+    <Float64 name="zeta" valueReference="58" description="Modal damping ratio of the rebuild (the report's 0.2 %)" causality="parameter" variability="fixed" initial="exact" start="0.002"/>
+    <Enumeration name="matrices" valueReference="59" description="Where the matrices of EQ 21 come from" causality="parameter" variability="fixed" initial="exact" declaredType="BeamMatrices" start="1"/>
+    <Enumeration name="tip_normalisation" valueReference="60" description="How the modal coordinates scale the tip deflection" causality="parameter" variability="fixed" initial="exact" declaredType="TipNormalisation" start="1"/>
+    <Float64 name="theta_0" valueReference="61" description="Initial value of theta" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="q1_0" valueReference="62" description="Initial value of q1" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="q2_0" valueReference="63" description="Initial value of q2" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="q3_0" valueReference="64" description="Initial value of q3" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="theta_dot_0" valueReference="65" description="Initial rate of theta" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="q1_dot_0" valueReference="66" description="Initial rate of q1" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
+    <Float64 name="q2_dot_0" valueReference="67" description="Initial rate of q2" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
+    <Float64 name="q3_dot_0" valueReference="68" description="Initial rate of q3" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
+    <Float64 name="rtol" valueReference="69" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
+    <Float64 name="tau" valueReference="70" description="Hub torque (EQ 21), held over each communication step" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="theta" valueReference="71" description="Hub angle" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="theta_dot" valueReference="72" description="Hub angular rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="q1" valueReference="73" description="Modal coordinate of flexible mode 1 (A-1)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="q2" valueReference="74" description="Modal coordinate of flexible mode 2 (A-1)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="q3" valueReference="75" description="Modal coordinate of flexible mode 3 (A-1)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="q1_dot" valueReference="76" description="Rate of modal coordinate q1" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Float64 name="q2_dot" valueReference="77" description="Rate of modal coordinate q2" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Float64 name="q3_dot" valueReference="78" description="Rate of modal coordinate q3" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Float64 name="tip_deflection" valueReference="79" description="Tip deflection from the rotating frame, sum of c_i phi_i(L) q_i (corrected A-10; c_i per tip_normalisation)" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="tip_deflection_rate" valueReference="80" description="Rate of the tip deflection" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="67" dependencies=""/>
-    <Output valueReference="68" dependencies=""/>
-    <Output valueReference="69" dependencies=""/>
-    <Output valueReference="70" dependencies=""/>
     <Output valueReference="71" dependencies=""/>
     <Output valueReference="72" dependencies=""/>
     <Output valueReference="73" dependencies=""/>
     <Output valueReference="74" dependencies=""/>
     <Output valueReference="75" dependencies=""/>
     <Output valueReference="76" dependencies=""/>
-    <InitialUnknown valueReference="67"/>
-    <InitialUnknown valueReference="68"/>
-    <InitialUnknown valueReference="69"/>
-    <InitialUnknown valueReference="70"/>
+    <Output valueReference="77" dependencies=""/>
+    <Output valueReference="78" dependencies=""/>
+    <Output valueReference="79" dependencies=""/>
+    <Output valueReference="80" dependencies=""/>
     <InitialUnknown valueReference="71"/>
     <InitialUnknown valueReference="72"/>
     <InitialUnknown valueReference="73"/>
     <InitialUnknown valueReference="74"/>
     <InitialUnknown valueReference="75"/>
     <InitialUnknown valueReference="76"/>
+    <InitialUnknown valueReference="77"/>
+    <InitialUnknown valueReference="78"/>
+    <InitialUnknown valueReference="79"/>
+    <InitialUnknown valueReference="80"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -12,6 +12,7 @@ import pytest
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
+import closed_loop as cl
 import reference as ref
 from systems import run_system
 
@@ -21,6 +22,21 @@ W, A, KP, KD = 1.9, 0.4, 5.0, 7.0
 
 def run(tmp_path, system, *sets, name="out"):
     return run_system(tmp_path, system, "plant.x1,plant.x2", sets, name=name)
+
+
+def independent(law, goal=1.0, kick=0.0, stop=20.0):
+    """The same loop written again (closed_loop.py): Newton's two masses, the law, 1 ms steps
+    with the force held, RK4 on 2 substeps (within 1e-10 m of 4 substeps, measured)."""
+    t, z, u, r = cl.run(cl.two_mass, cl.two_mass_output, law, cl.profile("step", goal, 1.0), [0, 0, 0, kick], stop, 1e-3, 2)
+    return {"time": t, "plant.x1": 0.5 * (z[:, 0] + z[:, 1]), "plant.x2": z[:, 0] - z[:, 1]}
+
+
+def assert_same(sim, other, tolerance=1e-8):
+    """The harness's loop equals the independent one: the plant FMU integrates at rtol 1e-10,
+    RK4 is within 1e-10 m; 1e-8 m leaves room for the discontinuous sign law (phi = 0) only."""
+    assert np.array_equal(sim["time"], other["time"])
+    for name in ("plant.x1", "plant.x2"):
+        assert np.abs(sim[name] - other[name]).max() < tolerance, name
 
 
 def closed_loop_matrix(kp, kd):
@@ -90,8 +106,32 @@ def test_pd_overshoot_and_flexible_mode_damping_match_the_linear_analysis(tmp_pa
     assert np.log(early / late) / 15 == pytest.approx(-ringing.real, rel=0.03)
 
 
+def test_the_printed_second_row_of_eq_18_makes_the_pd_loop_unstable():
+    """ERRATA: EQ 18's second row is half of Newton's. With it, the PD loop of Table 3 has a pole
+    in the right half-plane (linear analysis of the printed model, K_nl = 0)."""
+    m1, m2, c, k = ref.M1, ref.M2, ref.C, ref.K_L
+
+    def poles(half):
+        # x = [x1, x2, x1', x2']; x1'' = F/(2 m1) + (m1 - m2)/(2 m1 m2) f, x2'' = F/m1 - (m1 + m2)/(m1 m2) f,
+        # f = k x2 + c x2'; the printed row has half of the x2'' line.
+        g = 0.5 if half else 1.0
+        a = np.zeros((4, 4))
+        a[0, 2] = a[1, 3] = 1
+        a[2, 1], a[2, 3] = (m1 - m2) / (2 * m1 * m2) * k, (m1 - m2) / (2 * m1 * m2) * c
+        a[3, 1], a[3, 3] = -g * (m1 + m2) / (m1 * m2) * k, -g * (m1 + m2) / (m1 * m2) * c
+        b = np.array([0, 0, 1 / (2 * m1), g / m1])
+        a = a - np.outer(b, [KP, 0, KD, 0])  # F = -Kp x1 - Kd x1' about the goal
+        return np.linalg.eigvals(a)
+
+    # The corrected row gives the poles of the z1, z2 derivation above (a second derivation).
+    assert np.allclose(np.sort_complex(poles(half=False)), np.sort_complex(np.linalg.eigvals(closed_loop_matrix(KP, KD)[0])))
+    assert poles(half=False).real.max() < 0
+    assert poles(half=True).real.max() > 0.05, poles(half=True)
+
+
 def test_ofsmc_tracks_with_positive_a_and_runs_away_with_the_printed_negative_sign(tmp_path):
     good = run(tmp_path, OFSMC)
+    assert_same(good, independent(cl.two_mass_ofsmc(phi=0.5)))
     assert abs(good["plant.x1"][-1] - 1.0) < 1e-4
     # Slower than PD into the 2 % band (7.82 s against 6.49 s for the same 1 m step), but without its overshoot and
     # without the flexible ringing: x2 is down to 1.6e-4 m after 18 s (PD: 0.041 m).
@@ -102,6 +142,7 @@ def test_ofsmc_tracks_with_positive_a_and_runs_away_with_the_printed_negative_si
     # stiffness 2 m1 A W / phi, and x1 leaves.
     bad = run(tmp_path, OFSMC, "ofsmc.A_11=-0.4", name="bad")
     assert abs(bad["plant.x1"][-1] - 1.0) > 3.0
+    assert_same(bad, independent(cl.two_mass_ofsmc(a=-0.4, phi=0.5)), tolerance=1e-7 * np.abs(bad["plant.x1"]).max())
 
 
 def boundary_layer_max_real_part(phi):
@@ -120,6 +161,23 @@ def test_the_boundary_layer_has_an_unstable_band_derived_by_routh_and_seen_in_si
         sim = run(tmp_path, OFSMC, f"ofsmc.phi={phi}", "plant.z2_dot_0=0.5", "reference.goal_1=0", name=f"phi{phi}")
         t, x2 = sim["time"], sim["plant.x2"]
         return np.abs(x2[t < 2]).max(), np.abs(x2[t > 18]).max()
+
+    # README's numbers, each from the independent loop: the kick's x2 after 20 s is 0.0023 m
+    # under OFSMC (phi = 0.5) and 0.049 m under PD; below the band (phi = 0.01) the loop ends on
+    # a limit cycle of 0.088 m, like the pure sign.
+    for law, name, swing in [(cl.two_mass_ofsmc(phi=0.5), "phi0.5", 0.0023), (cl.pd(KP, KD), "pd", 0.049),
+                             (cl.two_mass_ofsmc(phi=0.01), "phi0.01", 0.088)]:
+        system, sets = (PD, ()) if name == "pd" else (OFSMC, (f"ofsmc.phi={name[3:]}",))
+        sim = run(tmp_path, system, *sets, "plant.z2_dot_0=0.5", "reference.goal_1=0", name=f"kick-{name}")
+        other = independent(law, goal=0.0, kick=0.5)
+        late = other["time"] > 18
+        assert np.abs(other["plant.x2"][late]).max() == pytest.approx(swing, rel=0.05), name
+        # The sign law inside a thin layer switches on rounding-level differences: compare the
+        # limit cycle's amplitude there, the trajectories elsewhere.
+        if name == "phi0.01":
+            assert np.abs(sim["plant.x2"][late]).max() == pytest.approx(np.abs(other["plant.x2"][late]).max(), rel=0.02)
+        else:
+            assert_same(sim, other)
 
     start, end = residual(0.5)
     assert end < start / 10, "outside the band (phi > 0.2535): x2 dies out"

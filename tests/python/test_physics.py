@@ -17,12 +17,12 @@ def bang_bang():
     return signal
 
 
-def beam_reference(times):
+def beam_reference(times, matrices=(ref.K_LIN, ref.K_CENT, ref.D, ref.B)):
     y = np.zeros(8)
     states = []
     for (t0, t1, tau) in [(0.0, 1.0, 0.1), (1.0, 2.0, -0.1), (2.0, 4.0, 0.0)]:
         grid = times[(times >= t0 - 1e-12) & (times <= t1 + 1e-12)]
-        sol = solve_ivp(ref.beam_rhs(tau), (t0, t1), y, method="DOP853", rtol=1e-12, atol=1e-14,
+        sol = solve_ivp(ref.beam_rhs(tau, matrices), (t0, t1), y, method="DOP853", rtol=1e-12, atol=1e-14,
                         t_eval=grid, dense_output=False)
         chunk = sol.y.T
         states.append(chunk if not states else chunk[1:])
@@ -44,22 +44,74 @@ def test_figure_7_bang_bang_matches_an_independent_integration_of_eq_21(version)
     scale = np.abs(expected).max(axis=0)
     error = np.abs(got - expected).max(axis=0)
     assert np.all(error <= 3e-8 * scale), dict(zip(names, error / scale))
-    # The hub turns: Figure 7 shows a slew of a fraction of a radian.
-    assert 0.05 < expected[:, 0].max() < 1.0
-    # Tip deflection is phi(L) . q with the corrected, normalised mode shapes.
-    tip = expected[:, 1:4] @ ref.tip_values()
+    # Tip deflection is sum c_i phi_i(L) q_i: the corrected, normalised mode shapes, scaled by
+    # the amplitudes c_i the printed matrices imply (derived here independently, by scipy).
+    s, c, c_from_couplings = ref.tip_amplitudes()
+    # The printed matrices are of a link 1.5 x as heavy as Table 4's, and both readings of c_i
+    # (modal masses, hub couplings) agree to 3 %: c = 0.327, a third of A-11's scale.
+    assert s == pytest.approx(1.502, abs=0.005)
+    assert np.allclose(c, 0.327, atol=0.002) and np.allclose(c_from_couplings, c, rtol=0.03)
+    tip = expected[:, 1:4] @ (c * ref.tip_values())
     assert np.abs(result["tip_deflection"] - tip).max() <= 1e-7 * np.abs(tip).max()
-    # Positive torque makes the tip lag behind the hub at first.
+    # Positive torque makes the tip lag behind the hub at first; the largest deflection of the
+    # slew is 5.2 cm (A-11 as written would say 15.9 cm).
     assert result["tip_deflection"][50] < 0
+    assert np.abs(tip).max() == pytest.approx(0.0520, abs=2e-4)
+    a11 = simulate_fmu(fmu_path(version, "FlexibleBeam"), stop_time=4.0, output_interval=H, input=bang_bang(),
+                       start_values={"tip_normalisation": 2}, output=["tip_deflection"])
+    # The c_i differ by 0.5 % between the modes, so A-11's trajectory scaled by c_1 is within
+    # 0.5 % of the largest deflection.
+    assert np.abs(a11["tip_deflection"] * c[0] - result["tip_deflection"]).max() < 5e-3 * np.abs(tip).max()
 
 
-def test_flexible_mode_frequencies_of_the_printed_linearisation():
-    eig = np.linalg.eigvals(ref.K_LIN)
-    f = np.sort(np.sqrt(np.abs(eig.real))) / (2 * np.pi)
-    assert f[0] < 1e-6
-    assert f[1] == pytest.approx(4.3753, abs=1e-3)  # the text says 4.5 Hz
-    assert f[2] == pytest.approx(14.2248, abs=1e-3)
-    assert f[3] == pytest.approx(46.1882, abs=1e-3)
+def fem_beam(n_elements, clamped):
+    """Euler-Bernoulli beam of Table 4 by cubic Hermite finite elements: the natural
+    frequencies [Hz] with the root clamped, or pinned (free to turn: the hub with no inertia of
+    its own), tip free. An independent eigen-solution (no modes, no Lagrangian)."""
+    from scipy.linalg import eigh
+    le = ref.LENGTH / n_elements
+    k_e = ref.EI / le ** 3 * np.array([[12, 6 * le, -12, 6 * le], [6 * le, 4 * le ** 2, -6 * le, 2 * le ** 2],
+                                       [-12, -6 * le, 12, -6 * le], [6 * le, 2 * le ** 2, -6 * le, 4 * le ** 2]])
+    m_e = ref.M_O * le / 420 * np.array([[156, 22 * le, 54, -13 * le], [22 * le, 4 * le ** 2, 13 * le, -3 * le ** 2],
+                                         [54, 13 * le, 156, -22 * le], [-13 * le, -3 * le ** 2, -22 * le, 4 * le ** 2]])
+    n = 2 * (n_elements + 1)
+    k, m = np.zeros((n, n)), np.zeros((n, n))
+    for e in range(n_elements):
+        i = slice(2 * e, 2 * e + 4)
+        k[i, i] += k_e
+        m[i, i] += m_e
+    keep = slice(2, n) if clamped else slice(1, n)  # clamped: no deflection, no slope; pinned: no deflection
+    w2 = eigh(k[keep, keep], m[keep, keep], eigvals_only=True)
+    return np.sqrt(np.abs(w2)) / (2 * np.pi)
+
+
+def test_appendix_a_rebuilt_from_table_4_against_finite_elements_and_the_fmu():
+    k_lin, k_cent, d, b, m, ks = ref.rebuild()
+    clamped = fem_beam(60, clamped=True)[:3]
+    pinned = fem_beam(60, clamped=False)
+    pinned = pinned[pinned > 1e-3][:3]
+    # The hub held: the modes are the clamped-free beam's (1.316, 8.25, 23.1 Hz).
+    assert np.allclose(np.sqrt(np.diag(ks)[1:]) / (2 * np.pi), clamped, rtol=1e-6)
+    # The hub free: three clamped-free modes and the rotation span the pinned-free motion; as a
+    # Rayleigh-Ritz estimate each frequency is at or above the exact one (5.77, 18.7, 39.0 Hz),
+    # the first within 0.02 %.
+    ritz = np.sort(np.sqrt(np.abs(np.linalg.eigvals(k_lin))))[1:] / (2 * np.pi)
+    assert np.all(ritz >= pinned * (1 - 1e-6)) and ritz[0] == pytest.approx(pinned[0], rel=2e-4)
+    # Rotation stiffens the first mode by Southwell's coefficient 1.1933 less the in-plane 1.
+    assert (m @ k_cent)[1, 1] + 1 == pytest.approx(1.1933, abs=2e-4)
+    # Rows 2-4 of the printed K_cent are this rebuild's; K_lin, D and B are not.
+    assert np.allclose(k_cent[1:], ref.K_CENT[1:], rtol=0.005, atol=0.06)  # printed to one decimal
+    assert not np.allclose(k_lin, ref.K_LIN, rtol=0.5)
+    # The FMU's own rebuild (Gauss-Legendre in Rust) runs Figure 7 as scipy does with this one.
+    result = simulate_fmu(fmu_path("fmi3", "FlexibleBeam"), stop_time=4.0, output_interval=H, input=bang_bang(),
+                          start_values={"matrices": 2}, output=["theta", "q1", "tip_deflection"])
+    expected = beam_reference(result["time"], (k_lin, k_cent, d, b))
+    for i, n in enumerate(["theta", "q1"]):
+        assert np.abs(result[n] - expected[:, i]).max() <= 3e-8 * np.abs(expected[:, i]).max(), n
+    # Figure 7 on the rebuilt beam (reported in README): the lighter link turns further.
+    assert expected[:, 0].max() == pytest.approx(0.9231, abs=2e-4)
+    assert np.abs(result["tip_deflection"]).max() == pytest.approx(0.0394, abs=2e-4)
+    assert np.allclose(result["tip_deflection"], expected[:, 1:4] @ ref.tip_values(), atol=1e-8)
 
 
 def dominant_frequency(t, x):
@@ -74,10 +126,14 @@ def dominant_frequency(t, x):
 
 @pytest.mark.parametrize("version", VERSIONS)
 def test_the_fmu_rings_at_the_first_flexible_mode(version):
-    # Initial q1 deflection with the hub free: the first flexible mode dominates q1.
+    # Initial q1 deflection with the hub free: the first flexible mode dominates q1, at the
+    # frequency of the printed linearisation (4.375 Hz; the text says 4.5 Hz), derived here from
+    # the printed matrix, not from the FMU.
+    first = np.sort(np.sqrt(np.abs(np.linalg.eigvals(ref.K_LIN).real)))[1] / (2 * np.pi)
+    assert first == pytest.approx(4.3753, abs=1e-3)
     result = simulate_fmu(fmu_path(version, "FlexibleBeam"), stop_time=4.0, output_interval=H,
                           start_values={"q1_0": 1e-3}, output=["q1"])
-    assert dominant_frequency(result["time"], result["q1"]) == pytest.approx(4.3753, rel=5e-3)
+    assert dominant_frequency(result["time"], result["q1"]) == pytest.approx(first, rel=5e-3)
 
 
 @pytest.mark.parametrize("version", VERSIONS)

@@ -74,6 +74,10 @@ fn two_joint_loop(system: System, controller: &str) -> System {
 
 fn all(dir: &Path) -> Vec<Experiment> {
     let step_reference = [("profile", item("step")), ("goal_1", real(1.0))];
+    // Example 2's reference "is generated from a spline fit" of 0 to 1 rad: the clamped cubic
+    // (zero end rates) is that spline; the quintic is the smoother option (--set
+    // reference.profile=quintic), which the consistent design uses.
+    let spline = [("profile", item("cubic")), ("goal_1", real(1.0)), ("duration", real(2.0))];
     let slew = [("profile", item("quintic")), ("goal_1", real(1.0)), ("duration", real(2.0))];
     let two_joints = [("profile", item("quintic")), ("goal_1", real(1.0)), ("goal_2", real(1.0)), ("duration", real(2.0))];
     let slew23 =
@@ -116,10 +120,10 @@ fn all(dir: &Path) -> Vec<Experiment> {
     ];
     let mut e = experiment(
         "example2_ofsmc",
-        "SAND97-0522 Example 2: OFSMC with the report's Table 5 (W, A, free C*), one-mode design model, slew 0 to 1 rad in 2 s",
+        "SAND97-0522 Example 2: OFSMC with the report's Table 5 (W, A, free C*), one-mode design model, slew 0 to 1 rad in 2 s along the clamped cubic spline",
         4.0,
         1e-3,
-        &[("reference", "Planner", &slew), ("plant", "FlexibleBeam", &[]), ("ofsmc", "Ofsmc", &table5)],
+        &[("reference", "Planner", &spline), ("plant", "FlexibleBeam", &[]), ("ofsmc", "Ofsmc", &table5)],
         dir,
     );
     e.system = feedback(e.system, "ofsmc", "theta", "theta_dot", "u_1", "tau", &["y_r_1", "y_r_1_dot", "y_r_1_ddot"]);

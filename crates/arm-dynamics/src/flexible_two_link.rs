@@ -209,8 +209,13 @@ mod tests {
 
     #[test]
     fn re_derived_coefficients_match_the_printed_ones_but_the_sign_of_m31() {
+        // The tip value -1.32 of both modes is chosen to reproduce the printed M22 and M44, so
+        // those two of the ten comparisons hold by construction; the other eight are evidence.
         let m = model();
         let (at0, at90) = (mass_at(&m, 0.0), mass_at(&m, std::f64::consts::FRAC_PI_2));
+        let fitted = [(1, 1), (3, 3)];
+        let evidence = appendix_b::M.iter().filter(|(rc, _, _)| !fitted.contains(rc)).count();
+        assert_eq!(evidence, 8);
         for ((r, c), constant, cosine) in appendix_b::M {
             let (ours_constant, ours_cosine) = (at90[(r, c)], at0[(r, c)] - at90[(r, c)]);
             assert!((ours_cosine - cosine).abs() < 0.006, "M{}{} cos: {ours_cosine:.4} vs {cosine}", r + 1, c + 1);

@@ -3,6 +3,7 @@
 //! models that apply them (see `../shared/seed/ERRATA.md`).
 
 pub mod modes;
+pub mod rebuild;
 
 /// Table 2: the two-mass system.
 pub mod table2 {

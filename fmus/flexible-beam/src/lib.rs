@@ -11,9 +11,36 @@
 //!   ρwhL³/3 = 0.110 of the bare link), modal masses of about 0.16 instead of 1, and about 2 %
 //!   modal damping rather than the stated 0.2 %.
 //!
-//! `tip_deflection` = Σ φ_i(L) q_i with the corrected, normalised mode shapes of [`modes`].
+//! `tip_deflection` = Σ c_i φ_i(L) q_i with the corrected, A-11-normalised mode shapes of
+//! [`modes`] and amplitudes c_i derived from the matrices in use ([`sand97::rebuild::implied`]):
+//! the printed matrices are of a beam 1.5 × as heavy as Table 4's whose q_i are 0.327 × A-11's,
+//! so c_i = 0.327; `tip_normalisation = unit_modal_mass` takes A-11 as written (c_i = 1).
+//! `matrices = table4` replaces the printed matrices by Appendix A rebuilt from Table 4.
 
 pub use sand97::modes;
+use sand97::rebuild::{self, Link};
+
+fmu_abi::enumeration! {
+    /// Where EQ 21's matrices come from.
+    pub enum Matrices: "BeamMatrices", "Where the matrices of EQ 21 come from" {
+        /// A-12..A-15 as printed (or as the K_lin_ij ... parameters set them).
+        #[default]
+        Printed = 1 => "printed", "A-12..A-15 as printed, or as the K_lin, K_cent, D and B parameters set them",
+        /// Appendix A rebuilt from Table 4's rho, E, w, h, L and zeta (`sand97::rebuild`).
+        Table4 = 2 => "table4", "Appendix A rebuilt from Table 4 (rho, E, w, h, L, zeta) and the clamped-free modes",
+    }
+}
+
+fmu_abi::enumeration! {
+    /// How a modal coordinate becomes a tip deflection.
+    pub enum TipNormalisation: "TipNormalisation", "How the modal coordinates scale the tip deflection" {
+        /// c_i from the matrices in use: the mass matrix they imply (0.327 for the printed ones).
+        #[default]
+        FromMatrices = 1 => "from_matrices", "mode amplitudes derived from the mass matrix the matrices in use imply",
+        /// A-11 as written: unit modal mass on Table 4's link (c_i = 1).
+        UnitModalMass = 2 => "unit_modal_mass", "A-11 as written: unit modal mass on Table 4's link",
+    }
+}
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{Matrix4, SVector, Vector4};
@@ -31,11 +58,16 @@ pub struct FlexibleBeam {
     pub k_cent: Matrix4<f64>,
     pub d: Matrix4<f64>,
     pub b: Vector4<f64>,
-    /// Table 4: density [kg/m³], width [m], thickness [m], length [m] (for the mode shapes).
+    /// Table 4: density [kg/m³], Young's modulus [Pa], width [m], thickness [m], length [m]
+    /// (the mode shapes and the rebuild), and the modal damping ratio.
     pub rho: f64,
+    pub e: f64,
     pub width: f64,
     pub thickness: f64,
     pub length: f64,
+    pub zeta: f64,
+    pub matrices: Matrices,
+    pub tip_normalisation: TipNormalisation,
     /// Initial [θ, q1, q2, q3] and their rates.
     pub x0: Vector4<f64>,
     pub x_dot0: Vector4<f64>,
@@ -109,10 +141,19 @@ impl Model for FlexibleBeam {
         }
         vars.extend([
             V::parameter("rho", table4::RHO, "kg/m3", "Density of the link (Table 4), for the mode shapes", |m| &mut m.rho),
+            V::parameter("E", table4::E, "Pa", "Young's modulus of the link (Table 4), for the rebuild", |m| &mut m.e),
             V::parameter("w", table4::W, "m", "Width of the link (Table 4)", |m| &mut m.width),
             V::parameter("h", table4::H, "m", "Thickness of the link (Table 4)", |m| &mut m.thickness),
             V::parameter("L", table4::L, "m", "Length of the link (Table 4)", |m| &mut m.length),
+            V::parameter("zeta", 0.002, "", "Modal damping ratio of the rebuild (the report's 0.2 %)", |m| &mut m.zeta),
         ]);
+        vars.push(V::enumeration_parameter("matrices", Matrices::Printed, "Where the matrices of EQ 21 come from", |m| &mut m.matrices));
+        vars.push(V::enumeration_parameter(
+            "tip_normalisation",
+            TipNormalisation::FromMatrices,
+            "How the modal coordinates scale the tip deflection",
+            |m| &mut m.tip_normalisation,
+        ));
         for i in 0..4 {
             let (name, unit) = if i == 0 { ("theta", "rad") } else { (COORDINATES[i], "") };
             vars.push(V::parameter(format!("{name}_0"), 0.0, unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
@@ -134,7 +175,7 @@ impl Model for FlexibleBeam {
         vars.push(V::output(
             "tip_deflection",
             "m",
-            "Tip deflection from the rotating frame, sum of phi_i(L) q_i (corrected A-10, A-11 normalisation)",
+            "Tip deflection from the rotating frame, sum of c_i phi_i(L) q_i (corrected A-10; c_i per tip_normalisation)",
             |m| &mut m.tip_deflection,
         ));
         vars.push(V::output("tip_deflection_rate", "m/s", "Rate of the tip deflection", |m| &mut m.tip_deflection_rate));
@@ -142,12 +183,20 @@ impl Model for FlexibleBeam {
     }
 
     fn initialize(&mut self) -> Result<(), String> {
-        let m_o = self.rho * self.width * self.thickness;
-        if !(m_o > 0.0 && self.length > 0.0) {
-            return Err(format!("rho, w, h and L must be positive (rho w h = {m_o} kg/m, L = {} m)", self.length));
+        let link = Link { rho: self.rho, e: self.e, w: self.width, h: self.thickness, l: self.length };
+        if !(link.m_o() > 0.0 && self.length > 0.0) {
+            return Err(format!("rho, w, h and L must be positive (rho w h = {} kg/m, L = {} m)", link.m_o(), self.length));
         }
+        if self.matrices == Matrices::Table4 {
+            let m = link.rebuild(self.zeta)?;
+            (self.k_lin, self.k_cent, self.d, self.b) = (m.k_lin, m.k_cent, m.d, m.b);
+        }
+        let amplitudes = match self.tip_normalisation {
+            TipNormalisation::FromMatrices => rebuild::implied(&self.k_lin, &self.b, &link)?.amplitudes,
+            TipNormalisation::UnitModalMass => nalgebra::Vector3::repeat(1.0),
+        };
         for i in 0..3 {
-            self.phi_tip[i] = modes::tip_value(i + 1, m_o, self.length);
+            self.phi_tip[i] = amplitudes[i] * modes::tip_value(i + 1, link.m_o(), self.length);
         }
         self.state.fixed_rows_mut::<4>(0).copy_from(&self.x0);
         self.state.fixed_rows_mut::<4>(4).copy_from(&self.x_dot0);

@@ -341,19 +341,26 @@ mod tests {
     }
 
     #[test]
-    fn two_link_law_decouples_the_joints_through_c_b() {
-        // At rest with zero deflection estimates, U = (C B)⁻¹ (ÿ_r − A sgn(s)) − ... ; check
-        // that C B U reproduces the right-hand side of EQ 9.
+    fn on_its_design_model_the_two_link_law_imposes_the_sliding_dynamics() {
+        // With the links undeformed the estimate x_hat = C* y is exact, so the robot, driven by
+        // U, must move its joints as EQ 9 intends: y'' = y_r'' - W (y' - y_r') - A sat(s/phi).
+        // The robot's acceleration comes from Dynamics::acceleration (a Cholesky solve of
+        // M x'' = B tau - c - K x), not from the C B product the law inverts.
         let mut c = Ofsmc { design: Design::TwoLink, phi: 1.0, ..Ofsmc::new() };
+        c.w = Matrix2::new(3.0, 0.5, 0.0, 2.0);
+        c.a = Matrix2::new(1.5, 0.0, 0.2, 0.7);
         c.initialize().unwrap();
-        (c.y[0], c.y[1], c.y_r[0], c.y_r[1], c.y_r_ddot[0]) = (0.1, -0.2, 0.3, 0.1, 0.5);
+        (c.y, c.y_dot, c.y_r, c.y_r_dot, c.y_r_ddot) =
+            (Vector2::new(0.1, -0.2), Vector2::new(0.4, -0.3), Vector2::new(0.3, 0.1), Vector2::new(0.2, 0.0), Vector2::new(0.5, -1.0));
         let (u, s) = c.control(Design::TwoLink);
-        let x_hat = Vector4::new(0.1, 0.0, -0.2, 0.0);
-        let mass_bias = c.two_link.as_ref().map(|d| d.mass_and_bias(&x_hat, &Vector4::zeros()));
-        let (n, b) = c.model(Design::TwoLink, &x_hat, &Vector4::zeros(), mass_bias.as_ref());
-        let cm = Ofsmc::c(Design::TwoLink);
-        let rhs = -(cm * n) + c.y_r_ddot - c.a * Vector2::new(switching(s[0], 1.0), switching(s[1], 1.0));
-        assert!(((cm * b) * u - rhs).norm() < 1e-9, "{}", ((cm * b) * u - rhs).norm());
-        assert!(u.norm() > 0.0);
+        let robot = Dynamics::new(Links::default()).unwrap();
+        let x = Vector4::new(c.y[0], 0.0, c.y[1], 0.0);
+        let v = Vector4::new(c.y_dot[0], 0.0, c.y_dot[1], 0.0);
+        let a = robot.acceleration(&x, &v, [u[0], u[1]]).unwrap();
+        let e_dot = c.y_dot - c.y_r_dot;
+        let sat = Vector2::new(switching(s[0], 1.0), switching(s[1], 1.0));
+        let intended = c.y_r_ddot - c.w * e_dot - c.a * sat;
+        assert!((Vector2::new(a[0], a[2]) - intended).norm() < 1e-9, "{a} vs {intended}");
+        assert!(s[0] == 3.0 * (0.1 - 0.3) + 0.5 * (-0.2 - 0.1) + (0.4 - 0.2), "EQ 4 with a full W");
     }
 }

@@ -164,6 +164,10 @@ struct TuneArgs {
     /// Upper bound on the number of runs
     #[arg(long, default_value_t = 200)]
     max_evaluations: usize,
+    /// An equality constraint on each run: instance.variable@time=target[~tolerance] (repeat);
+    /// met by an augmented Lagrangian (Example 3's joint angles: plant.theta_1@4=1)
+    #[arg(long = "constraint", value_parser = harness::tune::Constraint::parse)]
+    constraints: Vec<harness::tune::Constraint>,
 }
 
 #[derive(Subcommand)]
@@ -411,10 +415,25 @@ fn tune(args: TuneArgs) -> Result<()> {
         }
         CostKind::Eq24 => Box::new(experiments::Eq24 { modes: args.columns.clone(), t0, tf }),
     };
-    let tuned = harness::tune::tune(&system, &settings, &args.params, cost.as_ref(), args.max_evaluations)?;
+    let tuned = harness::tune::tune(&system, &settings, &args.params, cost.as_ref(), &args.constraints, args.max_evaluations)?;
     println!("{:<24} {:>14} {:>14}", "parameter", "start", "tuned");
     for (p, v) in args.params.iter().zip(&tuned.values) {
-        println!("{:<24} {:>14.6} {:>14.6}", format!("{}.{}", p.instance, p.variable), p.start, v);
+        let at_bound = if (*v - p.lower).abs() <= 1e-6 * (p.upper - p.lower) || (*v - p.upper).abs() <= 1e-6 * (p.upper - p.lower) {
+            "  (at its bound)"
+        } else {
+            ""
+        };
+        println!("{:<24} {:>14.6} {:>14.6}{at_bound}", format!("{}.{}", p.instance, p.variable), p.start, v);
+    }
+    for ((c, before), after) in args.constraints.iter().zip(&tuned.start_violations).zip(&tuned.violations) {
+        let met = if after.abs() <= c.tolerance { "met" } else { "NOT met" };
+        println!(
+            "{:<24} {:>14.3e} {:>14.3e}  {met} (tolerance {:e})",
+            format!("{}@{}-{}", c.column, c.at, c.target),
+            before,
+            after,
+            c.tolerance
+        );
     }
     println!("cost: {:.6e} -> {:.6e} after {} runs", tuned.start_cost, tuned.cost, tuned.evaluations);
     let sets: Vec<String> =
