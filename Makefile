@@ -8,7 +8,7 @@ DIST   := dist
 OUT    := out
 XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures bench bench-full clean
+.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures fdi-sweep bench bench-full clean
 
 all: fmus
 
@@ -98,6 +98,11 @@ figures: fmus
 		--observe sensors.encoder_1,sensors.encoder_2,fdi.metric_tach_2,fdi.metric_encoder_2 --plot $(OUT)/figure15_encoders_residuals.png
 	$(HARNESS_RUN) systems/fdi_ekf.ssd --scenario systems/tach2_dead.json \
 		--observe fdi.metric_tach_2,fdi.flag_tach_2,fdi.flag_encoder_2,fdi.isolated,sensors.tach_2,fdi.use_tach_2 --plot $(OUT)/figure16_flags.png
+
+# The FDI sweep of README: noise x fault x fault time x 20 seeds, both EkfFdi schemes
+# (out/fdi_sweep.md; about a minute on two cores).
+fdi-sweep: python fmus
+	$(PYTHON) tests/python/fdi_sweep.py --seeds 20 --out $(OUT)/fdi_sweep.md
 
 # Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table). `bench` is
 # the reduced table CI prints; `bench-full` the one README quotes.

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{dea15c62-60a2-a122-386a-cd9fbe9b1657}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{6972bf83-5596-efc2-c428-045901ca1814}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -10,6 +10,12 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -23,8 +29,17 @@
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <SimpleType name="FdiScheme" description="The detection and isolation scheme">
+      <Enumeration>
+        <Item name="report" value="1" description="the report's: a closed-loop EKF per failure mode, a nominal linear Kalman filter for detection"/>
+        <Item name="reduced_filters" value="2" description="open-loop filters on the commanded torque, one without each sensor predicting it"/>
+      </Enumeration>
+    </SimpleType>
     <SimpleType name="IsolatedSensor" description="The sensor the FDI isolated">
       <Enumeration>
         <Item name="none" value="0" description="no sensor isolated"/>
@@ -64,194 +79,243 @@
     <ScalarVariable name="g" valueReference="7" description="Filter model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="sample_period" valueReference="8" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="scheme" valueReference="8" description="The detection and isolation scheme" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="FdiScheme" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp_1" valueReference="9" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="100" unit="1/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kd_1" valueReference="10" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="20" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kp_2" valueReference="11" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="100" unit="1/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kd_2" valueReference="12" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="20" unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="sample_period" valueReference="13" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.002" unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="bw_order" valueReference="9" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="bw_order" valueReference="14" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact">
       <Integer start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="bw_cutoff" valueReference="10" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="bw_cutoff" valueReference="15" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact">
       <Real start="60"/>
     </ScalarVariable>
-    <ScalarVariable name="window" valueReference="11" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="window" valueReference="16" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="21"/>
     </ScalarVariable>
-    <ScalarVariable name="threshold_encoder" valueReference="12" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="threshold_encoder" valueReference="17" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.002" unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="threshold_tach" valueReference="13" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="threshold_tach" valueReference="18" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.02" unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="arming_time" valueReference="14" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arming_time" valueReference="19" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.3" unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_encoder" valueReference="15" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sigma_encoder" valueReference="20" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_tach" valueReference="16" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sigma_tach" valueReference="21" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.001" unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="q_accel" valueReference="17" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="q_accel" valueReference="22" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="replace" valueReference="18" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="initial_error_angle" valueReference="23" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.02" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_error_rate" valueReference="24" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="p0_angle" valueReference="25" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="p0_rate" valueReference="26" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="replace" valueReference="27" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="encoder_1" valueReference="19" description="Measured encoder_1" causality="input" variability="continuous">
+    <ScalarVariable name="confirm_samples" valueReference="28" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="unobservable_factor" valueReference="29" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder_1" valueReference="30" description="Measured encoder_1" causality="input" variability="continuous">
       <Real start="0" unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="tach_1" valueReference="20" description="Measured tach_1" causality="input" variability="continuous">
+    <ScalarVariable name="tach_1" valueReference="31" description="Measured tach_1" causality="input" variability="continuous">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="encoder_2" valueReference="21" description="Measured encoder_2" causality="input" variability="continuous">
+    <ScalarVariable name="encoder_2" valueReference="32" description="Measured encoder_2" causality="input" variability="continuous">
       <Real start="0" unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="tach_2" valueReference="22" description="Measured tach_2" causality="input" variability="continuous">
+    <ScalarVariable name="tach_2" valueReference="33" description="Measured tach_2" causality="input" variability="continuous">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_1" valueReference="23" description="Torque applied at joint 1" causality="input" variability="continuous">
+    <ScalarVariable name="tau_1" valueReference="34" description="Torque commanded at joint 1 (reduced_filters)" causality="input" variability="continuous">
       <Real start="0" unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_2" valueReference="24" description="Torque applied at joint 2" causality="input" variability="continuous">
+    <ScalarVariable name="tau_2" valueReference="35" description="Torque commanded at joint 2 (reduced_filters)" causality="input" variability="continuous">
       <Real start="0" unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="metric_encoder_1" valueReference="25" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="y_r_1" valueReference="36" description="Reference of joint 1 (the closed-loop models)" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1_dot" valueReference="37" description="Rate of the reference of joint 1" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1_ddot" valueReference="38" description="Acceleration of the reference of joint 1" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2" valueReference="39" description="Reference of joint 2 (the closed-loop models)" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2_dot" valueReference="40" description="Rate of the reference of joint 2" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2_ddot" valueReference="41" description="Acceleration of the reference of joint 2" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="metric_encoder_1" valueReference="42" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_encoder_1" valueReference="26" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="flag_encoder_1" valueReference="43" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="consistency_no_encoder_1" valueReference="27" description="Windowed normalised innovation of the filter without encoder_1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="consistency_no_encoder_1" valueReference="44" description="How far the filter without encoder_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="use_encoder_1" valueReference="28" description="The encoder_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="disagreement_encoder_1" valueReference="45" description="How far encoder_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="use_encoder_1" valueReference="46" description="The encoder_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="metric_tach_1" valueReference="29" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="metric_tach_1" valueReference="47" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_tach_1" valueReference="30" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="flag_tach_1" valueReference="48" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="consistency_no_tach_1" valueReference="31" description="Windowed normalised innovation of the filter without tach_1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="consistency_no_tach_1" valueReference="49" description="How far the filter without tach_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="use_tach_1" valueReference="32" description="The tach_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="disagreement_tach_1" valueReference="50" description="How far tach_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="use_tach_1" valueReference="51" description="The tach_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="metric_encoder_2" valueReference="33" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="metric_encoder_2" valueReference="52" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_encoder_2" valueReference="34" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="flag_encoder_2" valueReference="53" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="consistency_no_encoder_2" valueReference="35" description="Windowed normalised innovation of the filter without encoder_2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="consistency_no_encoder_2" valueReference="54" description="How far the filter without encoder_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="use_encoder_2" valueReference="36" description="The encoder_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="disagreement_encoder_2" valueReference="55" description="How far encoder_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="use_encoder_2" valueReference="56" description="The encoder_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="metric_tach_2" valueReference="37" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="metric_tach_2" valueReference="57" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="flag_tach_2" valueReference="38" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="flag_tach_2" valueReference="58" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="consistency_no_tach_2" valueReference="39" description="Windowed normalised innovation of the filter without tach_2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="consistency_no_tach_2" valueReference="59" description="How far the filter without tach_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="use_tach_2" valueReference="40" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="disagreement_tach_2" valueReference="60" description="How far tach_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="use_tach_2" valueReference="61" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="detected" valueReference="41" description="Any flag is raised" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="detected" valueReference="62" description="Any flag is raised" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="isolated" valueReference="42" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="isolated" valueReference="63" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="IsolatedSensor"/>
     </ScalarVariable>
-    <ScalarVariable name="isolation_time" valueReference="43" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="isolation_time" valueReference="64" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_all_theta_1" valueReference="44" description="Estimate of theta_1 by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="detection_time" valueReference="65" description="When the first flag was raised (-1: not yet)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="est_all_theta_1" valueReference="66" description="Estimate of theta_1 by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_all_theta_2" valueReference="45" description="Estimate of theta_2 by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_all_theta_2" valueReference="67" description="Estimate of theta_2 by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_all_theta_1_dot" valueReference="46" description="Estimate of theta_1_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_all_theta_1_dot" valueReference="68" description="Estimate of theta_1_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_all_theta_2_dot" valueReference="47" description="Estimate of theta_2_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_all_theta_2_dot" valueReference="69" description="Estimate of theta_2_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_1_theta_1" valueReference="48" description="Estimate of theta_1 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_1_theta_1" valueReference="70" description="Estimate of theta_1 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_1_theta_2" valueReference="49" description="Estimate of theta_2 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_1_theta_2" valueReference="71" description="Estimate of theta_2 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_1_theta_1_dot" valueReference="50" description="Estimate of theta_1_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_1_theta_1_dot" valueReference="72" description="Estimate of theta_1_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_1_theta_2_dot" valueReference="51" description="Estimate of theta_2_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_1_theta_2_dot" valueReference="73" description="Estimate of theta_2_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_1_theta_1" valueReference="52" description="Estimate of theta_1 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_1_theta_1" valueReference="74" description="Estimate of theta_1 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_1_theta_2" valueReference="53" description="Estimate of theta_2 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_1_theta_2" valueReference="75" description="Estimate of theta_2 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_1_theta_1_dot" valueReference="54" description="Estimate of theta_1_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_1_theta_1_dot" valueReference="76" description="Estimate of theta_1_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_1_theta_2_dot" valueReference="55" description="Estimate of theta_2_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_1_theta_2_dot" valueReference="77" description="Estimate of theta_2_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_2_theta_1" valueReference="56" description="Estimate of theta_1 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_2_theta_1" valueReference="78" description="Estimate of theta_1 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_2_theta_2" valueReference="57" description="Estimate of theta_2 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_2_theta_2" valueReference="79" description="Estimate of theta_2 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_2_theta_1_dot" valueReference="58" description="Estimate of theta_1_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_2_theta_1_dot" valueReference="80" description="Estimate of theta_1_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_encoder_2_theta_2_dot" valueReference="59" description="Estimate of theta_2_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_encoder_2_theta_2_dot" valueReference="81" description="Estimate of theta_2_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_2_theta_1" valueReference="60" description="Estimate of theta_1 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_2_theta_1" valueReference="82" description="Estimate of theta_1 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_2_theta_2" valueReference="61" description="Estimate of theta_2 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_2_theta_2" valueReference="83" description="Estimate of theta_2 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_2_theta_1_dot" valueReference="62" description="Estimate of theta_1_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_2_theta_1_dot" valueReference="84" description="Estimate of theta_1_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="est_no_tach_2_theta_2_dot" valueReference="63" description="Estimate of theta_2_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="est_no_tach_2_theta_2_dot" valueReference="85" description="Estimate of theta_2_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="25" dependencies=""/>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies=""/>
-      <Unknown index="29" dependencies=""/>
-      <Unknown index="30" dependencies=""/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies=""/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
       <Unknown index="42" dependencies=""/>
       <Unknown index="43" dependencies=""/>
       <Unknown index="44" dependencies=""/>
@@ -274,25 +338,30 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
@@ -315,6 +384,28 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

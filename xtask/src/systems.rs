@@ -262,8 +262,15 @@ fn all(dir: &Path) -> Vec<Experiment> {
                     s = s.connect(&format!("sensors.{sensor}_{j}"), &format!("fdi.{sensor}_{j}"));
                 }
             }
+            // The filters see what the arm's computer has: the reference and the commanded
+            // torque (not the delivered one: the arm has no torque sensor).
             for j in 1..=2 {
-                s = s.connect(&format!("joint{j}.torque"), &format!("fdi.tau_{j}"));
+                s = s.connect(&format!("ctpd.tau_{j}"), &format!("fdi.tau_{j}"));
+            }
+            for j in 1..=2 {
+                for d in ["", "_dot", "_ddot"] {
+                    s = s.connect(&format!("reference.y_r_{j}{d}"), &format!("fdi.y_r_{j}{d}"));
+                }
             }
             for j in 1..=2 {
                 s = s.connect(&format!("fdi.use_encoder_{j}"), &format!("ctpd.y_{j}"));
