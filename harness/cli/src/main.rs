@@ -1,6 +1,8 @@
 //! `harness`: the command line of the master algorithm. It parses arguments and prints; the
 //! work is in the `harness` library (and the report's measures in `experiments`).
 
+mod design;
+
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use harness::execution::{Method, Settings, Simulation};
@@ -178,6 +180,9 @@ enum Command {
     Inspect { fmu: PathBuf },
     /// Choose parameters by minimising a cost over repeated runs (instances reset, not reloaded)
     Tune(TuneArgs),
+    /// Optimal fault-tolerant design of a redundant planar arm (EQ 1-2, Table 1): link lengths
+    /// and nominal angles for the largest workspace under locked joints
+    Design(design::DesignArgs),
     /// Write a system (or one FMU) as an SSP 1.0 archive that other masters can run
     ExportSsp {
         system: PathBuf,
@@ -530,6 +535,7 @@ fn main() -> std::process::ExitCode {
         Command::Run(args) => run(args),
         Command::Inspect { fmu } => inspect(&fmu),
         Command::Tune(args) => tune(args),
+        Command::Design(args) => design::run(args),
         Command::ExportSsp { system, out, trust, stop_time, step_size } => export_ssp(&system, &out, &trust, stop_time, step_size),
     };
     match result {

@@ -145,6 +145,29 @@ fn parameter_set(file: &Path, set: &Element) -> Result<Vec<(String, ParameterVal
     Ok(out)
 }
 
+/// An `ssv:ParameterSet` of these parameters.
+fn parameter_set_element(name: &str, parameters: &[(String, ParameterValue)]) -> Element {
+    let mut list = Element::new("ssv:Parameters");
+    for (name, value) in parameters {
+        let typed = match value {
+            ParameterValue::Real(r) => Element::new("ssv:Real").with("value", format!("{r:?}")),
+            ParameterValue::Integer(i) => Element::new("ssv:Integer").with("value", i),
+            ParameterValue::Boolean(b) => Element::new("ssv:Boolean").with("value", b),
+            ParameterValue::String(s) | ParameterValue::Cli(s) => Element::new("ssv:String").with("value", s),
+            ParameterValue::Enumeration(s) => Element::new("ssv:Enumeration").with("value", s),
+        };
+        list.push(Element::new("ssv:Parameter").with("name", name).containing(typed));
+    }
+    Element::new("ssv:ParameterSet").with("version", "1.0").with("name", name).containing(list)
+}
+
+/// Write a stand-alone SSP parameter file (`.ssv`): a ParameterSet a system's ParameterBinding
+/// can name as its source.
+pub fn write_ssv(path: &Path, name: &str, parameters: &[(String, ParameterValue)]) -> Result<(), Error> {
+    let set = parameter_set_element(name, parameters).with("xmlns:ssv", "http://ssp-standard.org/SSP1/SystemStructureParameterValues");
+    std::fs::write(path, set.to_document()).map_err(Error::io("writing", path))
+}
+
 fn harness_settings(e: &Element) -> Option<&Element> {
     e.child("Annotations")?.children_named("Annotation").find(|a| a.attribute("type") == Some(ANNOTATION_TYPE))?.children.first()
 }
@@ -507,18 +530,7 @@ impl System {
                 connectors.push(Element::new("ssd:Connector").with("name", &v.name).with("kind", v.causality.as_str()).containing(typed));
             }
             if !c.parameters.is_empty() {
-                let mut parameters = Element::new("ssv:Parameters");
-                for (name, value) in &c.parameters {
-                    let typed = match value {
-                        ParameterValue::Real(r) => Element::new("ssv:Real").with("value", format!("{r:?}")),
-                        ParameterValue::Integer(i) => Element::new("ssv:Integer").with("value", i),
-                        ParameterValue::Boolean(b) => Element::new("ssv:Boolean").with("value", b),
-                        ParameterValue::String(s) | ParameterValue::Cli(s) => Element::new("ssv:String").with("value", s),
-                        ParameterValue::Enumeration(s) => Element::new("ssv:Enumeration").with("value", s),
-                    };
-                    parameters.push(Element::new("ssv:Parameter").with("name", name).containing(typed));
-                }
-                let set = Element::new("ssv:ParameterSet").with("version", "1.0").with("name", &c.name).containing(parameters);
+                let set = parameter_set_element(&c.name, &c.parameters);
                 component.push(
                     Element::new("ssd:ParameterBindings")
                         .containing(Element::new("ssd:ParameterBinding").containing(Element::new("ssd:ParameterValues").containing(set))),
