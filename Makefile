@@ -110,11 +110,13 @@ bench: python libtbb fmus
 	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 3
 	$(PYTHON) bench/scale.py --sizes 10000
 	$(PYTHON) bench/design.py --starts 50
+	$(PYTHON) bench/plan.py --sizes 100,1000,10000
 
 bench-full: python libtbb fmus
 	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 5
 	$(PYTHON) bench/scale.py --sizes 1000,10000,50000
 	$(PYTHON) bench/design.py --starts 300
+	$(PYTHON) bench/plan.py --sizes 100,1000,10000,100000
 
 
 clean:

@@ -89,9 +89,19 @@ impl<const N: usize> PlanarArm<N> {
         phi
     }
 
+    /// Unit vectors along the links, at the absolute angles.
+    fn frames(q: &SVector<f64, N>) -> [Vector2<f64>; N] {
+        let phi = Self::absolute(q);
+        std::array::from_fn(|i| Vector2::new(phi[i].cos(), phi[i].sin()))
+    }
+
     /// Joint torques for the motion (θ, θ̇, θ̈), with gravity `g` and friction if `friction`.
     fn inverse(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, a: &SVector<f64, N>, g: f64, friction: bool) -> SVector<f64, N> {
-        let phi = Self::absolute(q);
+        self.newton_euler(&Self::frames(q), v, a, g, friction)
+    }
+
+    /// The recursion of [`Self::inverse`] on link frames `e` already computed.
+    fn newton_euler(&self, e: &[Vector2<f64>; N], v: &SVector<f64, N>, a: &SVector<f64, N>, g: f64, friction: bool) -> SVector<f64, N> {
         let (mut omega, mut alpha) = (0.0, 0.0);
         let mut a_joint = Vector2::new(0.0, g);
         let mut a_com = [Vector2::zeros(); N];
@@ -101,8 +111,7 @@ impl<const N: usize> PlanarArm<N> {
         for i in 0..N {
             omega += v[i];
             alpha += a[i];
-            let e = Vector2::new(phi[i].cos(), phi[i].sin());
-            (rc[i], rl[i]) = (e * self.lc[i], e * self.l[i]);
+            (rc[i], rl[i]) = (e[i] * self.lc[i], e[i] * self.l[i]);
             a_com[i] = a_joint + perp(rc[i]) * alpha - rc[i] * (omega * omega);
             a_joint += perp(rl[i]) * alpha - rl[i] * (omega * omega);
             alphas[i] = alpha;
@@ -123,6 +132,23 @@ impl<const N: usize> PlanarArm<N> {
         self.inverse(q, v, a, self.g, true)
     }
 
+    /// The torque along a path θ(s) as a function of the path speed and acceleration:
+    /// with θ' = dθ/ds and θ'' = d²θ/ds², the motion θ̇ = θ' ṡ, θ̈ = θ' s̈ + θ'' ṡ² needs
+    ///
+    ///   τ = a s̈ + b ṡ² + c,   a = M θ',  b = M θ'' + c(θ, θ'),  c = G(θ)
+    ///
+    /// (velocity terms are quadratic in θ̇). Friction is left out: B θ' ṡ is not of this form.
+    /// Returns (a, b, c); one set of link frames serves the three recursions.
+    pub fn path_terms(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>, ddq: &SVector<f64, N>) -> [SVector<f64, N>; 3] {
+        let e = Self::frames(q);
+        let zero = SVector::zeros();
+        [
+            self.newton_euler(&e, &zero, dq, 0.0, false),
+            self.newton_euler(&e, dq, ddq, 0.0, false),
+            self.newton_euler(&e, &zero, &zero, self.g, false),
+        ]
+    }
+
     /// The mass matrix M(θ).
     pub fn mass(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         let zero = SVector::zeros();
@@ -141,8 +167,7 @@ impl<const N: usize> PlanarArm<N> {
 
     /// The end of the last link in the plane [m].
     pub fn tip(&self, q: &SVector<f64, N>) -> Vector2<f64> {
-        let phi = Self::absolute(q);
-        (0..N).map(|i| Vector2::new(phi[i].cos(), phi[i].sin()) * self.l[i]).sum()
+        Self::frames(q).iter().zip(self.l.iter()).map(|(e, l)| e * *l).sum()
     }
 
     /// Kinetic plus potential energy [J].
@@ -235,6 +260,16 @@ mod tests {
         let expected = v.dot(&tau) - v.dot(&arm.friction.component_mul(&v));
         assert!((power - expected).abs() < 1e-6 * expected.abs().max(1.0), "{power} vs {expected}");
         assert!((arm.acceleration(&q, &v, &tau) - a).norm() < 1e-10, "forward dynamics inverts the inverse");
+    }
+
+    #[test]
+    fn path_terms_give_the_torque_of_a_path_motion() {
+        let arm = PlanarArm::<3> { g: 9.81, ..Default::default() };
+        let (q, dq, ddq) = (Vector3::new(0.3, -0.7, 1.2), Vector3::new(0.9, -0.4, 1.3), Vector3::new(-0.5, 2.0, 0.7));
+        let (sd, sdd) = (1.7, -0.6);
+        let [a, b, c] = arm.path_terms(&q, &dq, &ddq);
+        let tau = arm.torque(&q, &(dq * sd), &(dq * sdd + ddq * (sd * sd)));
+        assert!((a * sdd + b * (sd * sd) + c - tau).norm() < 1e-10 * tau.norm());
     }
 
     #[test]

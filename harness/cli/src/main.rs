@@ -2,6 +2,7 @@
 //! work is in the `harness` library (and the report's measures in `experiments`).
 
 mod design;
+mod plan;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -183,6 +184,9 @@ enum Command {
     /// Optimal fault-tolerant design of a redundant planar arm (EQ 1-2, Table 1): link lengths
     /// and nominal angles for the largest workspace under locked joints
     Design(design::DesignArgs),
+    /// Time a joint-space path under torque limits (Path Planning): time-optimal or time +
+    /// effort, a replan after a limit drops, a new path around a locked joint (JSON in and out)
+    Plan(plan::PlanArgs),
     /// Write a system (or one FMU) as an SSP 1.0 archive that other masters can run
     ExportSsp {
         system: PathBuf,
@@ -536,6 +540,8 @@ fn main() -> std::process::ExitCode {
         Command::Inspect { fmu } => inspect(&fmu),
         Command::Tune(args) => tune(args),
         Command::Design(args) => design::run(args),
+        Command::Plan(args) => plan::run(args),
+
         Command::ExportSsp { system, out, trust, stop_time, step_size } => export_ssp(&system, &out, &trust, stop_time, step_size),
     };
     match result {
