@@ -8,7 +8,7 @@ DIST   := dist
 OUT    := out
 XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures fdi-sweep bench bench-full clean
+.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures fdi-sweep monitor-table bench bench-full clean
 
 all: fmus
 
@@ -103,6 +103,10 @@ figures: fmus
 # (out/fdi_sweep.md; about a minute on two cores).
 fdi-sweep: python fmus
 	$(PYTHON) tests/python/fdi_sweep.py --seeds 20 --out $(OUT)/fdi_sweep.md
+
+# The HydraulicJoint monitor's table (4 faults x 3 loads x 20 seeds; README quotes it).
+monitor-table:
+	$(CARGO) run --release --quiet -p hydraulic-joint --example monitor_campaign
 
 # Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table). `bench` is
 # the reduced table CI prints; `bench-full` the one README quotes.

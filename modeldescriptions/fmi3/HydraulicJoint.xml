@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{3c99a2dc-d553-40a3-50ef-606b923779ed}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{fecd91af-83f4-4c86-15a9-1673aaf9b0fb}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -38,6 +38,13 @@
       <Item name="valve_stuck" value="3" description="servo-valve spool stuck where it is"/>
       <Item name="hard_over" value="4" description="servo-valve spool driven fully open"/>
     </EnumerationType>
+    <EnumerationType name="ActuatorHealth" description="The joint monitor's decision about one actuator">
+      <Item name="healthy" value="0" description="no fault seen"/>
+      <Item name="supply_lost" value="1" description="supply pressure below the threshold"/>
+      <Item name="leakage" value="2" description="flow unbalance of internal leakage"/>
+      <Item name="valve_stuck" value="3" description="spool does not follow its command"/>
+      <Item name="hard_over" value="4" description="spool at its positive stop against its command"/>
+    </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
@@ -67,38 +74,63 @@
     <Float64 name="J_load" valueReference="17" description="Load inertia, for the natural-frequency output only" causality="parameter" variability="fixed" initial="exact" start="38.5" unit="kg.m2"/>
     <Boolean name="redundancy" valueReference="18" description="Redundancy management: bypass a failed actuator, give its share to the healthy one" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Float64 name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
-    <Float64 name="torque_command" valueReference="20" description="Commanded shaft torque" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="theta_dot" valueReference="21" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Enumeration name="fault_A" valueReference="22" description="Fault of actuator A" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
-    <Enumeration name="fault_B" valueReference="23" description="Fault of actuator B" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
-    <Float64 name="torque" valueReference="24" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="P_A" valueReference="25" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
-    <Float64 name="x_v_A" valueReference="26" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
-    <Boolean name="healthy_A" valueReference="27" description="Actuator A has no fault" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="P_B" valueReference="28" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
-    <Float64 name="x_v_B" valueReference="29" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
-    <Boolean name="healthy_B" valueReference="30" description="Actuator B has no fault" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="capacity" valueReference="31" description="Torque capacity left: D_m P_s per healthy actuator" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="omega_h" valueReference="32" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Float64 name="monitor_period" valueReference="20" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="s"/>
+    <Float64 name="noise_pressure" valueReference="21" description="Noise (standard deviation) of the supply and load pressure transducers" causality="parameter" variability="fixed" initial="exact" start="50000" unit="Pa"/>
+    <Float64 name="noise_spool" valueReference="22" description="Noise of the spool LVDT (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.005"/>
+    <Int32 name="seed" valueReference="23" description="Seed of the transducers' noise (same seed, same run)" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Float64 name="supply_fraction" valueReference="24" description="Monitor: supply lost below this fraction of P_s" causality="parameter" variability="fixed" initial="exact" start="0.5"/>
+    <Float64 name="spool_threshold" valueReference="25" description="Monitor: spool off its nominal response by more (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.1"/>
+    <Float64 name="flow_threshold" valueReference="26" description="Monitor: flow unbalance beyond this fraction of the rated flow is leakage" causality="parameter" variability="fixed" initial="exact" start="0.05"/>
+    <Float64 name="monitor_filter" valueReference="27" description="Monitor: time constant of the residuals' low-pass" causality="parameter" variability="fixed" initial="exact" start="0.01" unit="s"/>
+    <Int32 name="monitor_confirm" valueReference="28" description="Monitor: samples in a row beyond a threshold before a decision" causality="parameter" variability="fixed" initial="exact" start="5"/>
+    <Int32 name="supply_confirm" valueReference="29" description="Monitor: samples in a row below the supply threshold before a decision" causality="parameter" variability="fixed" initial="exact" start="2"/>
+    <Float64 name="torque_command" valueReference="30" description="Commanded shaft torque" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="theta_dot" valueReference="31" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Enumeration name="fault_A" valueReference="32" description="Fault of actuator A" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
+    <Enumeration name="fault_B" valueReference="33" description="Fault of actuator B" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
+    <Float64 name="torque" valueReference="34" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="P_A" valueReference="35" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="x_v_A" valueReference="36" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="healthy_A" valueReference="37" description="The monitor finds actuator A healthy" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="diagnosis_A" valueReference="38" description="The monitor's decision about actuator A" causality="output" variability="discrete" initial="calculated" declaredType="ActuatorHealth"/>
+    <Float64 name="flow_residual_A" valueReference="39" description="Monitor: flow unbalance of actuator A (fraction of rated flow)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="P_B" valueReference="40" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="x_v_B" valueReference="41" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="healthy_B" valueReference="42" description="The monitor finds actuator B healthy" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="diagnosis_B" valueReference="43" description="The monitor's decision about actuator B" causality="output" variability="discrete" initial="calculated" declaredType="ActuatorHealth"/>
+    <Float64 name="flow_residual_B" valueReference="44" description="Monitor: flow unbalance of actuator B (fraction of rated flow)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="capacity" valueReference="45" description="Torque capacity left: D_m P_s per actuator the monitor finds healthy" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Boolean name="locked" valueReference="46" description="Both actuators failed: the joint is locked by its brake" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="omega_h" valueReference="47" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="24" dependencies=""/>
-    <Output valueReference="25" dependencies=""/>
-    <Output valueReference="26" dependencies=""/>
-    <Output valueReference="27" dependencies=""/>
-    <Output valueReference="28" dependencies=""/>
-    <Output valueReference="29" dependencies=""/>
-    <Output valueReference="30" dependencies=""/>
-    <Output valueReference="31" dependencies=""/>
-    <Output valueReference="32" dependencies=""/>
-    <InitialUnknown valueReference="24"/>
-    <InitialUnknown valueReference="25"/>
-    <InitialUnknown valueReference="26"/>
-    <InitialUnknown valueReference="27"/>
-    <InitialUnknown valueReference="28"/>
-    <InitialUnknown valueReference="29"/>
-    <InitialUnknown valueReference="30"/>
-    <InitialUnknown valueReference="31"/>
-    <InitialUnknown valueReference="32"/>
+    <Output valueReference="34" dependencies=""/>
+    <Output valueReference="35" dependencies=""/>
+    <Output valueReference="36" dependencies=""/>
+    <Output valueReference="37" dependencies=""/>
+    <Output valueReference="38" dependencies=""/>
+    <Output valueReference="39" dependencies=""/>
+    <Output valueReference="40" dependencies=""/>
+    <Output valueReference="41" dependencies=""/>
+    <Output valueReference="42" dependencies=""/>
+    <Output valueReference="43" dependencies=""/>
+    <Output valueReference="44" dependencies=""/>
+    <Output valueReference="45" dependencies=""/>
+    <Output valueReference="46" dependencies=""/>
+    <Output valueReference="47" dependencies=""/>
+    <InitialUnknown valueReference="34"/>
+    <InitialUnknown valueReference="35"/>
+    <InitialUnknown valueReference="36"/>
+    <InitialUnknown valueReference="37"/>
+    <InitialUnknown valueReference="38"/>
+    <InitialUnknown valueReference="39"/>
+    <InitialUnknown valueReference="40"/>
+    <InitialUnknown valueReference="41"/>
+    <InitialUnknown valueReference="42"/>
+    <InitialUnknown valueReference="43"/>
+    <InitialUnknown valueReference="44"/>
+    <InitialUnknown valueReference="45"/>
+    <InitialUnknown valueReference="46"/>
+    <InitialUnknown valueReference="47"/>
   </ModelStructure>
 </fmiModelDescription>

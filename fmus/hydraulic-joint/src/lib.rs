@@ -14,9 +14,14 @@
 //! takes, so that the loop only makes up for leakage and compressibility; the integral is
 //! clamped so that k_i ∫e stays within the valve's stroke).
 //!
-//! Redundancy management (`redundancy` on): a failed actuator's bypass opens (its leakage
-//! becomes `C_bypass`) and the healthy one takes the whole command less what the failed one
-//! still pushes; off, the targets stay half the command each.
+//! The joint's own monitor ([`monitor`]) samples what the hardware measures (supply and load
+//! pressures, spool LVDT, each with seeded Gaussian noise, every `monitor_period`) and decides
+//! per actuator: healthy, or which fault. Redundancy management (`redundancy` on) follows that
+//! decision, never the injected fault: a failed actuator's bypass opens (its leakage becomes
+//! `C_bypass`) and the healthy one takes the whole command less what the failed one still
+//! pushes; off, the targets stay half the command each. `capacity` counts the actuators the
+//! monitor calls healthy; both failed, the joint is `locked` (its brake is the arm's business:
+//! the torque targets are zero and the output says so).
 //!
 //! Faults per actuator (enumeration inputs `fault_A`, `fault_B`, switchable by scenario events):
 //! loss of supply pressure, internal leakage × `leak_factor`, valve stuck where it is, valve
@@ -27,9 +32,15 @@
 //! actuator's hydraulic natural frequency √(4 β_e D_m² / (V_t J)) is 85 rad/s (13.6 Hz), both
 //! together √2 × that.
 
+pub mod monitor;
+
 use fmu_abi::{DefaultExperiment, Model, Variable};
+use monitor::{ActuatorMonitor, Health, Measurement, Nominal, Settings};
 use nalgebra::SVector;
 use ode::Dopri5;
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 fmu_abi::enumeration! {
@@ -69,6 +80,12 @@ pub struct HydraulicJoint {
     pub load_inertia: f64,
     pub redundancy: bool,
     pub rtol: f64,
+    // The monitor: sensors, sample period, thresholds.
+    pub monitor_period: f64,
+    pub noise_pressure: f64,
+    pub noise_spool: f64,
+    pub seed: i32,
+    pub settings: Settings,
     // Inputs.
     pub torque_command: f64,
     pub theta_dot: f64,
@@ -76,11 +93,18 @@ pub struct HydraulicJoint {
     // State [x_v, ẋ_v, P_L] per actuator.
     state: State,
     solver: Dopri5,
+    monitors: [ActuatorMonitor; 2],
+    rng: Noise,
+    /// Monitor samples taken (sample k at k · monitor_period).
+    samples: u64,
     // Outputs.
     pub torque: f64,
     pub pressure: [f64; 2],
     pub spool: [f64; 2],
     pub health: [bool; 2],
+    pub diagnosis: [Health; 2],
+    pub flow_residual: [f64; 2],
+    pub locked: bool,
     pub capacity: f64,
     pub natural_frequency: f64,
 }
@@ -91,7 +115,7 @@ impl HydraulicJoint {
     /// minus what the bypassed one still pushes.
     fn targets(&self, p: [f64; 2]) -> [f64; 2] {
         let full = self.torque_command / self.displacement;
-        let failed = |a: usize| self.fault[a] != ActuatorFault::None;
+        let failed = |a: usize| self.diagnosis[a] != Health::Healthy;
         match (self.redundancy, failed(0), failed(1)) {
             (true, true, false) => [0.0, full - p[0]],
             (true, false, true) => [full - p[1], 0.0],
@@ -100,50 +124,129 @@ impl HydraulicJoint {
         }
     }
 
+    // The physics: the only place the injected fault is read (a test holds it to that).
+
+    /// The supply pressure actuator a actually gets [Pa].
+    fn supply_of(&self, a: usize) -> f64 {
+        if self.fault[a] == ActuatorFault::SupplyLoss {
+            0.0
+        } else {
+            self.supply_pressure
+        }
+    }
+
+    /// Its leakage coefficient: the fault's, or the open bypass of a managed failure.
+    fn leakage_of(&self, a: usize) -> f64 {
+        if self.redundancy && self.diagnosis[a] != Health::Healthy {
+            return self.bypass;
+        }
+        if self.fault[a] == ActuatorFault::Leakage {
+            self.leakage * self.leak_factor
+        } else {
+            self.leakage
+        }
+    }
+
+    /// Its spool position from the state: a hard-over valve is fully open.
+    fn spool_of(&self, a: usize, y: &State) -> f64 {
+        if self.fault[a] == ActuatorFault::HardOver {
+            1.0
+        } else {
+            y[PER * a].clamp(-1.0, 1.0)
+        }
+    }
+
+    /// Whether its spool moves at all.
+    fn spool_moves(&self, a: usize) -> bool {
+        !matches!(self.fault[a], ActuatorFault::ValveStuck | ActuatorFault::HardOver)
+    }
+
+    /// The pressure loop's valve command and the integrator's rate, for actuator a at state y
+    /// (the joint's electronics: known to the monitor).
+    fn command(&self, a: usize, y: &State, target: f64) -> (f64, f64) {
+        let (p, z) = (y[PER * a + 2], y[PER * a + 3]);
+        let error = (target - p) / self.supply_pressure;
+        // Load-flow feedforward: open the valve for the flow the moving shaft takes, so that
+        // the loop only has to make up for leakage and compressibility.
+        let rated = self.nominal().flow(1.0, self.supply_pressure, self.theta_dot.signum() * p);
+        let feedforward = if self.feedforward && rated > 0.0 { self.displacement * self.theta_dot / rated } else { 0.0 };
+        let command = (self.loop_gain * error + self.loop_integral * z + feedforward).clamp(-1.0, 1.0);
+        // Anti-windup: stop integrating once the integral alone opens the valve fully.
+        let dz =
+            if (self.loop_integral * z >= 1.0 && error > 0.0) || (self.loop_integral * z <= -1.0 && error < 0.0) { 0.0 } else { error };
+        (command, dz)
+    }
+
+    fn nominal(&self) -> Nominal {
+        Nominal {
+            supply: self.supply_pressure,
+            displacement: self.displacement,
+            volume: self.volume,
+            bulk_modulus: self.bulk_modulus,
+            leakage: self.leakage,
+            orifice: self.discharge * self.area_gradient * self.stroke,
+            density: self.density,
+            valve_frequency: self.valve_frequency,
+            valve_damping: self.valve_damping,
+        }
+    }
+
     fn derivative(&self, y: &State) -> State {
         let mut dy = State::zeros();
         let targets = self.targets([y[2], y[PER + 2]]);
+        let nominal = self.nominal();
         for a in 0..2 {
-            let (x, v, p, z) = (y[PER * a], y[PER * a + 1], y[PER * a + 2], y[PER * a + 3]);
-            let fault = self.fault[a];
-            let supply = if fault == ActuatorFault::SupplyLoss { 0.0 } else { self.supply_pressure };
-            let mut leakage = if fault == ActuatorFault::Leakage { self.leakage * self.leak_factor } else { self.leakage };
-            if self.redundancy && fault != ActuatorFault::None {
-                leakage = self.bypass;
-            }
-            // Valve: command from the pressure loop, second-order lag, clamped stroke.
-            let error = (targets[a] - p) / self.supply_pressure;
-            // Load-flow feedforward: open the valve for the flow the moving shaft takes, so that
-            // the loop only has to make up for leakage and compressibility.
-            let rated =
-                self.discharge * self.area_gradient * self.stroke * ((supply - self.theta_dot.signum() * p).max(0.0) / self.density).sqrt();
-            let feedforward = if self.feedforward && rated > 0.0 { self.displacement * self.theta_dot / rated } else { 0.0 };
-            let command = (self.loop_gain * error + self.loop_integral * z + feedforward).clamp(-1.0, 1.0);
-            // Anti-windup: stop integrating once the integral alone opens the valve fully.
-            let dz =
-                if (self.loop_integral * z >= 1.0 && error > 0.0) || (self.loop_integral * z <= -1.0 && error < 0.0) { 0.0 } else { error };
-            let (dx, dv) = match fault {
-                ActuatorFault::ValveStuck | ActuatorFault::HardOver => (0.0, 0.0),
-                _ => {
-                    let acc = self.valve_frequency.powi(2) * (command - x) - 2.0 * self.valve_damping * self.valve_frequency * v;
-                    // At a stop the spool cannot move further out.
-                    if (x >= 1.0 && v >= 0.0 && acc > 0.0) || (x <= -1.0 && v <= 0.0 && acc < 0.0) {
-                        (0.0, -v / 1e-3)
-                    } else {
-                        (v, acc)
-                    }
+            let (x, v, p) = (y[PER * a], y[PER * a + 1], y[PER * a + 2]);
+            let (command, dz) = self.command(a, y, targets[a]);
+            let (dx, dv) = if self.spool_moves(a) {
+                let acc = self.valve_frequency.powi(2) * (command - x) - 2.0 * self.valve_damping * self.valve_frequency * v;
+                // At a stop the spool cannot move further out.
+                if (x >= 1.0 && v >= 0.0 && acc > 0.0) || (x <= -1.0 && v <= 0.0 && acc < 0.0) {
+                    (0.0, -v / 1e-3)
+                } else {
+                    (v, acc)
                 }
+            } else {
+                (0.0, 0.0)
             };
-            let opening = if fault == ActuatorFault::HardOver { 1.0 } else { x.clamp(-1.0, 1.0) };
-            let drop = (supply - opening.signum() * p).max(0.0);
-            let flow = self.discharge * self.area_gradient * self.stroke * opening * (drop / self.density).sqrt();
-            let dp = 4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - leakage * p);
+            let flow = nominal.flow(self.spool_of(a, y), self.supply_of(a), p);
+            let dp = 4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - self.leakage_of(a) * p);
             dy[PER * a] = dx;
             dy[PER * a + 1] = dv;
             dy[PER * a + 2] = dp;
             dy[PER * a + 3] = dz;
         }
         dy
+    }
+
+    /// The monitor's sample: what the transducers read (with noise), then its decision.
+    fn sample_monitor(&mut self) {
+        let y = self.state;
+        let targets = self.targets([y[2], y[PER + 2]]);
+        let (nominal, dt) = (self.nominal(), self.monitor_period);
+        for a in 0..2 {
+            let noise: [f64; 3] = std::array::from_fn(|_| StandardNormal.sample(&mut self.rng.0));
+            let m = Measurement {
+                supply: self.supply_of(a) + self.noise_pressure * noise[0],
+                load: y[PER * a + 2] + self.noise_pressure * noise[1],
+                spool: self.spool_of(a, &y) + self.noise_spool * noise[2],
+                command: self.command(a, &y, targets[a]).0,
+                theta_dot: self.theta_dot,
+            };
+            self.monitors[a].sample(&nominal, &self.settings, &m, dt);
+            self.diagnosis[a] = self.monitors[a].health;
+            self.flow_residual[a] = self.monitors[a].flow_residual;
+        }
+    }
+}
+
+/// The transducers' noise generator, seeded at initialization.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Noise(ChaCha8Rng);
+
+impl Default for Noise {
+    fn default() -> Self {
+        Noise(ChaCha8Rng::seed_from_u64(0))
     }
 }
 
@@ -187,6 +290,28 @@ impl Model for HydraulicJoint {
                 |m| &mut m.redundancy,
             ),
             V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
+            V::parameter("monitor_period", 1e-3, "s", "Sample period of the joint monitor and its transducers", |m| &mut m.monitor_period),
+            V::parameter("noise_pressure", 0.05e6, "Pa", "Noise (standard deviation) of the supply and load pressure transducers", |m| {
+                &mut m.noise_pressure
+            }),
+            V::parameter("noise_spool", 0.005, "", "Noise of the spool LVDT (fraction of stroke)", |m| &mut m.noise_spool),
+            V::integer_parameter("seed", 1, "Seed of the transducers' noise (same seed, same run)", |m| &mut m.seed),
+            V::parameter("supply_fraction", 0.5, "", "Monitor: supply lost below this fraction of P_s", |m| {
+                &mut m.settings.supply_fraction
+            }),
+            V::parameter("spool_threshold", 0.1, "", "Monitor: spool off its nominal response by more (fraction of stroke)", |m| {
+                &mut m.settings.spool_threshold
+            }),
+            V::parameter("flow_threshold", 0.05, "", "Monitor: flow unbalance beyond this fraction of the rated flow is leakage", |m| {
+                &mut m.settings.flow_threshold
+            }),
+            V::parameter("monitor_filter", 0.01, "s", "Monitor: time constant of the residuals' low-pass", |m| &mut m.settings.filter),
+            V::integer_parameter("monitor_confirm", 5, "Monitor: samples in a row beyond a threshold before a decision", |m| {
+                &mut m.settings.confirm
+            }),
+            V::integer_parameter("supply_confirm", 2, "Monitor: samples in a row below the supply threshold before a decision", |m| {
+                &mut m.settings.supply_confirm
+            }),
             V::input("torque_command", 0.0, "N.m", "Commanded shaft torque", |m| &mut m.torque_command),
             V::input("theta_dot", 0.0, "rad/s", "Joint rate (flow taken by the moving actuators)", |m| &mut m.theta_dot),
         ];
@@ -202,11 +327,34 @@ impl Model for HydraulicJoint {
                 &mut m.spool[a]
             }));
             vars.push(
-                V::boolean_output(format!("healthy_{name}"), format!("Actuator {name} has no fault"), move |m| &mut m.health[a])
-                    .without_feedthrough(),
+                V::boolean_output(format!("healthy_{name}"), format!("The monitor finds actuator {name} healthy"), move |m| {
+                    &mut m.health[a]
+                })
+                .without_feedthrough(),
+            );
+            vars.push(
+                V::enumeration_output(format!("diagnosis_{name}"), format!("The monitor's decision about actuator {name}"), move |m| {
+                    &mut m.diagnosis[a]
+                })
+                .without_feedthrough(),
+            );
+            vars.push(
+                V::output(
+                    format!("flow_residual_{name}"),
+                    "",
+                    format!("Monitor: flow unbalance of actuator {name} (fraction of rated flow)"),
+                    move |m| &mut m.flow_residual[a],
+                )
+                .without_feedthrough(),
             );
         }
-        vars.push(V::output("capacity", "N.m", "Torque capacity left: D_m P_s per healthy actuator", |m| &mut m.capacity));
+        vars.push(
+            V::output("capacity", "N.m", "Torque capacity left: D_m P_s per actuator the monitor finds healthy", |m| &mut m.capacity)
+                .without_feedthrough(),
+        );
+        vars.push(
+            V::boolean_output("locked", "Both actuators failed: the joint is locked by its brake", |m| &mut m.locked).without_feedthrough(),
+        );
         vars.push(V::output("omega_h", "1/s", "Hydraulic natural frequency of one actuator with J_load [rad/s]", |m| {
             &mut m.natural_frequency
         }));
@@ -225,34 +373,61 @@ impl Model for HydraulicJoint {
                 return Err(format!("{name} = {value} must be positive"));
             }
         }
+        if !(self.monitor_period > 0.0 && self.monitor_period.is_finite()) {
+            return Err(format!("monitor_period = {} must be positive", self.monitor_period));
+        }
+        if !(self.noise_pressure >= 0.0 && self.noise_spool >= 0.0) {
+            return Err(format!("noise_pressure = {} and noise_spool = {} must not be negative", self.noise_pressure, self.noise_spool));
+        }
         self.state = State::zeros();
         self.solver = Dopri5::with_rtol(self.rtol)?;
+        self.monitors = Default::default();
+        self.diagnosis = [Health::Healthy; 2];
+        self.rng = Noise(ChaCha8Rng::seed_from_u64(self.seed as u64));
+        self.samples = 0;
         Ok(())
     }
 
     fn update_outputs(&mut self) {
         let y = self.state;
         for a in 0..2 {
-            self.spool[a] = if self.fault[a] == ActuatorFault::HardOver { 1.0 } else { y[PER * a].clamp(-1.0, 1.0) };
+            self.spool[a] = self.spool_of(a, &y);
             self.pressure[a] = y[PER * a + 2];
-            self.health[a] = self.fault[a] == ActuatorFault::None;
+            self.health[a] = self.diagnosis[a] == Health::Healthy;
         }
         self.torque = self.displacement * (self.pressure[0] + self.pressure[1]);
         self.capacity = self.health.iter().filter(|h| **h).count() as f64 * self.displacement * self.supply_pressure;
+        self.locked = !self.health[0] && !self.health[1];
         self.natural_frequency = (4.0 * self.bulk_modulus * self.displacement.powi(2) / (self.volume * self.load_inertia)).sqrt();
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
-        let (mut solver, mut y) = (self.solver, self.state);
-        solver.integrate(|_, y| self.derivative(y), time, time + step, &mut y)?;
-        for a in 0..2 {
-            if self.fault[a] == ActuatorFault::HardOver {
-                y[PER * a] = 1.0;
+        // Integrate to each monitor sample inside (time, time + step], sample there, go on.
+        let end = time + step;
+        let mut t = time;
+        loop {
+            let mut next = (self.samples + 1) as f64 * self.monitor_period;
+            if next < t - 1e-9 * self.monitor_period {
+                // A run that starts late (or a restored state): the samples before it are past.
+                self.samples = (t / self.monitor_period).floor() as u64;
+                next = (self.samples + 1) as f64 * self.monitor_period;
             }
-            y[PER * a] = y[PER * a].clamp(-1.0, 1.0);
+
+            let (to, sample) = if next <= end + 1e-9 * self.monitor_period { (next.max(t), true) } else { (end, false) };
+            let (mut solver, mut y) = (self.solver, self.state);
+            if to > t {
+                solver.integrate(|_, y| self.derivative(y), t, to, &mut y)?;
+            }
+            for a in 0..2 {
+                y[PER * a] = self.spool_of(a, &y);
+            }
+            (self.solver, self.state, t) = (solver, y, to);
+            if !sample {
+                return Ok(());
+            }
+            self.samples += 1;
+            self.sample_monitor();
         }
-        (self.solver, self.state) = (solver, y);
-        Ok(())
     }
 }
 
@@ -279,7 +454,7 @@ mod tests {
             HydraulicJoint { torque_command: 2000.0, fault: [ActuatorFault::SupplyLoss, ActuatorFault::None], ..HydraulicJoint::new() };
         let torque = run(&mut j, 0.5, 1e-3);
         assert!((torque.last().unwrap() - 2000.0).abs() < 20.0, "{}", torque.last().unwrap());
-        assert_eq!(j.capacity, 2100.0);
+        assert_eq!((j.diagnosis[0], j.capacity), (Health::SupplyLost, 2100.0));
     }
 
     #[test]
@@ -310,14 +485,21 @@ mod tests {
     }
 
     #[test]
-    fn leakage_stuck_and_hard_over_faults_are_contained_by_the_healthy_actuator() {
-        for fault in [ActuatorFault::Leakage, ActuatorFault::ValveStuck, ActuatorFault::HardOver] {
+    fn leakage_stuck_and_hard_over_faults_are_diagnosed_and_contained_by_the_healthy_actuator() {
+        for (fault, diagnosis) in [
+            (ActuatorFault::Leakage, Health::Leakage),
+            (ActuatorFault::ValveStuck, Health::ValveStuck),
+            (ActuatorFault::HardOver, Health::HardOver),
+        ] {
             let mut j = HydraulicJoint { torque_command: 600.0, ..HydraulicJoint::new() };
             run(&mut j, 0.2, 1e-3);
             j.fault[1] = fault;
-            let torque = *run_on(&mut j, 0.5, 1e-3).last().unwrap();
-            assert!((torque - 600.0).abs() < 10.0, "fault {fault:?}: {torque}");
-            assert!(!j.health[1] && j.health[0]);
+            run_on(&mut j, 0.1, 1e-3);
+            // A valve stuck in steady state is invisible (and harmless) until the command moves.
+            j.torque_command = 900.0;
+            let torque = *run_on(&mut j, 0.4, 1e-3).last().unwrap();
+            assert!((torque - 900.0).abs() < 10.0, "fault {fault:?}: {torque}");
+            assert_eq!((j.diagnosis, j.capacity, j.locked), ([Health::Healthy, diagnosis], 2100.0, false), "{fault:?}");
         }
         // Unmanaged, a hard-over valve drives its actuator to the supply pressure.
         let mut j = HydraulicJoint { torque_command: 600.0, redundancy: false, ..HydraulicJoint::new() };
@@ -327,12 +509,13 @@ mod tests {
         assert!(j.pressure[1] > 0.9 * j.supply_pressure, "{}", j.pressure[1]);
     }
 
-    /// Step on from the current state (time restarts at 0; the model does not depend on it).
+    /// Step on from the current state and time (steps of whole monitor periods).
     fn run_on(joint: &mut HydraulicJoint, seconds: f64, h: f64) -> Vec<f64> {
         let n = (seconds / h).round() as usize;
+        let start = joint.samples as f64 * joint.monitor_period;
         (0..n)
             .map(|k| {
-                joint.do_step(k as f64 * h, h).unwrap();
+                joint.do_step(start + k as f64 * h, h).unwrap();
                 joint.update_outputs();
                 joint.torque
             })
