@@ -82,8 +82,9 @@ demo: fmus
 
 # Plots like the report's figures, from harness runs of the systems/ files.
 HARNESS_RUN := ./target/release/harness run --quiet --algorithm gauss-seidel
-figures: fmus
+figures: fmus python
 	mkdir -p $(OUT)
+	cd tests/python && ../../$(PYTHON) replan_figure.py ../../$(OUT)/planner_replan.png
 	$(HARNESS_RUN) systems/example1_pd.ssd --set plant.z2_dot_0=0.5 --set reference.goal_1=0 \
 		--observe plant.x1,plant.x2 --plot $(OUT)/figure4_5_pd_disturbance.png
 	$(HARNESS_RUN) systems/example1_ofsmc.ssd --set plant.z2_dot_0=0.5 --set reference.goal_1=0 \

@@ -1,9 +1,30 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{003ff319-342e-a48e-5230-260bde1a1394}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{725b975a-ed6d-7bb8-496f-cb61c8be0538}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Planner" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -12,6 +33,16 @@
         <Item name="step" value="0" description="jump to the goal at t_start"/>
         <Item name="cubic" value="3" description="clamped cubic 3u^2 - 2u^3: zero end rates"/>
         <Item name="quintic" value="5" description="10u^3 - 15u^4 + 6u^5: zero end rates and accelerations"/>
+        <Item name="time_optimal" value="10" description="fastest motion along the path under the torque limits, replanned when they drop"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="PlanStatus" description="State of the time-optimal plan">
+      <Enumeration>
+        <Item name="tracking" value="0" description="following the first plan"/>
+        <Item name="replanned" value="1" description="following a plan made after a limit dropped or a joint locked"/>
+        <Item name="cannot_stop" value="2" description="braking: the arm can no longer stop at the goal within the limits"/>
+        <Item name="infeasible" value="3" description="no motion keeps the limits: the reference holds where it is"/>
+        <Item name="done" value="4" description="at rest at the goal"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -44,41 +75,150 @@
     <ScalarVariable name="profile" valueReference="7" description="Shape of the reference from start to goal" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Profile" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_1" valueReference="8" description="Reference of joint 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="m_1" valueReference="8" description="Arm (time_optimal; the RigidArm2 names): mass of link 1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="25" unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="l_1" valueReference="9" description="Arm (time_optimal; the RigidArm2 names): length of link 1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="lc_1" valueReference="10" description="Arm (time_optimal; the RigidArm2 names): centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.5" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="I_1" valueReference="11" description="Arm (time_optimal; the RigidArm2 names): inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.0833333333333335" unit="kg.m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="b_1" valueReference="12" description="Arm (time_optimal; the RigidArm2 names): viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_2" valueReference="13" description="Arm (time_optimal; the RigidArm2 names): mass of link 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="15" unit="kg"/>
+    </ScalarVariable>
+    <ScalarVariable name="l_2" valueReference="14" description="Arm (time_optimal; the RigidArm2 names): length of link 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.8" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="lc_2" valueReference="15" description="Arm (time_optimal; the RigidArm2 names): centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.4" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="I_2" valueReference="16" description="Arm (time_optimal; the RigidArm2 names): inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.8000000000000002" unit="kg.m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="b_2" valueReference="17" description="Arm (time_optimal; the RigidArm2 names): viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="g" valueReference="18" description="Arm (time_optimal; the RigidArm2 names): gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="uniform_links" valueReference="19" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_margin" valueReference="20" description="Fraction of each torque limit the plan may use (the rest is the feedback's)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="segments" valueReference="21" description="Path segments of the time-optimal plan" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="200"/>
+    </ScalarVariable>
+    <ScalarVariable name="between_grid_safe" valueReference="22" description="Keep the limits between grid points too" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="via_count" valueReference="23" description="Via points of the path (0-2; 0: the straight line)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="via_1_1" valueReference="24" description="Via point 1, joint 1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="via_1_2" valueReference="25" description="Via point 1, joint 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="via_2_1" valueReference="26" description="Via point 2, joint 1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="via_2_2" valueReference="27" description="Via point 2, joint 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max_1" valueReference="28" description="Torque limit of joint 1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1000" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity_max_1" valueReference="29" description="Speed limit of joint 1 (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="available_torque_1" valueReference="30" description="Torque joint 1 can deliver now (HydraulicJoint.capacity)" causality="input" variability="continuous">
+      <Real start="1000000000" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="locked_1" valueReference="31" description="Joint 1 is locked by its brake" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_max_2" valueReference="32" description="Torque limit of joint 2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1000" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity_max_2" valueReference="33" description="Speed limit of joint 2 (0: none)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="available_torque_2" valueReference="34" description="Torque joint 2 can deliver now (HydraulicJoint.capacity)" causality="input" variability="continuous">
+      <Real start="1000000000" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="locked_2" valueReference="35" description="Joint 2 is locked by its brake" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_1" valueReference="36" description="Reference of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_1_dot" valueReference="9" description="Rate of the reference of joint 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="y_r_1_dot" valueReference="37" description="Rate of the reference of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_1_ddot" valueReference="10" description="Acceleration of the reference of joint 1" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="y_r_1_ddot" valueReference="38" description="Acceleration of the reference of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_2" valueReference="11" description="Reference of joint 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tau_ff_1" valueReference="39" description="Torque of the reference motion at joint 1 (time_optimal)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_r_2" valueReference="40" description="Reference of joint 2" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_2_dot" valueReference="12" description="Rate of the reference of joint 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="y_r_2_dot" valueReference="41" description="Rate of the reference of joint 2" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="y_r_2_ddot" valueReference="13" description="Acceleration of the reference of joint 2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="y_r_2_ddot" valueReference="42" description="Acceleration of the reference of joint 2" causality="output" variability="continuous" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ff_2" valueReference="43" description="Torque of the reference motion at joint 2 (time_optimal)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="plan_duration" valueReference="44" description="Duration of the plan in use (time_optimal)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="replans" valueReference="45" description="Replans so far (time_optimal)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="status" valueReference="46" description="State of the time-optimal plan" causality="output" variability="discrete" initial="calculated">
+      <Enumeration declaredType="PlanStatus"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -299,8 +299,67 @@ fn all(dir: &Path) -> Vec<Experiment> {
         "SAND97-0522 FDI example with the EKF bank in the loop: sensors -> EkfFdi -> CT-PD, two hydraulic joints, rigid arm; both joints 0 to 23 degrees",
         true,
     ));
+    out.push(planner_replan(dir, &slew23));
     out
 }
+
+/// The time-optimal plan replanned when a joint loses capacity (issue #17): the two-link arm
+/// with gravity (one binding list for the arm, the controller's model and the planner), CT-PD,
+/// two hydraulic joints (2100 N.m per actuator), their capacity and lock flags into the planner. `quintic` is the fixed-duration reference of the same length, for the
+/// comparison run (`--set reference.profile=quintic`).
+fn planner_replan(dir: &Path, slew23: &[(&str, P)]) -> Experiment {
+    // Four times the FDI example's links (100 kg x 1 m, 60 kg x 0.8 m): holding it level takes
+    // 1314 N.m at joint 1, within one 2100 N.m actuator.
+    let arm = [("m_1", real(100.0)), ("m_2", real(60.0)), ("g", real(9.81))];
+    let mut reference: Vec<(&str, P)> = slew23.iter().filter(|(n, _)| *n != "profile" && *n != "duration").cloned().collect();
+    reference.extend(arm.iter().cloned());
+    reference.extend([
+        ("profile", item("time_optimal")),
+        ("duration", real(PLANNER_REPLAN_QUINTIC)),
+        ("t_start", real(0.5)),
+        ("between_grid_safe", P::Boolean(true)),
+        ("segments", P::Integer(400)),
+        // The drives' ratings above one actuator's 2100 N.m: the hydraulic capacity binds.
+        ("tau_max_1", real(3000.0)),
+        ("tau_max_2", real(600.0)),
+        // The valves' flow: D_m θ̇ within what a valve passes against the load pressure.
+        ("velocity_max_1", real(0.8)),
+        ("velocity_max_2", real(0.8)),
+    ]);
+
+    let (joint1, joint2) = ([("J_load", real(154.0))], [("J_load", real(12.8))]);
+    let components: Vec<(&str, &str, Bindings)> = vec![
+        ("reference", "Planner", &reference),
+        ("plant", "RigidArm2", &arm),
+        ("ctpd", "ComputedTorquePd", &arm),
+        ("joint1", "HydraulicJoint", &joint1),
+        ("joint2", "HydraulicJoint", &joint2),
+    ];
+    let mut e = experiment(
+        "planner_replan",
+        "Time-optimal plan replanned when joint 1 loses an actuator: Planner (time_optimal) -> CT-PD -> two hydraulic joints (420 N.m per actuator) -> rigid two-link arm with gravity; capacity and lock flags back to the planner",
+        3.0,
+        1e-3,
+        &components,
+        dir,
+    );
+    let mut s = two_joint_loop(e.system, "ctpd");
+    for j in 1..=2 {
+        s = s
+            .connect(&format!("ctpd.tau_{j}"), &format!("joint{j}.torque_command"))
+            .connect(&format!("joint{j}.torque"), &format!("plant.tau_{j}"))
+            .connect(&format!("plant.theta_{j}_dot"), &format!("joint{j}.theta_dot"))
+            .connect(&format!("plant.theta_{j}"), &format!("ctpd.y_{j}"))
+            .connect(&format!("plant.theta_{j}_dot"), &format!("ctpd.y_{j}_dot"))
+            .connect(&format!("joint{j}.capacity"), &format!("reference.available_torque_{j}"))
+            .connect(&format!("joint{j}.locked"), &format!("reference.locked_{j}"));
+    }
+    e.system = s;
+    e
+}
+
+/// The quintic of the comparison run lasts as long as the healthy time-optimal plan [s].
+const PLANNER_REPLAN_QUINTIC: f64 = 0.59;
 
 /// Write every experiment's SSD into `dir`; with `check`, only compare and list what differs.
 pub fn write(dir: &Path, check: bool) -> anyhow::Result<Vec<String>> {

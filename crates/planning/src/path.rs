@@ -19,7 +19,7 @@ pub enum Ends {
 }
 
 /// θ(s) on [s_0, s_end]: piece k is θ_k + d1_k σ + d2_k σ² + d3_k σ³ with σ = s − s_k.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JointPath<const N: usize> {
     knots: Vec<f64>,
     pieces: Vec<[SVector<f64, N>; 4]>,

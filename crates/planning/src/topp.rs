@@ -64,7 +64,7 @@ pub enum Objective<const N: usize> {
 
 /// A timed path: at grid point i the path position s_i, speed² x_i = ṡ² and time t_i; on
 /// segment i the path acceleration u_i = s̈.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     pub s: Vec<f64>,
     pub x: Vec<f64>,
@@ -80,7 +80,31 @@ pub struct Plan {
     pub rounds: usize,
 }
 
+impl Plan {
+    /// (s, ṡ, s̈) at time t of the plan: on segment i s̈ = u_i is constant, so s and ṡ are
+    /// exact quadratics in time. Before 0 its start; from T on at rest at its end.
+    pub fn at(&self, t: f64) -> (f64, f64, f64) {
+        let n = self.u.len();
+        if n == 0 || self.t.len() != n + 1 || self.x.len() != n + 1 {
+            return (self.s.first().copied().unwrap_or(0.0), 0.0, 0.0);
+        }
+        if t >= self.duration {
+            return (self.s[n], self.x[n].max(0.0).sqrt(), 0.0);
+        }
+        if t < 0.0 {
+            return (self.s[0], self.x[0].max(0.0).sqrt(), 0.0);
+        }
+
+        let i = self.t.partition_point(|&ti| ti <= t).clamp(1, n) - 1;
+        let tau = t - self.t[i];
+        let sd0 = self.x[i].max(0.0).sqrt();
+        let s = (self.s[i] + sd0 * tau + 0.5 * self.u[i] * tau * tau).min(self.s[i + 1]);
+        (s, (sd0 + self.u[i] * tau).max(0.0), self.u[i])
+    }
+}
+
 /// What a replan found.
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Replan<const N: usize> {
     /// The arm can still stop at the goal: the plan is the optimal remainder.

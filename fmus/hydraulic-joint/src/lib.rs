@@ -401,6 +401,15 @@ impl Model for HydraulicJoint {
         self.natural_frequency = (4.0 * self.bulk_modulus * self.displacement.powi(2) / (self.volume * self.load_inertia)).sqrt();
     }
 
+    fn check_step(&self, _time: f64, step: f64) -> Result<(), String> {
+        // Each monitor sample is a stop of the integrator: bound the work of one step.
+        let samples = step / self.monitor_period;
+        if samples > 1e6 {
+            return Err(format!("a step of {step} s is {samples:.0} monitor samples of {} s (at most 1e6 per step)", self.monitor_period));
+        }
+        Ok(())
+    }
+
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
         // Integrate to each monitor sample inside (time, time + step], sample there, go on.
         let end = time + step;

@@ -1,10 +1,22 @@
-//! Point-to-point joint references, the planner's first capability: from `start_i` at `t_start`
-//! to `goal_i` at `t_start + duration` along a step, a cubic (zero end rates) or a quintic
-//! (zero end rates and accelerations) profile. Outputs y_r, ẏ_r, ÿ_r per joint, as the OFSMC
-//! (EQ 4-9) and computed-torque controllers need. Path planning (dynamic programming, replanning)
-//! comes later.
+//! Joint references for the two-link arm. Fixed profiles: from `start_i` at `t_start` to
+//! `goal_i` at `t_start + duration` along a step, a cubic (zero end rates) or a quintic (zero
+//! end rates and accelerations). Outputs y_r, ẏ_r, ÿ_r per joint, as the OFSMC (EQ 4-9) and
+//! computed-torque controllers need.
+//!
+//! `time_optimal` (the report's Path Planning, the `planning` crate): the straight joint-space
+//! line from start to goal (through up to two via points, a natural spline) timed from rest at
+//! `t_start` under |τ_i| ≤ `torque_margin` · min(`tau_max_i`, `available_torque_i`) on the arm of
+//! the same parameters as RigidArm2 (bind both from one .ssv). Inputs `available_torque_i`
+//! (connect HydraulicJoint.capacity) and `locked_i`: when a limit drops, the next doStep replans
+//! from the reference's own (s, ṡ) — the optimal remainder, or the hardest braking if the arm can
+//! no longer stop at the goal (`cannot_stop`); a newly locked joint stops the arm (its brake) and
+//! the free joint gets a new line to its goal from rest. Outputs also the feed-forward torque
+//! τ_ff of the reference motion, the plan's duration, a replan count and a status.
 
+use arm_dynamics::planar::PlanarArm;
 use fmu_abi::{DefaultExperiment, Model, Variable};
+use nalgebra::Vector2;
+use planning::{Ends, Grid, JointPath, Limits, Mode, Objective, Plan, Replan};
 use serde::{Deserialize, Serialize};
 
 fmu_abi::enumeration! {
@@ -15,7 +27,53 @@ fmu_abi::enumeration! {
         Cubic = 3 => "cubic", "clamped cubic 3u^2 - 2u^3: zero end rates",
         #[default]
         Quintic = 5 => "quintic", "10u^3 - 15u^4 + 6u^5: zero end rates and accelerations",
+        TimeOptimal = 10 => "time_optimal", "fastest motion along the path under the torque limits, replanned when they drop",
     }
+}
+
+fmu_abi::enumeration! {
+    /// Where the time-optimal plan stands.
+    pub enum PlanStatus: "PlanStatus", "State of the time-optimal plan" {
+        #[default]
+        Tracking = 0 => "tracking", "following the first plan",
+        Replanned = 1 => "replanned", "following a plan made after a limit dropped or a joint locked",
+        CannotStop = 2 => "cannot_stop", "braking: the arm can no longer stop at the goal within the limits",
+        Infeasible = 3 => "infeasible", "no motion keeps the limits: the reference holds where it is",
+        Done = 4 => "done", "at rest at the goal",
+    }
+}
+
+/// The time-optimal mode's plan and what it was made for (serialized with the FMU state).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct TimeOptimal {
+    pub arm: PlanarArm<2>,
+    pub uniform_links: bool,
+    pub tau_max: [f64; 2],
+    pub velocity_max: [f64; 2],
+    pub torque_margin: f64,
+    pub segments: i32,
+    pub between_grid_safe: bool,
+    pub via_count: i32,
+    pub via: [[f64; 2]; 2],
+    /// Inputs.
+    pub available: [f64; 2],
+    pub locked: [bool; 2],
+    /// The plan in use, its path, its time origin, the limits and locks it was made for.
+    plan: Plan,
+    path: Option<JointPath<2>>,
+    origin: f64,
+    limits: [f64; 2],
+    locks: [bool; 2],
+    /// Where the reference holds after `infeasible`.
+    hold: Option<f64>,
+    /// The library's planner (its buffers): rebuilt after an FMU state is restored.
+    #[serde(skip)]
+    planner: Option<planning::Planner<2>>,
+    /// Outputs.
+    pub tau_ff: [f64; 2],
+    pub duration: f64,
+    pub replans: i32,
+    pub status: PlanStatus,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -25,6 +83,7 @@ pub struct Planner {
     pub t_start: f64,
     pub duration: f64,
     pub profile: Profile,
+    pub optimal: TimeOptimal,
     time: f64,
     pub y_r: [f64; 2],
     pub y_r_dot: [f64; 2],
@@ -63,6 +122,51 @@ impl Model for Planner {
         vars.push(V::parameter("t_start", 0.0, "s", "Start of the motion", |m| &mut m.t_start));
         vars.push(V::parameter("duration", 2.0, "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration));
         vars.push(V::enumeration_parameter("profile", Profile::Quintic, "Shape of the reference from start to goal", |m| &mut m.profile));
+        vars.extend(V::parameters_of(PlanarArm::<2>::parameters(), "Arm (time_optimal; the RigidArm2 names)", |m: &mut Self| {
+            &mut m.optimal.arm
+        }));
+        vars.push(V::boolean_parameter("uniform_links", true, "Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12", |m| {
+            &mut m.optimal.uniform_links
+        }));
+        vars.push(V::parameter(
+            "torque_margin",
+            0.9,
+            "",
+            "Fraction of each torque limit the plan may use (the rest is the feedback's)",
+            |m| &mut m.optimal.torque_margin,
+        ));
+        vars.push(V::integer_parameter("segments", 200, "Path segments of the time-optimal plan", |m| &mut m.optimal.segments));
+        vars.push(V::boolean_parameter("between_grid_safe", false, "Keep the limits between grid points too", |m| {
+            &mut m.optimal.between_grid_safe
+        }));
+        vars.push(V::integer_parameter("via_count", 0, "Via points of the path (0-2; 0: the straight line)", |m| &mut m.optimal.via_count));
+        for k in 0..2 {
+            for i in 0..2 {
+                let (kn, n) = (k + 1, i + 1);
+                vars.push(V::parameter(format!("via_{kn}_{n}"), 0.0, "rad", format!("Via point {kn}, joint {n}"), move |m| {
+                    &mut m.optimal.via[k][i]
+                }));
+            }
+        }
+        for i in 0..2 {
+            let n = i + 1;
+            vars.push(V::parameter(format!("tau_max_{n}"), 1e3, "N.m", format!("Torque limit of joint {n}"), move |m| {
+                &mut m.optimal.tau_max[i]
+            }));
+            vars.push(V::parameter(format!("velocity_max_{n}"), 0.0, "rad/s", format!("Speed limit of joint {n} (0: none)"), move |m| {
+                &mut m.optimal.velocity_max[i]
+            }));
+            vars.push(V::input(
+                format!("available_torque_{n}"),
+                1e9,
+                "N.m",
+                format!("Torque joint {n} can deliver now (HydraulicJoint.capacity)"),
+                move |m| &mut m.optimal.available[i],
+            ));
+            vars.push(V::boolean_input(format!("locked_{n}"), false, format!("Joint {n} is locked by its brake"), move |m| {
+                &mut m.optimal.locked[i]
+            }));
+        }
         for i in 0..2 {
             let n = i + 1;
             vars.push(V::output(format!("y_r_{n}"), "", format!("Reference of joint {n}"), move |m| &mut m.y_r[i]));
@@ -70,11 +174,26 @@ impl Model for Planner {
             vars.push(V::output(format!("y_r_{n}_ddot"), "", format!("Acceleration of the reference of joint {n}"), move |m| {
                 &mut m.y_r_ddot[i]
             }));
+            vars.push(
+                V::output(format!("tau_ff_{n}"), "N.m", format!("Torque of the reference motion at joint {n} (time_optimal)"), move |m| {
+                    &mut m.optimal.tau_ff[i]
+                })
+                .without_feedthrough(),
+            );
         }
+        vars.push(
+            V::output("plan_duration", "s", "Duration of the plan in use (time_optimal)", |m| &mut m.optimal.duration)
+                .without_feedthrough(),
+        );
+        vars.push(V::integer_output("replans", "Replans so far (time_optimal)", |m| &mut m.optimal.replans).without_feedthrough());
+        vars.push(V::enumeration_output("status", "State of the time-optimal plan", |m| &mut m.optimal.status).without_feedthrough());
         vars
     }
 
     fn initialize(&mut self) -> Result<(), String> {
+        if self.profile == Profile::TimeOptimal {
+            return self.optimal.initialize(self.start, self.goal);
+        }
         if self.profile != Profile::Step && !(self.duration > 0.0) {
             return Err(format!("duration = {} s must be positive for a smooth profile", self.duration));
         }
@@ -86,6 +205,11 @@ impl Model for Planner {
     }
 
     fn update_outputs(&mut self) {
+        if self.profile == Profile::TimeOptimal {
+            let (y, v, a) = self.optimal.reference(self.time - self.t_start);
+            (self.y_r, self.y_r_dot, self.y_r_ddot) = (y.into(), v.into(), a.into());
+            return;
+        }
         let step = self.profile == Profile::Step;
         let tau = if step { self.time - self.t_start } else { (self.time - self.t_start) / self.duration };
         let (s, ds, dds) = profile(self.profile, tau);
@@ -99,7 +223,134 @@ impl Model for Planner {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
+        if self.profile == Profile::TimeOptimal && time >= self.t_start {
+            self.optimal.replan_if_needed(time - self.t_start, self.goal)?;
+        }
         self.time = time + step;
+        Ok(())
+    }
+}
+
+impl TimeOptimal {
+    fn arm_in_use(&self) -> PlanarArm<2> {
+        let mut arm = self.arm;
+        if self.uniform_links {
+            arm.make_uniform();
+        }
+        arm
+    }
+
+    /// The limits the plan may use now.
+    fn effective(&self) -> [f64; 2] {
+        std::array::from_fn(|i| self.torque_margin * self.tau_max[i].min(self.available[i]))
+    }
+
+    fn limits(&self, torque: [f64; 2]) -> Limits<2> {
+        let torque = Vector2::from(std::array::from_fn(|i| if self.locks[i] { f64::INFINITY } else { torque[i] }));
+        let velocity = (self.velocity_max.iter().any(|v| *v > 0.0))
+            .then(|| Vector2::from(std::array::from_fn(|i| if self.velocity_max[i] > 0.0 { self.velocity_max[i] } else { f64::INFINITY })));
+        Limits { torque, velocity }
+    }
+
+    fn new_planner(&self, path: JointPath<2>) -> Result<planning::Planner<2>, String> {
+        let mode = if self.between_grid_safe { Mode::BetweenGridSafe { subsamples: 8 } } else { Mode::Collocation };
+        planning::Planner::new(self.arm_in_use(), path, Grid::Uniform(self.segments as usize), mode, Objective::Time)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Plan from rest along `path` at time `origin` (relative to t_start).
+    fn plan_from_rest(&mut self, path: JointPath<2>, origin: f64) -> Result<(), String> {
+        let mut planner = self.new_planner(path.clone())?;
+        let limits = self.limits(self.limits);
+        planner.plan(&limits).map_err(|e| e.to_string())?;
+        self.plan.clone_from(planner.last());
+        (self.path, self.planner, self.origin, self.duration, self.hold) = (Some(path), Some(planner), origin, self.plan.duration, None);
+        Ok(())
+    }
+
+    fn initialize(&mut self, start: [f64; 2], goal: [f64; 2]) -> Result<(), String> {
+        if !(self.segments >= 1 && (0..=2).contains(&self.via_count)) {
+            return Err(format!("segments = {} must be at least 1 and via_count = {} in 0..=2", self.segments, self.via_count));
+        }
+        if !(self.torque_margin > 0.0 && self.torque_margin <= 1.0) {
+            return Err(format!("torque_margin = {} must be in (0, 1]", self.torque_margin));
+        }
+        let k = self.via_count as usize;
+        let mut waypoints = vec![Vector2::from(start)];
+        waypoints.extend(self.via[..k].iter().map(|v| Vector2::from(*v)));
+        waypoints.push(Vector2::from(goal));
+        let s: Vec<f64> = (0..waypoints.len()).map(|i| i as f64 / (waypoints.len() - 1) as f64).collect();
+        let path = JointPath::spline(&s, &waypoints, Ends::Natural).map_err(|e| format!("path: {e}"))?;
+        (self.locks, self.limits, self.replans, self.status) = (self.locked, self.effective(), 0, PlanStatus::Tracking);
+        self.plan_from_rest(path, 0.0).map_err(|e| format!("time-optimal plan: {e}"))
+    }
+
+    /// (θ_r, θ̇_r, θ̈_r) at time t after t_start; τ_ff and the status on the way.
+    fn reference(&mut self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
+        let Some(path) = &self.path else { return (Vector2::zeros(), Vector2::zeros(), Vector2::zeros()) };
+        let (s, sd, sdd) = match self.hold {
+            Some(s) => (s, 0.0, 0.0),
+            None => self.plan.at(t - self.origin),
+        };
+        let [q, dq, ddq] = path.eval(s);
+        let (v, a) = (dq * sd, dq * sdd + ddq * (sd * sd));
+        self.tau_ff = self.arm_in_use().torque(&q, &v, &a).into();
+        if self.hold.is_none()
+            && t - self.origin >= self.plan.duration
+            && matches!(self.status, PlanStatus::Tracking | PlanStatus::Replanned)
+        {
+            self.status = PlanStatus::Done;
+        }
+        (q, v, a)
+    }
+
+    /// At time t (after t_start): replan if a limit dropped or a joint newly locked.
+    fn replan_if_needed(&mut self, t: f64, goal: [f64; 2]) -> Result<(), String> {
+        let now = self.effective();
+        let dropped = (0..2).any(|i| now[i] < self.limits[i] * (1.0 - 1e-9));
+        let newly_locked = (0..2).any(|i| self.locked[i] && !self.locks[i]);
+        // At rest at the goal, or holding after `infeasible`: nothing left to replan.
+        if !(dropped || newly_locked) || matches!(self.status, PlanStatus::Infeasible | PlanStatus::Done) {
+            return Ok(());
+        }
+        self.limits = std::array::from_fn(|i| now[i].min(self.limits[i]));
+        self.locks = self.locked;
+        self.replans += 1;
+        let (s, sd, _) = match self.hold {
+            Some(s) => (s, 0.0, 0.0),
+            None => self.plan.at(t - self.origin),
+        };
+        let Some(path) = self.path.clone() else { return Ok(()) };
+        if newly_locked {
+            // The brake has stopped the arm: a new line from here to the goal of the free joint.
+            let here = path.eval(s)[0];
+            let target = Vector2::from(std::array::from_fn(|i| if self.locks[i] { here[i] } else { goal[i] }));
+            return match JointPath::line(here, target).map_err(|e| e.to_string()).and_then(|p| self.plan_from_rest(p, t)) {
+                Ok(()) => {
+                    self.status = PlanStatus::Replanned;
+                    Ok(())
+                }
+                Err(_) => {
+                    (self.hold, self.status) = (Some(s), PlanStatus::Infeasible);
+                    Ok(())
+                }
+            };
+        }
+        if self.planner.is_none() {
+            self.planner = Some(self.new_planner(path)?);
+        }
+        let limits = self.limits(self.limits);
+        let planner = self.planner.as_mut().ok_or("no planner")?;
+        match planner.replan(s, sd, &limits) {
+            Ok(Replan::Reached) => self.status = PlanStatus::Replanned,
+            Ok(Replan::CannotStop { .. }) => self.status = PlanStatus::CannotStop,
+            Ok(Replan::CannotBrake { .. }) | Err(_) => {
+                (self.hold, self.status) = (Some(s), PlanStatus::Infeasible);
+                return Ok(());
+            }
+        }
+        self.plan.clone_from(planner.last());
+        (self.origin, self.duration) = (t, self.plan.duration);
         Ok(())
     }
 }
@@ -140,5 +391,106 @@ mod tests {
         p.do_step(1.0, 1.5).unwrap();
         p.update_outputs();
         assert_eq!((p.y_r, p.y_r_dot), ([1.0, -0.5], [0.0, 0.0]));
+    }
+}
+
+#[cfg(test)]
+mod time_optimal {
+    use super::*;
+
+    /// The FDI example's arm with gravity, both joints 0 → 23°, limits 400 / 150 N.m (after
+    /// the 0.9 margin).
+    fn planner() -> Planner {
+        let mut p = Planner::new();
+        p.profile = Profile::TimeOptimal;
+        p.goal = [23f64.to_radians(); 2];
+        p.optimal.arm.g = 9.81;
+        p.optimal.tau_max = [400.0 / 0.9, 150.0 / 0.9];
+        p
+    }
+
+    fn library(limits: [f64; 2]) -> planning::Planner<2> {
+        let arm = PlanarArm::<2> { g: 9.81, ..PlanarArm::default() };
+        let path = JointPath::line(Vector2::zeros(), Vector2::repeat(23f64.to_radians())).unwrap();
+        let mut lib = planning::Planner::new(arm, path, Grid::Uniform(200), Mode::Collocation, Objective::Time).unwrap();
+        lib.plan(&Limits { torque: Vector2::from(limits), velocity: None }).unwrap();
+        lib
+    }
+
+    #[test]
+    fn a_drop_in_available_torque_replans_from_the_reference_state() {
+        let mut p = planner();
+        p.initialize().unwrap();
+        let mut lib = library([400.0, 150.0]);
+        assert!((p.optimal.duration - lib.last().duration).abs() < 1e-12, "{} vs {}", p.optimal.duration, lib.last().duration);
+        let h = 1e-3;
+        let mut k = 0;
+        while (k as f64) * h < 0.4 {
+            p.do_step(k as f64 * h, h).unwrap();
+            p.update_outputs();
+            k += 1;
+        }
+        // Joint 2 loses one of two actuators: 150 → 75 N.m.
+        p.optimal.available[1] = 75.0 / 0.9;
+        let t = k as f64 * h;
+        let (s, sd, _) = lib.last().at(t);
+        p.do_step(t, h).unwrap();
+        p.update_outputs();
+        assert_eq!((p.optimal.replans, p.optimal.status), (1, PlanStatus::Replanned));
+        assert_eq!(lib.replan(s, sd, &Limits { torque: Vector2::new(400.0, 75.0), velocity: None }).unwrap(), Replan::Reached);
+        assert!((p.optimal.duration - lib.last().duration).abs() < 1e-12);
+        // Run out the remainder: at rest at the goal, done.
+        while (k as f64) * h < t + p.optimal.duration + 0.1 {
+            k += 1;
+            p.do_step(k as f64 * h, h).unwrap();
+            p.update_outputs();
+        }
+        assert_eq!(p.optimal.status, PlanStatus::Done);
+        assert!((p.y_r[1] - 23f64.to_radians()).abs() < 1e-12 && p.y_r_dot[1] == 0.0);
+    }
+
+    #[test]
+    fn the_fmu_state_holds_the_plan_and_a_restored_planner_replans() {
+        let mut p = planner();
+        p.initialize().unwrap();
+        let h = 1e-3;
+        for k in 0..300 {
+            p.do_step(k as f64 * h, h).unwrap();
+        }
+        // The FMU state as fmu-abi encodes it; the library's buffers are not in it.
+        let bytes = postcard::to_stdvec(&p).unwrap();
+        let mut restored: Planner = postcard::from_bytes(&bytes).unwrap();
+        assert!(restored.optimal.planner.is_none());
+        for q in [&mut p, &mut restored] {
+            q.optimal.available[1] = 75.0 / 0.9;
+            for k in 300..1500 {
+                q.do_step(k as f64 * h, h).unwrap();
+            }
+            q.update_outputs();
+        }
+        assert_eq!((restored.optimal.replans, restored.optimal.status), (1, PlanStatus::Done));
+        assert_eq!((restored.y_r, restored.optimal.duration), (p.y_r, p.optimal.duration));
+    }
+
+    #[test]
+    fn a_locked_joint_stops_it_and_moves_the_other_to_its_goal() {
+        let mut p = planner();
+        p.initialize().unwrap();
+        let h = 1e-3;
+        for k in 0..300 {
+            p.do_step(k as f64 * h, h).unwrap();
+        }
+        p.update_outputs();
+        let held = p.y_r[0];
+        p.optimal.locked[0] = true;
+        p.do_step(0.3, h).unwrap();
+        p.update_outputs();
+        assert_eq!((p.optimal.replans, p.optimal.status), (1, PlanStatus::Replanned));
+        for k in 301..3000 {
+            p.do_step(k as f64 * h, h).unwrap();
+        }
+        p.update_outputs();
+        assert_eq!(p.optimal.status, PlanStatus::Done);
+        assert!((p.y_r[0] - held).abs() < 1e-15 && (p.y_r[1] - 23f64.to_radians()).abs() < 1e-12, "{:?}", p.y_r);
     }
 }
