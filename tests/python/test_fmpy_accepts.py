@@ -26,9 +26,12 @@ EXCITATION = {
     "JointSensors": ({"tach_1_noise": 2e-3}, "theta_1_dot", 1.0),
     "HydraulicJoint": ({"k_i": 80.0}, "torque_command", 500.0),
     "EkfFdi": ({"q_accel": 0.02}, "tau_1", 5.0),
+    "ComputedTorquePd3": ({"Kp_3": 50.0, "g": 9.81}, "y_r_3", 0.2),
+    "Ofsmc3": ({"phi": 0.3}, "y_r_2", 0.2),
+    "JointSensors3": ({"tach_3_noise": 2e-3}, "theta_3_dot", 1.0),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "RigidArm2", "RigidArm3", "JointSensors", "HydraulicJoint", "EkfFdi"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "RigidArm2", "RigidArm3", "JointSensors", "JointSensors3", "HydraulicJoint", "EkfFdi"}
 
 
 def test_every_fmu_of_the_workspace_is_tested():

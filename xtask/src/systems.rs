@@ -300,7 +300,37 @@ fn all(dir: &Path) -> Vec<Experiment> {
         true,
     ));
     out.push(planner_replan(dir, &slew23));
+    out.push(rigid3(
+        dir,
+        "ctpd3_rigid",
+        "ComputedTorquePd3",
+        "Computed-torque PD on the rigid three-link arm with gravity; references are the controller's inputs",
+    ));
+    out.push(rigid3(
+        dir,
+        "ofsmc3_rigid",
+        "Ofsmc3",
+        "OFSMC (EQ 4-14) on the rigid three-link arm with gravity; references are the controller's inputs",
+    ));
     out
+}
+
+/// The three-link arm (RigidArm3 defaults: 20, 15, 10 kg × 0.8 m, here with gravity) under a
+/// three-joint controller (instance `ctpd`) toward constant references set on its inputs
+/// (`--set ctpd.y_r_1=...`): the three-joint controllers' closed loops (issue #18).
+fn rigid3(dir: &Path, name: &str, controller: &str, comment: &'static str) -> Experiment {
+    let arm = [("g", real(9.81))];
+    let components: Vec<(&str, &str, Bindings)> = vec![("plant", "RigidArm3", &arm), ("ctpd", controller, &arm)];
+    let mut e = experiment(name, comment, 2.0, 1e-3, &components, dir);
+    let mut s = e.system;
+    for j in 1..=3 {
+        s = s
+            .connect(&format!("plant.theta_{j}"), &format!("ctpd.y_{j}"))
+            .connect(&format!("plant.theta_{j}_dot"), &format!("ctpd.y_{j}_dot"))
+            .connect(&format!("ctpd.tau_{j}"), &format!("plant.tau_{j}"));
+    }
+    e.system = s;
+    e
 }
 
 /// The time-optimal plan replanned when a joint loses capacity (issue #17): the two-link arm

@@ -1,5 +1,6 @@
-//! The FDI example's sensors: an encoder and a tachometer on each of two joints. Inputs are the
-//! true joint angles and rates; outputs what the sensors read, sampled at the end of each
+//! The FDI example's sensors: an encoder and a tachometer on each of N joints (JointSensors for
+//! the two-joint arm, JointSensors3 from `joints-3/` for the redundant three-link arm). Inputs
+//! are the true joint angles and rates; outputs what the sensors read, sampled at the end of each
 //! communication step.
 //!
 //! - encoder: the angle plus Gaussian noise, quantised to `resolution` [rad/count];
@@ -14,6 +15,7 @@
 //! (× `fault_noise_gain`); see [`SensorFault`].
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
+use nalgebra::SVector;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -68,20 +70,37 @@ impl Default for Noise {
     }
 }
 
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct JointSensors {
+/// Per joint i < N: true angle and rate in, encoder and tachometer readings out. The sensors are
+/// in `Vec`s of length N (serde has no arrays of generic length).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct JointSensors<const N: usize> {
     pub seed: i32,
     pub resolution: f64,
-    pub theta: [f64; 2],
-    pub theta_dot: [f64; 2],
-    pub encoder: [Sensor; 2],
-    pub tach: [Sensor; 2],
+    pub theta: SVector<f64, N>,
+    pub theta_dot: SVector<f64, N>,
+    pub encoder: Vec<Sensor>,
+    pub tach: Vec<Sensor>,
     rng: Noise,
 }
 
-impl JointSensors {
+impl<const N: usize> Default for JointSensors<N> {
+    fn default() -> Self {
+        let sensors = vec![Sensor::default(); N];
+        JointSensors {
+            seed: 0,
+            resolution: 0.0,
+            theta: SVector::zeros(),
+            theta_dot: SVector::zeros(),
+            encoder: sensors.clone(),
+            tach: sensors,
+            rng: Noise::default(),
+        }
+    }
+}
+
+impl<const N: usize> JointSensors<N> {
     fn sample(&mut self) {
-        for i in 0..2 {
+        for i in 0..N {
             let (e, t): (f64, f64) = (StandardNormal.sample(&mut self.rng.0), StandardNormal.sample(&mut self.rng.0));
             self.encoder[i].measure(self.theta[i], e, self.resolution);
             self.tach[i].measure(self.theta_dot[i], t, 0.0);
@@ -89,30 +108,31 @@ impl JointSensors {
     }
 }
 
-impl Model for JointSensors {
-    const NAME: &'static str = "JointSensors";
-    const DESCRIPTION: &'static str =
-        "Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)";
+impl<const N: usize> Model for JointSensors<N> {
+    const NAME: &'static str = match N {
+        2 => "JointSensors",
+        3 => "JointSensors3",
+        _ => "JointSensorsN",
+    };
+    const DESCRIPTION: &'static str = match N {
+        2 => "Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)",
+        _ => "Encoder and tachometer on each joint of the three-link arm: seeded noise, quantisation, switchable faults",
+    };
     const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 2e-3 };
 
     fn variables() -> Vec<Variable<Self>> {
-        type V = Variable<JointSensors>;
+        type V<const N: usize> = Variable<JointSensors<N>>;
         let mut vars = vec![
             V::integer_parameter("seed", 1, "Seed of the noise generator (same seed, same run)", |m| &mut m.seed),
             V::parameter("resolution", std::f64::consts::TAU / 65536.0, "rad", "Encoder resolution per count (0: not quantised)", |m| {
                 &mut m.resolution
             }),
         ];
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             for (kind, unit, noise, field) in [
-                (
-                    "encoder",
-                    "rad",
-                    1e-4,
-                    (|m: &mut JointSensors, i: usize| &mut m.encoder[i]) as fn(&mut JointSensors, usize) -> &mut Sensor,
-                ),
-                ("tach", "rad/s", 1e-3, |m: &mut JointSensors, i: usize| &mut m.tach[i]),
+                ("encoder", "rad", 1e-4, (|m: &mut Self, i: usize| &mut m.encoder[i]) as fn(&mut Self, usize) -> &mut Sensor),
+                ("tach", "rad/s", 1e-3, |m: &mut Self, i: usize| &mut m.tach[i]),
             ] {
                 vars.extend([
                     V::parameter(
@@ -147,12 +167,12 @@ impl Model for JointSensors {
                 ]);
             }
         }
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.push(V::input(format!("theta_{n}"), 0.0, "rad", format!("True angle of joint {n}"), move |m| &mut m.theta[i]));
             vars.push(V::input(format!("theta_{n}_dot"), 0.0, "rad/s", format!("True rate of joint {n}"), move |m| &mut m.theta_dot[i]));
         }
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.push(V::output(format!("encoder_{n}"), "rad", format!("Encoder reading of joint {n}"), move |m| {
                 &mut m.encoder[i].reading
@@ -172,7 +192,7 @@ impl Model for JointSensors {
             return Err(format!("resolution = {} must not be negative", self.resolution));
         }
         self.rng = Noise(ChaCha8Rng::seed_from_u64(self.seed as u64));
-        for i in 0..2 {
+        for i in 0..N {
             self.encoder[i].reading = self.theta[i];
             self.tach[i].reading = self.theta_dot[i];
         }
@@ -186,14 +206,13 @@ impl Model for JointSensors {
     }
 }
 
-fmu_abi::export_fmu!(JointSensors);
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn readings(seed: i32, steps: usize) -> Vec<[f64; 4]> {
-        let mut s = JointSensors { seed, theta: [0.3, -0.2], theta_dot: [1.0, 0.5], ..JointSensors::new() };
+        let mut s =
+            JointSensors::<2> { seed, theta: SVector::from([0.3, -0.2]), theta_dot: SVector::from([1.0, 0.5]), ..JointSensors::new() };
         s.initialize().unwrap();
         (0..steps)
             .map(|_| {
@@ -218,7 +237,7 @@ mod tests {
 
     #[test]
     fn faults_stick_zero_bias_and_amplify() {
-        let mut s = JointSensors { theta_dot: [1.0, 1.0], ..JointSensors::new() };
+        let mut s = JointSensors::<2> { theta_dot: SVector::from([1.0, 1.0]), ..JointSensors::new() };
         s.initialize().unwrap();
         s.do_step(0.0, 1e-3).unwrap();
         let last = s.tach[1].reading;
@@ -233,5 +252,26 @@ mod tests {
         s.do_step(0.0, 1e-3).unwrap();
         assert!((s.tach[1].reading - 5.1).abs() < 0.01, "bias jump: {}", s.tach[1].reading);
         assert!((s.tach[0].reading - 1.0).abs() < 0.01, "the other tachometer is healthy");
+    }
+}
+
+#[cfg(test)]
+mod three_joints {
+    use super::*;
+
+    #[test]
+    fn each_of_three_joints_has_its_own_sensors_and_faults() {
+        let mut s =
+            JointSensors::<3> { theta: SVector::from([0.1, 0.2, 0.3]), theta_dot: SVector::from([1.0, 2.0, 3.0]), ..JointSensors::new() };
+        s.initialize().unwrap();
+        s.tach[2].fault = SensorFault::Zero;
+        s.encoder[1].fault = SensorFault::BiasJump;
+        s.do_step(0.0, 1e-3).unwrap();
+        assert_eq!(s.tach[2].reading, 0.0);
+        assert!((s.encoder[1].reading - 0.3).abs() < 1e-3, "joint 2 encoder + 0.1 bias: {}", s.encoder[1].reading);
+        for i in [0, 2] {
+            assert!((s.encoder[i].reading - s.theta[i]).abs() < 1e-3);
+        }
+        assert!((s.tach[0].reading - 1.0).abs() < 1e-2 && (s.tach[1].reading - 2.0).abs() < 1e-2);
     }
 }
