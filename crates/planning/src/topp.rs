@@ -233,7 +233,6 @@ impl<const N: usize> Planner<N> {
     /// From the planner's own state (s, ṡ) on the path, under new limits: the time-optimal
     /// remainder to rest at the goal (whatever the objective: a replan is an emergency), or the
     /// hardest braking if that cannot be done.
-
     pub fn replan(&mut self, s: f64, sd: f64, limits: &Limits<N>) -> Result<Replan<N>, Error> {
         if !(s.is_finite() && sd.is_finite()) {
             return Err(Error::NonFinite(format!("replan state s = {s}, sd = {sd}")));
