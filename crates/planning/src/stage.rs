@@ -28,6 +28,23 @@ impl<const N: usize> Sample<N> {
         let cap = velocity.map_or(f64::INFINITY, |v| (0..N).map(|j| (v[j] / dq[j].abs()).powi(2)).fold(f64::INFINITY, f64::min));
         Sample { a, b, c, cap }
     }
+
+    /// The `per` samples of the segment [s0, s1]: σ = k (s1 − s0) / (per − 1), or σ = 0 alone
+    /// (the layout [`Stages::sigma`] reads back).
+    pub fn push_segment(
+        out: &mut Vec<Self>,
+        arm: &PlanarArm<N>,
+        path: &crate::JointPath<N>,
+        velocity: Option<&SVector<f64, N>>,
+        s0: f64,
+        s1: f64,
+        per: usize,
+    ) {
+        for k in 0..per {
+            let sigma = if per == 1 { 0.0 } else { (s1 - s0) * k as f64 / (per - 1) as f64 };
+            out.push(Self::at(arm, path, velocity, s0 + sigma));
+        }
+    }
 }
 
 /// A view of every stage's constraints: grid, samples (`per` per stage, then one at the last

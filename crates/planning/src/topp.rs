@@ -226,7 +226,14 @@ impl<const N: usize> Planner<N> {
     pub fn plan(&mut self, limits: &Limits<N>) -> Result<&Plan, Error> {
         self.set_limits(limits)?;
         self.set_grid(None);
-        self.solve(0.0, true)?;
+        if let Start::TooFast { k_hi } = self.solve(0.0, true)? {
+            // From rest this means the goal cannot be reached at rest at all.
+            return Err(Error::Infeasible {
+                point: 0,
+                s: self.plan.s[0],
+                why: format!("rest is outside the set {k_hi} from which the arm can stop at the goal"),
+            });
+        }
         Ok(&self.plan)
     }
 
@@ -244,10 +251,9 @@ impl<const N: usize> Planner<N> {
         self.set_limits(limits)?;
         self.set_grid(Some(s));
         let x0 = sd * sd;
-        match self.solve(x0, false) {
-            Ok(()) => Ok(Replan::Reached),
-            Err(Error::Infeasible { point: 0, why, .. }) if why.starts_with(TOO_FAST) => Ok(self.brake(x0)),
-            Err(e) => Err(e),
+        match self.solve(x0, false)? {
+            Start::Controllable => Ok(Replan::Reached),
+            Start::TooFast { .. } => Ok(self.brake(x0)),
         }
     }
 
@@ -256,27 +262,29 @@ impl<const N: usize> Planner<N> {
     /// and joint (0-based).
     pub fn replay(&self, per_segment: usize) -> (f64, usize, usize) {
         let mut worst = (f64::NEG_INFINITY, 0, 0);
-        let p = &self.plan;
-        for i in 0..p.u.len() {
-            for k in 0..=per_segment.max(1) {
-                let sigma = (p.s[i + 1] - p.s[i]) * k as f64 / per_segment.max(1) as f64;
-                let tau = self.torque_at(p.s[i] + sigma, p.x[i] + 2.0 * sigma * p.u[i], p.u[i]);
+        for i in 0..self.plan.u.len() {
+            self.replay_segment(i, per_segment, |tau| {
                 for j in 0..N {
                     let r = tau[j].abs() / self.limits.torque[j] - 1.0;
                     if r > worst.0 {
                         worst = (r, i, j);
                     }
                 }
-            }
+            });
         }
         worst
     }
 
-    /// The torque of the motion at path position s with ṡ² = x and s̈ = u.
-    fn torque_at(&self, s: f64, x: f64, u: f64) -> SVector<f64, N> {
-        let [q, dq, ddq] = self.path.eval(s);
-        let sd = x.max(0.0).sqrt();
-        self.arm.torque(&q, &(dq * sd), &(dq * u + ddq * (sd * sd)))
+    /// The torque of the planned motion at `points` + 1 points of segment i (ends included),
+    /// by the full inverse dynamics: ṡ² = x_i + 2σ u_i and s̈ = u_i on the segment.
+    fn replay_segment(&self, i: usize, points: usize, mut f: impl FnMut(SVector<f64, N>)) {
+        let (p, points) = (&self.plan, points.max(1));
+        for k in 0..=points {
+            let sigma = (p.s[i + 1] - p.s[i]) * k as f64 / points as f64;
+            let [q, dq, ddq] = self.path.eval(p.s[i] + sigma);
+            let sd = (p.x[i] + 2.0 * sigma * p.u[i]).max(0.0).sqrt();
+            f(self.arm.torque(&q, &(dq * sd), &(dq * p.u[i] + ddq * (sd * sd))));
+        }
     }
 
     fn set_limits(&mut self, limits: &Limits<N>) -> Result<(), Error> {
@@ -313,13 +321,10 @@ impl<const N: usize> Planner<N> {
         let n = p.s.len() - 1;
         self.samples.clear();
         let velocity = self.limits.velocity.as_ref();
-        for i in 0..=n {
-            let count = if i == n { 1 } else { per };
-            for k in 0..count {
-                let sigma = if count == 1 { 0.0 } else { (p.s[i + 1] - p.s[i]) * k as f64 / (count - 1) as f64 };
-                self.samples.push(Sample::at(&self.arm, &self.path, velocity, p.s[i] + sigma));
-            }
+        for i in 0..n {
+            Sample::push_segment(&mut self.samples, &self.arm, &self.path, velocity, p.s[i], p.s[i + 1], per);
         }
+        self.samples.push(Sample::at(&self.arm, &self.path, velocity, p.s[n]));
         // Margins only where the safe mode may tighten (empty: none, and no memory traffic).
         self.margin.clear();
         if per > 1 {
@@ -333,18 +338,15 @@ impl<const N: usize> Planner<N> {
     }
 
     /// Plan from x_0 = `x0` at the grid's first point; in the safe mode, replay and tighten.
-    fn solve(&mut self, x0: f64, from_rest: bool) -> Result<(), Error> {
+    /// `TooFast` (nothing planned) when the arm cannot stop at the goal from x0.
+    fn solve(&mut self, x0: f64, from_rest: bool) -> Result<Start, Error> {
         let rounds = if matches!(self.mode, Mode::BetweenGridSafe { .. }) { 5 } else { 1 };
         for round in 1..=rounds {
             self.stages().check_gravity()?;
             self.backward()?;
             let (lo, hi) = self.k[0];
             if x0 > hi * (1.0 + 1e-12) + 1e-300 {
-                return Err(Error::Infeasible {
-                    point: 0,
-                    s: self.plan.s[0],
-                    why: format!("{TOO_FAST}: the path speed squared {x0} is above the {hi} from which the arm can still stop at the goal"),
-                });
+                return Ok(Start::TooFast { k_hi: hi });
             }
             if x0 < lo * (1.0 - 1e-12) {
                 return Err(Error::Infeasible {
@@ -363,7 +365,7 @@ impl<const N: usize> Planner<N> {
                 break;
             }
         }
-        Ok(())
+        Ok(Start::Controllable)
     }
 
     fn backward(&mut self) -> Result<(), Error> {
@@ -459,18 +461,14 @@ impl<const N: usize> Planner<N> {
     fn tighten(&mut self) -> bool {
         let Mode::BetweenGridSafe { subsamples } = self.mode else { return false };
         let mut changed = false;
-        let p = &self.plan;
-        for i in 0..p.u.len() {
+        for i in 0..self.plan.u.len() {
             let mut excess: SVector<f64, N> = SVector::zeros();
-            for k in 0..=4 * subsamples {
-                let sigma = (p.s[i + 1] - p.s[i]) * k as f64 / (4 * subsamples) as f64;
-                let tau = self.torque_at(p.s[i] + sigma, p.x[i] + 2.0 * sigma * p.u[i], p.u[i]);
+            self.replay_segment(i, 4 * subsamples, |tau| {
                 for j in 0..N {
                     // Within 1e-9 of the limit is met (the replay test asks for 1e-6).
-                    let e = tau[j].abs() - self.limits.torque[j] * (1.0 + 1e-9);
-                    excess[j] = excess[j].max(e);
+                    excess[j] = excess[j].max(tau[j].abs() - self.limits.torque[j] * (1.0 + 1e-9));
                 }
-            }
+            });
             for j in 0..N {
                 if excess[j] > 0.0 {
                     self.margin[i][j] += 1.2 * (excess[j] + 1e-9 * self.limits.torque[j]);
@@ -554,10 +552,7 @@ impl<const N: usize> Planner<N> {
         let grid = [s0, s1];
         self.samples.clear();
         let velocity = self.limits.velocity.as_ref();
-        for k in 0..per {
-            let sigma = if per == 1 { 0.0 } else { (s1 - s0) * k as f64 / (per - 1) as f64 };
-            self.samples.push(Sample::at(&self.arm, &self.path, velocity, s0 + sigma));
-        }
+        Sample::push_segment(&mut self.samples, &self.arm, &self.path, velocity, s0, s1, per);
         self.samples.push(Sample::at(&self.arm, &self.path, velocity, s1));
         let stages = Stages { s: &grid, samples: &self.samples, margin: &[], torque: &self.limits.torque, per };
         stages.check_gravity().map_err(|e| e.to_string())?;
@@ -571,8 +566,14 @@ impl<const N: usize> Planner<N> {
     }
 }
 
-/// The start of the message of an infeasible start speed, which `replan` turns into braking.
-const TOO_FAST: &str = "too fast to stop at the goal";
+/// Whether the arm can still stop at the goal from the start speed of a solve.
+enum Start {
+    Controllable,
+    /// x_0 above the largest controllable ṡ², `k_hi`.
+    TooFast {
+        k_hi: f64,
+    },
+}
 
 #[cfg(test)]
 mod tests {

@@ -163,12 +163,12 @@ impl HydraulicJoint {
 
     /// The pressure loop's valve command and the integrator's rate, for actuator a at state y
     /// (the joint's electronics: known to the monitor).
-    fn command(&self, a: usize, y: &State, target: f64) -> (f64, f64) {
+    fn command(&self, nominal: &Nominal, a: usize, y: &State, target: f64) -> (f64, f64) {
         let (p, z) = (y[PER * a + 2], y[PER * a + 3]);
         let error = (target - p) / self.supply_pressure;
         // Load-flow feedforward: open the valve for the flow the moving shaft takes, so that
         // the loop only has to make up for leakage and compressibility.
-        let rated = self.nominal().flow(1.0, self.supply_pressure, self.theta_dot.signum() * p);
+        let rated = nominal.flow(1.0, self.supply_pressure, self.theta_dot.signum() * p);
         let feedforward = if self.feedforward && rated > 0.0 { self.displacement * self.theta_dot / rated } else { 0.0 };
         let command = (self.loop_gain * error + self.loop_integral * z + feedforward).clamp(-1.0, 1.0);
         // Anti-windup: stop integrating once the integral alone opens the valve fully.
@@ -197,7 +197,7 @@ impl HydraulicJoint {
         let nominal = self.nominal();
         for a in 0..2 {
             let (x, v, p) = (y[PER * a], y[PER * a + 1], y[PER * a + 2]);
-            let (command, dz) = self.command(a, y, targets[a]);
+            let (command, dz) = self.command(&nominal, a, y, targets[a]);
             let (dx, dv) = if self.spool_moves(a) {
                 let acc = self.valve_frequency.powi(2) * (command - x) - 2.0 * self.valve_damping * self.valve_frequency * v;
                 // At a stop the spool cannot move further out.
@@ -230,7 +230,7 @@ impl HydraulicJoint {
                 supply: self.supply_of(a) + self.noise_pressure * noise[0],
                 load: y[PER * a + 2] + self.noise_pressure * noise[1],
                 spool: self.spool_of(a, &y) + self.noise_spool * noise[2],
-                command: self.command(a, &y, targets[a]).0,
+                command: self.command(&nominal, a, &y, targets[a]).0,
                 theta_dot: self.theta_dot,
             };
             self.monitors[a].sample(&nominal, &self.settings, &m, dt);

@@ -285,13 +285,18 @@ impl TimeOptimal {
         self.plan_from_rest(path, 0.0).map_err(|e| format!("time-optimal plan: {e}"))
     }
 
-    /// (θ_r, θ̇_r, θ̈_r) at time t after t_start; τ_ff and the status on the way.
-    fn reference(&mut self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
-        let Some(path) = &self.path else { return (Vector2::zeros(), Vector2::zeros(), Vector2::zeros()) };
-        let (s, sd, sdd) = match self.hold {
+    /// (s, ṡ, s̈) of the reference at time t after t_start: on the plan, or held.
+    fn path_state(&self, t: f64) -> (f64, f64, f64) {
+        match self.hold {
             Some(s) => (s, 0.0, 0.0),
             None => self.plan.at(t - self.origin),
-        };
+        }
+    }
+
+    /// (θ_r, θ̇_r, θ̈_r) at time t after t_start; τ_ff and the status on the way.
+    fn reference(&mut self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
+        let (s, sd, sdd) = self.path_state(t);
+        let Some(path) = &self.path else { return (Vector2::zeros(), Vector2::zeros(), Vector2::zeros()) };
         let [q, dq, ddq] = path.eval(s);
         let (v, a) = (dq * sd, dq * sdd + ddq * (sd * sd));
         self.tau_ff = self.arm_in_use().torque(&q, &v, &a).into();
@@ -316,11 +321,8 @@ impl TimeOptimal {
         self.limits = std::array::from_fn(|i| now[i].min(self.limits[i]));
         self.locks = self.locked;
         self.replans += 1;
-        let (s, sd, _) = match self.hold {
-            Some(s) => (s, 0.0, 0.0),
-            None => self.plan.at(t - self.origin),
-        };
-        let Some(path) = self.path.clone() else { return Ok(()) };
+        let (s, sd, _) = self.path_state(t);
+        let Some(path) = &self.path else { return Ok(()) };
         if newly_locked {
             // The brake has stopped the arm: a new line from here to the goal of the free joint.
             let here = path.eval(s)[0];
@@ -337,7 +339,7 @@ impl TimeOptimal {
             };
         }
         if self.planner.is_none() {
-            self.planner = Some(self.new_planner(path)?);
+            self.planner = Some(self.new_planner(path.clone())?);
         }
         let limits = self.limits(self.limits);
         let planner = self.planner.as_mut().ok_or("no planner")?;
