@@ -8,7 +8,7 @@ DIST   := dist
 OUT    := out
 XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures fdi-sweep monitor-table bench bench-full clean
+.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures fdi-sweep fdi3-table monitor-table bench bench-full clean
 
 all: fmus
 
@@ -104,6 +104,10 @@ figures: fmus python
 # (out/fdi_sweep.md; about a minute on two cores).
 fdi-sweep: python fmus
 	$(PYTHON) tests/python/fdi_sweep.py --seeds 20 --out $(OUT)/fdi_sweep.md
+
+# The three-joint FDI table (6 sensors x zero, stuck x 20 seeds, and healthy runs; README quotes it).
+fdi3-table: python fmus
+	$(PYTHON) tests/python/fdi3_table.py --seeds 20 --out $(OUT)/fdi3_table.md
 
 # The HydraulicJoint monitor's table (4 faults x 3 loads x 20 seeds; README quotes it).
 monitor-table:

@@ -68,7 +68,7 @@ pub struct Settings {
     pub method: Method,
     /// Rates by component name, over those in the system file.
     pub rates: Vec<(String, u32)>,
-    /// Record every n-th tick (1: all).
+    /// Record every n-th tick (1: all), and the last.
     pub output_every: u64,
     /// Initialization: rounds of output-to-input propagation before giving up.
     pub max_init_iterations: usize,
@@ -476,6 +476,11 @@ impl Simulation {
                     to_progress = every;
                     progress(k + 1, self.ticks);
                 }
+            }
+            // The end of the run is always recorded, whatever `output_every`.
+            if self.ticks > 0 && to_output != self.output_every {
+                self.observe(self.ticks, observer)?;
+                rows += 1;
             }
             Ok(Ended { tick: self.ticks, rows, requested_by: None })
         })();

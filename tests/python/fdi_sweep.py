@@ -42,29 +42,43 @@ SCHEMES = [
 TIMES = [1.0, 2.5]
 
 
-def one(case):
-    """Run one case; (isolated sensor index or None, isolation time or None)."""
-    scheme_sets, noise, fault, time, seed, work = case
-    _, sensor, item, bias = fault
-    scenario = work / f"s{abs(hash(case[:5]))}.json"
-    scenario.write_text(json.dumps({"events": [{"time": time, "model": "sensors", "variable": f"fault_{sensor}", "action": "override",
-                                                "value": item}]}))
-    enc, tach = NOISE[noise]
-    sets = list(scheme_sets) + [f"sensors.seed={seed}", f"fdi.sigma_encoder={enc}", f"fdi.sigma_tach={tach}"]
-    sets += [f"sensors.{s}_noise={enc if s.startswith('encoder') else tach}" for s in SENSORS]
-    if bias is not None:
-        sets.append(f"sensors.{sensor}_fault_bias={bias}")
-    out = work / f"o{abs(hash(case[:5]))}.csv"
-    cmd = [HARNESS, "run", str(ROOT / "systems" / "fdi_ekf.ssd"), "--scenario", str(scenario), "--observe",
-           "fdi.isolated,fdi.isolation_time", "--output-every", "4000", "--output", str(out), "--quiet"]
+FDI_OUTPUTS = ["fdi.isolated", "fdi.isolation_time", "fdi.detection_time"]
+
+
+def last_row(system, events, sets, work, name, observe=FDI_OUTPUTS):
+    """One harness run of `system` (systems/<system>.ssd) with scenario `events` and `--set`
+    values: the `observe` variables at the end of the run, by name."""
+    scenario = work / f"s{name}.json"
+    scenario.write_text(json.dumps({"events": events}))
+    out = work / f"o{name}.csv"
+    cmd = [HARNESS, "run", str(ROOT / "systems" / f"{system}.ssd"), "--scenario", str(scenario), "--observe", ",".join(observe),
+           "--output-every", "100000", "--output", str(out), "--quiet"]
     for s in sets:
         cmd += ["--set", s]
     result = subprocess.run(cmd, capture_output=True, text=True)
     if result.returncode != 0:
         raise RuntimeError(result.stderr)
-    last = list(csv.reader(open(out)))[-1]
-    isolated, at = int(float(last[1])), float(last[2])
-    return (isolated - 1, at) if isolated > 0 else (None, None)
+    header, *rows = list(csv.reader(open(out)))
+    return {k: float(v) for k, v in zip(header, rows[-1])}
+
+
+def isolation(row):
+    """(isolated sensor index or None, isolation time, detection time) from a run's last row."""
+    isolated = int(row["fdi.isolated"])
+    return (isolated - 1, row["fdi.isolation_time"], row["fdi.detection_time"]) if isolated > 0 else (None, None, None)
+
+
+def one(case):
+    """Run one case; (isolated sensor index or None, isolation time or None)."""
+    scheme_sets, noise, fault, time, seed, work = case
+    _, sensor, item, bias = fault
+    events = [{"time": time, "model": "sensors", "variable": f"fault_{sensor}", "action": "override", "value": item}]
+    enc, tach = NOISE[noise]
+    sets = list(scheme_sets) + [f"sensors.seed={seed}", f"fdi.sigma_encoder={enc}", f"fdi.sigma_tach={tach}"]
+    sets += [f"sensors.{s}_noise={enc if s.startswith('encoder') else tach}" for s in SENSORS]
+    if bias is not None:
+        sets.append(f"sensors.{sensor}_fault_bias={bias}")
+    return isolation(last_row("fdi_ekf", events, sets, work, abs(hash(case[:5]))))[:2]
 
 
 def sweep(seeds, times=TIMES, faults=FAULTS, noises=tuple(NOISE), schemes=SCHEMES, workers=2):

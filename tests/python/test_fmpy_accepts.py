@@ -29,9 +29,12 @@ EXCITATION = {
     "ComputedTorquePd3": ({"Kp_3": 50.0, "g": 9.81}, "y_r_3", 0.2),
     "Ofsmc3": ({"phi": 0.3}, "y_r_2", 0.2),
     "JointSensors3": ({"tach_3_noise": 2e-3}, "theta_3_dot", 1.0),
+    "EkfFdi3": ({"q_accel": 0.02, "g": 9.81}, "tau_3", 5.0),
+    "Planner3": ({"duration": 1.0, "goal_3": -0.5}, None, None),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
-MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "RigidArm2", "RigidArm3", "JointSensors", "JointSensors3", "HydraulicJoint", "EkfFdi"}
+MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "RigidArm2", "RigidArm3", "JointSensors", "JointSensors3", "HydraulicJoint", "EkfFdi", "EkfFdi3",
+          "Planner3"}
 
 
 def test_every_fmu_of_the_workspace_is_tested():

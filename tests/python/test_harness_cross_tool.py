@@ -43,6 +43,20 @@ def test_one_fmu_in_the_harness_equals_fmpy_simulate_fmu(tmp_path, version, mode
         assert np.abs(ours[f"{model}.{o}"] - theirs[o]).max() <= 1e-11 * scale, o
 
 
+def test_output_every_records_every_nth_point_and_the_last(tmp_path):
+    # 2 s at 1 ms is 2000 steps; every 300th gives 0, 0.3, ..., 1.8, then the end, whose
+    # values equal the full record's (a campaign reads its outcome from the last row).
+    path = fmu_path("fmi2", "TwoMass")
+    args = ["run", path, "--stop-time", 2.0, "--step-size", 1e-3, "--observe", "TwoMass.x1", "--quiet", "--set", "TwoMass.F=0.3"]
+    assert harness(*args, "--output", tmp_path / "all.csv").returncode == 0
+    run = harness(*args, "--output-every", 300, "--output", tmp_path / "some.csv")
+    assert run.returncode == 0, run.stderr
+    full, some = read_csv(tmp_path / "all.csv"), read_csv(tmp_path / "some.csv")
+    assert np.allclose(some["time"], [0.3 * k for k in range(7)] + [2.0], rtol=0, atol=1e-12)
+    picked = [0, 300, 600, 900, 1200, 1500, 1800, 2000]
+    assert np.array_equal(some["TwoMass.x1"], full["TwoMass.x1"][picked])
+
+
 SCALE = '''
 from pythonfmu import Fmi2Causality, Fmi2Slave, Real
 

@@ -312,7 +312,61 @@ fn all(dir: &Path) -> Vec<Experiment> {
         "Ofsmc3",
         "OFSMC (EQ 4-14) on the rigid three-link arm with gravity; references are the controller's inputs",
     ));
+    out.push(fdi3_rigid(dir));
     out
+}
+
+/// The three-joint FDI bank in the loop (issue #18): Planner3 (quintic) → CT-PD → RigidArm3 with
+/// gravity, measured by JointSensors3 whose readings reach the controller through EkfFdi3. One
+/// binding list for the arm, the controller's model and the filters' model. The slew keeps every
+/// joint at least 0.2 rad from zero in mid-motion, so that a sensor reading zero is a fault the
+/// arm can feel.
+fn fdi3_rigid(dir: &Path) -> Experiment {
+    let arm = [("g", real(9.81))];
+    let (start, goal) = ([0.2, 0.5, 0.6], [0.8, 1.1, -0.2]);
+    let mut reference = vec![("profile", item("quintic")), ("t_start", real(0.5)), ("duration", real(2.5))];
+    let names = [["start_1", "start_2", "start_3"], ["goal_1", "goal_2", "goal_3"]];
+    for (row, values) in names.iter().zip([start, goal]) {
+        reference.extend(row.iter().zip(values).map(|(n, v)| (*n, real(v))));
+    }
+    let mut plant = arm.to_vec();
+    plant.extend([("theta_1_0", real(start[0])), ("theta_2_0", real(start[1])), ("theta_3_0", real(start[2]))]);
+    let components: Vec<(&str, &str, Bindings)> = vec![
+        ("reference", "Planner3", &reference),
+        ("plant", "RigidArm3", &plant),
+        ("ctpd", "ComputedTorquePd3", &arm),
+        ("sensors", "JointSensors3", &[("seed", P::Integer(1))]),
+        ("fdi", "EkfFdi3", &arm),
+    ];
+    let mut e = experiment(
+        "fdi3_rigid",
+        "The three-joint FDI bank in the loop: Planner3 (quintic) -> CT-PD -> rigid three-link arm with gravity, encoders and tachometers -> EkfFdi3 -> CT-PD",
+        4.0,
+        1e-3,
+        &components,
+        dir,
+    );
+    let mut s = e.system;
+    for j in 1..=3 {
+        for d in ["", "_dot", "_ddot"] {
+            for to in ["ctpd", "fdi"] {
+                s = s.connect(&format!("reference.y_r_{j}{d}"), &format!("{to}.y_r_{j}{d}"));
+            }
+        }
+        for d in ["", "_dot"] {
+            s = s.connect(&format!("plant.theta_{j}{d}"), &format!("sensors.theta_{j}{d}"));
+        }
+        for sensor in ["encoder", "tach"] {
+            s = s.connect(&format!("sensors.{sensor}_{j}"), &format!("fdi.{sensor}_{j}"));
+        }
+        s = s
+            .connect(&format!("fdi.use_encoder_{j}"), &format!("ctpd.y_{j}"))
+            .connect(&format!("fdi.use_tach_{j}"), &format!("ctpd.y_{j}_dot"))
+            .connect(&format!("ctpd.tau_{j}"), &format!("fdi.tau_{j}"))
+            .connect(&format!("ctpd.tau_{j}"), &format!("plant.tau_{j}"));
+    }
+    e.system = s;
+    e
 }
 
 /// The three-link arm (RigidArm3 defaults: 20, 15, 10 kg × 0.8 m, here with gravity) under a

@@ -15,6 +15,9 @@ use crate::{row, ParameterRow};
 use nalgebra::{SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
+/// The description of the `uniform_links` parameter of every FMU that holds a planar arm.
+pub const UNIFORM_LINKS: &str = "Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12";
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlanarArm<const N: usize> {
     /// Link masses [kg].
@@ -63,6 +66,16 @@ impl<const N: usize> PlanarArm<N> {
     pub fn make_uniform(&mut self) {
         self.lc = self.l * 0.5;
         self.inertia = self.m.component_mul(&self.l.component_mul(&self.l)) / 12.0;
+    }
+
+    /// The arm a model uses: this one, made uniform rods when `uniform` (the FMUs'
+    /// `uniform_links` parameter, [`UNIFORM_LINKS`]).
+    pub fn in_use(&self, uniform: bool) -> Self {
+        let mut arm = *self;
+        if uniform {
+            arm.make_uniform();
+        }
+        arm
     }
 
     pub fn check(&self) -> Result<(), String> {

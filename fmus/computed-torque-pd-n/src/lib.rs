@@ -8,7 +8,7 @@
 //! RigidArm<n> names, so one `.ssv` binds both). With `feedforward` on, the planner's torque of
 //! the reference motion replaces the model's: τ = τ_ff + M̂(q) [Kd ė + Kp e].
 
-use arm_dynamics::planar::PlanarArm;
+use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -53,12 +53,7 @@ impl<const N: usize> Signals<N> {
     /// The model's parameters, the flags and the inputs, for a model `M` holding these signals.
     pub fn variables<M: 'static>(signals: fn(&mut M) -> &mut Signals<N>) -> Vec<Variable<M>> {
         let mut vars = Variable::parameters_of(PlanarArm::<N>::parameters(), "Controller model", move |m: &mut M| &mut signals(m).arm);
-        vars.push(Variable::boolean_parameter(
-            "uniform_links",
-            true,
-            "Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12",
-            move |m| &mut signals(m).uniform_links,
-        ));
+        vars.push(Variable::boolean_parameter("uniform_links", true, UNIFORM_LINKS, move |m| &mut signals(m).uniform_links));
         vars.push(Variable::boolean_parameter(
             "feedforward",
             false,
@@ -109,10 +104,7 @@ impl<const N: usize> Signals<N> {
 
     pub fn initialize(&mut self) -> Result<(), String> {
         self.arm.check()?;
-        self.model = self.arm;
-        if self.uniform_links {
-            self.model.make_uniform();
-        }
+        self.model = self.arm.in_use(self.uniform_links);
         Ok(())
     }
 

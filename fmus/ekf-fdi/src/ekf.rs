@@ -1,5 +1,6 @@
 //! The continuous-discrete (extended) Kalman filter of the report's equations, for the joint
-//! state x = [θ1, θ2, θ̇1, θ̇2] measured directly by some of the four sensors:
+//! state x = [θ_1..θ_N, θ̇_1..θ̇_N] (S = 2N entries) measured directly by the S sensors, an
+//! encoder and a tachometer per joint:
 //!
 //!   x_p(t_k) = x_u(t_k−1) + ∫ f(x, u) dτ
 //!   P_p(t_k) = P_u(t_k−1) + ∫ [F P + P Fᵀ + Q] dτ,   F = ∂f/∂x along the trajectory
@@ -8,29 +9,41 @@
 //! Both integrals are taken together by one RK4 step over the sample period (the covariance
 //! integral itself, not a transition-matrix approximation of it); F by central differences.
 
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-/// The state index each sensor measures, sensors in the order encoder 1, tach 1, encoder 2,
-/// tach 2.
-pub const MEASURES: [usize; 4] = [0, 2, 1, 3];
+/// The state index sensor `s` measures, sensors in the order encoder 1, tach 1, encoder 2, ...:
+/// an encoder its joint's angle, a tachometer its joint's rate (S = 2N sensors).
+pub const fn measures<const S: usize>(s: usize) -> usize {
+    if s.is_multiple_of(2) {
+        s / 2
+    } else {
+        S / 2 + s / 2
+    }
+}
 
 /// One filter's estimate and covariance, and what it did at the last sample.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct Filter {
-    pub x: Vector4<f64>,
-    pub p: Matrix4<f64>,
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Filter<const S: usize> {
+    pub x: SVector<f64, S>,
+    pub p: SMatrix<f64, S, S>,
     /// The sensor this filter does without (its update ignores it), if any.
     pub without: Option<usize>,
     /// z − h(x_p) of every sensor at the last sample (the excluded one's too).
-    pub residual: Vector4<f64>,
+    pub residual: SVector<f64, S>,
     /// Normalised innovation squared over the sensors the filter uses, at the last sample.
     pub nis: f64,
 }
 
-fn jacobian(f: &impl Fn(&Vector4<f64>) -> Vector4<f64>, x: &Vector4<f64>) -> Matrix4<f64> {
-    let mut jac = Matrix4::zeros();
-    for j in 0..4 {
+impl<const S: usize> Default for Filter<S> {
+    fn default() -> Self {
+        Filter { x: SVector::zeros(), p: SMatrix::zeros(), without: None, residual: SVector::zeros(), nis: 0.0 }
+    }
+}
+
+fn jacobian<const S: usize>(f: &impl Fn(&SVector<f64, S>) -> SVector<f64, S>, x: &SVector<f64, S>) -> SMatrix<f64, S, S> {
+    let mut jac = SMatrix::<f64, S, S>::zeros();
+    for j in 0..S {
         let dx = 1e-6 * x[j].abs().max(1.0);
         let (mut up, mut down) = (*x, *x);
         up[j] += dx;
@@ -40,13 +53,13 @@ fn jacobian(f: &impl Fn(&Vector4<f64>) -> Vector4<f64>, x: &Vector4<f64>) -> Mat
     jac
 }
 
-impl Filter {
+impl<const S: usize> Filter<S> {
     /// Propagate over `h` seconds with the dynamics `f` (inputs held) and process noise `q`
     /// (a spectral density on the joint accelerations), then update with the measurements `z`
     /// of noise variances `r`.
-    pub fn sample(&mut self, f: impl Fn(&Vector4<f64>) -> Vector4<f64>, h: f64, q: f64, z: &Vector4<f64>, r: &Vector4<f64>) {
-        let qm = Matrix4::from_diagonal(&Vector4::new(0.0, 0.0, q, q));
-        let rates = |x: &Vector4<f64>, p: &Matrix4<f64>| {
+    pub fn sample(&mut self, f: impl Fn(&SVector<f64, S>) -> SVector<f64, S>, h: f64, q: f64, z: &SVector<f64, S>, r: &SVector<f64, S>) {
+        let qm = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < S / 2 { 0.0 } else { q }));
+        let rates = |x: &SVector<f64, S>, p: &SMatrix<f64, S, S>| {
             let a = jacobian(&f, x);
             (f(x), a * p + p * a.transpose() + qm)
         };
@@ -58,36 +71,37 @@ impl Filter {
         let x_p = x + (k1x + 2.0 * k2x + 2.0 * k3x + k4x) * (h / 6.0);
         let p_p = p + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0);
         let p_p = (p_p + p_p.transpose()) * 0.5;
-        let mut hm = Matrix4::zeros();
-        for (s, &i) in MEASURES.iter().enumerate() {
-            hm[(s, i)] = 1.0;
+        let mut hm = SMatrix::<f64, S, S>::zeros();
+        for s in 0..S {
+            hm[(s, measures::<S>(s))] = 1.0;
         }
         self.residual = z - hm * x_p;
-        let mut rm = Matrix4::from_diagonal(r);
+        let mut rm = SMatrix::from_diagonal(r);
         if let Some(s) = self.without {
             // The excluded sensor carries no information for this filter.
             hm.row_mut(s).fill(0.0);
             rm[(s, s)] = 1.0;
         }
-        let innovation = Vector4::from_fn(|s, _| if Some(s) == self.without { 0.0 } else { self.residual[s] });
+        let innovation = SVector::<f64, S>::from_fn(|s, _| if Some(s) == self.without { 0.0 } else { self.residual[s] });
         let s_mat = hm * p_p * hm.transpose() + rm;
-        let inverse = s_mat.try_inverse().unwrap_or_else(Matrix4::zeros);
-        self.nis = (0..4).filter(|s| Some(*s) != self.without).map(|s| innovation[s].powi(2) / s_mat[(s, s)]).sum();
+        let inverse = s_mat.try_inverse().unwrap_or_else(SMatrix::zeros);
+        self.nis = (0..S).filter(|s| Some(*s) != self.without).map(|s| innovation[s].powi(2) / s_mat[(s, s)]).sum();
         let gain = p_p * hm.transpose() * inverse;
         self.x = x_p + gain * innovation;
-        self.p = (Matrix4::identity() - gain * hm) * p_p;
+        self.p = (SMatrix::identity() - gain * hm) * p_p;
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Matrix4, Vector4};
 
     #[test]
     fn the_covariance_integral_of_a_double_integrator_is_exact() {
         // ẍ = 0 with white acceleration noise of density q: over h, P_pp += q h³/3,
         // P_pv += q h²/2, P_vv += q h (RK4 integrates these polynomials exactly).
-        let mut filter = Filter { p: Matrix4::zeros(), without: None, ..Default::default() };
+        let mut filter = Filter::<4> { p: Matrix4::zeros(), without: None, ..Default::default() };
         let f = |x: &Vector4<f64>| Vector4::new(x[2], x[3], 0.0, 0.0);
         let (h, q) = (0.002, 3.0);
         // No information from the measurements: infinite noise.
@@ -101,7 +115,7 @@ mod tests {
     #[test]
     fn an_excluded_sensor_changes_nothing() {
         let f = |x: &Vector4<f64>| Vector4::new(x[2], x[3], -x[0], -x[1]);
-        let start = Filter { p: Matrix4::identity() * 1e-4, without: Some(3), ..Default::default() };
+        let start = Filter::<4> { p: Matrix4::identity() * 1e-4, without: Some(3), ..Default::default() };
         let (mut a, mut b) = (start.clone(), start);
         let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6);
         a.sample(f, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 0.0), &r);

@@ -1,6 +1,8 @@
 //! Fault detection, isolation and replacement of a failed joint sensor (SAND97-0522, FDI
-//! section, Figures 14-16). Sensors, in this order: encoder 1, tachometer 1, encoder 2,
-//! tachometer 2; state x = [θ1, θ2, θ̇1, θ̇2]. Two schemes ([`Scheme`]), both with the report's
+//! section, Figures 14-16), for an arm of N joints (EkfFdi: the FDI example's two, on
+//! `rigid_two_link`; EkfFdi3: the three-link planar arm, `PlanarArm<3>` parameters as RigidArm3).
+//! Sensors, in this order: encoder 1, tachometer 1, encoder 2, tachometer 2, ... (S = 2N); state
+//! x = [θ_1..θ_N, θ̇_1..θ̇_N]. Two schemes ([`Scheme`]), both with the report's
 //! signal chain: each residual z − h(x_p) low-pass filtered (Butterworth, `bw_order`, 60 Hz at
 //! 500 Hz), rectified, integrated over a window of 21 samples by Simpson's rule and divided by
 //! the window's length; a flag (Boolean) when that metric exceeds its threshold.
@@ -9,9 +11,9 @@
 //!   failure mode (sensor s failed), each on the *closed-loop* model of the FDI example (the rigid
 //!   arm under the computed-torque PD law, the reference as input), in which the controller sees
 //!   the truth on the healthy sensors and, on sensor s, what it was actually given (the reading,
-//!   or the estimate once replaced); it updates with the other three sensors. The nominal joint
+//!   or the estimate once replaced); it updates with the other sensors. The nominal joint
 //!   states are estimated by a linear Kalman filter on the healthy closed loop (ë + Kd ė + Kp e = 0
-//!   per joint) with all four sensors: its residuals raise the flags (detection). At the first flag
+//!   per joint) with all sensors: its residuals raise the flags (detection). At the first flag
 //!   the failed sensor is the failure mode whose filter's residuals on the sensors it uses are the
 //!   smallest ("the valid sensor data coalesce with the valid joint state").
 //! - `reduced_filters` (the scheme before): filters on the open-loop arm driven by the torque
@@ -31,21 +33,27 @@
 pub mod ekf;
 pub mod filters;
 
-use arm_dynamics::rigid_two_link::{self, Arm};
-use ekf::{Filter, MEASURES};
+use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
+use arm_dynamics::rigid_two_link;
+use ekf::{measures, Filter};
 use filters::{butterworth, Iir, SimpsonWindow};
 use fmu_abi::{DefaultExperiment, EnumType, Model, Variable};
-use nalgebra::{Matrix4, Vector2, Vector4};
+use nalgebra::{SMatrix, SVector};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// The most filter samples one doStep takes (200 s at 500 Hz): bounded work per call.
 pub const MAX_SAMPLES_PER_STEP: u64 = 100_000;
 
-/// Sensor names, in measurement order.
-pub const SENSORS: [&str; 4] = ["encoder_1", "tach_1", "encoder_2", "tach_2"];
-const STATES: [&str; 4] = ["theta_1", "theta_2", "theta_1_dot", "theta_2_dot"];
-/// Filter names: all sensors (the nominal filter of the report's scheme), then without each.
-const FILTERS: [&str; 5] = ["all", "no_encoder_1", "no_tach_1", "no_encoder_2", "no_tach_2"];
+/// The two-joint FMU (the FDI example's arm and parameter names).
+pub type EkfFdi = EkfFdiN<rigid_two_link::Arm, 2, 4>;
+/// The three-joint FMU (the three-link planar arm, RigidArm3's parameter names).
+pub type EkfFdi3 = EkfFdiN<PlanarModel<3>, 3, 6>;
+
+/// Sensor names, in measurement order: encoder_1, tach_1, encoder_2, ...
+pub fn sensors(joints: usize) -> Vec<String> {
+    (1..=joints).flat_map(|n| [format!("encoder_{n}"), format!("tach_{n}")]).collect()
+}
 
 fmu_abi::enumeration! {
     /// How the failed sensor is found.
@@ -55,6 +63,69 @@ fmu_abi::enumeration! {
         Report = 1 => "report", "the report's: a closed-loop EKF per failure mode, a nominal linear Kalman filter for detection",
         /// One open-loop filter without each sensor predicts it; isolation by the smallest innovation.
         ReducedFilters = 2 => "reduced_filters", "open-loop filters on the commanded torque, one without each sensor predicting it",
+    }
+}
+
+/// The rigid-arm model the filters predict with: its equations and its parameters.
+pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Serialize + DeserializeOwned + Send + 'static {
+    /// The model's parameters, for the FMU `M` holding it.
+    fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>>;
+    /// Check the parameters and fix the model in use.
+    fn initialize(&mut self) -> Result<(), String>;
+    fn mass(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    /// c(θ, θ̇) + G(θ) + B θ̇.
+    fn bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N>;
+    fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+/// The FDI example's two-link arm, its parameters as RigidTwoLink's.
+impl FilterArm<2> for rigid_two_link::Arm {
+    fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
+        Variable::parameters_of(rigid_two_link::parameters(), "Filter model", arm)
+    }
+    fn initialize(&mut self) -> Result<(), String> {
+        self.check()
+    }
+    fn mass(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        rigid_two_link::Arm::mass(self, q)
+    }
+    fn bias(&self, q: &SVector<f64, 2>, v: &SVector<f64, 2>) -> SVector<f64, 2> {
+        rigid_two_link::Arm::bias(self, q, v)
+    }
+    fn acceleration(&self, q: &SVector<f64, 2>, v: &SVector<f64, 2>, tau: &SVector<f64, 2>) -> SVector<f64, 2> {
+        rigid_two_link::Arm::acceleration(self, q, v, tau)
+    }
+}
+
+/// The planar N-link arm with RigidArm<N>'s parameters (`uniform_links` too), so one `.ssv`
+/// binds the arm and its filters.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct PlanarModel<const N: usize> {
+    pub arm: PlanarArm<N>,
+    pub uniform_links: bool,
+    /// The arm in use, fixed at initialization.
+    model: PlanarArm<N>,
+}
+
+impl<const N: usize> FilterArm<N> for PlanarModel<N> {
+    fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
+        let mut vars = Variable::parameters_of(PlanarArm::<N>::parameters(), "Filter model", move |m: &mut M| &mut arm(m).arm);
+        vars.push(Variable::boolean_parameter("uniform_links", true, UNIFORM_LINKS, move |m| &mut arm(m).uniform_links));
+        vars
+    }
+    fn initialize(&mut self) -> Result<(), String> {
+        self.arm.check()?;
+        self.model = self.arm.in_use(self.uniform_links);
+        Ok(())
+    }
+    fn mass(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        self.model.mass(q)
+    }
+    fn bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+        self.model.bias(q, v)
+    }
+    fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
+        self.model.acceleration(q, v, tau)
     }
 }
 
@@ -69,12 +140,14 @@ enum Dynamics {
     OpenLoop,
 }
 
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct EkfFdi {
-    pub arm: Arm,
+/// The bank for N joints and S = 2N sensors (two parameters: a generic length cannot be
+/// computed from another on stable Rust; [`EkfFdiN::SENSORS_OF_JOINTS`] checks S = 2N).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct EkfFdiN<A, const N: usize, const S: usize> {
+    pub arm: A,
     pub scheme: Scheme,
-    pub kp: [f64; 2],
-    pub kd: [f64; 2],
+    pub kp: SVector<f64, N>,
+    pub kd: SVector<f64, N>,
     pub sample_period: f64,
     pub bw_order: i32,
     pub bw_cutoff: f64,
@@ -88,17 +161,18 @@ pub struct EkfFdi {
     pub replace: bool,
     pub confirm_samples: i32,
     pub unobservable_factor: f64,
+    pub sync_at_arming: bool,
     // Inputs.
-    pub z: [f64; 4],
-    pub tau: [f64; 2],
-    pub y_r: [f64; 2],
-    pub y_r_dot: [f64; 2],
-    pub y_r_ddot: [f64; 2],
+    pub z: SVector<f64, S>,
+    pub tau: SVector<f64, N>,
+    pub y_r: SVector<f64, N>,
+    pub y_r_dot: SVector<f64, N>,
+    pub y_r_ddot: SVector<f64, N>,
     // Internal.
     time: f64,
     start: f64,
     samples: u64,
-    bank: Vec<Filter>,
+    bank: Vec<Filter<S>>,
     dynamics: Vec<Dynamics>,
     /// Residual chains: the flags' (per sensor) and the isolation's (per filter and sensor).
     lowpass: Vec<Iir>,
@@ -107,44 +181,106 @@ pub struct EkfFdi {
     mode_windows: Vec<SimpsonWindow>,
     consistency_windows: Vec<SimpsonWindow>,
     started: bool,
+    synced: bool,
     since_detection: u64,
     // Outputs.
-    pub metric: [f64; 4],
-    pub consistency: [f64; 4],
-    pub disagreement: [f64; 4],
-    pub flag: [bool; 4],
+    pub metric: SVector<f64, S>,
+    pub consistency: SVector<f64, S>,
+    pub disagreement: SVector<f64, S>,
+    pub flag: Vec<bool>,
     pub detected: bool,
-    /// The isolated sensor: 0 none, s + 1 for sensor s of [`SENSORS`].
+    /// The isolated sensor: 0 none, s + 1 for sensor s of [`sensors`].
     pub isolated: i64,
     pub isolation_time: f64,
     pub detection_time: f64,
-    pub signal: [f64; 4],
-    pub estimates: [[f64; 4]; 5],
+    pub signal: SVector<f64, S>,
+    /// Per filter (all sensors, then without each), its state estimate.
+    pub estimates: Vec<SVector<f64, S>>,
 }
 
-impl EkfFdi {
-    /// The torque the computed-torque PD law gives for the controller's view `c` (in sensor
-    /// order: θ1, θ̇1, θ2, θ̇2), with the filter's copy of the arm as the law's model.
-    fn control(&self, c: &Vector4<f64>) -> Vector2<f64> {
-        let (q, v) = (Vector2::new(c[0], c[2]), Vector2::new(c[1], c[3]));
-        let a = Vector2::from_fn(|i, _| self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - v[i]) + self.kp[i] * (self.y_r[i] - q[i]));
-        self.arm.mass(&q) * a + self.arm.bias(&q, &v)
+/// Zeros; the table's starts are applied by `Model::new`.
+impl<A: Default, const N: usize, const S: usize> Default for EkfFdiN<A, N, S> {
+    fn default() -> Self {
+        EkfFdiN {
+            arm: A::default(),
+            scheme: Scheme::Report,
+            kp: SVector::zeros(),
+            kd: SVector::zeros(),
+            sample_period: 0.0,
+            bw_order: 0,
+            bw_cutoff: 0.0,
+            window: 0,
+            threshold: [0.0; 2],
+            arming_time: 0.0,
+            sigma: [0.0; 2],
+            process_noise: 0.0,
+            initial_error: [0.0; 2],
+            p0: [0.0; 2],
+            replace: false,
+            confirm_samples: 0,
+            unobservable_factor: 0.0,
+            sync_at_arming: false,
+            z: SVector::zeros(),
+            tau: SVector::zeros(),
+            y_r: SVector::zeros(),
+            y_r_dot: SVector::zeros(),
+            y_r_ddot: SVector::zeros(),
+            time: 0.0,
+            start: 0.0,
+            samples: 0,
+            bank: Vec::new(),
+            dynamics: Vec::new(),
+            lowpass: Vec::new(),
+            windows: Vec::new(),
+            mode_lowpass: Vec::new(),
+            mode_windows: Vec::new(),
+            consistency_windows: Vec::new(),
+            started: false,
+            synced: false,
+            since_detection: 0,
+            metric: SVector::zeros(),
+            consistency: SVector::zeros(),
+            disagreement: SVector::zeros(),
+            flag: vec![false; S],
+            detected: false,
+            isolated: 0,
+            isolation_time: 0.0,
+            detection_time: 0.0,
+            signal: SVector::zeros(),
+            estimates: vec![SVector::zeros(); S + 1],
+        }
+    }
+}
+
+impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
+    /// Evaluated where the model is built: S sensors are an encoder and a tachometer per joint.
+    const SENSORS_OF_JOINTS: () = assert!(S == 2 * N, "EkfFdiN: S must be 2 N");
+
+    /// The computed-torque PD law's acceleration command for the view (q, v).
+    fn commanded(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+        SVector::from_fn(|i, _| self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - v[i]) + self.kp[i] * (self.y_r[i] - q[i]))
     }
 
-    fn f(&self, dynamics: Dynamics, x: &Vector4<f64>) -> Vector4<f64> {
-        let (q, v) = (Vector2::new(x[0], x[1]), Vector2::new(x[2], x[3]));
+    /// The torque the computed-torque PD law gives for the controller's view `c` (in sensor
+    /// order: θ1, θ̇1, θ2, θ̇2, ...), with the filter's copy of the arm as the law's model.
+    fn control(&self, c: &SVector<f64, S>) -> SVector<f64, N> {
+        let (q, v) = (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]));
+        self.arm.mass(&q) * self.commanded(&q, &v) + self.arm.bias(&q, &v)
+    }
+
+    fn f(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> SVector<f64, S> {
+        let q = SVector::<f64, N>::from_fn(|i, _| x[i]);
+        let v = SVector::<f64, N>::from_fn(|i, _| x[N + i]);
         let a = match dynamics {
-            Dynamics::Nominal => {
-                Vector2::from_fn(|i, _| self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - v[i]) + self.kp[i] * (self.y_r[i] - q[i]))
-            }
+            Dynamics::Nominal => self.commanded(&q, &v),
             Dynamics::Failed(s) => {
-                let mut c = Vector4::from_fn(|k, _| x[MEASURES[k]]);
+                let mut c = SVector::from_fn(|k, _| x[measures::<S>(k)]);
                 c[s] = self.signal[s];
                 self.arm.acceleration(&q, &v, &self.control(&c))
             }
-            Dynamics::OpenLoop => self.arm.acceleration(&q, &v, &Vector2::from(self.tau)),
+            Dynamics::OpenLoop => self.arm.acceleration(&q, &v, &self.tau),
         };
-        Vector4::new(v[0], v[1], a[0], a[1])
+        SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] })
     }
 
     fn variance(&self, sensor: usize) -> f64 {
@@ -158,21 +294,32 @@ impl EkfFdi {
             Scheme::ReducedFilters => Dynamics::OpenLoop,
         };
         std::iter::once((first, None))
-            .chain((0..4).map(|s| (if self.scheme == Scheme::Report { Dynamics::Failed(s) } else { Dynamics::OpenLoop }, Some(s))))
+            .chain((0..S).map(|s| (if self.scheme == Scheme::Report { Dynamics::Failed(s) } else { Dynamics::OpenLoop }, Some(s))))
             .collect()
     }
 
     /// Propagate and update every filter with the current measurements.
     fn sample(&mut self) {
-        let z = Vector4::from(self.z);
-        let r = Vector4::from_fn(|s, _| self.variance(s));
+        let z = self.z;
+        let r = SVector::from_fn(|s, _| self.variance(s));
         let mut bank = std::mem::take(&mut self.bank);
         for (filter, dynamics) in bank.iter_mut().zip(&self.dynamics) {
             filter.sample(|x| self.f(*dynamics, x), self.sample_period, self.process_noise, &z, &r);
         }
         self.bank = bank;
         let armed = self.time >= self.arming_time;
-        for s in 0..4 {
+        if armed && self.sync_at_arming && !self.synced {
+            // The filters without a joint's encoder cannot see that joint's angle: they would
+            // keep their start-up error for good (and hand it to the controller once they
+            // replace the encoder). At arming the filter with every sensor has converged; the
+            // others start again from its estimate.
+            let (x, p) = (self.bank[0].x, self.bank[0].p);
+            for filter in &mut self.bank[1..] {
+                (filter.x, filter.p) = (x, p);
+            }
+            self.synced = true;
+        }
+        for s in 0..S {
             // The flag's residual: the nominal filter's (report), or sensor s against the filter
             // without it (reduced filters).
             let d = match self.scheme {
@@ -185,14 +332,14 @@ impl EkfFdi {
             // agrees with the sensors it uses, and how far sensor s is from that filter (each
             // windowed like the flags, in thresholds).
             let mut window = |k: usize| {
-                let chain = 4 * s + k;
+                let chain = S * s + k;
                 let smooth = self.mode_lowpass[chain].filter(self.bank[s + 1].residual[k]).abs();
                 self.mode_windows[chain].push(smooth) / self.threshold[k % 2]
             };
-            let windows: Vec<f64> = (0..4).map(&mut window).collect();
+            let windows: Vec<f64> = (0..S).map(&mut window).collect();
             self.disagreement[s] = windows[s];
             self.consistency[s] = match self.scheme {
-                Scheme::Report => (0..4).filter(|&k| k != s).map(|k| windows[k]).sum(),
+                Scheme::Report => (0..S).filter(|&k| k != s).map(|k| windows[k]).sum(),
                 Scheme::ReducedFilters => self.consistency_windows[s].push(self.bank[s + 1].nis),
             };
         }
@@ -216,7 +363,7 @@ impl EkfFdi {
                     Scheme::Report => -self.consistency[s] * if s.is_multiple_of(2) { self.unobservable_factor } else { 1.0 },
                     Scheme::ReducedFilters => -self.consistency[s],
                 };
-                let best = (0..4).max_by(|a, b| score(*a).total_cmp(&score(*b))).unwrap_or(0);
+                let best = (0..S).max_by(|a, b| score(*a).total_cmp(&score(*b))).unwrap_or(0);
                 self.isolated = best as i64 + 1;
                 self.isolation_time = self.time;
             }
@@ -226,8 +373,8 @@ impl EkfFdi {
 }
 
 /// The `isolated` output's items: none, then one per sensor.
-fn isolated_sensor() -> EnumType {
-    let sensors = SENSORS.iter().enumerate().map(|(s, name)| (name.to_string(), s as i64 + 1, format!("{name} failed")));
+fn isolated_sensor(joints: usize) -> EnumType {
+    let sensors = sensors(joints).into_iter().enumerate().map(|(s, name)| (name.to_string(), s as i64 + 1, format!("{name} failed")));
     EnumType::new(
         "IsolatedSensor",
         "The sensor the FDI isolated",
@@ -235,17 +382,22 @@ fn isolated_sensor() -> EnumType {
     )
 }
 
-impl Model for EkfFdi {
-    const NAME: &'static str = "EkfFdi";
+impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S> {
+    const NAME: &'static str = match N {
+        2 => "EkfFdi",
+        3 => "EkfFdi3",
+        _ => "EkfFdiN",
+    };
     const DESCRIPTION: &'static str =
         "Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)";
     const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 2e-3 };
 
     fn variables() -> Vec<Variable<Self>> {
-        type V = Variable<EkfFdi>;
-        let mut vars = V::parameters_of(rigid_two_link::parameters(), "Filter model", |m: &mut EkfFdi| &mut m.arm);
+        type V<A, const N: usize, const S: usize> = Variable<EkfFdiN<A, N, S>>;
+        let () = Self::SENSORS_OF_JOINTS;
+        let mut vars = A::variables(|m: &mut Self| &mut m.arm);
         vars.push(V::enumeration_parameter("scheme", Scheme::Report, "The detection and isolation scheme", |m| &mut m.scheme));
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.extend([
                 V::parameter(
@@ -308,17 +460,18 @@ impl Model for EkfFdi {
                 |m| &mut m.unobservable_factor,
             ),
         ]);
-        for (s, name) in SENSORS.iter().enumerate() {
+        let names = sensors(N);
+        for (s, name) in names.iter().enumerate() {
             let unit = if s % 2 == 0 { "rad" } else { "rad/s" };
-            vars.push(V::input(*name, 0.0, unit, format!("Measured {name}"), move |m| &mut m.z[s]));
+            vars.push(V::input(name, 0.0, unit, format!("Measured {name}"), move |m| &mut m.z[s]));
         }
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.push(V::input(format!("tau_{n}"), 0.0, "N.m", format!("Torque commanded at joint {n} (reduced_filters)"), move |m| {
                 &mut m.tau[i]
             }));
         }
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.extend([
                 V::input(format!("y_r_{n}"), 0.0, "rad", format!("Reference of joint {n} (the closed-loop models)"), move |m| {
@@ -330,7 +483,7 @@ impl Model for EkfFdi {
                 }),
             ]);
         }
-        for (s, name) in SENSORS.iter().enumerate() {
+        for (s, name) in names.iter().enumerate() {
             let unit = if s % 2 == 0 { "rad" } else { "rad/s" };
             vars.push(V::output(format!("metric_{name}"), unit, format!("Window metric of the {name} residual"), move |m| {
                 &mut m.metric[s]
@@ -358,12 +511,15 @@ impl Model for EkfFdi {
             ));
         }
         vars.push(V::boolean_output("detected", "Any flag is raised", |m| &mut m.detected));
-        vars.push(V::enumeration_output_of("isolated", isolated_sensor(), "The isolated sensor, latched", |m| &mut m.isolated));
+        vars.push(V::enumeration_output_of("isolated", isolated_sensor(N), "The isolated sensor, latched", |m| &mut m.isolated));
         vars.push(V::output("isolation_time", "s", "When the sensor was isolated (-1: not yet)", |m| &mut m.isolation_time));
         vars.push(V::output("detection_time", "s", "When the first flag was raised (-1: not yet)", |m| &mut m.detection_time));
-        for (f, filter) in FILTERS.iter().enumerate() {
-            for (i, state) in STATES.iter().enumerate() {
-                let unit = if i < 2 { "rad" } else { "rad/s" };
+        // Filters: all sensors (the nominal filter of the report's scheme), then without each.
+        let filters = std::iter::once("all".to_string()).chain(names.iter().map(|name| format!("no_{name}")));
+        let states: Vec<String> = (1..=N).map(|n| format!("theta_{n}")).chain((1..=N).map(|n| format!("theta_{n}_dot"))).collect();
+        for (f, filter) in filters.enumerate() {
+            for (i, state) in states.iter().enumerate() {
+                let unit = if i < N { "rad" } else { "rad/s" };
                 vars.push(V::output(
                     format!("est_{filter}_{state}"),
                     unit,
@@ -372,11 +528,18 @@ impl Model for EkfFdi {
                 ));
             }
         }
+        // Added after the first release: last, so that every earlier value reference stays.
+        vars.push(V::boolean_parameter(
+            "sync_at_arming",
+            true,
+            "At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)",
+            |m| &mut m.sync_at_arming,
+        ));
         vars
     }
 
     fn initialize(&mut self) -> Result<(), String> {
-        self.arm.check()?;
+        self.arm.initialize()?;
         if !(self.sample_period > 0.0)
             || self.window < 3
             || self.bw_order < 1
@@ -392,18 +555,19 @@ impl Model for EkfFdi {
         }
         let (b, a) = butterworth(self.bw_order as usize, self.bw_cutoff, 1.0 / self.sample_period);
         let n = self.window as usize;
-        self.lowpass = vec![Iir::new(b.clone(), a.clone()); 4];
-        self.windows = vec![SimpsonWindow::new(n); 4];
-        self.mode_lowpass = vec![Iir::new(b, a); 16];
-        self.mode_windows = vec![SimpsonWindow::new(n); 16];
-        self.consistency_windows = vec![SimpsonWindow::new(n); 4];
+        self.lowpass = vec![Iir::new(b.clone(), a.clone()); S];
+        self.windows = vec![SimpsonWindow::new(n); S];
+        self.mode_lowpass = vec![Iir::new(b, a); S * S];
+        self.mode_windows = vec![SimpsonWindow::new(n); S * S];
+        self.consistency_windows = vec![SimpsonWindow::new(n); S];
         self.dynamics = self.layout().into_iter().map(|(d, _)| d).collect();
         self.started = false;
+        self.synced = false;
         self.isolated = 0;
         self.isolation_time = -1.0;
         self.detection_time = -1.0;
-        self.metric = [0.0; 4];
-        self.flag = [false; 4];
+        self.metric = SVector::zeros();
+        self.flag = vec![false; S];
         Ok(())
     }
 
@@ -417,18 +581,19 @@ impl Model for EkfFdi {
         if !self.started {
             // Before the first sample the filters start from the first measurements, off by
             // the initial error, with the confidence p0.
-            let (ea, er) = (self.initial_error[0], self.initial_error[1]);
-            let x0 = Vector4::new(self.z[0] + ea, self.z[2] + ea, self.z[1] + er, self.z[3] + er);
-            let (pa, pr) = (self.p0[0].powi(2), self.p0[1].powi(2));
-            let p0 = Matrix4::from_diagonal(&Vector4::new(pa, pa, pr, pr));
+            let mut x0 = SVector::<f64, S>::zeros();
+            for s in 0..S {
+                x0[measures::<S>(s)] = self.z[s] + self.initial_error[s % 2];
+            }
+            let p0 = SMatrix::from_diagonal(&SVector::from_fn(|i, _| self.p0[usize::from(i >= N)].powi(2)));
             self.bank = self.layout().into_iter().map(|(_, without)| Filter { x: x0, p: p0, without, ..Default::default() }).collect();
             self.signal = self.z;
         }
         for (f, ekf) in self.bank.iter().enumerate() {
-            self.estimates[f] = [ekf.x[0], ekf.x[1], ekf.x[2], ekf.x[3]];
+            self.estimates[f] = ekf.x;
         }
-        for s in 0..4 {
-            self.signal[s] = if self.replace && self.isolated == s as i64 + 1 { self.bank[s + 1].x[MEASURES[s]] } else { self.z[s] };
+        for s in 0..S {
+            self.signal[s] = if self.replace && self.isolated == s as i64 + 1 { self.bank[s + 1].x[measures::<S>(s)] } else { self.z[s] };
         }
     }
 
@@ -466,4 +631,58 @@ impl Model for EkfFdi {
     }
 }
 
-fmu_abi::export_fmu!(EkfFdi);
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both joints along θ_r = (0.3 sin 2t, −0.2 sin 3t), measured exactly (the arm tracks its
+    /// reference), with tachometer 2 reading zero from 0.6 s: the bank's run over 1 s.
+    fn run<A: FilterArm<2>>(mut bank: EkfFdiN<A, 2, 4>) -> EkfFdiN<A, 2, 4> {
+        bank.initialize().unwrap();
+        bank.set_start_time(0.0);
+        let h = 2e-3;
+        for k in 0..500 {
+            let t = k as f64 * h;
+            let (a, w) = ([0.3, -0.2], [2.0, 3.0]);
+            for i in 0..2 {
+                let (s, c) = (w[i] * t).sin_cos();
+                (bank.y_r[i], bank.y_r_dot[i], bank.y_r_ddot[i]) = (a[i] * s, a[i] * w[i] * c, -a[i] * w[i] * w[i] * s);
+                (bank.z[2 * i], bank.z[2 * i + 1]) = (bank.y_r[i], bank.y_r_dot[i]);
+            }
+            if t >= 0.6 {
+                bank.z[3] = 0.0;
+            }
+            bank.update_outputs();
+            bank.do_step(t, h).unwrap();
+        }
+        bank.update_outputs();
+        bank
+    }
+
+    #[test]
+    fn the_bank_on_the_planar_model_equals_the_fdi_examples_bank() {
+        // The same bank on two independent codings of the same arm: the FDI example's closed
+        // form (rigid_two_link) and Newton-Euler (planar). They differ by round-off only, which
+        // the filters carry through 500 samples without amplifying it much.
+        let (two, planar) = (run(EkfFdi::new()), run(EkfFdiN::<PlanarModel<2>, 2, 4>::new()));
+        assert_eq!((two.isolated, planar.isolated), (4, 4), "tachometer 2 isolated by both");
+        assert_eq!(two.isolation_time, planar.isolation_time);
+        assert!(two.isolation_time > 0.6 && two.isolation_time < 0.7, "{}", two.isolation_time);
+        for (a, b) in two.estimates.iter().zip(&planar.estimates) {
+            assert!((a - b).amax() < 1e-9, "{a} vs {b}");
+        }
+        // Replaced by the estimate of the filter without it: the true rate, not zero.
+        assert!((planar.signal[3] - planar.y_r_dot[1]).abs() < 1e-2, "{} vs {}", planar.signal[3], planar.y_r_dot[1]);
+    }
+
+    #[test]
+    fn the_sensors_and_states_are_named_per_joint() {
+        let names: Vec<String> = EkfFdi3::variables().into_iter().map(|v| v.name).collect();
+        for expected in
+            ["m_3", "uniform_links", "Kp_3", "encoder_3", "tach_3", "tau_3", "y_r_3_ddot", "use_tach_3", "est_no_tach_3_theta_3_dot"]
+        {
+            assert!(names.iter().any(|n| n == expected), "{expected}");
+        }
+        assert_eq!(sensors(3), ["encoder_1", "tach_1", "encoder_2", "tach_2", "encoder_3", "tach_3"]);
+    }
+}

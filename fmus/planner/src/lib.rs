@@ -1,4 +1,5 @@
-//! Joint references for the two-link arm. Fixed profiles: from `start_i` at `t_start` to
+//! Joint references for an arm of N joints (Planner: the two-link arm, Planner3: the three-link
+//! one; FMI 2 has no arrays, so one FMU per joint count from this crate). Fixed profiles: from `start_i` at `t_start` to
 //! `goal_i` at `t_start + duration` along a step, a cubic (zero end rates) or a quintic (zero
 //! end rates and accelerations). Outputs y_r, ẏ_r, ÿ_r per joint, as the OFSMC (EQ 4-9) and
 //! computed-torque controllers need.
@@ -6,16 +7,16 @@
 //! `time_optimal` (the report's Path Planning, the `planning` crate): the straight joint-space
 //! line from start to goal (through up to two via points, a natural spline) timed from rest at
 //! `t_start` under |τ_i| ≤ `torque_margin` · min(`tau_max_i`, `available_torque_i`) on the arm of
-//! the same parameters as RigidArm2 (bind both from one .ssv). Inputs `available_torque_i`
+//! the same parameters as RigidArm<N> (bind both from one .ssv). Inputs `available_torque_i`
 //! (connect HydraulicJoint.capacity) and `locked_i`: when a limit drops, the next doStep replans
 //! from the reference's own (s, ṡ) — the optimal remainder, or the hardest braking if the arm can
 //! no longer stop at the goal (`cannot_stop`); a newly locked joint stops the arm (its brake) and
-//! the free joint gets a new line to its goal from rest. Outputs also the feed-forward torque
+//! the free joints get a new line to their goals from rest. Outputs also the feed-forward torque
 //! τ_ff of the reference motion, the plan's duration, a replan count and a status.
 
-use arm_dynamics::planar::PlanarArm;
+use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
 use fmu_abi::{DefaultExperiment, Model, Variable};
-use nalgebra::Vector2;
+use nalgebra::SVector;
 use planning::{Ends, Grid, JointPath, Limits, Mode, Objective, Plan, Replan};
 use serde::{Deserialize, Serialize};
 
@@ -44,51 +45,106 @@ fmu_abi::enumeration! {
 }
 
 /// The time-optimal mode's plan and what it was made for (serialized with the FMU state).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct TimeOptimal {
-    pub arm: PlanarArm<2>,
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TimeOptimal<const N: usize> {
+    pub arm: PlanarArm<N>,
     pub uniform_links: bool,
-    pub tau_max: [f64; 2],
-    pub velocity_max: [f64; 2],
+    pub tau_max: SVector<f64, N>,
+    pub velocity_max: SVector<f64, N>,
     pub torque_margin: f64,
     pub segments: i32,
     pub between_grid_safe: bool,
     pub via_count: i32,
-    pub via: [[f64; 2]; 2],
+    pub via: [SVector<f64, N>; 2],
     /// Inputs.
-    pub available: [f64; 2],
-    pub locked: [bool; 2],
+    pub available: SVector<f64, N>,
+    pub locked: SVector<bool, N>,
     /// The plan in use, its path, its time origin, the limits and locks it was made for.
     plan: Plan,
-    path: Option<JointPath<2>>,
+    path: Option<JointPath<N>>,
     origin: f64,
-    limits: [f64; 2],
-    locks: [bool; 2],
+    limits: SVector<f64, N>,
+    locks: SVector<bool, N>,
     /// Where the reference holds after `infeasible`.
     hold: Option<f64>,
     /// The library's planner (its buffers): rebuilt after an FMU state is restored.
     #[serde(skip)]
-    planner: Option<planning::Planner<2>>,
+    planner: Option<planning::Planner<N>>,
     /// Outputs.
-    pub tau_ff: [f64; 2],
+    pub tau_ff: SVector<f64, N>,
     pub duration: f64,
     pub replans: i32,
     pub status: PlanStatus,
 }
 
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct Planner {
-    pub start: [f64; 2],
-    pub goal: [f64; 2],
+/// Zeros; the table's starts are applied by `Model::new`.
+impl<const N: usize> Default for TimeOptimal<N> {
+    fn default() -> Self {
+        let (zero, no) = (SVector::zeros(), SVector::from_element(false));
+        TimeOptimal {
+            arm: PlanarArm::default(),
+            uniform_links: true,
+            tau_max: zero,
+            velocity_max: zero,
+            torque_margin: 0.0,
+            segments: 0,
+            between_grid_safe: false,
+            via_count: 0,
+            via: [zero; 2],
+            available: zero,
+            locked: no,
+            plan: Plan::default(),
+            path: None,
+            origin: 0.0,
+            limits: zero,
+            locks: no,
+            hold: None,
+            planner: None,
+            tau_ff: zero,
+            duration: 0.0,
+            replans: 0,
+            status: PlanStatus::Tracking,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PlannerN<const N: usize> {
+    pub start: SVector<f64, N>,
+    pub goal: SVector<f64, N>,
     pub t_start: f64,
     pub duration: f64,
     pub profile: Profile,
-    pub optimal: TimeOptimal,
+    pub optimal: TimeOptimal<N>,
     time: f64,
-    pub y_r: [f64; 2],
-    pub y_r_dot: [f64; 2],
-    pub y_r_ddot: [f64; 2],
+    pub y_r: SVector<f64, N>,
+    pub y_r_dot: SVector<f64, N>,
+    pub y_r_ddot: SVector<f64, N>,
 }
+
+/// Zeros; the table's starts are applied by `Model::new`.
+impl<const N: usize> Default for PlannerN<N> {
+    fn default() -> Self {
+        let zero = SVector::zeros();
+        PlannerN {
+            start: zero,
+            goal: zero,
+            t_start: 0.0,
+            duration: 0.0,
+            profile: Profile::Quintic,
+            optimal: TimeOptimal::default(),
+            time: 0.0,
+            y_r: zero,
+            y_r_dot: zero,
+            y_r_ddot: zero,
+        }
+    }
+}
+
+/// The two-joint FMU.
+pub type Planner = PlannerN<2>;
+/// The three-joint FMU.
+pub type Planner3 = PlannerN<3>;
 
 /// Normalised profile s(τ), ds/dτ, d²s/dτ² for τ in [0, 1].
 pub fn profile(kind: Profile, tau: f64) -> (f64, f64, f64) {
@@ -102,15 +158,22 @@ pub fn profile(kind: Profile, tau: f64) -> (f64, f64, f64) {
     }
 }
 
-impl Model for Planner {
-    const NAME: &'static str = "Planner";
-    const DESCRIPTION: &'static str = "Point-to-point joint references: step, cubic or quintic, two joints";
+impl<const N: usize> Model for PlannerN<N> {
+    const NAME: &'static str = match N {
+        2 => "Planner",
+        3 => "Planner3",
+        _ => "PlannerN",
+    };
+    const DESCRIPTION: &'static str = match N {
+        2 => "Point-to-point joint references: step, cubic or quintic, two joints",
+        _ => "Point-to-point joint references: step, cubic, quintic or time-optimal with replanning",
+    };
     const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 4.0, step_size: 1e-3 };
 
     fn variables() -> Vec<Variable<Self>> {
-        type V = Variable<Planner>;
+        type V<const N: usize> = Variable<PlannerN<N>>;
         let mut vars = Vec::new();
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.push(V::parameter(format!("start_{n}"), 0.0, "", format!("Reference of joint {n} before t_start"), move |m| {
                 &mut m.start[i]
@@ -122,12 +185,9 @@ impl Model for Planner {
         vars.push(V::parameter("t_start", 0.0, "s", "Start of the motion", |m| &mut m.t_start));
         vars.push(V::parameter("duration", 2.0, "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration));
         vars.push(V::enumeration_parameter("profile", Profile::Quintic, "Shape of the reference from start to goal", |m| &mut m.profile));
-        vars.extend(V::parameters_of(PlanarArm::<2>::parameters(), "Arm (time_optimal; the RigidArm2 names)", |m: &mut Self| {
-            &mut m.optimal.arm
-        }));
-        vars.push(V::boolean_parameter("uniform_links", true, "Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12", |m| {
-            &mut m.optimal.uniform_links
-        }));
+        let whose = format!("Arm (time_optimal; the RigidArm{N} names)");
+        vars.extend(V::parameters_of(PlanarArm::<N>::parameters(), &whose, |m: &mut Self| &mut m.optimal.arm));
+        vars.push(V::boolean_parameter("uniform_links", true, UNIFORM_LINKS, |m| &mut m.optimal.uniform_links));
         vars.push(V::parameter(
             "torque_margin",
             0.9,
@@ -141,14 +201,14 @@ impl Model for Planner {
         }));
         vars.push(V::integer_parameter("via_count", 0, "Via points of the path (0-2; 0: the straight line)", |m| &mut m.optimal.via_count));
         for k in 0..2 {
-            for i in 0..2 {
+            for i in 0..N {
                 let (kn, n) = (k + 1, i + 1);
                 vars.push(V::parameter(format!("via_{kn}_{n}"), 0.0, "rad", format!("Via point {kn}, joint {n}"), move |m| {
                     &mut m.optimal.via[k][i]
                 }));
             }
         }
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.push(V::parameter(format!("tau_max_{n}"), 1e3, "N.m", format!("Torque limit of joint {n}"), move |m| {
                 &mut m.optimal.tau_max[i]
@@ -167,7 +227,7 @@ impl Model for Planner {
                 &mut m.optimal.locked[i]
             }));
         }
-        for i in 0..2 {
+        for i in 0..N {
             let n = i + 1;
             vars.push(V::output(format!("y_r_{n}"), "", format!("Reference of joint {n}"), move |m| &mut m.y_r[i]));
             vars.push(V::output(format!("y_r_{n}_dot"), "", format!("Rate of the reference of joint {n}"), move |m| &mut m.y_r_dot[i]));
@@ -206,15 +266,14 @@ impl Model for Planner {
 
     fn update_outputs(&mut self) {
         if self.profile == Profile::TimeOptimal {
-            let (y, v, a) = self.optimal.reference(self.time - self.t_start);
-            (self.y_r, self.y_r_dot, self.y_r_ddot) = (y.into(), v.into(), a.into());
+            (self.y_r, self.y_r_dot, self.y_r_ddot) = self.optimal.reference(self.time - self.t_start);
             return;
         }
         let step = self.profile == Profile::Step;
         let tau = if step { self.time - self.t_start } else { (self.time - self.t_start) / self.duration };
         let (s, ds, dds) = profile(self.profile, tau);
         let rate = if step { 0.0 } else { 1.0 / self.duration };
-        for i in 0..2 {
+        for i in 0..N {
             let span = self.goal[i] - self.start[i];
             self.y_r[i] = self.start[i] + span * s;
             self.y_r_dot[i] = span * ds * rate;
@@ -231,35 +290,31 @@ impl Model for Planner {
     }
 }
 
-impl TimeOptimal {
-    fn arm_in_use(&self) -> PlanarArm<2> {
-        let mut arm = self.arm;
-        if self.uniform_links {
-            arm.make_uniform();
-        }
-        arm
+impl<const N: usize> TimeOptimal<N> {
+    fn arm_in_use(&self) -> PlanarArm<N> {
+        self.arm.in_use(self.uniform_links)
     }
 
     /// The limits the plan may use now.
-    fn effective(&self) -> [f64; 2] {
-        std::array::from_fn(|i| self.torque_margin * self.tau_max[i].min(self.available[i]))
+    fn effective(&self) -> SVector<f64, N> {
+        SVector::from_fn(|i, _| self.torque_margin * self.tau_max[i].min(self.available[i]))
     }
 
-    fn limits(&self, torque: [f64; 2]) -> Limits<2> {
-        let torque = Vector2::from(std::array::from_fn(|i| if self.locks[i] { f64::INFINITY } else { torque[i] }));
+    fn limits(&self, torque: SVector<f64, N>) -> Limits<N> {
+        let torque = SVector::from_fn(|i, _| if self.locks[i] { f64::INFINITY } else { torque[i] });
         let velocity = (self.velocity_max.iter().any(|v| *v > 0.0))
-            .then(|| Vector2::from(std::array::from_fn(|i| if self.velocity_max[i] > 0.0 { self.velocity_max[i] } else { f64::INFINITY })));
+            .then(|| SVector::from_fn(|i, _| if self.velocity_max[i] > 0.0 { self.velocity_max[i] } else { f64::INFINITY }));
         Limits { torque, velocity }
     }
 
-    fn new_planner(&self, path: JointPath<2>) -> Result<planning::Planner<2>, String> {
+    fn new_planner(&self, path: JointPath<N>) -> Result<planning::Planner<N>, String> {
         let mode = if self.between_grid_safe { Mode::BetweenGridSafe { subsamples: 8 } } else { Mode::Collocation };
         planning::Planner::new(self.arm_in_use(), path, Grid::Uniform(self.segments as usize), mode, Objective::Time)
             .map_err(|e| e.to_string())
     }
 
     /// Plan from rest along `path` at time `origin` (relative to t_start).
-    fn plan_from_rest(&mut self, path: JointPath<2>, origin: f64) -> Result<(), String> {
+    fn plan_from_rest(&mut self, path: JointPath<N>, origin: f64) -> Result<(), String> {
         let mut planner = self.new_planner(path.clone())?;
         let limits = self.limits(self.limits);
         planner.plan(&limits).map_err(|e| e.to_string())?;
@@ -268,7 +323,7 @@ impl TimeOptimal {
         Ok(())
     }
 
-    fn initialize(&mut self, start: [f64; 2], goal: [f64; 2]) -> Result<(), String> {
+    fn initialize(&mut self, start: SVector<f64, N>, goal: SVector<f64, N>) -> Result<(), String> {
         if !(self.segments >= 1 && (0..=2).contains(&self.via_count)) {
             return Err(format!("segments = {} must be at least 1 and via_count = {} in 0..=2", self.segments, self.via_count));
         }
@@ -276,9 +331,9 @@ impl TimeOptimal {
             return Err(format!("torque_margin = {} must be in (0, 1]", self.torque_margin));
         }
         let k = self.via_count as usize;
-        let mut waypoints = vec![Vector2::from(start)];
-        waypoints.extend(self.via[..k].iter().map(|v| Vector2::from(*v)));
-        waypoints.push(Vector2::from(goal));
+        let mut waypoints = vec![start];
+        waypoints.extend_from_slice(&self.via[..k]);
+        waypoints.push(goal);
         let s: Vec<f64> = (0..waypoints.len()).map(|i| i as f64 / (waypoints.len() - 1) as f64).collect();
         let path = JointPath::spline(&s, &waypoints, Ends::Natural).map_err(|e| format!("path: {e}"))?;
         (self.locks, self.limits, self.replans, self.status) = (self.locked, self.effective(), 0, PlanStatus::Tracking);
@@ -294,12 +349,12 @@ impl TimeOptimal {
     }
 
     /// (θ_r, θ̇_r, θ̈_r) at time t after t_start; τ_ff and the status on the way.
-    fn reference(&mut self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
+    fn reference(&mut self, t: f64) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
         let (s, sd, sdd) = self.path_state(t);
-        let Some(path) = &self.path else { return (Vector2::zeros(), Vector2::zeros(), Vector2::zeros()) };
+        let Some(path) = &self.path else { return (SVector::zeros(), SVector::zeros(), SVector::zeros()) };
         let [q, dq, ddq] = path.eval(s);
         let (v, a) = (dq * sd, dq * sdd + ddq * (sd * sd));
-        self.tau_ff = self.arm_in_use().torque(&q, &v, &a).into();
+        self.tau_ff = self.arm_in_use().torque(&q, &v, &a);
         if self.hold.is_none()
             && t - self.origin >= self.plan.duration
             && matches!(self.status, PlanStatus::Tracking | PlanStatus::Replanned)
@@ -310,23 +365,23 @@ impl TimeOptimal {
     }
 
     /// At time t (after t_start): replan if a limit dropped or a joint newly locked.
-    fn replan_if_needed(&mut self, t: f64, goal: [f64; 2]) -> Result<(), String> {
+    fn replan_if_needed(&mut self, t: f64, goal: SVector<f64, N>) -> Result<(), String> {
         let now = self.effective();
-        let dropped = (0..2).any(|i| now[i] < self.limits[i] * (1.0 - 1e-9));
-        let newly_locked = (0..2).any(|i| self.locked[i] && !self.locks[i]);
+        let dropped = (0..N).any(|i| now[i] < self.limits[i] * (1.0 - 1e-9));
+        let newly_locked = (0..N).any(|i| self.locked[i] && !self.locks[i]);
         // At rest at the goal, or holding after `infeasible`: nothing left to replan.
         if !(dropped || newly_locked) || matches!(self.status, PlanStatus::Infeasible | PlanStatus::Done) {
             return Ok(());
         }
-        self.limits = std::array::from_fn(|i| now[i].min(self.limits[i]));
+        self.limits = now.inf(&self.limits);
         self.locks = self.locked;
         self.replans += 1;
         let (s, sd, _) = self.path_state(t);
         let Some(path) = &self.path else { return Ok(()) };
         if newly_locked {
-            // The brake has stopped the arm: a new line from here to the goal of the free joint.
+            // The brake has stopped the arm: a new line from here to the goals of the free joints.
             let here = path.eval(s)[0];
-            let target = Vector2::from(std::array::from_fn(|i| if self.locks[i] { here[i] } else { goal[i] }));
+            let target = SVector::from_fn(|i, _| if self.locks[i] { here[i] } else { goal[i] });
             return match JointPath::line(here, target).map_err(|e| e.to_string()).and_then(|p| self.plan_from_rest(p, t)) {
                 Ok(()) => {
                     self.status = PlanStatus::Replanned;
@@ -357,11 +412,10 @@ impl TimeOptimal {
     }
 }
 
-fmu_abi::export_fmu!(Planner);
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector2;
 
     #[test]
     fn profiles_meet_their_boundary_conditions_and_derivatives_are_consistent() {
@@ -384,7 +438,7 @@ mod tests {
 
     #[test]
     fn planner_slews_both_joints_in_the_given_time() {
-        let mut p = Planner { goal: [1.0, -0.5], duration: 2.0, ..Planner::new() };
+        let mut p = Planner { goal: Vector2::new(1.0, -0.5), duration: 2.0, ..Planner::new() };
         p.initialize().unwrap();
         p.do_step(0.0, 1.0).unwrap();
         p.update_outputs();
@@ -392,22 +446,23 @@ mod tests {
         assert!((p.y_r_dot[0] - 30.0 / 16.0 / 2.0).abs() < 1e-12, "peak rate 15/8 over the 2 s");
         p.do_step(1.0, 1.5).unwrap();
         p.update_outputs();
-        assert_eq!((p.y_r, p.y_r_dot), ([1.0, -0.5], [0.0, 0.0]));
+        assert_eq!((p.y_r, p.y_r_dot), (Vector2::new(1.0, -0.5), Vector2::zeros()));
     }
 }
 
 #[cfg(test)]
 mod time_optimal {
     use super::*;
+    use nalgebra::Vector2;
 
     /// The FDI example's arm with gravity, both joints 0 → 23°, limits 400 / 150 N.m (after
     /// the 0.9 margin).
     fn planner() -> Planner {
         let mut p = Planner::new();
         p.profile = Profile::TimeOptimal;
-        p.goal = [23f64.to_radians(); 2];
+        p.goal = Vector2::repeat(23f64.to_radians());
         p.optimal.arm.g = 9.81;
-        p.optimal.tau_max = [400.0 / 0.9, 150.0 / 0.9];
+        p.optimal.tau_max = Vector2::new(400.0 / 0.9, 150.0 / 0.9);
         p
     }
 
@@ -472,6 +527,25 @@ mod time_optimal {
         }
         assert_eq!((restored.optimal.replans, restored.optimal.status), (1, PlanStatus::Done));
         assert_eq!((restored.y_r, restored.optimal.duration), (p.y_r, p.optimal.duration));
+    }
+
+    #[test]
+    fn three_joints_plan_as_the_library_does() {
+        let goal = nalgebra::Vector3::new(0.5, -0.3, 0.8);
+        let mut p = Planner3::new();
+        (p.profile, p.goal, p.optimal.arm.g) = (Profile::TimeOptimal, goal, 9.81);
+        p.optimal.tau_max = nalgebra::Vector3::new(800.0, 300.0, 100.0);
+        p.initialize().unwrap();
+        let arm = PlanarArm::<3> { g: 9.81, ..PlanarArm::default() };
+        let path = JointPath::line(nalgebra::Vector3::zeros(), goal).unwrap();
+        let mut lib = planning::Planner::new(arm, path, Grid::Uniform(200), Mode::Collocation, Objective::Time).unwrap();
+        let limits = Limits { torque: p.optimal.tau_max * 0.9, velocity: None };
+        lib.plan(&limits).unwrap();
+        assert!((p.optimal.duration - lib.last().duration).abs() < 1e-12, "{} vs {}", p.optimal.duration, lib.last().duration);
+        // At the plan's end the reference is the goal, at rest.
+        p.do_step(0.0, p.optimal.duration + 0.01).unwrap();
+        p.update_outputs();
+        assert!((p.y_r - goal).amax() < 1e-12 && p.y_r_dot.amax() == 0.0, "{}", p.y_r);
     }
 
     #[test]

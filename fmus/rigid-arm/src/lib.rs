@@ -8,7 +8,7 @@
 //! FMI 2.0 has no arrays and a description is fixed, so each joint count is its own FMU with
 //! scalar variables `theta_1..theta_N`, built from this one generic crate (`joints-<N>/`).
 
-use arm_dynamics::planar::PlanarArm;
+use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{SMatrix, SVector};
 use ode::Dopri5;
@@ -69,9 +69,7 @@ impl<const N: usize> Model for RigidArm<N> {
     fn variables() -> Vec<Variable<Self>> {
         type V<const N: usize> = Variable<RigidArm<N>>;
         let mut vars = V::parameters_of(PlanarArm::<N>::parameters(), "Arm", |m: &mut Self| &mut m.arm);
-        vars.push(V::boolean_parameter("uniform_links", true, "Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12", |m| {
-            &mut m.uniform_links
-        }));
+        vars.push(V::boolean_parameter("uniform_links", true, UNIFORM_LINKS, |m| &mut m.uniform_links));
         for i in 0..N {
             let n = i + 1;
             vars.push(V::parameter(format!("theta_{n}_0"), 0.0, "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));
@@ -94,10 +92,7 @@ impl<const N: usize> Model for RigidArm<N> {
     }
 
     fn initialize(&mut self) -> Result<(), String> {
-        self.model = self.arm;
-        if self.uniform_links {
-            self.model.make_uniform();
-        }
+        self.model = self.arm.in_use(self.uniform_links);
         self.model.check()?;
         self.state.set_column(0, &self.q0);
         self.state.set_column(1, &self.v0);

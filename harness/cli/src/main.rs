@@ -106,7 +106,7 @@ struct RunArgs {
     /// bytes for a Binary)
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
-    /// Record every n-th communication point
+    /// Record every n-th communication point, and the last
     #[arg(long, default_value_t = 1)]
     output_every: u64,
     /// Let NaN and infinite outputs through into the results (else the run stops, naming the

@@ -1,0 +1,3 @@
+//! The Planner FMU: [`planner::PlannerN`] for the two-link arm.
+
+fmu_abi::export_fmu!(planner::Planner);

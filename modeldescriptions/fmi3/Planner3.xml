@@ -1,0 +1,150 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="Planner3" instantiationToken="{b103c3c8-314f-1019-ed5c-8f516d851fe2}" description="Point-to-point joint references: step, cubic, quintic or time-optimal with replanning" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="Planner3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Profile" description="Shape of the point-to-point reference">
+      <Item name="step" value="0" description="jump to the goal at t_start"/>
+      <Item name="cubic" value="3" description="clamped cubic 3u^2 - 2u^3: zero end rates"/>
+      <Item name="quintic" value="5" description="10u^3 - 15u^4 + 6u^5: zero end rates and accelerations"/>
+      <Item name="time_optimal" value="10" description="fastest motion along the path under the torque limits, replanned when they drop"/>
+    </EnumerationType>
+    <EnumerationType name="PlanStatus" description="State of the time-optimal plan">
+      <Item name="tracking" value="0" description="following the first plan"/>
+      <Item name="replanned" value="1" description="following a plan made after a limit dropped or a joint locked"/>
+      <Item name="cannot_stop" value="2" description="braking: the arm can no longer stop at the goal within the limits"/>
+      <Item name="infeasible" value="3" description="no motion keeps the limits: the reference holds where it is"/>
+      <Item name="done" value="4" description="at rest at the goal"/>
+    </EnumerationType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="start_1" valueReference="1" description="Reference of joint 1 before t_start" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="goal_1" valueReference="2" description="Reference of joint 1 from t_start + duration on" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Float64 name="start_2" valueReference="3" description="Reference of joint 2 before t_start" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="goal_2" valueReference="4" description="Reference of joint 2 from t_start + duration on" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Float64 name="start_3" valueReference="5" description="Reference of joint 3 before t_start" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="goal_3" valueReference="6" description="Reference of joint 3 from t_start + duration on" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Float64 name="t_start" valueReference="7" description="Start of the motion" causality="parameter" variability="fixed" initial="exact" start="0" unit="s"/>
+    <Float64 name="duration" valueReference="8" description="Duration of the motion (ignored by the step)" causality="parameter" variability="fixed" initial="exact" start="2" unit="s"/>
+    <Enumeration name="profile" valueReference="9" description="Shape of the reference from start to goal" causality="parameter" variability="fixed" initial="exact" declaredType="Profile" start="5"/>
+    <Float64 name="m_1" valueReference="10" description="Arm (time_optimal; the RigidArm3 names): mass of link 1" causality="parameter" variability="fixed" initial="exact" start="20" unit="kg"/>
+    <Float64 name="l_1" valueReference="11" description="Arm (time_optimal; the RigidArm3 names): length of link 1" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="lc_1" valueReference="12" description="Arm (time_optimal; the RigidArm3 names): centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
+    <Float64 name="I_1" valueReference="13" description="Arm (time_optimal; the RigidArm3 names): inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="1.0666666666666669" unit="kg.m2"/>
+    <Float64 name="b_1" valueReference="14" description="Arm (time_optimal; the RigidArm3 names): viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="m_2" valueReference="15" description="Arm (time_optimal; the RigidArm3 names): mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
+    <Float64 name="l_2" valueReference="16" description="Arm (time_optimal; the RigidArm3 names): length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="lc_2" valueReference="17" description="Arm (time_optimal; the RigidArm3 names): centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
+    <Float64 name="I_2" valueReference="18" description="Arm (time_optimal; the RigidArm3 names): inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2"/>
+    <Float64 name="b_2" valueReference="19" description="Arm (time_optimal; the RigidArm3 names): viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="m_3" valueReference="20" description="Arm (time_optimal; the RigidArm3 names): mass of link 3" causality="parameter" variability="fixed" initial="exact" start="10" unit="kg"/>
+    <Float64 name="l_3" valueReference="21" description="Arm (time_optimal; the RigidArm3 names): length of link 3" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
+    <Float64 name="lc_3" valueReference="22" description="Arm (time_optimal; the RigidArm3 names): centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
+    <Float64 name="I_3" valueReference="23" description="Arm (time_optimal; the RigidArm3 names): inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5333333333333334" unit="kg.m2"/>
+    <Float64 name="b_3" valueReference="24" description="Arm (time_optimal; the RigidArm3 names): viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="g" valueReference="25" description="Arm (time_optimal; the RigidArm3 names): gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Boolean name="uniform_links" valueReference="26" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="torque_margin" valueReference="27" description="Fraction of each torque limit the plan may use (the rest is the feedback's)" causality="parameter" variability="fixed" initial="exact" start="0.9"/>
+    <Int32 name="segments" valueReference="28" description="Path segments of the time-optimal plan" causality="parameter" variability="fixed" initial="exact" start="200"/>
+    <Boolean name="between_grid_safe" valueReference="29" description="Keep the limits between grid points too" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Int32 name="via_count" valueReference="30" description="Via points of the path (0-2; 0: the straight line)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="via_1_1" valueReference="31" description="Via point 1, joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="via_1_2" valueReference="32" description="Via point 1, joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="via_1_3" valueReference="33" description="Via point 1, joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="via_2_1" valueReference="34" description="Via point 2, joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="via_2_2" valueReference="35" description="Via point 2, joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="via_2_3" valueReference="36" description="Via point 2, joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
+    <Float64 name="tau_max_1" valueReference="37" description="Torque limit of joint 1" causality="parameter" variability="fixed" initial="exact" start="1000" unit="N.m"/>
+    <Float64 name="velocity_max_1" valueReference="38" description="Speed limit of joint 1 (0: none)" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="available_torque_1" valueReference="39" description="Torque joint 1 can deliver now (HydraulicJoint.capacity)" causality="input" variability="continuous" start="1000000000" unit="N.m"/>
+    <Boolean name="locked_1" valueReference="40" description="Joint 1 is locked by its brake" causality="input" variability="discrete" start="false"/>
+    <Float64 name="tau_max_2" valueReference="41" description="Torque limit of joint 2" causality="parameter" variability="fixed" initial="exact" start="1000" unit="N.m"/>
+    <Float64 name="velocity_max_2" valueReference="42" description="Speed limit of joint 2 (0: none)" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="available_torque_2" valueReference="43" description="Torque joint 2 can deliver now (HydraulicJoint.capacity)" causality="input" variability="continuous" start="1000000000" unit="N.m"/>
+    <Boolean name="locked_2" valueReference="44" description="Joint 2 is locked by its brake" causality="input" variability="discrete" start="false"/>
+    <Float64 name="tau_max_3" valueReference="45" description="Torque limit of joint 3" causality="parameter" variability="fixed" initial="exact" start="1000" unit="N.m"/>
+    <Float64 name="velocity_max_3" valueReference="46" description="Speed limit of joint 3 (0: none)" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
+    <Float64 name="available_torque_3" valueReference="47" description="Torque joint 3 can deliver now (HydraulicJoint.capacity)" causality="input" variability="continuous" start="1000000000" unit="N.m"/>
+    <Boolean name="locked_3" valueReference="48" description="Joint 3 is locked by its brake" causality="input" variability="discrete" start="false"/>
+    <Float64 name="y_r_1" valueReference="49" description="Reference of joint 1" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="y_r_1_dot" valueReference="50" description="Rate of the reference of joint 1" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="y_r_1_ddot" valueReference="51" description="Acceleration of the reference of joint 1" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="tau_ff_1" valueReference="52" description="Torque of the reference motion at joint 1 (time_optimal)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="y_r_2" valueReference="53" description="Reference of joint 2" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="y_r_2_dot" valueReference="54" description="Rate of the reference of joint 2" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="y_r_2_ddot" valueReference="55" description="Acceleration of the reference of joint 2" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="tau_ff_2" valueReference="56" description="Torque of the reference motion at joint 2 (time_optimal)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="y_r_3" valueReference="57" description="Reference of joint 3" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="y_r_3_dot" valueReference="58" description="Rate of the reference of joint 3" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="y_r_3_ddot" valueReference="59" description="Acceleration of the reference of joint 3" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="tau_ff_3" valueReference="60" description="Torque of the reference motion at joint 3 (time_optimal)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="plan_duration" valueReference="61" description="Duration of the plan in use (time_optimal)" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Int32 name="replans" valueReference="62" description="Replans so far (time_optimal)" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="status" valueReference="63" description="State of the time-optimal plan" causality="output" variability="discrete" initial="calculated" declaredType="PlanStatus"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="49" dependencies=""/>
+    <Output valueReference="50" dependencies=""/>
+    <Output valueReference="51" dependencies=""/>
+    <Output valueReference="52" dependencies=""/>
+    <Output valueReference="53" dependencies=""/>
+    <Output valueReference="54" dependencies=""/>
+    <Output valueReference="55" dependencies=""/>
+    <Output valueReference="56" dependencies=""/>
+    <Output valueReference="57" dependencies=""/>
+    <Output valueReference="58" dependencies=""/>
+    <Output valueReference="59" dependencies=""/>
+    <Output valueReference="60" dependencies=""/>
+    <Output valueReference="61" dependencies=""/>
+    <Output valueReference="62" dependencies=""/>
+    <Output valueReference="63" dependencies=""/>
+    <InitialUnknown valueReference="49"/>
+    <InitialUnknown valueReference="50"/>
+    <InitialUnknown valueReference="51"/>
+    <InitialUnknown valueReference="52"/>
+    <InitialUnknown valueReference="53"/>
+    <InitialUnknown valueReference="54"/>
+    <InitialUnknown valueReference="55"/>
+    <InitialUnknown valueReference="56"/>
+    <InitialUnknown valueReference="57"/>
+    <InitialUnknown valueReference="58"/>
+    <InitialUnknown valueReference="59"/>
+    <InitialUnknown valueReference="60"/>
+    <InitialUnknown valueReference="61"/>
+    <InitialUnknown valueReference="62"/>
+    <InitialUnknown valueReference="63"/>
+  </ModelStructure>
+</fmiModelDescription>
