@@ -72,16 +72,15 @@ test-rust:
 test-python: python gcc
 	FMU_DIST=$(abspath $(DIST)) $(PYTHON) -m pytest -q tests/python
 
-# The main job, for now: the report's Figure 7 experiment (bang-bang hub torque on the
-# FlexibleBeam FMU) run by the harness with a scenario, as CSV and PNG.
-demo: fmus
+# The main job: the self-repairing arm (systems/self_repair.ssd, its faults in
+# systems/self_repair.json): the event timeline on stdout, out/self_repair.csv and out/self_repair.png.
+demo: fmus python
 	mkdir -p $(OUT)
-	./target/release/harness run $(DIST)/fmi2/FlexibleBeam.fmu --scenario systems/figure7.json \
-		--observe FlexibleBeam.tau,FlexibleBeam.theta,FlexibleBeam.tip_deflection \
-		--output $(OUT)/figure7.csv --plot $(OUT)/figure7.png
+	./target/release/harness run systems/self_repair.ssd --scenario systems/self_repair.json \
+		--output $(OUT)/self_repair.csv --quiet --timing
+	$(PYTHON) tests/python/self_repair_figure.py $(OUT)/self_repair.csv $(OUT)/self_repair.png
+	@echo "out/self_repair.png: the run as a picture"
 
-# Plots like the report's figures, from harness runs of the systems/ files.
-HARNESS_RUN := ./target/release/harness run --quiet --algorithm gauss-seidel
 figures: fmus python
 	mkdir -p $(OUT)
 	cd tests/python && ../../$(PYTHON) replan_figure.py ../../$(OUT)/planner_replan.png

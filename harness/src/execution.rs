@@ -15,7 +15,7 @@
 
 use crate::loading::{self, Fmu, Instance, Isolation, StepEnd};
 use crate::manipulator::{Manipulator, Scenario};
-use crate::observer::{Column, Observer, Probes};
+use crate::observer::{Column, EventLog, Observer, Probes};
 use crate::system::{ParameterValue, System};
 use crate::wiring::{apply_parameters, parameter_value, set_one, Network, Node};
 use crate::Error;
@@ -161,6 +161,7 @@ pub struct Simulation {
     output_every: u64,
     max_init_iterations: usize,
     probes: Probes,
+    events: Option<EventLog>,
     manipulator: Manipulator,
     initialized: bool,
     control: Control,
@@ -282,6 +283,7 @@ impl Simulation {
             output_every: settings.output_every.max(1),
             max_init_iterations: settings.max_init_iterations,
             probes,
+            events: None,
             manipulator,
             initialized: false,
             control,
@@ -372,6 +374,24 @@ impl Simulation {
         Ok(())
     }
 
+    /// Log every change of these discrete variables ("instance.variable") from the next run on.
+    pub fn watch_events(&mut self, names: &[String]) -> Result<(), Error> {
+        self.events = if names.is_empty() { None } else { Some(EventLog::new(names, &mut self.network)?) };
+        Ok(())
+    }
+
+    /// The event log of the run so far (empty when nothing is watched).
+    pub fn events(&self) -> Option<&EventLog> {
+        self.events.as_ref()
+    }
+
+    fn sample_events(&mut self, tick: u64) {
+        let time = self.time_at(tick);
+        if let Some(log) = &mut self.events {
+            log.sample(time, &self.network);
+        }
+    }
+
     fn observe(&mut self, tick: u64, observer: &mut dyn Observer) -> Result<(), Error> {
         let time = self.time_at(tick);
         observer.observe(time, self.probes.read(&self.network))
@@ -439,6 +459,10 @@ impl Simulation {
             self.manipulator.apply(0, &mut self.network).map_err(|e| e.at(self.start))?;
             self.observe(0, observer)?;
             rows += 1;
+            if let Some(log) = &mut self.events {
+                log.restart();
+            }
+            self.sample_events(0);
             // Countdowns instead of a division per tick.
             let every = (self.ticks / 200).max(1);
             let (mut to_output, mut to_progress) = (self.output_every, every);
@@ -454,6 +478,7 @@ impl Simulation {
                     self.manipulator.apply(k + 1, &mut self.network).map_err(|e| e.at(t))?;
                 }
                 to_output -= 1;
+                self.sample_events(k + 1);
                 if let Some((node, at)) = ask {
                     // The step reached its end (or the FMU says where it stopped short: then
                     // t_k, already recorded, is the last common time).

@@ -155,6 +155,87 @@ pub trait Observer {
     }
 }
 
+/// One change of a discrete output, as its type reads (an enumeration by its item's name).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    pub time: f64,
+    pub variable: String,
+    pub from: String,
+    pub to: String,
+}
+
+/// The timeline of a run: every change of the watched discrete variables (enumerations,
+/// Booleans, integers; outputs, or inputs such as an injected fault), checked at every
+/// communication point whatever `output_every`.
+pub struct EventLog {
+    probes: Probes,
+    /// Per column, its enumeration's items (name, value).
+    items: Vec<Option<Vec<(String, i64)>>>,
+    last: Option<Vec<f64>>,
+    pub events: Vec<Event>,
+}
+
+impl EventLog {
+    pub fn new(names: &[String], network: &mut Network) -> Result<EventLog, Error> {
+        let probes = Probes::new(Some(names), network)?;
+        let mut items = Vec::with_capacity(probes.columns.len());
+        for column in &probes.columns {
+            let discrete = column.ty == VarType::Enumeration || column.ty == VarType::Boolean || column.ty.is_integer();
+            if !discrete || is_exact(column.ty) {
+                return Err(Error::Observe {
+                    variable: column.name.clone(),
+                    message: "an event is a change of a discrete variable: an enumeration, a Boolean or an integer of 32 bits or fewer"
+                        .into(),
+                });
+            }
+            let enumeration = network.split(&column.name).and_then(|(node, var)| {
+                let base = var.split('[').next().unwrap_or(&var).to_string();
+                let info = &network.nodes[node].instance.info;
+                info.variable(&base).and_then(|v| info.enumeration(v)).map(|e| e.items.clone())
+            });
+            items.push(enumeration);
+        }
+        Ok(EventLog { probes, items, last: None, events: Vec::new() })
+    }
+
+    fn text(&self, column: usize, value: f64) -> String {
+        if let Some(items) = &self.items[column] {
+            if let Some((name, _)) = items.iter().find(|(_, v)| *v as f64 == value) {
+                return name.clone();
+            }
+        }
+        match self.probes.columns[column].ty {
+            VarType::Boolean => (value != 0.0).to_string(),
+            _ => format!("{value}"),
+        }
+    }
+
+    /// Forget the last run (a new one starts).
+    pub fn restart(&mut self) {
+        (self.events, self.last) = (Vec::new(), None);
+    }
+
+    /// Compare the watched values at `time` with the last ones.
+    pub fn sample(&mut self, time: f64, network: &Network) {
+        let now = self.probes.read(network).numbers.to_vec();
+        if let Some(last) = self.last.take() {
+            for (c, (a, b)) in last.iter().zip(&now).enumerate() {
+                if a != b {
+                    let (from, to) = (self.text(c, *a), self.text(c, *b));
+                    self.events.push(Event { time, variable: self.probes.columns[c].name.clone(), from, to });
+                }
+            }
+        }
+        self.last = Some(now);
+    }
+
+    /// The watched values at the last sample, as their types read.
+    pub fn values(&self) -> Vec<(String, String)> {
+        let last = self.last.clone().unwrap_or_default();
+        last.iter().enumerate().map(|(c, v)| (self.probes.columns[c].name.clone(), self.text(c, *v))).collect()
+    }
+}
+
 /// A CSV file written as `<path>.partial` and renamed to `<path>` by [`CsvObserver::commit`]
 /// (or when dropped) after the run ended (also a failed or interrupted one), so a reader never
 /// takes a half-written file for a result. The buffer is flushed at least every

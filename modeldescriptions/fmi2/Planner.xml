@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{725b975a-ed6d-7bb8-496f-cb61c8be0538}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{b909d14b-17b2-46ae-0363-8992a0c29779}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Planner" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -191,6 +191,9 @@
     </ScalarVariable>
     <ScalarVariable name="status" valueReference="46" description="State of the time-optimal plan" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="PlanStatus"/>
+    </ScalarVariable>
+    <ScalarVariable name="replan" valueReference="47" description="Replan when a joint's capacity drops or it locks (off: the plans stay those for the arm as it started)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Planner3" guid="{28900a28-3bb5-66d4-fcdc-af4a6d8c7982}" description="Point-to-point joint references: step, cubic, quintic or time-optimal with replanning" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Planner3" guid="{be1428a8-c08b-dca5-f994-43626dc0434a}" description="Point-to-point joint references: step, cubic, quintic or time-optimal with replanning" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Planner3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -43,6 +43,12 @@
         <Item name="cannot_stop" value="2" description="braking: the arm can no longer stop at the goal within the limits"/>
         <Item name="infeasible" value="3" description="no motion keeps the limits: the reference holds where it is"/>
         <Item name="done" value="4" description="at rest at the goal"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="GoalSource" description="Where the time-optimal goal comes from">
+      <Enumeration>
+        <Item name="joints" value="0" description="the parameters goal_i, one motion"/>
+        <Item name="task" value="1" description="tip goals from the inputs goal_x, goal_y, goal_index (a Task FMU), three links"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -242,6 +248,30 @@
     </ScalarVariable>
     <ScalarVariable name="status" valueReference="63" description="State of the time-optimal plan" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="PlanStatus"/>
+    </ScalarVariable>
+    <ScalarVariable name="replan" valueReference="64" description="Replan when a joint's capacity drops or it locks (off: the plans stay those for the arm as it started)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_source" valueReference="65" description="Where the time-optimal goal comes from" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="GoalSource" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_x" valueReference="66" description="Tip goal, x (goal_source = task; Task.goal_x)" causality="input" variability="continuous">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_y" valueReference="67" description="Tip goal, y (Task.goal_y)" causality="input" variability="continuous">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_index" valueReference="68" description="Which goal (Task.active): a new value starts a motion to it; 0: none" causality="input" variability="discrete">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_1" valueReference="69" description="Measured angle of joint 1 (task goals: where it locked)" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_2" valueReference="70" description="Measured angle of joint 2 (task goals: where it locked)" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_3" valueReference="71" description="Measured angle of joint 3 (task goals: where it locked)" causality="input" variability="continuous">
+      <Real start="0" unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

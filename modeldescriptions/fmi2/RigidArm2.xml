@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidArm2" guid="{0a3b01b4-79cd-f3a9-2598-790daccaef14}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidArm2" guid="{2f9154d3-5aa8-c141-c92d-2e942ebbf927}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidArm2" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -109,6 +109,12 @@
     </ScalarVariable>
     <ScalarVariable name="energy" valueReference="26" description="Kinetic plus potential energy [J]" causality="output" variability="continuous" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="brake_1" valueReference="27" description="The brake of joint 1 holds it" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="brake_2" valueReference="28" description="The brake of joint 2 holds it" causality="input" variability="discrete">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidArm3" guid="{82fb2c5b-fac1-ca08-520e-1769a80d44fc}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidArm3" guid="{483516a9-3157-4d5e-54a1-eed10664c264}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidArm3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -139,6 +139,15 @@
     </ScalarVariable>
     <ScalarVariable name="energy" valueReference="36" description="Kinetic plus potential energy [J]" causality="output" variability="continuous" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="brake_1" valueReference="37" description="The brake of joint 1 holds it" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="brake_2" valueReference="38" description="The brake of joint 2 holds it" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="brake_3" valueReference="39" description="The brake of joint 3 holds it" causality="input" variability="discrete">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Planner" instantiationToken="{e1435271-8d2b-0f8e-3834-1379c3c3845b}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Planner" instantiationToken="{47eae514-17eb-e987-d9e7-c845159e64e8}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="Planner" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -97,6 +97,7 @@
     <Float64 name="plan_duration" valueReference="44" description="Duration of the plan in use (time_optimal)" causality="output" variability="continuous" initial="calculated" unit="s"/>
     <Int32 name="replans" valueReference="45" description="Replans so far (time_optimal)" causality="output" variability="discrete" initial="calculated"/>
     <Enumeration name="status" valueReference="46" description="State of the time-optimal plan" causality="output" variability="discrete" initial="calculated" declaredType="PlanStatus"/>
+    <Boolean name="replan" valueReference="47" description="Replan when a joint's capacity drops or it locks (off: the plans stay those for the arm as it started)" causality="parameter" variability="fixed" initial="exact" start="true"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="36" dependencies=""/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Planner3" instantiationToken="{b103c3c8-314f-1019-ed5c-8f516d851fe2}" description="Point-to-point joint references: step, cubic, quintic or time-optimal with replanning" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Planner3" instantiationToken="{bcc13b58-7b31-ef2d-03db-e984fa12f61c}" description="Point-to-point joint references: step, cubic, quintic or time-optimal with replanning" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="Planner3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -40,6 +40,10 @@
       <Item name="cannot_stop" value="2" description="braking: the arm can no longer stop at the goal within the limits"/>
       <Item name="infeasible" value="3" description="no motion keeps the limits: the reference holds where it is"/>
       <Item name="done" value="4" description="at rest at the goal"/>
+    </EnumerationType>
+    <EnumerationType name="GoalSource" description="Where the time-optimal goal comes from">
+      <Item name="joints" value="0" description="the parameters goal_i, one motion"/>
+      <Item name="task" value="1" description="tip goals from the inputs goal_x, goal_y, goal_index (a Task FMU), three links"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -114,6 +118,14 @@
     <Float64 name="plan_duration" valueReference="61" description="Duration of the plan in use (time_optimal)" causality="output" variability="continuous" initial="calculated" unit="s"/>
     <Int32 name="replans" valueReference="62" description="Replans so far (time_optimal)" causality="output" variability="discrete" initial="calculated"/>
     <Enumeration name="status" valueReference="63" description="State of the time-optimal plan" causality="output" variability="discrete" initial="calculated" declaredType="PlanStatus"/>
+    <Boolean name="replan" valueReference="64" description="Replan when a joint's capacity drops or it locks (off: the plans stay those for the arm as it started)" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Enumeration name="goal_source" valueReference="65" description="Where the time-optimal goal comes from" causality="parameter" variability="fixed" initial="exact" declaredType="GoalSource" start="0"/>
+    <Float64 name="goal_x" valueReference="66" description="Tip goal, x (goal_source = task; Task.goal_x)" causality="input" variability="continuous" start="0" unit="m"/>
+    <Float64 name="goal_y" valueReference="67" description="Tip goal, y (Task.goal_y)" causality="input" variability="continuous" start="0" unit="m"/>
+    <Int32 name="goal_index" valueReference="68" description="Which goal (Task.active): a new value starts a motion to it; 0: none" causality="input" variability="discrete" start="0"/>
+    <Float64 name="y_1" valueReference="69" description="Measured angle of joint 1 (task goals: where it locked)" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="y_2" valueReference="70" description="Measured angle of joint 2 (task goals: where it locked)" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="y_3" valueReference="71" description="Measured angle of joint 3 (task goals: where it locked)" causality="input" variability="continuous" start="0" unit="rad"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="49" dependencies=""/>

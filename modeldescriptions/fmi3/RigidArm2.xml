@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigidArm2" instantiationToken="{46121851-fa3d-8948-57d4-7af81547fca7}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RigidArm2" instantiationToken="{935b4ac7-ea6a-f1b7-f4d3-f2dc00d302db}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RigidArm2" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -62,6 +62,8 @@
     <Float64 name="tip_x" valueReference="24" description="Tip of the last link, x" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="tip_y" valueReference="25" description="Tip of the last link, y (gravity along -y)" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="energy" valueReference="26" description="Kinetic plus potential energy [J]" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="brake_1" valueReference="27" description="The brake of joint 1 holds it" causality="input" variability="discrete" start="false"/>
+    <Boolean name="brake_2" valueReference="28" description="The brake of joint 2 holds it" causality="input" variability="discrete" start="false"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20" dependencies=""/>

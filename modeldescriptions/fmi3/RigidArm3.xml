@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigidArm3" instantiationToken="{91378b60-f1f9-685b-b556-b645af118cc4}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RigidArm3" instantiationToken="{72e430d2-240e-dcc3-f3fe-7153d2abb73a}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RigidArm3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -72,6 +72,9 @@
     <Float64 name="tip_x" valueReference="34" description="Tip of the last link, x" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="tip_y" valueReference="35" description="Tip of the last link, y (gravity along -y)" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="energy" valueReference="36" description="Kinetic plus potential energy [J]" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="brake_1" valueReference="37" description="The brake of joint 1 holds it" causality="input" variability="discrete" start="false"/>
+    <Boolean name="brake_2" valueReference="38" description="The brake of joint 2 holds it" causality="input" variability="discrete" start="false"/>
+    <Boolean name="brake_3" valueReference="39" description="The brake of joint 3 holds it" causality="input" variability="discrete" start="false"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="28" dependencies=""/>

@@ -31,6 +31,7 @@ EXCITATION = {
     "JointSensors3": ({"tach_3_noise": 2e-3}, "theta_3_dot", 1.0),
     "EkfFdi3": ({"q_accel": 0.02, "g": 9.81}, "tau_3", 5.0),
     "Planner3": ({"duration": 1.0, "goal_3": -0.5}, None, None),
+    "Task": ({"tolerance": 0.01}, "tip_x", 1.0),
 }
 # Models whose outputs change in time under that excitation (the others are static maps).
 MOVING = {"TwoMass", "FlexibleBeam", "Planner", "FlexibleTwoLink", "RigidTwoLink", "RigidArm2", "RigidArm3", "JointSensors", "JointSensors3", "HydraulicJoint", "EkfFdi", "EkfFdi3",

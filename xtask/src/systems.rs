@@ -313,7 +313,142 @@ fn all(dir: &Path) -> Vec<Experiment> {
         "OFSMC (EQ 4-14) on the rigid three-link arm with gravity; references are the controller's inputs",
     ));
     out.push(fdi3_rigid(dir));
+    out.push(self_repair(dir, "self_repair", "ComputedTorquePd3"));
+    out.push(self_repair(dir, "self_repair_ofsmc", "Ofsmc3"));
     out
+}
+
+/// The optimal fault-tolerant three-link arm (the design section, w_d = 1): link lengths and
+/// nominal angles [rad], by the same search as `harness design --hole-weight 1` (defaults: 2.4 m
+/// of links, the target 2.0 m at 45°, 200 starts, seed 1).
+pub fn design_wd1() -> ([f64; 3], [f64; 3]) {
+    let problem = design::Problem::new(3, 2.4, 2.0, 45f64.to_radians(), 1.0).expect("the report's design problem is valid");
+    let best = &design::search(&problem, 200, 1)[0].design;
+    (std::array::from_fn(|i| best.lengths[i]), std::array::from_fn(|i| best.theta[i]))
+}
+
+/// The self-repairing arm's task: tip goals [m] near the design's target (1.414, 1.414), each
+/// reachable by the arm with any one joint locked at its nominal angle; deadlines [s] are the
+/// healthy run's arrival plus DEADLINE_MARGIN (README: the healthy times).
+pub const SELF_REPAIR_GOALS: [[f64; 2]; 4] = [[1.0, 1.7], [1.7, 0.9], [1.3, 1.15], [0.8, 1.6]];
+pub const SELF_REPAIR_HEALTHY_ARRIVALS: [f64; 4] = [1.555, 3.274, 4.891, 6.275];
+pub const DEADLINE_MARGIN: f64 = 2.0;
+
+/// The self-repairing arm (issue #19): the design's three-link arm with gravity (masses 60, 40,
+/// 30 kg, uniform rods), three HydraulicJoints with their own monitors and brakes, JointSensors3,
+/// EkfFdi3, a three-joint controller, Planner3 (time-optimal, tip goals from the Task) fed the
+/// joints' capacities, lock flags and the measured angles, and the Task judging the tip.
+fn self_repair(dir: &Path, name: &str, controller: &str) -> Experiment {
+    let (l, theta0) = design_wd1();
+    let mut arm = vec![("m_1", real(60.0)), ("m_2", real(40.0)), ("m_3", real(30.0)), ("g", real(9.81))];
+    let lengths = ["l_1", "l_2", "l_3"];
+    arm.extend(lengths.iter().zip(l).map(|(n, v)| (*n, real(v))));
+    let starts = ["start_1", "start_2", "start_3"];
+    let mut reference = arm.clone();
+    reference.extend(starts.iter().zip(theta0).map(|(n, v)| (*n, real(v))));
+    reference.extend([
+        ("profile", item("time_optimal")),
+        ("goal_source", item("task")),
+        ("t_start", real(0.5)),
+        ("between_grid_safe", P::Boolean(true)),
+        ("segments", P::Integer(200)),
+        // The drives' ratings: joint 1's (2500 N.m) is above one actuator's 2100, so that an
+        // actuator's loss re-times the plan; each well above the worst gravity load (1330, 431
+        // and 127 N.m).
+        ("tau_max_1", real(2500.0)),
+        ("tau_max_2", real(1000.0)),
+        ("tau_max_3", real(400.0)),
+        // Slow enough that the hydraulic joints' lag keeps the healthy tracking error small.
+        ("velocity_max_1", real(0.3)),
+        ("velocity_max_2", real(0.3)),
+        ("velocity_max_3", real(0.3)),
+    ]);
+    // The bank's thresholds are the FDI example's but for the tachometers': the time-optimal
+    // reference's bang-bang accelerations, lagged by the hydraulic pressure loops, raise the
+    // healthy tach metrics to 0.035 rad/s (the rigid example's 2e-2 would flag them).
+    let mut fdi = arm.clone();
+    fdi.push(("threshold_tach", real(0.1)));
+    let mut plant = arm.clone();
+    plant.extend(["theta_1_0", "theta_2_0", "theta_3_0"].iter().zip(theta0).map(|(n, v)| (*n, real(v))));
+    // The tip holds each goal half a second (the task's work there).
+    let mut task = vec![("goal_count", P::Integer(4)), ("tolerance", real(5e-3)), ("dwell", real(0.5))];
+    let names: Vec<[String; 3]> = (1..=4).map(|k| [format!("goal_{k}_x"), format!("goal_{k}_y"), format!("deadline_{k}")]).collect();
+    for (k, n) in names.iter().enumerate() {
+        let [x, y] = SELF_REPAIR_GOALS[k];
+        task.extend([
+            (n[0].as_str(), real(x)),
+            (n[1].as_str(), real(y)),
+            (n[2].as_str(), real(SELF_REPAIR_HEALTHY_ARRIVALS[k] + DEADLINE_MARGIN)),
+        ]);
+    }
+    // The joints' own inertia for the omega_h output only: joint 1 carries the whole arm.
+    let (joint1, joint2, joint3) = ([("J_load", real(120.0))], [("J_load", real(30.0))], [("J_load", real(7.5))]);
+    let components: Vec<(&str, &str, Bindings)> = vec![
+        ("task", "Task", &task),
+        ("reference", "Planner3", &reference),
+        ("ctpd", controller, &arm),
+        ("joint1", "HydraulicJoint", &joint1),
+        ("joint2", "HydraulicJoint", &joint2),
+        ("joint3", "HydraulicJoint", &joint3),
+        ("plant", "RigidArm3", &plant),
+        ("sensors", "JointSensors3", &[("seed", P::Integer(1))]),
+        ("fdi", "EkfFdi3", &fdi),
+    ];
+    let mut e = experiment(
+        name,
+        "The self-repairing arm: Task -> Planner3 (time-optimal, tip goals) -> controller -> three hydraulic joints (own monitors, brakes) -> rigid three-link arm of the optimal fault-tolerant design; encoders and tachometers -> EkfFdi3 -> controller; capacities, locks and measured angles back to the planner",
+        9.0,
+        1e-3,
+        &components,
+        dir,
+    );
+    let mut s = e
+        .system
+        .connect("task.goal_x", "reference.goal_x")
+        .connect("task.goal_y", "reference.goal_y")
+        .connect("task.active", "reference.goal_index");
+    s = s.connect("plant.tip_x", "task.tip_x").connect("plant.tip_y", "task.tip_y");
+    for j in 1..=3 {
+        s = sensed_joint(s, j)
+            .connect(&format!("fdi.use_encoder_{j}"), &format!("reference.y_{j}"))
+            .connect(&format!("ctpd.tau_{j}"), &format!("joint{j}.torque_command"))
+            .connect(&format!("joint{j}.torque"), &format!("plant.tau_{j}"))
+            .connect(&format!("plant.theta_{j}_dot"), &format!("joint{j}.theta_dot"))
+            .connect(&format!("joint{j}.capacity"), &format!("reference.available_torque_{j}"))
+            .connect(&format!("joint{j}.locked"), &format!("reference.locked_{j}"))
+            .connect(&format!("joint{j}.locked"), &format!("plant.brake_{j}"));
+    }
+    // The timeline `harness run` prints: faults as injected, what each part decided, the task.
+    let mut events: Vec<String> = (1..=3).flat_map(|j| [format!("sensors.fault_encoder_{j}"), format!("sensors.fault_tach_{j}")]).collect();
+    events.push("fdi.isolated".into());
+    for j in 1..=3 {
+        events.extend(["fault_A", "fault_B", "diagnosis_A", "diagnosis_B", "locked"].map(|v| format!("joint{j}.{v}")));
+    }
+    events.extend(["reference.status", "reference.replans", "task.active", "task.status"].map(String::from));
+    s.events = events;
+    e.system = s;
+    e
+}
+
+/// Joint j of a sensed three-joint loop: the reference into the controller `ctpd` and the FDI
+/// bank `fdi`, the arm's joint into its `sensors`, the readings through the bank into the
+/// controller, and the commanded torque into the bank (what the arm's computer has).
+fn sensed_joint(system: System, j: usize) -> System {
+    let mut s = system;
+    for d in ["", "_dot", "_ddot"] {
+        for to in ["ctpd", "fdi"] {
+            s = s.connect(&format!("reference.y_r_{j}{d}"), &format!("{to}.y_r_{j}{d}"));
+        }
+    }
+    for d in ["", "_dot"] {
+        s = s.connect(&format!("plant.theta_{j}{d}"), &format!("sensors.theta_{j}{d}"));
+    }
+    for sensor in ["encoder", "tach"] {
+        s = s.connect(&format!("sensors.{sensor}_{j}"), &format!("fdi.{sensor}_{j}"));
+    }
+    s.connect(&format!("fdi.use_encoder_{j}"), &format!("ctpd.y_{j}"))
+        .connect(&format!("fdi.use_tach_{j}"), &format!("ctpd.y_{j}_dot"))
+        .connect(&format!("ctpd.tau_{j}"), &format!("fdi.tau_{j}"))
 }
 
 /// The three-joint FDI bank in the loop (issue #18): Planner3 (quintic) → CT-PD → RigidArm3 with
@@ -348,22 +483,7 @@ fn fdi3_rigid(dir: &Path) -> Experiment {
     );
     let mut s = e.system;
     for j in 1..=3 {
-        for d in ["", "_dot", "_ddot"] {
-            for to in ["ctpd", "fdi"] {
-                s = s.connect(&format!("reference.y_r_{j}{d}"), &format!("{to}.y_r_{j}{d}"));
-            }
-        }
-        for d in ["", "_dot"] {
-            s = s.connect(&format!("plant.theta_{j}{d}"), &format!("sensors.theta_{j}{d}"));
-        }
-        for sensor in ["encoder", "tach"] {
-            s = s.connect(&format!("sensors.{sensor}_{j}"), &format!("fdi.{sensor}_{j}"));
-        }
-        s = s
-            .connect(&format!("fdi.use_encoder_{j}"), &format!("ctpd.y_{j}"))
-            .connect(&format!("fdi.use_tach_{j}"), &format!("ctpd.y_{j}_dot"))
-            .connect(&format!("ctpd.tau_{j}"), &format!("fdi.tau_{j}"))
-            .connect(&format!("ctpd.tau_{j}"), &format!("plant.tau_{j}"));
+        s = sensed_joint(s, j).connect(&format!("ctpd.tau_{j}"), &format!("plant.tau_{j}"));
     }
     e.system = s;
     e

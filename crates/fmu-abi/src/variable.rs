@@ -261,6 +261,16 @@ impl<M: 'static> Variable<M> {
         Self::new(name, PARAMETER, "", description, Access::Boolean(Box::new(field)), Some(Value::Boolean(start)))
     }
 
+    /// A discrete Int32 input (an index another FMU sets).
+    pub fn integer_input(
+        name: impl Into<String>,
+        start: i32,
+        description: impl Into<String>,
+        field: impl Fn(&mut M) -> &mut i32 + Send + Sync + 'static,
+    ) -> Self {
+        Self::new(name, DISCRETE_INPUT, "", description, Access::Int32(Box::new(field)), Some(Value::Int32(start)))
+    }
+
     /// A discrete Boolean input (a flag another FMU raises).
     pub fn boolean_input(
         name: impl Into<String>,

@@ -24,7 +24,7 @@ pub mod path;
 mod stage;
 mod topp;
 
-pub use lock::{around_locked_joint, Locked};
+pub use lock::{around_locked_joint, nearest_configuration, Locked};
 pub use path::{Ends, JointPath};
 pub use topp::{Grid, Limits, Mode, Objective, Plan, Planner, Replan};
 

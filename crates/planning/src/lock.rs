@@ -94,10 +94,56 @@ pub fn around_locked_joint<const N: usize>(
     Ok(Locked::Path { path: JointPath::line(*theta, goal_theta)?, goal: goal_theta })
 }
 
+/// The configuration of the healthy three-link arm (N = 3, else an error) that puts its tip at `goal` [m] with the least
+/// joint motion from `theta` (the redundancy resolved by the nearest point of the self-motion
+/// manifold): each candidate last-joint angle within ±π of the present one, 1 mrad apart, gives a
+/// two-link problem for the first two joints (the locked-joint solution above); the nearest
+/// solution wins. None when no candidate reaches the goal.
+pub fn nearest_configuration<const N: usize>(
+    arm: &PlanarArm<N>,
+    theta: &SVector<f64, N>,
+    goal: Vector2<f64>,
+) -> Result<Option<SVector<f64, N>>, Error> {
+    const STEPS: i32 = 3142;
+    let mut best: Option<SVector<f64, N>> = None;
+    for k in -STEPS..=STEPS {
+        let mut candidate = *theta;
+        candidate[N - 1] += f64::from(k) * 1e-3;
+        if let Locked::Path { goal: q, .. } = around_locked_joint(arm, &candidate, N - 1, goal)? {
+            if best.is_none_or(|b| (q - theta).norm() < (b - theta).norm()) {
+                best = Some(q);
+            }
+        }
+    }
+    Ok(best)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::Vector3;
+
+    #[test]
+    fn the_nearest_configuration_reaches_the_goal_and_moves_least() {
+        let arm = PlanarArm::<3>::default();
+        let theta = Vector3::new(0.4, 0.9, -0.6);
+        let goal = Vector2::new(1.2, 1.1);
+        let q = nearest_configuration(&arm, &theta, goal).unwrap().unwrap();
+        assert!((arm.tip(&q) - goal).norm() < 1e-12);
+        // No other point of the self-motion manifold is nearer: sample it finely by the first
+        // joint's angle instead (a different parametrisation), within the 1 mrad grid's error.
+        let mut nearest = f64::INFINITY;
+        for k in -31416..=31416 {
+            let mut c = theta;
+            c[0] += f64::from(k) * 1e-4;
+            // With joint 1 fixed, joints 2 and 3 solve the two-link problem.
+            if let Locked::Path { goal: p, .. } = around_locked_joint(&arm, &c, 0, goal).unwrap() {
+                nearest = nearest.min((p - theta).norm());
+            }
+        }
+        assert!((q - theta).norm() <= nearest + 1e-3, "{} vs {nearest}", (q - theta).norm());
+        assert!(nearest_configuration(&arm, &theta, Vector2::new(3.0, 0.0)).unwrap().is_none(), "beyond reach");
+    }
 
     #[test]
     fn each_locked_joint_reaches_the_goal_on_the_nearer_branch() {

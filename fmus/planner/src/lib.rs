@@ -44,6 +44,15 @@ fmu_abi::enumeration! {
     }
 }
 
+fmu_abi::enumeration! {
+    /// Where the time-optimal mode's goal comes from.
+    pub enum GoalSource: "GoalSource", "Where the time-optimal goal comes from" {
+        #[default]
+        Joints = 0 => "joints", "the parameters goal_i, one motion",
+        Task = 1 => "task", "tip goals from the inputs goal_x, goal_y, goal_index (a Task FMU), three links",
+    }
+}
+
 /// The time-optimal mode's plan and what it was made for (serialized with the FMU state).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TimeOptimal<const N: usize> {
@@ -56,9 +65,19 @@ pub struct TimeOptimal<const N: usize> {
     pub between_grid_safe: bool,
     pub via_count: i32,
     pub via: [SVector<f64, N>; 2],
+    pub goal_source: GoalSource,
+    pub replan: bool,
     /// Inputs.
     pub available: SVector<f64, N>,
     pub locked: SVector<bool, N>,
+    pub tip_goal: [f64; 2],
+    pub goal_index: i32,
+    /// Measured joint angles (task goals: where a locked joint stopped).
+    pub measured: SVector<f64, N>,
+    /// The task goal the plan in use goes to (0: none yet), and where the reference rests when
+    /// there is no path.
+    planned_index: i32,
+    rest: SVector<f64, N>,
     /// The plan in use, its path, its time origin, the limits and locks it was made for.
     plan: Plan,
     path: Option<JointPath<N>>,
@@ -91,8 +110,15 @@ impl<const N: usize> Default for TimeOptimal<N> {
             between_grid_safe: false,
             via_count: 0,
             via: [zero; 2],
+            goal_source: GoalSource::Joints,
+            replan: true,
             available: zero,
             locked: no,
+            tip_goal: [0.0; 2],
+            goal_index: 0,
+            measured: zero,
+            planned_index: 0,
+            rest: zero,
             plan: Plan::default(),
             path: None,
             origin: 0.0,
@@ -247,6 +273,37 @@ impl<const N: usize> Model for PlannerN<N> {
         );
         vars.push(V::integer_output("replans", "Replans so far (time_optimal)", |m| &mut m.optimal.replans).without_feedthrough());
         vars.push(V::enumeration_output("status", "State of the time-optimal plan", |m| &mut m.optimal.status).without_feedthrough());
+        // Added after the first release: last but for the three-joint inputs, so that every
+        // earlier value reference of the two-joint Planner stays.
+        vars.push(V::boolean_parameter(
+            "replan",
+            true,
+            "Replan when a joint's capacity drops or it locks (off: the plans stay those for the arm as it started)",
+            |m| &mut m.optimal.replan,
+        ));
+        if N == 3 {
+            // Tip goals need the redundant arm's inverse kinematics (planning::nearest_configuration).
+            vars.extend([
+                V::enumeration_parameter("goal_source", GoalSource::Joints, "Where the time-optimal goal comes from", |m| {
+                    &mut m.optimal.goal_source
+                }),
+                V::input("goal_x", 0.0, "m", "Tip goal, x (goal_source = task; Task.goal_x)", |m| &mut m.optimal.tip_goal[0]),
+                V::input("goal_y", 0.0, "m", "Tip goal, y (Task.goal_y)", |m| &mut m.optimal.tip_goal[1]),
+                V::integer_input("goal_index", 0, "Which goal (Task.active): a new value starts a motion to it; 0: none", |m| {
+                    &mut m.optimal.goal_index
+                }),
+            ]);
+            for i in 0..N {
+                let n = i + 1;
+                vars.push(V::input(
+                    format!("y_{n}"),
+                    0.0,
+                    "rad",
+                    format!("Measured angle of joint {n} (task goals: where it locked)"),
+                    move |m| &mut m.optimal.measured[i],
+                ));
+            }
+        }
         vars
     }
 
@@ -330,13 +387,19 @@ impl<const N: usize> TimeOptimal<N> {
         if !(self.torque_margin > 0.0 && self.torque_margin <= 1.0) {
             return Err(format!("torque_margin = {} must be in (0, 1]", self.torque_margin));
         }
+        (self.locks, self.limits, self.replans, self.status) = (self.locked, self.effective(), 0, PlanStatus::Tracking);
+        (self.rest, self.planned_index, self.path, self.planner, self.hold) = (start, 0, None, None, None);
+        if self.goal_source == GoalSource::Task {
+            // At rest at `start` until the task names a goal.
+            self.duration = 0.0;
+            return Ok(());
+        }
         let k = self.via_count as usize;
         let mut waypoints = vec![start];
         waypoints.extend_from_slice(&self.via[..k]);
         waypoints.push(goal);
         let s: Vec<f64> = (0..waypoints.len()).map(|i| i as f64 / (waypoints.len() - 1) as f64).collect();
         let path = JointPath::spline(&s, &waypoints, Ends::Natural).map_err(|e| format!("path: {e}"))?;
-        (self.locks, self.limits, self.replans, self.status) = (self.locked, self.effective(), 0, PlanStatus::Tracking);
         self.plan_from_rest(path, 0.0).map_err(|e| format!("time-optimal plan: {e}"))
     }
 
@@ -351,7 +414,11 @@ impl<const N: usize> TimeOptimal<N> {
     /// (θ_r, θ̇_r, θ̈_r) at time t after t_start; τ_ff and the status on the way.
     fn reference(&mut self, t: f64) -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
         let (s, sd, sdd) = self.path_state(t);
-        let Some(path) = &self.path else { return (SVector::zeros(), SVector::zeros(), SVector::zeros()) };
+        let Some(path) = &self.path else {
+            // At rest: the feed-forward holds the arm against gravity.
+            self.tau_ff = self.arm_in_use().torque(&self.rest, &SVector::zeros(), &SVector::zeros());
+            return (self.rest, SVector::zeros(), SVector::zeros());
+        };
         let [q, dq, ddq] = path.eval(s);
         let (v, a) = (dq * sd, dq * sdd + ddq * (sd * sd));
         self.tau_ff = self.arm_in_use().torque(&q, &v, &a);
@@ -365,7 +432,64 @@ impl<const N: usize> TimeOptimal<N> {
     }
 
     /// At time t (after t_start): replan if a limit dropped or a joint newly locked.
+    /// Where the reference is at time t (after t_start).
+    fn here(&self, t: f64) -> SVector<f64, N> {
+        match &self.path {
+            Some(path) => path.eval(self.path_state(t).0)[0],
+            None => self.rest,
+        }
+    }
+
+    /// Task goals: a motion from rest at the reference's present configuration to the joint
+    /// configuration that puts the tip at `tip_goal` (the nearest one on the healthy arm; with a
+    /// joint locked, the two free joints' nearer branch). None reachable: the reference rests.
+    fn plan_to_tip(&mut self, t: f64) -> Result<(), String> {
+        let (mut here, goal, arm) = (self.here(t), nalgebra::Vector2::from(self.tip_goal), self.arm_in_use());
+        let locked: Vec<usize> = (0..N).filter(|&i| self.locks[i]).collect();
+        // A locked joint is where its encoder says, not where its reference was.
+        for &j in &locked {
+            here[j] = self.measured[j];
+        }
+        let target = match locked[..] {
+            [] => planning::nearest_configuration(&arm, &here, goal).map_err(|e| e.to_string())?,
+            [joint] => match planning::around_locked_joint(&arm, &here, joint, goal).map_err(|e| e.to_string())? {
+                planning::Locked::Path { goal, .. } => Some(goal),
+                planning::Locked::Unreachable { .. } => None,
+            },
+            _ => None,
+        };
+        let moving = |q: &SVector<f64, N>| (q - here).amax() > 1e-9;
+        let planned = match target {
+            Some(q) if moving(&q) => JointPath::line(here, q).map_err(|e| e.to_string()).and_then(|p| self.plan_from_rest(p, t)).is_ok(),
+            _ => false,
+        };
+        self.status = match target {
+            _ if planned && self.replans == 0 => PlanStatus::Tracking,
+            _ if planned => PlanStatus::Replanned,
+            Some(q) if !moving(&q) => PlanStatus::Done,
+            // Out of reach, or no motion within the limits: rest where it is.
+            _ => PlanStatus::Infeasible,
+        };
+        if !planned {
+            (self.path, self.planner, self.rest, self.duration) = (None, None, here, 0.0);
+        }
+        Ok(())
+    }
+
     fn replan_if_needed(&mut self, t: f64, goal: SVector<f64, N>) -> Result<(), String> {
+        let task = self.goal_source == GoalSource::Task;
+        if task && self.goal_index > 0 && self.goal_index != self.planned_index {
+            self.planned_index = self.goal_index;
+            if self.replan {
+                self.locks = self.locked;
+                self.limits = self.effective().inf(&self.limits);
+            }
+            return self.plan_to_tip(t);
+        }
+        if !self.replan {
+            // The plans stay those made for the arm as it was at the start.
+            return Ok(());
+        }
         let now = self.effective();
         let dropped = (0..N).any(|i| now[i] < self.limits[i] * (1.0 - 1e-9));
         let newly_locked = (0..N).any(|i| self.locked[i] && !self.locks[i]);
@@ -378,6 +502,10 @@ impl<const N: usize> TimeOptimal<N> {
         self.replans += 1;
         let (s, sd, _) = self.path_state(t);
         let Some(path) = &self.path else { return Ok(()) };
+        if newly_locked && task {
+            // The brake has stopped the arm: the same tip goal with the free joints.
+            return self.plan_to_tip(t);
+        }
         if newly_locked {
             // The brake has stopped the arm: a new line from here to the goals of the free joints.
             let here = path.eval(s)[0];

@@ -5,6 +5,11 @@
 //! rods by default (`uniform_links`); with it false, each link's centre of mass `lc_i` and
 //! inertia `I_i` are parameters.
 //!
+//! Each joint has a brake (`brake_i`, connect HydraulicJoint.locked): engaged, the joint is held
+//! at its angle. The lock is a plastic impact on that coordinate: its rate drops to zero and the
+//! free joints keep their generalised momentum, (M v)_free, so the arm's kinetic energy can only
+//! fall. While held, the free joints move under M_ff θ̈_f = (τ − c − G − B θ̇)_f.
+//!
 //! FMI 2.0 has no arrays and a description is fixed, so each joint count is its own FMU with
 //! scalar variables `theta_1..theta_N`, built from this one generic crate (`joints-<N>/`).
 
@@ -22,6 +27,9 @@ pub struct RigidArm<const N: usize> {
     pub v0: SVector<f64, N>,
     pub rtol: f64,
     pub tau: SVector<f64, N>,
+    pub brake: SVector<bool, N>,
+    /// The brakes the state was last made consistent with.
+    held: SVector<bool, N>,
     /// The arm in use: `arm`, made uniform if asked, fixed at initialization.
     model: PlanarArm<N>,
     /// Columns θ and θ̇.
@@ -45,6 +53,8 @@ impl<const N: usize> Default for RigidArm<N> {
             v0: zero,
             rtol: 1e-10,
             tau: zero,
+            brake: SVector::from_element(false),
+            held: SVector::from_element(false),
             model: PlanarArm::default(),
             state: SMatrix::zeros(),
             solver: Dopri5::default(),
@@ -88,6 +98,11 @@ impl<const N: usize> Model for RigidArm<N> {
         vars.push(V::output("tip_x", "m", "Tip of the last link, x", |m| &mut m.tip[0]));
         vars.push(V::output("tip_y", "m", "Tip of the last link, y (gravity along -y)", |m| &mut m.tip[1]));
         vars.push(V::output("energy", "", "Kinetic plus potential energy [J]", |m| &mut m.energy));
+        // Added after the first release: last, so that every earlier value reference stays.
+        for i in 0..N {
+            let n = i + 1;
+            vars.push(V::boolean_input(format!("brake_{n}"), false, format!("The brake of joint {n} holds it"), move |m| &mut m.brake[i]));
+        }
         vars
     }
 
@@ -96,6 +111,7 @@ impl<const N: usize> Model for RigidArm<N> {
         self.model.check()?;
         self.state.set_column(0, &self.q0);
         self.state.set_column(1, &self.v0);
+        self.held = SVector::from_element(false);
         self.solver = Dopri5::with_rtol(self.rtol)?;
         Ok(())
     }
@@ -108,11 +124,18 @@ impl<const N: usize> Model for RigidArm<N> {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), String> {
-        let (mut solver, model, tau, mut y) = (self.solver, self.model, self.tau, self.state);
+        if self.brake != self.held {
+            let v = self.state.column(1).into_owned();
+            self.state.set_column(1, &lock(&self.model, &self.state.column(0).into_owned(), &v, &self.brake, &self.held));
+            self.held = self.brake;
+            // The rates jumped: the integrator's memory of the old ones is void.
+            self.solver = Dopri5::with_rtol(self.rtol)?;
+        }
+        let (mut solver, model, tau, held, mut y) = (self.solver, self.model, self.tau, self.held, self.state);
         solver.integrate(
             |_, y| {
                 let (q, v) = (y.column(0).into_owned(), y.column(1).into_owned());
-                SMatrix::from_columns(&[v, model.acceleration(&q, &v, &tau)])
+                SMatrix::from_columns(&[v, held_acceleration(&model, &q, &v, &tau, &held)])
             },
             time,
             time + step,
@@ -122,6 +145,52 @@ impl<const N: usize> Model for RigidArm<N> {
         self.solver = solver;
         Ok(())
     }
+}
+
+/// M x = rhs with x_i = 0 on the held joints: their rows and columns become the identity's (x_i
+/// is known, so the free rows lose nothing and the matrix stays symmetric positive definite).
+fn hold_rows<const N: usize>(a: &mut SMatrix<f64, N, N>, rhs: &mut SVector<f64, N>, held: &SVector<bool, N>) {
+    for i in (0..N).filter(|&i| held[i]) {
+        a.row_mut(i).fill(0.0);
+        a.column_mut(i).fill(0.0);
+        (a[(i, i)], rhs[i]) = (1.0, 0.0);
+    }
+}
+
+/// The rates after the brakes `brake` engage (those not in `held` before): zero on the braked
+/// joints, the free joints' generalised momentum kept.
+fn lock<const N: usize>(
+    arm: &PlanarArm<N>,
+    q: &SVector<f64, N>,
+    v: &SVector<f64, N>,
+    brake: &SVector<bool, N>,
+    held: &SVector<bool, N>,
+) -> SVector<f64, N> {
+    if !brake.iter().zip(held.iter()).any(|(b, h)| *b && !*h) {
+        return *v;
+    }
+    let mass = arm.mass(q);
+    let momentum = mass * v;
+    let (mut a, mut rhs) = (mass, momentum);
+    hold_rows(&mut a, &mut rhs, brake);
+    a.cholesky().map(|c| c.solve(&rhs)).unwrap_or(*v)
+}
+
+/// θ̈ with the joints in `held` braked: zero there, the free joints' from the partitioned
+/// equations of motion.
+fn held_acceleration<const N: usize>(
+    arm: &PlanarArm<N>,
+    q: &SVector<f64, N>,
+    v: &SVector<f64, N>,
+    tau: &SVector<f64, N>,
+    held: &SVector<bool, N>,
+) -> SVector<f64, N> {
+    if !held.iter().any(|h| *h) {
+        return arm.acceleration(q, v, tau);
+    }
+    let (mut a, mut rhs) = (arm.mass(q), tau - arm.bias(q, v));
+    hold_rows(&mut a, &mut rhs, held);
+    a.cholesky().map(|c| c.solve(&rhs)).unwrap_or_else(|| SVector::from_element(f64::NAN))
 }
 
 #[cfg(test)]
@@ -142,5 +211,30 @@ mod tests {
             m.update_outputs();
             assert!((m.energy - e0).abs() < 1e-8 * e0.abs().max(1.0), "g = {g}: {e0} -> {}", m.energy);
         }
+    }
+
+    #[test]
+    fn a_brake_holds_its_joint_keeps_the_free_momentum_and_loses_energy() {
+        let mut m = RigidArm::<3> { q0: SVector::from([0.3, -0.5, 0.8]), v0: SVector::from([1.0, -2.0, 0.5]), ..RigidArm::new() };
+        m.arm.g = 9.81;
+        m.initialize().unwrap();
+        m.do_step(0.0, 0.1).unwrap();
+        m.update_outputs();
+        let (before, e0) = (m.model.mass(&m.q) * m.v, m.energy);
+        m.brake[1] = true;
+        m.do_step(0.1, 1e-9).unwrap();
+        m.update_outputs();
+        let after = m.model.mass(&m.q) * m.v;
+        assert!(m.v[1].abs() < 1e-6, "joint 2 held: {}", m.v[1]);
+        assert!((after[0] - before[0]).abs() < 1e-6 && (after[2] - before[2]).abs() < 1e-6, "{before} -> {after}");
+        assert!(m.energy < e0, "the impact dissipates: {e0} -> {}", m.energy);
+        // Held from then on; the free joints' motion conserves energy (no friction).
+        let (held, e1) = (m.q[1], m.energy);
+        for k in 0..2000 {
+            m.do_step(0.1 + k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        m.update_outputs();
+        assert_eq!(m.q[1], held);
+        assert!((m.energy - e1).abs() < 1e-8 * e1.abs(), "{e1} -> {}", m.energy);
     }
 }

@@ -92,6 +92,11 @@ struct RunArgs {
     /// Variables to record, as instance.variable (default: every output)
     #[arg(long, value_delimiter = ',')]
     observe: Option<Vec<String>>,
+    /// Print a timeline of every change of these discrete variables (enumerations, Booleans,
+    /// integers; outputs or inputs), checked at every step, and a one-line summary (default: the
+    /// system's harness annotation `events`)
+    #[arg(long, value_delimiter = ',')]
+    events: Option<Vec<String>>,
     /// Also draw the recorded variables (or those of --plot-vars) into this PNG
     #[arg(long)]
     plot: Option<PathBuf>,
@@ -307,6 +312,7 @@ fn run(args: RunArgs) -> Result<()> {
         log::warn!(target: "harness", "no --output: the results are not written anywhere (add --output FILE.csv)");
     }
     let mut simulation = Simulation::new(&system, &settings, args.observe.as_deref(), scenario.as_ref())?;
+    simulation.watch_events(args.events.as_deref().unwrap_or(&system.events))?;
 
     let mut csv = args.output.as_deref().map(CsvObserver::create).transpose()?;
     let control = simulation.control();
@@ -364,6 +370,9 @@ fn run(args: RunArgs) -> Result<()> {
         bar.finish_and_clear();
     }
     drop(all);
+    if let Some(log) = simulation.events() {
+        print_timeline(log);
+    }
     let committed = csv.as_mut().map_or(Ok(()), |c| c.commit());
     let ended = match result {
         Ok(ended) => ended,
@@ -398,6 +407,23 @@ fn run(args: RunArgs) -> Result<()> {
         eprintln!("{} rows to t = {} s written to {}", ended.rows, simulation.time_at(ended.tick), path.display());
     }
     Ok(())
+}
+
+/// The event log as a timeline on stdout, then a summary line: how many events, and where each
+/// variable that changed ended.
+fn print_timeline(log: &harness::observer::EventLog) {
+    let width = log.events.iter().map(|e| e.variable.len()).max().unwrap_or(0);
+    for e in &log.events {
+        println!("{:9.3} s  {:width$}  {} -> {}", e.time, e.variable, e.from, e.to);
+    }
+    let changed = |name: &str| log.events.iter().any(|e| e.variable == name);
+    let last: Vec<String> =
+        log.values().into_iter().filter(|(name, _)| changed(name)).map(|(name, value)| format!("{name} = {value}")).collect();
+    println!(
+        "summary: {} events; at the end {}",
+        log.events.len(),
+        if last.is_empty() { "nothing changed".into() } else { last.join(", ") }
+    );
 }
 
 fn tune(args: TuneArgs) -> Result<()> {

@@ -84,6 +84,9 @@ pub struct System {
     pub step_size: Option<f64>,
     /// The coupling the system needs ("jacobi" or "gauss-seidel"), from the harness annotation.
     pub algorithm: Option<String>,
+    /// Discrete outputs whose changes the run logs as events ("instance.variable"), from the
+    /// harness annotation's `events` (comma-separated).
+    pub events: Vec<String>,
     /// An unpacked `.ssp` lives here as long as the system.
     _unpacked: Option<tempfile::TempDir>,
 }
@@ -404,6 +407,10 @@ impl System {
             stop_time: experiment.map(|e| number(file, e, "stopTime")).transpose()?.flatten(),
             step_size: settings.map(|s| number(file, s, "stepSize")).transpose()?.flatten(),
             algorithm: settings.and_then(|s| s.attribute("algorithm")).map(str::to_string),
+            events: settings
+                .and_then(|s| s.attribute("events"))
+                .map(|v| v.split(',').map(|e| e.trim().to_string()).filter(|e| !e.is_empty()).collect())
+                .unwrap_or_default(),
             _unpacked: None,
         })
     }
@@ -430,6 +437,7 @@ impl System {
             stop_time: None,
             step_size: None,
             algorithm: None,
+            events: Vec::new(),
             _unpacked: None,
         }
     }
@@ -446,6 +454,7 @@ impl System {
             stop_time: None,
             step_size: None,
             algorithm: None,
+            events: Vec::new(),
             _unpacked: None,
         }
     }
@@ -576,13 +585,16 @@ impl System {
         if let Some(t) = self.stop_time {
             experiment = experiment.with("stopTime", format!("{t:?}"));
         }
-        if self.step_size.is_some() || self.algorithm.is_some() {
+        if self.step_size.is_some() || self.algorithm.is_some() || !self.events.is_empty() {
             let mut settings = Element::new("Harness");
             if let Some(h) = self.step_size {
                 settings = settings.with("stepSize", format!("{h:?}"));
             }
             if let Some(a) = &self.algorithm {
                 settings = settings.with("algorithm", a);
+            }
+            if !self.events.is_empty() {
+                settings = settings.with("events", self.events.join(","));
             }
             experiment.push(annotation(settings));
         }
@@ -636,6 +648,7 @@ impl System {
             stop_time: self.stop_time,
             step_size: self.step_size,
             algorithm: self.algorithm.clone(),
+            events: self.events.clone(),
             _unpacked: None,
         }
     }

@@ -1,0 +1,157 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Task" guid="{9730d040-b59f-d27f-9b77-ec3c2488f39a}" description="A sequence of end-effector goals in the plane with a tolerance and deadlines: the active goal, when each was reached, task_done" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Task" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="TaskStatus" description="State of the task">
+      <Enumeration>
+        <Item name="running" value="0" description="goals left, none missed"/>
+        <Item name="done" value="1" description="every goal reached before its deadline"/>
+        <Item name="failed" value="2" description="a goal's deadline passed before the tip reached it"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization, reset and termination"/>
+    <Category name="logStatusWarning" description="Calls that returned a warning"/>
+    <Category name="logStatusError" description="Calls that returned an error; always logged"/>
+    <Category name="logCalls" description="Every call of the FMI interface"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="goal_count" valueReference="1" description="Goals in the task (1-4)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_1_x" valueReference="2" description="Goal 1, x" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_1_y" valueReference="3" description="Goal 1, y" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="deadline_1" valueReference="4" description="Goal 1 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_2_x" valueReference="5" description="Goal 2, x" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_2_y" valueReference="6" description="Goal 2, y" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="deadline_2" valueReference="7" description="Goal 2 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_3_x" valueReference="8" description="Goal 3, x" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_3_y" valueReference="9" description="Goal 3, y" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="deadline_3" valueReference="10" description="Goal 3 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_4_x" valueReference="11" description="Goal 4, x" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_4_y" valueReference="12" description="Goal 4, y" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="deadline_4" valueReference="13" description="Goal 4 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="tolerance" valueReference="14" description="How close the tip must come to a goal" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.005" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="dwell" valueReference="15" description="How long the tip must stay that close" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="tip_x" valueReference="16" description="End effector, x (an external tracker)" causality="input" variability="continuous">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tip_y" valueReference="17" description="End effector, y" causality="input" variability="continuous">
+      <Real start="0" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="active" valueReference="18" description="The active goal (1-based; 0: none left)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_x" valueReference="19" description="The active goal, x (the last goal's once none is left)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goal_y" valueReference="20" description="The active goal, y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="reached_1_time" valueReference="21" description="When goal 1 was reached (-1: not yet, or missed)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miss_1" valueReference="22" description="The tightest tolerance the tip held goal 1 to over a dwell while it was active (-1: not yet judged)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="reached_2_time" valueReference="23" description="When goal 2 was reached (-1: not yet, or missed)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miss_2" valueReference="24" description="The tightest tolerance the tip held goal 2 to over a dwell while it was active (-1: not yet judged)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="reached_3_time" valueReference="25" description="When goal 3 was reached (-1: not yet, or missed)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miss_3" valueReference="26" description="The tightest tolerance the tip held goal 3 to over a dwell while it was active (-1: not yet judged)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="reached_4_time" valueReference="27" description="When goal 4 was reached (-1: not yet, or missed)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miss_4" valueReference="28" description="The tightest tolerance the tip held goal 4 to over a dwell while it was active (-1: not yet judged)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="goals_reached" valueReference="29" description="Goals reached so far" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="status" valueReference="30" description="State of the task" causality="output" variability="discrete" initial="calculated">
+      <Enumeration declaredType="TaskStatus"/>
+    </ScalarVariable>
+    <ScalarVariable name="task_done" valueReference="31" description="Every goal reached before its deadline" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
