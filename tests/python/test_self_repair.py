@@ -95,6 +95,18 @@ def test_without_each_repair_the_task_fails_by_ten_tolerances(tmp_path, switch):
     assert worst >= 10 * TOLERANCE, f"{switch}: worst miss {worst} m"
 
 
+def test_the_ofsmc_variant_repairs_itself_too(tmp_path):
+    # systems/self_repair_ofsmc.ssd: Ofsmc3 instead of CT-PD, the same bank (its failure-mode
+    # models assume CT-PD; the OFSMC tracks as well, so they still fit).
+    args = ["run", ROOT / "systems" / "self_repair_ofsmc.ssd", "--scenario", FAULTS, "--observe", TASK,
+            "--output", tmp_path / "o.csv", "--quiet"]
+    result = harness(*args)
+    assert result.returncode == 0, result.stderr
+    end = {k: v[-1] for k, v in read_csv(tmp_path / "o.csv").items()}
+    assert end["task.status"] == 1 and end["fdi.isolated"] == 4
+    assert end["task.reached_4_time"] <= HEALTHY[3] + MARGIN
+
+
 def test_under_jacobi_the_system_needs_half_a_millisecond(tmp_path):
     # Jacobi (what libcosim, ecos and fmpy's SSP runner do) feeds every input from the last step:
     # at the shipped 1 ms that lag in the hydraulic pressure loops makes joint 3's monitor call

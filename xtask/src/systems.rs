@@ -315,7 +315,84 @@ fn all(dir: &Path) -> Vec<Experiment> {
     out.push(fdi3_rigid(dir));
     out.push(self_repair(dir, "self_repair", "ComputedTorquePd3"));
     out.push(self_repair(dir, "self_repair_ofsmc", "Ofsmc3"));
+    out.push(self_repair_flexible(dir, &two_joints, &consistent3));
     out
+}
+
+/// The timeline of a self-repairing loop of `joints` joints: the faults as injected (sensors,
+/// actuators) and what the FDI bank and the joints' monitors decided.
+fn fault_timeline(joints: usize) -> Vec<String> {
+    let mut events: Vec<String> =
+        (1..=joints).flat_map(|j| [format!("sensors.fault_encoder_{j}"), format!("sensors.fault_tach_{j}")]).collect();
+    events.push("fdi.isolated".into());
+    for j in 1..=joints {
+        events.extend(["fault_A", "fault_B", "diagnosis_A", "diagnosis_B", "locked"].map(|v| format!("joint{j}.{v}")));
+    }
+    events
+}
+
+/// A HydraulicJoint scaled to the Example-3 robot (its torques stay below 0.3 N.m): displacement,
+/// valve width and leakage times SCALE give 1 N.m per actuator at the same pressures, the same
+/// normalised pressure loop and the same valve-flow margin. The oil volume is ten times the
+/// scaled one: on the 0.013 kg.m2 of link 2 the scaled volume's hydraulic natural frequency is
+/// too fast for the 1 ms coupling with the arm (the loop diverges), a hundred times is too soft.
+const SCALE: f64 = 1.0 / 2100.0;
+
+/// The self-repairing loop on the flexible two-link robot of Example 3 (issue #19's variant):
+/// the consistent OFSMC design with joint sensors only, two scaled hydraulic joints, the
+/// two-joint FDI bank on the rigid-body model of the links (their masses and lengths, Table 6).
+fn self_repair_flexible(dir: &Path, two_joints: &[(&str, P)], ofsmc: &[(&str, P)]) -> Experiment {
+    let mass = |i: usize| sand97::table6::RHO[i] * sand97::table6::L[i] * sand97::table6::W[i] * sand97::table6::H[i];
+    let fdi = [("m_1", real(mass(0))), ("m_2", real(mass(1))), ("l_1", real(sand97::table6::L[0])), ("l_2", real(sand97::table6::L[1]))];
+    let joint = [
+        ("D_m", real(1e-4 * SCALE)),
+        ("V_t", real(2e-4 * SCALE * 10.0)),
+        ("w", real(2.09e-3 * SCALE)),
+        ("C_tp", real(1e-12 * SCALE)),
+        ("C_bypass", real(1e-9 * SCALE)),
+        ("J_load", real(0.1)),
+    ];
+    let mut reference = two_joints.to_vec();
+    reference.push(("t_start", real(0.5)));
+    let components: Vec<(&str, &str, Bindings)> = vec![
+        ("reference", "Planner", &reference),
+        ("ofsmc", "Ofsmc", ofsmc),
+        ("joint1", "HydraulicJoint", &joint),
+        ("joint2", "HydraulicJoint", &joint),
+        ("plant", "FlexibleTwoLink", &[]),
+        ("sensors", "JointSensors", &[("seed", P::Integer(1))]),
+        ("fdi", "EkfFdi", &fdi),
+    ];
+    let mut e = experiment(
+        "self_repair_flexible",
+        "The self-repairing loop on Example 3's flexible two-link robot: Planner -> OFSMC (consistent design, joint sensors only) -> two scaled hydraulic joints -> FlexibleTwoLink; encoders and tachometers -> EkfFdi (rigid-body model) -> OFSMC",
+        4.0,
+        1e-3,
+        &components,
+        dir,
+    );
+    let mut s = two_joint_loop(e.system, "ofsmc");
+    for j in 1..=2 {
+        for d in ["", "_dot", "_ddot"] {
+            s = s.connect(&format!("reference.y_r_{j}{d}"), &format!("fdi.y_r_{j}{d}"));
+        }
+        for d in ["", "_dot"] {
+            s = s.connect(&format!("plant.theta_{j}{d}"), &format!("sensors.theta_{j}{d}"));
+        }
+        for sensor in ["encoder", "tach"] {
+            s = s.connect(&format!("sensors.{sensor}_{j}"), &format!("fdi.{sensor}_{j}"));
+        }
+        s = s
+            .connect(&format!("fdi.use_encoder_{j}"), &format!("ofsmc.y_{j}"))
+            .connect(&format!("fdi.use_tach_{j}"), &format!("ofsmc.y_{j}_dot"))
+            .connect(&format!("ofsmc.u_{j}"), &format!("fdi.tau_{j}"))
+            .connect(&format!("ofsmc.u_{j}"), &format!("joint{j}.torque_command"))
+            .connect(&format!("joint{j}.torque"), &format!("plant.tau_{j}"))
+            .connect(&format!("plant.theta_{j}_dot"), &format!("joint{j}.theta_dot"));
+    }
+    s.events = fault_timeline(2);
+    e.system = s;
+    e
 }
 
 /// The optimal fault-tolerant three-link arm (the design section, w_d = 1): link lengths and
@@ -419,13 +496,8 @@ fn self_repair(dir: &Path, name: &str, controller: &str) -> Experiment {
             .connect(&format!("joint{j}.locked"), &format!("plant.brake_{j}"));
     }
     // The timeline `harness run` prints: faults as injected, what each part decided, the task.
-    let mut events: Vec<String> = (1..=3).flat_map(|j| [format!("sensors.fault_encoder_{j}"), format!("sensors.fault_tach_{j}")]).collect();
-    events.push("fdi.isolated".into());
-    for j in 1..=3 {
-        events.extend(["fault_A", "fault_B", "diagnosis_A", "diagnosis_B", "locked"].map(|v| format!("joint{j}.{v}")));
-    }
-    events.extend(["reference.status", "reference.replans", "task.active", "task.status"].map(String::from));
-    s.events = events;
+    s.events = fault_timeline(3);
+    s.events.extend(["reference.status", "reference.replans", "task.active", "task.status"].map(String::from));
     e.system = s;
     e
 }
