@@ -523,12 +523,20 @@ impl Simulation {
         for node in &mut self.network.nodes {
             node.instance.reset()?;
             node.clear_inputs();
+            // The last run's scenario overrides and biases end with it.
+            node.clear_modifiers();
         }
         apply_parameters(system, &mut self.network.nodes)?;
         self.network.values.iter_mut().for_each(|v| *v = 0.0);
         self.network.exact.iter_mut().for_each(|v| *v = loading::Value::Number(0.0));
         self.manipulator.rewind();
         self.initialized = false;
+        Ok(())
+    }
+
+    /// Replace the scenario (after `new` or `reset`): its events resolved against this network.
+    pub fn set_scenario(&mut self, scenario: &Scenario) -> Result<(), Error> {
+        self.manipulator = Manipulator::new(scenario, &mut self.network, self.start, self.step)?;
         Ok(())
     }
 

@@ -15,6 +15,7 @@
 //! Messages go through the `log` facade: the FMUs' own messages with target `fmu::<instance>`
 //! and the instance as a key-value field, the harness's with target `harness`.
 
+pub mod campaign;
 pub mod error;
 pub mod execution;
 pub mod loading;

@@ -503,6 +503,16 @@ impl Node {
         self.exact_ports.iter_mut().for_each(|p| p.in_buf.iter_mut().for_each(|v| *v = Value::Number(f64::NAN)));
     }
 
+    /// Drop every scenario modifier (a new run starts without the last run's overrides).
+    pub fn clear_modifiers(&mut self) {
+        for p in &mut self.ports {
+            p.in_mods.iter_mut().chain(p.out_mods.iter_mut()).for_each(|m| *m = Default::default());
+        }
+        for p in &mut self.exact_ports {
+            p.in_mods.iter_mut().chain(p.out_mods.iter_mut()).for_each(|m| *m = Default::default());
+        }
+    }
+
     /// The names of the inputs (for messages).
     pub fn input_names(&self) -> Vec<String> {
         let vrs = self.ports.iter().flat_map(|p| &p.in_vrs).chain(self.exact_ports.iter().flat_map(|p| &p.in_vrs));

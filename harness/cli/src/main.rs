@@ -1,6 +1,7 @@
 //! `harness`: the command line of the master algorithm. It parses arguments and prints; the
 //! work is in the `harness` library (and the report's measures in `experiments`).
 
+mod campaign;
 mod design;
 mod plan;
 
@@ -192,6 +193,9 @@ enum Command {
     /// Time a joint-space path under torque limits (Path Planning): time-optimal or time +
     /// effort, a replan after a limit drops, a new path around a locked joint (JSON in and out)
     Plan(plan::PlanArgs),
+    /// Run a fault campaign: every fault the FMUs declare (or the listed ones) at each time and
+    /// seed, one row of metrics per run, in parallel
+    Campaign(campaign::CampaignArgs),
     /// Write a system (or one FMU) as an SSP 1.0 archive that other masters can run
     ExportSsp {
         system: PathBuf,
@@ -567,6 +571,7 @@ fn main() -> std::process::ExitCode {
         Command::Tune(args) => tune(args),
         Command::Design(args) => design::run(args),
         Command::Plan(args) => plan::run(args),
+        Command::Campaign(args) => campaign::run(args),
 
         Command::ExportSsp { system, out, trust, stop_time, step_size } => export_ssp(&system, &out, &trust, stop_time, step_size),
     };
