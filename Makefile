@@ -81,8 +81,13 @@ demo: fmus python
 	$(PYTHON) tests/python/self_repair_figure.py $(OUT)/self_repair.csv $(OUT)/self_repair.png
 	@echo "out/self_repair.png: the run as a picture"
 
+# Plots like the report's figures, from harness runs of the systems/ files.
+HARNESS_RUN := ./target/release/harness run --quiet --algorithm gauss-seidel
 figures: fmus python
 	mkdir -p $(OUT)
+	./target/release/harness run $(DIST)/fmi2/FlexibleBeam.fmu --scenario systems/figure7.json \
+		--observe FlexibleBeam.tau,FlexibleBeam.theta,FlexibleBeam.tip_deflection \
+		--output $(OUT)/figure7.csv --plot $(OUT)/figure7.png --quiet
 	cd tests/python && ../../$(PYTHON) replan_figure.py ../../$(OUT)/planner_replan.png
 	$(HARNESS_RUN) systems/example1_pd.ssd --set plant.z2_dot_0=0.5 --set reference.goal_1=0 \
 		--observe plant.x1,plant.x2 --plot $(OUT)/figure4_5_pd_disturbance.png
