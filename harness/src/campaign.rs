@@ -1,5 +1,6 @@
 //! Fault campaigns (intervention at scale): one system, many runs, each the healthy system with
-//! a fault injected at a time, over seeds; one row of metrics per run. The faults are taken from
+//! a fault (or, with `pairs`, two faults on different variables) injected at a time, over seeds;
+//! one row of metrics per run. The faults are taken from
 //! the FMUs' own fault enumerations (every input named `fault*` whose enumeration has a `none`
 //! item: each other item is a fault) unless the spec lists them. Runs are spread over threads,
 //! one [`Simulation`] per thread (its FMUs loaded once, reset between runs); the table is in the
@@ -70,6 +71,9 @@ pub struct Spec {
     pub metrics: Vec<Metric>,
     #[serde(default)]
     pub healthy: bool,
+    /// Also every pair of the faults on different variables, both at the same time.
+    #[serde(default)]
+    pub pairs: bool,
 }
 
 impl Spec {
@@ -107,24 +111,32 @@ pub fn every_fault(system: &System) -> Result<Vec<Fault>, Error> {
     Ok(faults)
 }
 
-/// One run of a campaign: a fault (None: healthy) at a time, with a seed.
+/// One run of a campaign: its faults (none: healthy) at a time, with a seed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
-    pub fault: Option<Fault>,
+    pub faults: Vec<Fault>,
     pub time: f64,
     pub seed: Option<i64>,
 }
 
-/// The runs in table order: per seed, the healthy run (if asked), then each fault at each time.
+/// The runs in table order: per seed, the healthy run (if asked), each fault at each time, then
+/// (with `pairs`) each pair of faults on different variables at each time.
 pub fn runs(spec: &Spec, faults: &[Fault]) -> Vec<Run> {
     let seeds: Vec<Option<i64>> = if spec.seeds.is_empty() { vec![None] } else { spec.seeds.iter().copied().map(Some).collect() };
+    let mut sets: Vec<Vec<Fault>> = faults.iter().map(|f| vec![f.clone()]).collect();
+    if spec.pairs {
+        for (i, a) in faults.iter().enumerate() {
+            let apart = |b: &&Fault| (&a.instance, &a.variable) != (&b.instance, &b.variable);
+            sets.extend(faults[i + 1..].iter().filter(apart).map(|b| vec![a.clone(), b.clone()]));
+        }
+    }
     let mut out = Vec::new();
     for seed in seeds {
         if spec.healthy {
-            out.push(Run { fault: None, time: f64::NAN, seed });
+            out.push(Run { faults: Vec::new(), time: f64::NAN, seed });
         }
-        for fault in faults {
-            out.extend(spec.times.iter().map(|&time| Run { fault: Some(fault.clone()), time, seed }));
+        for set in &sets {
+            out.extend(spec.times.iter().map(|&time| Run { faults: set.clone(), time, seed }));
         }
     }
     out
@@ -159,7 +171,7 @@ impl Worker {
                 self.simulation.set(instance, variable, &ParameterValue::Integer(i128::from(seed)))?;
             }
         }
-        let events = run.fault.iter().map(|f| Event {
+        let events = run.faults.iter().map(|f| Event {
             time: run.time,
             model: f.instance.clone(),
             variable: f.variable.clone(),
@@ -237,7 +249,8 @@ pub fn table(spec: &Spec, runs: &[Run], outcomes: &[Outcome]) -> String {
     }
     out.push_str(",error\n");
     for (i, (run, outcome)) in runs.iter().zip(outcomes).enumerate() {
-        let fault = run.fault.as_ref().map_or("none".to_string(), Fault::label);
+        let fault =
+            if run.faults.is_empty() { "none".to_string() } else { run.faults.iter().map(Fault::label).collect::<Vec<_>>().join("+") };
         let time = if run.time.is_finite() { format!("{:?}", run.time) } else { String::new() };
         let seed = run.seed.map_or(String::new(), |s| s.to_string());
         out.push_str(&format!("{i},{fault},{time},{seed}"));
@@ -282,8 +295,22 @@ mod tests {
         let f = |item: &str| Fault { instance: "j".into(), variable: "fault_A".into(), item: item.into() };
         let list = runs(&spec, &[f("x"), f("y")]);
         assert_eq!(list.len(), 2 * (1 + 2 * 2));
-        assert_eq!((list[0].fault.clone(), list[0].seed), (None, Some(7)));
-        assert_eq!((list[1].fault.clone(), list[1].time, list[2].time), (Some(f("x")), 1.0, 2.0));
-        assert_eq!((list[5].fault.clone(), list[5].seed), (None, Some(8)));
+        assert_eq!((list[0].faults.clone(), list[0].seed), (vec![], Some(7)));
+        assert_eq!((list[1].faults.clone(), list[1].time, list[2].time), (vec![f("x")], 1.0, 2.0));
+        assert_eq!((list[5].faults.clone(), list[5].seed), (vec![], Some(8)));
+    }
+
+    #[test]
+    fn pairs_are_of_faults_on_different_variables() {
+        let spec: Spec = serde_json::from_str(
+            r#"{"system": "s.ssd", "times": [1.0], "pairs": true, "metrics": [{"name": "m", "of": "a.b", "reduce": "final"}]}"#,
+        )
+        .unwrap();
+        let f = |variable: &str, item: &str| Fault { instance: "j".into(), variable: variable.into(), item: item.into() };
+        let (a, b, c) = (f("fault_A", "x"), f("fault_A", "y"), f("fault_B", "x"));
+        let list = runs(&spec, &[a.clone(), b.clone(), c.clone()]);
+        // Three singles, then a+c and b+c (a+b would set fault_A twice).
+        let sets: Vec<Vec<Fault>> = list.into_iter().map(|r| r.faults).collect();
+        assert_eq!(sets, vec![vec![a.clone()], vec![b.clone()], vec![c.clone()], vec![a, c.clone()], vec![b, c]]);
     }
 }

@@ -76,3 +76,28 @@ def test_without_a_list_the_faults_are_what_the_fmus_declare(tmp_path):
     result = harness("campaign", path, "--output", tmp_path / "t.csv")
     assert result.returncode == 0, result.stderr
     assert "1 runs: 48 faults x 0 times x 1 seeds" in result.stderr
+
+
+def test_a_pair_of_faults_runs_as_the_same_two_events_alone(tmp_path):
+    # Tachometer 2 dead and joint 1's actuator A without supply, both at 2.2 s: the pair's row
+    # equals a harness run of a scenario with those two events.
+    path = spec(tmp_path, faults=FAULTS[:2])
+    body = json.loads(path.read_text())
+    body.update({"times": [2.2], "seeds": [1], "healthy": False, "pairs": True})
+    path.write_text(json.dumps(body))
+    result = harness("campaign", path, "--output", tmp_path / "t.csv")
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.DictReader(open(tmp_path / "t.csv")))
+    assert [r["fault"] for r in rows] == ["sensors.fault_tach_2=zero", "joint1.fault_A=supply_loss",
+                                          "sensors.fault_tach_2=zero+joint1.fault_A=supply_loss"]
+    scenario = tmp_path / "pair.json"
+    scenario.write_text(json.dumps({"events": [
+        {"time": 2.2, "model": "sensors", "variable": "fault_tach_2", "action": "override", "value": "zero"},
+        {"time": 2.2, "model": "joint1", "variable": "fault_A", "action": "override", "value": "supply_loss"}]}))
+    result = harness("run", SSD, "--scenario", scenario, "--output", tmp_path / "alone.csv", "--quiet",
+                     "--observe", ",".join(o for _, o, _ in METRICS))
+    assert result.returncode == 0, result.stderr
+    alone = list(csv.DictReader(open(tmp_path / "alone.csv")))
+    assert float(rows[2]["miss_3"]) == float(alone[-1]["task.miss_3"])
+    assert float(rows[2]["torque_1"]) == max(abs(float(a["joint1.torque"])) for a in alone)
+    assert float(rows[2]["isolated"]) == 4

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct CampaignArgs {
     /// The campaign (JSON): system, faults (default: every fault the FMUs declare), times,
-    /// seeds and seed_variables, set, metrics, healthy
+    /// seeds and seed_variables, set, metrics, healthy, pairs
     spec: PathBuf,
     /// Write the table here (CSV: run, fault, time, seed, the metrics, error)
     #[arg(long, short)]
@@ -37,7 +37,12 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         faults.len(),
         spec.times.len(),
         spec.seeds.len().max(1),
-        if spec.healthy { ", and a healthy run per seed" } else { "" }
+        match (spec.healthy, spec.pairs) {
+            (true, true) => ", their pairs, and a healthy run per seed",
+            (true, false) => ", and a healthy run per seed",
+            (false, true) => ", and their pairs",
+            (false, false) => "",
+        }
     );
     let clock = std::time::Instant::now();
     let outcomes = execute(&system, &settings, &spec, &list, args.threads, |done, total| {
