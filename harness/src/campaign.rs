@@ -153,42 +153,36 @@ fn reduce(kind: Reduce, time: &[f64], values: &[f64]) -> f64 {
     }
 }
 
-/// One thread's simulation, reused for its runs.
-struct Worker {
-    simulation: Simulation,
-}
-
-impl Worker {
-    fn run(&mut self, system: &System, spec: &Spec, run: &Run) -> Result<Vec<f64>, Error> {
-        self.simulation.reset(system)?;
-        for (name, value) in &spec.set {
-            let (instance, variable) = split(name)?;
-            self.simulation.set(instance, variable, &ParameterValue::parse_cli(value))?;
-        }
-        if let Some(seed) = run.seed {
-            for name in &spec.seed_variables {
-                let (instance, variable) = split(name)?;
-                self.simulation.set(instance, variable, &ParameterValue::Integer(i128::from(seed)))?;
-            }
-        }
-        let events = run.faults.iter().map(|f| Event {
-            time: run.time,
-            model: f.instance.clone(),
-            variable: f.variable.clone(),
-            action: Action::Override(EventValue::Item(f.item.clone())),
-            index: 1,
-        });
-        self.simulation.set_scenario(&Scenario { file: "campaign".into(), events: events.collect(), end: None })?;
-        let mut record = MemoryObserver::default();
-        self.simulation.run(&mut record, |_, _| {})?;
-        spec.metrics
-            .iter()
-            .map(|m| {
-                let series = record.series(&m.of).ok_or_else(|| Error::Settings(format!("metric {}: {} is not recorded", m.name, m.of)))?;
-                Ok(reduce(m.reduce, &record.time, &series))
-            })
-            .collect()
+/// One run on a thread's simulation (reused for its runs): reset, the run's values, its faults.
+fn one_run(simulation: &mut Simulation, system: &System, spec: &Spec, run: &Run) -> Result<Vec<f64>, Error> {
+    simulation.reset(system)?;
+    for (name, value) in &spec.set {
+        let (instance, variable) = split(name)?;
+        simulation.set(instance, variable, &ParameterValue::parse_cli(value))?;
     }
+    if let Some(seed) = run.seed {
+        for name in &spec.seed_variables {
+            let (instance, variable) = split(name)?;
+            simulation.set(instance, variable, &ParameterValue::Integer(i128::from(seed)))?;
+        }
+    }
+    let events = run.faults.iter().map(|f| Event {
+        time: run.time,
+        model: f.instance.clone(),
+        variable: f.variable.clone(),
+        action: Action::Override(EventValue::Item(f.item.clone())),
+        index: 1,
+    });
+    simulation.set_scenario(&Scenario { file: "campaign".into(), events: events.collect(), end: None })?;
+    let mut record = MemoryObserver::default();
+    simulation.run(&mut record, |_, _| {})?;
+    spec.metrics
+        .iter()
+        .map(|m| {
+            let series = record.series(&m.of).ok_or_else(|| Error::Settings(format!("metric {}: {} is not recorded", m.name, m.of)))?;
+            Ok(reduce(m.reduce, &record.time, &series))
+        })
+        .collect()
 }
 
 fn split(name: &str) -> Result<(&str, &str), Error> {
@@ -215,8 +209,8 @@ pub fn execute(
     std::thread::scope(|scope| {
         for _ in 0..threads.max(1) {
             scope.spawn(|| {
-                let mut worker = match Simulation::new(system, settings, Some(&observe), None) {
-                    Ok(simulation) => Worker { simulation },
+                let mut simulation = match Simulation::new(system, settings, Some(&observe), None) {
+                    Ok(simulation) => simulation,
                     Err(e) => {
                         failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
                         return;
@@ -227,7 +221,7 @@ pub fn execute(
                     if i >= runs.len() {
                         break;
                     }
-                    let outcome = worker.run(system, spec, &runs[i]).map_err(|e| e.to_string());
+                    let outcome = one_run(&mut simulation, system, spec, &runs[i]).map_err(|e| e.to_string());
                     results.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(outcome);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, runs.len());
                 }

@@ -171,7 +171,8 @@ pub struct EventLog {
     probes: Probes,
     /// Per column, its enumeration's items (name, value).
     items: Vec<Option<Vec<(String, i64)>>>,
-    last: Option<Vec<f64>>,
+    /// The values at the last sample (empty before the first): compared in place every step.
+    last: Vec<f64>,
     pub events: Vec<Event>,
 }
 
@@ -195,7 +196,7 @@ impl EventLog {
             });
             items.push(enumeration);
         }
-        Ok(EventLog { probes, items, last: None, events: Vec::new() })
+        Ok(EventLog { probes, items, last: Vec::new(), events: Vec::new() })
     }
 
     fn text(&self, column: usize, value: f64) -> String {
@@ -212,27 +213,29 @@ impl EventLog {
 
     /// Forget the last run (a new one starts).
     pub fn restart(&mut self) {
-        (self.events, self.last) = (Vec::new(), None);
+        (self.events, self.last) = (Vec::new(), Vec::new());
     }
 
     /// Compare the watched values at `time` with the last ones.
     pub fn sample(&mut self, time: f64, network: &Network) {
-        let now = self.probes.read(network).numbers.to_vec();
-        if let Some(last) = self.last.take() {
-            for (c, (a, b)) in last.iter().zip(&now).enumerate() {
-                if a != b {
-                    let (from, to) = (self.text(c, *a), self.text(c, *b));
-                    self.events.push(Event { time, variable: self.probes.columns[c].name.clone(), from, to });
-                }
+        let now = self.probes.read(network).numbers;
+        if self.last.is_empty() {
+            self.last = now.to_vec();
+            return;
+        }
+        for c in 0..now.len() {
+            let (a, b) = (self.last[c], self.probes.numbers[c]);
+            if a != b {
+                let (from, to) = (self.text(c, a), self.text(c, b));
+                self.events.push(Event { time, variable: self.probes.columns[c].name.clone(), from, to });
+                self.last[c] = b;
             }
         }
-        self.last = Some(now);
     }
 
     /// The watched values at the last sample, as their types read.
     pub fn values(&self) -> Vec<(String, String)> {
-        let last = self.last.clone().unwrap_or_default();
-        last.iter().enumerate().map(|(c, v)| (self.probes.columns[c].name.clone(), self.text(c, *v))).collect()
+        self.last.iter().enumerate().map(|(c, v)| (self.probes.columns[c].name.clone(), self.text(c, *v))).collect()
     }
 }
 

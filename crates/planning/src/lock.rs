@@ -51,6 +51,23 @@ pub fn around_locked_joint<const N: usize>(
     locked: usize,
     goal: Vector2<f64>,
 ) -> Result<Locked<N>, Error> {
+    Ok(match with_joint_held(arm, theta, locked, goal)? {
+        Ok(q) => Locked::Path { path: JointPath::line(*theta, q)?, goal: q },
+        Err((distance, min, max)) => Locked::Unreachable { distance, min, max },
+    })
+}
+
+/// A goal's distance from the first free joint and the annulus [min, max] reached from it.
+type OutOfReach = (f64, f64, f64);
+
+/// The configuration nearest `theta` that puts the tip at `goal` with joint `locked` held, or
+/// the goal's distance from the first free joint and the annulus [min, max] reached from it.
+fn with_joint_held<const N: usize>(
+    arm: &PlanarArm<N>,
+    theta: &SVector<f64, N>,
+    locked: usize,
+    goal: Vector2<f64>,
+) -> Result<Result<SVector<f64, N>, OutOfReach>, Error> {
     if N != 3 || locked >= N {
         return Err(Error::Input(format!(
             "a locked joint {} of {N}: the new path is built for one locked joint of three (two free joints)",
@@ -75,7 +92,7 @@ pub fn around_locked_joint<const N: usize>(
     let r = goal - base;
     let (min, max, distance) = ((l1 - l2).abs(), l1 + l2, r.norm());
     if !(distance >= min && distance <= max) {
-        return Ok(Locked::Unreachable { distance, min, max });
+        return Ok(Err((distance, min, max)));
     }
     let (alpha_a, alpha_b) = (a.y.atan2(a.x), b.y.atan2(b.x));
     let cos_beta = ((distance * distance - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
@@ -90,8 +107,7 @@ pub fn around_locked_joint<const N: usize>(
             best = Some(q);
         }
     }
-    let goal_theta = best.unwrap_or(*theta);
-    Ok(Locked::Path { path: JointPath::line(*theta, goal_theta)?, goal: goal_theta })
+    Ok(Ok(best.unwrap_or(*theta)))
 }
 
 /// The configuration of the healthy three-link arm (N = 3, else an error) that puts its tip at `goal` [m] with the least
@@ -109,7 +125,8 @@ pub fn nearest_configuration<const N: usize>(
     for k in -STEPS..=STEPS {
         let mut candidate = *theta;
         candidate[N - 1] += f64::from(k) * 1e-3;
-        if let Locked::Path { goal: q, .. } = around_locked_joint(arm, &candidate, N - 1, goal)? {
+        // The configuration only: no path is built for the 6285 candidates.
+        if let Ok(q) = with_joint_held(arm, &candidate, N - 1, goal)? {
             if best.is_none_or(|b| (q - theta).norm() < (b - theta).norm()) {
                 best = Some(q);
             }
