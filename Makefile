@@ -135,6 +135,7 @@ bench-full: python libtbb fmus
 	$(PYTHON) bench/scale.py --sizes 1000,10000,50000
 	$(PYTHON) bench/design.py --starts 300
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000,100000
+	$(PYTHON) bench/campaign.py
 
 
 clean:

@@ -1,12 +1,17 @@
 //! Fault campaigns (intervention at scale): one system, many runs, each the healthy system with
-//! a fault (or, with `pairs`, two faults on different variables) injected at a time, over seeds;
-//! one row of metrics per run. The faults are taken from
+//! a fault (or, with `pairs`, two faults on different variables) injected at a time or when a
+//! condition first holds, over seeds; one row of metrics per run. The faults are taken from
 //! the FMUs' own fault enumerations (every input named `fault*` whose enumeration has a `none`
 //! item: each other item is a fault) unless the spec lists them. Runs are spread over threads,
 //! one [`Simulation`] per thread (its FMUs loaded once, reset between runs); the table is in the
 //! runs' order whatever the threads, so it is the same byte for byte on 1 and on N threads.
+//!
+//! Forking: the runs of one seed and one trigger share their healthy prefix. It is run once,
+//! paused at the fault's tick and saved (every FMU's state by FMI get/set FMU state, and the
+//! master's values: [`Simulation::fork`]); each run restores it and runs only its suffix. The
+//! arithmetic is the same as a full run's, so the rows are the same byte for byte (tested).
 
-use crate::execution::{Settings, Simulation};
+use crate::execution::{Pause, Settings, Simulation};
 use crate::loading::{self, Causality, VarType};
 use crate::manipulator::{Action, Event, EventValue, Scenario};
 use crate::observer::MemoryObserver;
@@ -74,17 +79,30 @@ pub struct Spec {
     /// Also every pair of the faults on different variables, both at the same time.
     #[serde(default)]
     pub pairs: bool,
+    /// Triggers besides `times`: each fault also when a condition ("arm.theta_2 > 0.3") first
+    /// holds.
+    #[serde(default)]
+    pub conditions: Vec<String>,
+    /// The spec as written (for the provenance).
+    #[serde(skip)]
+    pub source: serde_json::Value,
 }
 
 impl Spec {
     pub fn read(path: &Path) -> Result<Spec, Error> {
         let text = std::fs::read_to_string(path).map_err(Error::io("reading", path))?;
-        let mut spec: Spec = serde_json::from_str(&text).map_err(|e| Error::Settings(format!("campaign {}: {e}", path.display())))?;
+        let bad = |e: serde_json::Error| Error::Settings(format!("campaign {}: {e}", path.display()));
+        let mut spec: Spec = serde_json::from_str(&text).map_err(bad)?;
+        spec.source = serde_json::from_str(&text).map_err(bad)?;
         if spec.system.is_relative() {
             spec.system = path.parent().unwrap_or(Path::new(".")).join(&spec.system);
         }
-        if spec.metrics.is_empty() || spec.times.iter().any(|t| !t.is_finite()) {
-            return Err(Error::Settings(format!("campaign {}: give at least one metric, and finite fault times", path.display())));
+        if spec.metrics.is_empty() || spec.times.iter().any(|t| !t.is_finite()) || spec.metrics.iter().any(|m| m.name.contains([',', '"']))
+        {
+            return Err(Error::Settings(format!(
+                "campaign {}: give at least one metric (its name without commas or quotes), and finite fault times",
+                path.display()
+            )));
         }
         Ok(spec)
     }
@@ -111,16 +129,62 @@ pub fn every_fault(system: &System) -> Result<Vec<Fault>, Error> {
     Ok(faults)
 }
 
-/// One run of a campaign: its faults (none: healthy) at a time, with a seed.
+/// When a run's faults happen.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Trigger {
+    At(f64),
+    /// The first tick at which the condition holds (never: the run stays healthy).
+    When(String),
+}
+
+impl Trigger {
+    /// As the table's `time` column shows it.
+    fn text(&self) -> String {
+        match self {
+            Trigger::At(t) => format!("{t:?}"),
+            Trigger::When(c) => csv_field(c),
+        }
+    }
+}
+
+/// One run of a campaign: its faults and when they happen (none: healthy), with a seed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
     pub faults: Vec<Fault>,
-    pub time: f64,
+    pub trigger: Option<Trigger>,
     pub seed: Option<i64>,
 }
 
-/// The runs in table order: per seed, the healthy run (if asked), each fault at each time, then
-/// (with `pairs`) each pair of faults on different variables at each time.
+impl Run {
+    /// The run's fault, time and seed, as the table's columns show them.
+    pub fn label(&self) -> String {
+        let fault =
+            if self.faults.is_empty() { "none".to_string() } else { self.faults.iter().map(Fault::label).collect::<Vec<_>>().join("+") };
+        let time = self.trigger.as_ref().map_or(String::new(), Trigger::text);
+        let seed = self.seed.map_or(String::new(), |s| s.to_string());
+        format!("{},{time},{seed}", csv_field(&fault))
+    }
+
+    fn scenario(&self) -> Scenario {
+        let (time, when) = match &self.trigger {
+            Some(Trigger::At(t)) => (Some(*t), None),
+            Some(Trigger::When(c)) => (None, Some(c.clone())),
+            None => (None, None),
+        };
+        let events = self.faults.iter().map(|f| Event {
+            time,
+            when: when.clone(),
+            model: f.instance.clone(),
+            variable: f.variable.clone(),
+            action: Action::Override(EventValue::Item(f.item.clone())),
+            index: 1,
+        });
+        Scenario { file: "campaign".into(), events: events.collect(), end: None }
+    }
+}
+
+/// The runs in table order: per seed, the healthy run (if asked), each fault at each time and
+/// on each condition, then (with `pairs`) each pair of faults on different variables likewise.
 pub fn runs(spec: &Spec, faults: &[Fault]) -> Vec<Run> {
     let seeds: Vec<Option<i64>> = if spec.seeds.is_empty() { vec![None] } else { spec.seeds.iter().copied().map(Some).collect() };
     let mut sets: Vec<Vec<Fault>> = faults.iter().map(|f| vec![f.clone()]).collect();
@@ -130,13 +194,15 @@ pub fn runs(spec: &Spec, faults: &[Fault]) -> Vec<Run> {
             sets.extend(faults[i + 1..].iter().filter(apart).map(|b| vec![a.clone(), b.clone()]));
         }
     }
+    let triggers: Vec<Trigger> =
+        spec.times.iter().map(|t| Trigger::At(*t)).chain(spec.conditions.iter().map(|c| Trigger::When(c.clone()))).collect();
     let mut out = Vec::new();
     for seed in seeds {
         if spec.healthy {
-            out.push(Run { faults: Vec::new(), time: f64::NAN, seed });
+            out.push(Run { faults: Vec::new(), trigger: None, seed });
         }
         for set in &sets {
-            out.extend(spec.times.iter().map(|&time| Run { faults: set.clone(), time, seed }));
+            out.extend(triggers.iter().map(|trigger| Run { faults: set.clone(), trigger: Some(trigger.clone()), seed }));
         }
     }
     out
@@ -153,77 +219,197 @@ fn reduce(kind: Reduce, time: &[f64], values: &[f64]) -> f64 {
     }
 }
 
-/// One run on a thread's simulation (reused for its runs): reset, the run's values, its faults.
-fn one_run(simulation: &mut Simulation, system: &System, spec: &Spec, run: &Run) -> Result<Vec<f64>, Error> {
+fn metrics(spec: &Spec, record: &MemoryObserver) -> Result<Vec<f64>, Error> {
+    let metric = |m: &Metric| {
+        let series = record.series(&m.of).ok_or_else(|| Error::Settings(format!("metric {}: {} is not recorded", m.name, m.of)))?;
+        Ok(reduce(m.reduce, &record.time, &series))
+    };
+    spec.metrics.iter().map(metric).collect()
+}
+
+/// A fresh run of `seed` on the thread's simulation: reset, the spec's values, the seed.
+fn begin(simulation: &mut Simulation, system: &System, spec: &Spec, seed: Option<i64>) -> Result<(), Error> {
     simulation.reset(system)?;
     for (name, value) in &spec.set {
         let (instance, variable) = split(name)?;
         simulation.set(instance, variable, &ParameterValue::parse_cli(value))?;
     }
-    if let Some(seed) = run.seed {
+    if let Some(seed) = seed {
         for name in &spec.seed_variables {
             let (instance, variable) = split(name)?;
             simulation.set(instance, variable, &ParameterValue::Integer(i128::from(seed)))?;
         }
     }
-    let events = run.faults.iter().map(|f| Event {
-        time: run.time,
-        model: f.instance.clone(),
-        variable: f.variable.clone(),
-        action: Action::Override(EventValue::Item(f.item.clone())),
-        index: 1,
-    });
-    simulation.set_scenario(&Scenario { file: "campaign".into(), events: events.collect(), end: None })?;
-    let mut record = MemoryObserver::default();
-    simulation.run(&mut record, |_, _| {})?;
-    spec.metrics
+    Ok(())
+}
+
+/// Wire every fault and condition of the campaign into a thread's simulation before its first
+/// run, so that every run (full or forked) steps the same network.
+fn prepare(simulation: &mut Simulation, runs: &[Run], spec: &Spec) -> Result<(), Error> {
+    let mut all = Run { faults: Vec::new(), trigger: None, seed: None };
+    for f in runs.iter().flat_map(|r| &r.faults) {
+        if !all.faults.contains(f) {
+            all.faults.push(f.clone());
+        }
+    }
+    simulation.set_scenario(&all.scenario())?;
+    for c in &spec.conditions {
+        simulation.condition(c)?;
+    }
+    Ok(())
+}
+
+/// One run from the start.
+fn full_run(simulation: &mut Simulation, system: &System, spec: &Spec, run: &Run) -> Outcome {
+    let clock = std::time::Instant::now();
+    let result = (|| {
+        begin(simulation, system, spec, run.seed)?;
+        simulation.set_scenario(&run.scenario())?;
+        let mut record = MemoryObserver::default();
+        simulation.run(&mut record, |_, _| {})?;
+        metrics(spec, &record)
+    })();
+    Outcome {
+        metrics: result.map_err(|e| e.to_string()),
+        fault_time: simulation.scenario_began(),
+        wall: clock.elapsed().as_secs_f64(),
+        forked: false,
+    }
+}
+
+/// Runs of one seed and one trigger from their shared healthy prefix (see the module's
+/// documentation); `None` when the prefix cannot be run or saved (the caller runs them whole).
+fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: &[&Run]) -> Option<Vec<Outcome>> {
+    let clock = std::time::Instant::now();
+    let first = runs.first()?;
+    begin(simulation, system, spec, first.seed).ok()?;
+    simulation.set_scenario(&Scenario::default()).ok()?;
+    let condition;
+    let pause = match first.trigger.as_ref()? {
+        Trigger::At(t) => Pause::At(simulation.tick_of(*t)?),
+        Trigger::When(text) => {
+            condition = simulation.condition(text).ok()?;
+            Pause::When { from: 0, condition: &condition }
+        }
+    };
+    let mut prefix = MemoryObserver::default();
+    simulation.run_until(&mut prefix, &pause).ok()?;
+    if simulation.paused().is_none() {
+        // The condition never held: every run is the healthy one, which this was.
+        let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
+        let metrics = metrics(spec, &prefix).map_err(|e| e.to_string());
+        return Some(runs.iter().map(|_| Outcome { metrics: metrics.clone(), fault_time: None, wall: share, forked: true }).collect());
+    }
+    let fork = simulation.fork().ok()?;
+    let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
+    let outcomes = runs
         .iter()
-        .map(|m| {
-            let series = record.series(&m.of).ok_or_else(|| Error::Settings(format!("metric {}: {} is not recorded", m.name, m.of)))?;
-            Ok(reduce(m.reduce, &record.time, &series))
+        .map(|run| {
+            let clock = std::time::Instant::now();
+            let mut record = prefix.clone();
+            let result = simulation
+                .set_scenario(&run.scenario())
+                .and_then(|()| simulation.restore(&fork))
+                .and_then(|()| simulation.run(&mut record, |_, _| {}))
+                .and_then(|_| metrics(spec, &record));
+            let wall = share + clock.elapsed().as_secs_f64();
+            Outcome { metrics: result.map_err(|e| e.to_string()), fault_time: simulation.scenario_began(), wall, forked: true }
         })
-        .collect()
+        .collect();
+    // A state not given back is the FMU's memory until it is freed with the instance.
+    let _ = simulation.free(fork);
+    Some(outcomes)
 }
 
 fn split(name: &str) -> Result<(&str, &str), Error> {
     name.split_once('.').ok_or_else(|| Error::Settings(format!("\"{name}\" is not instance.variable")))
 }
 
-/// The outcome of one run: its metrics, or what went wrong (the campaign goes on).
-pub type Outcome = Result<Vec<f64>, String>;
+/// The outcome of one run: its metrics or what went wrong (the campaign goes on), when its
+/// faults took effect, its wall time [s] (a forked run's includes its share of the prefix).
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub metrics: Result<Vec<f64>, String>,
+    pub fault_time: Option<f64>,
+    pub wall: f64,
+    pub forked: bool,
+}
 
-/// Run every run of the campaign on `threads` threads; `progress(done, total)` after each.
+/// Why the runs cannot fork (an FMU that cannot get and set its state), or `None`.
+pub fn cannot_fork(system: &System) -> Result<Option<String>, Error> {
+    for component in &system.components {
+        if !loading::read_description(&component.path)?.can_get_and_set_state {
+            return Ok(Some(format!("{} ({}) cannot get and set its FMU state", component.name, component.path.display())));
+        }
+    }
+    Ok(None)
+}
+
+/// The work of one thread at a time: runs of one seed and trigger (forked from one prefix), or
+/// one run. Each group is cut into as many pieces as there are threads, so that a few long
+/// groups still keep every thread busy.
+fn units(runs: &[Run], skip: &[bool], fork: bool, threads: usize) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, run) in runs.iter().enumerate().filter(|(i, _)| !skip.get(*i).copied().unwrap_or(false)) {
+        let key = |r: &Run| (r.seed, r.trigger.clone());
+        let same = groups.iter_mut().find(|g| fork && run.trigger.is_some() && key(&runs[g[0]]) == key(run));
+        match same {
+            Some(group) => group.push(i),
+            None => groups.push(vec![i]),
+        }
+    }
+    let threads = threads.max(1);
+    groups.into_iter().flat_map(|g| g.chunks(g.len().div_ceil(threads)).map(<[usize]>::to_vec).collect::<Vec<_>>()).collect()
+}
+
+/// How a campaign runs: threads, and whether runs fork from a shared prefix.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    pub threads: usize,
+    pub fork: bool,
+}
+
+/// Run the runs not marked in `skip` (done before: a resumed campaign), `threads` at a time;
+/// `done(run, outcome)` after each, in the order they finish.
 pub fn execute(
     system: &System,
     settings: &Settings,
     spec: &Spec,
     runs: &[Run],
-    threads: usize,
-    progress: impl Fn(usize, usize) + Sync,
-) -> Result<Vec<Outcome>, Error> {
+    skip: &[bool],
+    options: Options,
+    done: impl Fn(usize, &Outcome) + Sync,
+) -> Result<Vec<Option<Outcome>>, Error> {
     let observe: Vec<String> = spec.metrics.iter().map(|m| m.of.clone()).collect();
+    let units = units(runs, skip, options.fork, options.threads);
     let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; runs.len()]);
     let failure: Mutex<Option<Error>> = Mutex::new(None);
     std::thread::scope(|scope| {
-        for _ in 0..threads.max(1) {
+        for _ in 0..options.threads.clamp(1, units.len().max(1)) {
             scope.spawn(|| {
-                let mut simulation = match Simulation::new(system, settings, Some(&observe), None) {
+                let simulation =
+                    Simulation::new(system, settings, Some(&observe), None).and_then(|mut s| prepare(&mut s, runs, spec).map(|()| s));
+                let mut simulation = match simulation {
                     Ok(simulation) => simulation,
                     Err(e) => {
                         failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
                         return;
                     }
                 };
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= runs.len() {
-                        break;
+                while let Some(unit) = units.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let members: Vec<&Run> = unit.iter().map(|i| &runs[*i]).collect();
+                    let forked = if options.fork && members[0].trigger.is_some() {
+                        forked_runs(&mut simulation, system, spec, &members)
+                    } else {
+                        None
+                    };
+                    let outcomes =
+                        forked.unwrap_or_else(|| members.iter().map(|run| full_run(&mut simulation, system, spec, run)).collect());
+                    for (i, outcome) in unit.iter().zip(outcomes) {
+                        done(*i, &outcome);
+                        results.lock().unwrap_or_else(|p| p.into_inner())[*i] = Some(outcome);
                     }
-                    let outcome = one_run(&mut simulation, system, spec, &runs[i]).map_err(|e| e.to_string());
-                    results.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(outcome);
-                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, runs.len());
                 }
             });
         }
@@ -231,37 +417,74 @@ pub fn execute(
     if let Some(e) = failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);
     }
-    Ok(results.into_inner().unwrap_or_else(|p| p.into_inner()).into_iter().map(|o| o.unwrap_or_else(|| Err("not run".into()))).collect())
+    Ok(results.into_inner().unwrap_or_else(|p| p.into_inner()))
 }
 
-/// The table as CSV: run, fault, time, seed, each metric, error (empty when the run finished).
-pub fn table(spec: &Spec, runs: &[Run], outcomes: &[Outcome]) -> String {
-    let mut out = String::from("run,fault,time,seed");
+/// A CSV field: quoted when it holds a comma or a quote.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+/// The table's first line: run, fault, time (or condition), seed, fault_time (when the faults
+/// took effect), each metric, error, and with `wall` the run's wall time [s].
+pub fn header(spec: &Spec, wall: bool) -> String {
+    let mut out = String::from("run,fault,time,seed,fault_time");
     for m in &spec.metrics {
         out.push(',');
         out.push_str(&m.name);
     }
-    out.push_str(",error\n");
-    for (i, (run, outcome)) in runs.iter().zip(outcomes).enumerate() {
-        let fault =
-            if run.faults.is_empty() { "none".to_string() } else { run.faults.iter().map(Fault::label).collect::<Vec<_>>().join("+") };
-        let time = if run.time.is_finite() { format!("{:?}", run.time) } else { String::new() };
-        let seed = run.seed.map_or(String::new(), |s| s.to_string());
-        out.push_str(&format!("{i},{fault},{time},{seed}"));
-        match outcome {
-            Ok(values) => {
-                for v in values {
-                    out.push_str(&format!(",{v:?}"));
-                }
-                out.push_str(",\n");
+    out.push_str(if wall { ",error,wall_s\n" } else { ",error\n" });
+    out
+}
+
+/// One line of the table (see [`header`]).
+pub fn row(spec: &Spec, index: usize, run: &Run, outcome: &Outcome, wall: bool) -> String {
+    let fault_time = outcome.fault_time.map_or(String::new(), |t| format!("{t:?}"));
+    let mut out = format!("{index},{},{fault_time}", run.label());
+    match &outcome.metrics {
+        Ok(values) => {
+            for v in values {
+                out.push_str(&format!(",{v:?}"));
             }
-            Err(e) => {
-                out.push_str(&",".repeat(spec.metrics.len()));
-                out.push_str(&format!(",\"{}\"\n", e.replace('"', "'")));
-            }
+            out.push(',');
+        }
+        Err(e) => {
+            out.push_str(&",".repeat(spec.metrics.len()));
+            out.push(',');
+            out.push_str(&csv_field(&e.replace('\n', " ")));
         }
     }
+    if wall {
+        out.push_str(&format!(",{:.4}", outcome.wall));
+    }
+    out.push('\n');
     out
+}
+
+/// Where the results came from: the harness (version, commit), the spec as written, every
+/// component's FMU and instantiation token, the seeds, the number of runs.
+pub fn provenance(spec: &Spec, system: &System, runs: usize) -> Result<serde_json::Value, Error> {
+    let mut components = Vec::new();
+    for c in &system.components {
+        let info = loading::read_description(&c.path)?;
+        components.push(serde_json::json!({
+            "instance": c.name, "fmu": c.source, "model": info.model_name, "fmiVersion": info.fmi_major,
+            "instantiationToken": info.token,
+        }));
+    }
+    Ok(serde_json::json!({
+        "harness": env!("CARGO_PKG_VERSION"),
+        "commit": option_env!("HARNESS_COMMIT").unwrap_or("unknown"),
+        "system": system.file.display().to_string(),
+        "spec": spec.source,
+        "seeds": spec.seeds,
+        "runs": runs,
+        "components": components,
+    }))
 }
 
 #[cfg(test)]
@@ -282,16 +505,25 @@ mod tests {
     #[test]
     fn runs_are_per_seed_healthy_then_each_fault_at_each_time() {
         let spec: Spec = serde_json::from_str(
-            r#"{"system": "s.ssd", "times": [1.0, 2.0], "seeds": [7, 8], "healthy": true,
+            r#"{"system": "s.ssd", "times": [1.0, 2.0], "conditions": ["a.y > 1"], "seeds": [7, 8], "healthy": true,
                 "metrics": [{"name": "m", "of": "a.b", "reduce": "final"}]}"#,
         )
         .unwrap();
         let f = |item: &str| Fault { instance: "j".into(), variable: "fault_A".into(), item: item.into() };
         let list = runs(&spec, &[f("x"), f("y")]);
-        assert_eq!(list.len(), 2 * (1 + 2 * 2));
-        assert_eq!((list[0].faults.clone(), list[0].seed), (vec![], Some(7)));
-        assert_eq!((list[1].faults.clone(), list[1].time, list[2].time), (vec![f("x")], 1.0, 2.0));
-        assert_eq!((list[5].faults.clone(), list[5].seed), (vec![], Some(8)));
+        assert_eq!(list.len(), 2 * (1 + 2 * 3));
+        assert_eq!((list[0].faults.clone(), list[0].seed, list[0].trigger.clone()), (vec![], Some(7), None));
+        let triggers: Vec<_> = list[1..4].iter().map(|r| r.trigger.clone().unwrap()).collect();
+        assert_eq!(triggers, [Trigger::At(1.0), Trigger::At(2.0), Trigger::When("a.y > 1".into())]);
+        assert!(list[1..4].iter().all(|r| r.faults == [f("x")]));
+        assert_eq!((list[7].faults.clone(), list[7].seed), (vec![], Some(8)));
+        // Forking groups a seed's runs of one trigger (cut in two for two threads); healthy
+        // runs and runs done before stand alone.
+        let mut skip = vec![false; list.len()];
+        skip[4] = true;
+        assert_eq!(units(&list[..7], &skip, true, 1), [vec![0], vec![1], vec![2, 5], vec![3, 6]]);
+        assert_eq!(units(&list[..7], &skip, true, 2), [vec![0], vec![1], vec![2], vec![5], vec![3], vec![6]]);
+        assert_eq!(units(&list[..7], &skip, false, 1).len(), 6);
     }
 
     #[test]

@@ -13,11 +13,11 @@
 //! A component with rate m > 1 steps once every m ticks with step m·h; its inputs are taken at
 //! the start of its step and its outputs published at its end.
 
-use crate::loading::{self, Fmu, Instance, Isolation, StepEnd};
-use crate::manipulator::{Manipulator, Scenario};
+use crate::loading::{self, Fmu, Instance, Isolation, SavedState, StepEnd};
+use crate::manipulator::{Condition, Manipulator, Scenario};
 use crate::observer::{Column, EventLog, Observer, Probes};
 use crate::system::{ParameterValue, System};
-use crate::wiring::{apply_parameters, parameter_value, set_one, Network, Node};
+use crate::wiring::{apply_parameters, parameter_value, set_one, Network, Node, SavedNode};
 use crate::Error;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -148,6 +148,37 @@ impl Settings {
     }
 }
 
+/// Where [`Simulation::run_until`] pauses: before a tick's scenario events and row.
+pub enum Pause<'a> {
+    At(u64),
+    /// The first tick from `from` on at which the condition holds (none: the run ends).
+    When {
+        from: u64,
+        condition: &'a Condition,
+    },
+}
+
+impl Pause<'_> {
+    #[inline]
+    fn at(&self, tick: u64, network: &Network) -> bool {
+        match self {
+            Pause::At(k) => tick == *k,
+            Pause::When { from, condition } => tick >= *from && condition.holds(network),
+        }
+    }
+}
+
+/// A paused run saved: every FMU's state (FMI get/set FMU state) and what the master holds
+/// (published values, unconnected inputs, modifiers). [`Simulation::restore`] brings it back
+/// as often as asked; [`Simulation::free`] gives the FMU states back.
+pub struct Fork {
+    pub tick: u64,
+    states: Vec<SavedState>,
+    nodes: Vec<SavedNode>,
+    values: Vec<f64>,
+    exact: Vec<loading::Value>,
+}
+
 /// A system ready to run: instances created, wiring resolved to value references and slots.
 pub struct Simulation {
     network: Network,
@@ -164,6 +195,8 @@ pub struct Simulation {
     events: Option<EventLog>,
     manipulator: Manipulator,
     initialized: bool,
+    /// The tick a paused run stopped at, before that tick's events and row.
+    paused: Option<u64>,
     control: Control,
 }
 
@@ -206,10 +239,10 @@ impl Simulation {
             }
         }
         if let Some(s) = scenario {
-            if let Some(late) = s.events.iter().find(|e| e.time > stop + 1e-9 * step) {
+            if let Some(late) = s.events.iter().find(|e| e.time.is_some_and(|t| t > stop + 1e-9 * step)) {
                 return Err(Error::Scenario {
                     file: s.file.clone(),
-                    message: format!("event {} is at t = {} s, after the stop time {stop} s: it would never happen", late.index, late.time),
+                    message: format!("event {} ({}) is after the stop time {stop} s: it would never happen", late.index, late.trigger()),
                 });
             }
         }
@@ -286,6 +319,7 @@ impl Simulation {
             events: None,
             manipulator,
             initialized: false,
+            paused: None,
             control,
         })
     }
@@ -305,6 +339,11 @@ impl Simulation {
 
     pub fn time_at(&self, tick: u64) -> f64 {
         self.start + tick as f64 * self.step
+    }
+
+    /// The tick of `time`, if it is on the grid and within the run.
+    pub fn tick_of(&self, time: f64) -> Option<u64> {
+        crate::manipulator::grid_tick(time, self.start, self.step).filter(|k| *k <= self.ticks)
     }
 
     /// The Gauss-Seidel order, by instance name.
@@ -447,32 +486,68 @@ impl Simulation {
     }
 
     /// Initialize (unless done) and run to the stop time, or to where an FMU asks to end the
-    /// simulation, recording into `observer`. On error the observer is finished first, so what
-    /// was recorded is kept.
-    pub fn run(&mut self, observer: &mut dyn Observer, mut progress: impl FnMut(u64, u64)) -> Result<Ended, Error> {
+    /// simulation, recording into `observer`; a paused run goes on from where it stopped. On
+    /// error the observer is finished first, so what was recorded is kept.
+    pub fn run(&mut self, observer: &mut dyn Observer, progress: impl FnMut(u64, u64)) -> Result<Ended, Error> {
+        self.advance(observer, None, progress)
+    }
+
+    /// Run as [`Simulation::run`] does, but pause at the tick `pause` names, before its scenario
+    /// events and its row (`Ended::tick` is that tick, [`Simulation::paused`] says so): then
+    /// [`Simulation::fork`] saves it, or `run` goes on. A run the pause never comes to ends as
+    /// `run` would.
+    pub fn run_until(&mut self, observer: &mut dyn Observer, pause: &Pause) -> Result<Ended, Error> {
+        self.advance(observer, Some(pause), |_, _| {})
+    }
+
+    /// The tick a paused run stopped at.
+    pub fn paused(&self) -> Option<u64> {
+        self.paused
+    }
+
+    fn advance(&mut self, observer: &mut dyn Observer, pause: Option<&Pause>, mut progress: impl FnMut(u64, u64)) -> Result<Ended, Error> {
         observer.start(&self.probes.columns)?;
         let mut rows = 0;
         let result = (|| {
-            if !self.initialized {
-                self.initialize()?;
+            let from = match self.paused.take() {
+                Some(k) => k,
+                None => {
+                    if !self.initialized {
+                        self.initialize()?;
+                    }
+                    if let Some(log) = &mut self.events {
+                        log.restart();
+                    }
+                    if pause.is_some_and(|p| p.at(0, &self.network)) {
+                        self.paused = Some(0);
+                        return Ok(Ended { tick: 0, rows, requested_by: None });
+                    }
+                    0
+                }
+            };
+            // Arriving at tick `from`: its events, then its row (the first, every n-th, the last).
+            if from == 0 || self.manipulator.pending() {
+                self.manipulator.apply(from, &mut self.network).map_err(|e| e.at(self.time_at(from)))?;
             }
-            self.manipulator.apply(0, &mut self.network).map_err(|e| e.at(self.start))?;
-            self.observe(0, observer)?;
-            rows += 1;
-            if let Some(log) = &mut self.events {
-                log.restart();
+            self.sample_events(from);
+            if from.is_multiple_of(self.output_every) || from == self.ticks {
+                self.observe(from, observer)?;
+                rows += 1;
             }
-            self.sample_events(0);
             // Countdowns instead of a division per tick.
             let every = (self.ticks / 200).max(1);
-            let (mut to_output, mut to_progress) = (self.output_every, every);
-            for k in 0..self.ticks {
+            let (mut to_output, mut to_progress) = (self.output_every - from % self.output_every, every - from % every);
+            for k in from..self.ticks {
                 let signal = self.control.stop.load(Ordering::Relaxed);
                 if signal != 0 {
                     return Err(Error::Interrupted { signal: signal as i32, time: self.time_at(k) });
                 }
                 self.control.tick.store(k, Ordering::Relaxed);
                 let ask = self.step(k)?;
+                if ask.is_none() && pause.is_some_and(|p| p.at(k + 1, &self.network)) {
+                    self.paused = Some(k + 1);
+                    return Ok(Ended { tick: k + 1, rows, requested_by: None });
+                }
                 if self.manipulator.pending() {
                     let t = self.time_at(k + 1);
                     self.manipulator.apply(k + 1, &mut self.network).map_err(|e| e.at(t))?;
@@ -503,7 +578,7 @@ impl Simulation {
                 }
             }
             // The end of the run is always recorded, whatever `output_every`.
-            if self.ticks > 0 && to_output != self.output_every {
+            if from < self.ticks && to_output != self.output_every {
                 self.observe(self.ticks, observer)?;
                 rows += 1;
             }
@@ -514,6 +589,77 @@ impl Simulation {
             (Ok(ended), Ok(())) => Ok(ended),
             (Err(e), _) | (Ok(_), Err(e)) => Err(e),
         }
+    }
+
+    /// Save the paused run (every FMU must be able to get and set its state).
+    pub fn fork(&mut self) -> Result<Fork, Error> {
+        let tick = self.paused.ok_or_else(|| Error::Settings("fork: the run is not paused (run_until first)".into()))?;
+        let mut states = Vec::with_capacity(self.network.nodes.len());
+        for node in &mut self.network.nodes {
+            match node.instance.get_state() {
+                Ok(state) => states.push(state),
+                Err(e) => {
+                    for (node, state) in self.network.nodes.iter_mut().zip(states) {
+                        // Freeing is best effort: the error that matters is the one above.
+                        let _ = node.instance.free_state(state);
+                    }
+                    return Err(e);
+                }
+            }
+        }
+        Ok(Fork {
+            tick,
+            states,
+            nodes: self.network.nodes.iter().map(Node::save).collect(),
+            values: self.network.values.clone(),
+            exact: self.network.exact.clone(),
+        })
+    }
+
+    /// Back to `fork` (made by this simulation), paused, with the scenario set since (whose
+    /// timed events must not be before the fork; its conditions are watched from the fork on).
+    pub fn restore(&mut self, fork: &Fork) -> Result<(), Error> {
+        let t = self.time_at(fork.tick);
+        let changed = |what: &str| {
+            Error::Settings(format!(
+                "restore: {what} changed since the fork (a scenario or condition on a variable the forked run did not wire)"
+            ))
+        };
+        for ((node, state), saved) in self.network.nodes.iter_mut().zip(&fork.states).zip(&fork.nodes) {
+            node.instance.set_state(state).map_err(|e| e.at(t))?;
+            if !node.load(saved) {
+                return Err(changed(&format!("the ports of {}", node.instance.name)));
+            }
+        }
+        if self.network.values.len() != fork.values.len() || self.network.exact.len() != fork.exact.len() {
+            return Err(changed("the published outputs"));
+        }
+
+        self.network.values.clone_from(&fork.values);
+        self.network.exact.clone_from(&fork.exact);
+        self.manipulator.rewind();
+        self.manipulator.seek(fork.tick).map_err(|m| Error::Settings(format!("restore: {m}")))?;
+        self.initialized = true;
+        self.paused = Some(fork.tick);
+        Ok(())
+    }
+
+    /// Give the fork's FMU states back.
+    pub fn free(&mut self, fork: Fork) -> Result<(), Error> {
+        for (node, state) in self.network.nodes.iter_mut().zip(fork.states) {
+            node.instance.free_state(state)?;
+        }
+        Ok(())
+    }
+
+    /// The time the scenario's first event took effect in the last run.
+    pub fn scenario_began(&self) -> Option<f64> {
+        self.manipulator.first_applied().map(|k| self.time_at(k))
+    }
+
+    /// Resolve a condition ("instance.output > 0.3") against this system, for [`Pause::When`].
+    pub fn condition(&mut self, text: &str) -> Result<Condition, Error> {
+        Condition::parse(text, &mut self.network).map_err(Error::Settings)
     }
 
     /// Back to the state after `new`: every instance reset (fmi2Reset / fmi3Reset, no reload),
@@ -531,6 +677,7 @@ impl Simulation {
         self.network.exact.iter_mut().for_each(|v| *v = loading::Value::Number(0.0));
         self.manipulator.rewind();
         self.initialized = false;
+        self.paused = None;
         Ok(())
     }
 

@@ -7,6 +7,10 @@
 //!               { "time": 3.0, "variable": "fault_tach_2", "action": "reset" } ],
 //!   "end": 4.0 }
 //! ```
+//! An event may instead happen when a condition first holds: `"when": "arm.theta_2 > 0.3"`
+//! (an output, then `<`, `<=`, `>`, `>=`, `==` or `!=`, then a number, true/false or an
+//! item name), checked at every tick from its `time` on (default: the start); it happens once.
+//!
 //! `override` replaces a value, `bias` adds to it, `reset` removes the modification. On an input
 //! the modification acts on what the FMU is given (connected or not); on an output, on what the
 //! other FMUs and the observers see; on a parameter, `override` and `bias` set it once. A value
@@ -47,12 +51,27 @@ pub enum Action {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Event {
-    pub time: f64,
+    /// When it happens; with `when`, the earliest time it may (`None`: from the start).
+    pub time: Option<f64>,
+    /// A condition: the event happens at the first tick (from `time` on) where it holds.
+    pub when: Option<String>,
     pub model: String,
     pub variable: String,
     pub action: Action,
     /// Position in the file (1-based), for messages.
     pub index: usize,
+}
+
+impl Event {
+    /// When it happens, for messages: "t = 1.5 s", "when arm.theta_2 > 0.3 (from t = 1 s)".
+    pub fn trigger(&self) -> String {
+        match (&self.when, self.time) {
+            (None, Some(t)) => format!("t = {t} s"),
+            (Some(c), Some(t)) => format!("when {c} (from t = {t} s)"),
+            (Some(c), None) => format!("when {c}"),
+            (None, None) => "at the start".into(),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -71,7 +90,8 @@ struct Defaults {
 
 #[derive(Deserialize)]
 struct EventJson {
-    time: f64,
+    time: Option<f64>,
+    when: Option<String>,
     model: Option<String>,
     variable: Option<String>,
     action: Option<String>,
@@ -111,8 +131,10 @@ impl Scenario {
             let model = field(e.model, &json.defaults.model, "model")?;
             let variable = field(e.variable, &json.defaults.variable, "variable")?;
             let action = field(e.action, &json.defaults.action, "action")?;
-            if !e.time.is_finite() {
-                return Err(bad(format!("event {index}: time {} is not finite", e.time)));
+            match (e.time, &e.when) {
+                (Some(t), _) if !t.is_finite() => return Err(bad(format!("event {index}: time {t} is not finite"))),
+                (None, None) => return Err(bad(format!("event {index} has neither a time nor a condition (\"when\")"))),
+                _ => {}
             }
             let value = || -> Result<EventValue, Error> {
                 match &e.value {
@@ -138,9 +160,10 @@ impl Scenario {
                 "reset" => Action::Reset,
                 other => return Err(bad(format!("event {index}: action \"{other}\" is not override, bias or reset"))),
             };
-            events.push(Event { time: e.time, model, variable, action, index });
+            events.push(Event { time: e.time, when: e.when, model, variable, action, index });
         }
-        events.sort_by(|a, b| a.time.total_cmp(&b.time));
+        events.sort_by(|a, b| a.time.unwrap_or(f64::NEG_INFINITY).total_cmp(&b.time.unwrap_or(f64::NEG_INFINITY)));
+
         Ok(Scenario { file: file.to_string(), events, end: json.end })
     }
 }
@@ -168,13 +191,84 @@ struct Resolved {
     change: Change,
     /// For a parameter: bias (add to the current value) rather than override.
     bias: bool,
+    when: Option<Condition>,
 }
 
-/// A scenario resolved against a system: events sorted by tick, the next one to apply.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Comparison {
+    Less,
+    LessOrEqual,
+    Greater,
+    GreaterOrEqual,
+    Equal,
+    NotEqual,
+}
+
+/// `instance.output OP value`, resolved to the output's slot: what a scenario's `when` and a
+/// campaign's condition test, on what the other components see of the output.
+#[derive(Clone, Debug)]
+pub struct Condition {
+    pub text: String,
+    slot: usize,
+    comparison: Comparison,
+    value: f64,
+}
+
+impl Condition {
+    /// Resolve `text` against the network (publishing the output if nobody reads it yet).
+    pub fn parse(text: &str, network: &mut Network) -> Result<Condition, String> {
+        const OPERATORS: [(&str, Comparison); 6] = [
+            ("<=", Comparison::LessOrEqual),
+            (">=", Comparison::GreaterOrEqual),
+            ("==", Comparison::Equal),
+            ("!=", Comparison::NotEqual),
+            ("<", Comparison::Less),
+            (">", Comparison::Greater),
+        ];
+        let bad = |why: String| format!("condition \"{text}\": {why}");
+        let (at, op, comparison) = OPERATORS
+            .iter()
+            .filter_map(|(op, c)| text.find(op).map(|at| (at, *op, *c)))
+            .min_by_key(|(at, op, _)| (*at, std::cmp::Reverse(op.len())))
+            .ok_or_else(|| bad("no comparison (<, <=, >, >=, == or !=)".into()))?;
+        let (name, value) = (text[..at].trim(), text[at + op.len()..].trim());
+        let (node, variable) = network
+            .split(name)
+            .ok_or_else(|| bad(format!("\"{name}\" is not instance.variable of this system ({})", network.names.join(", "))))?;
+        let target = network.target(node, &variable).map_err(&bad)?;
+        let var = &target.var;
+        if var.causality != Causality::Output || is_exact(var.ty) || var.ty == VarType::Other || target.count != 1 {
+            return Err(bad(format!("{name} must be one output of a type a number holds (it is a {} {})", var.causality, var.type_name)));
+        }
+        let info = network.nodes[node].instance.info.clone();
+        let value = parameter_value(var, &info, &ParameterValue::parse_cli(value)).map_err(&bad)?;
+        let value = value.number().ok_or_else(|| bad(format!("{} is not a number", value.text())))?;
+        let slot = network.publish(node, &target.var.clone(), target.total) + target.first;
+        Ok(Condition { text: text.to_string(), slot, comparison, value })
+    }
+
+    #[inline]
+    pub fn holds(&self, network: &Network) -> bool {
+        let x = network.values[self.slot];
+        match self.comparison {
+            Comparison::Less => x < self.value,
+            Comparison::LessOrEqual => x <= self.value,
+            Comparison::Greater => x > self.value,
+            Comparison::GreaterOrEqual => x >= self.value,
+            Comparison::Equal => x == self.value,
+            Comparison::NotEqual => x != self.value,
+        }
+    }
+}
+
+/// A scenario resolved against a system: events sorted by tick, the next one to reach, the
+/// conditional events reached and waiting for their condition, and when each took effect.
 #[derive(Default)]
 pub struct Manipulator {
     events: Vec<Resolved>,
     next: usize,
+    armed: Vec<usize>,
+    applied: Vec<Option<u64>>,
 }
 
 impl Manipulator {
@@ -185,17 +279,14 @@ impl Manipulator {
         let mut events = Vec::new();
         for e in &scenario.events {
             let bad =
-                |m: String| Error::Scenario { file: scenario.file.clone(), message: format!("event {} (t = {} s): {m}", e.index, e.time) };
+                |m: String| Error::Scenario { file: scenario.file.clone(), message: format!("event {} ({}): {m}", e.index, e.trigger()) };
             let node = network
                 .index(&e.model)
                 .ok_or_else(|| bad(format!("instance \"{}\" is not in the system (instances: {})", e.model, network.names.join(", "))))?;
             let target = network.target(node, &e.variable).map_err(&bad)?;
             let v = &target.var;
-            let k = (e.time - start) / step;
-            let tick = k.round();
-            if tick < 0.0 || (k - tick).abs() > 1e-6 {
-                return Err(bad(format!("the time is not on the communication grid (start {start} s, step {step} s)")));
-            }
+            let tick = grid_tick(e.time.unwrap_or(start), start, step)
+                .ok_or_else(|| bad(format!("the time is not on the communication grid (start {start} s, step {step} s)")))?;
             if v.ty == VarType::Other {
                 return Err(bad(format!("{}.{} has type {}, which cannot be modified", e.model, e.variable, v.type_name)));
             }
@@ -246,67 +337,117 @@ impl Manipulator {
                 _ if v.is_array() => return Err(bad(format!("{} is an array parameter, which a scenario cannot set", e.variable))),
                 _ => Target::Parameter { var: v.clone() },
             };
-            events.push(Resolved { tick: tick as u64, node, target, change, bias: matches!(e.action, Action::Bias(_)) });
+            let when = e.when.as_deref().map(|text| Condition::parse(text, network)).transpose().map_err(&bad)?;
+            events.push(Resolved { tick, node, target, change, bias: matches!(e.action, Action::Bias(_)), when });
         }
-        Ok(Manipulator { events, next: 0 })
+        let applied = vec![None; events.len()];
+        Ok(Manipulator { events, next: 0, armed: Vec::new(), applied })
     }
 
     /// Whether events remain (a cheap check before `apply` on every tick).
     #[inline]
     pub fn pending(&self) -> bool {
-        self.next < self.events.len()
+        self.next < self.events.len() || !self.armed.is_empty()
     }
 
-    /// Apply the events of tick `tick`.
+    /// Apply the events of tick `tick`, and the conditional events whose condition now holds.
     pub fn apply(&mut self, tick: u64, network: &mut Network) -> Result<(), Error> {
         while let Some(e) = self.events.get(self.next).filter(|e| e.tick == tick) {
-            let node = &mut network.nodes[e.node];
-            match (&e.target, &e.change) {
-                (&Target::Input { port, index, count }, Change::Number(m)) => node.ports[port].in_mods[index..index + count].fill(*m),
-                (&Target::ExactInput { port, index, count }, Change::Exact(m)) => {
-                    node.exact_ports[port].in_mods[index..index + count].fill(m.clone())
-                }
-                (&Target::Output { port, index, count }, Change::Number(m)) => {
-                    let p = &mut node.ports[port];
-                    for i in index..index + count {
-                        p.out_mods[i] = *m;
-                        network.values[p.out_slots[i]] = m.apply(p.out_buf[i]);
-                    }
-                }
-                (&Target::ExactOutput { port, index, count }, Change::Exact(m)) => {
-                    let p = &mut node.exact_ports[port];
-                    for i in index..index + count {
-                        p.out_mods[i] = m.clone();
-                        m.apply_to(&p.out_buf[i], &mut network.exact[p.out_slots[i]]);
-                    }
-                }
-                (Target::Parameter { var }, change) => {
-                    let value = match change {
-                        Change::Number(m) if e.bias => match get_one(&mut node.instance, var)? {
-                            Value::Number(x) => Value::Number(m.apply(x)),
-                            other => other,
-                        },
-                        Change::Number(m) => Value::Number(m.apply(0.0)),
-                        Change::Exact(m) => {
-                            let current = get_one(&mut node.instance, var)?;
-                            let mut out = Value::Number(0.0);
-                            m.apply_to(&current, &mut out);
-                            out
-                        }
-                    };
-                    set_one(&mut node.instance, var, &value)?;
-                }
-                _ => unreachable!("a change is resolved for its target's kind"),
+            if e.when.is_some() {
+                self.armed.push(self.next);
+            } else {
+                change(e, network)?;
+                self.applied[self.next] = Some(tick);
             }
+            self.next += 1;
+        }
+        let mut i = 0;
+        while i < self.armed.len() {
+            let e = &self.events[self.armed[i]];
+            if e.when.as_ref().is_some_and(|c| c.holds(network)) {
+                change(e, network)?;
+                self.applied[self.armed.remove(i)] = Some(tick);
+            } else {
+                i += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// Go on from tick `tick` of a run whose earlier ticks were run without this scenario (a
+    /// fork): its conditional events from before are armed; a timed one there is an error.
+    pub fn seek(&mut self, tick: u64) -> Result<(), String> {
+        while let Some(e) = self.events.get(self.next).filter(|e| e.tick < tick) {
+            if e.when.is_none() {
+                return Err(format!("an event at tick {} is before the fork's tick {tick}", e.tick));
+            }
+            self.armed.push(self.next);
             self.next += 1;
         }
         Ok(())
     }
 
+    /// The first tick at which an event took effect in this run.
+    pub fn first_applied(&self) -> Option<u64> {
+        self.applied.iter().flatten().min().copied()
+    }
+
     /// Back to the first event (a new run).
     pub fn rewind(&mut self) {
         self.next = 0;
+        self.armed.clear();
+        self.applied.iter_mut().for_each(|a| *a = None);
     }
+}
+
+/// The tick of `time` on the grid `start + k·step` (within 1e-6 of a step), if it is on it.
+pub fn grid_tick(time: f64, start: f64, step: f64) -> Option<u64> {
+    let k = (time - start) / step;
+    let tick = k.round();
+    (tick >= 0.0 && (k - tick).abs() <= 1e-6).then_some(tick as u64)
+}
+
+/// Make event `e`'s change.
+fn change(e: &Resolved, network: &mut Network) -> Result<(), Error> {
+    let node = &mut network.nodes[e.node];
+    match (&e.target, &e.change) {
+        (&Target::Input { port, index, count }, Change::Number(m)) => node.ports[port].in_mods[index..index + count].fill(*m),
+        (&Target::ExactInput { port, index, count }, Change::Exact(m)) => {
+            node.exact_ports[port].in_mods[index..index + count].fill(m.clone())
+        }
+        (&Target::Output { port, index, count }, Change::Number(m)) => {
+            let p = &mut node.ports[port];
+            for i in index..index + count {
+                p.out_mods[i] = *m;
+                network.values[p.out_slots[i]] = m.apply(p.out_buf[i]);
+            }
+        }
+        (&Target::ExactOutput { port, index, count }, Change::Exact(m)) => {
+            let p = &mut node.exact_ports[port];
+            for i in index..index + count {
+                p.out_mods[i] = m.clone();
+                m.apply_to(&p.out_buf[i], &mut network.exact[p.out_slots[i]]);
+            }
+        }
+        (Target::Parameter { var }, change) => {
+            let value = match change {
+                Change::Number(m) if e.bias => match get_one(&mut node.instance, var)? {
+                    Value::Number(x) => Value::Number(m.apply(x)),
+                    other => other,
+                },
+                Change::Number(m) => Value::Number(m.apply(0.0)),
+                Change::Exact(m) => {
+                    let current = get_one(&mut node.instance, var)?;
+                    let mut out = Value::Number(0.0);
+                    m.apply_to(&current, &mut out);
+                    out
+                }
+            };
+            set_one(&mut node.instance, var, &value)?;
+        }
+        _ => unreachable!("a change is resolved for its target's kind"),
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -328,6 +469,15 @@ mod tests {
         assert_eq!((s.events[1].model.as_str(), &s.events[1].action), ("m", &Action::Bias(1.0)));
         assert_eq!(s.events[2].action, Action::Reset);
         assert_eq!(s.end, Some(4.0));
+        // A condition instead of a time: from the start, or from a time on; first in order.
+        let s = Scenario::parse(
+            r#"{"events": [{"time": 1, "model": "m", "variable": "a", "action": "reset"},
+                           {"when": "p.x > 2", "model": "m", "variable": "b", "action": "reset"}]}"#,
+            "x.json",
+        )
+        .unwrap();
+        assert_eq!((s.events[0].time, s.events[0].when.as_deref()), (None, Some("p.x > 2")));
+        assert_eq!((s.events[0].trigger(), s.events[1].trigger()), ("when p.x > 2".to_string(), "t = 1 s".to_string()));
     }
 
     #[test]
@@ -337,6 +487,7 @@ mod tests {
             (r#"{"events": [{"time": 1, "model": "m", "variable": "a", "action": "zap", "value": 1}]}"#, "\"zap\" is not override"),
             (r#"{"events": [{"time": 1, "model": "m", "variable": "a", "action": "bias"}]}"#, "needs a value"),
             (r#"{"events": [{"time": 1, "model": "m", "variable": "a", "action": "bias", "value": "zero"}]}"#, "a bias needs a number"),
+            (r#"{"events": [{"model": "m", "variable": "a", "action": "reset"}]}"#, "event 1 has neither a time nor a condition"),
             ("{\"events\": [\n{\"time\": }]}", "x.json: line 2"),
         ];
         for (text, message) in cases {

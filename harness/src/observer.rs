@@ -416,7 +416,7 @@ impl Drop for CsvObserver {
 
 /// Keeps every observed row in memory (tests, tuning, plots): the numbers of each row (an
 /// Int64 or UInt64 as the nearest f64, a String or Binary as NaN).
-#[derive(Default, Debug)]
+#[derive(Clone, Default, Debug)]
 pub struct MemoryObserver {
     pub columns: Vec<String>,
     pub time: Vec<f64>,

@@ -183,6 +183,44 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
     fn is_empty(&self) -> bool {
         self.in_vrs.is_empty() && self.out_vrs.is_empty()
     }
+
+    fn save(&self) -> SavedPorts<T, M> {
+        SavedPorts {
+            base: self.base.clone(),
+            out_buf: self.out_buf.clone(),
+            in_mods: self.in_mods.clone(),
+            out_mods: self.out_mods.clone(),
+        }
+    }
+
+    /// Whether the saved values fit these ports (a scenario resolved since may have added some).
+    fn load(&mut self, saved: &SavedPorts<T, M>) -> bool {
+        let fits = saved.base.len() == self.base.len() && saved.out_buf.len() == self.out_buf.len();
+        if fits {
+            self.base.clone_from(&saved.base);
+            self.out_buf.clone_from(&saved.out_buf);
+            self.in_mods.clone_from(&saved.in_mods);
+            self.out_mods.clone_from(&saved.out_mods);
+        }
+        fits
+    }
+}
+
+/// What ports hold from one step to the next besides the FMU: the unconnected inputs' values,
+/// the outputs last got (raw), the scenario's modifiers.
+#[derive(Clone, Debug)]
+struct SavedPorts<T, M> {
+    base: Vec<T>,
+    out_buf: Vec<T>,
+    in_mods: Vec<M>,
+    out_mods: Vec<M>,
+}
+
+/// A node's side of a fork (see [`Node::save`]).
+#[derive(Clone, Debug)]
+pub struct SavedNode {
+    numbers: Vec<SavedPorts<f64, Modifier>>,
+    exact: Vec<SavedPorts<Value, ExactModifier>>,
 }
 
 impl NumberPorts {
@@ -495,6 +533,19 @@ impl Node {
             }
         }
         Ok(())
+    }
+
+    /// What the master keeps of this node between steps (the FMU's own state is saved apart).
+    pub fn save(&self) -> SavedNode {
+        SavedNode { numbers: self.ports.iter().map(Ports::save).collect(), exact: self.exact_ports.iter().map(Ports::save).collect() }
+    }
+
+    /// Bring back what [`Node::save`] kept; false (nothing changed) when the ports are no longer
+    /// those saved.
+    pub fn load(&mut self, saved: &SavedNode) -> bool {
+        let fits = saved.numbers.len() == self.ports.len() && saved.exact.len() == self.exact_ports.len();
+        fits && self.ports.iter_mut().zip(&saved.numbers).all(|(p, s)| p.load(s))
+            && self.exact_ports.iter_mut().zip(&saved.exact).all(|(p, s)| p.load(s))
     }
 
     /// Forget the inputs last given (a new run compares against nothing).

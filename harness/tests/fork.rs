@@ -1,0 +1,91 @@
+//! A run paused, saved and restored goes on exactly as the run from the start: TwoMass (FMI 3.0)
+//! in a loop with Gain (FMI 2.0), kicked by a scenario bias at 0.2 s that a second event ends at
+//! 0.5 s, the fork's tick. Every recorded number is compared bit for bit, in this process and
+//! with each FMU in a worker process of its own (the states then live in the workers).
+
+use harness::execution::{Pause, Settings, Simulation};
+use harness::manipulator::{Action, Event, Scenario};
+use harness::observer::MemoryObserver;
+use harness::system::System;
+use std::path::Path;
+
+fn system() -> System {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let fmu = |version: &str, model: &str| root.join(format!("../dist/{version}/{model}.fmu")).display().to_string();
+    System::new("loop", root)
+        .component("TwoMass", &fmu("fmi3", "TwoMass"), &[])
+        .component("ctrl", &fmu("fmi2", "Gain"), &[])
+        .connect_linear("TwoMass.x1", "ctrl.u", -5.0, 0.0)
+        .connect_linear("ctrl.y", "TwoMass.F", -5.0, 0.0)
+}
+
+fn event(time: f64, action: Action) -> Event {
+    Event { time: Some(time), when: None, model: "ctrl".into(), variable: "y".into(), action, index: 1 }
+}
+
+fn scenario(events: Vec<Event>) -> Scenario {
+    Scenario { file: "test".into(), events, end: None }
+}
+
+fn bits(record: &MemoryObserver) -> Vec<u64> {
+    record.time.iter().chain(record.rows.iter().flatten()).map(|x| x.to_bits()).collect()
+}
+
+fn fork_equals_the_whole_run(isolate: bool) {
+    let (kick, end) = (event(0.2, Action::Bias(1.0)), event(0.5, Action::Reset));
+    let mut settings = Settings::new(0.0, 1.0, 1e-3);
+    settings.isolate = isolate;
+    let system = system();
+    let mut simulation = Simulation::new(&system, &settings, None, Some(&scenario(vec![kick.clone(), end.clone()]))).unwrap();
+    let mut whole = MemoryObserver::default();
+    simulation.run(&mut whole, |_, _| {}).unwrap();
+    assert!(whole.series("TwoMass.x1").unwrap().iter().any(|x| x.abs() > 1e-3), "the kick moves the masses");
+
+    simulation.reset(&system).unwrap();
+    simulation.set_scenario(&scenario(vec![kick.clone()])).unwrap();
+    let mut prefix = MemoryObserver::default();
+    let ended = simulation.run_until(&mut prefix, &Pause::At(500)).unwrap();
+    assert_eq!((ended.tick, simulation.paused(), prefix.time.len()), (500, Some(500), 500), "paused before tick 500's events and row");
+    let fork = simulation.fork().unwrap();
+    // Twice from the same fork: both runs equal the whole run.
+    for _ in 0..2 {
+        simulation.set_scenario(&scenario(vec![end.clone()])).unwrap();
+        simulation.restore(&fork).unwrap();
+        let mut record = prefix.clone();
+        simulation.run(&mut record, |_, _| {}).unwrap();
+        assert_eq!(bits(&record), bits(&whole));
+        assert_eq!(simulation.scenario_began(), Some(0.5));
+    }
+    // A scenario with an event before the fork cannot go on from it.
+    simulation.set_scenario(&scenario(vec![kick, end])).unwrap();
+    let err = simulation.restore(&fork).unwrap_err().to_string();
+    assert!(err.contains("before the fork's tick 500"), "{err}");
+    simulation.free(fork).unwrap();
+}
+
+#[test]
+fn a_forked_run_equals_the_run_from_the_start() {
+    fork_equals_the_whole_run(false);
+}
+
+#[test]
+fn a_forked_run_of_isolated_fmus_equals_the_run_from_the_start() {
+    fork_equals_the_whole_run(true);
+}
+
+#[test]
+fn a_paused_run_goes_on_as_if_never_paused_and_only_a_paused_run_forks() {
+    let system = system();
+    let settings = Settings::new(0.0, 0.4, 1e-3);
+    let kick = scenario(vec![event(0.1, Action::Bias(1.0))]);
+    let mut simulation = Simulation::new(&system, &settings, None, Some(&kick)).unwrap();
+    let err = simulation.fork().err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(err.contains("not paused"), "{err}");
+    let mut whole = MemoryObserver::default();
+    simulation.run(&mut whole, |_, _| {}).unwrap();
+    simulation.reset(&system).unwrap();
+    let mut parts = MemoryObserver::default();
+    simulation.run_until(&mut parts, &Pause::At(100)).unwrap();
+    simulation.run(&mut parts, |_, _| {}).unwrap();
+    assert_eq!(bits(&parts), bits(&whole));
+}
