@@ -15,7 +15,7 @@
 
 use crate::loading::{self, Fmu, Instance, Isolation, SavedState, StepEnd};
 use crate::manipulator::{Condition, Manipulator, Scenario};
-use crate::observer::{Column, EventLog, Observer, Probes};
+use crate::observer::{Column, EventLog, MemoryObserver, Observer, Probes};
 use crate::system::{ParameterValue, System};
 use crate::wiring::{apply_parameters, parameter_value, set_one, Network, Node, SavedNode};
 use crate::Error;
@@ -769,4 +769,66 @@ fn gauss_seidel_order(system: &System, network: &Network) -> Result<Vec<usize>, 
         }
     }
     Ok(order)
+}
+
+/// What [`jacobi_step`] found for a system that needs Gauss-Seidel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JacobiStep {
+    /// The largest step `h / 2^k` at which Jacobi stays stable over the horizon.
+    pub step: f64,
+    /// The step above it and how it failed (none: the system's own step is stable).
+    pub unstable: Option<(f64, String)>,
+}
+
+/// The largest step `h / 2^k` (k ≤ `halvings`) at which the system under Jacobi stays stable
+/// over its first `horizon` seconds, `h` being `settings`' step. Stable: the run ends without an
+/// error (a NaN or infinite output is one) and no output leaves ten times the largest magnitude
+/// it has in the Gauss-Seidel run at `h`, plus 1. A divergence (libcosim's step underflow, the
+/// 7e6 rad ecos ends at) is far outside; a Jacobi run merely one step late is well within.
+/// Halving assumes that a step below a stable one is stable too.
+pub fn jacobi_step(system: &System, settings: &Settings, horizon: f64, halvings: u32) -> Result<JacobiStep, Error> {
+    let h = settings.step_size;
+    let stop = (settings.start_time + (horizon / h).round().max(1.0) * h).min(settings.stop_time);
+    let run = |method: Method, step: f64| -> Result<MemoryObserver, Error> {
+        let mut s = settings.clone();
+        (s.method, s.step_size, s.stop_time) = (method, step, stop);
+        let mut simulation = Simulation::new(system, &s, None, None)?;
+        let mut record = MemoryObserver::default();
+        simulation.run(&mut record, |_, _| {})?;
+        Ok(record)
+    };
+    let reference = run(Method::GaussSeidel, h)?;
+    let largest: Vec<f64> = (0..reference.columns.len())
+        .map(|c| reference.rows.iter().map(|r| r[c].abs()).filter(|x| x.is_finite()).fold(0.0, f64::max))
+        .collect();
+    let bound: Vec<f64> = largest.iter().map(|m| 10.0 * m + 1.0).collect();
+    let mut unstable = None;
+    for k in 0..=halvings {
+        let step = h / f64::from(1u32 << k);
+        let why = match run(Method::Jacobi, step) {
+            Err(e) => e.to_string(),
+            Ok(record) => {
+                let outside = record
+                    .rows
+                    .iter()
+                    .zip(&record.time)
+                    .find_map(|(row, t)| row.iter().zip(&bound).position(|(x, b)| !(x.abs() <= *b)).map(|c| (c, *t, row[c])));
+                match outside {
+                    None => return Ok(JacobiStep { step, unstable }),
+                    Some((c, t, x)) => {
+                        format!("{} reached {x:.3e} at t = {t} s; under Gauss-Seidel |x| <= {:.3e}", record.columns[c], largest[c])
+                    }
+                }
+            }
+        };
+        unstable = Some((step, why));
+    }
+    Err(Error::Algorithm {
+        time: None,
+        message: format!(
+            "Jacobi is not stable down to a step of {} s: {}",
+            h / f64::from(1u32 << halvings),
+            unstable.map(|u| u.1).unwrap_or_default()
+        ),
+    })
 }

@@ -10,7 +10,8 @@
 //! - [`execution`]: initialization and stepping on integer ticks, Jacobi or Gauss-Seidel,
 //!   multi-rate;
 //! - [`observer`]: what is recorded (CSV in the fmi-cross-check layout, memory) and [`plot`];
-//! - [`tune`]: parameters by minimising a cost over repeated runs.
+//! - [`tune`]: parameters by minimising a cost over repeated runs;
+//! - [`units`]: unit definitions and the conversion a connection between two units makes.
 //!
 //! Messages go through the `log` facade: the FMUs' own messages with target `fmu::<instance>`
 //! and the instance as a key-value field, the harness's with target `harness`.
@@ -24,6 +25,7 @@ pub mod observer;
 pub mod plot;
 pub mod system;
 pub mod tune;
+pub mod units;
 pub mod wiring;
 
 pub use error::{Error, Result};

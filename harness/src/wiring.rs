@@ -11,6 +11,7 @@
 
 use crate::loading::{Causality, Instance, ModelInfo, Value, VarInfo, VarType};
 use crate::system::{ParameterValue, System};
+use crate::units::Unit;
 use crate::Error;
 
 /// What a scenario event does to a number.
@@ -649,6 +650,65 @@ fn article(word: &str) -> &'static str {
     }
 }
 
+/// The unit of one end of a connection: its SSD connector's, else the FMU variable's (they may
+/// not differ), with its definition (the SSD's, else the FMU's), if any.
+fn end_unit<'a>(
+    system: &'a System,
+    network: &'a Network,
+    node: usize,
+    var: &'a VarInfo,
+) -> Result<Option<(&'a str, Option<&'a Unit>)>, String> {
+    let component = &system.components[node];
+    let declared = component.connector_units.iter().find(|(n, _)| *n == var.name).map(|(_, u)| u.as_str());
+    let info = &network.nodes[node].instance.info;
+    let name = match (declared, var.unit.as_deref()) {
+        (Some(d), Some(own)) if d != own => {
+            return Err(format!("the SSD gives {}.{} the unit {d}, its FMU gives {own}", component.name, var.name));
+        }
+        (Some(unit), _) | (None, Some(unit)) => unit,
+        (None, None) => return Ok(None),
+    };
+    Ok(Some((name, system.units.iter().find(|u| u.name == name).or_else(|| info.unit(name)))))
+}
+
+/// The conversion a connection makes between its ends' units (`None`: none needed, an end
+/// without a unit, or a unit without a definition: then a warning); two defined units of
+/// different quantities are an error.
+fn unit_conversion(
+    system: &System,
+    network: &Network,
+    from: (usize, &VarInfo),
+    to: (usize, &VarInfo),
+) -> Result<Option<(f64, f64)>, String> {
+    let (Some((a, unit_a)), Some((b, unit_b))) = (end_unit(system, network, from.0, from.1)?, end_unit(system, network, to.0, to.1)?)
+    else {
+        return Ok(None);
+    };
+    if a == b {
+        return Ok(None);
+    }
+    match (unit_a, unit_b) {
+        (Some(ua), Some(ub)) => {
+            let (f, o) = crate::units::conversion(ua, ub)?;
+            let (sa, sb) = (&system.components[from.0].name, &system.components[to.0].name);
+            log::info!(target: "harness", "{sa}.{} [{a}] -> {sb}.{} [{b}]: converted as {f:?} x + {o:?}", from.1.name, to.1.name);
+            Ok((f != 1.0 || o != 0.0).then_some((f, o)))
+        }
+        _ => {
+            let undefined = if unit_a.is_none() { a } else { b };
+            log::warn!(
+                target: "harness",
+                "{}.{} [{a}] -> {}.{} [{b}]: {undefined} has no definition (FMI UnitDefinitions or the SSD's <ssd:Units>): the value passes unconverted",
+                system.components[from.0].name,
+                from.1.name,
+                system.components[to.0].name,
+                to.1.name
+            );
+            Ok(None)
+        }
+    }
+}
+
 /// Types a LinearTransformation may convert between.
 fn is_arithmetic(ty: VarType) -> bool {
     ty.is_integer() || matches!(ty, VarType::Real | VarType::Float32)
@@ -709,15 +769,22 @@ impl Network {
                     ),
                 ));
             }
+            // Units convert first, then the LinearTransformation applies.
+            let converted = unit_conversion(system, &network, (a, va), (b, vb))
+                .map_err(|m| sys_err(c.line, format!("connection from {}.{} to {}.{}: {m}", c.from.0, c.from.1, c.to.0, c.to.1)))?;
+            let (factor, offset) = match converted {
+                Some((f, o)) => (c.factor * f, c.factor * o + c.offset),
+                None => (c.factor, c.offset),
+            };
             let src_first = network.publish(a, va, from.total) + from.first;
-            let linear = |slot: usize| Source { slot, factor: c.factor, offset: c.offset };
+            let linear = |slot: usize| Source { slot, factor, offset };
             let numbers: Vec<Source> = (0..to.count).map(|e| linear(network.shadow_of(a, va, src_first + e))).collect();
             let dst = &mut network.nodes[b];
             let already = if is_exact(vb.ty) {
                 let port = dst.exact_port(vb.ty);
                 let p = &mut dst.exact_ports[port];
                 let first = p.input(vb.vr, to.total) + to.first;
-                let same = va.ty == vb.ty && !c.transformed;
+                let same = va.ty == vb.ty && !c.transformed && converted.is_none();
                 let sources =
                     numbers.iter().enumerate().map(|(e, n)| if same { ExactSource::Same(src_first + e) } else { ExactSource::Number(*n) });
                 p.connect(first, sources)

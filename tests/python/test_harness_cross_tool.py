@@ -203,3 +203,63 @@ def test_the_same_ssp_runs_alike_in_the_harness_libcosim_and_fmpy(tmp_path):
         diff = np.abs(theirs[name][:2000] - ours[name][1:2001]).max()
         # Its communication points are a running float sum: step sizes differ in the last bits.
         assert diff <= 1e-15, (name, diff)
+
+
+def test_every_shipped_system_declares_its_connectors_units_as_the_fmus_do():
+    # Independent of the harness's reader: fmpy reads each FMU's units and their definitions;
+    # every Real connector of an FMU variable with a unit names that unit, defined in the SSD's
+    # <ssd:Units> with the FMU's base-unit exponents, factor and offset.
+    import xml.etree.ElementTree as ET
+    from fmpy import read_model_description
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription", "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+    keys = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"]
+    checked = 0
+    for ssd in sorted((ROOT / "systems").glob("*.ssd")):
+        root = ET.parse(ssd).getroot()
+        defined = {}
+        for unit in root.findall("ssd:Units/ssc:Unit", ns):
+            b = unit.find("ssc:BaseUnit", ns).attrib
+            defined[unit.get("name")] = ([int(b.get(k, 0)) for k in keys], float(b.get("factor", 1)), float(b.get("offset", 0)))
+        for component in root.iter(f"{{{ns['ssd']}}}Component"):
+            md = read_model_description(str(ssd.parent / component.get("source")))
+            fmu_units = {u.name: u.baseUnit for u in md.unitDefinitions}
+            units = {v.name: v.unit or (v.declaredType.unit if v.declaredType else None) for v in md.modelVariables}
+            for connector in component.findall("ssd:Connectors/ssd:Connector", ns):
+                real = connector.find("ssc:Real", ns)
+                if real is None:
+                    continue
+                want = units[connector.get("name")]
+                assert real.get("unit") == want, (ssd.name, component.get("name"), connector.get("name"))
+                if want:
+                    b = fmu_units[want]
+                    assert defined[want] == ([getattr(b, k) for k in keys], b.factor, b.offset), (ssd.name, want)
+                    checked += 1
+    assert checked > 500, checked
+
+
+def test_a_system_that_needs_gauss_seidel_is_exported_with_the_jacobi_step_it_needs(tmp_path):
+    # fdi_hydraulic (stiff pressure loops) runs Gauss-Seidel at 1 ms. The exporter halves the
+    # step until Jacobi stays stable over 2 s and records it; checked here by running the
+    # exported SSP under Jacobi at that step (stable: bounded as the Gauss-Seidel run) and at
+    # twice it (runs away or fails), independently of the exporter's own criterion's code.
+    out = tmp_path / "h.ssp"
+    result = harness("export-ssp", ROOT / "systems" / "fdi_hydraulic.ssd", out)
+    assert result.returncode == 0, result.stderr
+    assert "recorded as jacobiStepSize" in result.stderr, result.stderr
+    with zipfile.ZipFile(out) as z:
+        text = z.read("SystemStructure.ssd").decode()
+    step = float(text.split('jacobiStepSize="')[1].split('"')[0])
+    assert step == 0.000125, step
+
+    def run(algorithm, h):
+        csv_out = tmp_path / f"{algorithm}{h}.csv"
+        r = harness("run", out, "--algorithm", algorithm, "--step-size", h, "--stop-time", 2, "--observe", "joint2.torque",
+                    "--output", csv_out, "--quiet")
+        return r.returncode == 0 and np.abs(read_csv(csv_out)["joint2.torque"]).max()
+
+    reference = run("gauss-seidel", 0.001)
+    assert reference and reference < 10
+    stable = run("jacobi", step)
+    assert stable and abs(stable - reference) < 0.05 * reference, (stable, reference)
+    unstable = run("jacobi", 2 * step)
+    assert unstable is False or unstable > 10 * reference, unstable

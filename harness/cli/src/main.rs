@@ -208,6 +208,10 @@ enum Command {
         /// Communication step to write into the harness annotation
         #[arg(long)]
         step_size: Option<f64>,
+        /// For a system that needs Gauss-Seidel: find the largest stable Jacobi step over
+        /// this many seconds of the run (0: do not look) and record it as `jacobiStepSize`
+        #[arg(long, default_value_t = 2.0)]
+        jacobi_horizon: f64,
     },
 }
 
@@ -529,7 +533,7 @@ fn inspect(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: Option<f64>) -> Result<()> {
+fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: Option<f64>, jacobi_horizon: f64) -> Result<()> {
     let mut system = load_system(path, trust)?;
     let mut inputs: Vec<&Path> = vec![path];
     inputs.extend(system.components.iter().map(|c| c.path.as_path()));
@@ -537,6 +541,28 @@ fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: O
     let defaults = Settings::for_system(&system)?;
     system.stop_time = Some(stop.or(system.stop_time).unwrap_or(defaults.stop_time));
     system.step_size = Some(step.or(system.step_size).unwrap_or(defaults.step_size));
+    if system.algorithm.as_deref() == Some("gauss-seidel") && jacobi_horizon > 0.0 {
+        // Jacobi masters (libcosim, ecos, fmpy) cannot follow the annotation's algorithm: say
+        // what step they need.
+        let settings = Settings::for_system(&system)?;
+        eprintln!(
+            "{} needs Gauss-Seidel: halving its step {} s for Jacobi over {jacobi_horizon} s (an unstable trial's FMU errors show)",
+            path.display(),
+            settings.step_size
+        );
+        let found = harness::execution::jacobi_step(&system, &settings, jacobi_horizon, 8)
+            .with_context(|| format!("looking for a Jacobi step for {}", path.display()))?;
+        match &found.unstable {
+            Some((above, why)) => eprintln!(
+                "warning: {} needs Gauss-Seidel at {} s; under Jacobi (libcosim, ecos, fmpy) it is stable over {jacobi_horizon} s at {} s, not at {above} s ({why}); recorded as jacobiStepSize",
+                path.display(),
+                settings.step_size,
+                found.step
+            ),
+            None => eprintln!("{}: Jacobi is stable at its step {} s too", path.display(), found.step),
+        }
+        system.jacobi_step_size = Some(found.step);
+    }
     system.write_ssp(out)?;
     eprintln!("{} written ({} components, {} connections)", out.display(), system.components.len(), system.connections.len());
     Ok(())
@@ -573,7 +599,9 @@ fn main() -> std::process::ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Campaign(args) => campaign::run(args),
 
-        Command::ExportSsp { system, out, trust, stop_time, step_size } => export_ssp(&system, &out, &trust, stop_time, step_size),
+        Command::ExportSsp { system, out, trust, stop_time, step_size, jacobi_horizon } => {
+            export_ssp(&system, &out, &trust, stop_time, step_size, jacobi_horizon)
+        }
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

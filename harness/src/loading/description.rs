@@ -2,6 +2,7 @@
 //! serde: unknown elements and attributes are ignored; what the master needs and is missing is
 //! an error naming the file and the element.
 
+use crate::units::Unit;
 use crate::Error;
 use serde::{Deserialize, Serialize};
 
@@ -187,11 +188,18 @@ pub struct ModelInfo {
     /// ModelStructure outputs: value reference and, where declared, the value references of
     /// the variables it depends on (`None`: depends on everything).
     pub outputs: Vec<(u32, Option<Vec<u32>>)>,
+    /// UnitDefinitions with a BaseUnit (a unit without one cannot convert).
+    pub units: Vec<Unit>,
 }
 
 impl ModelInfo {
     pub fn variable(&self, name: &str) -> Option<&VarInfo> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The definition of unit `name`, if the description gives one.
+    pub fn unit(&self, name: &str) -> Option<&Unit> {
+        self.units.iter().find(|u| u.name == name)
     }
 
     /// How many values an array variable holds (1 for a scalar). A dimension given by a
@@ -256,6 +264,8 @@ struct Root {
     scheduled_execution: Option<serde::de::IgnoredAny>,
     #[serde(rename = "DefaultExperiment")]
     default_experiment: Option<Experiment>,
+    #[serde(rename = "UnitDefinitions")]
+    units: Option<UnitDefinitions>,
     #[serde(rename = "TypeDefinitions")]
     types: Option<TypeDefinitions>,
     #[serde(rename = "ModelVariables")]
@@ -284,6 +294,63 @@ struct Experiment {
     stop_time: Option<f64>,
     #[serde(rename = "@stepSize")]
     step_size: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit", default)]
+    units: Vec<UnitElement>,
+}
+
+#[derive(Deserialize)]
+struct UnitElement {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "BaseUnit")]
+    base: Option<BaseUnitElement>,
+}
+
+/// The attributes of [`crate::units::BASE`], then factor and offset.
+#[derive(Deserialize)]
+struct BaseUnitElement {
+    #[serde(rename = "@kg")]
+    kg: Option<String>,
+    #[serde(rename = "@m")]
+    m: Option<String>,
+    #[serde(rename = "@s")]
+    s: Option<String>,
+    #[serde(rename = "@A")]
+    a: Option<String>,
+    #[serde(rename = "@K")]
+    k: Option<String>,
+    #[serde(rename = "@mol")]
+    mol: Option<String>,
+    #[serde(rename = "@cd")]
+    cd: Option<String>,
+    #[serde(rename = "@rad")]
+    rad: Option<String>,
+    #[serde(rename = "@factor")]
+    factor: Option<String>,
+    #[serde(rename = "@offset")]
+    offset: Option<String>,
+}
+
+impl BaseUnitElement {
+    fn attribute(&self, key: &str) -> Option<String> {
+        let value = match key {
+            "kg" => &self.kg,
+            "m" => &self.m,
+            "s" => &self.s,
+            "A" => &self.a,
+            "K" => &self.k,
+            "mol" => &self.mol,
+            "cd" => &self.cd,
+            "rad" => &self.rad,
+            "factor" => &self.factor,
+            _ => &self.offset,
+        };
+        value.clone()
+    }
 }
 
 #[derive(Deserialize)]
@@ -617,6 +684,12 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
             outputs.push((vr, deps));
         }
     }
+    let mut units = Vec::new();
+    for u in root.units.map(|d| d.units).unwrap_or_default() {
+        if let (Some(name), Some(base)) = (u.name, u.base) {
+            units.push(Unit::from_attributes(&name, |k| base.attribute(k)).map_err(|m| bad(format!("UnitDefinitions: {m}")))?);
+        }
+    }
     Ok(ModelInfo {
         fmi_major,
         model_name: root.model_name.unwrap_or_else(|| model_identifier.clone()),
@@ -633,6 +706,7 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
         variables,
         enumerations,
         outputs,
+        units,
     })
 }
 

@@ -11,6 +11,7 @@
 pub mod xml;
 
 use crate::loading::{self, Causality, VarType};
+use crate::units::Unit;
 use crate::Error;
 use std::path::{Path, PathBuf};
 use xml::Element;
@@ -47,6 +48,8 @@ pub struct Component {
     /// The resolved FMU file.
     pub path: PathBuf,
     pub parameters: Vec<(String, ParameterValue)>,
+    /// Units its connectors declare (`<ssc:Real unit="mm"/>`), by connector name.
+    pub connector_units: Vec<(String, String)>,
     /// Values the user gives for this run (`--set`), applied after the bindings.
     pub overrides: Vec<(String, ParameterValue)>,
     /// Steps once every `rate` base steps (multi-rate); 1 by default.
@@ -84,9 +87,14 @@ pub struct System {
     pub step_size: Option<f64>,
     /// The coupling the system needs ("jacobi" or "gauss-seidel"), from the harness annotation.
     pub algorithm: Option<String>,
+    /// For a system that needs Gauss-Seidel: the largest step at which Jacobi (the coupling of
+    /// libcosim, ecos and fmpy) stays stable, found at export (annotation `jacobiStepSize`).
+    pub jacobi_step_size: Option<f64>,
     /// Discrete outputs whose changes the run logs as events ("instance.variable"), from the
     /// harness annotation's `events` (comma-separated).
     pub events: Vec<String>,
+    /// The SSD's unit definitions (`ssd:Units`), over the FMUs' own.
+    pub units: Vec<Unit>,
     /// An unpacked `.ssp` lives here as long as the system.
     _unpacked: Option<tempfile::TempDir>,
 }
@@ -356,7 +364,25 @@ impl System {
                     ),
                     None => None,
                 };
-                components.push(Component { name, source, path, parameters, overrides: vec![], rate, isolate, call_timeout, line: e.line });
+                let mut connector_units = Vec::new();
+                for connector in e.child("Connectors").into_iter().flat_map(|c| c.children_named("Connector")) {
+                    let unit = connector.children.iter().find_map(|typed| typed.attribute("unit"));
+                    if let (Some(name), Some(unit)) = (connector.attribute("name"), unit) {
+                        connector_units.push((name.to_string(), unit.to_string()));
+                    }
+                }
+                components.push(Component {
+                    name,
+                    source,
+                    path,
+                    parameters,
+                    connector_units,
+                    overrides: vec![],
+                    rate,
+                    isolate,
+                    call_timeout,
+                    line: e.line,
+                });
             }
         }
         let mut connections = Vec::new();
@@ -396,6 +422,15 @@ impl System {
                 connections.push(Connection { from, to, factor, offset, transformed: transformation.is_some(), line: c.line });
             }
         }
+        let mut units = Vec::new();
+        for u in root.child("Units").into_iter().flat_map(|list| list.children_named("Unit")) {
+            let name = required(file, u, "name")?;
+            let base = u.child("BaseUnit").ok_or_else(|| system_error(file, Some(u.line), format!("unit \"{name}\" has no <BaseUnit>")))?;
+            units.push(
+                Unit::from_attributes(name, |k| base.attribute(k).map(str::to_string))
+                    .map_err(|m| system_error(file, Some(base.line), m))?,
+            );
+        }
         let experiment = root.child("DefaultExperiment");
         let settings = experiment.and_then(harness_settings);
         Ok(System {
@@ -407,10 +442,12 @@ impl System {
             stop_time: experiment.map(|e| number(file, e, "stopTime")).transpose()?.flatten(),
             step_size: settings.map(|s| number(file, s, "stepSize")).transpose()?.flatten(),
             algorithm: settings.and_then(|s| s.attribute("algorithm")).map(str::to_string),
+            jacobi_step_size: settings.map(|s| number(file, s, "jacobiStepSize")).transpose()?.flatten(),
             events: settings
                 .and_then(|s| s.attribute("events"))
                 .map(|v| v.split(',').map(|e| e.trim().to_string()).filter(|e| !e.is_empty()).collect())
                 .unwrap_or_default(),
+            units,
             _unpacked: None,
         })
     }
@@ -426,6 +463,7 @@ impl System {
                 source: fmu.display().to_string(),
                 path: fmu.to_path_buf(),
                 parameters: vec![],
+                connector_units: vec![],
                 overrides: vec![],
                 rate: 1,
                 isolate: false,
@@ -437,7 +475,9 @@ impl System {
             stop_time: None,
             step_size: None,
             algorithm: None,
+            jacobi_step_size: None,
             events: Vec::new(),
+            units: Vec::new(),
             _unpacked: None,
         }
     }
@@ -454,7 +494,9 @@ impl System {
             stop_time: None,
             step_size: None,
             algorithm: None,
+            jacobi_step_size: None,
             events: Vec::new(),
+            units: Vec::new(),
             _unpacked: None,
         }
     }
@@ -467,6 +509,7 @@ impl System {
             source: source.to_string(),
             path: base.join(source),
             parameters: parameters.iter().map(|(n, v)| (n.to_string(), v.clone())).collect(),
+            connector_units: vec![],
             overrides: vec![],
             rate: 1,
             isolate: false,
@@ -508,6 +551,8 @@ impl System {
         let system = root.push(Element::new("ssd:System").with("name", &self.name));
         let elements = system.push(Element::new("ssd:Elements"));
         let mut infos: Vec<(PathBuf, loading::ModelInfo)> = Vec::new();
+        // The units the connectors name, defined once for the whole SSD (`ssd:Units`).
+        let mut units: Vec<Unit> = Vec::new();
         for c in &self.components {
             if !infos.iter().any(|(p, _)| *p == c.path) {
                 infos.push((c.path.clone(), loading::read_description(&c.path)?));
@@ -535,6 +580,14 @@ impl System {
                 let mut typed = Element::new(ty);
                 if let (VarType::Enumeration, Some(name)) = (v.ty, &v.declared_type) {
                     typed = typed.with("name", name);
+                }
+                let unit = c.connector_units.iter().find(|(n, _)| *n == v.name).map(|(_, u)| u).or(v.unit.as_ref());
+                let defined = unit.and_then(|u| self.units.iter().find(|d| d.name == *u).or_else(|| info.unit(u)));
+                if let (Some(definition), "ssc:Real") = (defined, ty) {
+                    typed = typed.with("unit", &definition.name);
+                    if !units.iter().any(|d| d.name == definition.name) {
+                        units.push(definition.clone());
+                    }
                 }
                 connectors.push(Element::new("ssd:Connector").with("name", &v.name).with("kind", v.causality.as_str()).containing(typed));
             }
@@ -578,6 +631,22 @@ impl System {
                 }
             }
         }
+        if !units.is_empty() {
+            let list = root.push(Element::new("ssd:Units"));
+            for unit in &units {
+                let mut base = Element::new("ssc:BaseUnit");
+                for (name, exponent) in crate::units::BASE.iter().zip(unit.exponents).filter(|(_, e)| *e != 0) {
+                    base = base.with(name, exponent);
+                }
+                if unit.factor != 1.0 {
+                    base = base.with("factor", format!("{:?}", unit.factor));
+                }
+                if unit.offset != 0.0 {
+                    base = base.with("offset", format!("{:?}", unit.offset));
+                }
+                list.push(Element::new("ssc:Unit").with("name", &unit.name).containing(base));
+            }
+        }
         let mut experiment = Element::new("ssd:DefaultExperiment");
         if let Some(t) = self.start_time {
             experiment = experiment.with("startTime", format!("{t:?}"));
@@ -585,13 +654,16 @@ impl System {
         if let Some(t) = self.stop_time {
             experiment = experiment.with("stopTime", format!("{t:?}"));
         }
-        if self.step_size.is_some() || self.algorithm.is_some() || !self.events.is_empty() {
+        if self.step_size.is_some() || self.algorithm.is_some() || self.jacobi_step_size.is_some() || !self.events.is_empty() {
             let mut settings = Element::new("Harness");
             if let Some(h) = self.step_size {
                 settings = settings.with("stepSize", format!("{h:?}"));
             }
             if let Some(a) = &self.algorithm {
                 settings = settings.with("algorithm", a);
+            }
+            if let Some(h) = self.jacobi_step_size {
+                settings = settings.with("jacobiStepSize", format!("{h:?}"));
             }
             if !self.events.is_empty() {
                 settings = settings.with("events", self.events.join(","));
@@ -648,7 +720,9 @@ impl System {
             stop_time: self.stop_time,
             step_size: self.step_size,
             algorithm: self.algorithm.clone(),
+            jacobi_step_size: self.jacobi_step_size,
             events: self.events.clone(),
+            units: self.units.clone(),
             _unpacked: None,
         }
     }

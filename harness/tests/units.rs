@@ -1,0 +1,82 @@
+//! Units on connections: two Gain FMUs (y = u) in series, their connectors given units in the
+//! SSD (`<ssc:Real unit="…"/>`) and the units defined in `<ssd:Units>` (or by the FMU's own
+//! UnitDefinitions). m -> mm multiplies by 1000, deg -> rad by pi/180, a LinearTransformation
+//! applies after the conversion, s (the FMU's definition) -> ms (the SSD's) converts, m -> s
+//! is refused naming both units and the connection.
+
+use harness::execution::{Settings, Simulation};
+use harness::manipulator::{Action, Event, EventValue, Scenario};
+use harness::observer::MemoryObserver;
+use harness::system::System;
+use std::path::Path;
+
+const UNITS: &str = r#"<ssd:Units>
+    <ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>
+    <ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>
+    <ssc:Unit name="ms"><ssc:BaseUnit s="1" factor="0.001"/></ssc:Unit>
+    <ssc:Unit name="deg"><ssc:BaseUnit rad="1" factor="0.017453292519943295"/></ssc:Unit>
+    <ssc:Unit name="rad"><ssc:BaseUnit rad="1"/></ssc:Unit>
+  </ssd:Units>"#;
+
+/// src.y [from] -> dst.u [to], with an optional LinearTransformation element.
+fn ssd(from: &str, to: &str, transformation: &str) -> String {
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="units">
+  <ssd:System name="units">
+    <ssd:Elements>
+      <ssd:Component name="src" source="fmi2/Gain.fmu">
+        <ssd:Connectors><ssd:Connector name="y" kind="output"><ssc:Real unit="{from}"/></ssd:Connector></ssd:Connectors>
+      </ssd:Component>
+      <ssd:Component name="dst" source="fmi2/Gain.fmu">
+        <ssd:Connectors><ssd:Connector name="u" kind="input"><ssc:Real unit="{to}"/></ssd:Connector></ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="src" startConnector="y" endElement="dst" endConnector="u">{transformation}</ssd:Connection>
+    </ssd:Connections>
+  </ssd:System>
+  {UNITS}
+</ssd:SystemStructureDescription>"#
+    )
+}
+
+/// dst.u at the end of a short run with src.u held at 2.5.
+fn converted(from: &str, to: &str, transformation: &str) -> Result<f64, String> {
+    let dist = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist");
+    let system = System::parse(&ssd(from, to, transformation), Path::new("units.ssd"), &dist).map_err(|e| e.to_string())?;
+    let held = Event {
+        time: Some(0.0),
+        when: None,
+        model: "src".into(),
+        variable: "u".into(),
+        action: Action::Override(EventValue::Number(2.5)),
+        index: 1,
+    };
+    let scenario = Scenario { file: "held.json".into(), events: vec![held], end: None };
+    let observe = ["dst.u".to_string()];
+    let mut simulation =
+        Simulation::new(&system, &Settings::new(0.0, 0.01, 1e-3), Some(&observe), Some(&scenario)).map_err(|e| e.to_string())?;
+    let mut record = MemoryObserver::default();
+    simulation.run(&mut record, |_, _| {}).map_err(|e| e.to_string())?;
+    Ok(*record.series("dst.u").unwrap().last().unwrap())
+}
+
+#[test]
+fn compatible_units_convert_and_a_transformation_applies_after() {
+    assert_eq!(converted("m", "mm", "").unwrap(), 2500.0);
+    assert_eq!(converted("mm", "m", "").unwrap(), 2.5 * 0.001);
+    assert_eq!(converted("deg", "rad", "").unwrap(), 2.5 * 0.017453292519943295);
+    assert_eq!(converted("m", "m", "").unwrap(), 2.5);
+    let doubled = r#"<ssc:LinearTransformation factor="2" offset="1"/>"#;
+    assert_eq!(converted("m", "mm", doubled).unwrap(), 2.0 * 2500.0 + 1.0);
+    // "s" is defined by Gain's own UnitDefinitions, "ms" by the SSD.
+    assert_eq!(converted("s", "ms", "").unwrap(), 2500.0);
+}
+
+#[test]
+fn incompatible_units_are_refused_naming_both_and_the_connection() {
+    let err = converted("m", "s", "").unwrap_err();
+    assert!(err.contains("units.ssd:13"), "{err}");
+    assert!(err.contains("connection from src.y to dst.u: m (m) and s (s) are not of the same quantity"), "{err}");
+}
