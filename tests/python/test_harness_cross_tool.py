@@ -188,14 +188,9 @@ def test_the_same_ssp_runs_alike_in_the_harness_libcosim_and_fmpy(tmp_path):
         diff = np.abs(cosim[name] - ours[name][:n]).max()
         assert diff <= 1e-12 * np.abs(ours[name]).max(), (name, diff)
 
-    # fmpy's simulate_ssp ignores the components' parameter bindings: give them as a set.
-    (tmp_path / "p.ssv").write_text(
-        '<?xml version="1.0" encoding="UTF-8"?>\n<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
-        'version="1.0" name="p"><ssv:Parameters>'
-        '<ssv:Parameter name="plant.z2_dot_0"><ssv:Real value="0.5"/></ssv:Parameter>'
-        '<ssv:Parameter name="ctrl.k"><ssv:Real value="-5.0"/></ssv:Parameter>'
-        '</ssv:Parameters></ssv:ParameterSet>\n')
-    theirs = simulate_ssp(str(ssp), stop_time=2.0, step_size=1e-3, parameter_set=read_ssv(str(tmp_path / "p.ssv")))
+    # fmpy's simulate_ssp ignores the components' parameter bindings and takes one set for the
+    # whole system: the export ships it (resources/parameters.ssv, instance.variable names).
+    theirs = simulate_ssp(str(ssp), stop_time=2.0, step_size=1e-3, parameter_set=read_ssv(str(ssp), resource="resources/parameters.ssv"))
     # fmpy labels the outputs after the step from t with t, and its float time sum takes one
     # step more (2001 steps, last label 1.9999999999998905): compare row i with our row i + 1.
     assert len(theirs) == 2001
@@ -263,3 +258,58 @@ def test_a_system_that_needs_gauss_seidel_is_exported_with_the_jacobi_step_it_ne
     assert stable and abs(stable - reference) < 0.05 * reference, (stable, reference)
     unstable = run("jacobi", 2 * step)
     assert unstable is False or unstable > 10 * reference, unstable
+
+
+def test_every_shipped_and_exported_ssd_passes_pyssp_standards_checks(tmp_path):
+    # pyssp-standard (another reader): the SSP 1.0 schema (XSD) and its connection rules (no
+    # unallowed or ambiguous connection, no connector missing from the system).
+    from pyssp_standard.ssd import SSD
+    exported = tmp_path / "example1_pd.ssp"
+    assert harness("export-ssp", ROOT / "systems" / "example1_pd.ssd", exported).returncode == 0
+    with zipfile.ZipFile(exported) as z:
+        (tmp_path / "exported.ssd").write_bytes(z.read("SystemStructure.ssd"))
+    files = sorted((ROOT / "systems").glob("*.ssd")) + [tmp_path / "exported.ssd"]
+    for path in files:
+        with SSD(path) as ssd:
+            ssd.__check_compliance__()  # raises on a schema violation
+            warnings = ssd.check_connections(connector_not_in_system=True)
+        assert warnings == [], (path.name, warnings[:3])
+    assert len(files) == 17
+
+
+def test_the_same_ssp_runs_alike_in_ecos_given_its_parameter_set(tmp_path):
+    # ecos applies only the parameter set named at start-up; every set the harness writes is
+    # named "parameters", so naming it applies every component's bindings (not naming it applies
+    # none: k stays 1). ecos sets and gets once more after each step, so a direct-feedthrough
+    # output (ctrl.y = k u) already shows the new input: its row k is our row k + 1; the
+    # plant's outputs agree row for row.
+    from ecospy import EcosSimulation
+    from ecospy.lib import EcosLib
+    EcosLib.set_log_level("err")
+    ssp = closed_loop(tmp_path)
+    names = ["plant.x1", "plant.x2", "ctrl.y"]
+    run = harness("run", ssp, "--output", tmp_path / "h.csv", "--observe", ",".join(names), "--quiet")
+    assert run.returncode == 0, run.stderr
+    ours = read_csv(tmp_path / "h.csv")
+    with zipfile.ZipFile(ssp) as z:
+        z.extractall(tmp_path / "e")
+
+    def ecos(parameter_set):
+        rows = []
+        with EcosSimulation(ssp_path=str(tmp_path / "e"), step_size=1e-3) as sim:
+            sim.init(parameter_set=parameter_set)
+            k = sim.get_real("ctrl::k")
+            for i in range(2001):
+                if i:
+                    sim.step(1)
+                rows.append([sim.get_real(n.replace(".", "::")) for n in names])
+            sim.terminate()
+        return k, np.array(rows)
+
+    assert ecos(None)[0] == 1.0, "without the set's name ecos applies no binding"
+    k, theirs = ecos("parameters")
+    assert k == -5.0
+    for j, name in enumerate(names[:2]):
+        # Same arithmetic up to the last bits of ecos's time sum: measured 1.1e-15 of the range.
+        assert np.abs(theirs[:, j] - ours[name]).max() <= 1e-12 * np.abs(ours[name]).max(), name
+    assert np.abs(theirs[:-1, 2] - ours["ctrl.y"][1:]).max() <= 1e-12 * np.abs(ours["ctrl.y"]).max()

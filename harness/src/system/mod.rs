@@ -172,11 +172,20 @@ fn parameter_set_element(name: &str, parameters: &[(String, ParameterValue)]) ->
     Element::new("ssv:ParameterSet").with("version", "1.0").with("name", name).containing(list)
 }
 
+/// The name every written ParameterSet has. ecos applies only the set named at its start-up
+/// (`init(parameter_set="parameters")`, tested): one name for all components' sets lets that
+/// one name apply them all.
+pub const PARAMETER_SET: &str = "parameters";
+
+/// The text of a stand-alone SSP parameter file (`.ssv`).
+fn ssv_document(name: &str, parameters: &[(String, ParameterValue)]) -> String {
+    parameter_set_element(name, parameters).with("xmlns:ssv", "http://ssp-standard.org/SSP1/SystemStructureParameterValues").to_document()
+}
+
 /// Write a stand-alone SSP parameter file (`.ssv`): a ParameterSet a system's ParameterBinding
 /// can name as its source.
 pub fn write_ssv(path: &Path, name: &str, parameters: &[(String, ParameterValue)]) -> Result<(), Error> {
-    let set = parameter_set_element(name, parameters).with("xmlns:ssv", "http://ssp-standard.org/SSP1/SystemStructureParameterValues");
-    std::fs::write(path, set.to_document()).map_err(Error::io("writing", path))
+    std::fs::write(path, ssv_document(name, parameters)).map_err(Error::io("writing", path))
 }
 
 fn harness_settings(e: &Element) -> Option<&Element> {
@@ -592,7 +601,7 @@ impl System {
                 connectors.push(Element::new("ssd:Connector").with("name", &v.name).with("kind", v.causality.as_str()).containing(typed));
             }
             if !c.parameters.is_empty() {
-                let set = parameter_set_element(&c.name, &c.parameters);
+                let set = parameter_set_element(PARAMETER_SET, &c.parameters);
                 component.push(
                     Element::new("ssd:ParameterBindings")
                         .containing(Element::new("ssd:ParameterBinding").containing(Element::new("ssd:ParameterValues").containing(set))),
@@ -704,6 +713,15 @@ impl System {
             zip.start_file(format!("resources/{name}"), options).map_err(zip_error)?;
             zip.write_all(&bytes).map_err(Error::io("writing", out))?;
             written.push(name);
+        }
+        // The same values once more, named instance.variable, for masters that take a set for
+        // the whole system and ignore the components' bindings (fmpy's simulate_ssp:
+        // parameter_set=read_ssv(ssp, resource="resources/parameters.ssv")).
+        let all: Vec<(String, ParameterValue)> =
+            self.components.iter().flat_map(|c| c.parameters.iter().map(move |(n, v)| (format!("{}.{n}", c.name), v.clone()))).collect();
+        if !all.is_empty() {
+            zip.start_file(format!("resources/{PARAMETER_SET}.ssv"), options).map_err(zip_error)?;
+            zip.write_all(ssv_document(PARAMETER_SET, &all).as_bytes()).map_err(Error::io("writing", out))?;
         }
         zip.finish().map_err(zip_error)?;
         Ok(())
