@@ -650,8 +650,10 @@ fn article(word: &str) -> &'static str {
     }
 }
 
-/// The unit of one end of a connection: its SSD connector's, else the FMU variable's (they may
-/// not differ), with its definition (the SSD's, else the FMU's), if any.
+/// The unit of one end of a connection, with its definition (the SSD's, else the FMU's), if
+/// any: the FMU variable's, else its SSD connector's. A connector that names another unit of the
+/// same quantity changes nothing (converting to it and back composes to the FMU's own unit);
+/// one of another quantity is an error.
 fn end_unit<'a>(
     system: &'a System,
     network: &'a Network,
@@ -661,14 +663,19 @@ fn end_unit<'a>(
     let component = &system.components[node];
     let declared = component.connector_units.iter().find(|(n, _)| *n == var.name).map(|(_, u)| u.as_str());
     let info = &network.nodes[node].instance.info;
+    let define = |name: &str| system.units.iter().find(|u| u.name == name).or_else(|| info.unit(name));
     let name = match (declared, var.unit.as_deref()) {
         (Some(d), Some(own)) if d != own => {
-            return Err(format!("the SSD gives {}.{} the unit {d}, its FMU gives {own}", component.name, var.name));
+            if let (Some(connector), Some(fmu)) = (define(d), define(own)) {
+                crate::units::conversion(fmu, connector)
+                    .map_err(|m| format!("the SSD gives {}.{} the unit {d}, its FMU {own}: {m}", component.name, var.name))?;
+            }
+            own
         }
-        (Some(unit), _) | (None, Some(unit)) => unit,
+        (_, Some(unit)) | (Some(unit), None) => unit,
         (None, None) => return Ok(None),
     };
-    Ok(Some((name, system.units.iter().find(|u| u.name == name).or_else(|| info.unit(name)))))
+    Ok(Some((name, define(name))))
 }
 
 /// The conversion a connection makes between its ends' units (`None`: none needed, an end

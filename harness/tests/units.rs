@@ -80,3 +80,24 @@ fn incompatible_units_are_refused_naming_both_and_the_connection() {
     assert!(err.contains("units.ssd:13"), "{err}");
     assert!(err.contains("connection from src.y to dst.u: m (m) and s (s) are not of the same quantity"), "{err}");
 }
+
+/// TwoMass.x1 [m, the FMU's own unit] -> Gain.u, the connectors' units as given.
+fn plant_to_gain(x1_unit: &str, u_unit: &str) -> Result<System, String> {
+    let dist = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist");
+    let text = ssd(x1_unit, u_unit, "")
+        .replace(r#"<ssd:Component name="src" source="fmi2/Gain.fmu">"#, r#"<ssd:Component name="src" source="fmi2/TwoMass.fmu">"#)
+        .replace(r#"<ssd:Connector name="y" kind="output">"#, r#"<ssd:Connector name="x1" kind="output">"#)
+        .replace(r#"startConnector="y""#, r#"startConnector="x1""#);
+    let system = System::parse(&text, Path::new("plant.ssd"), &dist).map_err(|e| e.to_string())?;
+    Simulation::new(&system, &Settings::new(0.0, 0.01, 1e-3), None, None).map_err(|e| e.to_string())?;
+    Ok(system)
+}
+
+#[test]
+fn a_connector_renaming_its_fmus_unit_changes_nothing_unless_the_quantity_differs() {
+    // x1 is in m (TwoMass's description): a connector saying mm is a unit of the same quantity,
+    // and the values stay the FMU's; one saying ms is refused, naming both.
+    assert!(plant_to_gain("mm", "m").is_ok());
+    let err = plant_to_gain("ms", "m").unwrap_err();
+    assert!(err.contains("the SSD gives src.x1 the unit ms, its FMU m: m (m) and ms (s) are not of the same quantity"), "{err}");
+}
