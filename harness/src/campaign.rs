@@ -12,7 +12,7 @@
 //! arithmetic is the same as a full run's, so the rows are the same byte for byte (tested).
 
 use crate::execution::{Pause, Settings, Simulation};
-use crate::loading::{self, Causality, VarType};
+use crate::loading::{self, Causality, ModelInfo, VarType};
 use crate::manipulator::{Action, Event, EventValue, Scenario};
 use crate::observer::MemoryObserver;
 use crate::system::{ParameterValue, System};
@@ -92,8 +92,9 @@ impl Spec {
     pub fn read(path: &Path) -> Result<Spec, Error> {
         let text = std::fs::read_to_string(path).map_err(Error::io("reading", path))?;
         let bad = |e: serde_json::Error| Error::Settings(format!("campaign {}: {e}", path.display()));
-        let mut spec: Spec = serde_json::from_str(&text).map_err(bad)?;
-        spec.source = serde_json::from_str(&text).map_err(bad)?;
+        let source: serde_json::Value = serde_json::from_str(&text).map_err(bad)?;
+        let mut spec: Spec = serde_json::from_value(source.clone()).map_err(bad)?;
+        spec.source = source;
         if spec.system.is_relative() {
             spec.system = path.parent().unwrap_or(Path::new(".")).join(&spec.system);
         }
@@ -108,12 +109,22 @@ impl Spec {
     }
 }
 
-/// Every fault the system's FMUs declare: per component, each input named `fault*` of an
-/// enumeration with a `none` item, each of its other items.
-pub fn every_fault(system: &System) -> Result<Vec<Fault>, Error> {
+/// Each component's model description, in the system's order (an FMU used twice read once).
+pub fn descriptions(system: &System) -> Result<Vec<ModelInfo>, Error> {
+    let mut read: Vec<(&Path, ModelInfo)> = Vec::new();
+    for c in &system.components {
+        if !read.iter().any(|(p, _)| *p == c.path) {
+            read.push((&c.path, loading::read_description(&c.path)?));
+        }
+    }
+    Ok(system.components.iter().filter_map(|c| read.iter().find(|(p, _)| *p == c.path).map(|(_, i)| i.clone())).collect())
+}
+
+/// Every fault the system's FMUs declare (`infos`: [`descriptions`]): per component, each input
+/// named `fault*` of an enumeration with a `none` item, each of its other items.
+pub fn every_fault(system: &System, infos: &[ModelInfo]) -> Vec<Fault> {
     let mut faults = Vec::new();
-    for component in &system.components {
-        let info = loading::read_description(&component.path)?;
+    for (component, info) in system.components.iter().zip(infos) {
         for v in info.variables.iter().filter(|v| v.causality == Causality::Input && v.ty == VarType::Enumeration) {
             let Some(e) = info.enumeration(v).filter(|_| v.name.starts_with("fault")) else { continue };
             if e.items.iter().any(|(name, _)| name == "none") {
@@ -126,7 +137,7 @@ pub fn every_fault(system: &System) -> Result<Vec<Fault>, Error> {
             }
         }
     }
-    Ok(faults)
+    faults
 }
 
 /// When a run's faults happen.
@@ -269,12 +280,7 @@ fn full_run(simulation: &mut Simulation, system: &System, spec: &Spec, run: &Run
         simulation.run(&mut record, |_, _| {})?;
         metrics(spec, &record)
     })();
-    Outcome {
-        metrics: result.map_err(|e| e.to_string()),
-        fault_time: simulation.scenario_began(),
-        wall: clock.elapsed().as_secs_f64(),
-        forked: false,
-    }
+    Outcome { metrics: result.map_err(|e| e.to_string()), fault_time: simulation.scenario_began(), wall: clock.elapsed().as_secs_f64() }
 }
 
 /// Runs of one seed and one trigger from their shared healthy prefix (see the module's
@@ -298,7 +304,7 @@ fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: 
         // The condition never held: every run is the healthy one, which this was.
         let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
         let metrics = metrics(spec, &prefix).map_err(|e| e.to_string());
-        return Some(runs.iter().map(|_| Outcome { metrics: metrics.clone(), fault_time: None, wall: share, forked: true }).collect());
+        return Some(runs.iter().map(|_| Outcome { metrics: metrics.clone(), fault_time: None, wall: share }).collect());
     }
     let fork = simulation.fork().ok()?;
     let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
@@ -313,7 +319,7 @@ fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: 
                 .and_then(|()| simulation.run(&mut record, |_, _| {}))
                 .and_then(|_| metrics(spec, &record));
             let wall = share + clock.elapsed().as_secs_f64();
-            Outcome { metrics: result.map_err(|e| e.to_string()), fault_time: simulation.scenario_began(), wall, forked: true }
+            Outcome { metrics: result.map_err(|e| e.to_string()), fault_time: simulation.scenario_began(), wall }
         })
         .collect();
     // A state not given back is the FMU's memory until it is freed with the instance.
@@ -332,17 +338,12 @@ pub struct Outcome {
     pub metrics: Result<Vec<f64>, String>,
     pub fault_time: Option<f64>,
     pub wall: f64,
-    pub forked: bool,
 }
 
 /// Why the runs cannot fork (an FMU that cannot get and set its state), or `None`.
-pub fn cannot_fork(system: &System) -> Result<Option<String>, Error> {
-    for component in &system.components {
-        if !loading::read_description(&component.path)?.can_get_and_set_state {
-            return Ok(Some(format!("{} ({}) cannot get and set its FMU state", component.name, component.path.display())));
-        }
-    }
-    Ok(None)
+pub fn cannot_fork(system: &System, infos: &[ModelInfo]) -> Option<String> {
+    let (c, _) = system.components.iter().zip(infos).find(|(_, info)| !info.can_get_and_set_state)?;
+    Some(format!("{} ({}) cannot get and set its FMU state", c.name, c.path.display()))
 }
 
 /// The work of one thread at a time: runs of one seed and trigger (forked from one prefix), or
@@ -467,16 +468,19 @@ pub fn row(spec: &Spec, index: usize, run: &Run, outcome: &Outcome, wall: bool) 
 
 /// Where the results came from: the harness (version, commit), the spec as written, every
 /// component's FMU and instantiation token, the seeds, the number of runs.
-pub fn provenance(spec: &Spec, system: &System, runs: usize) -> Result<serde_json::Value, Error> {
-    let mut components = Vec::new();
-    for c in &system.components {
-        let info = loading::read_description(&c.path)?;
-        components.push(serde_json::json!({
-            "instance": c.name, "fmu": c.source, "model": info.model_name, "fmiVersion": info.fmi_major,
-            "instantiationToken": info.token,
-        }));
-    }
-    Ok(serde_json::json!({
+pub fn provenance(spec: &Spec, system: &System, infos: &[ModelInfo], runs: usize) -> serde_json::Value {
+    let components: Vec<serde_json::Value> = system
+        .components
+        .iter()
+        .zip(infos)
+        .map(|(c, info)| {
+            serde_json::json!({
+                "instance": c.name, "fmu": c.source, "model": info.model_name, "fmiVersion": info.fmi_major,
+                "instantiationToken": info.token,
+            })
+        })
+        .collect();
+    serde_json::json!({
         "harness": env!("CARGO_PKG_VERSION"),
         "commit": option_env!("HARNESS_COMMIT").unwrap_or("unknown"),
         "system": system.file.display().to_string(),
@@ -484,7 +488,7 @@ pub fn provenance(spec: &Spec, system: &System, runs: usize) -> Result<serde_jso
         "seeds": spec.seeds,
         "runs": runs,
         "components": components,
-    }))
+    })
 }
 
 #[cfg(test)]

@@ -262,13 +262,13 @@ impl Condition {
 }
 
 /// A scenario resolved against a system: events sorted by tick, the next one to reach, the
-/// conditional events reached and waiting for their condition, and when each took effect.
+/// conditional events reached and waiting for their condition, and when the first took effect.
 #[derive(Default)]
 pub struct Manipulator {
     events: Vec<Resolved>,
     next: usize,
     armed: Vec<usize>,
-    applied: Vec<Option<u64>>,
+    first_applied: Option<u64>,
 }
 
 impl Manipulator {
@@ -340,8 +340,7 @@ impl Manipulator {
             let when = e.when.as_deref().map(|text| Condition::parse(text, network)).transpose().map_err(&bad)?;
             events.push(Resolved { tick, node, target, change, bias: matches!(e.action, Action::Bias(_)), when });
         }
-        let applied = vec![None; events.len()];
-        Ok(Manipulator { events, next: 0, armed: Vec::new(), applied })
+        Ok(Manipulator { events, next: 0, armed: Vec::new(), first_applied: None })
     }
 
     /// Whether events remain (a cheap check before `apply` on every tick).
@@ -357,7 +356,7 @@ impl Manipulator {
                 self.armed.push(self.next);
             } else {
                 change(e, network)?;
-                self.applied[self.next] = Some(tick);
+                self.first_applied.get_or_insert(tick);
             }
             self.next += 1;
         }
@@ -366,7 +365,8 @@ impl Manipulator {
             let e = &self.events[self.armed[i]];
             if e.when.as_ref().is_some_and(|c| c.holds(network)) {
                 change(e, network)?;
-                self.applied[self.armed.remove(i)] = Some(tick);
+                self.armed.remove(i);
+                self.first_applied.get_or_insert(tick);
             } else {
                 i += 1;
             }
@@ -389,14 +389,14 @@ impl Manipulator {
 
     /// The first tick at which an event took effect in this run.
     pub fn first_applied(&self) -> Option<u64> {
-        self.applied.iter().flatten().min().copied()
+        self.first_applied
     }
 
     /// Back to the first event (a new run).
     pub fn rewind(&mut self) {
         self.next = 0;
         self.armed.clear();
-        self.applied.iter_mut().for_each(|a| *a = None);
+        self.first_applied = None;
     }
 }
 

@@ -5,7 +5,7 @@
 
 use crate::{load_system, Trust};
 use anyhow::{bail, Context, Result};
-use harness::campaign::{cannot_fork, every_fault, execute, header, provenance, row, runs, Options, Spec};
+use harness::campaign::{cannot_fork, descriptions, every_fault, execute, header, provenance, row, runs, Options, Spec};
 use harness::execution::Settings;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -74,9 +74,10 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     let spec = Spec::read(&args.spec)?;
     let system = load_system(&spec.system, &args.trust).with_context(|| format!("the campaign's system {}", spec.system.display()))?;
     let settings = Settings::for_system(&system)?;
+    let infos = descriptions(&system)?;
     let faults = match &spec.faults {
         Some(list) => list.clone(),
-        None => every_fault(&system)?,
+        None => every_fault(&system, &infos),
     };
     let list = runs(&spec, &faults);
     if args.list {
@@ -86,7 +87,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let mut origin = provenance(&spec, &system, list.len())?;
+    let mut origin = provenance(&spec, &system, &infos, list.len());
     origin["wallTime"] = args.wall_time.into();
     let fingerprint = format!("# {origin}");
     let journal = args.output.as_deref().map(|o| beside(o, ".partial"));
@@ -113,7 +114,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         }
     );
     let mut fork = !args.no_fork;
-    if let Some(why) = cannot_fork(&system)?.filter(|_| fork) {
+    if let Some(why) = cannot_fork(&system, &infos).filter(|_| fork) {
         eprintln!("notice: every run from the start (no forking): {why}");
         fork = false;
     }
@@ -133,14 +134,17 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     let lines = !std::io::stderr().is_terminal();
     let clock = std::time::Instant::now();
     let written: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    // Each finished run's line, made once: appended to the journal now, in the table at the end.
+    let fresh: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
     let outcomes = execute(&system, &settings, &spec, &list, &skip, Options { threads: args.threads, fork }, |i, outcome| {
+        let line = row(&spec, i, &list[i], outcome, args.wall_time);
         if let Some(file) = &appending {
-            let line = row(&spec, i, &list[i], outcome, args.wall_time);
             let mut file = file.lock().unwrap_or_else(|p| p.into_inner());
             if let Err(e) = file.write_all(line.as_bytes()).and_then(|()| file.flush()) {
                 written.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
             }
         }
+        fresh.lock().unwrap_or_else(|p| p.into_inner()).push((i, line));
         bar.inc(1);
         let done = bar.position() as usize;
         if lines && (done == todo || done.is_power_of_two() || done.is_multiple_of(50)) {
@@ -153,10 +157,8 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         return Err(e).context("appending to the campaign's journal");
     }
     let elapsed = clock.elapsed().as_secs_f64();
-    for (i, outcome) in outcomes.iter().enumerate() {
-        if let Some(outcome) = outcome {
-            rows[i] = Some(row(&spec, i, &list[i], outcome, args.wall_time));
-        }
+    for (i, line) in fresh.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        rows[i] = Some(line);
     }
     let failed = outcomes.iter().flatten().filter(|o| o.metrics.is_err()).count();
     let mut text = header(&spec, args.wall_time);
