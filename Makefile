@@ -89,9 +89,9 @@ figures: fmus python
 		--observe FlexibleBeam.tau,FlexibleBeam.theta,FlexibleBeam.tip_deflection \
 		--output $(OUT)/figure7.csv --plot $(OUT)/figure7.png --quiet
 	cd tests/python && ../../$(PYTHON) replan_figure.py ../../$(OUT)/planner_replan.png
-	$(HARNESS_RUN) systems/example1_pd.ssd --set plant.z2_dot_0=0.5 --set reference.goal_1=0 \
+	$(HARNESS_RUN) systems/example1_pd.ssd --set plant.z2_dot_0=0.5 --set pd.y_r_1=0 \
 		--observe plant.x1,plant.x2 --plot $(OUT)/figure4_5_pd_disturbance.png
-	$(HARNESS_RUN) systems/example1_ofsmc.ssd --set plant.z2_dot_0=0.5 --set reference.goal_1=0 \
+	$(HARNESS_RUN) systems/example1_ofsmc.ssd --set plant.z2_dot_0=0.5 --set ofsmc.y_r_1=0 \
 		--observe plant.x1,plant.x2 --plot $(OUT)/figure4_5_ofsmc_disturbance.png
 	$(HARNESS_RUN) systems/example2_ofsmc.ssd --observe reference.y_r_1,plant.theta,plant.tip_deflection \
 		--plot $(OUT)/figure8_table5.png

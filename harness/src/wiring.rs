@@ -898,7 +898,14 @@ pub fn parameter_value(var: &VarInfo, info: &ModelInfo, value: &ParameterValue) 
         ParameterValue::Real(r) => number(*r),
         ParameterValue::Integer(i) => match ty {
             VarType::Int64 | VarType::UInt64 => check_range(ty, *i).map(|_| Value::Integer(*i)),
-            _ if ty.is_integer() || ty == VarType::Enumeration => check_range(ty, *i).map(|_| Value::Number(*i as f64)),
+            // The harness writes an item as its value (system::written): it must be one.
+            VarType::Enumeration => match info.enumeration(var) {
+                Some(e) if i64::try_from(*i).ok().and_then(|v| e.name_of(v)).is_none() => {
+                    Err(format!("{i} is not a value of {} ({})", e.name, e.listing()))
+                }
+                _ => check_range(ty, *i).map(|_| Value::Number(*i as f64)),
+            },
+            _ if ty.is_integer() => check_range(ty, *i).map(|_| Value::Number(*i as f64)),
             _ => number(*i as f64),
         },
         ParameterValue::Boolean(b) => number(*b as u8 as f64),

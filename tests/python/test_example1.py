@@ -86,7 +86,7 @@ def test_pd_overshoot_and_flexible_mode_damping_match_the_linear_analysis(tmp_pa
         f = KP * (step - 0.5 * (x[0] + x[1])) - KD * 0.5 * (x[2] + x[3])
         x = phi @ x + gamma * f
     predicted = (max(x1) - step) / step
-    sim = run(tmp_path, PD, f"reference.goal_1={step}")
+    sim = run(tmp_path, PD, f"pd.y_r_1={step}")
     overshoot = (sim["plant.x1"].max() - step) / step
     assert overshoot == pytest.approx(predicted, rel=1e-3), (overshoot, predicted)
     assert overshoot == pytest.approx(0.0148, abs=0.0005)  # 1.5 %, not the report's 5.5 %
@@ -100,7 +100,7 @@ def test_pd_overshoot_and_flexible_mode_damping_match_the_linear_analysis(tmp_pa
     sampled = np.log(np.linalg.eigvals(phi - np.outer(gamma, gains)).astype(complex)) / h
     ringing = sampled[np.argmax(np.abs(sampled.imag))]
     assert ringing.real == pytest.approx(-0.00652, abs=1e-4)
-    kick = run(tmp_path, PD, "plant.z2_dot_0=0.05", "reference.goal_1=0", name="kick")
+    kick = run(tmp_path, PD, "plant.z2_dot_0=0.05", "pd.y_r_1=0", name="kick")
     tk, x2 = kick["time"], kick["plant.x2"]
     early, late = np.abs(x2[(tk > 2) & (tk < 4)]).max(), np.abs(x2[(tk > 17) & (tk < 19)]).max()
     assert np.log(early / late) / 15 == pytest.approx(-ringing.real, rel=0.03)
@@ -158,7 +158,7 @@ def test_the_boundary_layer_has_an_unstable_band_derived_by_routh_and_seen_in_si
     assert boundary_layer_max_real_part(0.5) < 0 < boundary_layer_max_real_part(0.1)
 
     def residual(phi):
-        sim = run(tmp_path, OFSMC, f"ofsmc.phi={phi}", "plant.z2_dot_0=0.5", "reference.goal_1=0", name=f"phi{phi}")
+        sim = run(tmp_path, OFSMC, f"ofsmc.phi={phi}", "plant.z2_dot_0=0.5", "ofsmc.y_r_1=0", name=f"phi{phi}")
         t, x2 = sim["time"], sim["plant.x2"]
         return np.abs(x2[t < 2]).max(), np.abs(x2[t > 18]).max()
 
@@ -167,8 +167,8 @@ def test_the_boundary_layer_has_an_unstable_band_derived_by_routh_and_seen_in_si
     # a limit cycle of 0.088 m, like the pure sign.
     for law, name, swing in [(cl.two_mass_ofsmc(phi=0.5), "phi0.5", 0.0023), (cl.pd(KP, KD), "pd", 0.049),
                              (cl.two_mass_ofsmc(phi=0.01), "phi0.01", 0.088)]:
-        system, sets = (PD, ()) if name == "pd" else (OFSMC, (f"ofsmc.phi={name[3:]}",))
-        sim = run(tmp_path, system, *sets, "plant.z2_dot_0=0.5", "reference.goal_1=0", name=f"kick-{name}")
+        system, sets = (PD, ("pd.y_r_1=0",)) if name == "pd" else (OFSMC, (f"ofsmc.phi={name[3:]}", "ofsmc.y_r_1=0"))
+        sim = run(tmp_path, system, *sets, "plant.z2_dot_0=0.5", name=f"kick-{name}")
         other = independent(law, goal=0.0, kick=0.5)
         late = other["time"] > 18
         assert np.abs(other["plant.x2"][late]).max() == pytest.approx(swing, rel=0.05), name

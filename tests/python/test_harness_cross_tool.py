@@ -4,8 +4,10 @@
 - the same SSP of FMI 2.0 FMUs gives the same trajectories in the harness (Jacobi), libcosim
   (libcosimpy) and fmpy's simulate_ssp."""
 import os
+import re
 import shutil
 import subprocess
+import sys
 import sysconfig
 import zipfile
 from pathlib import Path
@@ -15,6 +17,7 @@ import pytest
 from fmpy import simulate_fmu
 
 from conftest import ROOT, VERSIONS, fmu_path, harness, read_csv
+from peers import run_ecos, run_fmpy, run_libcosim
 
 CASES = {
     "TwoMass": ({"z2_dot_0": 0.5, "F": 0.3}, ["x1", "x2", "z1_dot", "z2_dot"]),
@@ -138,37 +141,7 @@ def closed_loop(tmp_path):
     return tmp_path / "loop.ssp"
 
 
-def run_libcosim(ssp, unpack_dir, names, stop=2.0, step=1e-3):
-    from libcosimpy.CosimEnums import CosimVariableType
-    from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
-    log_output_level(CosimLogLevel.ERROR)
-    with zipfile.ZipFile(ssp) as z:
-        z.extractall(unpack_dir)
-    ns = 10**9
-    execution = CosimExecution.from_ssp_file(str(unpack_dir), step_size=round(step * ns))
-    index = {s.name.decode(): s.index for s in execution.slave_infos()}
-    observer = CosimObserver.create_time_series()
-    execution.add_observer(observer)
-    refs = {}
-    for name in names:
-        instance, variable = name.split(".")
-        refs[name] = (index[instance], {v.name.decode(): v.reference for v in execution.slave_variables(index[instance])}[variable])
-        observer.start_time_series(*refs[name], CosimVariableType.REAL)
-    execution.simulate_until(round(stop * ns))
-    n = round(stop / step) + 1
-    out = {}
-    for name, (slave, ref) in refs.items():
-        times, _, values = observer.time_series_real_samples(slave, ref, from_step=0, sample_count=n)
-        out["time"] = np.array(times) / ns
-        out[name] = np.array(values)
-    return out
-
-
 def test_the_same_ssp_runs_alike_in_the_harness_libcosim_and_fmpy(tmp_path):
-    from fmpy.ssp.simulation import simulate_ssp
-    from fmpy.ssp.ssd import read_ssv
     ssp = closed_loop(tmp_path)
     names = ["plant.x1", "plant.x2", "ctrl.y"]
     run = harness("run", ssp, "--output", tmp_path / "h.csv", "--observe", ",".join(names), "--quiet")
@@ -190,7 +163,7 @@ def test_the_same_ssp_runs_alike_in_the_harness_libcosim_and_fmpy(tmp_path):
 
     # fmpy's simulate_ssp ignores the components' parameter bindings and takes one set for the
     # whole system: the export ships it (resources/parameters.ssv, instance.variable names).
-    theirs = simulate_ssp(str(ssp), stop_time=2.0, step_size=1e-3, parameter_set=read_ssv(str(ssp), resource="resources/parameters.ssv"))
+    theirs = run_fmpy(ssp)
     # fmpy labels the outputs after the step from t with t, and its float time sum takes one
     # step more (2001 steps, last label 1.9999999999998905): compare row i with our row i + 1.
     assert len(theirs) == 2001
@@ -259,6 +232,21 @@ def test_a_system_that_needs_gauss_seidel_is_exported_with_the_jacobi_step_it_ne
     unstable = run("jacobi", 2 * step)
     assert unstable is False or unstable > 10 * reference, unstable
 
+    # libcosim runs the exported file at that step (125 000 ns, exact) as the harness does.
+    names = ["plant.theta_1", "plant.theta_2", "joint1.torque", "joint2.torque", "joint1.P_A"]
+    r = harness("run", out, "--algorithm", "jacobi", "--step-size", step, "--stop-time", 2, "--observe", ",".join(names),
+                "--output", tmp_path / "h.csv", "--quiet")
+    assert r.returncode == 0, r.stderr
+    ours = read_csv(tmp_path / "h.csv")
+    cosim = run_libcosim(out, tmp_path / "unpacked", names, stop=2.0, step=step)
+    n = len(cosim["time"])
+    assert n >= 16000
+    for name in names:
+        # Measured 4.8e-12 of the range at most (joint2.torque): the FMUs see times that
+        # differ in the last bits (integer nanoseconds against start + k h), and the joints'
+        # adaptive integrators amplify that a little.
+        assert np.abs(cosim[name] - ours[name][:n]).max() <= 1e-9 * np.ptp(ours[name]), name
+
 
 def test_every_shipped_and_exported_ssd_passes_pyssp_standards_checks(tmp_path):
     # pyssp-standard (another reader): the SSP 1.0 schema (XSD) and its connection rules (no
@@ -283,33 +271,128 @@ def test_the_same_ssp_runs_alike_in_ecos_given_its_parameter_set(tmp_path):
     # none: k stays 1). ecos sets and gets once more after each step, so a direct-feedthrough
     # output (ctrl.y = k u) already shows the new input: its row k is our row k + 1; the
     # plant's outputs agree row for row.
-    from ecospy import EcosSimulation
-    from ecospy.lib import EcosLib
-    EcosLib.set_log_level("err")
     ssp = closed_loop(tmp_path)
-    names = ["plant.x1", "plant.x2", "ctrl.y"]
-    run = harness("run", ssp, "--output", tmp_path / "h.csv", "--observe", ",".join(names), "--quiet")
+    names = ["plant.x1", "plant.x2", "ctrl.y", "ctrl.k"]
+    run = harness("run", ssp, "--output", tmp_path / "h.csv", "--observe", ",".join(names[:3]), "--quiet")
     assert run.returncode == 0, run.stderr
     ours = read_csv(tmp_path / "h.csv")
     with zipfile.ZipFile(ssp) as z:
         z.extractall(tmp_path / "e")
-
-    def ecos(parameter_set):
-        rows = []
-        with EcosSimulation(ssp_path=str(tmp_path / "e"), step_size=1e-3) as sim:
-            sim.init(parameter_set=parameter_set)
-            k = sim.get_real("ctrl::k")
-            for i in range(2001):
-                if i:
-                    sim.step(1)
-                rows.append([sim.get_real(n.replace(".", "::")) for n in names])
-            sim.terminate()
-        return k, np.array(rows)
-
-    assert ecos(None)[0] == 1.0, "without the set's name ecos applies no binding"
-    k, theirs = ecos("parameters")
-    assert k == -5.0
+    assert run_ecos(tmp_path / "e", names, parameter_set=None)[0, 3] == 1.0, "without the set's name ecos applies no binding"
+    theirs = run_ecos(tmp_path / "e", names)
+    assert theirs[0, 3] == -5.0
     for j, name in enumerate(names[:2]):
         # Same arithmetic up to the last bits of ecos's time sum: measured 1.1e-15 of the range.
         assert np.abs(theirs[:, j] - ours[name]).max() <= 1e-12 * np.abs(ours[name]).max(), name
     assert np.abs(theirs[:-1, 2] - ours["ctrl.y"][1:]).max() <= 1e-12 * np.abs(ours["ctrl.y"]).max()
+
+
+SHIPPED = sorted((ROOT / "systems").glob("*.ssd"))
+SSP_NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription", "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
+
+
+def enumeration_bindings(ssd):
+    """{(instance, variable): (bound value, the FMU's start value)} for every binding of `ssd` on an
+    Enumeration variable, as fmpy reads each FMU; each written as the item's ssv:Integer, its
+    name the parameter's description (checked against the FMU's items)."""
+    import xml.etree.ElementTree as ET
+    from fmpy import read_model_description
+    out = {}
+    for component in ET.parse(ssd).getroot().iter(f"{{{SSP_NS['ssd']}}}Component"):
+        md = read_model_description(str(ssd.parent / component.get("source")))
+        variables = {v.name: v for v in md.modelVariables}
+        for p in component.iter(f"{{{SSP_NS['ssv']}}}Parameter"):
+            v = variables[p.get("name")]
+            if v.type != "Enumeration":
+                continue
+            value = int(p.find("ssv:Integer", SSP_NS).get("value"))
+            items = {int(i.value): i.name for i in v.declaredType.items}
+            assert items[value] == p.get("description"), (ssd.name, p.get("name"))
+            out[(component.get("name"), v.name)] = (value, int(v.start))
+    return out
+
+
+@pytest.mark.parametrize("ssd", SHIPPED, ids=lambda p: p.stem)
+def test_every_shipped_system_loads_in_libcosim_and_ecos(tmp_path, ssd):
+    # libcosim reads the shipped file as it is; ecos reads only SSP packages: export-ssp's.
+    # libcosim aborts its process on a file it cannot read (ssc:Enumeration, ssv:Enumeration),
+    # so each system is probed in a subprocess.
+    ssp = tmp_path / "s.ssp"
+    export = harness("export-ssp", ssd, ssp)
+    assert export.returncode == 0, export.stderr
+    with zipfile.ZipFile(ssp) as z:
+        z.extractall(tmp_path / "u")
+    probe = subprocess.run([sys.executable, ROOT / "tests" / "python" / "peers.py", ssd, tmp_path / "u"], capture_output=True, text=True)
+    log = probe.stdout + probe.stderr  # libcosim logs to stdout, ecos to stderr
+    assert probe.returncode == 0, log[-3000:]
+    assert "libcosim loaded" in log and "ecos loaded" in log, log[-3000:]
+    # Neither sets an FMI 2 Enumeration variable: both leave them out and warn, naming the
+    # variable, for every binding on one and for no other binding.
+    enumerations = enumeration_bindings(ssd)
+    assert set(re.findall(r"No such variable: (\w+):(\w+)", log)) == set(enumerations), log[-3000:]
+    ecos_ignored = re.findall(r"No variable named '(\w+)' of type \w+ registered for instance '(\w+)'", log)
+    assert {(i, v) for v, i in ecos_ignored} == set(enumerations), log[-3000:]
+    # Where each such binding is the FMU's start value anyway, libcosim runs the SSD's own
+    # experiment, and its first 10 ms step without error.
+    if all(bound == start for bound, start in enumerations.values()):
+        assert "stepped True" in log, log[-3000:]
+    # The export names the others: the bindings these two do not apply.
+    warned = set(re.findall(r"warning: (\w+)\.(\w+) = \w+ is an FMI 2 Enumeration, which libcosim and ecos leave out", export.stderr))
+    assert warned == {k for k, (bound, start) in enumerations.items() if bound != start}, export.stderr
+
+
+# Cross-tool trajectories under Jacobi at 1 ms. `ecos_early`: outputs that ecos shows one row
+# early (direct feedthrough: ecos sets and gets once more after each step). fmpy's shift: it
+# labels a step's outputs with the step's start time (one row late) and starts its connections
+# at 0 rather than at the initial outputs (one step late): on Example 1, at rest and time-
+# invariant, the two cancel (row i is our row i); Example 3's reference moves with time, so
+# only the label shows (its row i is our row i + 1).
+CROSS_TOOL = {
+    "example1_pd": dict(stop=20.0, names=["plant.x1", "plant.x2", "pd.u_1"], ecos_early=["pd.u_1"], fmpy_shift=0, peers=True),
+    # The Ofsmc's design = two_link is an FMI 2 Enumeration, which libcosim and ecos leave out
+    # (test above): they would run Example 1's two-mass design on the two-link arm, which is
+    # unstable. fmpy sets it (with fmi2SetInteger).
+    "example3_consistent": dict(stop=4.0, names=["plant.theta_1", "plant.theta_2", "plant.tip_deflection", "ofsmc.u_1", "ofsmc.u_2"],
+                                ecos_early=[], fmpy_shift=1, peers=False),
+}
+
+
+@pytest.mark.parametrize("system", CROSS_TOOL)
+def test_the_reports_examples_run_alike_in_the_harness_libcosim_ecos_and_fmpy(tmp_path, system):
+    case = CROSS_TOOL[system]
+    names, stop = case["names"], case["stop"]
+    ssp = tmp_path / "s.ssp"
+    assert harness("export-ssp", ROOT / "systems" / f"{system}.ssd", ssp).returncode == 0
+    r = harness("run", ssp, "--algorithm", "jacobi", "--stop-time", stop, "--observe", ",".join(names), "--output", tmp_path / "h.csv", "--quiet")
+    assert r.returncode == 0, r.stderr
+    ours = read_csv(tmp_path / "h.csv")
+    assert len(ours["time"]) == round(stop / 1e-3) + 1
+
+    def agree(theirs, name, shift=0, tolerance=1e-9):
+        # The issue's bound, 1e-9 of the range. Measured: libcosim 1.6e-11 (Example 1's x2;
+        # integer-nanosecond times reach the FMUs' adaptive integrators), ecos 1e-13, fmpy
+        # 8.6e-13 (its time is a running float sum).
+        n = min(len(theirs), len(ours[name]) - shift)
+        assert n >= len(ours[name]) - 2, (name, n)
+        diff = np.abs(np.asarray(theirs[:n]) - ours[name][shift:shift + n]).max()
+        assert diff <= tolerance * np.ptp(ours[name]), (name, diff / np.ptp(ours[name]))
+
+    fmpy = run_fmpy(ssp, stop=stop)
+    for name in names:
+        agree(fmpy[name], name, shift=case["fmpy_shift"])
+    if case["peers"]:
+        cosim = run_libcosim(ssp, tmp_path / "u", names, stop=stop)
+        ecos = run_ecos(tmp_path / "u", names, stop=stop)
+        for j, name in enumerate(names):
+            agree(cosim[name], name)
+            agree(ecos[:, j], name, shift=1 if name in case["ecos_early"] else 0)
+
+
+def test_an_enumeration_bound_as_an_integer_must_be_one_of_its_items(tmp_path):
+    text = (ROOT / "systems" / "fdi_ctpd_rigid.ssd").read_text().replace('source="fmus/', f'source="{ROOT}/systems/fmus/')
+    written = '<ssv:Parameter name="profile" description="quintic">\n                    <ssv:Integer value="5"/>'
+    assert written in text
+    (tmp_path / "bad.ssd").write_text(text.replace(written, written.replace('"5"', '"7"')))
+    bad = harness("run", tmp_path / "bad.ssd", "--allow-outside-sources", "--stop-time", 0.01, "--output", tmp_path / "bad.csv", "--quiet")
+    assert bad.returncode != 0
+    assert "bad.ssd:" in bad.stderr and "reference.profile: 7 is not a value of Profile (0 step, 3 cubic, 5 quintic, 10 time_optimal)" in bad.stderr, bad.stderr

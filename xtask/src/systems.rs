@@ -73,7 +73,10 @@ fn two_joint_loop(system: System, controller: &str) -> System {
 }
 
 fn all(dir: &Path) -> Vec<Experiment> {
-    let step_reference = [("profile", item("step")), ("goal_1", real(1.0))];
+    // Example 1's step of the reference to 1 m at t = 0 is the controller's unconnected reference
+    // input bound to 1 (its rates stay 0): bit for bit the run of a Planner with profile =
+    // step, and one that libcosim and ecos can run, which set no FMI 2 enumeration.
+    let step_reference = [("y_r_1", real(1.0))];
     // Example 2's reference "is generated from a spline fit" of 0 to 1 rad: the clamped cubic
     // (zero end rates) is that spline; the quintic is the smoother option (--set
     // reference.profile=quintic), which the consistent design uses.
@@ -89,10 +92,10 @@ fn all(dir: &Path) -> Vec<Experiment> {
         "SAND97-0522 Example 1: PD (EQ 20, Table 3) on the two masses, step of the midpoint reference x1 to 1 m",
         20.0,
         1e-3,
-        &[("reference", "Planner", &step_reference), ("plant", "TwoMass", &[]), ("pd", "Pd", &[])],
+        &[("plant", "TwoMass", &[]), ("pd", "Pd", &step_reference)],
         dir,
     );
-    e.system = feedback(e.system, "pd", "x1", "x1_dot", "u_1", "F", &["y_r_1", "y_r_1_dot"]);
+    e.system = feedback(e.system, "pd", "x1", "x1_dot", "u_1", "F", &[]);
     out.push(e);
 
     let mut e = experiment(
@@ -100,14 +103,10 @@ fn all(dir: &Path) -> Vec<Experiment> {
         "SAND97-0522 Example 1: OFSMC (EQ 4, 9 corrected; Table 3 with A positive) on the two masses, boundary layer phi = 0.5",
         20.0,
         1e-3,
-        &[
-            ("reference", "Planner", &step_reference),
-            ("plant", "TwoMass", &[]),
-            ("ofsmc", "Ofsmc", &[("design", item("two_mass")), ("phi", real(0.5))]),
-        ],
+        &[("plant", "TwoMass", &[]), ("ofsmc", "Ofsmc", &[("design", item("two_mass")), ("phi", real(0.5)), step_reference[0].clone()])],
         dir,
     );
-    e.system = feedback(e.system, "ofsmc", "x1", "x1_dot", "u_1", "F", &["y_r_1", "y_r_1_dot", "y_r_1_ddot"]);
+    e.system = feedback(e.system, "ofsmc", "x1", "x1_dot", "u_1", "F", &[]);
     out.push(e);
 
     let table5 = [

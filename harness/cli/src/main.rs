@@ -564,6 +564,11 @@ fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: O
         system.jacobi_step_size = Some(found.step);
     }
     system.write_ssp(out)?;
+    for (binding, item, start) in system.enumerations_peers_drop()? {
+        eprintln!(
+            "warning: {binding} = {item} is an FMI 2 Enumeration, which libcosim and ecos leave out: they run with its start value {start}"
+        );
+    }
     eprintln!("{} written ({} components, {} connections)", out.display(), system.components.len(), system.connections.len());
     Ok(())
 }

@@ -156,10 +156,13 @@ fn parameter_set(file: &Path, set: &Element) -> Result<Vec<(String, ParameterVal
     Ok(out)
 }
 
+/// A binding as written, with the description the `ssv:Parameter` gets (an item's name).
+type Written = (String, ParameterValue, Option<String>);
+
 /// An `ssv:ParameterSet` of these parameters.
-fn parameter_set_element(name: &str, parameters: &[(String, ParameterValue)]) -> Element {
+fn parameter_set_element(name: &str, parameters: &[Written]) -> Element {
     let mut list = Element::new("ssv:Parameters");
-    for (name, value) in parameters {
+    for (name, value, description) in parameters {
         let typed = match value {
             ParameterValue::Real(r) => Element::new("ssv:Real").with("value", format!("{r:?}")),
             ParameterValue::Integer(i) => Element::new("ssv:Integer").with("value", i),
@@ -167,9 +170,40 @@ fn parameter_set_element(name: &str, parameters: &[(String, ParameterValue)]) ->
             ParameterValue::String(s) | ParameterValue::Cli(s) => Element::new("ssv:String").with("value", s),
             ParameterValue::Enumeration(s) => Element::new("ssv:Enumeration").with("value", s),
         };
-        list.push(Element::new("ssv:Parameter").with("name", name).containing(typed));
+        let mut parameter = Element::new("ssv:Parameter").with("name", name);
+        if let Some(d) = description {
+            parameter = parameter.with("description", d);
+        }
+        list.push(parameter.containing(typed));
     }
     Element::new("ssv:ParameterSet").with("version", "1.0").with("name", name).containing(list)
+}
+
+/// A component's bindings as the harness writes them. An enumeration item becomes the
+/// `ssv:Integer` FMI sets it with, its name the description: libcosim aborts on `ssv:Enumeration`
+/// and ecos refuses the file (both tested), whereas every reader takes an integer. (Neither of
+/// them sets an FMI 2 Enumeration variable at all: they leave such variables out, warn, and run
+/// on with the FMU's start value.)
+fn written(c: &Component, info: &loading::ModelInfo) -> Vec<Written> {
+    c.parameters
+        .iter()
+        .map(|(name, value)| {
+            let item = match value {
+                ParameterValue::Enumeration(item) => info
+                    .variable(name)
+                    .and_then(|v| info.enumeration(v))
+                    .and_then(|e| e.value_of(item))
+                    .filter(|v| i32::try_from(*v).is_ok())
+                    .map(|v| (ParameterValue::Integer(v as i128), item.clone())),
+                _ => None,
+            };
+            match item {
+                Some((integer, item)) => (name.clone(), integer, Some(item)),
+                // Not an item of the variable's type: written as it is, for the reader to name.
+                None => (name.clone(), value.clone(), None),
+            }
+        })
+        .collect()
 }
 
 /// The name every written ParameterSet has. ecos applies only the set named at its start-up
@@ -178,14 +212,15 @@ fn parameter_set_element(name: &str, parameters: &[(String, ParameterValue)]) ->
 pub const PARAMETER_SET: &str = "parameters";
 
 /// The text of a stand-alone SSP parameter file (`.ssv`).
-fn ssv_document(name: &str, parameters: &[(String, ParameterValue)]) -> String {
+fn ssv_document(name: &str, parameters: &[Written]) -> String {
     parameter_set_element(name, parameters).with("xmlns:ssv", "http://ssp-standard.org/SSP1/SystemStructureParameterValues").to_document()
 }
 
 /// Write a stand-alone SSP parameter file (`.ssv`): a ParameterSet a system's ParameterBinding
 /// can name as its source.
 pub fn write_ssv(path: &Path, name: &str, parameters: &[(String, ParameterValue)]) -> Result<(), Error> {
-    std::fs::write(path, ssv_document(name, parameters)).map_err(Error::io("writing", path))
+    let parameters: Vec<Written> = parameters.iter().map(|(n, v)| (n.clone(), v.clone(), None)).collect();
+    std::fs::write(path, ssv_document(name, &parameters)).map_err(Error::io("writing", path))
 }
 
 fn harness_settings(e: &Element) -> Option<&Element> {
@@ -575,8 +610,17 @@ impl System {
             );
             let connectors = component.push(Element::new("ssd:Connectors"));
             // SSP 1.0 connector types; FMI 3.0's narrower numbers map to the nearest (arrays
-            // and clocks SSP 1.0 cannot type).
-            for v in info.variables.iter().filter(|v| matches!(v.causality, Causality::Input | Causality::Output) && !v.is_array()) {
+            // and clocks SSP 1.0 cannot type). SSP connectors are optional, and two are left
+            // out unless connected: an input (fmpy's simulate_ssp sets every input connector
+            // at every step, to 0 when unconnected, overriding the FMU's start value and any
+            // binding) and an enumeration (libcosim aborts on `ssc:Enumeration`).
+            let connected = |v: &str| self.connections.iter().any(|k| [&k.from, &k.to].iter().any(|(i, n)| *i == c.name && n == v));
+            for v in info
+                .variables
+                .iter()
+                .filter(|v| matches!(v.causality, Causality::Input | Causality::Output) && !v.is_array())
+                .filter(|v| (v.causality == Causality::Output && v.ty != VarType::Enumeration) || connected(&v.name))
+            {
                 let ty = match v.ty {
                     VarType::Real | VarType::Float32 => "ssc:Real",
                     VarType::Enumeration => "ssc:Enumeration",
@@ -601,7 +645,7 @@ impl System {
                 connectors.push(Element::new("ssd:Connector").with("name", &v.name).with("kind", v.causality.as_str()).containing(typed));
             }
             if !c.parameters.is_empty() {
-                let set = parameter_set_element(PARAMETER_SET, &c.parameters);
+                let set = parameter_set_element(PARAMETER_SET, &written(c, info));
                 component.push(
                     Element::new("ssd:ParameterBindings")
                         .containing(Element::new("ssd:ParameterBinding").containing(Element::new("ssd:ParameterValues").containing(set))),
@@ -683,6 +727,31 @@ impl System {
         Ok(root.to_document())
     }
 
+    /// The bindings libcosim and ecos do not apply, as (instance.variable, item, the FMU's
+    /// start item): items of FMI 2 Enumeration variables other than their start value (both
+    /// leave such variables out, tested; see `written`).
+    pub fn enumerations_peers_drop(&self) -> Result<Vec<(String, String, String)>, Error> {
+        let mut out = Vec::new();
+        for c in &self.components {
+            let info = loading::read_description(&c.path)?;
+            for (name, value) in &c.parameters {
+                let (Some(v), 2) = (info.variable(name), info.fmi_major) else { continue };
+                let Some(e) = info.enumeration(v) else { continue };
+                // Read back, an item the harness wrote is its integer (`written`).
+                let item = match value {
+                    ParameterValue::Enumeration(item) => item.as_str(),
+                    ParameterValue::Integer(i) => i64::try_from(*i).ok().and_then(|i| e.name_of(i)).unwrap_or("?"),
+                    _ => continue,
+                };
+                let start = v.start.as_deref().and_then(|s| s.trim().parse().ok()).and_then(|s| e.name_of(s)).unwrap_or("?");
+                if start != item {
+                    out.push((format!("{}.{name}", c.name), item.to_string(), start.to_string()));
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// The file name a component's FMU gets under `resources/` (shared by instances of one FMU).
     pub fn resource_name(c: &Component) -> String {
         c.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| format!("{}.fmu", c.name))
@@ -703,22 +772,25 @@ impl System {
         let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("SystemStructure.ssd", options).map_err(zip_error)?;
         zip.write_all(ssd.as_bytes()).map_err(io)?;
-        let mut written = Vec::new();
+        let mut packed_fmus = Vec::new();
         for c in &self.components {
             let name = Self::resource_name(c);
-            if written.contains(&name) {
+            if packed_fmus.contains(&name) {
                 continue;
             }
             let bytes = std::fs::read(&c.path).map_err(Error::io("reading", &c.path))?;
             zip.start_file(format!("resources/{name}"), options).map_err(zip_error)?;
             zip.write_all(&bytes).map_err(Error::io("writing", out))?;
-            written.push(name);
+            packed_fmus.push(name);
         }
         // The same values once more, named instance.variable, for masters that take a set for
         // the whole system and ignore the components' bindings (fmpy's simulate_ssp:
         // parameter_set=read_ssv(ssp, resource="resources/parameters.ssv")).
-        let all: Vec<(String, ParameterValue)> =
-            self.components.iter().flat_map(|c| c.parameters.iter().map(move |(n, v)| (format!("{}.{n}", c.name), v.clone()))).collect();
+        let mut all: Vec<Written> = Vec::new();
+        for c in &self.components {
+            let info = loading::read_description(&c.path)?;
+            all.extend(written(c, &info).into_iter().map(|(n, v, d)| (format!("{}.{n}", c.name), v, d)));
+        }
         if !all.is_empty() {
             zip.start_file(format!("resources/{PARAMETER_SET}.ssv"), options).map_err(zip_error)?;
             zip.write_all(ssv_document(PARAMETER_SET, &all).as_bytes()).map_err(Error::io("writing", out))?;
@@ -827,17 +899,31 @@ mod tests {
         zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
         std::io::Write::write_all(
             &mut zip,
-            br#"<fmiModelDescription fmiVersion="2.0" guid="g"><CoSimulation modelIdentifier="Gain"/><ModelVariables>
+            br#"<fmiModelDescription fmiVersion="2.0" guid="g"><CoSimulation modelIdentifier="Gain"/>
+                <TypeDefinitions><SimpleType name="Mode"><Enumeration><Item name="slow" value="1"/><Item name="fast" value="2"/></Enumeration></SimpleType></TypeDefinitions>
+                <ModelVariables>
                 <ScalarVariable name="u" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
-                <ScalarVariable name="y" valueReference="2" causality="output"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>"#,
+                <ScalarVariable name="y" valueReference="2" causality="output"><Real/></ScalarVariable>
+                <ScalarVariable name="mode" valueReference="3" causality="parameter" variability="fixed"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+                <ScalarVariable name="state" valueReference="4" causality="output"><Enumeration declaredType="Mode"/></ScalarVariable></ModelVariables></fmiModelDescription>"#,
         )
         .unwrap();
         zip.finish().unwrap();
-        let s = System::parse(SSD, Path::new("s.ssd"), dir.path()).unwrap();
+        let with_item = SSD.replace(
+            r#"<ssv:Parameter name="a.n">"#,
+            r#"<ssv:Parameter name="a.mode"><ssv:Enumeration value="fast"/></ssv:Parameter><ssv:Parameter name="a.n">"#,
+        );
+        let s = System::parse(&with_item, Path::new("s.ssd"), dir.path()).unwrap();
         let text = s.to_ssd().unwrap();
-        assert!(text.contains(r#"<ssd:Connector name="u" kind="input">"#), "{text}");
+        // Connectors: b's connected input u, every Real output; not a's unconnected input u nor
+        // the enumeration output (fmpy and libcosim, see to_ssd).
+        let (a, b) = text.split_once(r#"<ssd:Component name="b""#).unwrap();
+        assert!(b.contains(r#"<ssd:Connector name="u" kind="input">"#) && !a.contains(r#"name="u""#), "{text}");
+        assert!(a.contains(r#"<ssd:Connector name="y" kind="output">"#) && !text.contains("state"), "{text}");
+        // The item as the integer FMI sets, named in the description.
+        assert!(a.contains(r#"<ssv:Parameter name="mode" description="fast">"#) && a.contains(r#"<ssv:Integer value="2"/>"#), "{text}");
         let back = System::parse(&text, Path::new("back.ssd"), dir.path()).unwrap();
-        assert_eq!(back.components[0].parameters, s.components[0].parameters);
+        assert_eq!(back.components[0].parameters[1], ("mode".into(), ParameterValue::Integer(2)));
         assert_eq!(back.components[0].rate, 2);
         assert_eq!((back.components[0].isolate, back.components[0].call_timeout), (true, Some(2.5)));
         assert_eq!(back.connections[0].factor, 2.0);
