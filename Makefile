@@ -8,7 +8,7 @@ DIST   := dist
 OUT    := out
 XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems lint test test-rust test-python demo figures fdi-sweep fdi3-table campaign monitor-table bench bench-full clean
+.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems crosscheck-artefacts lint test test-rust test-python demo figures fdi-sweep fdi3-table campaign monitor-table bench bench-full clean
 
 all: fmus
 
@@ -112,6 +112,11 @@ fdi-sweep: python fmus
 # The three-joint FDI table (6 sensors x zero, stuck x 20 seeds, and healthy runs; README quotes it).
 fdi3-table: python fmus
 	$(PYTHON) tests/python/fdi3_table.py --seeds 20 --out $(OUT)/fdi3_table.md
+
+# Every FMU in the fmi-cross-check layout, with its reference result, inputs and options
+# made by the harness (out/crosscheck/fmus/...; about 10 s).
+crosscheck-artefacts: fmus
+	$(XTASK) crosscheck-artefacts $(DIST) $(OUT)/crosscheck
 
 # The self-repairing arm's single-fault campaign (48 faults x 3 times; README quotes it).
 campaign: fmus

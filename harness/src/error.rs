@@ -16,6 +16,9 @@ pub enum Error {
     /// A system file (SSD, SSP, SSV) that cannot be read or resolved, with the line.
     #[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
     System { file: String, line: Option<usize>, message: String },
+    /// A data file of the cross-check rules (input signals, reference options), with the line.
+    #[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Data { file: String, line: Option<usize>, message: String },
     /// A scenario file or event.
     #[error("{file}: {message}")]
     Scenario { file: String, message: String },

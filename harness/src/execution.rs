@@ -84,6 +84,8 @@ pub struct Settings {
     /// A call to an isolated component that does not return within this long [s] kills its
     /// worker and ends the run (over the SSD annotation's `callTimeout`). Implies isolation.
     pub call_timeout: Option<f64>,
+    /// The relative tolerance given to every FMU (FMI toleranceDefined); `None`: none given.
+    pub tolerance: Option<f64>,
 }
 
 /// How a run ended.
@@ -113,6 +115,7 @@ impl Settings {
             allow_non_finite: false,
             isolate: false,
             call_timeout: None,
+            tolerance: None,
         }
     }
 
@@ -191,6 +194,7 @@ pub struct Simulation {
     ticks: u64,
     output_every: u64,
     max_init_iterations: usize,
+    tolerance: Option<f64>,
     probes: Probes,
     events: Option<EventLog>,
     manipulator: Manipulator,
@@ -315,6 +319,7 @@ impl Simulation {
             ticks,
             output_every: settings.output_every.max(1),
             max_init_iterations: settings.max_init_iterations,
+            tolerance: settings.tolerance,
             probes,
             events: None,
             manipulator,
@@ -356,7 +361,7 @@ impl Simulation {
         let t0 = self.start;
         let stop = Some(self.time_at(self.ticks));
         for node in &mut self.network.nodes {
-            node.instance.enter_initialization_mode(t0, stop).map_err(|e| e.at(t0))?;
+            node.instance.enter_initialization_mode(t0, stop, self.tolerance).map_err(|e| e.at(t0))?;
             // An unconnected input (observed, or modified by the scenario) keeps the value the
             // FMU has now: its start value or a parameter binding's.
             node.read_bases().map_err(|e| e.at(t0))?;

@@ -10,6 +10,7 @@
 //! - [`execution`]: initialization and stepping on integer ticks, Jacobi or Gauss-Seidel,
 //!   multi-rate;
 //! - [`observer`]: what is recorded (CSV in the fmi-cross-check layout, memory) and [`plot`];
+//! - [`crosscheck`]: the FMI cross-check rules' files (reference options, input signals);
 //! - [`tune`]: parameters by minimising a cost over repeated runs;
 //! - [`units`]: unit definitions and the conversion a connection between two units makes.
 //!
@@ -17,6 +18,7 @@
 //! and the instance as a key-value field, the harness's with target `harness`.
 
 pub mod campaign;
+pub mod crosscheck;
 pub mod error;
 pub mod execution;
 pub mod loading;

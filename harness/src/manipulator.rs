@@ -33,7 +33,7 @@ pub enum EventValue {
 }
 
 impl EventValue {
-    fn as_parameter(&self) -> ParameterValue {
+    pub fn as_parameter(&self) -> ParameterValue {
         match self {
             EventValue::Number(x) => ParameterValue::Real(*x),
             EventValue::Integer(i) => ParameterValue::Integer(*i),
@@ -162,9 +162,24 @@ impl Scenario {
             };
             events.push(Event { time: e.time, when: e.when, model, variable, action, index });
         }
-        events.sort_by(|a, b| a.time.unwrap_or(f64::NEG_INFINITY).total_cmp(&b.time.unwrap_or(f64::NEG_INFINITY)));
+        Ok(Scenario { end: json.end, ..Scenario::from_events(file, events) })
+    }
 
-        Ok(Scenario { file: file.to_string(), events, end: json.end })
+    /// A scenario of these events, put in time order (a condition's earliest time; none: the
+    /// start); events at one time keep their order.
+    pub fn from_events(file: &str, mut events: Vec<Event>) -> Scenario {
+        events.sort_by(|a, b| a.time.unwrap_or(f64::NEG_INFINITY).total_cmp(&b.time.unwrap_or(f64::NEG_INFINITY)));
+        Scenario { file: file.to_string(), events, end: None }
+    }
+
+    /// This scenario and another's events (such as an input table's), in time order; an event
+    /// keeps its index in its own file, which messages name.
+    pub fn merged(self, other: Scenario) -> Scenario {
+        let file = format!("{} and {}", self.file, other.file);
+        let end = self.end.or(other.end);
+        let mut events = self.events;
+        events.extend(other.events);
+        Scenario { end, ..Scenario::from_events(&file, events) }
     }
 }
 

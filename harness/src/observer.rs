@@ -479,6 +479,27 @@ impl Observer for Observers<'_> {
     }
 }
 
+/// An observer that sees the columns without a prefix: a single FMU's `Instance.`, so that its
+/// names are bare, as the cross-check rules and fmpy's results write them.
+pub struct Unprefixed<O> {
+    pub prefix: String,
+    pub inner: O,
+}
+
+impl<O: Observer> Observer for Unprefixed<O> {
+    fn start(&mut self, columns: &[Column]) -> Result<(), Error> {
+        let bare: Vec<Column> =
+            columns.iter().map(|c| Column { name: c.name.strip_prefix(&self.prefix).unwrap_or(&c.name).to_string(), ty: c.ty }).collect();
+        self.inner.start(&bare)
+    }
+    fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
+        self.inner.observe(time, row)
+    }
+    fn finish(&mut self) -> Result<(), Error> {
+        self.inner.finish()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,7 +15,7 @@ fn trajectory(instance: &mut Instance) -> [f64; 3] {
     let info = instance.info.clone();
     let vr = |name: &str| info.variable(name).map(|v| v.vr).unwrap_or_else(|| panic!("no {name}"));
     instance.set_numbers(VarType::Real, &[vr("z2_dot_0")], &[0.5]).unwrap();
-    instance.enter_initialization_mode(0.0, None).unwrap();
+    instance.enter_initialization_mode(0.0, None, None).unwrap();
     instance.exit_initialization_mode().unwrap();
     let mut t = 0.0;
     let stretch = |instance: &mut Instance, t: &mut f64| {

@@ -147,10 +147,10 @@ def assert_same_as_fmpy(fields, fmu, version, start_values=None):
     for name in recorded:
         if name == "y":
             for i in range(3):
-                ours = [float(x) for x in fields[f"AllTypes.y[{i + 1}]"]]
+                ours = [float(x) for x in fields[f"y[{i + 1}]"]]
                 np.testing.assert_allclose(ours, ref["y"][:, i], rtol=0, atol=FLOAT_ULPS, err_msg=f"y[{i + 1}]")
             continue
-        ours = [parse(x, outputs[name]) for x in fields[f"AllTypes.{name}"]]
+        ours = [parse(x, outputs[name]) for x in fields[name]]
         theirs = [x.item() if hasattr(x, "item") and outputs[name] != "float32" else x for x in ref[name]]
         if outputs[name] in ("float", "float32"):
             # Floats carry the time (y = u + t): fmpy and the harness compute the communication
@@ -163,7 +163,7 @@ def assert_same_as_fmpy(fields, fmu, version, start_values=None):
     hand = by_hand(fmu, version, texts, start_values)
     assert len(hand) == len(times)
     for name in texts:
-        ours = [parse(x, outputs[name]) for x in fields[f"AllTypes.{name}"]]
+        ours = [parse(x, outputs[name]) for x in fields[name]]
         assert ours == [row[name] for _, row in hand], name
 
 
@@ -174,13 +174,13 @@ def test_every_output_equals_fmpys(alltypes, version, tmp_path):
     fields = read_fields(out)
     assert_same_as_fmpy(fields, alltypes[version], version)
     # The values move as the model says (not only equal between two tools).
-    assert fields["AllTypes.String_output"][3] == 'a,"b" 3'
-    assert fields["AllTypes.Enumeration_output"][:4] == ["2", "3", "1", "2"]
+    assert fields["String_output"][3] == 'a,"b" 3'
+    assert fields["Enumeration_output"][:4] == ["2", "3", "1", "2"]
     if version == 3:
         # Every digit of the 64-bit integers: 2^53 + 1 + k, UInt64 max - k.
-        assert [int(x) for x in fields["AllTypes.Int64_output"][:3]] == [2**53 + 1, 2**53 + 2, 2**53 + 3]
-        assert int(fields["AllTypes.UInt64_output"][2]) == 2**64 - 1 - 2
-        assert fields["AllTypes.Binary_output"][2] == "0x0aff02"
+        assert [int(x) for x in fields["Int64_output"][:3]] == [2**53 + 1, 2**53 + 2, 2**53 + 3]
+        assert int(fields["UInt64_output"][2]) == 2**64 - 1 - 2
+        assert fields["Binary_output"][2] == "0x0aff02"
 
 
 @pytest.mark.parametrize("version", [3, 2])
@@ -203,7 +203,7 @@ def test_nan_stops_the_run_naming_the_producer(alltypes, version, tmp_path):
     assert len(fields["time"]) == 3
     result, out = run(alltypes[version], tmp_path, "--set", "AllTypes.nan_at=0.3", "--allow-non-finite")
     assert result.returncode == 0, result.stderr
-    column = pd.read_csv(out)[f"AllTypes.{output}"]
+    column = pd.read_csv(out)[output]
     assert column[:3].notna().all() and column[3:].isna().all()
 
 
@@ -221,16 +221,16 @@ def test_sets_and_a_scenario_reach_every_type(alltypes, tmp_path):
     assert result.returncode == 0, result.stderr
     f = read_fields(out)
     k = 2  # the row at t = 0.2
-    assert int(f["AllTypes.Int8_output"][k]) == -128 + k
-    assert f["AllTypes.Binary_output"][k] == "0x010202"
-    assert f["AllTypes.Enumeration_output"][k] == str((3 - 1 + k) % 3 + 1)
-    assert f["AllTypes.Boolean_output"][:2] == ["0", "1"]
-    assert f["AllTypes.UInt32_output"][k] == str(4294967290 + k)
-    assert f["AllTypes.String_output"][4] == "x y 4" and f["AllTypes.String_output"][6] == "late 6"
+    assert int(f["Int8_output"][k]) == -128 + k
+    assert f["Binary_output"][k] == "0x010202"
+    assert f["Enumeration_output"][k] == str((3 - 1 + k) % 3 + 1)
+    assert f["Boolean_output"][:2] == ["0", "1"]
+    assert f["UInt32_output"][k] == str(4294967290 + k)
+    assert f["String_output"][4] == "x y 4" and f["String_output"][6] == "late 6"
     # The override acts from its tick on: the step from 0.5 is the first to see it.
-    assert int(f["AllTypes.Int64_output"][5]) == 2**53 + 1 + 5 and int(f["AllTypes.Int64_output"][6]) == 9007199254740995 + 6
-    assert int(f["AllTypes.UInt8_output"][4]) == 250 + 1 + 4
-    assert float(f["AllTypes.y[2]"][3]) == pytest.approx(2 * 10 + 0.3) and float(f["AllTypes.y[1]"][3]) == pytest.approx(1 + 0.3)
+    assert int(f["Int64_output"][5]) == 2**53 + 1 + 5 and int(f["Int64_output"][6]) == 9007199254740995 + 6
+    assert int(f["UInt8_output"][4]) == 250 + 1 + 4
+    assert float(f["y[2]"][3]) == pytest.approx(2 * 10 + 0.3) and float(f["y[1]"][3]) == pytest.approx(1 + 0.3)
     for bad, message in [("AllTypes.UInt8_input=256", "256 is outside the UInt8 range 0..=255"),
                          ("AllTypes.Enumeration_input=warp", "\"warp\" is not an item of Mode (1 off, 2 slow, 3 fast)"),
                          ("AllTypes.Binary_input=0x0", "is not hexadecimal bytes")]:
@@ -242,8 +242,8 @@ def test_observing_elements_and_array_inputs(alltypes, tmp_path):
     result, out = run(alltypes[3], tmp_path, "--observe", "AllTypes.y[2],AllTypes.u,AllTypes.Int64_input")
     assert result.returncode == 0, result.stderr
     f = read_fields(out)
-    assert list(f) == ["time", "AllTypes.y[2]", "AllTypes.u[1]", "AllTypes.u[2]", "AllTypes.u[3]", "AllTypes.Int64_input"]
-    assert f["AllTypes.u[3]"][0] == "3.0" and f["AllTypes.Int64_input"][0] == str(2**53 + 1)
+    assert list(f) == ["time", "y[2]", "u[1]", "u[2]", "u[3]", "Int64_input"], "a single FMU's columns are bare"
+    assert f["u[3]"][0] == "3.0" and f["Int64_input"][0] == str(2**53 + 1)
     result, _ = run(alltypes[3], tmp_path, "--observe", "AllTypes.y[4]")
     assert result.returncode != 0 and "y[4]: y has indices [1..=3]" in result.stderr, result.stderr
 
@@ -327,7 +327,7 @@ def test_pandas_reads_each_column_with_its_type(alltypes, tmp_path):
         assert result.returncode == 0, result.stderr
         frame = pd.read_csv(out)
         for name, kind in OUTPUTS[version].items():
-            column = frame[f"AllTypes.{name}"]
+            column = frame[name]
             if kind in ("float", "float32"):
                 assert column.dtype == np.float64, name
             elif kind == "int":
@@ -337,9 +337,9 @@ def test_pandas_reads_each_column_with_its_type(alltypes, tmp_path):
                 assert column.astype(bool).tolist()[:2] == [True, False]
             else:
                 assert pd.api.types.is_string_dtype(column.dtype), f"{name}: {column.dtype}"
-        assert frame["AllTypes.String_output"][0] == 'a,"b" 0'
+        assert frame["String_output"][0] == 'a,"b" 0'
         if version == 3:
-            assert frame["AllTypes.UInt64_output"].dtype == np.uint64 and int(frame["AllTypes.UInt64_output"][0]) == 2**64 - 1
-            assert int(frame["AllTypes.Int64_output"][0]) == 2**53 + 1
-            assert frame["AllTypes.Binary_output"][1] == "0x0aff01"
-            assert frame["AllTypes.y[3]"].dtype == np.float64
+            assert frame["UInt64_output"].dtype == np.uint64 and int(frame["UInt64_output"][0]) == 2**64 - 1
+            assert int(frame["Int64_output"][0]) == 2**53 + 1
+            assert frame["Binary_output"][1] == "0x0aff01"
+            assert frame["y[3]"].dtype == np.float64

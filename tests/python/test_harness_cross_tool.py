@@ -43,7 +43,7 @@ def test_one_fmu_in_the_harness_equals_fmpy_simulate_fmu(tmp_path, version, mode
         # fmpy computes each step size as a difference of communication points, the harness
         # uses h itself: the integrators see step sizes that differ in the last bit.
         # Measured: at most 1.6e-12 of the range (FlexibleBeam q3), 0 for TwoMass.
-        assert np.abs(ours[f"{model}.{o}"] - theirs[o]).max() <= 1e-11 * scale, o
+        assert np.abs(ours[o] - theirs[o]).max() <= 1e-11 * scale, o  # bare names, as fmpy's
 
 
 def test_output_every_records_every_nth_point_and_the_last(tmp_path):
@@ -57,7 +57,7 @@ def test_output_every_records_every_nth_point_and_the_last(tmp_path):
     full, some = read_csv(tmp_path / "all.csv"), read_csv(tmp_path / "some.csv")
     assert np.allclose(some["time"], [0.3 * k for k in range(7)] + [2.0], rtol=0, atol=1e-12)
     picked = [0, 300, 600, 900, 1200, 1500, 1800, 2000]
-    assert np.array_equal(some["TwoMass.x1"], full["TwoMass.x1"][picked])
+    assert np.array_equal(some["x1"], full["x1"][picked])
 
 
 SCALE = '''

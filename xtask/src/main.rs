@@ -4,11 +4,14 @@
 //!   the library itself (`fmu_abi_model_description`, so the packaged XML is exactly what the
 //!   binary checks the GUID against) and writes `DIST/fmi2/<Model>.fmu` and `DIST/fmi3/<Model>.fmu`;
 //! - `descriptions` writes the same XML to `modeldescriptions/`;
-//! - `systems [--check]` writes (or compares) `systems/*.ssd` from `systems.rs`.
+//! - `systems [--check]` writes (or compares) `systems/*.ssd` from `systems.rs`;
+//! - `crosscheck-artefacts [DIST] [OUT]` writes every FMU in the fmi-cross-check layout, with
+//!   its reference result made by the harness (`crosscheck.rs`).
 //!
 //! The FMUs are the workspace's cdylib crates under `fmus/`, as `cargo metadata` lists them:
 //! adding an FMU crate to the workspace is all it takes to package it.
 
+mod crosscheck;
 mod systems;
 
 use anyhow::{bail, Context, Result};
@@ -152,6 +155,10 @@ fn main() -> Result<()> {
             }
             Ok(())
         }
-        _ => bail!("usage: cargo run -p xtask -- package [DIST] | descriptions | systems [--check]"),
+        Some("crosscheck-artefacts") => {
+            let dist = args.get(1).map(PathBuf::from).unwrap_or_else(|| workspace_root().join("dist"));
+            crosscheck::write(&dist, &args.get(2).map(PathBuf::from).unwrap_or_else(|| workspace_root().join("out").join("crosscheck")))
+        }
+        _ => bail!("usage: cargo run -p xtask -- package [DIST] | descriptions | systems [--check] | crosscheck-artefacts [DIST] [OUT]"),
     }
 }

@@ -102,15 +102,16 @@ pub unsafe fn set_debug_logging<M: Model>(c: Component, on: Boolean, n: usize, c
 /// FMI 2.0 arguments.
 pub unsafe fn setup_experiment<M: Model>(
     c: Component,
-    _tolerance_defined: Boolean,
-    _tolerance: f64,
+    tolerance_defined: Boolean,
+    tolerance: f64,
     start_time: f64,
     stop_time_defined: Boolean,
     stop_time: f64,
 ) -> fmi2::Status {
     let stop = (stop_time_defined != 0).then_some(stop_time);
+    let tolerance = (tolerance_defined != 0).then_some(tolerance);
     // SAFETY: the handle is checked by `call`.
-    unsafe { call::<M>(c, "fmi2SetupExperiment", |i| ok(i.setup_experiment(start_time, stop))) }
+    unsafe { call::<M>(c, "fmi2SetupExperiment", |i| ok(i.setup_experiment(start_time, stop, tolerance))) }
 }
 
 /// The functions that take only the instance.

@@ -119,15 +119,18 @@ pub unsafe fn set_debug_logging<M: Model>(c: fmi3::Instance, on: Boolean, n: usi
 /// FMI 3.0 arguments.
 pub unsafe fn enter_initialization_mode<M: Model>(
     c: fmi3::Instance,
+    tolerance_defined: Boolean,
+    tolerance: f64,
     start_time: f64,
     stop_time_defined: Boolean,
     stop_time: f64,
 ) -> fmi3::Status {
     let stop = (stop_time_defined != 0).then_some(stop_time);
+    let tolerance = (tolerance_defined != 0).then_some(tolerance);
     // SAFETY: the handle is checked by `call`.
     unsafe {
         call::<M>(c, "fmi3EnterInitializationMode", |i| {
-            i.setup_experiment(start_time, stop)?;
+            i.setup_experiment(start_time, stop, tolerance)?;
             ok(i.enter_initialization_mode())
         })
     }
@@ -270,8 +273,8 @@ macro_rules! export_fmi3 {
             });
             $crate::__export_fn!(fmi3FreeInstance: t::FreeInstance = (c: I) { f2::free_instance::<$m>(c) });
             $crate::__export_fn!(fmi3EnterInitializationMode: t::EnterInitializationMode =
-                (c: I, _tol_def: B, _tol: f64, start: f64, stop_def: B, stop: f64) -> R {
-                f3::enter_initialization_mode::<$m>(c, start, stop_def, stop)
+                (c: I, tol_def: B, tol: f64, start: f64, stop_def: B, stop: f64) -> R {
+                f3::enter_initialization_mode::<$m>(c, tol_def, tol, start, stop_def, stop)
             });
             $crate::__export_fn!(fmi3ExitInitializationMode: t::InstanceCall = (c: I) -> R {
                 f3::lifecycle::<$m>(c, "fmi3ExitInitializationMode", Instance::exit_initialization_mode)

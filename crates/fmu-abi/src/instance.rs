@@ -309,7 +309,10 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<()> {
+    /// `tolerance`: the importer's relative tolerance (toleranceDefined), which is the
+    /// experiment's: it becomes the model's integrator tolerance, its `rtol` parameter (every
+    /// model that integrates has one), over that parameter's value.
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>, tolerance: Option<f64>) -> Result<()> {
         self.require("setup experiment", &[State::Instantiated])?;
         if !start_time.is_finite() {
             return Err(Failure::error(format!("start time {start_time} is not finite")));
@@ -318,6 +321,18 @@ impl<M: Model> Instance<M> {
             if !(stop >= start_time) {
                 return Err(Failure::error(format!("stop time {stop} is before start time {start_time}")));
             }
+        }
+        let rtol = self.vars.iter().find(|v| v.name == "rtol" && v.causality == Causality::Parameter);
+        match (tolerance, rtol.map(|v| &v.access)) {
+            (Some(tol), Some(Access::Float64(field))) if tol > 0.0 && tol < 1e-2 => {
+                *field(&mut self.model) = tol;
+                self.log(Status::Ok, "logEvents", &format!("rtol = {tol}: the importer's tolerance"));
+            }
+            (Some(tol), Some(_)) => {
+                self.log(Status::Warning, "logStatusWarning", &format!("tolerance {tol} left unused: the integrator takes 0 < rtol < 0.01"))
+            }
+            // A model without an integrator has no use for it.
+            _ => {}
         }
         self.start_time = start_time;
         self.time = start_time;

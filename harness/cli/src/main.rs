@@ -7,10 +7,11 @@ mod plan;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
+use harness::crosscheck::{InputTable, RefOpt};
 use harness::execution::{Method, Settings, Simulation};
 use harness::loading::{self, ModelInfo, VarType};
 use harness::manipulator::Scenario;
-use harness::observer::{CsvObserver, MemoryObserver, Observer, Observers};
+use harness::observer::{CsvObserver, MemoryObserver, Observer, Observers, Unprefixed};
 use harness::system::{ParameterValue, System};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -87,6 +88,18 @@ struct RunArgs {
     /// Fault-injection scenario (libcosim's JSON format)
     #[arg(long)]
     scenario: Option<PathBuf>,
+    /// Input signals in the cross-check rules' CSV (`<Model>_in.csv`): time, then one column per
+    /// input (bare names for a single FMU), Real inputs interpolated linearly, others held
+    #[arg(long)]
+    input: Option<PathBuf>,
+    /// A cross-check options file (`<Model>_ref.opt`): its StartTime, StopTime, StepSize and
+    /// RelTol, where the options above do not give them
+    #[arg(long)]
+    ref_opt: Option<PathBuf>,
+    /// The relative tolerance given to the FMUs' integrators (FMI toleranceDefined; default:
+    /// the --ref-opt RelTol, else none)
+    #[arg(long)]
+    rtol: Option<f64>,
     /// Write results here (CSV, fmi-cross-check layout)
     #[arg(long, short)]
     output: Option<PathBuf>,
@@ -218,14 +231,19 @@ enum Command {
 /// `--set instance.variable=value`: an override of that component's value for this run.
 fn apply_sets(system: &mut System, sets: &[(String, String, String)]) -> Result<()> {
     for (instance, variable, value) in sets {
+        let target = if instance.is_empty() { variable.clone() } else { format!("{instance}.{variable}") };
+        let (instance, variable) = match system.single_fmu() {
+            // A single FMU's names may be bare, and bare names may hold dots.
+            Some(c) => (c.name.clone(), target.strip_prefix(&format!("{}.", c.name)).unwrap_or(&target).to_string()),
+            None if instance.is_empty() => bail!("--set {target}: expected instance.variable=value"),
+            None => (instance.clone(), variable.clone()),
+        };
         let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
         let known = names.join(", ");
-        let c = system
-            .components
-            .iter_mut()
-            .find(|c| c.name == *instance)
-            .with_context(|| format!("--set {instance}.{variable}: no instance \"{instance}\" (instances: {known})"))?;
-        c.overrides.push((variable.clone(), ParameterValue::parse_cli(value)));
+        let c = system.components.iter_mut().find(|c| c.name == instance).with_context(|| {
+            format!("--set {instance}.{variable}: no instance \"{instance}\" (instances: {known}); expected instance.variable=value")
+        })?;
+        c.overrides.push((variable, ParameterValue::parse_cli(value)));
     }
     Ok(())
 }
@@ -239,10 +257,20 @@ fn parse_rate(s: &str) -> Result<(String, u32), String> {
     Ok((name.to_string(), n))
 }
 
+/// `instance.variable=value`, or `variable=value` (a single FMU's bare name: instance "").
 fn parse_assignment(s: &str) -> Result<(String, String, String), String> {
     let (target, value) = s.split_once('=').ok_or("expected instance.variable=value")?;
-    let (instance, variable) = target.split_once('.').ok_or("expected instance.variable=value")?;
+    let (instance, variable) = target.split_once('.').unwrap_or(("", target));
     Ok((instance.to_string(), variable.to_string(), value.to_string()))
+}
+
+/// A name as the harness resolves it (`instance.variable`): a single FMU's bare names get its
+/// instance's prefix.
+fn qualified(system: &System, name: &str) -> String {
+    match system.single_fmu() {
+        Some(c) if !name.starts_with(&format!("{}.", c.name)) => format!("{}.{name}", c.name),
+        _ => name.to_string(),
+    }
 }
 
 fn load_system(path: &Path, trust: &Trust) -> Result<System> {
@@ -295,12 +323,28 @@ extern "C" fn on_exit() {
 fn run(args: RunArgs) -> Result<()> {
     let mut system = load_system(&args.system, &args.trust)?;
     apply_sets(&mut system, &args.set)?;
-    let scenario = args.scenario.as_deref().map(Scenario::read).transpose()?;
+    let mut scenario = args.scenario.as_deref().map(Scenario::read).transpose()?;
     let mut settings = Settings::for_system(&system)?;
+    let ref_opt = args.ref_opt.as_deref().map(RefOpt::read).transpose()?;
     let scenario_end = scenario.as_ref().and_then(|s| s.end).filter(|_| system.stop_time.is_none());
-    settings.stop_time = args.stop_time.or(scenario_end).unwrap_or(settings.stop_time);
-    settings.start_time = args.start_time.unwrap_or(settings.start_time);
-    settings.step_size = args.step_size.unwrap_or(settings.step_size);
+    // The command line first, then the options file, then the system and its FMUs.
+    settings.stop_time = args.stop_time.or(ref_opt.as_ref().map(|o| o.stop_time)).or(scenario_end).unwrap_or(settings.stop_time);
+    settings.start_time = args.start_time.or(ref_opt.as_ref().map(|o| o.start_time)).unwrap_or(settings.start_time);
+    // StepSize 0 is a variable-step solver's: a co-simulation keeps its own step.
+    let ref_step = ref_opt.as_ref().map(|o| o.step_size).filter(|h| *h > 0.0);
+    settings.step_size = args.step_size.or(ref_step).unwrap_or(settings.step_size);
+    settings.tolerance = args.rtol.or(ref_opt.as_ref().map(|o| o.rel_tol));
+    if let Some(t) = settings.tolerance.filter(|t| !(*t > 0.0 && t.is_finite())) {
+        bail!("--rtol {t}: a relative tolerance must be positive");
+    }
+    if let Some(path) = &args.input {
+        let ticks = ((settings.stop_time - settings.start_time) / settings.step_size).round().max(0.0) as u64;
+        let inputs = InputTable::read(path)?.apply(&mut system, settings.start_time, settings.step_size, ticks)?;
+        scenario = Some(match scenario {
+            Some(s) => s.merged(inputs),
+            None => inputs,
+        });
+    }
     if let Some(a) = args.algorithm {
         settings.method = a.into();
     }
@@ -319,8 +363,10 @@ fn run(args: RunArgs) -> Result<()> {
     } else if args.plot.is_none() {
         log::warn!(target: "harness", "no --output: the results are not written anywhere (add --output FILE.csv)");
     }
-    let mut simulation = Simulation::new(&system, &settings, args.observe.as_deref(), scenario.as_ref())?;
-    simulation.watch_events(args.events.as_deref().unwrap_or(&system.events))?;
+    let observe: Option<Vec<String>> = args.observe.as_ref().map(|names| names.iter().map(|n| qualified(&system, n)).collect());
+    let mut simulation = Simulation::new(&system, &settings, observe.as_deref(), scenario.as_ref())?;
+    let events: Vec<String> = args.events.as_deref().unwrap_or(&system.events).iter().map(|n| qualified(&system, n)).collect();
+    simulation.watch_events(&events)?;
 
     let mut csv = args.output.as_deref().map(CsvObserver::create).transpose()?;
     let control = simulation.control();
@@ -344,7 +390,9 @@ fn run(args: RunArgs) -> Result<()> {
     if args.plot.is_some() {
         observers.push(&mut memory);
     }
-    let mut all = Observers(observers);
+    // A single FMU's columns are bare, as the cross-check rules and fmpy write them.
+    let prefix = system.single_fmu().map(|c| format!("{}.", c.name)).unwrap_or_default();
+    let mut all = Unprefixed { prefix: prefix.clone(), inner: Observers(observers) };
     let ticks = simulation.ticks();
     let bar = (std::io::stderr().is_terminal() && ticks >= 10_000).then(|| {
         let bar = indicatif::ProgressBar::new(ticks);
@@ -408,11 +456,19 @@ fn run(args: RunArgs) -> Result<()> {
         );
     }
     if let Some(path) = &args.plot {
-        let wanted: Vec<String> = args.plot_vars.clone().unwrap_or_else(|| memory.columns.iter().take(6).cloned().collect());
+        let wanted: Vec<String> = match &args.plot_vars {
+            Some(names) => names.iter().map(|n| n.strip_prefix(&prefix).unwrap_or(n).to_string()).collect(),
+            None => memory.columns.iter().take(6).cloned().collect(),
+        };
         harness::plot::write_png(path, &memory.select(&wanted)?, &system.name)?;
     }
     if let Some(path) = &args.output {
         eprintln!("{} rows to t = {} s written to {}", ended.rows, simulation.time_at(ended.tick), path.display());
+        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        if ref_opt.is_some() && size > harness::crosscheck::MAX_CSV_BYTES {
+            let every = (size as f64 / harness::crosscheck::MAX_CSV_BYTES as f64 * args.output_every as f64).ceil();
+            log::warn!(target: "harness", "{}: {size} bytes, over the cross-check rules' 1 MB: record fewer variables (--observe) or thin the rows (--output-every {every})", path.display());
+        }
     }
     Ok(())
 }

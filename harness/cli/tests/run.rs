@@ -104,7 +104,7 @@ fn ten_seconds_at_one_millisecond_are_exactly_10000_steps_ending_at_10() {
     let run = harness(dir.path(), &[dist("fmi2", "Gain").to_str().unwrap(), "--stop-time", "10", "--step-size", "0.001"]);
     assert!(run.ok, "{}", run.stderr);
     assert_eq!(run.csv.len(), 10_002, "header + 10001 rows");
-    assert_eq!(run.csv[0], vec!["\"time\"", "\"Gain.y\""]);
+    assert_eq!(run.csv[0], vec!["\"time\"", "\"y\""], "a single FMU's names are bare");
     assert_eq!(run.csv.last().unwrap()[0], "10.0");
     assert_eq!(run.csv[5001][0], "5.0");
 }

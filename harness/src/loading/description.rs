@@ -176,6 +176,8 @@ pub struct DefaultExperiment {
 pub struct ModelInfo {
     pub fmi_major: u8,
     pub model_name: String,
+    /// The model description's own description of the model.
+    pub description: Option<String>,
     pub model_identifier: String,
     /// GUID (FMI 2.0) or instantiationToken (FMI 3.0).
     pub token: String,
@@ -252,6 +254,8 @@ struct Root {
     fmi_version: Option<String>,
     #[serde(rename = "@modelName")]
     model_name: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
     #[serde(rename = "@guid")]
     guid: Option<String>,
     #[serde(rename = "@instantiationToken")]
@@ -693,6 +697,7 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
     Ok(ModelInfo {
         fmi_major,
         model_name: root.model_name.unwrap_or_else(|| model_identifier.clone()),
+        description: root.description,
         model_identifier,
         token,
         can_handle_variable_step: cs.variable_step.unwrap_or(false),

@@ -112,7 +112,8 @@ impl Instance {
     }
 
     forward! {
-        fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error>;
+        /// `tolerance`: the relative tolerance the FMU's integrator is given, if any.
+        fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>, tolerance: Option<f64>) -> Result<(), Error>;
         fn exit_initialization_mode(&mut self) -> Result<(), Error>;
         fn terminate(&mut self) -> Result<(), Error>;
         /// fmi2Reset / fmi3Reset.

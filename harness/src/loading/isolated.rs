@@ -313,8 +313,8 @@ impl Isolated {
         }
     }
 
-    pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error> {
-        self.done(Call::EnterInitializationMode { start, stop })
+    pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>, tolerance: Option<f64>) -> Result<(), Error> {
+        self.done(Call::EnterInitializationMode { start, stop, tolerance })
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), Error> {

@@ -219,14 +219,22 @@ impl Local {
         self.fmu.info.fmi_major
     }
 
-    pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error> {
+    /// `tolerance`: the relative tolerance the FMU's integrator is given (toleranceDefined).
+    pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>, tolerance: Option<f64>) -> Result<(), Error> {
         let (defined, stop) = (stop.is_some(), stop.unwrap_or(0.0));
+        let (tolerance_defined, tolerance) = (tolerance.is_some(), tolerance.unwrap_or(0.0));
         // SAFETY: a live handle of this API (every call below: the handle is ours until Drop).
         unsafe {
             on_api!(&self.fmu.loaded.api, api => {
-                self.check("fmi2SetupExperiment", (api.setup_experiment)(self.handle, 0, 0.0, start, defined as c_int, stop))?;
+                self.check(
+                    "fmi2SetupExperiment",
+                    (api.setup_experiment)(self.handle, tolerance_defined as c_int, tolerance, start, defined as c_int, stop),
+                )?;
                 self.check("fmi2EnterInitializationMode", (api.enter_initialization_mode)(self.handle))
-            }, self.check("fmi3EnterInitializationMode", (api.enter_initialization_mode)(self.handle, 0, 0.0, start, defined as u8, stop)))
+            }, self.check(
+                "fmi3EnterInitializationMode",
+                (api.enter_initialization_mode)(self.handle, tolerance_defined as u8, tolerance, start, defined as u8, stop),
+            ))
         }
     }
 

@@ -37,6 +37,7 @@ pub(crate) enum Call {
     EnterInitializationMode {
         start: f64,
         stop: Option<f64>,
+        tolerance: Option<f64>,
     },
     ExitInitializationMode,
     Terminate,
@@ -247,7 +248,9 @@ fn call_one(slot: &mut Option<Local>, call: Call, free: &mut bool) -> Result<Ans
     let Some(local) = slot.as_mut() else { return Err(Error::Settings("the worker has no instance yet".into())) };
     Ok(match call {
         Call::Instantiate { .. } => unreachable!("handled above"),
-        Call::EnterInitializationMode { start, stop } => local.enter_initialization_mode(start, stop).map(|_| Answer::Done)?,
+        Call::EnterInitializationMode { start, stop, tolerance } => {
+            local.enter_initialization_mode(start, stop, tolerance).map(|_| Answer::Done)?
+        }
         Call::ExitInitializationMode => local.exit_initialization_mode().map(|_| Answer::Done)?,
         Call::Terminate => local.terminate().map(|_| Answer::Done)?,
         Call::Reset => local.reset().map(|_| Answer::Done)?,

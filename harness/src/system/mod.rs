@@ -526,6 +526,15 @@ impl System {
         }
     }
 
+    /// The component of a system made of one FMU (`harness run X.fmu`), whose names are bare
+    /// (`theta`, as the cross-check rules and fmpy's results write them).
+    pub fn single_fmu(&self) -> Option<&Component> {
+        match self.components.as_slice() {
+            [c] if self.connections.is_empty() && c.path == self.file => Some(c),
+            _ => None,
+        }
+    }
+
     /// A system with no components yet (to be built with [`System::component`] and
     /// [`System::connect`]); `base` is the folder component sources are relative to.
     pub fn new(name: &str, base: &Path) -> System {
