@@ -8,8 +8,10 @@
 
 use crate::loading::{self, Causality, VarType};
 use crate::manipulator::{Action, Event, EventValue, Scenario};
+use crate::observer::MemoryObserver;
 use crate::system::System;
 use crate::Error;
+use serde::Serialize;
 use std::path::Path;
 
 /// The rules' size cap on every CSV file, "1 Megabyte" [bytes] (fmpy's validation reads it as 10^6).
@@ -209,6 +211,83 @@ impl InputTable {
     }
 }
 
+/// Reads a CSV of numbers with a header (`time` first), as the peers' runs write it.
+pub fn read_trace(path: &Path) -> Result<MemoryObserver, Error> {
+    let file = path.display().to_string();
+    let bad = |line: Option<usize>, message: String| Error::Data { file: file.clone(), line, message };
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(|e| bad(None, e.to_string()))?;
+    let names: Vec<String> = reader.headers().map_err(|e| bad(Some(1), e.to_string()))?.iter().map(str::to_string).collect();
+    let mut trace = MemoryObserver { columns: names.iter().skip(1).cloned().collect(), ..MemoryObserver::default() };
+    for record in reader.records() {
+        let record = record.map_err(|e| bad(None, e.to_string()))?;
+        let line = record.position().map(|p| p.line() as usize);
+        // A value a tool cannot give (NaN, a blank) reads as NaN: it then disagrees.
+        let numbers: Vec<f64> = record.iter().map(|cell| cell.parse().unwrap_or(f64::NAN)).collect();
+        if numbers.len() != names.len() {
+            return Err(bad(line, format!("{} values for {} columns", numbers.len(), names.len())));
+        }
+        trace.time.push(numbers[0]);
+        trace.rows.push(numbers[1..].to_vec());
+    }
+    Ok(trace)
+}
+
+/// How far one tool's signal may be from the harness's: `atol + rtol · range`, the range being
+/// the harness's max − min of that signal.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Band {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+/// One signal of one tool against the harness's run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Agreement {
+    pub signal: String,
+    /// Their row i is our row i + shift (inferred: the shift within the bound that fits best).
+    pub shift: i64,
+    /// The largest difference at that shift, over the rows both have.
+    pub error: f64,
+    pub allowed: f64,
+    pub pass: bool,
+    /// The first time at which the difference exceeds what is allowed.
+    pub first_miss: Option<f64>,
+}
+
+/// `theirs` against `ours` signal by signal: for each, the shift in `-max_shift..=max_shift`
+/// rows with the least largest difference (the smaller shift on a tie), so that what differs
+/// by design (a delay, labels one step apart, an extra set/get pass) is found from the data
+/// and reported rather than assumed. A signal that `theirs` lacks fails with an infinite error.
+pub fn compare(ours: &MemoryObserver, theirs: &MemoryObserver, band: Band, max_shift: i64) -> Vec<Agreement> {
+    ours.columns
+        .iter()
+        .enumerate()
+        .map(|(j, signal)| {
+            let reference: Vec<f64> = ours.rows.iter().map(|r| r[j]).collect();
+            let range = reference.iter().fold(f64::NEG_INFINITY, |m, x| m.max(*x)) - reference.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+            let allowed = band.atol + band.rtol * range.abs();
+            let Some(k) = theirs.columns.iter().position(|c| c == signal) else {
+                return Agreement { signal: signal.clone(), shift: 0, error: f64::INFINITY, allowed, pass: false, first_miss: None };
+            };
+            let other: Vec<f64> = theirs.rows.iter().map(|r| r[k]).collect();
+            // Rows i of theirs and i + s of ours, where both exist; NaN counts as infinitely far.
+            let (other, reference) = (&other, &reference);
+            let differences = move |s: i64| {
+                let n = reference.len() as i64;
+                (0..other.len() as i64).filter(move |i| (0..n).contains(&(i + s))).map(move |i| {
+                    let d = (other[i as usize] - reference[(i + s) as usize]).abs();
+                    (i, if d.is_nan() { f64::INFINITY } else { d })
+                })
+            };
+            let worst = |s: i64| differences(s).map(|(_, d)| d).fold(0.0, f64::max);
+            let shift = (-max_shift..=max_shift).min_by(|a, b| worst(*a).total_cmp(&worst(*b)).then(a.abs().cmp(&b.abs()))).unwrap_or(0);
+            let error = worst(shift);
+            let first_miss = differences(shift).find(|(_, d)| *d > allowed).map(|(i, _)| theirs.time[i as usize]);
+            Agreement { signal: signal.clone(), shift, error, allowed, pass: error <= allowed, first_miss }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -235,5 +314,27 @@ mod tests {
         let (continuous, discrete) = (|t| table.value(0, t, true), |t| table.value(0, t, false));
         assert_eq!([continuous(-1.0), continuous(0.5), continuous(1.0), continuous(1.5), continuous(9.0)], [0.0, 0.5, 3.0, 4.0, 5.0]);
         assert_eq!([discrete(0.5), discrete(1.0), discrete(1.99)], [0.0, 3.0, 3.0]);
+    }
+
+    #[test]
+    fn the_shift_that_fits_is_found_and_a_planted_difference_is_not_shifted_away() {
+        let trace = |values: Vec<f64>| MemoryObserver {
+            columns: vec!["a.y".into()],
+            time: (0..values.len()).map(|i| i as f64 * 0.1).collect(),
+            rows: values.into_iter().map(|v| vec![v]).collect(),
+        };
+        let ours = trace((0..50).map(|i| (i as f64 * 0.3).sin()).collect());
+        // Two steps late (a chain of two Jacobi delays): their row i is our row i - 2.
+        let late = trace((0..50).map(|i| ((i as f64 - 2.0) * 0.3).sin()).collect());
+        let band = Band { rtol: 1e-9, atol: 1e-12 };
+        let found = &compare(&ours, &late, band, 3)[0];
+        assert_eq!((found.shift, found.pass), (-2, true));
+        assert!(found.error <= 1e-15);
+        let off = trace((0..50).map(|i| (i as f64 * 0.3).sin() + if i >= 30 { 0.01 } else { 0.0 }).collect());
+        let planted = &compare(&ours, &off, band, 3)[0];
+        assert!(!planted.pass && (planted.error - 0.01).abs() < 1e-12, "{planted:?}");
+        assert_eq!(planted.first_miss, Some(3.0));
+        let missing = MemoryObserver { columns: vec!["b.z".into()], ..ours.clone() };
+        assert!(compare(&ours, &missing, band, 3)[0].error.is_infinite());
     }
 }

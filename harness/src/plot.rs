@@ -41,3 +41,41 @@ pub fn write_png(path: &Path, record: &MemoryObserver, title: &str) -> Result<()
     }
     root.present().map_err(|e| fail(e.to_string()))
 }
+
+/// One panel of one signal as several runs give it (the harness's and another tool's), each
+/// series `(label, time, values)` in its own colour, with a legend.
+pub fn write_comparison(path: &Path, title: &str, series: &[(&str, &[f64], &[f64])]) -> Result<(), Error> {
+    register_font();
+    let fail = |message: String| Error::Plot { path: path.to_path_buf(), message };
+    let points = |(_, t, y): &(&str, &[f64], &[f64])| {
+        t.iter().zip(y.iter()).filter(|(_, y)| y.is_finite()).map(|(t, y)| (*t, *y)).collect::<Vec<_>>()
+    };
+    let all: Vec<Vec<(f64, f64)>> = series.iter().map(points).collect();
+    let flat = || all.iter().flatten();
+    let (t0, t1) = flat().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (t, _)| (a.min(*t), b.max(*t)));
+    let (lo, hi) = flat().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, y)| (a.min(*y), b.max(*y)));
+    if !(t1 > t0) || !(hi >= lo) {
+        return Err(fail("nothing to plot".into()));
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-12);
+    let root = BitMapBackend::new(path, (900, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(70)
+        .caption(title, ("sans-serif", 18))
+        .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+        .map_err(|e| fail(e.to_string()))?;
+    chart.configure_mesh().x_desc("time [s]").draw().map_err(|e| fail(e.to_string()))?;
+    for (i, ((label, _, _), line)) in series.iter().zip(all).enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        chart
+            .draw_series(LineSeries::new(line, colour))
+            .map_err(|e| fail(e.to_string()))?
+            .label(*label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+    }
+    chart.configure_series_labels().background_style(WHITE).border_style(BLACK).draw().map_err(|e| fail(e.to_string()))?;
+    root.present().map_err(|e| fail(e.to_string()))
+}

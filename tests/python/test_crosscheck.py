@@ -1,7 +1,12 @@
-"""The harness in the FMI cross-check rules' run mode: input signals (`--input <Model>_in.csv`),
-an options file (`--ref-opt <Model>_ref.opt`), a tolerance given to the FMUs (`--rtol`), and a
-single FMU's columns named bare, checked against fmpy running the same FMUs on the same files
-(fmpy's cross-check validation and its own input interpolation)."""
+"""Cross-tool validation as a product:
+- the harness in the FMI cross-check rules' run mode: input signals (`--input <Model>_in.csv`),
+  an options file (`--ref-opt <Model>_ref.opt`), a tolerance given to the FMUs (`--rtol`), a
+  single FMU's columns named bare, checked against fmpy running the same FMUs on the same files;
+- `make crosscheck-artefacts`: every FMU in the rules' layout, passing fmpy's validation;
+- `harness crosscheck`: a system in the harness, libcosim, ecos and fmpy, the alignment inferred,
+  disagreements named with their causes."""
+import zipfile
+
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
@@ -57,11 +62,13 @@ def test_inputs_are_interpolated_as_the_rules_say(tmp_path):
     assert np.array_equal(ours["locked_1"], locked), "Booleans are written 0 and 1"
 
 
-def test_the_tolerance_reaches_the_fmu_as_fmpys_does(tmp_path):
-    # FlexibleBeam's integrator takes the importer's tolerance (toleranceDefined) over its rtol
-    # parameter: at 1e-3 its modes differ from the default 1e-10 run, and equal fmpy's run
-    # given the same relative_tolerance.
-    fmu = fmu_path("fmi2", "FlexibleBeam")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_the_tolerance_reaches_the_fmu_as_fmpys_does(tmp_path, version):
+    # FlexibleBeam's integrator takes the importer's tolerance (toleranceDefined: FMI 2.0's
+    # fmi2SetupExperiment, FMI 3.0's fmi3EnterInitializationMode) over its rtol parameter: at
+    # 1e-3 its modes differ from the default 1e-10 run, and equal fmpy's run given the same
+    # relative_tolerance.
+    fmu = fmu_path(version, "FlexibleBeam")
     args = ["--set", "tau=0.1", "--set", "FlexibleBeam.q1_0=1e-3", "--stop-time", 2, "--step-size", 0.01, "--observe", "q1"]
     loose, _ = run(tmp_path, fmu, *args, "--rtol", 1e-3, name="loose")
     tight, _ = run(tmp_path, fmu, *args, name="tight")
@@ -114,7 +121,7 @@ def artefacts(tmp_path_factory):
 
 
 def test_every_fmu_ships_in_the_cross_check_layout_and_passes_fmpys_validation(artefacts):
-    import zipfile
+
     from fmpy.cross_check.validate_vendor_repo import read_csv as rules_csv, validate_test_fmu
     from fmpy.util import read_ref_opt_file
     from conftest import MODELS
@@ -147,3 +154,112 @@ def test_an_artefacts_inputs_are_what_its_model_sees_in_a_shipped_experiment(art
     assert np.all(pd["y_r_1"] == 1.0) and pd["y_1"][0] == 0.0 and 0.9 < pd["y_1"][-1] < 1.1
     gain = np.genfromtxt(artefacts[("3.0", "Gain")] / "Gain_in.csv", delimiter=",", names=True)
     assert list(gain["u"]) == [0.0, 1.0]
+
+
+def crosscheck(tmp_path, system, *args):
+    """`harness crosscheck` with this interpreter (which has the peers' packages): its exit code,
+    stderr and JSON report."""
+    import json
+    import sys
+    report = tmp_path / "report"
+    result = harness("crosscheck", system, "--python", sys.executable, "--report", report, *args)
+    summary = json.loads((report / "report.json").read_text()) if (report / "report.json").exists() else None
+    return result, summary, report
+
+
+def by_tool(summary):
+    return {t["tool"]: t for t in summary["tools"]}
+
+
+def test_crosscheck_of_example1_agrees_in_every_tool_and_infers_ecos_extra_pass(tmp_path):
+    from conftest import ROOT
+    result, summary, report = crosscheck(tmp_path, ROOT / "systems" / "example1_pd.ssd")
+    assert result.returncode == 0, result.stderr
+    tools = by_tool(summary)
+    assert {t: tools[t]["status"] for t in tools} == {"libcosim": "agrees", "ecos": "agrees", "fmpy": "agrees"}
+    shifts = {t: {a["signal"]: a["shift"] for a in tools[t]["signals"]} for t in tools}
+    # Known by construction: libcosim and fmpy row for row here (README: fmpy's two offsets
+    # cancel on a loop at rest); ecos shows the direct-feedthrough pd.u_1 one row early.
+    assert set(shifts["libcosim"].values()) == {0} and set(shifts["fmpy"].values()) == {0}
+    assert shifts["ecos"]["pd.u_1"] == 1 and shifts["ecos"]["plant.x1"] == 0
+    assert "| plant.x1 | pass" in (report / "report.md").read_text()
+
+
+def test_crosscheck_names_the_binding_two_tools_leave_out(tmp_path):
+    from conftest import ROOT
+    result, summary, report = crosscheck(tmp_path, ROOT / "systems" / "example3_consistent.ssd", "--observe", "plant.theta_1,ofsmc.u_1")
+    assert result.returncode != 0 and "libcosim, ecos did not agree" in result.stderr, result.stderr
+    tools = by_tool(summary)
+    for tool in ("libcosim", "ecos"):
+        assert tools[tool]["status"] == "disagrees"
+        assert f"ofsmc.design = two_link is an FMI 2 Enumeration, which {tool} leaves out: it runs with the start value two_mass" in tools[tool]["causes"]
+        assert (report / f"{tool}-plant_theta_1.png").exists()
+    # fmpy sets the enumeration and agrees; its labels are one step early (its row i is ours i + 1).
+    assert tools["fmpy"]["status"] == "agrees" and tools["fmpy"]["shift"] == 1 and tools["fmpy"]["label_offset"] == -1
+    page = (report / "report.html").read_text()
+    assert '<img src="libcosim-plant_theta_1.png"' in page and "<b>FAIL" in page
+
+
+def closed_loop_here(tmp_path):
+    """TwoMass under F = -5 x1 from a Gain, built in the test (outside systems/)."""
+    from systems import ssd
+    path = tmp_path / "loop.ssd"
+    path.write_text(ssd([("plant", fmu_path("fmi2", "TwoMass"), {"z2_dot_0": 0.5}), ("ctrl", fmu_path("fmi2", "Gain"), {"k": -5.0})],
+                        [("plant.x1", "ctrl.u"), ("ctrl.y", "plant.F")], 2.0))
+    return path
+
+
+def test_crosscheck_of_a_system_built_here_agrees_and_a_planted_binding_is_found(tmp_path):
+    loop = closed_loop_here(tmp_path)
+    result, summary, _ = crosscheck(tmp_path, loop, "--allow-outside-sources", "--step-size", 1e-3)
+    assert result.returncode == 0, result.stderr
+    assert all(t["status"] == "agrees" for t in summary["tools"])
+    # A wrong binding in ecos's run only: it disagrees on the loop's signals and says why.
+    result, summary, _ = crosscheck(tmp_path, loop, "--allow-outside-sources", "--step-size", 1e-3, "--set-for", "ecos:ctrl.k=-4")
+    assert result.returncode != 0
+    tools = by_tool(summary)
+    assert tools["libcosim"]["status"] == tools["fmpy"]["status"] == "agrees"
+    failing = {a["signal"] for a in tools["ecos"]["signals"] if not a["pass"]}
+    assert {"plant.x1", "ctrl.y"} <= failing, failing
+    assert "--set-for changed ctrl.k=-4 in this tool's run only" in tools["ecos"]["causes"]
+
+
+def test_crosscheck_infers_the_delays_a_chain_has_by_design(tmp_path):
+    # Planner (quintic, no feedthrough) -> Gain -> Gain. Every tool couples by Jacobi, one step
+    # per connection, as the harness does: libcosim row for row. fmpy labels a step's outputs
+    # with its start: one row, every signal (the source starts at 0, as fmpy's connections do).
+    from systems import ssd
+    path = tmp_path / "chain.ssd"
+    path.write_text(ssd([("reference", fmu_path("fmi2", "Planner"), {"goal_1": 1.0, "duration": 1.0}),
+                         ("g1", fmu_path("fmi2", "Gain"), {"k": 2.0}), ("g2", fmu_path("fmi2", "Gain"), {"k": 3.0})],
+                        [("reference.y_r_1", "g1.u"), ("g1.y", "g2.u")], 1.5))
+    result, summary, _ = crosscheck(tmp_path, path, "--allow-outside-sources", "--step-size", 1e-3, "--tools", "harness,libcosim,fmpy",
+                                    "--observe", "reference.y_r_1,g1.y,g2.y")
+    assert result.returncode == 0, result.stderr
+    tools = by_tool(summary)
+    assert [a["shift"] for a in tools["libcosim"]["signals"]] == [0, 0, 0]
+    assert [a["shift"] for a in tools["fmpy"]["signals"]] == [1, 1, 1]
+
+
+def test_crosscheck_of_one_fmu_gives_every_tool_the_set_values(tmp_path):
+    result, summary, _ = crosscheck(tmp_path, fmu_path("fmi2", "TwoMass"), "--set", "F=0.3", "--stop-time", 2, "--observe", "x1,x2")
+    assert result.returncode == 0, result.stderr
+    tools = by_tool(summary)
+    assert tools["ecos"]["status"] == "skipped", "ecos runs systems only"
+    for tool in ("libcosim", "fmpy"):
+        assert tools[tool]["status"] == "agrees"
+        # The force moved the masses in every run (the band is mostly relative to the range).
+        assert tools[tool]["signals"][0]["allowed"] > 1e-7
+
+
+def test_crosscheck_of_a_system_gives_every_tool_the_set_values(tmp_path):
+    # Example 1 with its step at 0.5 m instead of 1: the peers get it as a binding of the SSP
+    # they read (had they kept 1 m, x1 would disagree by about 0.5 m).
+    from conftest import ROOT
+    result, summary, _ = crosscheck(tmp_path, ROOT / "systems" / "example1_pd.ssd", "--set", "pd.y_r_1=0.5", "--stop-time", 5,
+                                    "--observe", "plant.x1")
+    assert result.returncode == 0, result.stderr
+    assert all(t["status"] == "agrees" for t in summary["tools"])
+    with zipfile.ZipFile(tmp_path / "report" / "system.ssp") as z:
+        text = z.read("SystemStructure.ssd").decode()
+    assert '<ssv:Real value="0.5"/>' in text and '<ssv:Real value="1.0"/>' not in text, "the set value replaces the binding"

@@ -18,6 +18,7 @@ from fmpy import simulate_fmu
 
 from conftest import ROOT, VERSIONS, fmu_path, harness, read_csv
 from peers import run_ecos, run_fmpy, run_libcosim
+from systems import ssd
 
 CASES = {
     "TwoMass": ({"z2_dot_0": 0.5, "F": 0.3}, ["x1", "x2", "z1_dot", "z2_dot"]),
@@ -82,27 +83,6 @@ class Scale(Fmi2Slave):
         self.y = self.a * self.u + self.b
         return True
 '''
-
-
-def ssd(components, connections, stop):
-    parts = []
-    for name, source, params in components:
-        binding = ""
-        if params:
-            values = "".join(f'<ssv:Parameter name="{n}"><ssv:Real value="{v!r}"/></ssv:Parameter>' for n, v in params.items())
-            binding = ("<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>"
-                       f'<ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>{values}</ssv:Parameters></ssv:ParameterSet>'
-                       "</ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>")
-        parts.append(f'<ssd:Component name="{name}" source="{source}">{binding}</ssd:Component>')
-    links = "".join(f'<ssd:Connection startElement="{a.split(".")[0]}" startConnector="{a.split(".")[1]}" '
-                    f'endElement="{b.split(".")[0]}" endConnector="{b.split(".")[1]}"/>' for a, b in connections)
-    return ('<?xml version="1.0" encoding="UTF-8"?>\n'
-            '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
-            'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
-            'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="s">'
-            f'<ssd:System name="s"><ssd:Elements>{"".join(parts)}</ssd:Elements>'
-            f'<ssd:Connections>{links}</ssd:Connections></ssd:System>'
-            f'<ssd:DefaultExperiment startTime="0" stopTime="{stop}"/></ssd:SystemStructureDescription>\n')
 
 
 def test_a_pythonfmu_fmu_couples_with_ours(tmp_path):

@@ -2,6 +2,7 @@
 //! work is in the `harness` library (and the report's measures in `experiments`).
 
 mod campaign;
+mod crosscheck;
 mod design;
 mod plan;
 
@@ -209,6 +210,9 @@ enum Command {
     /// Run a fault campaign: every fault the FMUs declare (or the listed ones) at each time and
     /// seed, one row of metrics per run, in parallel
     Campaign(campaign::CampaignArgs),
+    /// Run a system (or one FMU) in every master at hand (the harness, libcosim, ecos, fmpy),
+    /// infer how their results align, compare every signal, and write a report
+    Crosscheck(crosscheck::CrosscheckArgs),
     /// Write a system (or one FMU) as an SSP 1.0 archive that other masters can run
     ExportSsp {
         system: PathBuf,
@@ -659,7 +663,7 @@ fn main() -> std::process::ExitCode {
         Command::Design(args) => design::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Campaign(args) => campaign::run(args),
-
+        Command::Crosscheck(args) => crosscheck::run(args),
         Command::ExportSsp { system, out, trust, stop_time, step_size, jacobi_horizon } => {
             export_ssp(&system, &out, &trust, stop_time, step_size, jacobi_horizon)
         }

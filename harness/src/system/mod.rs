@@ -188,6 +188,7 @@ fn written(c: &Component, info: &loading::ModelInfo) -> Vec<Written> {
     c.parameters
         .iter()
         .map(|(name, value)| {
+            let value = &typed(info, name, value);
             let item = match value {
                 ParameterValue::Enumeration(item) => info
                     .variable(name)
@@ -204,6 +205,25 @@ fn written(c: &Component, info: &loading::ModelInfo) -> Vec<Written> {
             }
         })
         .collect()
+}
+
+/// A command-line value (`--set`) as the SSP type of its variable reads it; other values as
+/// they are (text that does not read is written as it is, for the reader to name).
+fn typed(info: &loading::ModelInfo, name: &str, value: &ParameterValue) -> ParameterValue {
+    let ParameterValue::Cli(text) = value else { return value.clone() };
+    let text = text.trim();
+    let Some(ty) = info.variable(name).map(|v| v.ty) else { return value.clone() };
+    match ty {
+        VarType::Real | VarType::Float32 => text.parse().map(ParameterValue::Real).unwrap_or_else(|_| value.clone()),
+        VarType::Boolean => match text {
+            "true" | "1" => ParameterValue::Boolean(true),
+            "false" | "0" => ParameterValue::Boolean(false),
+            _ => value.clone(),
+        },
+        VarType::Enumeration => text.parse().map(ParameterValue::Integer).unwrap_or_else(|_| ParameterValue::Enumeration(text.into())),
+        t if t.is_integer() => text.parse().map(ParameterValue::Integer).unwrap_or_else(|_| value.clone()),
+        _ => ParameterValue::String(text.into()),
+    }
 }
 
 /// The name every written ParameterSet has. ecos applies only the set named at its start-up
