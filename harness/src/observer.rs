@@ -252,6 +252,7 @@ pub struct CsvObserver {
     committed: bool,
     out: BufWriter<std::fs::File>,
     line: String,
+    digits: ryu::Buffer,
     formats: Vec<Format>,
     /// Every column Float64: the plain loop.
     all_real: bool,
@@ -290,17 +291,34 @@ impl Format {
     }
 }
 
+/// `,` and the shortest text that reads back as `x` (ryu; NaN and inf as Rust writes them).
+#[inline]
+fn push_number(line: &mut String, digits: &mut ryu::Buffer, x: f64) {
+    line.push(',');
+    line.push_str(digits.format(x));
+}
+
 /// The fields of a row with columns of several types.
 #[cold]
-fn write_typed(line: &mut String, formats: &[Format], row: Row<'_>) {
+fn write_typed(line: &mut String, digits: &mut ryu::Buffer, formats: &[Format], row: Row<'_>) {
     use std::fmt::Write as _;
     let mut exact = row.exact.iter();
     for (format, v) in formats.iter().zip(row.numbers) {
         let _ = match format {
-            Format::Float64 => write!(line, ",{v:?}"),
-            Format::Float32 => write!(line, ",{:?}", *v as f32),
+            Format::Float64 => {
+                push_number(line, digits, *v);
+                Ok(())
+            }
+            Format::Float32 => {
+                line.push(',');
+                line.push_str(digits.format(*v as f32));
+                Ok(())
+            }
             Format::Whole if v.is_finite() => write!(line, ",{}", *v as i64),
-            Format::Whole => write!(line, ",{v:?}"),
+            Format::Whole => {
+                push_number(line, digits, *v);
+                Ok(())
+            }
             Format::Exact => match exact.next() {
                 Some(Value::Integer(i)) => write!(line, ",{i}"),
                 Some(Value::Text(t)) => write!(line, ",{}", quoted(t)),
@@ -308,7 +326,10 @@ fn write_typed(line: &mut String, formats: &[Format], row: Row<'_>) {
                     line.push_str(",0x");
                     b.iter().try_for_each(|x| write!(line, "{x:02x}"))
                 }
-                Some(Value::Number(x)) => write!(line, ",{x:?}"),
+                Some(Value::Number(x)) => {
+                    push_number(line, digits, *x);
+                    Ok(())
+                }
                 None => write!(line, ","),
             },
         };
@@ -330,6 +351,7 @@ impl CsvObserver {
             committed: false,
             out: BufWriter::with_capacity(1 << 16, file),
             line: String::new(),
+            digits: ryu::Buffer::new(),
             formats: vec![],
             all_real: true,
             until_check: 1,
@@ -358,15 +380,14 @@ impl Observer for CsvObserver {
     }
 
     fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
-        use std::fmt::Write as _;
         self.line.clear();
-        let _ = write!(self.line, "{time:?}");
+        self.line.push_str(self.digits.format(time));
         if self.all_real {
             for v in row.numbers {
-                let _ = write!(self.line, ",{v:?}");
+                push_number(&mut self.line, &mut self.digits, *v);
             }
         } else {
-            write_typed(&mut self.line, &self.formats, row);
+            write_typed(&mut self.line, &mut self.digits, &self.formats, row);
         }
         self.line.push('\n');
         let line = std::mem::take(&mut self.line);
@@ -522,8 +543,25 @@ mod tests {
         let numbers = [0.1, 0.1f32 as f64, 255.0, 1.0, 3.0, 1.8446744073709552e19, f64::NAN, f64::NAN];
         let exact = [Value::Integer(u64::MAX as i128), Value::Text("a,\"b\"".into()), Value::Bytes(vec![0, 0xab])];
         let mut line = String::new();
-        write_typed(&mut line, &formats, Row { numbers: &numbers, exact: &exact });
+        write_typed(&mut line, &mut ryu::Buffer::new(), &formats, Row { numbers: &numbers, exact: &exact });
         assert_eq!(line, ",0.1,0.1,255,1,3,18446744073709551615,\"a,\"\"b\"\"\",0x00ab");
+    }
+
+    #[test]
+    fn numbers_read_back_exactly_and_non_finite_ones_as_rust_writes_them() {
+        // ryu's shortest digits: every value reads back bit for bit (as with `{:?}`, whose
+        // text it matches in the common range); NaN and the infinities as Rust's parse takes.
+        let mut digits = ryu::Buffer::new();
+        for x in [0.001, 1.0010000000000001, -0.0, 5e-324, 1e-7, 1e16, 123456789.0, 2.0f64.sqrt(), f64::MAX] {
+            let mut line = String::new();
+            push_number(&mut line, &mut digits, x);
+            assert_eq!(line[1..].parse::<f64>().unwrap().to_bits(), x.to_bits(), "{line}");
+        }
+        for (x, text) in [(f64::NAN, ",NaN"), (f64::INFINITY, ",inf"), (f64::NEG_INFINITY, ",-inf"), (0.5, ",0.5"), (3.0, ",3.0")] {
+            let mut line = String::new();
+            push_number(&mut line, &mut digits, x);
+            assert_eq!(line, text);
+        }
     }
 
     #[test]

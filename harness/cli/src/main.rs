@@ -104,7 +104,8 @@ struct RunArgs {
     /// Write results here (CSV, fmi-cross-check layout)
     #[arg(long, short)]
     output: Option<PathBuf>,
-    /// Variables to record, as instance.variable (default: every output)
+    /// Variables to record, as instance.variable, or bare for a single FMU (default: every
+    /// output)
     #[arg(long, value_delimiter = ',')]
     observe: Option<Vec<String>>,
     /// Print a timeline of every change of these discrete variables (enumerations, Booleans,
@@ -121,9 +122,9 @@ struct RunArgs {
     /// Multi-rate: instance=N steps that instance every N communication steps
     #[arg(long, value_parser = parse_rate)]
     rate: Vec<(String, u32)>,
-    /// Set a parameter or start value before initialization: instance.variable=value, read by
-    /// the variable's type (a number, true/false, an enumeration item's name, a string, hex
-    /// bytes for a Binary)
+    /// Set a parameter or start value before initialization: instance.variable=value (a single
+    /// FMU's variable=value too), read by the variable's type (a number, true/false, an
+    /// enumeration item's name, a string, hex bytes for a Binary)
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
     /// Record every n-th communication point, and the last
