@@ -134,6 +134,7 @@ bench: python libtbb fmus
 	$(PYTHON) bench/scale.py --sizes 10000
 	$(PYTHON) bench/design.py --starts 50
 	$(PYTHON) bench/recording.py --stop 10 --repeat 3
+	$(PYTHON) bench/loop.py --repeat 3
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000
 
 bench-full: python libtbb fmus
@@ -143,6 +144,7 @@ bench-full: python libtbb fmus
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000,100000
 	$(PYTHON) bench/campaign.py
 	$(PYTHON) bench/recording.py --stop 40 --repeat 7
+	$(PYTHON) bench/loop.py --repeat 7
 
 clean:
 	rm -rf $(DIST) $(OUT)

@@ -6,7 +6,7 @@
 //! written twice for a jump (the first row its left limit, the second its right one); at most
 //! 1 MB. Continuous inputs are interpolated linearly between rows.
 
-use crate::loading::{self, Causality, VarType};
+use crate::loading::{Causality, VarType};
 use crate::manipulator::{Action, Event, EventValue, Scenario};
 use crate::observer::MemoryObserver;
 use crate::system::System;
@@ -161,6 +161,7 @@ impl InputTable {
         let bad = |message: String| Error::Data { file: self.file.clone(), line: Some(1), message };
         let mut events = Vec::new();
         let mut starts = Vec::new();
+        let infos = system.descriptions()?;
         for (j, (name, _)) in self.columns.iter().enumerate() {
             let (component, variable) = match system.single_fmu() {
                 Some(c) => (c, name.strip_prefix(&format!("{}.", c.name)).unwrap_or(name)),
@@ -174,7 +175,7 @@ impl InputTable {
                     (c, &name[c.name.len() + 1..])
                 }
             };
-            let info = loading::read_description(&component.path)?;
+            let info = infos.of(component);
             let inputs = || {
                 info.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ")
             };
@@ -286,6 +287,11 @@ pub fn compare(ours: &MemoryObserver, theirs: &MemoryObserver, band: Band, max_s
             Agreement { signal: signal.clone(), shift, error, allowed, pass: error <= allowed, first_miss }
         })
         .collect()
+}
+
+/// `text` safe inside HTML text and attribute values (the reports and the artefacts' pages).
+pub fn html_escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{928221b4-79f8-d894-dde9-a2f781982223}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{9b39ac50-aa5e-9a56-5c82-a4b0fdad0698}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -38,6 +38,10 @@
       <Item name="report" value="1" description="the report's: a closed-loop EKF per failure mode, a nominal linear Kalman filter for detection"/>
       <Item name="reduced_filters" value="2" description="open-loop filters on the commanded torque, one without each sensor predicting it"/>
     </EnumerationType>
+    <EnumerationType name="JacobianDifferences" description="Finite differences of the filters' Jacobian">
+      <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
+      <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>
+    </EnumerationType>
     <EnumerationType name="IsolatedSensor" description="The sensor the FDI isolated">
       <Item name="none" value="0" description="no sensor isolated"/>
       <Item name="encoder_1" value="1" description="encoder_1 failed"/>
@@ -63,87 +67,87 @@
     <Float64 name="b_2" valueReference="6" description="Filter model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
     <Float64 name="g" valueReference="7" description="Filter model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
     <Enumeration name="scheme" valueReference="8" description="The detection and isolation scheme" causality="parameter" variability="fixed" initial="exact" declaredType="FdiScheme" start="1"/>
-    <Float64 name="Kp_1" valueReference="9" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_1" valueReference="10" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="Kp_2" valueReference="11" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_2" valueReference="12" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="sample_period" valueReference="13" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="s"/>
-    <Int32 name="bw_order" valueReference="14" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact" start="2"/>
-    <Float64 name="bw_cutoff" valueReference="15" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact" start="60"/>
-    <Int32 name="window" valueReference="16" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact" start="21"/>
-    <Float64 name="threshold_encoder" valueReference="17" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="rad"/>
-    <Float64 name="threshold_tach" valueReference="18" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad/s"/>
-    <Float64 name="arming_time" valueReference="19" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact" start="0.3" unit="s"/>
-    <Float64 name="sigma_encoder" valueReference="20" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="sigma_tach" valueReference="21" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
-    <Float64 name="q_accel" valueReference="22" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact" start="0.01"/>
-    <Float64 name="initial_error_angle" valueReference="23" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad"/>
-    <Float64 name="initial_error_rate" valueReference="24" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.2" unit="rad/s"/>
-    <Float64 name="p0_angle" valueReference="25" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="p0_rate" valueReference="26" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
-    <Boolean name="replace" valueReference="27" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Int32 name="confirm_samples" valueReference="28" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="unobservable_factor" valueReference="29" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
-    <Float64 name="encoder_1" valueReference="30" description="Measured encoder_1" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="tach_1" valueReference="31" description="Measured tach_1" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="encoder_2" valueReference="32" description="Measured encoder_2" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="tach_2" valueReference="33" description="Measured tach_2" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="tau_1" valueReference="34" description="Torque commanded at joint 1 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="tau_2" valueReference="35" description="Torque commanded at joint 2 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="y_r_1" valueReference="36" description="Reference of joint 1 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="y_r_1_dot" valueReference="37" description="Rate of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="y_r_1_ddot" valueReference="38" description="Acceleration of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s2"/>
-    <Float64 name="y_r_2" valueReference="39" description="Reference of joint 2 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="y_r_2_dot" valueReference="40" description="Rate of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="y_r_2_ddot" valueReference="41" description="Acceleration of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s2"/>
-    <Float64 name="metric_encoder_1" valueReference="42" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Boolean name="flag_encoder_1" valueReference="43" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_encoder_1" valueReference="44" description="How far the filter without encoder_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_encoder_1" valueReference="45" description="How far encoder_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_encoder_1" valueReference="46" description="The encoder_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="metric_tach_1" valueReference="47" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="flag_tach_1" valueReference="48" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_tach_1" valueReference="49" description="How far the filter without tach_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_tach_1" valueReference="50" description="How far tach_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_tach_1" valueReference="51" description="The tach_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="metric_encoder_2" valueReference="52" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Boolean name="flag_encoder_2" valueReference="53" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_encoder_2" valueReference="54" description="How far the filter without encoder_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_encoder_2" valueReference="55" description="How far encoder_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_encoder_2" valueReference="56" description="The encoder_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="metric_tach_2" valueReference="57" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="flag_tach_2" valueReference="58" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_tach_2" valueReference="59" description="How far the filter without tach_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_tach_2" valueReference="60" description="How far tach_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_tach_2" valueReference="61" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="detected" valueReference="62" description="Any flag is raised" causality="output" variability="discrete" initial="calculated"/>
-    <Enumeration name="isolated" valueReference="63" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated" declaredType="IsolatedSensor"/>
-    <Float64 name="isolation_time" valueReference="64" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
-    <Float64 name="detection_time" valueReference="65" description="When the first flag was raised (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
-    <Float64 name="est_all_theta_1" valueReference="66" description="Estimate of theta_1 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_all_theta_2" valueReference="67" description="Estimate of theta_2 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_all_theta_1_dot" valueReference="68" description="Estimate of theta_1_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_all_theta_2_dot" valueReference="69" description="Estimate of theta_2_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_1_theta_1" valueReference="70" description="Estimate of theta_1 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_1_theta_2" valueReference="71" description="Estimate of theta_2 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_1_theta_1_dot" valueReference="72" description="Estimate of theta_1_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_1_theta_2_dot" valueReference="73" description="Estimate of theta_2_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_1_theta_1" valueReference="74" description="Estimate of theta_1 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_1_theta_2" valueReference="75" description="Estimate of theta_2 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_1_theta_1_dot" valueReference="76" description="Estimate of theta_1_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_1_theta_2_dot" valueReference="77" description="Estimate of theta_2_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_2_theta_1" valueReference="78" description="Estimate of theta_1 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_2_theta_2" valueReference="79" description="Estimate of theta_2 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_2_theta_1_dot" valueReference="80" description="Estimate of theta_1_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_2_theta_2_dot" valueReference="81" description="Estimate of theta_2_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_2_theta_1" valueReference="82" description="Estimate of theta_1 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_2_theta_2" valueReference="83" description="Estimate of theta_2 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_2_theta_1_dot" valueReference="84" description="Estimate of theta_1_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_2_theta_2_dot" valueReference="85" description="Estimate of theta_2_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="sync_at_arming" valueReference="86" description="At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Enumeration name="jacobian" valueReference="9" description="The filters' Jacobian by forward or central differences" causality="parameter" variability="fixed" initial="exact" declaredType="JacobianDifferences" start="1"/>
+    <Float64 name="Kp_1" valueReference="10" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
+    <Float64 name="Kd_1" valueReference="11" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="Kp_2" valueReference="12" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
+    <Float64 name="Kd_2" valueReference="13" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="sample_period" valueReference="14" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="s"/>
+    <Int32 name="bw_order" valueReference="15" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact" start="2"/>
+    <Float64 name="bw_cutoff" valueReference="16" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact" start="60"/>
+    <Int32 name="window" valueReference="17" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact" start="21"/>
+    <Float64 name="threshold_encoder" valueReference="18" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="rad"/>
+    <Float64 name="threshold_tach" valueReference="19" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad/s"/>
+    <Float64 name="arming_time" valueReference="20" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact" start="0.3" unit="s"/>
+    <Float64 name="sigma_encoder" valueReference="21" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
+    <Float64 name="sigma_tach" valueReference="22" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
+    <Float64 name="q_accel" valueReference="23" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact" start="0.01"/>
+    <Float64 name="initial_error_angle" valueReference="24" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad"/>
+    <Float64 name="initial_error_rate" valueReference="25" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.2" unit="rad/s"/>
+    <Float64 name="p0_angle" valueReference="26" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
+    <Float64 name="p0_rate" valueReference="27" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
+    <Boolean name="replace" valueReference="28" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Int32 name="confirm_samples" valueReference="29" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="unobservable_factor" valueReference="30" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
+    <Float64 name="encoder_1" valueReference="31" description="Measured encoder_1" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="tach_1" valueReference="32" description="Measured tach_1" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="encoder_2" valueReference="33" description="Measured encoder_2" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="tach_2" valueReference="34" description="Measured tach_2" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="tau_1" valueReference="35" description="Torque commanded at joint 1 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="tau_2" valueReference="36" description="Torque commanded at joint 2 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="y_r_1" valueReference="37" description="Reference of joint 1 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="y_r_1_dot" valueReference="38" description="Rate of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="y_r_1_ddot" valueReference="39" description="Acceleration of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s2"/>
+    <Float64 name="y_r_2" valueReference="40" description="Reference of joint 2 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="y_r_2_dot" valueReference="41" description="Rate of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="y_r_2_ddot" valueReference="42" description="Acceleration of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s2"/>
+    <Float64 name="metric_encoder_1" valueReference="43" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Boolean name="flag_encoder_1" valueReference="44" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_encoder_1" valueReference="45" description="How far the filter without encoder_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_encoder_1" valueReference="46" description="How far encoder_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_encoder_1" valueReference="47" description="The encoder_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="metric_tach_1" valueReference="48" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="flag_tach_1" valueReference="49" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_tach_1" valueReference="50" description="How far the filter without tach_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_tach_1" valueReference="51" description="How far tach_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_tach_1" valueReference="52" description="The tach_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="metric_encoder_2" valueReference="53" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Boolean name="flag_encoder_2" valueReference="54" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_encoder_2" valueReference="55" description="How far the filter without encoder_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_encoder_2" valueReference="56" description="How far encoder_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_encoder_2" valueReference="57" description="The encoder_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="metric_tach_2" valueReference="58" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="flag_tach_2" valueReference="59" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_tach_2" valueReference="60" description="How far the filter without tach_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_tach_2" valueReference="61" description="How far tach_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_tach_2" valueReference="62" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="detected" valueReference="63" description="Any flag is raised" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="isolated" valueReference="64" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated" declaredType="IsolatedSensor"/>
+    <Float64 name="isolation_time" valueReference="65" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="detection_time" valueReference="66" description="When the first flag was raised (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="est_all_theta_1" valueReference="67" description="Estimate of theta_1 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_all_theta_2" valueReference="68" description="Estimate of theta_2 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_all_theta_1_dot" valueReference="69" description="Estimate of theta_1_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_all_theta_2_dot" valueReference="70" description="Estimate of theta_2_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_1_theta_1" valueReference="71" description="Estimate of theta_1 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_1_theta_2" valueReference="72" description="Estimate of theta_2 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_1_theta_1_dot" valueReference="73" description="Estimate of theta_1_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_1_theta_2_dot" valueReference="74" description="Estimate of theta_2_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_1_theta_1" valueReference="75" description="Estimate of theta_1 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_1_theta_2" valueReference="76" description="Estimate of theta_2 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_1_theta_1_dot" valueReference="77" description="Estimate of theta_1_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_1_theta_2_dot" valueReference="78" description="Estimate of theta_2_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_2_theta_1" valueReference="79" description="Estimate of theta_1 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_2_theta_2" valueReference="80" description="Estimate of theta_2 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_2_theta_1_dot" valueReference="81" description="Estimate of theta_1_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_2_theta_2_dot" valueReference="82" description="Estimate of theta_2_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_2_theta_1" valueReference="83" description="Estimate of theta_1 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_2_theta_2" valueReference="84" description="Estimate of theta_2 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_2_theta_1_dot" valueReference="85" description="Estimate of theta_1_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_2_theta_2_dot" valueReference="86" description="Estimate of theta_2_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="sync_at_arming" valueReference="87" description="At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)" causality="parameter" variability="fixed" initial="exact" start="true"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="42" dependencies=""/>
     <Output valueReference="43" dependencies=""/>
     <Output valueReference="44" dependencies=""/>
     <Output valueReference="45" dependencies=""/>
@@ -187,7 +191,7 @@
     <Output valueReference="83" dependencies=""/>
     <Output valueReference="84" dependencies=""/>
     <Output valueReference="85" dependencies=""/>
-    <InitialUnknown valueReference="42"/>
+    <Output valueReference="86" dependencies=""/>
     <InitialUnknown valueReference="43"/>
     <InitialUnknown valueReference="44"/>
     <InitialUnknown valueReference="45"/>
@@ -231,5 +235,6 @@
     <InitialUnknown valueReference="83"/>
     <InitialUnknown valueReference="84"/>
     <InitialUnknown valueReference="85"/>
+    <InitialUnknown valueReference="86"/>
   </ModelStructure>
 </fmiModelDescription>

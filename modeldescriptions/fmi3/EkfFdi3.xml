@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{dbd69345-3e08-eaf9-3eef-e008bb0e673a}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{d4ced852-cfae-d737-7a14-02b1a1ecd8b6}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -41,6 +41,10 @@
       <Item name="report" value="1" description="the report's: a closed-loop EKF per failure mode, a nominal linear Kalman filter for detection"/>
       <Item name="reduced_filters" value="2" description="open-loop filters on the commanded torque, one without each sensor predicting it"/>
     </EnumerationType>
+    <EnumerationType name="JacobianDifferences" description="Finite differences of the filters' Jacobian">
+      <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
+      <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>
+    </EnumerationType>
     <EnumerationType name="IsolatedSensor" description="The sensor the FDI isolated">
       <Item name="none" value="0" description="no sensor isolated"/>
       <Item name="encoder_1" value="1" description="encoder_1 failed"/>
@@ -78,127 +82,127 @@
     <Float64 name="g" valueReference="16" description="Filter model: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
     <Boolean name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Enumeration name="scheme" valueReference="18" description="The detection and isolation scheme" causality="parameter" variability="fixed" initial="exact" declaredType="FdiScheme" start="1"/>
-    <Float64 name="Kp_1" valueReference="19" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_1" valueReference="20" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="Kp_2" valueReference="21" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_2" valueReference="22" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="Kp_3" valueReference="23" description="The closed-loop model's proportional gain of joint 3 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_3" valueReference="24" description="The closed-loop model's derivative gain of joint 3 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="sample_period" valueReference="25" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="s"/>
-    <Int32 name="bw_order" valueReference="26" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact" start="2"/>
-    <Float64 name="bw_cutoff" valueReference="27" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact" start="60"/>
-    <Int32 name="window" valueReference="28" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact" start="21"/>
-    <Float64 name="threshold_encoder" valueReference="29" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="rad"/>
-    <Float64 name="threshold_tach" valueReference="30" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad/s"/>
-    <Float64 name="arming_time" valueReference="31" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact" start="0.3" unit="s"/>
-    <Float64 name="sigma_encoder" valueReference="32" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="sigma_tach" valueReference="33" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
-    <Float64 name="q_accel" valueReference="34" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact" start="0.01"/>
-    <Float64 name="initial_error_angle" valueReference="35" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad"/>
-    <Float64 name="initial_error_rate" valueReference="36" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.2" unit="rad/s"/>
-    <Float64 name="p0_angle" valueReference="37" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="p0_rate" valueReference="38" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
-    <Boolean name="replace" valueReference="39" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Int32 name="confirm_samples" valueReference="40" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="unobservable_factor" valueReference="41" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
-    <Float64 name="encoder_1" valueReference="42" description="Measured encoder_1" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="tach_1" valueReference="43" description="Measured tach_1" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="encoder_2" valueReference="44" description="Measured encoder_2" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="tach_2" valueReference="45" description="Measured tach_2" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="encoder_3" valueReference="46" description="Measured encoder_3" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="tach_3" valueReference="47" description="Measured tach_3" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="tau_1" valueReference="48" description="Torque commanded at joint 1 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="tau_2" valueReference="49" description="Torque commanded at joint 2 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="tau_3" valueReference="50" description="Torque commanded at joint 3 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="y_r_1" valueReference="51" description="Reference of joint 1 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="y_r_1_dot" valueReference="52" description="Rate of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="y_r_1_ddot" valueReference="53" description="Acceleration of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s2"/>
-    <Float64 name="y_r_2" valueReference="54" description="Reference of joint 2 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="y_r_2_dot" valueReference="55" description="Rate of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="y_r_2_ddot" valueReference="56" description="Acceleration of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s2"/>
-    <Float64 name="y_r_3" valueReference="57" description="Reference of joint 3 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
-    <Float64 name="y_r_3_dot" valueReference="58" description="Rate of the reference of joint 3" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Float64 name="y_r_3_ddot" valueReference="59" description="Acceleration of the reference of joint 3" causality="input" variability="continuous" start="0" unit="rad/s2"/>
-    <Float64 name="metric_encoder_1" valueReference="60" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Boolean name="flag_encoder_1" valueReference="61" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_encoder_1" valueReference="62" description="How far the filter without encoder_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_encoder_1" valueReference="63" description="How far encoder_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_encoder_1" valueReference="64" description="The encoder_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="metric_tach_1" valueReference="65" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="flag_tach_1" valueReference="66" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_tach_1" valueReference="67" description="How far the filter without tach_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_tach_1" valueReference="68" description="How far tach_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_tach_1" valueReference="69" description="The tach_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="metric_encoder_2" valueReference="70" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Boolean name="flag_encoder_2" valueReference="71" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_encoder_2" valueReference="72" description="How far the filter without encoder_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_encoder_2" valueReference="73" description="How far encoder_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_encoder_2" valueReference="74" description="The encoder_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="metric_tach_2" valueReference="75" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="flag_tach_2" valueReference="76" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_tach_2" valueReference="77" description="How far the filter without tach_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_tach_2" valueReference="78" description="How far tach_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_tach_2" valueReference="79" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="metric_encoder_3" valueReference="80" description="Window metric of the encoder_3 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Boolean name="flag_encoder_3" valueReference="81" description="The encoder_3 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_encoder_3" valueReference="82" description="How far the filter without encoder_3 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_encoder_3" valueReference="83" description="How far encoder_3 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_encoder_3" valueReference="84" description="The encoder_3 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="metric_tach_3" valueReference="85" description="Window metric of the tach_3 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="flag_tach_3" valueReference="86" description="The tach_3 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="consistency_no_tach_3" valueReference="87" description="How far the filter without tach_3 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="disagreement_tach_3" valueReference="88" description="How far tach_3 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="use_tach_3" valueReference="89" description="The tach_3 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="detected" valueReference="90" description="Any flag is raised" causality="output" variability="discrete" initial="calculated"/>
-    <Enumeration name="isolated" valueReference="91" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated" declaredType="IsolatedSensor"/>
-    <Float64 name="isolation_time" valueReference="92" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
-    <Float64 name="detection_time" valueReference="93" description="When the first flag was raised (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
-    <Float64 name="est_all_theta_1" valueReference="94" description="Estimate of theta_1 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_all_theta_2" valueReference="95" description="Estimate of theta_2 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_all_theta_3" valueReference="96" description="Estimate of theta_3 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_all_theta_1_dot" valueReference="97" description="Estimate of theta_1_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_all_theta_2_dot" valueReference="98" description="Estimate of theta_2_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_all_theta_3_dot" valueReference="99" description="Estimate of theta_3_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_1_theta_1" valueReference="100" description="Estimate of theta_1 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_1_theta_2" valueReference="101" description="Estimate of theta_2 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_1_theta_3" valueReference="102" description="Estimate of theta_3 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_1_theta_1_dot" valueReference="103" description="Estimate of theta_1_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_1_theta_2_dot" valueReference="104" description="Estimate of theta_2_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_1_theta_3_dot" valueReference="105" description="Estimate of theta_3_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_1_theta_1" valueReference="106" description="Estimate of theta_1 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_1_theta_2" valueReference="107" description="Estimate of theta_2 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_1_theta_3" valueReference="108" description="Estimate of theta_3 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_1_theta_1_dot" valueReference="109" description="Estimate of theta_1_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_1_theta_2_dot" valueReference="110" description="Estimate of theta_2_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_1_theta_3_dot" valueReference="111" description="Estimate of theta_3_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_2_theta_1" valueReference="112" description="Estimate of theta_1 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_2_theta_2" valueReference="113" description="Estimate of theta_2 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_2_theta_3" valueReference="114" description="Estimate of theta_3 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_2_theta_1_dot" valueReference="115" description="Estimate of theta_1_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_2_theta_2_dot" valueReference="116" description="Estimate of theta_2_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_2_theta_3_dot" valueReference="117" description="Estimate of theta_3_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_2_theta_1" valueReference="118" description="Estimate of theta_1 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_2_theta_2" valueReference="119" description="Estimate of theta_2 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_2_theta_3" valueReference="120" description="Estimate of theta_3 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_2_theta_1_dot" valueReference="121" description="Estimate of theta_1_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_2_theta_2_dot" valueReference="122" description="Estimate of theta_2_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_2_theta_3_dot" valueReference="123" description="Estimate of theta_3_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_3_theta_1" valueReference="124" description="Estimate of theta_1 by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_3_theta_2" valueReference="125" description="Estimate of theta_2 by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_3_theta_3" valueReference="126" description="Estimate of theta_3 by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_encoder_3_theta_1_dot" valueReference="127" description="Estimate of theta_1_dot by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_3_theta_2_dot" valueReference="128" description="Estimate of theta_2_dot by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_encoder_3_theta_3_dot" valueReference="129" description="Estimate of theta_3_dot by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_3_theta_1" valueReference="130" description="Estimate of theta_1 by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_3_theta_2" valueReference="131" description="Estimate of theta_2 by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_3_theta_3" valueReference="132" description="Estimate of theta_3 by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="est_no_tach_3_theta_1_dot" valueReference="133" description="Estimate of theta_1_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_3_theta_2_dot" valueReference="134" description="Estimate of theta_2_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="est_no_tach_3_theta_3_dot" valueReference="135" description="Estimate of theta_3_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Boolean name="sync_at_arming" valueReference="136" description="At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Enumeration name="jacobian" valueReference="19" description="The filters' Jacobian by forward or central differences" causality="parameter" variability="fixed" initial="exact" declaredType="JacobianDifferences" start="1"/>
+    <Float64 name="Kp_1" valueReference="20" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
+    <Float64 name="Kd_1" valueReference="21" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="Kp_2" valueReference="22" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
+    <Float64 name="Kd_2" valueReference="23" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="Kp_3" valueReference="24" description="The closed-loop model's proportional gain of joint 3 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
+    <Float64 name="Kd_3" valueReference="25" description="The closed-loop model's derivative gain of joint 3 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="sample_period" valueReference="26" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="s"/>
+    <Int32 name="bw_order" valueReference="27" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact" start="2"/>
+    <Float64 name="bw_cutoff" valueReference="28" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact" start="60"/>
+    <Int32 name="window" valueReference="29" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact" start="21"/>
+    <Float64 name="threshold_encoder" valueReference="30" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="rad"/>
+    <Float64 name="threshold_tach" valueReference="31" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad/s"/>
+    <Float64 name="arming_time" valueReference="32" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact" start="0.3" unit="s"/>
+    <Float64 name="sigma_encoder" valueReference="33" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
+    <Float64 name="sigma_tach" valueReference="34" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
+    <Float64 name="q_accel" valueReference="35" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact" start="0.01"/>
+    <Float64 name="initial_error_angle" valueReference="36" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad"/>
+    <Float64 name="initial_error_rate" valueReference="37" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.2" unit="rad/s"/>
+    <Float64 name="p0_angle" valueReference="38" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
+    <Float64 name="p0_rate" valueReference="39" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
+    <Boolean name="replace" valueReference="40" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Int32 name="confirm_samples" valueReference="41" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact" start="0"/>
+    <Float64 name="unobservable_factor" valueReference="42" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
+    <Float64 name="encoder_1" valueReference="43" description="Measured encoder_1" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="tach_1" valueReference="44" description="Measured tach_1" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="encoder_2" valueReference="45" description="Measured encoder_2" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="tach_2" valueReference="46" description="Measured tach_2" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="encoder_3" valueReference="47" description="Measured encoder_3" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="tach_3" valueReference="48" description="Measured tach_3" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="tau_1" valueReference="49" description="Torque commanded at joint 1 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="tau_2" valueReference="50" description="Torque commanded at joint 2 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="tau_3" valueReference="51" description="Torque commanded at joint 3 (reduced_filters)" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="y_r_1" valueReference="52" description="Reference of joint 1 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="y_r_1_dot" valueReference="53" description="Rate of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="y_r_1_ddot" valueReference="54" description="Acceleration of the reference of joint 1" causality="input" variability="continuous" start="0" unit="rad/s2"/>
+    <Float64 name="y_r_2" valueReference="55" description="Reference of joint 2 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="y_r_2_dot" valueReference="56" description="Rate of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="y_r_2_ddot" valueReference="57" description="Acceleration of the reference of joint 2" causality="input" variability="continuous" start="0" unit="rad/s2"/>
+    <Float64 name="y_r_3" valueReference="58" description="Reference of joint 3 (the closed-loop models)" causality="input" variability="continuous" start="0" unit="rad"/>
+    <Float64 name="y_r_3_dot" valueReference="59" description="Rate of the reference of joint 3" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Float64 name="y_r_3_ddot" valueReference="60" description="Acceleration of the reference of joint 3" causality="input" variability="continuous" start="0" unit="rad/s2"/>
+    <Float64 name="metric_encoder_1" valueReference="61" description="Window metric of the encoder_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Boolean name="flag_encoder_1" valueReference="62" description="The encoder_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_encoder_1" valueReference="63" description="How far the filter without encoder_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_encoder_1" valueReference="64" description="How far encoder_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_encoder_1" valueReference="65" description="The encoder_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="metric_tach_1" valueReference="66" description="Window metric of the tach_1 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="flag_tach_1" valueReference="67" description="The tach_1 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_tach_1" valueReference="68" description="How far the filter without tach_1 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_tach_1" valueReference="69" description="How far tach_1 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_tach_1" valueReference="70" description="The tach_1 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="metric_encoder_2" valueReference="71" description="Window metric of the encoder_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Boolean name="flag_encoder_2" valueReference="72" description="The encoder_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_encoder_2" valueReference="73" description="How far the filter without encoder_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_encoder_2" valueReference="74" description="How far encoder_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_encoder_2" valueReference="75" description="The encoder_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="metric_tach_2" valueReference="76" description="Window metric of the tach_2 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="flag_tach_2" valueReference="77" description="The tach_2 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_tach_2" valueReference="78" description="How far the filter without tach_2 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_tach_2" valueReference="79" description="How far tach_2 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_tach_2" valueReference="80" description="The tach_2 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="metric_encoder_3" valueReference="81" description="Window metric of the encoder_3 residual" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Boolean name="flag_encoder_3" valueReference="82" description="The encoder_3 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_encoder_3" valueReference="83" description="How far the filter without encoder_3 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_encoder_3" valueReference="84" description="How far encoder_3 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_encoder_3" valueReference="85" description="The encoder_3 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="metric_tach_3" valueReference="86" description="Window metric of the tach_3 residual" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="flag_tach_3" valueReference="87" description="The tach_3 metric is above its threshold" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="consistency_no_tach_3" valueReference="88" description="How far the filter without tach_3 is from the sensors it uses (the isolation picks the smallest)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="disagreement_tach_3" valueReference="89" description="How far tach_3 is from the filter without it, in thresholds (report scheme's isolation)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="use_tach_3" valueReference="90" description="The tach_3 signal to use: measured, or estimated once isolated" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="detected" valueReference="91" description="Any flag is raised" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="isolated" valueReference="92" description="The isolated sensor, latched" causality="output" variability="discrete" initial="calculated" declaredType="IsolatedSensor"/>
+    <Float64 name="isolation_time" valueReference="93" description="When the sensor was isolated (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="detection_time" valueReference="94" description="When the first flag was raised (-1: not yet)" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="est_all_theta_1" valueReference="95" description="Estimate of theta_1 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_all_theta_2" valueReference="96" description="Estimate of theta_2 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_all_theta_3" valueReference="97" description="Estimate of theta_3 by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_all_theta_1_dot" valueReference="98" description="Estimate of theta_1_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_all_theta_2_dot" valueReference="99" description="Estimate of theta_2_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_all_theta_3_dot" valueReference="100" description="Estimate of theta_3_dot by the filter with all sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_1_theta_1" valueReference="101" description="Estimate of theta_1 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_1_theta_2" valueReference="102" description="Estimate of theta_2 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_1_theta_3" valueReference="103" description="Estimate of theta_3 by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_1_theta_1_dot" valueReference="104" description="Estimate of theta_1_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_1_theta_2_dot" valueReference="105" description="Estimate of theta_2_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_1_theta_3_dot" valueReference="106" description="Estimate of theta_3_dot by the filter with no_encoder_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_1_theta_1" valueReference="107" description="Estimate of theta_1 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_1_theta_2" valueReference="108" description="Estimate of theta_2 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_1_theta_3" valueReference="109" description="Estimate of theta_3 by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_1_theta_1_dot" valueReference="110" description="Estimate of theta_1_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_1_theta_2_dot" valueReference="111" description="Estimate of theta_2_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_1_theta_3_dot" valueReference="112" description="Estimate of theta_3_dot by the filter with no_tach_1 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_2_theta_1" valueReference="113" description="Estimate of theta_1 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_2_theta_2" valueReference="114" description="Estimate of theta_2 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_2_theta_3" valueReference="115" description="Estimate of theta_3 by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_2_theta_1_dot" valueReference="116" description="Estimate of theta_1_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_2_theta_2_dot" valueReference="117" description="Estimate of theta_2_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_2_theta_3_dot" valueReference="118" description="Estimate of theta_3_dot by the filter with no_encoder_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_2_theta_1" valueReference="119" description="Estimate of theta_1 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_2_theta_2" valueReference="120" description="Estimate of theta_2 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_2_theta_3" valueReference="121" description="Estimate of theta_3 by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_2_theta_1_dot" valueReference="122" description="Estimate of theta_1_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_2_theta_2_dot" valueReference="123" description="Estimate of theta_2_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_2_theta_3_dot" valueReference="124" description="Estimate of theta_3_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_3_theta_1" valueReference="125" description="Estimate of theta_1 by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_3_theta_2" valueReference="126" description="Estimate of theta_2 by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_3_theta_3" valueReference="127" description="Estimate of theta_3 by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_encoder_3_theta_1_dot" valueReference="128" description="Estimate of theta_1_dot by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_3_theta_2_dot" valueReference="129" description="Estimate of theta_2_dot by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_encoder_3_theta_3_dot" valueReference="130" description="Estimate of theta_3_dot by the filter with no_encoder_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_3_theta_1" valueReference="131" description="Estimate of theta_1 by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_3_theta_2" valueReference="132" description="Estimate of theta_2 by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_3_theta_3" valueReference="133" description="Estimate of theta_3 by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad"/>
+    <Float64 name="est_no_tach_3_theta_1_dot" valueReference="134" description="Estimate of theta_1_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_3_theta_2_dot" valueReference="135" description="Estimate of theta_2_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="est_no_tach_3_theta_3_dot" valueReference="136" description="Estimate of theta_3_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Boolean name="sync_at_arming" valueReference="137" description="At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)" causality="parameter" variability="fixed" initial="exact" start="true"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="60" dependencies=""/>
     <Output valueReference="61" dependencies=""/>
     <Output valueReference="62" dependencies=""/>
     <Output valueReference="63" dependencies=""/>
@@ -274,7 +278,7 @@
     <Output valueReference="133" dependencies=""/>
     <Output valueReference="134" dependencies=""/>
     <Output valueReference="135" dependencies=""/>
-    <InitialUnknown valueReference="60"/>
+    <Output valueReference="136" dependencies=""/>
     <InitialUnknown valueReference="61"/>
     <InitialUnknown valueReference="62"/>
     <InitialUnknown valueReference="63"/>
@@ -350,5 +354,6 @@
     <InitialUnknown valueReference="133"/>
     <InitialUnknown valueReference="134"/>
     <InitialUnknown valueReference="135"/>
+    <InitialUnknown valueReference="136"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -12,7 +12,7 @@
 //! at the system's step, the tolerance given being the model's own `rtol` default.
 
 use anyhow::{bail, Context, Result};
-use harness::crosscheck::{RefOpt, MAX_CSV_BYTES};
+use harness::crosscheck::{html_escape, RefOpt, MAX_CSV_BYTES};
 use harness::loading::{self, Causality, ModelInfo, VarInfo, VarType};
 use harness::system::System;
 use std::io::{Read, Write};
@@ -118,10 +118,6 @@ fn ramp_inputs(inputs: &[&VarInfo], start: f64, stop: f64, path: &Path) -> Resul
 /// that does not integrate (then unused).
 fn tolerance(info: &ModelInfo) -> f64 {
     info.variable("rtol").and_then(|v| v.start.as_deref()).and_then(|s| s.trim().parse().ok()).unwrap_or(1e-6)
-}
-
-fn html_escape(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 /// `documentation/index.html`: what the model is, its variables, and how its reference result

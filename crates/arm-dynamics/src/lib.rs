@@ -20,3 +20,9 @@ pub(crate) fn row<T>(
 ) -> ParameterRow<T> {
     (name, default, unit, description, Box::new(field))
 }
+
+/// M⁻¹ rhs for a mass matrix M, by Cholesky; NaN where M is not positive definite (a bad
+/// parameter set shows up in the results, not as a panic).
+pub fn solve_spd<const N: usize>(m: nalgebra::SMatrix<f64, N, N>, rhs: nalgebra::SVector<f64, N>) -> nalgebra::SVector<f64, N> {
+    m.cholesky().map(|c| c.solve(&rhs)).unwrap_or_else(|| nalgebra::SVector::from_element(f64::NAN))
+}

@@ -11,7 +11,7 @@
 //! M is the inverse dynamics of unit accelerations with θ̇ = 0 and g = 0, column by column; the
 //! bias c + G + B θ̇ that of θ̈ = 0.
 
-use crate::{row, ParameterRow};
+use crate::{row, solve_spd, ParameterRow};
 use nalgebra::{SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -162,10 +162,19 @@ impl<const N: usize> PlanarArm<N> {
         ]
     }
 
+    /// M column by column on link frames `e`: the recursion for each unit acceleration.
+    fn mass_on(&self, e: &[Vector2<f64>; N]) -> SMatrix<f64, N, N> {
+        let zero = SVector::zeros();
+        let mut m = SMatrix::<f64, N, N>::zeros();
+        for c in 0..N {
+            m.set_column(c, &self.newton_euler(e, &zero, &SVector::from_fn(|k, _| (k == c) as u8 as f64), 0.0, false));
+        }
+        m
+    }
+
     /// The mass matrix M(θ).
     pub fn mass(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
-        let zero = SVector::zeros();
-        SMatrix::from_fn(|r, c| self.inverse(q, &zero, &SVector::from_fn(|k, _| (k == c) as u8 as f64), 0.0, false)[r])
+        self.mass_on(&Self::frames(q))
     }
 
     /// Velocity terms c(θ, θ̇) plus gravity G(θ) plus friction B θ̇.
@@ -173,9 +182,17 @@ impl<const N: usize> PlanarArm<N> {
         self.inverse(q, v, &SVector::zeros(), self.g, true)
     }
 
+    /// M(θ) and the bias at (θ, θ̇) on one set of link frames (N sines and cosines, not the
+    /// N² + N of `mass` and `bias` apart): what a filter or a controller needs per evaluation.
+    pub fn mass_and_bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        let e = Self::frames(q);
+        (self.mass_on(&e), self.newton_euler(&e, v, &SVector::zeros(), self.g, true))
+    }
+
     /// θ̈ for torques τ (NaN where M is not positive definite).
     pub fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
-        self.mass(q).cholesky().map(|c| c.solve(&(tau - self.bias(q, v)))).unwrap_or_else(|| SVector::from_element(f64::NAN))
+        let (mass, bias) = self.mass_and_bias(q, v);
+        solve_spd(mass, tau - bias)
     }
 
     /// The end of the last link in the plane [m].

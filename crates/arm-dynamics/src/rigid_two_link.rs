@@ -10,7 +10,7 @@
 //! test-bed (2100 N·m per joint): link 1 25 kg × 1.0 m, link 2 15 kg × 0.8 m; every value is a
 //! parameter.
 
-use crate::{row, ParameterRow};
+use crate::{row, solve_spd, ParameterRow};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -48,27 +48,47 @@ impl Arm {
     }
 
     pub fn mass(&self, q: &Vector2<f64>) -> Matrix2<f64> {
+        self.mass_at(q[1].cos())
+    }
+
+    /// M for cos θ2 = `c2`.
+    fn mass_at(&self, c2: f64) -> Matrix2<f64> {
         let ((lc1, i1), (lc2, i2)) = (self.link(0), self.link(1));
         let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
-        let c2 = q[1].cos();
         let m12 = i2 + m2 * (lc2 * lc2 + l1 * lc2 * c2);
         Matrix2::new(i1 + i2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2.0 * l1 * lc2 * c2), m12, m12, i2 + m2 * lc2 * lc2)
     }
 
     /// Velocity terms c(q, q̇) plus gravity G(q) plus friction D q̇.
     pub fn bias(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> Vector2<f64> {
+        self.bias_at(q, q[1].sin(), v)
+    }
+
+    /// The bias for sin θ2 = `s2`; the gravity's cosines only where there is gravity.
+    fn bias_at(&self, q: &Vector2<f64>, s2: f64, v: &Vector2<f64>) -> Vector2<f64> {
         let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
         let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
-        let h = m2 * l1 * lc2 * q[1].sin();
+        let h = m2 * l1 * lc2 * s2;
         let coriolis = Vector2::new(-h * (2.0 * v[0] * v[1] + v[1] * v[1]), h * v[0] * v[0]);
+        let friction = Vector2::new(self.friction[0] * v[0], self.friction[1] * v[1]);
+        if self.g == 0.0 {
+            return coriolis + friction;
+        }
         let (c1, c12) = (q[0].cos(), (q[0] + q[1]).cos());
         let gravity = Vector2::new((m1 * lc1 + m2 * l1) * self.g * c1 + m2 * lc2 * self.g * c12, m2 * lc2 * self.g * c12);
-        coriolis + gravity + Vector2::new(self.friction[0] * v[0], self.friction[1] * v[1])
+        coriolis + gravity + friction
+    }
+
+    /// M(q) and the bias at (q, q̇) on one sine and cosine of θ2.
+    pub fn mass_and_bias(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> (Matrix2<f64>, Vector2<f64>) {
+        let (s2, c2) = q[1].sin_cos();
+        (self.mass_at(c2), self.bias_at(q, s2, v))
     }
 
     /// q̈ for torques τ.
     pub fn acceleration(&self, q: &Vector2<f64>, v: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
-        self.mass(q).cholesky().map(|c| c.solve(&(tau - self.bias(q, v)))).unwrap_or_else(|| Vector2::from_element(f64::NAN))
+        let (mass, bias) = self.mass_and_bias(q, v);
+        solve_spd(mass, tau - bias)
     }
 
     /// Kinetic plus potential energy.

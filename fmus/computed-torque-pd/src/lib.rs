@@ -32,7 +32,8 @@ impl ComputedTorquePd {
         let a = Vector2::from_fn(|i, _| {
             self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - self.y_dot[i]) + self.kp[i] * (self.y_r[i] - self.y[i])
         });
-        self.arm.mass(&q) * a + self.arm.bias(&q, &v)
+        let (mass, bias) = self.arm.mass_and_bias(&q, &v);
+        mass * a + bias
     }
 }
 

@@ -7,10 +7,24 @@
 //!   K = P_p Hᵀ (H P_p Hᵀ + R)⁻¹,  x_u = x_p + K (z − h(x_p)),  P_u = (I − K H) P_p
 //!
 //! Both integrals are taken together by one RK4 step over the sample period (the covariance
-//! integral itself, not a transition-matrix approximation of it); F by central differences.
+//! integral itself, not a transition-matrix approximation of it). F is taken at every stage by
+//! finite differences ([`Differences`]): forward ones reuse the stage's f(x) and need S more
+//! evaluations, central ones 2S. Holding one F over the period would need fewer still, but it
+//! moves the replaced sensor's estimate by 1 % of its range (README, accuracy study): rejected.
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
+
+fmu_abi::enumeration! {
+    /// How the filters take the Jacobian F = ∂f/∂x.
+    pub enum Differences: "JacobianDifferences", "Finite differences of the filters' Jacobian" {
+        /// (f(x + δ e_j) − f(x)) / δ, reusing the RK4 stage's f(x): S evaluations.
+        #[default]
+        Forward = 1 => "forward", "forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)",
+        /// (f(x + δ e_j) − f(x − δ e_j)) / 2δ: 2S evaluations, second-order accurate in δ.
+        Central = 2 => "central", "central differences: 2S evaluations of f per Jacobian",
+    }
+}
 
 /// The state index sensor `s` measures, sensors in the order encoder 1, tach 1, encoder 2, ...:
 /// an encoder its joint's angle, a tachometer its joint's rate (S = 2N sensors).
@@ -41,14 +55,27 @@ impl<const S: usize> Default for Filter<S> {
     }
 }
 
-fn jacobian<const S: usize>(f: &impl Fn(&SVector<f64, S>) -> SVector<f64, S>, x: &SVector<f64, S>) -> SMatrix<f64, S, S> {
+/// F at `x`, where f(x) = `fx`.
+fn jacobian<const S: usize>(
+    f: &impl Fn(&SVector<f64, S>) -> SVector<f64, S>,
+    x: &SVector<f64, S>,
+    fx: &SVector<f64, S>,
+    differences: Differences,
+) -> SMatrix<f64, S, S> {
     let mut jac = SMatrix::<f64, S, S>::zeros();
     for j in 0..S {
         let dx = 1e-6 * x[j].abs().max(1.0);
-        let (mut up, mut down) = (*x, *x);
+        let mut up = *x;
         up[j] += dx;
-        down[j] -= dx;
-        jac.set_column(j, &((f(&up) - f(&down)) / (2.0 * dx)));
+        let column = match differences {
+            Differences::Forward => (f(&up) - fx) / dx,
+            Differences::Central => {
+                let mut down = *x;
+                down[j] -= dx;
+                (f(&up) - f(&down)) / (2.0 * dx)
+            }
+        };
+        jac.set_column(j, &column);
     }
     jac
 }
@@ -56,12 +83,21 @@ fn jacobian<const S: usize>(f: &impl Fn(&SVector<f64, S>) -> SVector<f64, S>, x:
 impl<const S: usize> Filter<S> {
     /// Propagate over `h` seconds with the dynamics `f` (inputs held) and process noise `q`
     /// (a spectral density on the joint accelerations), then update with the measurements `z`
-    /// of noise variances `r`.
-    pub fn sample(&mut self, f: impl Fn(&SVector<f64, S>) -> SVector<f64, S>, h: f64, q: f64, z: &SVector<f64, S>, r: &SVector<f64, S>) {
+    /// of noise variances `r`; F by `differences`.
+    pub fn sample(
+        &mut self,
+        f: impl Fn(&SVector<f64, S>) -> SVector<f64, S>,
+        differences: Differences,
+        h: f64,
+        q: f64,
+        z: &SVector<f64, S>,
+        r: &SVector<f64, S>,
+    ) {
         let qm = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < S / 2 { 0.0 } else { q }));
         let rates = |x: &SVector<f64, S>, p: &SMatrix<f64, S, S>| {
-            let a = jacobian(&f, x);
-            (f(x), a * p + p * a.transpose() + qm)
+            let fx = f(x);
+            let a = jacobian(&f, x, &fx, differences);
+            (fx, a * p + p * a.transpose() + qm)
         };
         let (x, p) = (self.x, self.p);
         let (k1x, k1p) = rates(&x, &p);
@@ -101,15 +137,35 @@ mod tests {
     fn the_covariance_integral_of_a_double_integrator_is_exact() {
         // ẍ = 0 with white acceleration noise of density q: over h, P_pp += q h³/3,
         // P_pv += q h²/2, P_vv += q h (RK4 integrates these polynomials exactly).
-        let mut filter = Filter::<4> { p: Matrix4::zeros(), without: None, ..Default::default() };
         let f = |x: &Vector4<f64>| Vector4::new(x[2], x[3], 0.0, 0.0);
         let (h, q) = (0.002, 3.0);
-        // No information from the measurements: infinite noise.
-        filter.sample(f, h, q, &Vector4::zeros(), &Vector4::repeat(1e30));
-        let p = filter.p;
-        assert!((p[(0, 0)] - q * h.powi(3) / 3.0).abs() < 1e-18, "{}", p[(0, 0)]);
-        assert!((p[(0, 2)] - q * h * h / 2.0).abs() < 1e-15);
-        assert!((p[(2, 2)] - q * h).abs() < 1e-12);
+        for differences in [Differences::Forward, Differences::Central] {
+            let mut filter = Filter::<4> { p: Matrix4::zeros(), without: None, ..Default::default() };
+            // No information from the measurements: infinite noise.
+            filter.sample(f, differences, h, q, &Vector4::zeros(), &Vector4::repeat(1e30));
+            let p = filter.p;
+            assert!((p[(0, 0)] - q * h.powi(3) / 3.0).abs() < 1e-18, "{differences:?}: {}", p[(0, 0)]);
+            assert!((p[(0, 2)] - q * h * h / 2.0).abs() < 1e-15);
+            assert!((p[(2, 2)] - q * h).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn forward_and_central_jacobians_agree_on_a_nonlinear_arm() {
+        // Two pendulums (θ̈ = −(g/l) sin θ − c θ̇²): the Jacobian's forward-difference error is
+        // δ/2 · f'' ≈ 1e-6 relative, so the covariances after 50 samples agree to ~1e-6.
+        let f = |x: &Vector4<f64>| Vector4::new(x[2], x[3], -9.81 * x[0].sin() - 0.3 * x[2] * x[2], -4.0 * x[1].sin());
+        let start = Filter::<4> { x: Vector4::new(0.8, -0.4, 0.5, 1.0), p: Matrix4::identity() * 1e-4, ..Default::default() };
+        let (mut forward, mut central) = (start.clone(), start);
+        let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6);
+        for k in 0..50 {
+            let z = Vector4::new(0.8 - 0.001 * k as f64, -0.4, 0.5, 1.0);
+            forward.sample(f, Differences::Forward, 0.002, 0.01, &z, &r);
+            central.sample(f, Differences::Central, 0.002, 0.01, &z, &r);
+        }
+        let relative = (forward.p - central.p).norm() / central.p.norm();
+        assert!(relative < 1e-5 && relative > 0.0, "{relative}");
+        assert!((forward.x - central.x).norm() < 1e-9 * central.x.norm(), "{} vs {}", forward.x, central.x);
     }
 
     #[test]
@@ -118,8 +174,8 @@ mod tests {
         let start = Filter::<4> { p: Matrix4::identity() * 1e-4, without: Some(3), ..Default::default() };
         let (mut a, mut b) = (start.clone(), start);
         let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6);
-        a.sample(f, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 0.0), &r);
-        b.sample(f, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 99.0), &r);
+        a.sample(f, Differences::Forward, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 0.0), &r);
+        b.sample(f, Differences::Forward, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 99.0), &r);
         assert_eq!(a.x, b.x);
         assert!((a.residual[3] - 0.0).abs() < 1e-15 && (b.residual[3] - 99.0).abs() < 1e-12, "its residual is still reported");
     }

@@ -35,7 +35,7 @@ pub mod filters;
 
 use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
 use arm_dynamics::rigid_two_link;
-use ekf::{measures, Filter};
+use ekf::{measures, Differences, Filter};
 use filters::{butterworth, Iir, SimpsonWindow};
 use fmu_abi::{DefaultExperiment, EnumType, Model, Variable};
 use nalgebra::{SMatrix, SVector};
@@ -72,9 +72,8 @@ pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Seriali
     fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>>;
     /// Check the parameters and fix the model in use.
     fn initialize(&mut self) -> Result<(), String>;
-    fn mass(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
-    /// c(θ, θ̇) + G(θ) + B θ̇.
-    fn bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N>;
+    /// M(θ) and c(θ, θ̇) + G(θ) + B θ̇, on one evaluation of the arm's trigonometry.
+    fn mass_and_bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>);
     fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N>;
 }
 
@@ -86,11 +85,8 @@ impl FilterArm<2> for rigid_two_link::Arm {
     fn initialize(&mut self) -> Result<(), String> {
         self.check()
     }
-    fn mass(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
-        rigid_two_link::Arm::mass(self, q)
-    }
-    fn bias(&self, q: &SVector<f64, 2>, v: &SVector<f64, 2>) -> SVector<f64, 2> {
-        rigid_two_link::Arm::bias(self, q, v)
+    fn mass_and_bias(&self, q: &SVector<f64, 2>, v: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        rigid_two_link::Arm::mass_and_bias(self, q, v)
     }
     fn acceleration(&self, q: &SVector<f64, 2>, v: &SVector<f64, 2>, tau: &SVector<f64, 2>) -> SVector<f64, 2> {
         rigid_two_link::Arm::acceleration(self, q, v, tau)
@@ -118,11 +114,8 @@ impl<const N: usize> FilterArm<N> for PlanarModel<N> {
         self.model = self.arm.in_use(self.uniform_links);
         Ok(())
     }
-    fn mass(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
-        self.model.mass(q)
-    }
-    fn bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
-        self.model.bias(q, v)
+    fn mass_and_bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        self.model.mass_and_bias(q, v)
     }
     fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
         self.model.acceleration(q, v, tau)
@@ -146,6 +139,7 @@ enum Dynamics {
 pub struct EkfFdiN<A, const N: usize, const S: usize> {
     pub arm: A,
     pub scheme: Scheme,
+    pub differences: Differences,
     pub kp: SVector<f64, N>,
     pub kd: SVector<f64, N>,
     pub sample_period: f64,
@@ -204,6 +198,7 @@ impl<A: Default, const N: usize, const S: usize> Default for EkfFdiN<A, N, S> {
         EkfFdiN {
             arm: A::default(),
             scheme: Scheme::Report,
+            differences: Differences::Forward,
             kp: SVector::zeros(),
             kd: SVector::zeros(),
             sample_period: 0.0,
@@ -265,7 +260,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
     /// order: θ1, θ̇1, θ2, θ̇2, ...), with the filter's copy of the arm as the law's model.
     fn control(&self, c: &SVector<f64, S>) -> SVector<f64, N> {
         let (q, v) = (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]));
-        self.arm.mass(&q) * self.commanded(&q, &v) + self.arm.bias(&q, &v)
+        let (mass, bias) = self.arm.mass_and_bias(&q, &v);
+        mass * self.commanded(&q, &v) + bias
     }
 
     fn f(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> SVector<f64, S> {
@@ -304,7 +300,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         let r = SVector::from_fn(|s, _| self.variance(s));
         let mut bank = std::mem::take(&mut self.bank);
         for (filter, dynamics) in bank.iter_mut().zip(&self.dynamics) {
-            filter.sample(|x| self.f(*dynamics, x), self.sample_period, self.process_noise, &z, &r);
+            filter.sample(|x| self.f(*dynamics, x), self.differences, self.sample_period, self.process_noise, &z, &r);
         }
         self.bank = bank;
         let armed = self.time >= self.arming_time;
@@ -397,6 +393,12 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
         let () = Self::SENSORS_OF_JOINTS;
         let mut vars = A::variables(|m: &mut Self| &mut m.arm);
         vars.push(V::enumeration_parameter("scheme", Scheme::Report, "The detection and isolation scheme", |m| &mut m.scheme));
+        vars.push(V::enumeration_parameter(
+            "jacobian",
+            Differences::Forward,
+            "The filters' Jacobian by forward or central differences",
+            |m| &mut m.differences,
+        ));
         for i in 0..N {
             let n = i + 1;
             vars.extend([

@@ -188,7 +188,8 @@ fn held_acceleration<const N: usize>(
     if !held.iter().any(|h| *h) {
         return arm.acceleration(q, v, tau);
     }
-    let (mut a, mut rhs) = (arm.mass(q), tau - arm.bias(q, v));
+    let (mass, bias) = arm.mass_and_bias(q, v);
+    let (mut a, mut rhs) = (mass, tau - bias);
     hold_rows(&mut a, &mut rhs, held);
     a.cholesky().map(|c| c.solve(&rhs)).unwrap_or_else(|| SVector::from_element(f64::NAN))
 }

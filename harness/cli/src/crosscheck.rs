@@ -9,11 +9,11 @@
 
 use crate::{apply_sets, load_system, parse_assignment, qualified, Trust};
 use anyhow::{bail, Context, Result};
-use harness::crosscheck::{compare, read_trace, Agreement, Band};
+use harness::crosscheck::{compare, html_escape, read_trace, Agreement, Band};
 use harness::execution::{Method, Settings, Simulation};
 use harness::loading::{Causality, VarType};
 use harness::observer::MemoryObserver;
-use harness::system::{ParameterValue, System};
+use harness::system::{Descriptions, ParameterValue, System};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -110,10 +110,10 @@ fn python(explicit: &Option<PathBuf>) -> PathBuf {
 }
 
 /// Every Real output of every component (non-array), in order, at most 40.
-fn default_signals(system: &System) -> Result<Vec<String>> {
+fn default_signals(system: &System, infos: &Descriptions) -> Vec<String> {
     let mut names = Vec::new();
     for c in &system.components {
-        let info = harness::loading::read_description(&c.path)?;
+        let info = infos.of(c);
         let prefix = if system.single_fmu().is_some() { String::new() } else { format!("{}.", c.name) };
         names.extend(
             info.variables
@@ -123,7 +123,7 @@ fn default_signals(system: &System) -> Result<Vec<String>> {
         );
     }
     names.truncate(40);
-    Ok(names)
+    names
 }
 
 /// The harness's own run under Jacobi, recording `signals`.
@@ -138,10 +138,10 @@ fn harness_run(system: &System, settings: &Settings, signals: &[String]) -> Resu
 }
 
 /// Why a tool may disagree, from what the harness knows of the system and the tool's log.
-fn known_causes(tool: &str, system: &System, log: &str, planted: &[String]) -> Result<Vec<String>> {
+fn known_causes(tool: &str, dropped: &[(String, String, String)], log: &str, planted: &[String]) -> Vec<String> {
     let mut causes = Vec::new();
     if matches!(tool, "libcosim" | "ecos") {
-        for (binding, item, start) in system.enumerations_peers_drop()? {
+        for (binding, item, start) in dropped {
             causes
                 .push(format!("{binding} = {item} is an FMI 2 Enumeration, which {tool} leaves out: it runs with the start value {start}"));
         }
@@ -152,7 +152,7 @@ fn known_causes(tool: &str, system: &System, log: &str, planted: &[String]) -> R
     for p in planted {
         causes.push(format!("--set-for changed {p} in this tool's run only"));
     }
-    Ok(causes)
+    causes
 }
 
 fn run_peer(
@@ -184,15 +184,9 @@ fn run_peer(
 
 /// The shift most signals share, and the tool's first time label against ours at it.
 fn alignment(signals: &[Agreement], ours: &MemoryObserver, theirs: &MemoryObserver, step: f64) -> (Option<i64>, Option<i64>) {
-    // Only a signal that agrees at some shift says how the tool aligns.
-    let mut counts: Vec<(i64, usize)> = Vec::new();
-    for a in signals.iter().filter(|a| a.pass) {
-        match counts.iter_mut().find(|(s, _)| *s == a.shift) {
-            Some((_, n)) => *n += 1,
-            None => counts.push((a.shift, 1)),
-        }
-    }
-    let shift = counts.iter().max_by_key(|(_, n)| *n).map(|(s, _)| *s);
+    // Only a signal that agrees at some shift says how the tool aligns: the most common one.
+    let passing: Vec<i64> = signals.iter().filter(|a| a.pass).map(|a| a.shift).collect();
+    let shift = passing.iter().copied().max_by_key(|s| passing.iter().filter(|t| *t == s).count());
     let offset = shift.and_then(|s| {
         let i = (-s).max(0) as usize;
         Some(((theirs.time.get(i)? - ours.time.get((i as i64 + s) as usize)?) / step).round() as i64)
@@ -210,9 +204,10 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     let dir = args.report.clone().unwrap_or_else(|| PathBuf::from(format!("crosscheck-{}", system.name)));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     std::fs::write(dir.join("crosscheck_peers.py"), PEERS)?;
+    let infos = system.descriptions()?;
     let signals = match &args.observe {
         Some(names) => names.clone(),
-        None => default_signals(&system)?,
+        None => default_signals(&system, &infos),
     };
     if signals.is_empty() {
         bail!("{}: no Real output to compare (name some with --observe)", args.system.display());
@@ -244,7 +239,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
                 }
             }
             let ssp = dir.join("system.ssp");
-            exported.write_ssp(&ssp)?;
+            exported.write_ssp(&ssp, &infos)?;
             ssp
         }
     };
@@ -265,6 +260,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     })?;
     let band = Band { rtol: args.rtol, atol: args.atol };
     let python = python(&args.python);
+    let dropped = system.enumerations_peers_drop(&infos);
     let mut tools = Vec::new();
     for tool in &args.tools {
         if tool == "harness" {
@@ -287,7 +283,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         }
         let (trace, code, log) = run_peer(tool, &model, &settings, &signals, &given, &dir, &python)?;
         let tail = log.lines().rev().take(20).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n");
-        let causes = known_causes(tool, &system, &log, &mine)?;
+        let causes = known_causes(tool, &dropped, &log, &mine);
         let Some(theirs) = trace.filter(|_| code == 0 || code == 2) else {
             let status = if code == 3 { "unavailable" } else { "failed" };
             tools.push(report(status, causes, tail));
@@ -425,32 +421,36 @@ fn markdown(report: &Report) -> String {
 }
 
 fn html(report: &Report, plots: &[(String, String, PathBuf)]) -> String {
-    let escape = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
     let (tools, rows) = matrix(report);
     let mut page = format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Cross-check of {0}</title></head><body>\n<h1>Cross-check of {0}</h1>\n<p>{1} s at {2} s under Jacobi; a signal agrees within {3:e} + {4:e} x its range.</p>\n",
-        escape(&report.system), report.stop_time, report.step_size, report.band.atol, report.band.rtol
+        html_escape(&report.system), report.stop_time, report.step_size, report.band.atol, report.band.rtol
     );
     for n in &report.notes {
-        page += &format!("<p>Note: {}.</p>\n", escape(n));
+        page += &format!("<p>Note: {}.</p>\n", html_escape(n));
     }
     page += &format!(
         "<table border=\"1\">\n<tr><th>signal</th>{}</tr>\n",
-        tools.iter().map(|t| format!("<th>{}</th>", escape(t))).collect::<String>()
+        tools.iter().map(|t| format!("<th>{}</th>", html_escape(t))).collect::<String>()
     );
     for (s, cells) in rows {
         let cells: String = cells
             .iter()
-            .map(|c| format!("<td>{}</td>", if c.starts_with("FAIL") { format!("<b>{}</b>", escape(c)) } else { escape(c) }))
+            .map(|c| format!("<td>{}</td>", if c.starts_with("FAIL") { format!("<b>{}</b>", html_escape(c)) } else { html_escape(c) }))
             .collect();
-        page += &format!("<tr><td>{}</td>{cells}</tr>\n", escape(s));
+        page += &format!("<tr><td>{}</td>{cells}</tr>\n", html_escape(s));
     }
     page += "</table>\n";
     for t in &report.tools {
-        page += &format!("<h2>{}: {}</h2>\n<pre>{}</pre>\n", escape(&t.tool), escape(&t.status), escape(&details(t, report.max_shift)));
+        page += &format!(
+            "<h2>{}: {}</h2>\n<pre>{}</pre>\n",
+            html_escape(&t.tool),
+            html_escape(&t.status),
+            html_escape(&details(t, report.max_shift))
+        );
         for (_, signal, path) in plots.iter().filter(|(tool, _, _)| *tool == t.tool) {
             let file = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-            page += &format!("<h3>{}</h3>\n<img src=\"{}\" alt=\"{}\">\n", escape(signal), escape(&file), escape(signal));
+            page += &format!("<h3>{}</h3>\n<img src=\"{}\" alt=\"{}\">\n", html_escape(signal), html_escape(&file), html_escape(signal));
         }
     }
     page + "</body></html>\n"

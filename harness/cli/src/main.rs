@@ -326,6 +326,7 @@ extern "C" fn on_exit() {
 }
 
 fn run(args: RunArgs) -> Result<()> {
+    let setup_clock = std::time::Instant::now();
     let mut system = load_system(&args.system, &args.trust)?;
     apply_sets(&mut system, &args.set)?;
     let mut scenario = args.scenario.as_deref().map(Scenario::read).transpose()?;
@@ -407,6 +408,7 @@ fn run(args: RunArgs) -> Result<()> {
         bar
     });
     let clock = std::time::Instant::now();
+    let setup = setup_clock.elapsed().as_secs_f64();
     let mut last_line = clock;
     let (start, step) = (settings.start_time, settings.step_size);
     let result = simulation.run(&mut all, |done, total| {
@@ -459,6 +461,7 @@ fn run(args: RunArgs) -> Result<()> {
             system.components.len(),
             elapsed * 1e6 / fmu_steps.max(1.0)
         );
+        eprintln!("timing: reading, loading, instantiating and initializing took {setup:.6} s before the first step");
     }
     if let Some(path) = &args.plot {
         let wanted: Vec<String> = match &args.plot_vars {
@@ -624,8 +627,9 @@ fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: O
         }
         system.jacobi_step_size = Some(found.step);
     }
-    system.write_ssp(out)?;
-    for (binding, item, start) in system.enumerations_peers_drop()? {
+    let infos = system.descriptions()?;
+    system.write_ssp(out, &infos)?;
+    for (binding, item, start) in system.enumerations_peers_drop(&infos) {
         eprintln!(
             "warning: {binding} = {item} is an FMI 2 Enumeration, which libcosim and ecos leave out: they run with its start value {start}"
         );

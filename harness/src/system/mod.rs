@@ -75,6 +75,20 @@ pub struct Connection {
     pub line: usize,
 }
 
+/// The model descriptions of a system's FMUs, one per distinct archive ([`System::descriptions`]).
+#[derive(Debug)]
+pub struct Descriptions(Vec<(PathBuf, loading::ModelInfo)>);
+
+impl Descriptions {
+    /// The description of `c`'s FMU (read by [`System::descriptions`] from the same system).
+    pub fn of(&self, c: &Component) -> &loading::ModelInfo {
+        match self.0.iter().find(|(p, _)| *p == c.path) {
+            Some((_, info)) => info,
+            None => unreachable!("{} is a component of the system the descriptions were read from", c.name),
+        }
+    }
+}
+
 #[derive(Debug)]
 pub struct System {
     pub name: String,
@@ -615,6 +629,11 @@ impl System {
     /// its connectors (the inputs and outputs its FMU has that SSP can type), read from the
     /// FMU's model description.
     pub fn to_ssd(&self) -> Result<String, Error> {
+        self.to_ssd_with(&self.descriptions()?)
+    }
+
+    /// As [`System::to_ssd`], with the descriptions already read.
+    pub fn to_ssd_with(&self, infos: &Descriptions) -> Result<String, Error> {
         let mut root = Element::new("ssd:SystemStructureDescription")
             .with("xmlns:ssc", "http://ssp-standard.org/SSP1/SystemStructureCommon")
             .with("xmlns:ssd", "http://ssp-standard.org/SSP1/SystemStructureDescription")
@@ -623,14 +642,10 @@ impl System {
             .with("name", &self.name);
         let system = root.push(Element::new("ssd:System").with("name", &self.name));
         let elements = system.push(Element::new("ssd:Elements"));
-        let mut infos: Vec<(PathBuf, loading::ModelInfo)> = Vec::new();
         // The units the connectors name, defined once for the whole SSD (`ssd:Units`).
         let mut units: Vec<Unit> = Vec::new();
         for c in &self.components {
-            if !infos.iter().any(|(p, _)| *p == c.path) {
-                infos.push((c.path.clone(), loading::read_description(&c.path)?));
-            }
-            let info = &infos.iter().find(|(p, _)| *p == c.path).unwrap_or_else(|| unreachable!("just read")).1;
+            let info = infos.of(c);
             let component = elements.push(
                 Element::new("ssd:Component")
                     .with("name", &c.name)
@@ -759,10 +774,10 @@ impl System {
     /// The bindings libcosim and ecos do not apply, as (instance.variable, item, the FMU's
     /// start item): items of FMI 2 Enumeration variables other than their start value (both
     /// leave such variables out, tested; see `written`).
-    pub fn enumerations_peers_drop(&self) -> Result<Vec<(String, String, String)>, Error> {
+    pub fn enumerations_peers_drop(&self, infos: &Descriptions) -> Vec<(String, String, String)> {
         let mut out = Vec::new();
         for c in &self.components {
-            let info = loading::read_description(&c.path)?;
+            let info = infos.of(c);
             for (name, value) in &c.parameters {
                 let (Some(v), 2) = (info.variable(name), info.fmi_major) else { continue };
                 let Some(e) = info.enumeration(v) else { continue };
@@ -778,7 +793,18 @@ impl System {
                 }
             }
         }
-        Ok(out)
+        out
+    }
+
+    /// The model description of each distinct FMU of the system, read from its archive once.
+    pub fn descriptions(&self) -> Result<Descriptions, Error> {
+        let mut read: Vec<(PathBuf, loading::ModelInfo)> = Vec::new();
+        for c in &self.components {
+            if !read.iter().any(|(p, _)| *p == c.path) {
+                read.push((c.path.clone(), loading::read_description(&c.path)?));
+            }
+        }
+        Ok(Descriptions(read))
     }
 
     /// The file name a component's FMU gets under `resources/` (shared by instances of one FMU).
@@ -787,8 +813,8 @@ impl System {
     }
 
     /// Write an `.ssp` archive: SystemStructure.ssd plus every FMU under resources/ (sources
-    /// become `resources/<file name>`).
-    pub fn write_ssp(&self, out: &Path) -> Result<(), Error> {
+    /// become `resources/<file name>`), from the descriptions of [`System::descriptions`].
+    pub fn write_ssp(&self, out: &Path, infos: &Descriptions) -> Result<(), Error> {
         use std::io::Write;
         let io = Error::io("writing", out);
         let zip_error = |e: zip::result::ZipError| system_error(out, None, e.to_string());
@@ -796,7 +822,7 @@ impl System {
         for c in &mut packed.components {
             c.source = format!("resources/{}", Self::resource_name(c));
         }
-        let ssd = packed.to_ssd()?;
+        let ssd = packed.to_ssd_with(infos)?;
         let mut zip = zip::ZipWriter::new(std::fs::File::create(out).map_err(Error::io("creating", out))?);
         let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("SystemStructure.ssd", options).map_err(zip_error)?;
@@ -817,9 +843,9 @@ impl System {
         // parameter_set=read_ssv(ssp, resource="resources/parameters.ssv")).
         let mut all: Vec<Written> = Vec::new();
         for c in &self.components {
-            let info = loading::read_description(&c.path)?;
-            all.extend(written(c, &info).into_iter().map(|(n, v, d)| (format!("{}.{n}", c.name), v, d)));
+            all.extend(written(c, infos.of(c)).into_iter().map(|(n, v, d)| (format!("{}.{n}", c.name), v, d)));
         }
+
         if !all.is_empty() {
             zip.start_file(format!("resources/{PARAMETER_SET}.ssv"), options).map_err(zip_error)?;
             zip.write_all(ssv_document(PARAMETER_SET, &all).as_bytes()).map_err(Error::io("writing", out))?;
