@@ -8,11 +8,11 @@ DIST   := dist
 OUT    := out
 XTASK  := $(CARGO) run --release --quiet -p xtask --
 
-.PHONY: all setup python libclang libtbb valgrind gcc build fmus descriptions systems crosscheck-artefacts lint test test-rust test-python demo figures fdi-sweep fdi3-table campaign monitor-table bench bench-full clean
+.PHONY: all setup python libclang libtbb valgrind gcc slurm build fmus descriptions systems crosscheck-artefacts lint test test-rust test-python demo figures fdi-sweep fdi3-table campaign monitor-table bench bench-full clean
 
 all: fmus
 
-setup: python libclang valgrind gcc
+setup: python libclang valgrind gcc slurm
 
 python: $(VENV)/.installed
 $(VENV)/.installed: requirements.txt
@@ -38,6 +38,10 @@ valgrind:
 # The tests build a C test FMU (tests/c-fmu) with gcc.
 gcc:
 	$(call apt,command -v gcc,gcc,for the C test FMU)
+
+# The campaign-shard test brings up a one-node Slurm cluster (slurmctld, slurmd, munged).
+slurm:
+	$(call apt,command -v slurmd && command -v munged,slurm-wlm munge,for the Slurm job-array test)
 
 # ecos (ecospy, a peer in the benchmark) needs Debian's libtbb12.
 libtbb:
@@ -129,16 +133,16 @@ monitor-table:
 
 # Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table). `bench` is
 # the reduced table CI prints; `bench-full` the one README quotes.
-bench: python libtbb fmus
-	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 3
+bench: python libtbb gcc fmus
+	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 3 --alltypes 16
 	$(PYTHON) bench/scale.py --sizes 10000
 	$(PYTHON) bench/design.py --starts 50
 	$(PYTHON) bench/recording.py --stop 10 --repeat 3
 	$(PYTHON) bench/loop.py --repeat 3
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000
 
-bench-full: python libtbb fmus
-	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 5
+bench-full: python libtbb gcc fmus
+	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 5 --alltypes 16
 	$(PYTHON) bench/scale.py --sizes 1000,10000,50000
 	$(PYTHON) bench/design.py --starts 300
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000,100000

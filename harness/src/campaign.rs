@@ -11,6 +11,7 @@
 //! master's values: [`Simulation::fork`]); each run restores it and runs only its suffix. The
 //! arithmetic is the same as a full run's, so the rows are the same byte for byte (tested).
 
+use crate::columnar::{Column, Kind};
 use crate::execution::{Pause, Settings, Simulation};
 use crate::loading::{self, Causality, ModelInfo, VarType};
 use crate::manipulator::{Action, Event, EventValue, Scenario};
@@ -271,21 +272,26 @@ fn prepare(simulation: &mut Simulation, runs: &[Run], spec: &Spec) -> Result<(),
 }
 
 /// One run from the start.
-fn full_run(simulation: &mut Simulation, system: &System, spec: &Spec, run: &Run) -> Outcome {
+fn full_run(simulation: &mut Simulation, system: &System, spec: &Spec, run: &Run, traces: bool) -> Outcome {
     let clock = std::time::Instant::now();
+    let mut record = MemoryObserver::default();
     let result = (|| {
         begin(simulation, system, spec, run.seed)?;
         simulation.set_scenario(&run.scenario())?;
-        let mut record = MemoryObserver::default();
         simulation.run(&mut record, |_, _| {})?;
         metrics(spec, &record)
     })();
-    Outcome { metrics: result.map_err(|e| e.to_string()), fault_time: simulation.scenario_began(), wall: clock.elapsed().as_secs_f64() }
+    Outcome {
+        metrics: result.map_err(|e| e.to_string()),
+        fault_time: simulation.scenario_began(),
+        wall: clock.elapsed().as_secs_f64(),
+        trace: traces.then_some(record),
+    }
 }
 
 /// Runs of one seed and one trigger from their shared healthy prefix (see the module's
 /// documentation); `None` when the prefix cannot be run or saved (the caller runs them whole).
-fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: &[&Run]) -> Option<Vec<Outcome>> {
+fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: &[&Run], traces: bool) -> Option<Vec<Outcome>> {
     let clock = std::time::Instant::now();
     let first = runs.first()?;
     begin(simulation, system, spec, first.seed).ok()?;
@@ -304,7 +310,10 @@ fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: 
         // The condition never held: every run is the healthy one, which this was.
         let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
         let metrics = metrics(spec, &prefix).map_err(|e| e.to_string());
-        return Some(runs.iter().map(|_| Outcome { metrics: metrics.clone(), fault_time: None, wall: share }).collect());
+        let trace = traces.then_some(prefix);
+        return Some(
+            runs.iter().map(|_| Outcome { metrics: metrics.clone(), fault_time: None, wall: share, trace: trace.clone() }).collect(),
+        );
     }
     let fork = simulation.fork().ok()?;
     let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
@@ -319,7 +328,12 @@ fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: 
                 .and_then(|()| simulation.run(&mut record, |_, _| {}))
                 .and_then(|_| metrics(spec, &record));
             let wall = share + clock.elapsed().as_secs_f64();
-            Outcome { metrics: result.map_err(|e| e.to_string()), fault_time: simulation.scenario_began(), wall }
+            Outcome {
+                metrics: result.map_err(|e| e.to_string()),
+                fault_time: simulation.scenario_began(),
+                wall,
+                trace: traces.then_some(record),
+            }
         })
         .collect();
     // A state not given back is the FMU's memory until it is freed with the instance.
@@ -332,12 +346,15 @@ fn split(name: &str) -> Result<(&str, &str), Error> {
 }
 
 /// The outcome of one run: its metrics or what went wrong (the campaign goes on), when its
-/// faults took effect, its wall time [s] (a forked run's includes its share of the prefix).
+/// faults took effect, its wall time [s] (a forked run's includes its share of the prefix),
+/// and with [`Options::traces`] its record (the metrics' columns at every step), which only
+/// the `done` callback of [`execute`] sees.
 #[derive(Clone, Debug)]
 pub struct Outcome {
     pub metrics: Result<Vec<f64>, String>,
     pub fault_time: Option<f64>,
     pub wall: f64,
+    pub trace: Option<MemoryObserver>,
 }
 
 /// Why the runs cannot fork (an FMU that cannot get and set its state), or `None`.
@@ -363,11 +380,13 @@ fn units(runs: &[Run], skip: &[bool], fork: bool, threads: usize) -> Vec<Vec<usi
     groups.into_iter().flat_map(|g| g.chunks(g.len().div_ceil(threads)).map(<[usize]>::to_vec).collect::<Vec<_>>()).collect()
 }
 
-/// How a campaign runs: threads, and whether runs fork from a shared prefix.
+/// How a campaign runs: threads, whether runs fork from a shared prefix, whether each run's
+/// record goes to the `done` callback.
 #[derive(Clone, Copy, Debug)]
 pub struct Options {
     pub threads: usize,
     pub fork: bool,
+    pub traces: bool,
 }
 
 /// Run the runs not marked in `skip` (done before: a resumed campaign), `threads` at a time;
@@ -401,14 +420,17 @@ pub fn execute(
                 while let Some(unit) = units.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let members: Vec<&Run> = unit.iter().map(|i| &runs[*i]).collect();
                     let forked = if options.fork && members[0].trigger.is_some() {
-                        forked_runs(&mut simulation, system, spec, &members)
+                        forked_runs(&mut simulation, system, spec, &members, options.traces)
                     } else {
                         None
                     };
-                    let outcomes =
-                        forked.unwrap_or_else(|| members.iter().map(|run| full_run(&mut simulation, system, spec, run)).collect());
-                    for (i, outcome) in unit.iter().zip(outcomes) {
+                    let outcomes = forked.unwrap_or_else(|| {
+                        members.iter().map(|run| full_run(&mut simulation, system, spec, run, options.traces)).collect()
+                    });
+                    for (i, mut outcome) in unit.iter().zip(outcomes) {
                         done(*i, &outcome);
+                        // The record has been handed on: a campaign's traces are not all kept.
+                        outcome.trace = None;
                         results.lock().unwrap_or_else(|p| p.into_inner())[*i] = Some(outcome);
                     }
                 }
@@ -464,6 +486,93 @@ pub fn row(spec: &Spec, index: usize, run: &Run, outcome: &Outcome, wall: bool) 
     }
     out.push('\n');
     out
+}
+
+/// Shard `index` of `count` (`--shard I/N`, 0 ≤ I < N): the I-th of N contiguous blocks of the
+/// runs in table order, so that a seed's runs of one trigger mostly stay together and fork
+/// from one prefix. The shards of a campaign hold every run once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Shard, String> {
+        let parsed = text.split_once('/').and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
+        match parsed {
+            Some((index, count)) if index < count => Ok(Shard { index, count }),
+            _ => Err(format!("\"{text}\" is not I/N with 0 <= I < N (a Slurm array: $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)")),
+        }
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl Shard {
+    /// The runs of this shard among `total`.
+    pub fn runs(&self, total: usize) -> std::ops::Range<usize> {
+        total * self.index / self.count..total * (self.index + 1) / self.count
+    }
+}
+
+/// The table's columns (see [`header`]) with their units, from the FMUs' model descriptions:
+/// a metric has the unit of the variable it reduces (seconds for `first_change`), and names the
+/// items of an enumeration it holds the value of.
+pub fn columns(spec: &Spec, system: &System, infos: &[ModelInfo], wall: bool) -> Vec<Column> {
+    let column = |name: &str, kind, unit: &str, description: &str| Column {
+        name: name.into(),
+        kind,
+        unit: unit.into(),
+        description: description.into(),
+    };
+    let mut out = vec![
+        column("run", Kind::Integer, "", "the run's number in the campaign's table order (0-based)"),
+        column("fault", Kind::Text, "", "the injected faults as instance.variable=item, a pair joined by +; none: the healthy run"),
+        column("time", Kind::Text, "s", "the trigger: the fault time [s], or the condition that sets the faults off; empty: healthy"),
+        column("seed", Kind::Integer, "", "the seed given to the spec's seed_variables"),
+        column("fault_time", Kind::Number, "s", "when the faults took effect; empty: never"),
+    ];
+    for m in &spec.metrics {
+        let variable = variable_of(system, infos, &m.of);
+        let unit = match (m.reduce, variable) {
+            (Reduce::FirstChange, _) => "s".to_string(),
+            (_, Some((_, v))) => v.unit.clone().unwrap_or_default(),
+            (_, None) => String::new(),
+        };
+        let items = match (m.reduce, variable) {
+            (Reduce::Final, Some((info, v))) => info.enumeration(v).map(|e| {
+                let items: Vec<String> = e.items.iter().map(|(n, k)| format!("{k} = {n}")).collect();
+                format!(" (enumeration {}: {})", e.name, items.join(", "))
+            }),
+            _ => None,
+        };
+        let how = match m.reduce {
+            Reduce::Final => "the final value",
+            Reduce::Max => "the maximum",
+            Reduce::Min => "the minimum",
+            Reduce::MaxAbs => "the largest magnitude",
+            Reduce::FirstChange => "the first time [s] it changes (-1: never)",
+        };
+        out.push(column(&m.name, Kind::Number, &unit, &format!("{how} of {}{}", m.of, items.unwrap_or_default())));
+    }
+    out.push(column("error", Kind::Text, "", "what ended the run early, if anything (its metrics are then empty)"));
+    if wall {
+        out.push(column("wall_s", Kind::Number, "s", "the run's wall time (a forked run's includes its share of the prefix)"));
+    }
+    out
+}
+
+/// The model description and variable `instance.variable` names (`infos` in the system's order).
+pub fn variable_of<'a>(system: &System, infos: &'a [ModelInfo], name: &str) -> Option<(&'a ModelInfo, &'a loading::VarInfo)> {
+    let (instance, variable) = split(name).ok()?;
+    let (_, info) = system.components.iter().zip(infos).find(|(c, _)| c.name == instance)?;
+    Some((info, info.variable(variable)?))
 }
 
 /// Where the results came from: the harness (version, commit), the spec as written, every

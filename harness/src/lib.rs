@@ -18,6 +18,7 @@
 //! and the instance as a key-value field, the harness's with target `harness`.
 
 pub mod campaign;
+pub mod columnar;
 pub mod crosscheck;
 pub mod error;
 pub mod execution;
