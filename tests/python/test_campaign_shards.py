@@ -187,7 +187,8 @@ def cluster(tmp_path):
     munge_socket = directory / "munge.socket"
     conf = directory / "slurm.conf"
     conf.write_text("\n".join([
-        "ClusterName=harness", f"SlurmctldHost={host}", "SlurmUser=root", "SlurmdUser=root",
+        # Addresses given, so that the test does not depend on the host name resolving.
+        "ClusterName=harness", f"SlurmctldHost={host}(127.0.0.1)", "SlurmUser=root", "SlurmdUser=root",
         "AuthType=auth/munge", f"AuthInfo=socket={munge_socket}",
         "ProctrackType=proctrack/linuxproc", "TaskPlugin=task/none",
         f"StateSaveLocation={directory / 'state'}", f"SlurmdSpoolDir={directory / 'spool'}",
@@ -196,7 +197,7 @@ def cluster(tmp_path):
         "SchedulerType=sched/backfill", "SelectType=select/cons_tres", "SelectTypeParameters=CR_Core",
         "ReturnToService=2", "MpiDefault=none", "JobCompType=jobcomp/none", "AccountingStorageType=accounting_storage/none",
         f"SlurmctldLogFile={directory / 'slurmctld.log'}", f"SlurmdLogFile={directory / 'slurmd.log'}",
-        f"NodeName={host} CPUs={os.cpu_count()} State=UNKNOWN",
+        f"NodeName={host} NodeAddr=127.0.0.1 CPUs={os.cpu_count()} State=UNKNOWN",
         "PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP", ""]))
     env = {**os.environ, "SLURM_CONF": str(conf), "HARNESS": HARNESS}
     daemons = []
