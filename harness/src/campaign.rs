@@ -525,12 +525,7 @@ impl Shard {
 /// a metric has the unit of the variable it reduces (seconds for `first_change`), and names the
 /// items of an enumeration it holds the value of.
 pub fn columns(spec: &Spec, system: &System, infos: &[ModelInfo], wall: bool) -> Vec<Column> {
-    let column = |name: &str, kind, unit: &str, description: &str| Column {
-        name: name.into(),
-        kind,
-        unit: unit.into(),
-        description: description.into(),
-    };
+    let column = Column::new;
     let mut out = vec![
         column("run", Kind::Integer, "", "the run's number in the campaign's table order (0-based)"),
         column("fault", Kind::Text, "", "the injected faults as instance.variable=item, a pair joined by +; none: the healthy run"),

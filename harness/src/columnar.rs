@@ -32,6 +32,12 @@ pub struct Column {
     pub description: String,
 }
 
+impl Column {
+    pub fn new(name: &str, kind: Kind, unit: &str, description: &str) -> Column {
+        Column { name: name.into(), kind, unit: unit.into(), description: description.into() }
+    }
+}
+
 /// Whether `path` asks for Parquet (its extension), not CSV.
 pub fn is_parquet(path: &Path) -> bool {
     path.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet"))
@@ -189,17 +195,17 @@ impl TraceWriter {
         variables: &[(String, String)],
         metadata: &[(String, String)],
     ) -> Result<TraceWriter, Error> {
-        let column = |name: &str, kind, unit: &str, description: String| Column { name: name.into(), kind, unit: unit.into(), description };
+        let column = Column::new;
         let mut columns = vec![
-            column("run", Kind::Integer, "", "the run's number in the campaign's table".into()),
-            column("time", Kind::Number, "s", "simulation time".into()),
+            column("run", Kind::Integer, "", "the run's number in the campaign's table"),
+            column("time", Kind::Number, "s", "simulation time"),
         ];
         match layout {
-            Layout::Wide => columns.extend(variables.iter().map(|(v, unit)| column(v, Kind::Number, unit, format!("{v} as recorded")))),
+            Layout::Wide => columns.extend(variables.iter().map(|(v, unit)| column(v, Kind::Number, unit, &format!("{v} as recorded")))),
             Layout::Long => {
                 let units: Vec<String> = variables.iter().map(|(v, u)| format!("{v} [{u}]")).collect();
-                columns.push(column("variable", Kind::Text, "", format!("the recorded instance.variable: {}", units.join(", "))));
-                columns.push(column("value", Kind::Number, "", "its value, in the variable's unit".into()));
+                columns.push(column("variable", Kind::Text, "", &format!("the recorded instance.variable: {}", units.join(", "))));
+                columns.push(column("value", Kind::Number, "", "its value, in the variable's unit"));
             }
         }
         let writer = open(path, &columns, columns.len(), metadata)?;

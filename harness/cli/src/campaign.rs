@@ -100,6 +100,12 @@ fn write_table(path: &Path, text: &str, origin: &serde_json::Value) -> Result<()
     Ok(())
 }
 
+/// `table`'s provenance, beside it as TABLE.provenance.json (what `campaign merge` reads).
+fn write_provenance(table: &Path, origin: &serde_json::Value) -> Result<()> {
+    let path = beside(table, ".provenance.json");
+    std::fs::write(&path, serde_json::to_string_pretty(origin)?).with_context(|| format!("writing {}", path.display()))
+}
+
 /// The traces' Parquet file: the metrics' variables once each, with their units.
 fn traces_file(
     path: &Path,
@@ -188,8 +194,7 @@ fn merge(shards: &[PathBuf], output: &Path) -> Result<()> {
     write_table(output, &text, &origin)?;
     let mut sidecar = origin;
     sidecar["mergedFrom"] = shards.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().into();
-    let path = beside(output, ".provenance.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&sidecar)?).with_context(|| format!("writing {}", path.display()))?;
+    write_provenance(output, &sidecar)?;
     eprintln!("{} shards, {total} runs merged into {}", count, output.display());
     Ok(())
 }
@@ -361,8 +366,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
             origin["threads"] = args.threads.into();
             origin["forked"] = fork.into();
             origin["wallSeconds"] = elapsed.into();
-            let sidecar = beside(path, ".provenance.json");
-            std::fs::write(&sidecar, serde_json::to_string_pretty(&origin)?).with_context(|| format!("writing {}", sidecar.display()))?;
+            write_provenance(path, &origin)?;
             if let Some(journal) = &journal {
                 std::fs::remove_file(journal).with_context(|| format!("removing {}", journal.display()))?;
             }
