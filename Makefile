@@ -139,6 +139,7 @@ bench: python libtbb gcc fmus
 	$(PYTHON) bench/design.py --starts 50
 	$(PYTHON) bench/recording.py --stop 10 --repeat 3
 	$(PYTHON) bench/loop.py --repeat 3
+	$(PYTHON) bench/campaign.py --fdi-ekf 250
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000
 
 bench-full: python libtbb gcc fmus
@@ -147,6 +148,7 @@ bench-full: python libtbb gcc fmus
 	$(PYTHON) bench/design.py --starts 300
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000,100000
 	$(PYTHON) bench/campaign.py
+	$(PYTHON) bench/campaign.py --fdi-ekf 10000
 	$(PYTHON) bench/recording.py --stop 40 --repeat 7
 	$(PYTHON) bench/loop.py --repeat 7
 

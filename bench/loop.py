@@ -100,20 +100,26 @@ def deviations(reference, run):
 
 
 def accuracy():
+    """Each system as it is, then with the encoders not quantised (`sensors.resolution=0`): a
+    count of 9.6e-5 rad flips on a difference of 1e-10 rad where the arm rests on a count's
+    edge, and moves the arm by ~1e-6 rad whatever the numerics; without it the deviations are
+    the numerics' own."""
     print("\naccuracy against the tight reference (bounds: 1e-6 rad on joint angles, 1e-3 of range on torques and FDI metrics)")
-    print("| system | run | joint angle [rad] | torque [of range] | FDI metric [of range] | within bounds |\n|---|---|---|---|---|---|")
+    print("| system | encoders | run | joint angle [rad] | torque [of range] | FDI metric [of range] | within bounds |")
+    print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for label, system, scenario, stop, joints in SYSTEMS:
-            csv = {}
-            for name, extra in [("reference", tight(joints)), ("default", []), ("old default", old_default(joints))]:
-                csv[name] = Path(tmp) / f"{name}.csv"
-                harness(system, scenario, "--output", csv[name], *extra)
-            reference = pd.read_csv(csv["reference"])
-            for name in ("default", "old default"):
-                worst = deviations(reference, pd.read_csv(csv[name]))
-                ok = all(worst[k][0] <= BOUNDS[k] for k in BOUNDS)
-                cells = " | ".join(f"{worst[k][0]:.1e} ({worst[k][1]})" for k in ("angle", "torque", "metric"))
-                print(f"| {label} | {name} | {cells} | {'yes' if ok else 'no'} |")
+            for encoders, sensors in [("quantised", []), ("not quantised", sets(["sensors.resolution=0"]))]:
+                csv = {}
+                for name, extra in [("reference", tight(joints)), ("default", []), ("old default", old_default(joints))]:
+                    csv[name] = Path(tmp) / f"{name}.csv"
+                    harness(system, scenario, "--output", csv[name], *extra, *sensors)
+                reference = pd.read_csv(csv["reference"])
+                for name in ("default", "old default"):
+                    worst = deviations(reference, pd.read_csv(csv[name]))
+                    ok = all(worst[k][0] <= BOUNDS[k] for k in BOUNDS)
+                    cells = " | ".join(f"{worst[k][0]:.1e} ({worst[k][1]})" for k in ("angle", "torque", "metric"))
+                    print(f"| {label} | {encoders} | {name} | {cells} | {'yes' if ok else 'no'} |")
 
 
 def main():

@@ -102,8 +102,9 @@ impl<const N: usize> PlanarArm<N> {
         phi
     }
 
-    /// Unit vectors along the links, at the absolute angles.
-    fn frames(q: &SVector<f64, N>) -> [Vector2<f64>; N] {
+    /// Unit vectors along the links, at the absolute angles: the arm's trigonometry at θ, what
+    /// M and the bias share.
+    pub fn frames(q: &SVector<f64, N>) -> [Vector2<f64>; N] {
         let phi = Self::absolute(q);
         std::array::from_fn(|i| Vector2::new(phi[i].cos(), phi[i].sin()))
     }
@@ -162,12 +163,32 @@ impl<const N: usize> PlanarArm<N> {
         ]
     }
 
-    /// M column by column on link frames `e`: the recursion for each unit acceleration.
-    fn mass_on(&self, e: &[Vector2<f64>; N]) -> SMatrix<f64, N, N> {
-        let zero = SVector::zeros();
+    /// M on link frames `e`, from the links' Jacobians: joint i turns link k ≥ i about joint
+    /// i, so with r_ik the vector from joint i to link k's centre of mass
+    ///
+    ///   M_ij = Σ_{k ≥ max(i, j)} (I_k + m_k r_ik · r_jk)
+    ///
+    /// (the composite-body sum; O(N³) flops but no recursion per column: for N ≤ 3 a third of
+    /// the N Newton–Euler passes it replaces, which the tests keep as the check).
+    pub fn mass_on(&self, e: &[Vector2<f64>; N]) -> SMatrix<f64, N, N> {
+        // Joint positions p_i and centres of mass c_k in the base frame.
+        let mut joints = [Vector2::zeros(); N];
+        let mut centres = [Vector2::zeros(); N];
+        let mut p = Vector2::zeros();
+        for k in 0..N {
+            joints[k] = p;
+            centres[k] = p + e[k] * self.lc[k];
+            p += e[k] * self.l[k];
+        }
         let mut m = SMatrix::<f64, N, N>::zeros();
-        for c in 0..N {
-            m.set_column(c, &self.newton_euler(e, &zero, &SVector::from_fn(|k, _| (k == c) as u8 as f64), 0.0, false));
+        for i in 0..N {
+            for j in i..N {
+                let mut sum = 0.0;
+                for k in j..N {
+                    sum += self.inertia[k] + self.m[k] * (centres[k] - joints[i]).dot(&(centres[k] - joints[j]));
+                }
+                (m[(i, j)], m[(j, i)]) = (sum, sum);
+            }
         }
         m
     }
@@ -186,7 +207,12 @@ impl<const N: usize> PlanarArm<N> {
     /// N² + N of `mass` and `bias` apart): what a filter or a controller needs per evaluation.
     pub fn mass_and_bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
         let e = Self::frames(q);
-        (self.mass_on(&e), self.newton_euler(&e, v, &SVector::zeros(), self.g, true))
+        (self.mass_on(&e), self.bias_on(&e, v))
+    }
+
+    /// The bias on link frames `e` already computed.
+    pub fn bias_on(&self, e: &[Vector2<f64>; N], v: &SVector<f64, N>) -> SVector<f64, N> {
+        self.newton_euler(e, v, &SVector::zeros(), self.g, true)
     }
 
     /// θ̈ for torques τ (NaN where M is not positive definite).
@@ -300,6 +326,21 @@ mod tests {
         let [a, b, c] = arm.path_terms(&q, &dq, &ddq);
         let tau = arm.torque(&q, &(dq * sd), &(dq * sdd + ddq * (sd * sd)));
         assert!((a * sdd + b * (sd * sd) + c - tau).norm() < 1e-10 * tau.norm());
+    }
+
+    #[test]
+    fn the_mass_matrix_is_the_inverse_dynamics_of_unit_accelerations() {
+        // Column c of M is the torque that θ̈ = e_c needs at rest without gravity: the
+        // Newton–Euler recursion, independent of the composite-body sum.
+        let arm = PlanarArm::<3> { lc: Vector3::new(0.3, 0.5, 0.2), inertia: Vector3::new(0.9, 0.4, 0.2), ..Default::default() };
+        for q in [Vector3::new(0.3, -0.7, 1.2), Vector3::new(-2.0, 2.5, 0.1)] {
+            let e = PlanarArm::<3>::frames(&q);
+            let m = arm.mass_on(&e);
+            for c in 0..3 {
+                let column = arm.newton_euler(&e, &Vector3::zeros(), &Vector3::from_fn(|k, _| (k == c) as u8 as f64), 0.0, false);
+                assert!((m.column(c) - column).norm() < 1e-12 * m.norm(), "column {c} at {q:?}: {} vs {column}", m.column(c));
+            }
+        }
     }
 
     #[test]

@@ -14,6 +14,16 @@ use crate::{row, solve_spd, ParameterRow};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
+/// The arm's trigonometry at one q ([`Arm::trig`]): what M and the bias share.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trig {
+    s2: f64,
+    c2: f64,
+    /// cos θ1 and cos(θ1 + θ2); zero when g = 0 (not needed).
+    c1: f64,
+    c12: f64,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Arm {
     /// Link masses [kg].
@@ -61,28 +71,41 @@ impl Arm {
 
     /// Velocity terms c(q, q̇) plus gravity G(q) plus friction D q̇.
     pub fn bias(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> Vector2<f64> {
-        self.bias_at(q, q[1].sin(), v)
+        self.bias_on(&self.trig(q), v)
     }
 
-    /// The bias for sin θ2 = `s2`; the gravity's cosines only where there is gravity.
-    fn bias_at(&self, q: &Vector2<f64>, s2: f64, v: &Vector2<f64>) -> Vector2<f64> {
+    /// The trigonometry M and the bias need at q: one sine and cosine of θ2, and the
+    /// gravity's cosines only where there is gravity.
+    pub fn trig(&self, q: &Vector2<f64>) -> Trig {
+        let (s2, c2) = q[1].sin_cos();
+        let (c1, c12) = if self.g == 0.0 { (0.0, 0.0) } else { (q[0].cos(), (q[0] + q[1]).cos()) };
+        Trig { s2, c2, c1, c12 }
+    }
+
+    /// M on the trigonometry `t` of q.
+    pub fn mass_on(&self, t: &Trig) -> Matrix2<f64> {
+        self.mass_at(t.c2)
+    }
+
+    /// The bias on the trigonometry `t` of q.
+    pub fn bias_on(&self, t: &Trig, v: &Vector2<f64>) -> Vector2<f64> {
         let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
         let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
-        let h = m2 * l1 * lc2 * s2;
+        let h = m2 * l1 * lc2 * t.s2;
         let coriolis = Vector2::new(-h * (2.0 * v[0] * v[1] + v[1] * v[1]), h * v[0] * v[0]);
         let friction = Vector2::new(self.friction[0] * v[0], self.friction[1] * v[1]);
         if self.g == 0.0 {
             return coriolis + friction;
         }
-        let (c1, c12) = (q[0].cos(), (q[0] + q[1]).cos());
+        let (c1, c12) = (t.c1, t.c12);
         let gravity = Vector2::new((m1 * lc1 + m2 * l1) * self.g * c1 + m2 * lc2 * self.g * c12, m2 * lc2 * self.g * c12);
         coriolis + gravity + friction
     }
 
     /// M(q) and the bias at (q, q̇) on one sine and cosine of θ2.
     pub fn mass_and_bias(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> (Matrix2<f64>, Vector2<f64>) {
-        let (s2, c2) = q[1].sin_cos();
-        (self.mass_at(c2), self.bias_at(q, s2, v))
+        let t = self.trig(q);
+        (self.mass_on(&t), self.bias_on(&t, v))
     }
 
     /// q̈ for torques τ.

@@ -19,7 +19,20 @@ pub struct Dopri5 {
     pub max_step: f64,
     /// Step size to try first; 0 before the first step.
     h: f64,
+    /// The error norm of the last accepted step (the PI controller's memory; 1e-4 at least).
+    #[serde(default = "first_error")]
+    error: f64,
 }
+
+fn first_error() -> f64 {
+    1e-4
+}
+
+/// The PI step-size controller's weight of the previous error (Hairer, Nørsett & Wanner,
+/// *Solving ODEs I*, §II.4, and their DOPRI5 code: β = 0.04). Where stability rather than
+/// accuracy limits the step (the hydraulic joints' open bypasses), it keeps the step near the
+/// stability limit instead of rejecting every other step.
+const BETA: f64 = 0.04;
 
 /// What one call did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -51,7 +64,7 @@ impl Default for Dopri5 {
 
 impl Dopri5 {
     pub fn new(rtol: f64, atol: f64) -> Self {
-        Dopri5 { rtol, atol, max_step: 0.0, h: 0.0 }
+        Dopri5 { rtol, atol, max_step: 0.0, h: 0.0, error: first_error() }
     }
 
     /// The settings the FMUs expose as one parameter `rtol`: absolute tolerance `rtol / 100`.
@@ -68,17 +81,34 @@ impl Dopri5 {
     /// any fixed-size matrix (a vector, or columns such as [θ, θ̇] of an N-joint arm).
     pub fn integrate<const ROWS: usize, const COLS: usize>(
         &mut self,
+        f: impl FnMut(f64, &SMatrix<f64, ROWS, COLS>) -> SMatrix<f64, ROWS, COLS>,
+        t0: f64,
+        t1: f64,
+        y: &mut SMatrix<f64, ROWS, COLS>,
+    ) -> Result<Stats, String> {
+        self.integrate_scaled(f, t0, t1, y, &SMatrix::repeat(1.0))
+    }
+
+    /// [`Self::integrate`] for a state whose components have different units: component i's
+    /// absolute tolerance is `atol · typical[i]` (`typical`: a magnitude that component
+    /// takes, such as a supply pressure in Pa), so that a component resting at zero is not
+    /// held to `atol` in its own units.
+    pub fn integrate_scaled<const ROWS: usize, const COLS: usize>(
+        &mut self,
         mut f: impl FnMut(f64, &SMatrix<f64, ROWS, COLS>) -> SMatrix<f64, ROWS, COLS>,
         t0: f64,
         t1: f64,
         y: &mut SMatrix<f64, ROWS, COLS>,
+        typical: &SMatrix<f64, ROWS, COLS>,
     ) -> Result<Stats, String> {
         let mut stats = Stats::default();
         if !(t1 > t0) {
             return if t1 == t0 { Ok(stats) } else { Err(format!("cannot integrate backwards from {t0} to {t1}")) };
         }
         let span = t1 - t0;
-        let h_max = if self.max_step > 0.0 { self.max_step.min(span) } else { span };
+        // Not capped by the span: a short interval (two stops a rounding error apart) must not
+        // become the step the next call starts from.
+        let h_max = if self.max_step > 0.0 { self.max_step } else { f64::INFINITY };
         let mut h = if self.h > 0.0 { self.h.min(h_max) } else { (span * 1e-2).min(h_max) };
         let mut t = t0;
         let mut k1 = f(t, y);
@@ -98,7 +128,7 @@ impl Dopri5 {
             let err = (k1 * E[0] + k3 * E[2] + k4 * E[3] + k5 * E[4] + k6 * E[5] + k7 * E[6]) * h_try;
             let mut sum = 0.0;
             for i in 0..ROWS * COLS {
-                let scale = self.atol + self.rtol * y[i].abs().max(y_new[i].abs());
+                let scale = self.atol * typical[i] + self.rtol * y[i].abs().max(y_new[i].abs());
                 sum += (err[i] / scale).powi(2);
             }
             let norm = (sum / (ROWS * COLS).max(1) as f64).sqrt();
@@ -107,14 +137,15 @@ impl Dopri5 {
                 t = if last { t1 } else { t + h_try };
                 *y = y_new;
                 k1 = k7;
-                let grow = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0) };
+                let grow = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2 + 0.75 * BETA) * self.error.powf(BETA)).clamp(0.2, 5.0) };
+                self.error = norm.max(1e-4);
                 // The shortened last step says nothing about the step the dynamics allow.
                 if !last || h_try >= h {
                     h = (h_try * grow).min(h_max);
                 }
             } else {
                 stats.rejected += 1;
-                let shrink = if norm.is_finite() { (0.9 * norm.powf(-0.2)).clamp(0.2, 1.0) } else { 0.2 };
+                let shrink = if norm.is_finite() { (0.9 * norm.powf(-0.2 + 0.75 * BETA)).clamp(0.2, 1.0) } else { 0.2 };
                 h = h_try * shrink;
                 if h <= 1e-14 * t.abs().max(1.0) {
                     return Err(format!("step size underflow at t = {t} (the solution is not finite or too stiff)"));
@@ -167,6 +198,51 @@ mod tests {
         assert!(stats.accepted >= 1);
         assert!((y[0] - (-0.1f64).exp()).abs() < 1e-9);
         assert!(solver.integrate(|_, y| -y, 1.0, 0.5, &mut y).is_err());
+    }
+
+    #[test]
+    fn a_short_interval_does_not_become_the_next_calls_step() {
+        // Two stops a rounding error apart (a monitor sample and a communication point).
+        let steps = |pieces: &[f64]| {
+            let mut y = Vector2::new(1.0, 0.0);
+            let mut solver = Dopri5::new(1e-8, 1e-10);
+            solver.integrate(oscillator(3.0), 0.0, 1.0, &mut y).unwrap();
+            let mut t = 1.0;
+            let mut stats = Stats::default();
+            for &end in pieces {
+                let s = solver.integrate(oscillator(3.0), t, end, &mut y).unwrap();
+                (stats.accepted, stats.rejected, t) = (stats.accepted + s.accepted, stats.rejected + s.rejected, end);
+            }
+            stats.accepted + stats.rejected
+        };
+        let (direct, split) = (steps(&[2.0]), steps(&[1.0 + 1e-15, 2.0]));
+        // Starting again from a 1e-15 s step would take ~16 more steps to grow back (5x each).
+        assert!(split <= direct + 2, "{split} steps vs {direct}");
+    }
+
+    #[test]
+    fn a_component_resting_at_zero_is_held_to_its_typical_scale() {
+        // An orifice draining a pressure: p' = −a √p (p ≥ 0), √p = √p0 − a t / 2 until it is
+        // empty at t = 2 √p0 / a, then p = 0, where √p is not Lipschitz. Held to atol in Pa
+        // the solver fights the root; scaled by the pressure's magnitude it does not, and the
+        // draining phase is as accurate.
+        let f = |_: f64, y: &nalgebra::Vector1<f64>| nalgebra::Vector1::new(-1e3 * y[0].max(0.0).sqrt());
+        let run = |typical: f64| {
+            let mut solver = Dopri5::new(1e-8, 1e-10);
+            let mut y = nalgebra::Vector1::new(1e6);
+            let first = solver.integrate_scaled(f, 0.0, 1.0, &mut y, &nalgebra::Vector1::new(typical)).unwrap();
+            let at_one = y[0];
+            let rest = solver.integrate_scaled(f, 1.0, 3.0, &mut y, &nalgebra::Vector1::new(typical)).unwrap();
+            (at_one, y[0], first.accepted + first.rejected + rest.accepted + rest.rejected)
+        };
+        let ((plain_one, plain_end, plain_steps), (scaled_one, scaled_end, scaled_steps)) = (run(1.0), run(1e6));
+        for p in [plain_one, scaled_one] {
+            assert!((p - 2.5e5).abs() < 1e-6 * 2.5e5, "{p}");
+        }
+        // Empty: within each run's absolute tolerance of zero (1e-10 Pa, 1e-10 of 1e6 Pa) a few fold.
+        assert!(plain_end.abs() < 1e-8 && scaled_end.abs() < 1e-3, "{plain_end} {scaled_end}");
+        // Here 90 steps against 179.
+        assert!(scaled_steps * 3 < plain_steps * 2, "{scaled_steps} vs {plain_steps} steps");
     }
 
     #[test]

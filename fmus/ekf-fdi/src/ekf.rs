@@ -7,8 +7,9 @@
 //!   K = P_p Hᵀ (H P_p Hᵀ + R)⁻¹,  x_u = x_p + K (z − h(x_p)),  P_u = (I − K H) P_p
 //!
 //! Both integrals are taken together by one RK4 step over the sample period (the covariance
-//! integral itself, not a transition-matrix approximation of it). F is taken at every stage by
-//! finite differences ([`Differences`]): forward ones reuse the stage's f(x) and need S more
+//! integral itself, not a transition-matrix approximation of it). F is taken at every stage,
+//! by the caller: analytically where f is linear, otherwise by finite differences
+//! ([`jacobian`], [`Differences`]): forward ones reuse the stage's f(x) and need S more
 //! evaluations, central ones 2S. Holding one F over the period would need fewer still, but it
 //! moves the replaced sensor's estimate by 1 % of its range (README, accuracy study): rejected.
 
@@ -55,8 +56,8 @@ impl<const S: usize> Default for Filter<S> {
     }
 }
 
-/// F at `x`, where f(x) = `fx`.
-fn jacobian<const S: usize>(
+/// F at `x` by finite differences of `f`, where f(x) = `fx`.
+pub fn jacobian<const S: usize>(
     f: &impl Fn(&SVector<f64, S>) -> SVector<f64, S>,
     x: &SVector<f64, S>,
     fx: &SVector<f64, S>,
@@ -80,14 +81,25 @@ fn jacobian<const S: usize>(
     jac
 }
 
+/// The dynamics f and their Jacobian F by finite differences, for [`Filter::sample`].
+pub fn differenced<const S: usize>(
+    f: impl Fn(&SVector<f64, S>) -> SVector<f64, S>,
+    differences: Differences,
+) -> impl Fn(&SVector<f64, S>) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
+    move |x| {
+        let fx = f(x);
+        let jac = jacobian(&f, x, &fx, differences);
+        (fx, jac)
+    }
+}
+
 impl<const S: usize> Filter<S> {
-    /// Propagate over `h` seconds with the dynamics `f` (inputs held) and process noise `q`
-    /// (a spectral density on the joint accelerations), then update with the measurements `z`
-    /// of noise variances `r`; F by `differences`.
+    /// Propagate over `h` seconds with the dynamics `f_and_jacobian` (f(x) and F at x, inputs
+    /// held) and process noise `q` (a spectral density on the joint accelerations), then update
+    /// with the measurements `z` of noise variances `r`.
     pub fn sample(
         &mut self,
-        f: impl Fn(&SVector<f64, S>) -> SVector<f64, S>,
-        differences: Differences,
+        f_and_jacobian: impl Fn(&SVector<f64, S>) -> (SVector<f64, S>, SMatrix<f64, S, S>),
         h: f64,
         q: f64,
         z: &SVector<f64, S>,
@@ -95,8 +107,7 @@ impl<const S: usize> Filter<S> {
     ) {
         let qm = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < S / 2 { 0.0 } else { q }));
         let rates = |x: &SVector<f64, S>, p: &SMatrix<f64, S, S>| {
-            let fx = f(x);
-            let a = jacobian(&f, x, &fx, differences);
+            let (fx, a) = f_and_jacobian(x);
             (fx, a * p + p * a.transpose() + qm)
         };
         let (x, p) = (self.x, self.p);
@@ -142,7 +153,7 @@ mod tests {
         for differences in [Differences::Forward, Differences::Central] {
             let mut filter = Filter::<4> { p: Matrix4::zeros(), without: None, ..Default::default() };
             // No information from the measurements: infinite noise.
-            filter.sample(f, differences, h, q, &Vector4::zeros(), &Vector4::repeat(1e30));
+            filter.sample(differenced(f, differences), h, q, &Vector4::zeros(), &Vector4::repeat(1e30));
             let p = filter.p;
             assert!((p[(0, 0)] - q * h.powi(3) / 3.0).abs() < 1e-18, "{differences:?}: {}", p[(0, 0)]);
             assert!((p[(0, 2)] - q * h * h / 2.0).abs() < 1e-15);
@@ -160,8 +171,8 @@ mod tests {
         let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6);
         for k in 0..50 {
             let z = Vector4::new(0.8 - 0.001 * k as f64, -0.4, 0.5, 1.0);
-            forward.sample(f, Differences::Forward, 0.002, 0.01, &z, &r);
-            central.sample(f, Differences::Central, 0.002, 0.01, &z, &r);
+            forward.sample(differenced(f, Differences::Forward), 0.002, 0.01, &z, &r);
+            central.sample(differenced(f, Differences::Central), 0.002, 0.01, &z, &r);
         }
         let relative = (forward.p - central.p).norm() / central.p.norm();
         assert!(relative < 1e-5 && relative > 0.0, "{relative}");
@@ -174,8 +185,8 @@ mod tests {
         let start = Filter::<4> { p: Matrix4::identity() * 1e-4, without: Some(3), ..Default::default() };
         let (mut a, mut b) = (start.clone(), start);
         let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6);
-        a.sample(f, Differences::Forward, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 0.0), &r);
-        b.sample(f, Differences::Forward, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 99.0), &r);
+        a.sample(differenced(f, Differences::Forward), 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 0.0), &r);
+        b.sample(differenced(f, Differences::Forward), 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 99.0), &r);
         assert_eq!(a.x, b.x);
         assert!((a.residual[3] - 0.0).abs() < 1e-15 && (b.residual[3] - 99.0).abs() < 1e-12, "its residual is still reported");
     }

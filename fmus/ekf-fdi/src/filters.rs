@@ -83,7 +83,9 @@ impl SimpsonWindow {
         }
         // Oldest first; weights 1, 4, 2, 4, ..., 4, 1 over n − 1 intervals of unit length.
         let mut sum = 0.0;
-        for k in 0..n {
+        // Oldest first: the ring from `next` on, then from its start.
+        let (newer, older) = self.samples.split_at(self.next);
+        for (k, x) in older.iter().chain(newer).enumerate() {
             let w = if k == 0 || k == n - 1 {
                 1.0
             } else if k % 2 == 1 {
@@ -91,7 +93,7 @@ impl SimpsonWindow {
             } else {
                 2.0
             };
-            sum += w * self.samples[(self.next + k) % n];
+            sum += w * x;
         }
         sum / 3.0 / (n - 1) as f64
     }

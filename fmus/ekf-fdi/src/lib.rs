@@ -38,7 +38,7 @@ use arm_dynamics::rigid_two_link;
 use ekf::{measures, Differences, Filter};
 use filters::{butterworth, Iir, SimpsonWindow};
 use fmu_abi::{DefaultExperiment, EnumType, Model, Variable};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{SMatrix, SVector, Vector2};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
@@ -66,30 +66,40 @@ fmu_abi::enumeration! {
     }
 }
 
-/// The rigid-arm model the filters predict with: its equations and its parameters.
+/// The rigid-arm model the filters predict with: its equations and its parameters. M and the
+/// bias are split from the trigonometry they share, so that evaluations at the same θ (the
+/// Jacobian's rate columns, the controller's view of a failed tachometer) take it once.
 pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Serialize + DeserializeOwned + Send + 'static {
+    /// The arm's trigonometry at one θ.
+    type Frames: Copy + std::fmt::Debug;
     /// The model's parameters, for the FMU `M` holding it.
     fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>>;
     /// Check the parameters and fix the model in use.
     fn initialize(&mut self) -> Result<(), String>;
-    /// M(θ) and c(θ, θ̇) + G(θ) + B θ̇, on one evaluation of the arm's trigonometry.
-    fn mass_and_bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>);
-    fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N>;
+    fn frames(&self, q: &SVector<f64, N>) -> Self::Frames;
+    /// M(θ) on the frames of θ.
+    fn mass(&self, e: &Self::Frames) -> SMatrix<f64, N, N>;
+    /// c(θ, θ̇) + G(θ) + B θ̇ on the frames of θ.
+    fn bias(&self, e: &Self::Frames, v: &SVector<f64, N>) -> SVector<f64, N>;
 }
 
 /// The FDI example's two-link arm, its parameters as RigidTwoLink's.
 impl FilterArm<2> for rigid_two_link::Arm {
+    type Frames = rigid_two_link::Trig;
     fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
         Variable::parameters_of(rigid_two_link::parameters(), "Filter model", arm)
     }
     fn initialize(&mut self) -> Result<(), String> {
         self.check()
     }
-    fn mass_and_bias(&self, q: &SVector<f64, 2>, v: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
-        rigid_two_link::Arm::mass_and_bias(self, q, v)
+    fn frames(&self, q: &SVector<f64, 2>) -> Self::Frames {
+        self.trig(q)
     }
-    fn acceleration(&self, q: &SVector<f64, 2>, v: &SVector<f64, 2>, tau: &SVector<f64, 2>) -> SVector<f64, 2> {
-        rigid_two_link::Arm::acceleration(self, q, v, tau)
+    fn mass(&self, e: &Self::Frames) -> SMatrix<f64, 2, 2> {
+        self.mass_on(e)
+    }
+    fn bias(&self, e: &Self::Frames, v: &SVector<f64, 2>) -> SVector<f64, 2> {
+        self.bias_on(e, v)
     }
 }
 
@@ -104,6 +114,7 @@ pub struct PlanarModel<const N: usize> {
 }
 
 impl<const N: usize> FilterArm<N> for PlanarModel<N> {
+    type Frames = [Vector2<f64>; N];
     fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
         let mut vars = Variable::parameters_of(PlanarArm::<N>::parameters(), "Filter model", move |m: &mut M| &mut arm(m).arm);
         vars.push(Variable::boolean_parameter("uniform_links", true, UNIFORM_LINKS, move |m| &mut arm(m).uniform_links));
@@ -114,11 +125,32 @@ impl<const N: usize> FilterArm<N> for PlanarModel<N> {
         self.model = self.arm.in_use(self.uniform_links);
         Ok(())
     }
-    fn mass_and_bias(&self, q: &SVector<f64, N>, v: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
-        self.model.mass_and_bias(q, v)
+    fn frames(&self, q: &SVector<f64, N>) -> Self::Frames {
+        PlanarArm::frames(q)
     }
-    fn acceleration(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
-        self.model.acceleration(q, v, tau)
+    fn mass(&self, e: &Self::Frames) -> SMatrix<f64, N, N> {
+        self.model.mass_on(e)
+    }
+    fn bias(&self, e: &Self::Frames, v: &SVector<f64, N>) -> SVector<f64, N> {
+        self.model.bias_on(e, v)
+    }
+}
+
+/// The filter model at one θ: its frames, M and M⁻¹, taken once for every evaluation at that
+/// θ. M⁻¹ rather than a factor: for N ≤ 3 nalgebra inverts in closed form, and a solve is then
+/// a product, without the divisions of substitution.
+#[derive(Clone, Copy, Debug)]
+struct AtAngles<F, const N: usize> {
+    q: SVector<f64, N>,
+    frames: F,
+    mass: SMatrix<f64, N, N>,
+    /// None where M is singular (the accelerations are then NaN).
+    inverse: Option<SMatrix<f64, N, N>>,
+}
+
+impl<F, const N: usize> AtAngles<F, N> {
+    fn solve(&self, rhs: SVector<f64, N>) -> SVector<f64, N> {
+        self.inverse.map(|inverse| inverse * rhs).unwrap_or_else(|| SVector::from_element(f64::NAN))
     }
 }
 
@@ -256,27 +288,64 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         SVector::from_fn(|i, _| self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - v[i]) + self.kp[i] * (self.y_r[i] - q[i]))
     }
 
-    /// The torque the computed-torque PD law gives for the controller's view `c` (in sensor
-    /// order: θ1, θ̇1, θ2, θ̇2, ...), with the filter's copy of the arm as the law's model.
-    fn control(&self, c: &SVector<f64, S>) -> SVector<f64, N> {
-        let (q, v) = (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]));
-        let (mass, bias) = self.arm.mass_and_bias(&q, &v);
-        mass * self.commanded(&q, &v) + bias
+    /// The filter model at `q`: one of the `known` ones if taken at the same θ, else anew.
+    fn at<'a>(&self, q: &SVector<f64, N>, mut known: impl Iterator<Item = &'a AtAngles<A::Frames, N>>) -> AtAngles<A::Frames, N> {
+        known.find(|k| k.q == *q).copied().unwrap_or_else(|| {
+            let frames = self.arm.frames(q);
+            let mass = self.arm.mass(&frames);
+            AtAngles { q: *q, frames, mass, inverse: mass.try_inverse() }
+        })
     }
 
-    fn f(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> SVector<f64, S> {
+    /// ẋ = f(x) of a filter on the arm (open loop, or failure mode `failed` of the closed loop),
+    /// the arm at x's θ and at the controller's from `known` where they are the same; also
+    /// both, for the next evaluation.
+    fn arm_rate(
+        &self,
+        failed: Option<usize>,
+        x: &SVector<f64, S>,
+        known: &[&AtAngles<A::Frames, N>],
+    ) -> (SVector<f64, S>, [AtAngles<A::Frames, N>; 2]) {
         let q = SVector::<f64, N>::from_fn(|i, _| x[i]);
         let v = SVector::<f64, N>::from_fn(|i, _| x[N + i]);
-        let a = match dynamics {
-            Dynamics::Nominal => self.commanded(&q, &v),
-            Dynamics::Failed(s) => {
-                let mut c = SVector::from_fn(|k, _| x[measures::<S>(k)]);
+        let at_x = self.at(&q, known.iter().copied());
+        let (tau, at_c) = match failed {
+            // The computed-torque PD law on the controller's view (in sensor order θ1, θ̇1, θ2,
+            // ...: the state, but sensor s's signal), the filter's copy of the arm as its model.
+            Some(s) => {
+                let mut c = SVector::<f64, S>::from_fn(|k, _| x[measures::<S>(k)]);
                 c[s] = self.signal[s];
-                self.arm.acceleration(&q, &v, &self.control(&c))
+                let (cq, cv) = (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]));
+                let at_c = self.at(&cq, std::iter::once(&at_x).chain(known.iter().copied()));
+                (at_c.mass * self.commanded(&cq, &cv) + self.arm.bias(&at_c.frames, &cv), at_c)
             }
-            Dynamics::OpenLoop => self.arm.acceleration(&q, &v, &self.tau),
+            None => (self.tau, at_x),
         };
-        SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] })
+        let a = at_x.solve(tau - self.arm.bias(&at_x.frames, &v));
+        (SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] }), [at_x, at_c])
+    }
+
+    /// f(x) and F = ∂f/∂x of a filter.
+    fn rates(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
+        let failed = match dynamics {
+            Dynamics::Nominal => {
+                // Linear: F = [[0, I], [−Kp, −Kd]].
+                let q = SVector::<f64, N>::from_fn(|i, _| x[i]);
+                let v = SVector::<f64, N>::from_fn(|i, _| x[N + i]);
+                let a = self.commanded(&q, &v);
+                let mut jac = SMatrix::zeros();
+                for i in 0..N {
+                    (jac[(i, N + i)], jac[(N + i, i)], jac[(N + i, N + i)]) = (1.0, -self.kp[i], -self.kd[i]);
+                }
+                return (SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] }), jac);
+            }
+            Dynamics::Failed(s) => Some(s),
+            Dynamics::OpenLoop => None,
+        };
+        let (fx, [at_x, at_c]) = self.arm_rate(failed, x, &[]);
+        // The rate columns and a failed encoder's own column keep θ or the view's: taken once.
+        let column = |up: &SVector<f64, S>| self.arm_rate(failed, up, &[&at_x, &at_c]).0;
+        (fx, ekf::jacobian(&column, x, &fx, self.differences))
     }
 
     fn variance(&self, sensor: usize) -> f64 {
@@ -300,7 +369,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         let r = SVector::from_fn(|s, _| self.variance(s));
         let mut bank = std::mem::take(&mut self.bank);
         for (filter, dynamics) in bank.iter_mut().zip(&self.dynamics) {
-            filter.sample(|x| self.f(*dynamics, x), self.differences, self.sample_period, self.process_noise, &z, &r);
+            filter.sample(|x| self.rates(*dynamics, x), self.sample_period, self.process_noise, &z, &r);
         }
         self.bank = bank;
         let armed = self.time >= self.arming_time;
@@ -332,7 +401,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
                 let smooth = self.mode_lowpass[chain].filter(self.bank[s + 1].residual[k]).abs();
                 self.mode_windows[chain].push(smooth) / self.threshold[k % 2]
             };
-            let windows: Vec<f64> = (0..S).map(&mut window).collect();
+            let windows = SVector::<f64, S>::from_fn(|k, _| window(k));
             self.disagreement[s] = windows[s];
             self.consistency[s] = match self.scheme {
                 Scheme::Report => (0..S).filter(|&k| k != s).map(|k| windows[k]).sum(),
@@ -675,6 +744,49 @@ mod tests {
         }
         // Replaced by the estimate of the filter without it: the true rate, not zero.
         assert!((planar.signal[3] - planar.y_r_dot[1]).abs() < 1e-2, "{} vs {}", planar.signal[3], planar.y_r_dot[1]);
+    }
+
+    #[test]
+    fn the_shared_frames_give_the_rates_of_the_plain_closed_loop() {
+        // The bank's f and F (the frames, M and M⁻¹ taken once per θ, F of the nominal filter
+        // analytic) against the closed loop written plainly on rigid_two_link's acceleration
+        // (a Cholesky solve), differenced column by column. The solves differ in round-off
+        // (1e-16 relative), which a difference of step 1e-6 makes 1e-10 in F; a frame or a
+        // mass matrix shared where it must not be would be off by the step itself.
+        let mut bank = EkfFdi::new();
+        bank.initialize().unwrap();
+        (bank.y_r, bank.y_r_dot, bank.y_r_ddot) = (SVector::from([0.3, -0.2]), SVector::from([0.5, 0.1]), SVector::from([-1.0, 2.0]));
+        bank.signal = SVector::from([0.31, 0.45, -0.18, 0.0]);
+        bank.tau = SVector::from([120.0, -40.0]);
+        let x = SVector::<f64, 4>::from([0.3, -0.21, 0.52, 0.08]);
+        let arm = bank.arm;
+        let plain = |dynamics: Dynamics, x: &SVector<f64, 4>| {
+            let (q, v) = (Vector2::new(x[0], x[1]), Vector2::new(x[2], x[3]));
+            let a = match dynamics {
+                Dynamics::Nominal => bank.commanded(&q, &v),
+                Dynamics::OpenLoop => arm.acceleration(&q, &v, &bank.tau),
+                Dynamics::Failed(s) => {
+                    let mut c = SVector::<f64, 4>::from([x[0], x[2], x[1], x[3]]);
+                    c[s] = bank.signal[s];
+                    let (cq, cv) = (Vector2::new(c[0], c[2]), Vector2::new(c[1], c[3]));
+                    let (mass, bias) = arm.mass_and_bias(&cq, &cv);
+                    arm.acceleration(&q, &v, &(mass * bank.commanded(&cq, &cv) + bias))
+                }
+            };
+            SVector::<f64, 4>::from([v[0], v[1], a[0], a[1]])
+        };
+        let mut banks = [bank.clone(), bank.clone()];
+        banks[1].differences = Differences::Central;
+        for (bank, differences) in banks.iter().zip([Differences::Forward, Differences::Central]) {
+            for dynamics in
+                [Dynamics::Nominal, Dynamics::OpenLoop, Dynamics::Failed(0), Dynamics::Failed(1), Dynamics::Failed(2), Dynamics::Failed(3)]
+            {
+                let (fx, jac) = bank.rates(dynamics, &x);
+                let (fx_plain, jac_plain) = ekf::differenced(|x| plain(dynamics, x), differences)(&x);
+                assert!((fx - fx_plain).amax() < 1e-14 * fx.amax(), "{dynamics:?}: {fx} vs {fx_plain}");
+                assert!((jac - jac_plain).amax() < 1e-8 * jac.amax(), "{dynamics:?} {differences:?}: {jac} vs {jac_plain}");
+            }
+        }
     }
 
     #[test]

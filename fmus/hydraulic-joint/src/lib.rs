@@ -191,6 +191,14 @@ impl HydraulicJoint {
         }
     }
 
+    /// The magnitudes the state's components take (the integrator's absolute tolerances are
+    /// relative to them): the spool's full stroke, its rate at the valve's frequency, the
+    /// supply pressure, and the pressure error's integral that opens the valve fully.
+    fn typical(&self) -> State {
+        let per = [1.0, self.valve_frequency, self.supply_pressure, 1.0 / self.loop_integral.abs().max(1e-3)];
+        State::from_fn(|i, _| per[i % PER])
+    }
+
     fn derivative(&self, y: &State) -> State {
         let mut dy = State::zeros();
         let targets = self.targets([y[2], y[PER + 2]]);
@@ -425,7 +433,8 @@ impl Model for HydraulicJoint {
             let (to, sample) = if next <= end + 1e-9 * self.monitor_period { (next.max(t), true) } else { (end, false) };
             let (mut solver, mut y) = (self.solver, self.state);
             if to > t {
-                solver.integrate(|_, y| self.derivative(y), t, to, &mut y)?;
+                let typical = self.typical();
+                solver.integrate_scaled(|_, y| self.derivative(y), t, to, &mut y, &typical)?;
             }
             for a in 0..2 {
                 y[PER * a] = self.spool_of(a, &y);
