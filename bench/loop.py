@@ -7,10 +7,11 @@ reported apart), as a real-time factor. Each row is a lever that can be switched
 beside the default, in the same run.
 
 Accuracy: the default run against a reference with the tight settings (the filters' Jacobian by
-central differences, HydraulicJoint at rtol 1e-10, the arm at 1e-12). The bounds were fixed
-before the study: 1e-6 rad on the arm's joint angles, 1e-3 of range on the torques and on the
-FDI metrics. The same comparison for the old default (central differences, the joints at 1e-8)
-says how much of a deviation is the system's own sensitivity rather than the speed-up.
+central differences at every RK4 stage, HydraulicJoint at rtol 1e-10, the arm at 1e-12). The
+bounds were fixed before the study: 1e-6 rad on the arm's joint angles, 1e-3 of range on the
+torques and on the FDI metrics. The same comparison for the old default (central differences at
+every stage, the joints at 1e-8) says how much of a deviation is the system's own sensitivity
+rather than the speed-up; each with the encoders quantised (as shipped) and not.
 
 Usage: python bench/loop.py [--repeat 7] [--no-accuracy]
 """
@@ -52,11 +53,11 @@ def sets(pairs):
 
 
 def tight(joints):
-    return sets(["fdi.jacobian=central", "plant.rtol=1e-12", *[f"{j}.rtol=1e-10" for j in joints]])
+    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", "plant.rtol=1e-12", *[f"{j}.rtol=1e-10" for j in joints]])
 
 
 def old_default(joints):
-    return sets(["fdi.jacobian=central", *[f"{j}.rtol=1e-8" for j in joints]])
+    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *[f"{j}.rtol=1e-8" for j in joints]])
 
 
 def speed(repeat):
@@ -65,8 +66,9 @@ def speed(repeat):
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "o.csv"
         for label, system, scenario, stop, joints in SYSTEMS:
-            for name, extra in [("default (forward-difference Jacobian)", []),
-                                ("central-difference Jacobian", sets(["fdi.jacobian=central"]))]:
+            for name, extra in [("default (forward differences, F at the first and last stages)", []),
+                                ("F at every RK4 stage", sets(["fdi.covariance_jacobians=every_stage"])),
+                                ("central differences, F at every stage", sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage"]))]:
                 runs = [harness(system, scenario, "--observe", "plant.theta_1", "--output", out, *extra) for _ in range(repeat)]
                 best = min(r[0] for r in runs)
                 print(f"| {label} | {name} | {best:.3f} | {stop / best:.0f} | {min(r[1] for r in runs):.3f} |")

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{6b1e13f0-abeb-afe9-1057-42b6893b78ce}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{7716de9d-1b86-f22b-cb13-f72885d9f961}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -53,6 +53,12 @@
         <Item name="tach_1" value="2" description="tach_1 failed"/>
         <Item name="encoder_2" value="3" description="encoder_2 failed"/>
         <Item name="tach_2" value="4" description="tach_2 failed"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="CovarianceStages" description="Where the filters' covariance integral takes the Jacobian">
+      <Enumeration>
+        <Item name="every_stage" value="1" description="F at each of the four RK4 stages: 4 Jacobians per sample"/>
+        <Item name="ends" value="2" description="F at the first and last RK4 stages, linear in between (an O(h^2) error in F): 2 Jacobians per sample"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -324,6 +330,9 @@
     </ScalarVariable>
     <ScalarVariable name="sync_at_arming" valueReference="87" description="At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="covariance_jacobians" valueReference="88" description="Where the filters' covariance integral takes the Jacobian: every RK4 stage, or the first and last (linear in between)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="CovarianceStages" start="2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{9b39ac50-aa5e-9a56-5c82-a4b0fdad0698}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{bea0fa9d-9ce2-5d25-e55b-84b612955456}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -48,6 +48,10 @@
       <Item name="tach_1" value="2" description="tach_1 failed"/>
       <Item name="encoder_2" value="3" description="encoder_2 failed"/>
       <Item name="tach_2" value="4" description="tach_2 failed"/>
+    </EnumerationType>
+    <EnumerationType name="CovarianceStages" description="Where the filters' covariance integral takes the Jacobian">
+      <Item name="every_stage" value="1" description="F at each of the four RK4 stages: 4 Jacobians per sample"/>
+      <Item name="ends" value="2" description="F at the first and last RK4 stages, linear in between (an O(h^2) error in F): 2 Jacobians per sample"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -146,6 +150,7 @@
     <Float64 name="est_no_tach_2_theta_1_dot" valueReference="85" description="Estimate of theta_1_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
     <Float64 name="est_no_tach_2_theta_2_dot" valueReference="86" description="Estimate of theta_2_dot by the filter with no_tach_2 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
     <Boolean name="sync_at_arming" valueReference="87" description="At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Enumeration name="covariance_jacobians" valueReference="88" description="Where the filters' covariance integral takes the Jacobian: every RK4 stage, or the first and last (linear in between)" causality="parameter" variability="fixed" initial="exact" declaredType="CovarianceStages" start="2"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="43" dependencies=""/>

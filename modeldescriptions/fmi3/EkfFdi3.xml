@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{d4ced852-cfae-d737-7a14-02b1a1ecd8b6}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{c8e3b75c-4bda-a2ba-29bd-1f9d01358b3d}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -53,6 +53,10 @@
       <Item name="tach_2" value="4" description="tach_2 failed"/>
       <Item name="encoder_3" value="5" description="encoder_3 failed"/>
       <Item name="tach_3" value="6" description="tach_3 failed"/>
+    </EnumerationType>
+    <EnumerationType name="CovarianceStages" description="Where the filters' covariance integral takes the Jacobian">
+      <Item name="every_stage" value="1" description="F at each of the four RK4 stages: 4 Jacobians per sample"/>
+      <Item name="ends" value="2" description="F at the first and last RK4 stages, linear in between (an O(h^2) error in F): 2 Jacobians per sample"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -201,6 +205,7 @@
     <Float64 name="est_no_tach_3_theta_2_dot" valueReference="135" description="Estimate of theta_2_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
     <Float64 name="est_no_tach_3_theta_3_dot" valueReference="136" description="Estimate of theta_3_dot by the filter with no_tach_3 sensors" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
     <Boolean name="sync_at_arming" valueReference="137" description="At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Enumeration name="covariance_jacobians" valueReference="138" description="Where the filters' covariance integral takes the Jacobian: every RK4 stage, or the first and last (linear in between)" causality="parameter" variability="fixed" initial="exact" declaredType="CovarianceStages" start="2"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="61" dependencies=""/>

@@ -7,11 +7,13 @@
 //!   K = P_p Hᵀ (H P_p Hᵀ + R)⁻¹,  x_u = x_p + K (z − h(x_p)),  P_u = (I − K H) P_p
 //!
 //! Both integrals are taken together by one RK4 step over the sample period (the covariance
-//! integral itself, not a transition-matrix approximation of it). F is taken at every stage,
-//! by the caller: analytically where f is linear, otherwise by finite differences
-//! ([`jacobian`], [`Differences`]): forward ones reuse the stage's f(x) and need S more
-//! evaluations, central ones 2S. Holding one F over the period would need fewer still, but it
-//! moves the replaced sensor's estimate by 1 % of its range (README, accuracy study): rejected.
+//! integral itself, not a transition-matrix approximation of it). F comes from the caller:
+//! analytic where f is linear, otherwise by finite differences ([`jacobian`], [`Differences`]):
+//! forward ones reuse the stage's f(x) and need S more evaluations, central ones 2S. It is
+//! taken at the first and last stages and taken linear in between ([`CovarianceStages`], the
+//! default: second order in the period, 3e-7 of range on the FDI outputs), or at every stage.
+//! Holding one F over the period would need fewer still, but it is first order: it moves the
+//! replaced sensor's estimate by 1 % of its range (README, accuracy study): rejected.
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -24,6 +26,18 @@ fmu_abi::enumeration! {
         Forward = 1 => "forward", "forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)",
         /// (f(x + δ e_j) − f(x − δ e_j)) / 2δ: 2S evaluations, second-order accurate in δ.
         Central = 2 => "central", "central differences: 2S evaluations of f per Jacobian",
+    }
+}
+
+fmu_abi::enumeration! {
+    /// Where the covariance integral takes F.
+    pub enum CovarianceStages: "CovarianceStages", "Where the filters' covariance integral takes the Jacobian" {
+        /// At each of RK4's four stages: 4 Jacobians per sample.
+        Every = 1 => "every_stage", "F at each of the four RK4 stages: 4 Jacobians per sample",
+        /// At the first and the last stage, linear in between: 2 Jacobians per sample, and a
+        /// second-order error in F over the 2 ms sample (3e-7 of range on fdi_ekf's FDI outputs).
+        #[default]
+        Ends = 2 => "ends", "F at the first and last RK4 stages, linear in between (an O(h^2) error in F): 2 Jacobians per sample",
     }
 }
 
@@ -81,40 +95,46 @@ pub fn jacobian<const S: usize>(
     jac
 }
 
-/// The dynamics f and their Jacobian F by finite differences, for [`Filter::sample`].
+/// The dynamics f and, when asked, their Jacobian F by finite differences, for [`Filter::sample`].
 pub fn differenced<const S: usize>(
     f: impl Fn(&SVector<f64, S>) -> SVector<f64, S>,
     differences: Differences,
-) -> impl Fn(&SVector<f64, S>) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
-    move |x| {
+) -> impl Fn(&SVector<f64, S>, bool) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
+    move |x, with_jacobian| {
         let fx = f(x);
-        let jac = jacobian(&f, x, &fx, differences);
+        let jac = if with_jacobian { jacobian(&f, x, &fx, differences) } else { SMatrix::zeros() };
         (fx, jac)
     }
 }
 
 impl<const S: usize> Filter<S> {
-    /// Propagate over `h` seconds with the dynamics `f_and_jacobian` (f(x) and F at x, inputs
-    /// held) and process noise `q` (a spectral density on the joint accelerations), then update
-    /// with the measurements `z` of noise variances `r`.
+    /// Propagate over `h` seconds with the dynamics `f_and_jacobian` (f(x), and F at x when
+    /// asked; inputs held) and process noise `q` (a spectral density on the joint
+    /// accelerations), F where `stages` says, then update with the measurements `z` of noise
+    /// variances `r`.
     pub fn sample(
         &mut self,
-        f_and_jacobian: impl Fn(&SVector<f64, S>) -> (SVector<f64, S>, SMatrix<f64, S, S>),
+        f_and_jacobian: impl Fn(&SVector<f64, S>, bool) -> (SVector<f64, S>, SMatrix<f64, S, S>),
+        stages: CovarianceStages,
         h: f64,
         q: f64,
         z: &SVector<f64, S>,
         r: &SVector<f64, S>,
     ) {
         let qm = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < S / 2 { 0.0 } else { q }));
-        let rates = |x: &SVector<f64, S>, p: &SMatrix<f64, S, S>| {
-            let (fx, a) = f_and_jacobian(x);
-            (fx, a * p + p * a.transpose() + qm)
-        };
+        let middle = stages == CovarianceStages::Every;
         let (x, p) = (self.x, self.p);
-        let (k1x, k1p) = rates(&x, &p);
-        let (k2x, k2p) = rates(&(x + k1x * (h / 2.0)), &(p + k1p * (h / 2.0)));
-        let (k3x, k3p) = rates(&(x + k2x * (h / 2.0)), &(p + k2p * (h / 2.0)));
-        let (k4x, k4p) = rates(&(x + k3x * h), &(p + k3p * h));
+        // The state's stages first (they need no F), then the covariance's on their F.
+        let (k1x, a1) = f_and_jacobian(&x, true);
+        let (k2x, a2) = f_and_jacobian(&(x + k1x * (h / 2.0)), middle);
+        let (k3x, a3) = f_and_jacobian(&(x + k2x * (h / 2.0)), middle);
+        let (k4x, a4) = f_and_jacobian(&(x + k3x * h), true);
+        let (a2, a3) = if middle { (a2, a3) } else { ((a1 + a4) * 0.5, (a1 + a4) * 0.5) };
+        let rate = |a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>| a * p + p * a.transpose() + qm;
+        let k1p = rate(&a1, &p);
+        let k2p = rate(&a2, &(p + k1p * (h / 2.0)));
+        let k3p = rate(&a3, &(p + k2p * (h / 2.0)));
+        let k4p = rate(&a4, &(p + k3p * h));
         let x_p = x + (k1x + 2.0 * k2x + 2.0 * k3x + k4x) * (h / 6.0);
         let p_p = p + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0);
         let p_p = (p_p + p_p.transpose()) * 0.5;
@@ -150,10 +170,13 @@ mod tests {
         // P_pv += q h²/2, P_vv += q h (RK4 integrates these polynomials exactly).
         let f = |x: &Vector4<f64>| Vector4::new(x[2], x[3], 0.0, 0.0);
         let (h, q) = (0.002, 3.0);
-        for differences in [Differences::Forward, Differences::Central] {
+        // F is constant: F at the ends alone is as exact.
+        let settings =
+            [Differences::Forward, Differences::Central].map(|d| [CovarianceStages::Every, CovarianceStages::Ends].map(|s| (d, s)));
+        for (differences, stages) in settings.into_iter().flatten() {
             let mut filter = Filter::<4> { p: Matrix4::zeros(), without: None, ..Default::default() };
             // No information from the measurements: infinite noise.
-            filter.sample(differenced(f, differences), h, q, &Vector4::zeros(), &Vector4::repeat(1e30));
+            filter.sample(differenced(f, differences), stages, h, q, &Vector4::zeros(), &Vector4::repeat(1e30));
             let p = filter.p;
             assert!((p[(0, 0)] - q * h.powi(3) / 3.0).abs() < 1e-18, "{differences:?}: {}", p[(0, 0)]);
             assert!((p[(0, 2)] - q * h * h / 2.0).abs() < 1e-15);
@@ -171,8 +194,8 @@ mod tests {
         let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6);
         for k in 0..50 {
             let z = Vector4::new(0.8 - 0.001 * k as f64, -0.4, 0.5, 1.0);
-            forward.sample(differenced(f, Differences::Forward), 0.002, 0.01, &z, &r);
-            central.sample(differenced(f, Differences::Central), 0.002, 0.01, &z, &r);
+            forward.sample(differenced(f, Differences::Forward), CovarianceStages::Every, 0.002, 0.01, &z, &r);
+            central.sample(differenced(f, Differences::Central), CovarianceStages::Every, 0.002, 0.01, &z, &r);
         }
         let relative = (forward.p - central.p).norm() / central.p.norm();
         assert!(relative < 1e-5 && relative > 0.0, "{relative}");
@@ -185,8 +208,8 @@ mod tests {
         let start = Filter::<4> { p: Matrix4::identity() * 1e-4, without: Some(3), ..Default::default() };
         let (mut a, mut b) = (start.clone(), start);
         let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6);
-        a.sample(differenced(f, Differences::Forward), 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 0.0), &r);
-        b.sample(differenced(f, Differences::Forward), 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 99.0), &r);
+        a.sample(differenced(f, Differences::Forward), CovarianceStages::Every, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 0.0), &r);
+        b.sample(differenced(f, Differences::Forward), CovarianceStages::Every, 0.002, 0.01, &Vector4::new(0.01, 0.1, 0.02, 99.0), &r);
         assert_eq!(a.x, b.x);
         assert!((a.residual[3] - 0.0).abs() < 1e-15 && (b.residual[3] - 99.0).abs() < 1e-12, "its residual is still reported");
     }

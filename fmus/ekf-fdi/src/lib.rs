@@ -35,7 +35,7 @@ pub mod filters;
 
 use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
 use arm_dynamics::rigid_two_link;
-use ekf::{measures, Differences, Filter};
+use ekf::{measures, CovarianceStages, Differences, Filter};
 use filters::{butterworth, Iir, SimpsonWindow};
 use fmu_abi::{DefaultExperiment, EnumType, Model, Variable};
 use nalgebra::{SMatrix, SVector, Vector2};
@@ -172,6 +172,7 @@ pub struct EkfFdiN<A, const N: usize, const S: usize> {
     pub arm: A,
     pub scheme: Scheme,
     pub differences: Differences,
+    pub stages: CovarianceStages,
     pub kp: SVector<f64, N>,
     pub kd: SVector<f64, N>,
     pub sample_period: f64,
@@ -231,6 +232,7 @@ impl<A: Default, const N: usize, const S: usize> Default for EkfFdiN<A, N, S> {
             arm: A::default(),
             scheme: Scheme::Report,
             differences: Differences::Forward,
+            stages: CovarianceStages::Ends,
             kp: SVector::zeros(),
             kd: SVector::zeros(),
             sample_period: 0.0,
@@ -325,8 +327,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         (SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] }), [at_x, at_c])
     }
 
-    /// f(x) and F = ∂f/∂x of a filter.
-    fn rates(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
+    /// f(x) and, if `with_jacobian`, F = ∂f/∂x of a filter (else zeros).
+    fn rates(&self, dynamics: Dynamics, x: &SVector<f64, S>, with_jacobian: bool) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
         let failed = match dynamics {
             Dynamics::Nominal => {
                 // Linear: F = [[0, I], [−Kp, −Kd]].
@@ -343,6 +345,9 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
             Dynamics::OpenLoop => None,
         };
         let (fx, [at_x, at_c]) = self.arm_rate(failed, x, &[]);
+        if !with_jacobian {
+            return (fx, SMatrix::zeros());
+        }
         // The rate columns and a failed encoder's own column keep θ or the view's: taken once.
         let column = |up: &SVector<f64, S>| self.arm_rate(failed, up, &[&at_x, &at_c]).0;
         (fx, ekf::jacobian(&column, x, &fx, self.differences))
@@ -369,7 +374,14 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         let r = SVector::from_fn(|s, _| self.variance(s));
         let mut bank = std::mem::take(&mut self.bank);
         for (filter, dynamics) in bank.iter_mut().zip(&self.dynamics) {
-            filter.sample(|x| self.rates(*dynamics, x), self.sample_period, self.process_noise, &z, &r);
+            filter.sample(
+                |x, with_jacobian| self.rates(*dynamics, x, with_jacobian),
+                self.stages,
+                self.sample_period,
+                self.process_noise,
+                &z,
+                &r,
+            );
         }
         self.bank = bank;
         let armed = self.time >= self.arming_time;
@@ -606,6 +618,12 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
             "At arming_time every filter restarts from the estimate of the filter with all sensors (those without an encoder cannot correct a start-up error in that angle)",
             |m| &mut m.sync_at_arming,
         ));
+        vars.push(V::enumeration_parameter(
+            "covariance_jacobians",
+            CovarianceStages::Ends,
+            "Where the filters' covariance integral takes the Jacobian: every RK4 stage, or the first and last (linear in between)",
+            |m| &mut m.stages,
+        ));
         vars
     }
 
@@ -781,8 +799,8 @@ mod tests {
             for dynamics in
                 [Dynamics::Nominal, Dynamics::OpenLoop, Dynamics::Failed(0), Dynamics::Failed(1), Dynamics::Failed(2), Dynamics::Failed(3)]
             {
-                let (fx, jac) = bank.rates(dynamics, &x);
-                let (fx_plain, jac_plain) = ekf::differenced(|x| plain(dynamics, x), differences)(&x);
+                let (fx, jac) = bank.rates(dynamics, &x, true);
+                let (fx_plain, jac_plain) = ekf::differenced(|x| plain(dynamics, x), differences)(&x, true);
                 assert!((fx - fx_plain).amax() < 1e-14 * fx.amax(), "{dynamics:?}: {fx} vs {fx_plain}");
                 assert!((jac - jac_plain).amax() < 1e-8 * jac.amax(), "{dynamics:?} {differences:?}: {jac} vs {jac_plain}");
             }
