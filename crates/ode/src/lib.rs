@@ -19,13 +19,15 @@ pub struct Dopri5 {
     pub max_step: f64,
     /// Step size to try first; 0 before the first step.
     h: f64,
-    /// The error norm of the last accepted step (the PI controller's memory; 1e-4 at least).
-    #[serde(default = "first_error")]
-    error: f64,
+    /// The natural logarithm of the error norm of the last accepted step (the PI controller's
+    /// memory; of 1e-4 at least): a logarithm, so that a step takes one `ln` and one `exp`
+    /// where two `powf` would take twice that.
+    #[serde(default = "first_log_error")]
+    log_error: f64,
 }
 
-fn first_error() -> f64 {
-    1e-4
+fn first_log_error() -> f64 {
+    1e-4f64.ln()
 }
 
 /// The PI step-size controller's weight of the previous error (Hairer, Nørsett & Wanner,
@@ -64,7 +66,7 @@ impl Default for Dopri5 {
 
 impl Dopri5 {
     pub fn new(rtol: f64, atol: f64) -> Self {
-        Dopri5 { rtol, atol, max_step: 0.0, h: 0.0, error: first_error() }
+        Dopri5 { rtol, atol, max_step: 0.0, h: 0.0, log_error: first_log_error() }
     }
 
     /// The settings the FMUs expose as one parameter `rtol`: absolute tolerance `rtol / 100`.
@@ -137,8 +139,11 @@ impl Dopri5 {
                 t = if last { t1 } else { t + h_try };
                 *y = y_new;
                 k1 = k7;
-                let grow = if norm == 0.0 { 5.0 } else { (0.9 * norm.powf(-0.2 + 0.75 * BETA) * self.error.powf(BETA)).clamp(0.2, 5.0) };
-                self.error = norm.max(1e-4);
+                // 0.9 · norm^(−0.2 + 0.75 β) · previous^β.
+                let log_norm = norm.max(1e-300).ln();
+                let grow =
+                    if norm == 0.0 { 5.0 } else { (0.9 * ((-0.2 + 0.75 * BETA) * log_norm + BETA * self.log_error).exp()).clamp(0.2, 5.0) };
+                self.log_error = log_norm.max(first_log_error());
                 // The shortened last step says nothing about the step the dynamics allow.
                 if !last || h_try >= h {
                     h = (h_try * grow).min(h_max);

@@ -65,37 +65,48 @@ pub struct SimpsonWindow {
     samples: Vec<f64>,
     next: usize,
     filled: usize,
+    /// Samples pushed so far: a sample's index in the whole sequence is its push's.
+    pushed: u64,
+    /// The window's samples summed by the parity of that index: the rule's weights 4 and 2
+    /// alternate with it, so the sum is kept in O(1) per push.
+    parity_sums: [f64; 2],
 }
 
 impl SimpsonWindow {
     pub fn new(n: usize) -> SimpsonWindow {
-        SimpsonWindow { samples: vec![0.0; n.max(3) | 1], next: 0, filled: 0 }
+        SimpsonWindow { samples: vec![0.0; n.max(3) | 1], next: 0, filled: 0, pushed: 0, parity_sums: [0.0; 2] }
     }
 
     /// Add a sample; the average over the window (over what has arrived, until it is full).
     pub fn push(&mut self, x: f64) -> f64 {
         let n = self.samples.len();
-        self.samples[self.next] = x;
-        self.next = (self.next + 1) % n;
+        let leaving = std::mem::replace(&mut self.samples[self.next], x);
+        self.parity_sums[(self.pushed % 2) as usize] += x;
+        if self.filled == n {
+            self.parity_sums[((self.pushed - n as u64) % 2) as usize] -= leaving;
+        }
+        self.pushed += 1;
+        self.next = if self.next + 1 == n { 0 } else { self.next + 1 };
         self.filled = (self.filled + 1).min(n);
+        if self.next == 0 {
+            // Once a window: the sums again from the samples, so that rounding cannot drift.
+            // Slot j holds sample pushed − n + j.
+            self.parity_sums = [0.0; 2];
+            for (j, s) in self.samples.iter().enumerate() {
+                self.parity_sums[((self.pushed - n as u64 + j as u64) % 2) as usize] += s;
+            }
+        }
         if self.filled < n {
             return 0.0;
         }
-        // Oldest first; weights 1, 4, 2, 4, ..., 4, 1 over n − 1 intervals of unit length.
-        let mut sum = 0.0;
-        // Oldest first: the ring from `next` on, then from its start.
-        let (newer, older) = self.samples.split_at(self.next);
-        for (k, x) in older.iter().chain(newer).enumerate() {
-            let w = if k == 0 || k == n - 1 {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            sum += w * x;
-        }
-        sum / 3.0 / (n - 1) as f64
+        // Weights 1, 4, 2, 4, ..., 2, 4, 1 from the oldest sample (index pushed − n, in slot
+        // `next`) over n − 1 intervals of unit length. n is odd: the newest has the oldest's
+        // parity, and the interior samples of the other parity are the 4s.
+        let oldest = self.samples[self.next];
+        let parity = ((self.pushed - n as u64) % 2) as usize;
+        let twos = self.parity_sums[parity] - oldest - x;
+        let fours = self.parity_sums[1 - parity];
+        (oldest + x + 4.0 * fours + 2.0 * twos) / 3.0 / (n - 1) as f64
     }
 }
 
@@ -140,5 +151,35 @@ mod tests {
         }
         // ∫₀²⁰ t³ dt / 20 = 20³ / 4.
         assert!((avg - 2000.0).abs() < 1e-9, "{avg}");
+    }
+
+    #[test]
+    fn the_running_window_equals_simpsons_rule_on_the_last_samples() {
+        // A residual-like sequence with a spike 1e6 times the rest: the sums kept per push
+        // against the rule applied to the last n samples afresh. Within round-off of the spike
+        // (1e-16 of 1e3) while it is in the window and until the sums are taken afresh (at most
+        // n samples later), of the rest after.
+        for n in [3, 5, 21] {
+            let mut w = SimpsonWindow::new(n);
+            let xs: Vec<f64> = (0..500).map(|k| if k == 137 { 1e3 } else { 1e-3 * ((k as f64) * 0.7).sin().abs() }).collect();
+            for (k, &x) in xs.iter().enumerate() {
+                let got = w.push(x);
+                if k + 1 < n {
+                    assert_eq!(got, 0.0);
+                    continue;
+                }
+                let last = &xs[k + 1 - n..=k];
+                let weight = |i: usize| match i {
+                    0 => 1.0,
+                    _ if i == n - 1 => 1.0,
+                    _ if i % 2 == 1 => 4.0,
+                    _ => 2.0,
+                };
+                let weighted: f64 = last.iter().enumerate().map(|(i, x)| x * weight(i)).sum();
+                let expected = weighted / 3.0 / (n - 1) as f64;
+                let scale = if k >= 137 && k < 137 + 2 * n { 1e3 } else { 1e-3 };
+                assert!((got - expected).abs() < 1e-13 * scale, "n = {n}, sample {k}: {got} vs {expected}");
+            }
+        }
     }
 }

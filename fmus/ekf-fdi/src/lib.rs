@@ -72,6 +72,10 @@ fmu_abi::enumeration! {
 pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Serialize + DeserializeOwned + Send + 'static {
     /// The arm's trigonometry at one θ.
     type Frames: Copy + std::fmt::Debug;
+    /// The joint angles the frames depend on, so that angles of the same key share them: all of
+    /// θ, or all but θ1 in a horizontal plane (g = 0), where M and the bias do not change when
+    /// the whole arm turns.
+    fn key(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
     /// The model's parameters, for the FMU `M` holding it.
     fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>>;
     /// Check the parameters and fix the model in use.
@@ -86,6 +90,14 @@ pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Seriali
 /// The FDI example's two-link arm, its parameters as RigidTwoLink's.
 impl FilterArm<2> for rigid_two_link::Arm {
     type Frames = rigid_two_link::Trig;
+    /// Without gravity the trigonometry is θ2's alone.
+    fn key(&self, q: &SVector<f64, 2>) -> SVector<f64, 2> {
+        if self.g == 0.0 {
+            Vector2::new(0.0, q[1])
+        } else {
+            *q
+        }
+    }
     fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
         Variable::parameters_of(rigid_two_link::parameters(), "Filter model", arm)
     }
@@ -115,6 +127,13 @@ pub struct PlanarModel<const N: usize> {
 
 impl<const N: usize> FilterArm<N> for PlanarModel<N> {
     type Frames = [Vector2<f64>; N];
+    fn key(&self, q: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut key = *q;
+        if self.model.g == 0.0 {
+            key[0] = 0.0;
+        }
+        key
+    }
     fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
         let mut vars = Variable::parameters_of(PlanarArm::<N>::parameters(), "Filter model", move |m: &mut M| &mut arm(m).arm);
         vars.push(Variable::boolean_parameter("uniform_links", true, UNIFORM_LINKS, move |m| &mut arm(m).uniform_links));
@@ -125,8 +144,9 @@ impl<const N: usize> FilterArm<N> for PlanarModel<N> {
         self.model = self.arm.in_use(self.uniform_links);
         Ok(())
     }
+    /// The frames of the key's angles: without gravity, link 1 along x.
     fn frames(&self, q: &SVector<f64, N>) -> Self::Frames {
-        PlanarArm::frames(q)
+        PlanarArm::frames(&self.key(q))
     }
     fn mass(&self, e: &Self::Frames) -> SMatrix<f64, N, N> {
         self.model.mass_on(e)
@@ -136,12 +156,12 @@ impl<const N: usize> FilterArm<N> for PlanarModel<N> {
     }
 }
 
-/// The filter model at one θ: its frames, M and M⁻¹, taken once for every evaluation at that
-/// θ. M⁻¹ rather than a factor: for N ≤ 3 nalgebra inverts in closed form, and a solve is then
-/// a product, without the divisions of substitution.
+/// The filter model at one θ: its frames, M and M⁻¹, taken once for every evaluation at angles
+/// of the same key ([`FilterArm::key`]). M⁻¹ rather than a factor: for N ≤ 3 nalgebra inverts
+/// in closed form, and a solve is then a product, without the divisions of substitution.
 #[derive(Clone, Copy, Debug)]
 struct AtAngles<F, const N: usize> {
-    q: SVector<f64, N>,
+    key: SVector<f64, N>,
     frames: F,
     mass: SMatrix<f64, N, N>,
     /// None where M is singular (the accelerations are then NaN).
@@ -152,6 +172,16 @@ impl<F, const N: usize> AtAngles<F, N> {
     fn solve(&self, rhs: SVector<f64, N>) -> SVector<f64, N> {
         self.inverse.map(|inverse| inverse * rhs).unwrap_or_else(|| SVector::from_element(f64::NAN))
     }
+}
+
+/// θ and θ̇ of a filter's state x = [θ, θ̇].
+fn angles_and_rates<const N: usize, const S: usize>(x: &SVector<f64, S>) -> (SVector<f64, N>, SVector<f64, N>) {
+    (SVector::from_fn(|i, _| x[i]), SVector::from_fn(|i, _| x[N + i]))
+}
+
+/// ẋ = [θ̇, θ̈].
+fn state_rate<const N: usize, const S: usize>(v: &SVector<f64, N>, a: &SVector<f64, N>) -> SVector<f64, S> {
+    SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] })
 }
 
 /// What a filter's dynamics are.
@@ -290,12 +320,13 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         SVector::from_fn(|i, _| self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - v[i]) + self.kp[i] * (self.y_r[i] - q[i]))
     }
 
-    /// The filter model at `q`: one of the `known` ones if taken at the same θ, else anew.
+    /// The filter model at `q`: one of the `known` ones if taken at the same key, else anew.
     fn at<'a>(&self, q: &SVector<f64, N>, mut known: impl Iterator<Item = &'a AtAngles<A::Frames, N>>) -> AtAngles<A::Frames, N> {
-        known.find(|k| k.q == *q).copied().unwrap_or_else(|| {
+        let key = self.arm.key(q);
+        known.find(|k| k.key == key).copied().unwrap_or_else(|| {
             let frames = self.arm.frames(q);
             let mass = self.arm.mass(&frames);
-            AtAngles { q: *q, frames, mass, inverse: mass.try_inverse() }
+            AtAngles { key, frames, mass, inverse: mass.try_inverse() }
         })
     }
 
@@ -308,8 +339,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         x: &SVector<f64, S>,
         known: &[&AtAngles<A::Frames, N>],
     ) -> (SVector<f64, S>, [AtAngles<A::Frames, N>; 2]) {
-        let q = SVector::<f64, N>::from_fn(|i, _| x[i]);
-        let v = SVector::<f64, N>::from_fn(|i, _| x[N + i]);
+        let (q, v) = angles_and_rates(x);
         let at_x = self.at(&q, known.iter().copied());
         let (tau, at_c) = match failed {
             // The computed-torque PD law on the controller's view (in sensor order θ1, θ̇1, θ2,
@@ -324,7 +354,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
             None => (self.tau, at_x),
         };
         let a = at_x.solve(tau - self.arm.bias(&at_x.frames, &v));
-        (SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] }), [at_x, at_c])
+        (state_rate(&v, &a), [at_x, at_c])
     }
 
     /// f(x) and, if `with_jacobian`, F = ∂f/∂x of a filter (else zeros).
@@ -332,14 +362,12 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         let failed = match dynamics {
             Dynamics::Nominal => {
                 // Linear: F = [[0, I], [−Kp, −Kd]].
-                let q = SVector::<f64, N>::from_fn(|i, _| x[i]);
-                let v = SVector::<f64, N>::from_fn(|i, _| x[N + i]);
-                let a = self.commanded(&q, &v);
+                let (q, v) = angles_and_rates(x);
                 let mut jac = SMatrix::zeros();
                 for i in 0..N {
                     (jac[(i, N + i)], jac[(N + i, i)], jac[(N + i, N + i)]) = (1.0, -self.kp[i], -self.kd[i]);
                 }
-                return (SVector::from_fn(|i, _| if i < N { v[i] } else { a[i - N] }), jac);
+                return (state_rate(&v, &self.commanded(&q, &v)), jac);
             }
             Dynamics::Failed(s) => Some(s),
             Dynamics::OpenLoop => None,
