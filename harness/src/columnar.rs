@@ -246,9 +246,9 @@ mod tests {
     #[test]
     fn a_table_is_written_the_same_every_time_and_bad_fields_are_named() {
         let columns = vec![
-            Column { name: "run".into(), kind: Kind::Integer, unit: String::new(), description: "run".into() },
-            Column { name: "x".into(), kind: Kind::Number, unit: "s".into(), description: "a time".into() },
-            Column { name: "error".into(), kind: Kind::Text, unit: String::new(), description: "what went wrong".into() },
+            Column::new("run", Kind::Integer, "", "run"),
+            Column::new("x", Kind::Number, "s", "a time"),
+            Column::new("error", Kind::Text, "", "what went wrong"),
         ];
         let dir = tempfile::tempdir().unwrap();
         let (a, b) = (dir.path().join("a.parquet"), dir.path().join("b.parquet"));

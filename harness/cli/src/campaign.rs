@@ -135,6 +135,7 @@ fn merge(shards: &[PathBuf], output: &Path) -> Result<()> {
     let mut seen: BTreeMap<usize, &Path> = BTreeMap::new();
     let mut count = None;
     let mut rows: BTreeMap<usize, String> = BTreeMap::new();
+    let mut total = 0;
     for path in shards {
         let sidecar = beside(path, ".provenance.json");
         let text = std::fs::read_to_string(&sidecar).with_context(|| format!("reading {} (a shard's provenance)", sidecar.display()))?;
@@ -160,7 +161,7 @@ fn merge(shards: &[PathBuf], output: &Path) -> Result<()> {
         if let Some(other) = seen.insert(shard.index, path) {
             bail!("{} and {} are both shard {shard}", other.display(), path.display());
         }
-        let total = origin.as_ref().and_then(|o| o["runs"].as_u64()).context("the provenance names no number of runs")? as usize;
+        total = origin.as_ref().and_then(|o| o["runs"].as_u64()).context("the provenance names no number of runs")? as usize;
         let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
         let mut lines = text.split_inclusive('\n');
         let first = lines.next().unwrap_or_default();
@@ -185,7 +186,6 @@ fn merge(shards: &[PathBuf], output: &Path) -> Result<()> {
     if !missing.is_empty() {
         bail!("shards {} are missing", missing.join(", "));
     }
-    let total = origin["runs"].as_u64().unwrap_or_default() as usize;
     if rows.len() != total {
         let absent: Vec<String> = (0..total).filter(|i| !rows.contains_key(i)).take(10).map(|i| i.to_string()).collect();
         bail!("{} of {total} runs are missing (runs {}...): a shard that did not finish?", total - rows.len(), absent.join(", "));
