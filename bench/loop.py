@@ -8,6 +8,7 @@ beside the default, in the same run.
 
 Accuracy: the default run against a reference with the tight settings (the filters' Jacobian by
 central differences at every RK4 stage, HydraulicJoint at rtol 1e-10, the arm at 1e-12). The
+self-repairing arm's planar filters have no closed-form F: they take forward differences. The
 bounds were fixed before the study: 1e-6 rad on the arm's joint angles, 1e-3 of range on the
 torques and on the FDI metrics. The same comparison for the old default (central differences at
 every stage, the joints at 1e-8) says how much of a deviation is the system's own sensitivity
@@ -66,9 +67,13 @@ def speed(repeat):
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "o.csv"
         for label, system, scenario, stop, joints in SYSTEMS:
-            for name, extra in [("default (forward differences, F at the first and last stages)", []),
-                                ("F at every RK4 stage", sets(["fdi.covariance_jacobians=every_stage"])),
-                                ("central differences, F at every stage", sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage"]))]:
+            # Each row takes one lever back from the row before it.
+            joints_1e8 = [f"{j}.rtol=1e-8" for j in joints]
+            for name, extra in [("default (F in closed form at the first and last stages, the joints at rtol 1e-7)", []),
+                                ("the joints at rtol 1e-8", sets(joints_1e8)),
+                                ("and F by forward differences (the last stop's default)", sets(["fdi.jacobian=forward", *joints_1e8])),
+                                ("and F at every RK4 stage", sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage", *joints_1e8])),
+                                ("central differences, F at every stage", sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *joints_1e8]))]:
                 runs = [harness(system, scenario, "--observe", "plant.theta_1", "--output", out, *extra) for _ in range(repeat)]
                 best = min(r[0] for r in runs)
                 print(f"| {label} | {name} | {best:.3f} | {stop / best:.0f} | {min(r[1] for r in runs):.3f} |")

@@ -6,13 +6,16 @@
 //! one [`Simulation`] per thread (its FMUs loaded once, reset between runs); the table is in the
 //! runs' order whatever the threads, so it is the same byte for byte on 1 and on N threads.
 //!
-//! Forking: the runs of one seed and one trigger share their healthy prefix. It is run once,
-//! paused at the fault's tick and saved (every FMU's state by FMI get/set FMU state, and the
-//! master's values: [`Simulation::fork`]); each run restores it and runs only its suffix. The
-//! arithmetic is the same as a full run's, so the rows are the same byte for byte (tested).
+//! Forking: the runs of one seed share their healthy prefixes. One walk of the healthy run goes
+//! through the seed's fault times in order: paused at each and saved there (every FMU's state by
+//! FMI get/set FMU state, and the master's values: [`Simulation::fork`]), each run of that time
+//! restores it and runs only its suffix, and the walk goes on from it to the next time, and at
+//! last to the end as the seed's healthy run. So a seed's prefixes cost one healthy run, however
+//! many fault times (a condition's runs share a walk of their own). The arithmetic is the same
+//! as a full run's, so the rows are the same byte for byte (tested).
 
 use crate::columnar::{Column, Kind};
-use crate::execution::{Pause, Settings, Simulation};
+use crate::execution::{Fork, Pause, Settings, Simulation};
 use crate::loading::{self, Causality, ModelInfo, VarType};
 use crate::manipulator::{Action, Event, EventValue, Scenario};
 use crate::observer::MemoryObserver;
@@ -289,56 +292,86 @@ fn full_run(simulation: &mut Simulation, system: &System, spec: &Spec, run: &Run
     }
 }
 
-/// Runs of one seed and one trigger from their shared healthy prefix (see the module's
-/// documentation); `None` when the prefix cannot be run or saved (the caller runs them whole).
-fn forked_runs(simulation: &mut Simulation, system: &System, spec: &Spec, runs: &[&Run], traces: bool) -> Option<Vec<Outcome>> {
-    let clock = std::time::Instant::now();
-    let first = runs.first()?;
-    begin(simulation, system, spec, first.seed).ok()?;
+/// The runs of one unit from one walk of the healthy run (see the module's documentation): for
+/// each group in turn, the walk goes on healthy from the last fork to the group's trigger, is
+/// saved there, and each of the group's runs restores that and runs its suffix; a group without
+/// a trigger (the seed's healthy run) is the walk going on to the end. Each run's outcome goes
+/// to `deliver` as it ends, in the unit's order; `None` when the walk cannot go on (run or be
+/// saved): the caller runs the runs not delivered whole.
+fn forked_runs(
+    simulation: &mut Simulation,
+    system: &System,
+    spec: &Spec,
+    unit: &[Vec<&Run>],
+    traces: bool,
+    mut deliver: impl FnMut(Outcome),
+) -> Option<()> {
+    begin(simulation, system, spec, unit.first()?.first()?.seed).ok()?;
     simulation.set_scenario(&Scenario::default()).ok()?;
-    let condition;
-    let pause = match first.trigger.as_ref()? {
-        Trigger::At(t) => Pause::At(simulation.tick_of(*t)?),
-        Trigger::When(text) => {
-            condition = simulation.condition(text).ok()?;
-            Pause::When { from: 0, condition: &condition }
+    let (mut prefix, mut fork) = (MemoryObserver::default(), None::<Fork>);
+    for (k, group) in unit.iter().enumerate() {
+        let clock = std::time::Instant::now();
+        if let Some(fork) = &fork {
+            // Back to the walk's last pause, healthy.
+            simulation.set_scenario(&Scenario::default()).ok()?;
+            simulation.restore(fork).ok()?;
         }
-    };
-    let mut prefix = MemoryObserver::default();
-    simulation.run_until(&mut prefix, &pause).ok()?;
-    if simulation.paused().is_none() {
-        // The condition never held: every run is the healthy one, which this was.
-        let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
-        let metrics = metrics(spec, &prefix).map_err(|e| e.to_string());
-        let trace = traces.then_some(prefix);
-        return Some(
-            runs.iter().map(|_| Outcome { metrics: metrics.clone(), fault_time: None, wall: share, trace: trace.clone() }).collect(),
-        );
-    }
-    let fork = simulation.fork().ok()?;
-    let share = clock.elapsed().as_secs_f64() / runs.len() as f64;
-    let outcomes = runs
-        .iter()
-        .map(|run| {
+        let condition;
+        let pause = match &group.first()?.trigger {
+            Some(Trigger::At(t)) => Pause::At(simulation.tick_of(*t)?),
+            Some(Trigger::When(text)) => {
+                condition = simulation.condition(text).ok()?;
+                Pause::When { from: 0, condition: &condition }
+            }
+            None => {
+                // The healthy run: the walk to the end.
+                let result = simulation.run(&mut prefix, |_, _| {}).and_then(|_| metrics(spec, &prefix));
+                let (wall, trace) = (clock.elapsed().as_secs_f64(), traces.then(|| std::mem::take(&mut prefix)));
+                deliver(Outcome { metrics: result.map_err(|e| e.to_string()), fault_time: None, wall, trace });
+                continue;
+            }
+        };
+        // Two triggers on one tick pause once.
+        if !matches!(pause, Pause::At(tick) if simulation.paused() == Some(tick)) {
+            simulation.run_until(&mut prefix, &pause).ok()?;
+        }
+        if simulation.paused().is_none() {
+            // The walk ended before the trigger (a condition that never held, an FMU that ended
+            // the run): every run left is the healthy run, which the walk was.
+            let left = unit[k..].iter().map(Vec::len).sum::<usize>();
+            let share = clock.elapsed().as_secs_f64() / left as f64;
+            let metrics = metrics(spec, &prefix).map_err(|e| e.to_string());
+            let trace = traces.then_some(prefix);
+            for _ in 0..left {
+                deliver(Outcome { metrics: metrics.clone(), fault_time: None, wall: share, trace: trace.clone() });
+            }
+            break;
+        }
+        if let Some(old) = fork.replace(simulation.fork().ok()?) {
+            // A state not given back is the FMU's memory until the instance is freed.
+            let _ = simulation.free(old);
+        }
+        let (share, saved) = (clock.elapsed().as_secs_f64() / group.len() as f64, fork.as_ref()?);
+        for run in group {
             let clock = std::time::Instant::now();
             let mut record = prefix.clone();
             let result = simulation
                 .set_scenario(&run.scenario())
-                .and_then(|()| simulation.restore(&fork))
+                .and_then(|()| simulation.restore(saved))
                 .and_then(|()| simulation.run(&mut record, |_, _| {}))
                 .and_then(|_| metrics(spec, &record));
-            let wall = share + clock.elapsed().as_secs_f64();
-            Outcome {
+            deliver(Outcome {
                 metrics: result.map_err(|e| e.to_string()),
                 fault_time: simulation.scenario_began(),
-                wall,
+                wall: share + clock.elapsed().as_secs_f64(),
                 trace: traces.then_some(record),
-            }
-        })
-        .collect();
-    // A state not given back is the FMU's memory until it is freed with the instance.
-    let _ = simulation.free(fork);
-    Some(outcomes)
+            });
+        }
+    }
+    if let Some(fork) = fork {
+        let _ = simulation.free(fork);
+    }
+    Some(())
 }
 
 fn split(name: &str) -> Result<(&str, &str), Error> {
@@ -346,7 +379,7 @@ fn split(name: &str) -> Result<(&str, &str), Error> {
 }
 
 /// The outcome of one run: its metrics or what went wrong (the campaign goes on), when its
-/// faults took effect, its wall time [s] (a forked run's includes its share of the prefix),
+/// faults took effect, its wall time [s] (a forked run's includes its share of the walk to its fork),
 /// and with [`Options::traces`] its record (the metrics' columns at every step), which only
 /// the `done` callback of [`execute`] sees.
 #[derive(Clone, Debug)]
@@ -363,21 +396,58 @@ pub fn cannot_fork(system: &System, infos: &[ModelInfo]) -> Option<String> {
     Some(format!("{} ({}) cannot get and set its FMU state", c.name, c.path.display()))
 }
 
-/// The work of one thread at a time: runs of one seed and trigger (forked from one prefix), or
-/// one run. Each group is cut into as many pieces as there are threads, so that a few long
-/// groups still keep every thread busy.
-fn units(runs: &[Run], skip: &[bool], fork: bool, threads: usize) -> Vec<Vec<usize>> {
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    for (i, run) in runs.iter().enumerate().filter(|(i, _)| !skip.get(*i).copied().unwrap_or(false)) {
-        let key = |r: &Run| (r.seed, r.trigger.clone());
-        let same = groups.iter_mut().find(|g| fork && run.trigger.is_some() && key(&runs[g[0]]) == key(run));
-        match same {
+/// A thread's piece of work: groups of runs, each group forked from one pause of one walk of
+/// the healthy run ([`forked_runs`]); without forking, one run.
+type Unit = Vec<Vec<usize>>;
+
+/// The units: per seed, one walk through its timed triggers in time order (each trigger's runs
+/// a group) and on to the end as the seed's healthy run; one walk per seed and condition. A
+/// walk's prefixes are run once, whatever the number of triggers. With fewer walks than
+/// threads, each is cut into pieces (runs of consecutive groups, or of one group's runs) so
+/// that every thread has work.
+fn units(runs: &[Run], skip: &[bool], fork: bool, threads: usize) -> Vec<Unit> {
+    let todo = runs.iter().enumerate().filter(|(i, _)| !skip.get(*i).copied().unwrap_or(false));
+    if !fork {
+        return todo.map(|(i, _)| vec![vec![i]]).collect();
+    }
+    // A walk's key: the seed, and the condition of a condition's walk.
+    type Key = (Option<i64>, Option<String>);
+    let walk_of = |r: &Run| match &r.trigger {
+        Some(Trigger::When(c)) => (r.seed, Some(c.clone())),
+        _ => (r.seed, None),
+    };
+    let mut walks: Vec<(Key, Unit)> = Vec::new();
+    for (i, run) in todo {
+        let key = walk_of(run);
+        let walk = match walks.iter().position(|(k, _)| *k == key) {
+            Some(w) => &mut walks[w].1,
+            None => {
+                walks.push((key, Vec::new()));
+                &mut walks.last_mut().expect("just pushed").1
+            }
+        };
+        match walk.iter_mut().find(|g| runs[g[0]].trigger == run.trigger) {
             Some(group) => group.push(i),
-            None => groups.push(vec![i]),
+            None => walk.push(vec![i]),
         }
     }
-    let threads = threads.max(1);
-    groups.into_iter().flat_map(|g| g.chunks(g.len().div_ceil(threads)).map(<[usize]>::to_vec).collect::<Vec<_>>()).collect()
+    // Timed triggers in time order, the healthy run last.
+    let order = |g: &Vec<usize>| match runs[g[0]].trigger {
+        Some(Trigger::At(t)) => t,
+        _ => f64::INFINITY,
+    };
+    let pieces = threads.max(1).div_ceil(walks.len().max(1));
+    let mut out = Vec::new();
+    for (_, mut walk) in walks {
+        walk.sort_by(|a, b| order(a).total_cmp(&order(b)));
+        if walk.len() >= pieces {
+            out.extend(walk.chunks(walk.len().div_ceil(pieces)).map(<[Vec<usize>]>::to_vec));
+        } else {
+            let per = pieces.div_ceil(walk.len());
+            out.extend(walk.iter().flat_map(|g| g.chunks(g.len().div_ceil(per)).map(|c| vec![c.to_vec()])));
+        }
+    }
+    out
 }
 
 /// How a campaign runs: threads, whether runs fork from a shared prefix, whether each run's
@@ -418,20 +488,22 @@ pub fn execute(
                     }
                 };
                 while let Some(unit) = units.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    let members: Vec<&Run> = unit.iter().map(|i| &runs[*i]).collect();
-                    let forked = if options.fork && members[0].trigger.is_some() {
-                        forked_runs(&mut simulation, system, spec, &members, options.traces)
-                    } else {
-                        None
-                    };
-                    let outcomes = forked.unwrap_or_else(|| {
-                        members.iter().map(|run| full_run(&mut simulation, system, spec, run, options.traces)).collect()
-                    });
-                    for (i, mut outcome) in unit.iter().zip(outcomes) {
-                        done(*i, &outcome);
+                    let order: Vec<usize> = unit.iter().flatten().copied().collect();
+                    let delivered = std::cell::Cell::new(0);
+                    let deliver = |mut outcome: Outcome| {
+                        let i = order[delivered.replace(delivered.get() + 1)];
+                        done(i, &outcome);
                         // The record has been handed on: a campaign's traces are not all kept.
                         outcome.trace = None;
-                        results.lock().unwrap_or_else(|p| p.into_inner())[*i] = Some(outcome);
+                        results.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(outcome);
+                    };
+                    if options.fork {
+                        let groups: Vec<Vec<&Run>> = unit.iter().map(|g| g.iter().map(|i| &runs[*i]).collect()).collect();
+                        // A walk that cannot go on leaves its runs not delivered to be run whole.
+                        let _ = forked_runs(&mut simulation, system, spec, &groups, options.traces, deliver);
+                    }
+                    for i in order[delivered.get()..].iter().copied() {
+                        deliver(full_run(&mut simulation, system, spec, &runs[i], options.traces));
                     }
                 }
             });
@@ -558,7 +630,7 @@ pub fn columns(spec: &Spec, system: &System, infos: &[ModelInfo], wall: bool) ->
     }
     out.push(column("error", Kind::Text, "", "what ended the run early, if anything (its metrics are then empty)"));
     if wall {
-        out.push(column("wall_s", Kind::Number, "s", "the run's wall time (a forked run's includes its share of the prefix)"));
+        out.push(column("wall_s", Kind::Number, "s", "the run's wall time (a forked run's includes its share of the walk to its fork)"));
     }
     out
 }
@@ -625,13 +697,21 @@ mod tests {
         assert_eq!(triggers, [Trigger::At(1.0), Trigger::At(2.0), Trigger::When("a.y > 1".into())]);
         assert!(list[1..4].iter().all(|r| r.faults == [f("x")]));
         assert_eq!((list[7].faults.clone(), list[7].seed), (vec![], Some(8)));
-        // Forking groups a seed's runs of one trigger (cut in two for two threads); healthy
-        // runs and runs done before stand alone.
+        // Forking: one walk per seed through its times (a group per time) to its healthy run,
+        // one per seed and condition; cut into pieces when there are fewer walks than threads.
+        // Runs done before are left out.
         let mut skip = vec![false; list.len()];
         skip[4] = true;
-        assert_eq!(units(&list[..7], &skip, true, 1), [vec![0], vec![1], vec![2, 5], vec![3, 6]]);
-        assert_eq!(units(&list[..7], &skip, true, 2), [vec![0], vec![1], vec![2], vec![5], vec![3], vec![6]]);
-        assert_eq!(units(&list[..7], &skip, false, 1).len(), 6);
+        let walks = [vec![vec![1], vec![2, 5], vec![0]], vec![vec![3, 6]]];
+        assert_eq!(units(&list[..7], &skip, true, 1), walks);
+        assert_eq!(units(&list[..7], &skip, true, 2), walks);
+        let pieces = [vec![vec![1], vec![2, 5]], vec![vec![0]], vec![vec![3]], vec![vec![6]]];
+        assert_eq!(units(&list[..7], &skip, true, 4), pieces);
+        assert_eq!(units(&list[..7], &skip, false, 1), [0, 1, 2, 3, 5, 6].map(|i| vec![vec![i]]));
+        // Times out of order are walked in order; both seeds' walks apart.
+        let later_first = Spec { times: vec![2.0, 1.0], conditions: vec![], ..spec };
+        let list = runs(&later_first, &[f("x")]);
+        assert_eq!(units(&list, &[], true, 1), [vec![vec![2], vec![1], vec![0]], vec![vec![5], vec![4], vec![3]]]);
     }
 
     #[test]

@@ -19,9 +19,11 @@ use serde::{Deserialize, Serialize};
 pub struct Trig {
     s2: f64,
     c2: f64,
-    /// cos θ1 and cos(θ1 + θ2); zero when g = 0 (not needed).
+    /// cos θ1, cos(θ1 + θ2) and their sines; zero when g = 0 (not needed).
     c1: f64,
     c12: f64,
+    s1: f64,
+    s12: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -78,8 +80,8 @@ impl Arm {
     /// gravity's cosines only where there is gravity.
     pub fn trig(&self, q: &Vector2<f64>) -> Trig {
         let (s2, c2) = q[1].sin_cos();
-        let (c1, c12) = if self.g == 0.0 { (0.0, 0.0) } else { (q[0].cos(), (q[0] + q[1]).cos()) };
-        Trig { s2, c2, c1, c12 }
+        let ((s1, c1), (s12, c12)) = if self.g == 0.0 { ((0.0, 0.0), (0.0, 0.0)) } else { (q[0].sin_cos(), (q[0] + q[1]).sin_cos()) };
+        Trig { s2, c2, c1, c12, s1, s12 }
     }
 
     /// M on the trigonometry `t` of q.
@@ -100,6 +102,27 @@ impl Arm {
         let (c1, c12) = (t.c1, t.c12);
         let gravity = Vector2::new((m1 * lc1 + m2 * l1) * self.g * c1 + m2 * lc2 * self.g * c12, m2 * lc2 * self.g * c12);
         coriolis + gravity + friction
+    }
+
+    /// The derivatives of the inverse dynamics τ = M(q) w + bias(q, q̇) on the trigonometry `t`
+    /// of q, for the acceleration `w`: (∂τ/∂q, ∂τ/∂q̇). With h = m2 l1 lc2: ∂M/∂θ2 =
+    /// −h sin θ2 [[2, 1], [1, 0]], the Coriolis terms' ∂/∂θ2 are h cos θ2 times theirs over
+    /// h sin θ2, and gravity's cosines turn into minus sines.
+    pub fn torque_jacobians_on(&self, t: &Trig, v: &Vector2<f64>, w: &Vector2<f64>) -> (Matrix2<f64>, Matrix2<f64>) {
+        let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
+        let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
+        let (h0, hs) = (m2 * l1 * lc2, m2 * l1 * lc2 * t.s2);
+        let (k1, k2) = ((m1 * lc1 + m2 * l1) * self.g, m2 * lc2 * self.g);
+        // Gravity's: G1 = k1 cos θ1 + k2 cos(θ1 + θ2), G2 = k2 cos(θ1 + θ2).
+        let (g12, g1) = (-k2 * t.s12, -k1 * t.s1);
+        let d_q = Matrix2::new(
+            g1 + g12,
+            -hs * (2.0 * w[0] + w[1]) - h0 * t.c2 * (2.0 * v[0] * v[1] + v[1] * v[1]) + g12,
+            g12,
+            -hs * w[0] + h0 * t.c2 * v[0] * v[0] + g12,
+        );
+        let d_v = Matrix2::new(-2.0 * hs * v[1] + self.friction[0], -2.0 * hs * (v[0] + v[1]), 2.0 * hs * v[0], self.friction[1]);
+        (d_q, d_v)
     }
 
     /// M(q) and the bias at (q, q̇) on one sine and cosine of θ2.
@@ -142,6 +165,25 @@ pub fn parameters() -> Vec<ParameterRow<Arm>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_torque_jacobians_are_the_inverse_dynamics_differenced() {
+        // τ = M(q) w + bias(q, q̇) differenced centrally with δ = 1e-5: truncation δ² |τ‴| ≈ 1e-8
+        // and round-off 1e-16 |τ| / δ ≈ 1e-9 (|τ| ~ 100 N·m), far below 1e-6 of the largest
+        // entry; a missing or wrong term is of the order of the entries themselves.
+        let arm = Arm { friction: [3.0, 1.5], g: 9.81, ..Arm::default() };
+        let (q, v, w) = (Vector2::new(0.4, -1.1), Vector2::new(0.7, 1.9), Vector2::new(-2.0, 5.0));
+        let tau = |q: &Vector2<f64>, v: &Vector2<f64>| arm.mass(q) * w + arm.bias(q, v);
+        let (d_q, d_v) = arm.torque_jacobians_on(&arm.trig(&q), &v, &w);
+        let delta = 1e-5;
+        for j in 0..2 {
+            let e = Vector2::from_fn(|i, _| if i == j { delta } else { 0.0 });
+            let by_q = (tau(&(q + e), &v) - tau(&(q - e), &v)) / (2.0 * delta);
+            let by_v = (tau(&q, &(v + e)) - tau(&q, &(v - e))) / (2.0 * delta);
+            assert!((d_q.column(j) - by_q).amax() < 1e-6 * d_q.amax(), "dtau/dq_{j}: {} vs {by_q}", d_q.column(j));
+            assert!((d_v.column(j) - by_v).amax() < 1e-6 * d_v.amax(), "dtau/dv_{j}: {} vs {by_v}", d_v.column(j));
+        }
+    }
 
     #[test]
     fn mass_matrix_is_the_kinetic_energy_of_the_rods() {

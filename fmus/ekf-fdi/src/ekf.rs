@@ -8,7 +8,8 @@
 //!
 //! Both integrals are taken together by one RK4 step over the sample period (the covariance
 //! integral itself, not a transition-matrix approximation of it). F comes from the caller:
-//! analytic where f is linear, otherwise by finite differences ([`jacobian`], [`Differences`]):
+//! analytic where f is linear or the arm model has its derivatives, otherwise by finite
+//! differences ([`jacobian`], [`Differences`]):
 //! forward ones reuse the stage's f(x) and need S more evaluations, central ones 2S. It is
 //! taken at the first and last stages and taken linear in between ([`CovarianceStages`], the
 //! default: second order in the period, 3e-7 of range on the FDI outputs), or at every stage.
@@ -22,10 +23,13 @@ fmu_abi::enumeration! {
     /// How the filters take the Jacobian F = ∂f/∂x.
     pub enum Differences: "JacobianDifferences", "Finite differences of the filters' Jacobian" {
         /// (f(x + δ e_j) − f(x)) / δ, reusing the RK4 stage's f(x): S evaluations.
-        #[default]
         Forward = 1 => "forward", "forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)",
         /// (f(x + δ e_j) − f(x − δ e_j)) / 2δ: 2S evaluations, second-order accurate in δ.
         Central = 2 => "central", "central differences: 2S evaluations of f per Jacobian",
+        /// The arm model's own derivatives, where it has them (the two-link arm; the planar
+        /// arm's filters take forward differences): no evaluation of f.
+        #[default]
+        Analytic = 3 => "analytic", "in closed form where the filter model has its derivatives (the two-link arm), else forward differences",
     }
 }
 
@@ -83,7 +87,7 @@ pub fn jacobian<const S: usize>(
         let mut up = *x;
         up[j] += dx;
         let column = match differences {
-            Differences::Forward => (f(&up) - fx) / dx,
+            Differences::Forward | Differences::Analytic => (f(&up) - fx) / dx,
             Differences::Central => {
                 let mut down = *x;
                 down[j] -= dx;
@@ -138,24 +142,38 @@ impl<const S: usize> Filter<S> {
         let x_p = x + (k1x + 2.0 * k2x + 2.0 * k3x + k4x) * (h / 6.0);
         let p_p = p + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0);
         let p_p = (p_p + p_p.transpose()) * 0.5;
-        let mut hm = SMatrix::<f64, S, S>::zeros();
-        for s in 0..S {
-            hm[(s, measures::<S>(s))] = 1.0;
-        }
-        self.residual = z - hm * x_p;
-        let mut rm = SMatrix::from_diagonal(r);
-        if let Some(s) = self.without {
-            // The excluded sensor carries no information for this filter.
-            hm.row_mut(s).fill(0.0);
-            rm[(s, s)] = 1.0;
-        }
-        let innovation = SVector::<f64, S>::from_fn(|s, _| if Some(s) == self.without { 0.0 } else { self.residual[s] });
-        let s_mat = hm * p_p * hm.transpose() + rm;
+        // H selects: sensor s reads state measures(s), and the excluded sensor's row is zero (it
+        // carries no information for this filter). Its products are taken as selections: the
+        // same numbers as the products with H's ones and zeros, without the multiplications.
+        let reads = |s: usize| (Some(s) != self.without).then(|| measures::<S>(s));
+        self.residual = SVector::from_fn(|s, _| z[s] - x_p[measures::<S>(s)]);
+        let innovation = SVector::<f64, S>::from_fn(|s, _| if reads(s).is_some() { self.residual[s] } else { 0.0 });
+        // P Hᵀ, then S = H P Hᵀ + R (1 on the excluded sensor's diagonal).
+        let pht = SMatrix::<f64, S, S>::from_fn(|i, t| reads(t).map_or(0.0, |j| p_p[(i, j)]));
+        let s_mat = SMatrix::<f64, S, S>::from_fn(|s, t| {
+            let noise = if s != t {
+                0.0
+            } else if reads(s).is_some() {
+                r[s]
+            } else {
+                1.0
+            };
+            reads(s).map_or(0.0, |i| pht[(i, t)]) + noise
+        });
         let inverse = s_mat.try_inverse().unwrap_or_else(SMatrix::zeros);
         self.nis = (0..S).filter(|s| Some(*s) != self.without).map(|s| innovation[s].powi(2) / s_mat[(s, s)]).sum();
-        let gain = p_p * hm.transpose() * inverse;
+        let gain = pht * inverse;
+        // I − K H: K's column s lands in column measures(s).
+        let mut i_kh = SMatrix::<f64, S, S>::identity();
+        for s in 0..S {
+            if let Some(j) = reads(s) {
+                for i in 0..S {
+                    i_kh[(i, j)] -= gain[(i, s)];
+                }
+            }
+        }
         self.x = x_p + gain * innovation;
-        self.p = (SMatrix::identity() - gain * hm) * p_p;
+        self.p = i_kh * p_p;
     }
 }
 

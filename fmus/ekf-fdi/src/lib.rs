@@ -85,6 +85,16 @@ pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Seriali
     fn mass(&self, e: &Self::Frames) -> SMatrix<f64, N, N>;
     /// c(θ, θ̇) + G(θ) + B θ̇ on the frames of θ.
     fn bias(&self, e: &Self::Frames, v: &SVector<f64, N>) -> SVector<f64, N>;
+    /// (∂τ/∂θ, ∂τ/∂θ̇) of the inverse dynamics τ = M(θ) w + bias(θ, θ̇) on the frames of θ, for
+    /// the acceleration w, where the model has them in closed form (else the filters difference).
+    fn torque_jacobians(
+        &self,
+        _e: &Self::Frames,
+        _v: &SVector<f64, N>,
+        _w: &SVector<f64, N>,
+    ) -> Option<(SMatrix<f64, N, N>, SMatrix<f64, N, N>)> {
+        None
+    }
 }
 
 /// The FDI example's two-link arm, its parameters as RigidTwoLink's.
@@ -112,6 +122,14 @@ impl FilterArm<2> for rigid_two_link::Arm {
     }
     fn bias(&self, e: &Self::Frames, v: &SVector<f64, 2>) -> SVector<f64, 2> {
         self.bias_on(e, v)
+    }
+    fn torque_jacobians(
+        &self,
+        e: &Self::Frames,
+        v: &SVector<f64, 2>,
+        w: &SVector<f64, 2>,
+    ) -> Option<(SMatrix<f64, 2, 2>, SMatrix<f64, 2, 2>)> {
+        Some(self.torque_jacobians_on(e, v, w))
     }
 }
 
@@ -261,7 +279,7 @@ impl<A: Default, const N: usize, const S: usize> Default for EkfFdiN<A, N, S> {
         EkfFdiN {
             arm: A::default(),
             scheme: Scheme::Report,
-            differences: Differences::Forward,
+            differences: Differences::Analytic,
             stages: CovarianceStages::Ends,
             kp: SVector::zeros(),
             kd: SVector::zeros(),
@@ -376,9 +394,57 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         if !with_jacobian {
             return (fx, SMatrix::zeros());
         }
+        if self.differences == Differences::Analytic {
+            if let Some(jac) = self.analytic_jacobian(failed, x, &fx, &at_x, &at_c) {
+                return (fx, jac);
+            }
+        }
         // The rate columns and a failed encoder's own column keep θ or the view's: taken once.
         let column = |up: &SVector<f64, S>| self.arm_rate(failed, up, &[&at_x, &at_c]).0;
         (fx, ekf::jacobian(&column, x, &fx, self.differences))
+    }
+
+    /// F in closed form, where the arm model has its inverse dynamics' derivatives: from
+    /// M(θ) θ̈ + bias(θ, θ̇) = τ(x), ∂θ̈/∂x = M⁻¹ (∂τ/∂x − ∂(M w + bias)/∂x at w = θ̈); in closed
+    /// loop τ = M(θ_c) u + bias(θ_c, θ̇_c) on the controller's view, u = θ̈_r + Kd (θ̇_r − θ̇_c) +
+    /// Kp (θ_r − θ_c), which does not depend on the state the failed sensor's signal replaces.
+    fn analytic_jacobian(
+        &self,
+        failed: Option<usize>,
+        x: &SVector<f64, S>,
+        fx: &SVector<f64, S>,
+        at_x: &AtAngles<A::Frames, N>,
+        at_c: &AtAngles<A::Frames, N>,
+    ) -> Option<SMatrix<f64, S, S>> {
+        let (_, v) = angles_and_rates::<N, S>(x);
+        let (_, acceleration) = angles_and_rates::<N, S>(fx);
+        let (by_q, by_v) = self.arm.torque_jacobians(&at_x.frames, &v, &acceleration)?;
+        // ∂τ/∂x, as columns over x = [θ, θ̇].
+        let mut d_tau = SMatrix::<f64, N, S>::zeros();
+        if let Some(s) = failed {
+            let mut c = SVector::<f64, S>::from_fn(|k, _| x[measures::<S>(k)]);
+            c[s] = self.signal[s];
+            let (cq, cv) = (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]));
+            let (c_q, c_v) = self.arm.torque_jacobians(&at_c.frames, &cv, &self.commanded(&cq, &cv))?;
+            for j in 0..N {
+                d_tau.set_column(j, &(c_q.column(j) - at_c.mass.column(j) * self.kp[j]));
+                d_tau.set_column(N + j, &(c_v.column(j) - at_c.mass.column(j) * self.kd[j]));
+            }
+            d_tau.column_mut(measures::<S>(s)).fill(0.0);
+        }
+        for j in 0..N {
+            let mut column = d_tau.column_mut(j);
+            column -= by_q.column(j);
+            let mut column = d_tau.column_mut(N + j);
+            column -= by_v.column(j);
+        }
+        let d_acceleration = at_x.inverse? * d_tau;
+        let mut jac = SMatrix::<f64, S, S>::zeros();
+        for i in 0..N {
+            jac[(i, N + i)] = 1.0;
+            jac.set_row(N + i, &d_acceleration.row(i));
+        }
+        Some(jac)
     }
 
     fn variance(&self, sensor: usize) -> f64 {
@@ -504,8 +570,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
         vars.push(V::enumeration_parameter("scheme", Scheme::Report, "The detection and isolation scheme", |m| &mut m.scheme));
         vars.push(V::enumeration_parameter(
             "jacobian",
-            Differences::Forward,
-            "The filters' Jacobian by forward or central differences",
+            Differences::Analytic,
+            "The filters' Jacobian: in closed form where the arm model has it (else forward differences), or by forward or central differences",
             |m| &mut m.differences,
         ));
         for i in 0..N {
@@ -799,38 +865,51 @@ mod tests {
         // (a Cholesky solve), differenced column by column. The solves differ in round-off
         // (1e-16 relative), which a difference of step 1e-6 makes 1e-10 in F; a frame or a
         // mass matrix shared where it must not be would be off by the step itself.
-        let mut bank = EkfFdi::new();
-        bank.initialize().unwrap();
-        (bank.y_r, bank.y_r_dot, bank.y_r_ddot) = (SVector::from([0.3, -0.2]), SVector::from([0.5, 0.1]), SVector::from([-1.0, 2.0]));
-        bank.signal = SVector::from([0.31, 0.45, -0.18, 0.0]);
-        bank.tau = SVector::from([120.0, -40.0]);
-        let x = SVector::<f64, 4>::from([0.3, -0.21, 0.52, 0.08]);
-        let arm = bank.arm;
-        let plain = |dynamics: Dynamics, x: &SVector<f64, 4>| {
-            let (q, v) = (Vector2::new(x[0], x[1]), Vector2::new(x[2], x[3]));
-            let a = match dynamics {
-                Dynamics::Nominal => bank.commanded(&q, &v),
-                Dynamics::OpenLoop => arm.acceleration(&q, &v, &bank.tau),
-                Dynamics::Failed(s) => {
-                    let mut c = SVector::<f64, 4>::from([x[0], x[2], x[1], x[3]]);
-                    c[s] = bank.signal[s];
-                    let (cq, cv) = (Vector2::new(c[0], c[2]), Vector2::new(c[1], c[3]));
-                    let (mass, bias) = arm.mass_and_bias(&cq, &cv);
-                    arm.acceleration(&q, &v, &(mass * bank.commanded(&cq, &cv) + bias))
-                }
+        // In a horizontal plane (θ1 does not count) and under gravity with friction.
+        for (g, friction) in [(0.0, [0.0; 2]), (9.81, [3.0, 1.5])] {
+            let mut bank = EkfFdi::new();
+            (bank.arm.g, bank.arm.friction) = (g, friction);
+            bank.initialize().unwrap();
+            (bank.y_r, bank.y_r_dot, bank.y_r_ddot) = (SVector::from([0.3, -0.2]), SVector::from([0.5, 0.1]), SVector::from([-1.0, 2.0]));
+            bank.signal = SVector::from([0.31, 0.45, -0.18, 0.0]);
+            bank.tau = SVector::from([120.0, -40.0]);
+            let x = SVector::<f64, 4>::from([0.3, -0.21, 0.52, 0.08]);
+            let arm = bank.arm;
+            let plain = |dynamics: Dynamics, x: &SVector<f64, 4>| {
+                let (q, v) = (Vector2::new(x[0], x[1]), Vector2::new(x[2], x[3]));
+                let a = match dynamics {
+                    Dynamics::Nominal => bank.commanded(&q, &v),
+                    Dynamics::OpenLoop => arm.acceleration(&q, &v, &bank.tau),
+                    Dynamics::Failed(s) => {
+                        let mut c = SVector::<f64, 4>::from([x[0], x[2], x[1], x[3]]);
+                        c[s] = bank.signal[s];
+                        let (cq, cv) = (Vector2::new(c[0], c[2]), Vector2::new(c[1], c[3]));
+                        let (mass, bias) = arm.mass_and_bias(&cq, &cv);
+                        arm.acceleration(&q, &v, &(mass * bank.commanded(&cq, &cv) + bias))
+                    }
+                };
+                SVector::<f64, 4>::from([v[0], v[1], a[0], a[1]])
             };
-            SVector::<f64, 4>::from([v[0], v[1], a[0], a[1]])
-        };
-        let mut banks = [bank.clone(), bank.clone()];
-        banks[1].differences = Differences::Central;
-        for (bank, differences) in banks.iter().zip([Differences::Forward, Differences::Central]) {
-            for dynamics in
-                [Dynamics::Nominal, Dynamics::OpenLoop, Dynamics::Failed(0), Dynamics::Failed(1), Dynamics::Failed(2), Dynamics::Failed(3)]
-            {
-                let (fx, jac) = bank.rates(dynamics, &x, true);
-                let (fx_plain, jac_plain) = ekf::differenced(|x| plain(dynamics, x), differences)(&x, true);
-                assert!((fx - fx_plain).amax() < 1e-14 * fx.amax(), "{dynamics:?}: {fx} vs {fx_plain}");
-                assert!((jac - jac_plain).amax() < 1e-8 * jac.amax(), "{dynamics:?} {differences:?}: {jac} vs {jac_plain}");
+            let mut banks = [bank.clone(), bank.clone(), bank.clone()];
+            (banks[0].differences, banks[1].differences) = (Differences::Forward, Differences::Central);
+            for (bank, differences) in banks.iter().zip([Differences::Forward, Differences::Central, Differences::Analytic]) {
+                for dynamics in [
+                    Dynamics::Nominal,
+                    Dynamics::OpenLoop,
+                    Dynamics::Failed(0),
+                    Dynamics::Failed(1),
+                    Dynamics::Failed(2),
+                    Dynamics::Failed(3),
+                ] {
+                    let (fx, jac) = bank.rates(dynamics, &x, true);
+                    // The closed form against the plain loop's central differences (δ = 1e-6:
+                    // truncation δ² |f‴| and round-off 1e-16 |f| / δ, both below 1e-9 of F here);
+                    // a term missing from it would be off by the order of F's entries.
+                    let scheme = if differences == Differences::Analytic { Differences::Central } else { differences };
+                    let (fx_plain, jac_plain) = ekf::differenced(|x| plain(dynamics, x), scheme)(&x, true);
+                    assert!((fx - fx_plain).amax() < 1e-14 * fx.amax(), "{dynamics:?}: {fx} vs {fx_plain}");
+                    assert!((jac - jac_plain).amax() < 1e-8 * jac.amax(), "{dynamics:?} {differences:?}: {jac} vs {jac_plain}");
+                }
             }
         }
     }

@@ -161,14 +161,20 @@ impl HydraulicJoint {
         !matches!(self.fault[a], ActuatorFault::ValveStuck | ActuatorFault::HardOver)
     }
 
+    /// The orifice's root for a fully open valve at nominal supply against load pressure `p`,
+    /// in the direction the shaft moves (the feedforward's rated flow is `orifice` times it).
+    fn rated_root(&self, nominal: &Nominal, p: f64) -> f64 {
+        nominal.root(self.supply_pressure, self.theta_dot.signum() * p)
+    }
+
     /// The pressure loop's valve command and the integrator's rate, for actuator a at state y
-    /// (the joint's electronics: known to the monitor).
-    fn command(&self, nominal: &Nominal, a: usize, y: &State, target: f64) -> (f64, f64) {
+    /// whose valve fully open would pass `rated` (the joint's electronics: known to the
+    /// monitor).
+    fn command(&self, a: usize, y: &State, target: f64, rated: f64) -> (f64, f64) {
         let (p, z) = (y[PER * a + 2], y[PER * a + 3]);
         let error = (target - p) / self.supply_pressure;
         // Load-flow feedforward: open the valve for the flow the moving shaft takes, so that
         // the loop only has to make up for leakage and compressibility.
-        let rated = nominal.flow(1.0, self.supply_pressure, self.theta_dot.signum() * p);
         let feedforward = if self.feedforward && rated > 0.0 { self.displacement * self.theta_dot / rated } else { 0.0 };
         let command = (self.loop_gain * error + self.loop_integral * z + feedforward).clamp(-1.0, 1.0);
         // Anti-windup: stop integrating once the integral alone opens the valve fully.
@@ -205,7 +211,8 @@ impl HydraulicJoint {
         let nominal = self.nominal();
         for a in 0..2 {
             let (x, v, p) = (y[PER * a], y[PER * a + 1], y[PER * a + 2]);
-            let (command, dz) = self.command(&nominal, a, y, targets[a]);
+            let rated_root = self.rated_root(&nominal, p);
+            let (command, dz) = self.command(a, y, targets[a], nominal.orifice * rated_root);
             let (dx, dv) = if self.spool_moves(a) {
                 let acc = self.valve_frequency.powi(2) * (command - x) - 2.0 * self.valve_damping * self.valve_frequency * v;
                 // At a stop the spool cannot move further out.
@@ -217,7 +224,11 @@ impl HydraulicJoint {
             } else {
                 (0.0, 0.0)
             };
-            let flow = nominal.flow(self.spool_of(a, y), self.supply_of(a), p);
+            // The valve's orifice: the rated one's root where it sees the same pressure drop
+            // (full supply, opening in the direction the shaft moves), as it mostly does.
+            let (opening, supply) = (self.spool_of(a, y), self.supply_of(a));
+            let same = supply == self.supply_pressure && opening.signum() == self.theta_dot.signum();
+            let flow = nominal.orifice * opening * if same { rated_root } else { nominal.root(supply, opening.signum() * p) };
             let dp = 4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - self.leakage_of(a) * p);
             dy[PER * a] = dx;
             dy[PER * a + 1] = dv;
@@ -238,7 +249,7 @@ impl HydraulicJoint {
                 supply: self.supply_of(a) + self.noise_pressure * noise[0],
                 load: y[PER * a + 2] + self.noise_pressure * noise[1],
                 spool: self.spool_of(a, &y) + self.noise_spool * noise[2],
-                command: self.command(&nominal, a, &y, targets[a]).0,
+                command: self.command(a, &y, targets[a], nominal.orifice * self.rated_root(&nominal, y[PER * a + 2])).0,
                 theta_dot: self.theta_dot,
             };
             self.monitors[a].sample(&nominal, &self.settings, &m, dt);
@@ -297,7 +308,9 @@ impl Model for HydraulicJoint {
                 "Redundancy management: bypass a failed actuator, give its share to the healthy one",
                 |m| &mut m.redundancy,
             ),
-            V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
+            // 1e-7: against a reference at 1e-10 the arm's angles move by 2.4e-8 rad in fdi_ekf and
+            // 2.0e-7 rad in self_repair (the bound is 1e-6; README, the accuracy study).
+            V::parameter("rtol", 1e-7, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
             V::parameter("monitor_period", 1e-3, "s", "Sample period of the joint monitor and its transducers", |m| &mut m.monitor_period),
             V::parameter("noise_pressure", 0.05e6, "Pa", "Noise (standard deviation) of the supply and load pressure transducers", |m| {
                 &mut m.noise_pressure

@@ -62,7 +62,13 @@ impl Nominal {
     /// Flow through the valve at opening x against load pressure p with supply `supply` [m³/s].
     pub fn flow(&self, x: f64, supply: f64, p: f64) -> f64 {
         let opening = x.clamp(-1.0, 1.0);
-        self.orifice * opening * ((supply - opening.signum() * p).max(0.0) / self.density).sqrt()
+        self.orifice * opening * self.root(supply, opening.signum() * p)
+    }
+
+    /// The orifice's √(Δp / ρ) for supply `supply` against the load pressure `p` the opening
+    /// works against (signed), zero where that is not positive [m/s].
+    pub fn root(&self, supply: f64, p: f64) -> f64 {
+        ((supply - p).max(0.0) / self.density).sqrt()
     }
 
     /// The flow of a fully open valve at nominal supply and no load [m³/s].
