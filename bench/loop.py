@@ -67,13 +67,13 @@ def speed(repeat):
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "o.csv"
         for label, system, scenario, stop, joints in SYSTEMS:
-            # Each row takes one lever back from the row before it.
-            joints_1e8 = [f"{j}.rtol=1e-8" for j in joints]
-            for name, extra in [("default (F in closed form at the first and last stages, the joints at rtol 1e-7)", []),
-                                ("the joints at rtol 1e-8", sets(joints_1e8)),
-                                ("and F by forward differences (the last stop's default)", sets(["fdi.jacobian=forward", *joints_1e8])),
-                                ("and F at every RK4 stage", sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage", *joints_1e8])),
-                                ("central differences, F at every stage", sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *joints_1e8]))]:
+            # The default, a looser lever not taken, then each row takes one lever back from the
+            # row before it.
+            for name, extra in [("default (F in closed form at the first and last stages)", []),
+                                ("the joints at rtol 1e-7 (not the default)", sets([f"{j}.rtol=1e-7" for j in joints])),
+                                ("F by forward differences (the last stop's default)", sets(["fdi.jacobian=forward"])),
+                                ("and F at every RK4 stage", sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage"])),
+                                ("central differences, F at every stage", sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage"]))]:
                 runs = [harness(system, scenario, "--observe", "plant.theta_1", "--output", out, *extra) for _ in range(repeat)]
                 best = min(r[0] for r in runs)
                 print(f"| {label} | {name} | {best:.3f} | {stop / best:.0f} | {min(r[1] for r in runs):.3f} |")

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{b759c01c-45c5-4234-2057-6f0ca00182f1}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{5e8d7433-f082-8c67-f8a3-be697d4427e4}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -113,7 +113,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-7"/>
+      <Real start="1e-8"/>
     </ScalarVariable>
     <ScalarVariable name="monitor_period" valueReference="20" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.001" unit="s"/>

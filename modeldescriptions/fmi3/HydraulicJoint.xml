@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{ee526b31-e585-8790-78c9-28031ce66b5d}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{fecd91af-83f4-4c86-15a9-1673aaf9b0fb}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -73,7 +73,7 @@
     <Boolean name="flow_feedforward" valueReference="16" description="Open the valve for the flow D_m theta_dot the moving shaft takes" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Float64 name="J_load" valueReference="17" description="Load inertia, for the natural-frequency output only" causality="parameter" variability="fixed" initial="exact" start="38.5" unit="kg.m2"/>
     <Boolean name="redundancy" valueReference="18" description="Redundancy management: bypass a failed actuator, give its share to the healthy one" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Float64 name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-7"/>
+    <Float64 name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
     <Float64 name="monitor_period" valueReference="20" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="s"/>
     <Float64 name="noise_pressure" valueReference="21" description="Noise (standard deviation) of the supply and load pressure transducers" causality="parameter" variability="fixed" initial="exact" start="50000" unit="Pa"/>
     <Float64 name="noise_spool" valueReference="22" description="Noise of the spool LVDT (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.005"/>

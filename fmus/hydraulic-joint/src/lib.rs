@@ -172,7 +172,8 @@ impl HydraulicJoint {
     /// monitor).
     fn command(&self, a: usize, y: &State, target: f64, rated: f64) -> (f64, f64) {
         let (p, z) = (y[PER * a + 2], y[PER * a + 3]);
-        let error = (target - p) / self.supply_pressure;
+        // Times 1/P_s, off the critical path as in `Nominal::root`.
+        let error = (target - p) * self.supply_pressure.recip();
         // Load-flow feedforward: open the valve for the flow the moving shaft takes, so that
         // the loop only has to make up for leakage and compressibility.
         let feedforward = if self.feedforward && rated > 0.0 { self.displacement * self.theta_dot / rated } else { 0.0 };
@@ -308,9 +309,10 @@ impl Model for HydraulicJoint {
                 "Redundancy management: bypass a failed actuator, give its share to the healthy one",
                 |m| &mut m.redundancy,
             ),
-            // 1e-7: against a reference at 1e-10 the arm's angles move by 2.4e-8 rad in fdi_ekf and
-            // 2.0e-7 rad in self_repair (the bound is 1e-6; README, the accuracy study).
-            V::parameter("rtol", 1e-7, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
+            // Not 1e-7, though it is 9 % faster and within the accuracy study's bounds: in the FDI
+            // campaign it moves one of 976 isolation times by a sample against joints at 1e-10,
+            // where 1e-8 moves none (README, the accuracy study).
+            V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
             V::parameter("monitor_period", 1e-3, "s", "Sample period of the joint monitor and its transducers", |m| &mut m.monitor_period),
             V::parameter("noise_pressure", 0.05e6, "Pa", "Noise (standard deviation) of the supply and load pressure transducers", |m| {
                 &mut m.noise_pressure
