@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{560442b8-5a2f-6f53-b40d-f75b97bde5dd}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{d0819c4a-b70c-b7db-05a4-51ff7802e04a}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -44,7 +44,7 @@
       <Enumeration>
         <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
         <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>
-        <Item name="analytic" value="3" description="in closed form where the filter model has its derivatives (the two-link arm), else forward differences"/>
+        <Item name="analytic" value="3" description="in closed form from the filter model's inverse-dynamics derivatives: no evaluation of f"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="IsolatedSensor" description="The sensor the FDI isolated">
@@ -95,7 +95,7 @@
     <ScalarVariable name="scheme" valueReference="8" description="The detection and isolation scheme" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="FdiScheme" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="jacobian" valueReference="9" description="The filters' Jacobian: in closed form where the arm model has it (else forward differences), or by forward or central differences" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="jacobian" valueReference="9" description="The filters' Jacobian: in closed form from the arm model's derivatives, or by forward or central differences" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="JacobianDifferences" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_1" valueReference="10" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{836c0ff5-0f47-d735-32b7-6f299d9c2a6a}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{b8ab4f2e-0b3d-298f-b5a4-abe70551ef16}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -41,7 +41,7 @@
     <EnumerationType name="JacobianDifferences" description="Finite differences of the filters' Jacobian">
       <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
       <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>
-      <Item name="analytic" value="3" description="in closed form where the filter model has its derivatives (the two-link arm), else forward differences"/>
+      <Item name="analytic" value="3" description="in closed form from the filter model's inverse-dynamics derivatives: no evaluation of f"/>
     </EnumerationType>
     <EnumerationType name="IsolatedSensor" description="The sensor the FDI isolated">
       <Item name="none" value="0" description="no sensor isolated"/>
@@ -72,7 +72,7 @@
     <Float64 name="b_2" valueReference="6" description="Filter model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
     <Float64 name="g" valueReference="7" description="Filter model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
     <Enumeration name="scheme" valueReference="8" description="The detection and isolation scheme" causality="parameter" variability="fixed" initial="exact" declaredType="FdiScheme" start="1"/>
-    <Enumeration name="jacobian" valueReference="9" description="The filters' Jacobian: in closed form where the arm model has it (else forward differences), or by forward or central differences" causality="parameter" variability="fixed" initial="exact" declaredType="JacobianDifferences" start="3"/>
+    <Enumeration name="jacobian" valueReference="9" description="The filters' Jacobian: in closed form from the arm model's derivatives, or by forward or central differences" causality="parameter" variability="fixed" initial="exact" declaredType="JacobianDifferences" start="3"/>
     <Float64 name="Kp_1" valueReference="10" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
     <Float64 name="Kd_1" valueReference="11" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
     <Float64 name="Kp_2" valueReference="12" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>

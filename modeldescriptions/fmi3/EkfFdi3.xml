@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{4b157f31-d570-4377-4479-844144a8e3ae}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{3484a0b8-5b7d-3e9b-cad0-5a155d913229}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -44,7 +44,7 @@
     <EnumerationType name="JacobianDifferences" description="Finite differences of the filters' Jacobian">
       <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
       <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>
-      <Item name="analytic" value="3" description="in closed form where the filter model has its derivatives (the two-link arm), else forward differences"/>
+      <Item name="analytic" value="3" description="in closed form from the filter model's inverse-dynamics derivatives: no evaluation of f"/>
     </EnumerationType>
     <EnumerationType name="IsolatedSensor" description="The sensor the FDI isolated">
       <Item name="none" value="0" description="no sensor isolated"/>
@@ -87,7 +87,7 @@
     <Float64 name="g" valueReference="16" description="Filter model: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
     <Boolean name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Enumeration name="scheme" valueReference="18" description="The detection and isolation scheme" causality="parameter" variability="fixed" initial="exact" declaredType="FdiScheme" start="1"/>
-    <Enumeration name="jacobian" valueReference="19" description="The filters' Jacobian: in closed form where the arm model has it (else forward differences), or by forward or central differences" causality="parameter" variability="fixed" initial="exact" declaredType="JacobianDifferences" start="3"/>
+    <Enumeration name="jacobian" valueReference="19" description="The filters' Jacobian: in closed form from the arm model's derivatives, or by forward or central differences" causality="parameter" variability="fixed" initial="exact" declaredType="JacobianDifferences" start="3"/>
     <Float64 name="Kp_1" valueReference="20" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
     <Float64 name="Kd_1" valueReference="21" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
     <Float64 name="Kp_2" valueReference="22" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>

@@ -141,6 +141,62 @@ impl<const N: usize> PlanarArm<N> {
         tau
     }
 
+    /// The derivatives of the inverse dynamics τ = M(θ) w + bias(θ, θ̇) (gravity and friction
+    /// included) on link frames `e`: (∂τ/∂θ, ∂τ/∂θ̇), by the Newton–Euler recursion's tangents,
+    /// one pass per joint angle and rate. Turning joint j turns every link k ≥ j,
+    /// δe_k = perp(e_k) δθ_j, and its rate spins them, δω_k = δθ̇_j.
+    pub fn torque_jacobians_on(
+        &self,
+        e: &[Vector2<f64>; N],
+        v: &SVector<f64, N>,
+        w: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        // The recursion's own values: rates, accelerations, link vectors, forces.
+        let (rc, rl): ([Vector2<f64>; N], [Vector2<f64>; N]) =
+            (std::array::from_fn(|i| e[i] * self.lc[i]), std::array::from_fn(|i| e[i] * self.l[i]));
+        let (mut omega, mut alpha, mut a_com) = ([0.0; N], [0.0; N], [Vector2::zeros(); N]);
+        let (mut om, mut al, mut a_joint) = (0.0, 0.0, Vector2::new(0.0, self.g));
+        for i in 0..N {
+            (om, al) = (om + v[i], al + w[i]);
+            (omega[i], alpha[i]) = (om, al);
+            a_com[i] = a_joint + perp(rc[i]) * al - rc[i] * (om * om);
+            a_joint += perp(rl[i]) * al - rl[i] * (om * om);
+        }
+        // The force link i takes from link i − 1, and the one it passes to link i + 1.
+        let mut force = [Vector2::zeros(); N];
+        for i in (0..N).rev() {
+            force[i] = a_com[i] * self.m[i] + if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
+        }
+        let passed = |i: usize| if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
+        // The tangent of τ for joint j's angle (`angle`) or rate.
+        let tangent = |j: usize, angle: bool| -> SVector<f64, N> {
+            let (mut d_rc, mut d_rl, mut d_com) = ([Vector2::zeros(); N], [Vector2::zeros(); N], [Vector2::zeros(); N]);
+            let mut d_joint = Vector2::zeros();
+            for i in j..N {
+                let (d_phi, d_omega) = if angle { (1.0, 0.0) } else { (0.0, 1.0) };
+                (d_rc[i], d_rl[i]) = (perp(rc[i]) * d_phi, perp(rl[i]) * d_phi);
+                let om = omega[i];
+                d_com[i] = d_joint + perp(d_rc[i]) * alpha[i] - d_rc[i] * (om * om) - rc[i] * (2.0 * om * d_omega);
+                d_joint += perp(d_rl[i]) * alpha[i] - d_rl[i] * (om * om) - rl[i] * (2.0 * om * d_omega);
+            }
+            let (mut d_next, mut d_n) = (Vector2::zeros(), 0.0);
+            let mut d_tau = SVector::zeros();
+            for i in (0..N).rev() {
+                let d_f = d_com[i] * self.m[i] + d_next;
+                d_n += cross(d_rc[i], force[i]) + cross(rc[i], d_f) + cross(d_rl[i] - d_rc[i], passed(i)) + cross(rl[i] - rc[i], d_next);
+                d_tau[i] = d_n + if !angle && i == j { self.friction[i] } else { 0.0 };
+                d_next = d_f;
+            }
+            d_tau
+        };
+        let (mut by_angle, mut by_rate) = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());
+        for j in 0..N {
+            by_angle.set_column(j, &tangent(j, true));
+            by_rate.set_column(j, &tangent(j, false));
+        }
+        (by_angle, by_rate)
+    }
+
     /// The inverse dynamics τ(θ, θ̇, θ̈) with gravity and friction.
     pub fn torque(&self, q: &SVector<f64, N>, v: &SVector<f64, N>, a: &SVector<f64, N>) -> SVector<f64, N> {
         self.inverse(q, v, a, self.g, true)
@@ -340,6 +396,30 @@ mod tests {
                 let column = arm.newton_euler(&e, &Vector3::zeros(), &Vector3::from_fn(|k, _| (k == c) as u8 as f64), 0.0, false);
                 assert!((m.column(c) - column).norm() < 1e-12 * m.norm(), "column {c} at {q:?}: {} vs {column}", m.column(c));
             }
+        }
+    }
+
+    #[test]
+    fn the_torque_jacobians_are_the_inverse_dynamics_differenced() {
+        // Three unequal links under gravity with friction; τ = M(θ) w + bias(θ, θ̇) differenced
+        // centrally with δ = 1e-5: truncation δ² |τ‴| ≈ 1e-8 and round-off 1e-16 |τ| / δ ≈
+        // 1e-9, far below 1e-6 of the largest entry, where a missing term is of its order.
+        let arm = PlanarArm::<3> {
+            lc: Vector3::new(0.3, 0.5, 0.2),
+            inertia: Vector3::new(0.9, 0.4, 0.2),
+            friction: Vector3::new(3.0, 1.5, 0.7),
+            g: 9.81,
+            ..Default::default()
+        };
+        let (q, v, w) = (Vector3::new(0.4, -1.1, 0.7), Vector3::new(0.7, 1.9, -1.3), Vector3::new(-2.0, 5.0, 1.0));
+        let (by_angle, by_rate) = arm.torque_jacobians_on(&PlanarArm::frames(&q), &v, &w);
+        let delta = 1e-5;
+        for j in 0..3 {
+            let e = Vector3::from_fn(|i, _| if i == j { delta } else { 0.0 });
+            let d_q = (arm.torque(&(q + e), &v, &w) - arm.torque(&(q - e), &v, &w)) / (2.0 * delta);
+            let d_v = (arm.torque(&q, &(v + e), &w) - arm.torque(&q, &(v - e), &w)) / (2.0 * delta);
+            assert!((by_angle.column(j) - d_q).amax() < 1e-6 * by_angle.amax(), "dtau/dq_{j}: {} vs {d_q}", by_angle.column(j));
+            assert!((by_rate.column(j) - d_v).amax() < 1e-6 * by_rate.amax(), "dtau/dv_{j}: {} vs {d_v}", by_rate.column(j));
         }
     }
 

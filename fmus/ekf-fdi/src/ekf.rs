@@ -26,10 +26,10 @@ fmu_abi::enumeration! {
         Forward = 1 => "forward", "forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)",
         /// (f(x + δ e_j) − f(x − δ e_j)) / 2δ: 2S evaluations, second-order accurate in δ.
         Central = 2 => "central", "central differences: 2S evaluations of f per Jacobian",
-        /// The arm model's own derivatives, where it has them (the two-link arm; the planar
-        /// arm's filters take forward differences): no evaluation of f.
+        /// The arm model's own derivatives (the two-link and the planar arm have them; a model
+        /// without them takes forward differences): no evaluation of f.
         #[default]
-        Analytic = 3 => "analytic", "in closed form where the filter model has its derivatives (the two-link arm), else forward differences",
+        Analytic = 3 => "analytic", "in closed form from the filter model's inverse-dynamics derivatives: no evaluation of f",
     }
 }
 

@@ -172,6 +172,14 @@ impl<const N: usize> FilterArm<N> for PlanarModel<N> {
     fn bias(&self, e: &Self::Frames, v: &SVector<f64, N>) -> SVector<f64, N> {
         self.model.bias_on(e, v)
     }
+    fn torque_jacobians(
+        &self,
+        e: &Self::Frames,
+        v: &SVector<f64, N>,
+        w: &SVector<f64, N>,
+    ) -> Option<(SMatrix<f64, N, N>, SMatrix<f64, N, N>)> {
+        Some(self.model.torque_jacobians_on(e, v, w))
+    }
 }
 
 /// The filter model at one θ: its frames, M and M⁻¹, taken once for every evaluation at angles
@@ -571,7 +579,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
         vars.push(V::enumeration_parameter(
             "jacobian",
             Differences::Analytic,
-            "The filters' Jacobian: in closed form where the arm model has it (else forward differences), or by forward or central differences",
+            "The filters' Jacobian: in closed form from the arm model's derivatives, or by forward or central differences",
             |m| &mut m.differences,
         ));
         for i in 0..N {
@@ -910,6 +918,31 @@ mod tests {
                     assert!((fx - fx_plain).amax() < 1e-14 * fx.amax(), "{dynamics:?}: {fx} vs {fx_plain}");
                     assert!((jac - jac_plain).amax() < 1e-8 * jac.amax(), "{dynamics:?} {differences:?}: {jac} vs {jac_plain}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_planar_banks_closed_form_f_is_its_rates_differenced() {
+        // EkfFdi3's F in closed form (the planar arm's Newton–Euler tangents) against central
+        // differences of its own f, under gravity and in a horizontal plane (where θ1's frames
+        // are shared): δ = 1e-6 gives truncation δ² |f‴| and round-off 1e-16 |f| / δ, both
+        // below 1e-9 of F here, while a wrong term would be of the order of F's entries.
+        for g in [9.81, 0.0] {
+            let mut bank = EkfFdi3::new();
+            bank.arm.arm.g = g;
+            bank.initialize().unwrap();
+            (bank.y_r, bank.y_r_dot, bank.y_r_ddot) =
+                (SVector::from([0.3, -0.2, 0.5]), SVector::from([0.5, 0.1, -0.4]), SVector::from([-1.0, 2.0, 0.5]));
+            bank.signal = SVector::from([0.31, 0.45, -0.18, 0.0, 0.52, -0.35]);
+            bank.tau = SVector::from([120.0, -40.0, 15.0]);
+            let x = SVector::<f64, 6>::from([0.3, -0.21, 0.47, 0.52, 0.08, -0.33]);
+            let mut central = bank.clone();
+            central.differences = Differences::Central;
+            for dynamics in std::iter::once(Dynamics::OpenLoop).chain((0..6).map(Dynamics::Failed)) {
+                let ((fx, jac), (fx_central, jac_central)) = (bank.rates(dynamics, &x, true), central.rates(dynamics, &x, true));
+                assert_eq!(fx, fx_central);
+                assert!((jac - jac_central).amax() < 1e-8 * jac.amax(), "g = {g}, {dynamics:?}: {jac} vs {jac_central}");
             }
         }
     }
