@@ -8,7 +8,6 @@ beside the default, in the same run.
 
 Accuracy: the default run against a reference with the tight settings (the filters' Jacobian by
 central differences at every RK4 stage, HydraulicJoint at rtol 1e-10, the arm at 1e-12). The
-self-repairing arm's planar filters have no closed-form F: they take forward differences. The
 bounds were fixed before the study: 1e-6 rad on the arm's joint angles, 1e-3 of range on the
 torques and on the FDI metrics. The same comparison for the old default (central differences at
 every stage, the joints at 1e-8) says how much of a deviation is the system's own sensitivity

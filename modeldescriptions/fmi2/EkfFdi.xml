@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{d0819c4a-b70c-b7db-05a4-51ff7802e04a}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi" guid="{68571ffb-c571-2c32-a9d4-5dd4243ce14b}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -40,7 +40,7 @@
         <Item name="reduced_filters" value="2" description="open-loop filters on the commanded torque, one without each sensor predicting it"/>
       </Enumeration>
     </SimpleType>
-    <SimpleType name="JacobianDifferences" description="Finite differences of the filters' Jacobian">
+    <SimpleType name="JacobianDifferences" description="How the filters take their Jacobian: in closed form or by finite differences">
       <Enumeration>
         <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
         <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>

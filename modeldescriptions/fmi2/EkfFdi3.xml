@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi3" guid="{1a1210a8-6c63-eafc-f9fa-71f94f916070}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi3" guid="{0f5738dc-a9fc-2577-aa39-3b93f36bfb4f}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -43,7 +43,7 @@
         <Item name="reduced_filters" value="2" description="open-loop filters on the commanded torque, one without each sensor predicting it"/>
       </Enumeration>
     </SimpleType>
-    <SimpleType name="JacobianDifferences" description="Finite differences of the filters' Jacobian">
+    <SimpleType name="JacobianDifferences" description="How the filters take their Jacobian: in closed form or by finite differences">
       <Enumeration>
         <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
         <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{3484a0b8-5b7d-3e9b-cad0-5a155d913229}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi3" instantiationToken="{499b827b-0d9e-a3de-df32-1ad6097d1e17}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -41,7 +41,7 @@
       <Item name="report" value="1" description="the report's: a closed-loop EKF per failure mode, a nominal linear Kalman filter for detection"/>
       <Item name="reduced_filters" value="2" description="open-loop filters on the commanded torque, one without each sensor predicting it"/>
     </EnumerationType>
-    <EnumerationType name="JacobianDifferences" description="Finite differences of the filters' Jacobian">
+    <EnumerationType name="JacobianDifferences" description="How the filters take their Jacobian: in closed form or by finite differences">
       <Item name="forward" value="1" description="forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)"/>
       <Item name="central" value="2" description="central differences: 2S evaluations of f per Jacobian"/>
       <Item name="analytic" value="3" description="in closed form from the filter model's inverse-dynamics derivatives: no evaluation of f"/>

@@ -163,9 +163,10 @@ impl<const N: usize> PlanarArm<N> {
             a_joint += perp(rl[i]) * al - rl[i] * (om * om);
         }
         // The force link i takes from link i − 1, and the one it passes to link i + 1.
-        let mut force = [Vector2::zeros(); N];
+        let (mut force, mut next) = ([Vector2::zeros(); N], Vector2::zeros());
         for i in (0..N).rev() {
-            force[i] = a_com[i] * self.m[i] + if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
+            force[i] = a_com[i] * self.m[i] + next;
+            next = force[i];
         }
         let passed = |i: usize| if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
         // The tangent of τ for joint j's angle (`angle`) or rate.

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 fmu_abi::enumeration! {
     /// How the filters take the Jacobian F = ∂f/∂x.
-    pub enum Differences: "JacobianDifferences", "Finite differences of the filters' Jacobian" {
+    pub enum Differences: "JacobianDifferences", "How the filters take their Jacobian: in closed form or by finite differences" {
         /// (f(x + δ e_j) − f(x)) / δ, reusing the RK4 stage's f(x): S evaluations.
         Forward = 1 => "forward", "forward differences: S evaluations of f per Jacobian (the stage's f(x) reused)",
         /// (f(x + δ e_j) − f(x − δ e_j)) / 2δ: 2S evaluations, second-order accurate in δ.

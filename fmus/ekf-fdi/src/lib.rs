@@ -356,6 +356,14 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         })
     }
 
+    /// The controller's view (θ_c, θ̇_c) of state x when sensor s has failed: the state, but
+    /// sensor s's signal (sensors in the order θ1, θ̇1, θ2, ...).
+    fn view(&self, s: usize, x: &SVector<f64, S>) -> (SVector<f64, N>, SVector<f64, N>) {
+        let mut c = SVector::<f64, S>::from_fn(|k, _| x[measures::<S>(k)]);
+        c[s] = self.signal[s];
+        (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]))
+    }
+
     /// ẋ = f(x) of a filter on the arm (open loop, or failure mode `failed` of the closed loop),
     /// the arm at x's θ and at the controller's from `known` where they are the same; also
     /// both, for the next evaluation.
@@ -368,12 +376,10 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         let (q, v) = angles_and_rates(x);
         let at_x = self.at(&q, known.iter().copied());
         let (tau, at_c) = match failed {
-            // The computed-torque PD law on the controller's view (in sensor order θ1, θ̇1, θ2,
-            // ...: the state, but sensor s's signal), the filter's copy of the arm as its model.
+            // The computed-torque PD law on the controller's view, the filter's copy of the arm
+            // as its model.
             Some(s) => {
-                let mut c = SVector::<f64, S>::from_fn(|k, _| x[measures::<S>(k)]);
-                c[s] = self.signal[s];
-                let (cq, cv) = (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]));
+                let (cq, cv) = self.view(s, x);
                 let at_c = self.at(&cq, std::iter::once(&at_x).chain(known.iter().copied()));
                 (at_c.mass * self.commanded(&cq, &cv) + self.arm.bias(&at_c.frames, &cv), at_c)
             }
@@ -430,9 +436,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         // ∂τ/∂x, as columns over x = [θ, θ̇].
         let mut d_tau = SMatrix::<f64, N, S>::zeros();
         if let Some(s) = failed {
-            let mut c = SVector::<f64, S>::from_fn(|k, _| x[measures::<S>(k)]);
-            c[s] = self.signal[s];
-            let (cq, cv) = (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]));
+            let (cq, cv) = self.view(s, x);
             let (c_q, c_v) = self.arm.torque_jacobians(&at_c.frames, &cv, &self.commanded(&cq, &cv))?;
             for j in 0..N {
                 d_tau.set_column(j, &(c_q.column(j) - at_c.mass.column(j) * self.kp[j]));
