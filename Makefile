@@ -21,8 +21,9 @@ $(VENV)/.installed: requirements.txt
 	touch $@
 
 # Debian packages a target needs, installed (as root) when missing:
-# $(call apt,PROBE,PACKAGES,WHY) runs PROBE and installs PACKAGES when it fails.
-apt = @if ! $(1) >/dev/null 2>&1; then \
+# $(call apt,PROBE,PACKAGES,WHY) runs PROBE and installs PACKAGES when it fails (PROBE in a
+# subshell, so that `!` negates the whole of `a && b`).
+apt = @if ! ( $(1) ) >/dev/null 2>&1; then \
 		echo "installing $(2) $(3)"; \
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) >/dev/null; \
 	fi

@@ -306,11 +306,20 @@ pub fn fit(ty: VarType, x: f64) -> Result<f64, String> {
         VarType::Float32 if x.is_finite() && x.abs() > f32::MAX as f64 => Err(format!("{x} is outside the Float32 range")),
         VarType::Float32 => Ok(x as f32 as f64),
         VarType::Boolean => Ok((x != 0.0) as u8 as f64),
+        // The common case, a whole number in range, as it is: the same number that rounding
+        // through i128 gives (below 2^53 every whole f64 and every range end is exact).
+        // (+ 0.0: a negative zero becomes 0, as rounding makes it.)
+        _ if x.fract() == 0.0 && x.abs() < 9007199254740992.0 && in_range(ty, x) => Ok(x + 0.0),
         _ => match integer_value(ty, x)? {
             Value::Integer(v) => Ok(v as f64),
             _ => unreachable!("integer_value gives integers"),
         },
     }
+}
+
+/// Whether the whole number `x` (|x| < 2^53) is within the range of integer type `ty`.
+fn in_range(ty: VarType, x: f64) -> bool {
+    ty.integer_range().is_some_and(|(lo, hi)| lo as f64 <= x && x <= hi as f64)
 }
 
 /// The index of the ports of type `ty` in `ports`, created on first use.
@@ -1022,6 +1031,21 @@ mod tests {
 
     #[test]
     fn numbers_fit_their_types() {
+        // The whole-number shortcut gives what rounding through i128 gives, bit for bit, at
+        // and beyond every integer type's range ends.
+        for ty in [VarType::Int8, VarType::UInt8, VarType::Int16, VarType::UInt16, VarType::Integer, VarType::UInt32, VarType::Int64]
+            .into_iter()
+            .chain([VarType::UInt64, VarType::Enumeration])
+        {
+            let (lo, hi) = ty.integer_range().unwrap();
+            for x in [lo as f64, hi as f64, lo as f64 - 1.0, hi as f64 + 1.0, -0.0, 0.0, 1.0, -1.0, 7.0, 2f64.powi(53), -(2f64.powi(53))] {
+                let slow = integer_value(ty, x).map(|v| match v {
+                    Value::Integer(v) => (v as f64).to_bits(),
+                    _ => unreachable!(),
+                });
+                assert_eq!(fit(ty, x).map(f64::to_bits), slow, "{ty:?} {x}");
+            }
+        }
         assert_eq!(fit(VarType::UInt8, 254.6), Ok(255.0));
         assert!(fit(VarType::UInt8, 255.6).unwrap_err().contains("outside the UInt8 range 0..=255"));
         assert!(fit(VarType::Int8, -129.0).is_err());

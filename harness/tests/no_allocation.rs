@@ -68,3 +68,24 @@ fn stepping_does_not_allocate() {
     let long = allocations_while_running(2000);
     assert_eq!(short, long, "allocations grow with the number of steps");
 }
+
+/// Allocations made by `run` alone of the FDI example (`systems/fdi_ekf.ssd`: Float64,
+/// Boolean and Enumeration connections, with the FMUs `xtask package` put beside it).
+fn fdi_allocations_while_running(steps: u32) -> usize {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../systems/fdi_ekf.ssd");
+    let system = System::read(&root).unwrap();
+    // Its own settings (Gauss-Seidel, 1 ms), to `steps` steps.
+    let settings = Settings { stop_time: steps as f64 * 1e-3, ..Settings::for_system(&system).unwrap() };
+    let mut simulation = Simulation::new(&system, &settings, None, None).unwrap();
+    simulation.initialize().unwrap();
+    let mut observer = Discard(0);
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    simulation.run(&mut observer, |_, _| {}).unwrap();
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
+#[test]
+fn stepping_other_types_does_not_allocate() {
+    let (short, long) = (fdi_allocations_while_running(20), fdi_allocations_while_running(2000));
+    assert_eq!(short, long, "allocations grow with the number of steps");
+}

@@ -97,11 +97,27 @@ impl Dopri5 {
     /// held to `atol` in its own units.
     pub fn integrate_scaled<const ROWS: usize, const COLS: usize>(
         &mut self,
+        f: impl FnMut(f64, &SMatrix<f64, ROWS, COLS>) -> SMatrix<f64, ROWS, COLS>,
+        t0: f64,
+        t1: f64,
+        y: &mut SMatrix<f64, ROWS, COLS>,
+        typical: &SMatrix<f64, ROWS, COLS>,
+    ) -> Result<Stats, String> {
+        self.integrate_repeated(f, t0, t1, y, typical, 1)
+    }
+
+    /// [`Self::integrate_scaled`] for a state made of `copies` equal parts, of which `y` is one
+    /// (two redundant actuators in the same condition): `f` is the rate of one part, and the
+    /// steps are those of the whole state bit for bit, since its error norm is summed over
+    /// every copy in the whole state's order.
+    pub fn integrate_repeated<const ROWS: usize, const COLS: usize>(
+        &mut self,
         mut f: impl FnMut(f64, &SMatrix<f64, ROWS, COLS>) -> SMatrix<f64, ROWS, COLS>,
         t0: f64,
         t1: f64,
         y: &mut SMatrix<f64, ROWS, COLS>,
         typical: &SMatrix<f64, ROWS, COLS>,
+        copies: usize,
     ) -> Result<Stats, String> {
         let mut stats = Stats::default();
         if !(t1 > t0) {
@@ -128,12 +144,18 @@ impl Dopri5 {
             let y_new = *y + (k1 * B[0] + k3 * B[2] + k4 * B[3] + k5 * B[4] + k6 * B[5]) * h_try;
             let k7 = f(t + h_try, &y_new);
             let err = (k1 * E[0] + k3 * E[2] + k4 * E[3] + k5 * E[4] + k6 * E[5] + k7 * E[6]) * h_try;
+            // Each component's term once, summed once per copy in the whole state's order.
+            let terms = SMatrix::<f64, ROWS, COLS>::from_fn(|i, j| {
+                let scale = self.atol * typical[(i, j)] + self.rtol * y[(i, j)].abs().max(y_new[(i, j)].abs());
+                (err[(i, j)] / scale).powi(2)
+            });
             let mut sum = 0.0;
-            for i in 0..ROWS * COLS {
-                let scale = self.atol * typical[i] + self.rtol * y[i].abs().max(y_new[i].abs());
-                sum += (err[i] / scale).powi(2);
+            for _ in 0..copies {
+                for term in terms.iter() {
+                    sum += term;
+                }
             }
-            let norm = (sum / (ROWS * COLS).max(1) as f64).sqrt();
+            let norm = (sum / (ROWS * COLS * copies).max(1) as f64).sqrt();
             if norm.is_finite() && norm <= 1.0 {
                 stats.accepted += 1;
                 t = if last { t1 } else { t + h_try };
@@ -248,6 +270,33 @@ mod tests {
         assert!(plain_end.abs() < 1e-8 && scaled_end.abs() < 1e-3, "{plain_end} {scaled_end}");
         // Here 90 steps against 179.
         assert!(scaled_steps * 3 < plain_steps * 2, "{scaled_steps} vs {plain_steps} steps");
+    }
+
+    #[test]
+    fn one_of_equal_copies_takes_the_whole_states_steps_bit_for_bit() {
+        // Two uncoupled damped oscillators started alike, against one of them standing for both.
+        let rate = |y: &Vector2<f64>| Vector2::new(y[1], -40.0 * y[0] - 0.3 * y[1] * y[1].abs());
+        let both = |_: f64, y: &nalgebra::Vector4<f64>| {
+            let (a, b) = (rate(&Vector2::new(y[0], y[1])), rate(&Vector2::new(y[2], y[3])));
+            nalgebra::Vector4::new(a[0], a[1], b[0], b[1])
+        };
+        let (mut whole, mut one) = (nalgebra::Vector4::new(0.7, -2.0, 0.7, -2.0), Vector2::new(0.7, -2.0));
+        let (mut solver_whole, mut solver_one) = (Dopri5::new(1e-9, 1e-11), Dopri5::new(1e-9, 1e-11));
+        let typical = Vector2::new(1.0, 6.0);
+        let typical_whole = nalgebra::Vector4::new(1.0, 6.0, 1.0, 6.0);
+        for k in 0..50 {
+            let (t0, t1) = (k as f64 * 0.02, (k + 1) as f64 * 0.02);
+            let a = solver_whole.integrate_scaled(both, t0, t1, &mut whole, &typical_whole).unwrap();
+            let b = solver_one.integrate_repeated(|_, y| rate(y), t0, t1, &mut one, &typical, 2).unwrap();
+            assert_eq!(a, b, "interval {k}");
+            assert_eq!((whole[0], whole[1], whole[2], whole[3]), (one[0], one[1], one[0], one[1]), "interval {k}");
+        }
+        assert_eq!(solver_whole, solver_one);
+        // With one copy counted, the norm is over a half, and the steps are not the same.
+        let mut single = Vector2::new(0.7, -2.0);
+        let mut solver_single = Dopri5::new(1e-9, 1e-11);
+        solver_single.integrate_repeated(|_, y| rate(y), 0.0, 1.0, &mut single, &typical, 1).unwrap();
+        assert_ne!(solver_single, solver_one);
     }
 
     #[test]

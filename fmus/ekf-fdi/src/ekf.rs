@@ -15,6 +15,9 @@
 //! default: second order in the period, 3e-7 of range on the FDI outputs), or at every stage.
 //! Holding one F over the period would need fewer still, but it is first order: it moves the
 //! replaced sensor's estimate by 1 % of its range (README, accuracy study): rejected.
+//!
+//! F P + P Fᵀ multiplies only θ̈'s rows of F (θ's are [0 I]), and the update takes the sensors
+//! one at a time (R is diagonal): both are the formulas above, tested against them.
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -111,11 +114,25 @@ pub fn differenced<const S: usize>(
     }
 }
 
+/// F P + P Fᵀ for a state x = [θ, θ̇]: θ's rows of F are [0 I], so only θ̈'s rows of F are
+/// multiplied. The sums run in the order of nalgebra's products and the [0 I] rows' products
+/// are exact, so these are the full products' numbers bit for bit (tested), in half the work.
+fn covariance_rate<const S: usize>(a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>) -> SMatrix<f64, S, S> {
+    let n = S / 2;
+    let dot = |f: &dyn Fn(usize) -> f64| (1..S).fold(f(0), |sum, k| sum + f(k));
+    SMatrix::from_fn(|i, j| {
+        let fp = if i < n { p[(n + i, j)] } else { dot(&|k| a[(i, k)] * p[(k, j)]) };
+        let pft = if j < n { p[(i, n + j)] } else { dot(&|k| p[(i, k)] * a[(j, k)]) };
+        fp + pft
+    })
+}
+
 impl<const S: usize> Filter<S> {
     /// Propagate over `h` seconds with the dynamics `f_and_jacobian` (f(x), and F at x when
     /// asked; inputs held) and process noise `q` (a spectral density on the joint
     /// accelerations), F where `stages` says, then update with the measurements `z` of noise
-    /// variances `r`.
+    /// variances `r`. The state is x = [θ, θ̇], so f's first S/2 components are x's last S/2:
+    /// F's first S/2 rows are [0 I], and are not read.
     pub fn sample(
         &mut self,
         f_and_jacobian: impl Fn(&SVector<f64, S>, bool) -> (SVector<f64, S>, SMatrix<f64, S, S>),
@@ -134,7 +151,7 @@ impl<const S: usize> Filter<S> {
         let (k3x, a3) = f_and_jacobian(&(x + k2x * (h / 2.0)), middle);
         let (k4x, a4) = f_and_jacobian(&(x + k3x * h), true);
         let (a2, a3) = if middle { (a2, a3) } else { ((a1 + a4) * 0.5, (a1 + a4) * 0.5) };
-        let rate = |a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>| a * p + p * a.transpose() + qm;
+        let rate = |a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>| covariance_rate(a, p) + qm;
         let k1p = rate(&a1, &p);
         let k2p = rate(&a2, &(p + k1p * (h / 2.0)));
         let k3p = rate(&a3, &(p + k2p * (h / 2.0)));
@@ -142,38 +159,26 @@ impl<const S: usize> Filter<S> {
         let x_p = x + (k1x + 2.0 * k2x + 2.0 * k3x + k4x) * (h / 6.0);
         let p_p = p + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0);
         let p_p = (p_p + p_p.transpose()) * 0.5;
-        // H selects: sensor s reads state measures(s), and the excluded sensor's row is zero (it
-        // carries no information for this filter). Its products are taken as selections: the
-        // same numbers as the products with H's ones and zeros, without the multiplications.
+        // H selects: sensor s reads state measures(s); the excluded sensor carries no
+        // information for this filter.
         let reads = |s: usize| (Some(s) != self.without).then(|| measures::<S>(s));
         self.residual = SVector::from_fn(|s, _| z[s] - x_p[measures::<S>(s)]);
-        let innovation = SVector::<f64, S>::from_fn(|s, _| if reads(s).is_some() { self.residual[s] } else { 0.0 });
-        // P Hᵀ, then S = H P Hᵀ + R (1 on the excluded sensor's diagonal).
-        let pht = SMatrix::<f64, S, S>::from_fn(|i, t| reads(t).map_or(0.0, |j| p_p[(i, j)]));
-        let s_mat = SMatrix::<f64, S, S>::from_fn(|s, t| {
-            let noise = if s != t {
-                0.0
-            } else if reads(s).is_some() {
-                r[s]
-            } else {
-                1.0
-            };
-            reads(s).map_or(0.0, |i| pht[(i, t)]) + noise
-        });
-        let inverse = s_mat.try_inverse().unwrap_or_else(SMatrix::zeros);
-        self.nis = (0..S).filter(|s| Some(*s) != self.without).map(|s| innovation[s].powi(2) / s_mat[(s, s)]).sum();
-        let gain = pht * inverse;
-        // I − K H: K's column s lands in column measures(s).
-        let mut i_kh = SMatrix::<f64, S, S>::identity();
+        self.nis = (0..S).filter_map(|s| reads(s).map(|j| self.residual[s].powi(2) / (p_p[(j, j)] + r[s]))).sum();
+        // One sensor at a time: R is diagonal, so these scalar updates are the batch update
+        // K = P Hᵀ (H P Hᵀ + R)⁻¹, x += K (z − H x), P = (I − K H) P (tested against it),
+        // without the S × S inverse and its products.
+        let (mut x, mut p) = (x_p, p_p);
         for s in 0..S {
             if let Some(j) = reads(s) {
-                for i in 0..S {
-                    i_kh[(i, j)] -= gain[(i, s)];
+                let variance = p[(j, j)] + r[s];
+                if variance > 0.0 {
+                    let gain = p.column(j) / variance;
+                    x += gain * (z[s] - x[j]);
+                    p -= gain * p.row(j);
                 }
             }
         }
-        self.x = x_p + gain * innovation;
-        self.p = i_kh * p_p;
+        (self.x, self.p) = (x, p);
     }
 }
 
@@ -199,6 +204,53 @@ mod tests {
             assert!((p[(0, 0)] - q * h.powi(3) / 3.0).abs() < 1e-18, "{differences:?}: {}", p[(0, 0)]);
             assert!((p[(0, 2)] - q * h * h / 2.0).abs() < 1e-15);
             assert!((p[(2, 2)] - q * h).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_covariance_rate_by_blocks_is_the_full_products_bit_for_bit() {
+        // F = [[0, I], [A, B]] with dense A and B, and a P that is not quite symmetric (as after
+        // an update), with a negative zero and mixed magnitudes.
+        let mut f = Matrix4::from_fn(|i, j| ((i * 7 + j * 3) as f64 * 0.37).sin() * 10f64.powi(j as i32 - 2));
+        for (i, j) in [(0, 0), (0, 1), (0, 3), (1, 0), (1, 1), (1, 2)] {
+            f[(i, j)] = 0.0;
+        }
+        (f[(0, 2)], f[(1, 3)]) = (1.0, 1.0);
+        let mut p = Matrix4::from_fn(|i, j| 1e-3 / (1.0 + (i as f64 - j as f64).abs()) + 1e-9 * (i * 4 + j) as f64);
+        p[(2, 1)] = -0.0;
+        let full = f * p + p * f.transpose();
+        assert_eq!(covariance_rate(&f, &p).map(f64::to_bits), full.map(f64::to_bits));
+    }
+
+    #[test]
+    fn the_sensor_by_sensor_update_is_the_batch_update() {
+        // A zero sample period, so the prediction is the prior; a correlated P.
+        let prior = Matrix4::new(4.0, 1.0, 0.5, 0.2, 1.0, 3.0, 0.3, 0.1, 0.5, 0.3, 2.0, 0.4, 0.2, 0.1, 0.4, 1.0) * 1e-4;
+        let (x0, z) = (Vector4::new(0.1, -0.2, 0.3, 0.05), Vector4::new(0.12, -0.25, 0.31, 0.0));
+        let r = Vector4::new(1e-6, 4e-4, 2e-6, 1e-4);
+        for without in [None, Some(0), Some(3)] {
+            let mut filter = Filter::<4> { x: x0, p: prior, without, ..Default::default() };
+            let f = |x: &Vector4<f64>| Vector4::new(x[2], x[3], 0.0, 0.0);
+            filter.sample(differenced(f, Differences::Forward), CovarianceStages::Ends, 0.0, 0.0, &z, &r);
+            // The batch formula with H's rows (sensor s reads state measures(s)), plainly.
+            let used: Vec<usize> = (0..4).filter(|s| Some(*s) != without).collect();
+            let h = nalgebra::DMatrix::from_fn(used.len(), 4, |row, col| if measures::<4>(used[row]) == col { 1.0 } else { 0.0 });
+            let rm = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(used.len(), used.iter().map(|s| r[*s])));
+            let pd = nalgebra::DMatrix::from_column_slice(4, 4, prior.as_slice());
+            let gain = &pd * h.transpose() * (&h * &pd * h.transpose() + rm).try_inverse().unwrap();
+            let zd = nalgebra::DVector::from_iterator(used.len(), used.iter().map(|s| z[*s]));
+            let x = nalgebra::DVector::from_column_slice(x0.as_slice())
+                + &gain * (zd - &h * nalgebra::DVector::from_column_slice(x0.as_slice()));
+            let p = (nalgebra::DMatrix::identity(4, 4) - &gain * &h) * &pd;
+            // Rounding of two orders of the same arithmetic: well within 1e-12 of the scales.
+            for i in 0..4 {
+                assert!((filter.x[i] - x[i]).abs() < 1e-12, "{without:?}: x {} vs {}", filter.x, x);
+                for j in 0..4 {
+                    assert!((filter.p[(i, j)] - p[(i, j)]).abs() < 1e-12 * prior.norm(), "{without:?}: P {} vs {}", filter.p, p);
+                }
+            }
+            // The update did something: the encoders' variances fell by orders of magnitude.
+            assert!(filter.p[(0, 0)] < 0.05 * prior[(0, 0)] || without == Some(0), "{}", filter.p);
         }
     }
 

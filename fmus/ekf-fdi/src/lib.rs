@@ -190,13 +190,14 @@ struct AtAngles<F, const N: usize> {
     key: SVector<f64, N>,
     frames: F,
     mass: SMatrix<f64, N, N>,
-    /// None where M is singular (the accelerations are then NaN).
-    inverse: Option<SMatrix<f64, N, N>>,
+    /// NaN where M is singular, and so are the accelerations (not an Option: at 128 bytes the
+    /// two-link arm's copies stay inline moves, not `memcpy` calls).
+    inverse: SMatrix<f64, N, N>,
 }
 
 impl<F, const N: usize> AtAngles<F, N> {
     fn solve(&self, rhs: SVector<f64, N>) -> SVector<f64, N> {
-        self.inverse.map(|inverse| inverse * rhs).unwrap_or_else(|| SVector::from_element(f64::NAN))
+        self.inverse * rhs
     }
 }
 
@@ -352,16 +353,20 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         known.find(|k| k.key == key).copied().unwrap_or_else(|| {
             let frames = self.arm.frames(q);
             let mass = self.arm.mass(&frames);
-            AtAngles { key, frames, mass, inverse: mass.try_inverse() }
+            AtAngles { key, frames, mass, inverse: mass.try_inverse().unwrap_or(SMatrix::from_element(f64::NAN)) }
         })
     }
 
     /// The controller's view (θ_c, θ̇_c) of state x when sensor s has failed: the state, but
     /// sensor s's signal (sensors in the order θ1, θ̇1, θ2, ...).
     fn view(&self, s: usize, x: &SVector<f64, S>) -> (SVector<f64, N>, SVector<f64, N>) {
-        let mut c = SVector::<f64, S>::from_fn(|k, _| x[measures::<S>(k)]);
-        c[s] = self.signal[s];
-        (SVector::from_fn(|i, _| c[2 * i]), SVector::from_fn(|i, _| c[2 * i + 1]))
+        let (mut q, mut v) = angles_and_rates(x);
+        if s.is_multiple_of(2) {
+            q[s / 2] = self.signal[s];
+        } else {
+            v[s / 2] = self.signal[s];
+        }
+        (q, v)
     }
 
     /// ẋ = f(x) of a filter on the arm (open loop, or failure mode `failed` of the closed loop),
@@ -450,7 +455,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
             let mut column = d_tau.column_mut(N + j);
             column -= by_v.column(j);
         }
-        let d_acceleration = at_x.inverse? * d_tau;
+        let d_acceleration = at_x.inverse * d_tau;
         let mut jac = SMatrix::<f64, S, S>::zeros();
         for i in 0..N {
             jac[(i, N + i)] = 1.0;

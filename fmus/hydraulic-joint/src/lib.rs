@@ -58,6 +58,12 @@ fmu_abi::enumeration! {
 type State = SVector<f64, 8>;
 /// Per actuator: spool x_v, its rate, load pressure P_L, integral of the pressure error.
 const PER: usize = 4;
+type Actuator = SVector<f64, PER>;
+
+/// Actuator a's part of the state.
+fn actuator(y: &State, a: usize) -> Actuator {
+    y.fixed_rows::<PER>(PER * a).into_owned()
+}
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct HydraulicJoint {
@@ -97,6 +103,10 @@ pub struct HydraulicJoint {
     rng: Noise,
     /// Monitor samples taken (sample k at k · monitor_period).
     samples: u64,
+    /// Integrate both actuators even where they are twins (for the test that holds the two
+    /// ways equal).
+    #[serde(skip)]
+    whole: bool,
     // Outputs.
     pub torque: f64,
     pub pressure: [f64; 2],
@@ -147,12 +157,12 @@ impl HydraulicJoint {
         }
     }
 
-    /// Its spool position from the state: a hard-over valve is fully open.
-    fn spool_of(&self, a: usize, y: &State) -> f64 {
+    /// Its spool position from the state's `x`: a hard-over valve is fully open.
+    fn spool_of(&self, a: usize, x: f64) -> f64 {
         if self.fault[a] == ActuatorFault::HardOver {
             1.0
         } else {
-            y[PER * a].clamp(-1.0, 1.0)
+            x.clamp(-1.0, 1.0)
         }
     }
 
@@ -167,11 +177,11 @@ impl HydraulicJoint {
         nominal.root(self.supply_pressure, self.theta_dot.signum() * p)
     }
 
-    /// The pressure loop's valve command and the integrator's rate, for actuator a at state y
-    /// whose valve fully open would pass `rated` (the joint's electronics: known to the
+    /// The pressure loop's valve command and the integrator's rate, for an actuator at state
+    /// `s` whose valve fully open would pass `rated` (the joint's electronics: known to the
     /// monitor).
-    fn command(&self, a: usize, y: &State, target: f64, rated: f64) -> (f64, f64) {
-        let (p, z) = (y[PER * a + 2], y[PER * a + 3]);
+    fn command(&self, s: &Actuator, target: f64, rated: f64) -> (f64, f64) {
+        let (p, z) = (s[2], s[3]);
         // Times 1/P_s, off the critical path as in `Nominal::root`.
         let error = (target - p) * self.supply_pressure.recip();
         // Load-flow feedforward: open the valve for the flow the moving shaft takes, so that
@@ -201,42 +211,49 @@ impl HydraulicJoint {
     /// The magnitudes the state's components take (the integrator's absolute tolerances are
     /// relative to them): the spool's full stroke, its rate at the valve's frequency, the
     /// supply pressure, and the pressure error's integral that opens the valve fully.
-    fn typical(&self) -> State {
-        let per = [1.0, self.valve_frequency, self.supply_pressure, 1.0 / self.loop_integral.abs().max(1e-3)];
-        State::from_fn(|i, _| per[i % PER])
+    fn typical(&self) -> Actuator {
+        Actuator::new(1.0, self.valve_frequency, self.supply_pressure, 1.0 / self.loop_integral.abs().max(1e-3))
     }
 
     fn derivative(&self, y: &State) -> State {
-        let mut dy = State::zeros();
         let targets = self.targets([y[2], y[PER + 2]]);
         let nominal = self.nominal();
-        for a in 0..2 {
-            let (x, v, p) = (y[PER * a], y[PER * a + 1], y[PER * a + 2]);
-            let rated_root = self.rated_root(&nominal, p);
-            let (command, dz) = self.command(a, y, targets[a], nominal.orifice * rated_root);
-            let (dx, dv) = if self.spool_moves(a) {
-                let acc = self.valve_frequency.powi(2) * (command - x) - 2.0 * self.valve_damping * self.valve_frequency * v;
-                // At a stop the spool cannot move further out.
-                if (x >= 1.0 && v >= 0.0 && acc > 0.0) || (x <= -1.0 && v <= 0.0 && acc < 0.0) {
-                    (0.0, -v / 1e-3)
-                } else {
-                    (v, acc)
-                }
+        let [a, b] = [0, 1].map(|a| self.actuator_rate(a, &actuator(y, a), targets[a], &nominal));
+        State::from_fn(|i, _| if i < PER { a[i] } else { b[i - PER] })
+    }
+
+    /// Whether the two actuators are one twice: the same fault and diagnosis, and the same
+    /// state bit for bit. Their rates are then equal too (the targets depend on the pressures
+    /// only when exactly one has failed), so one of them stands for both.
+    fn twins(&self) -> bool {
+        self.fault[0] == self.fault[1]
+            && self.diagnosis[0] == self.diagnosis[1]
+            && (0..PER).all(|i| self.state[i].to_bits() == self.state[PER + i].to_bits())
+    }
+
+    /// ṡ of actuator a at state `s` asked for load pressure `target`.
+    fn actuator_rate(&self, a: usize, s: &Actuator, target: f64, nominal: &Nominal) -> Actuator {
+        let (x, v, p) = (s[0], s[1], s[2]);
+        let rated_root = self.rated_root(nominal, p);
+        let (command, dz) = self.command(s, target, nominal.orifice * rated_root);
+        let (dx, dv) = if self.spool_moves(a) {
+            let acc = self.valve_frequency.powi(2) * (command - x) - 2.0 * self.valve_damping * self.valve_frequency * v;
+            // At a stop the spool cannot move further out.
+            if (x >= 1.0 && v >= 0.0 && acc > 0.0) || (x <= -1.0 && v <= 0.0 && acc < 0.0) {
+                (0.0, -v / 1e-3)
             } else {
-                (0.0, 0.0)
-            };
-            // The valve's orifice: the rated one's root where it sees the same pressure drop
-            // (full supply, opening in the direction the shaft moves), as it mostly does.
-            let (opening, supply) = (self.spool_of(a, y), self.supply_of(a));
-            let same = supply == self.supply_pressure && opening.signum() == self.theta_dot.signum();
-            let flow = nominal.orifice * opening * if same { rated_root } else { nominal.root(supply, opening.signum() * p) };
-            let dp = 4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - self.leakage_of(a) * p);
-            dy[PER * a] = dx;
-            dy[PER * a + 1] = dv;
-            dy[PER * a + 2] = dp;
-            dy[PER * a + 3] = dz;
-        }
-        dy
+                (v, acc)
+            }
+        } else {
+            (0.0, 0.0)
+        };
+        // The valve's orifice: the rated one's root where it sees the same pressure drop
+        // (full supply, opening in the direction the shaft moves), as it mostly does.
+        let (opening, supply) = (self.spool_of(a, x), self.supply_of(a));
+        let same = supply == self.supply_pressure && opening.signum() == self.theta_dot.signum();
+        let flow = nominal.orifice * opening * if same { rated_root } else { nominal.root(supply, opening.signum() * p) };
+        let dp = 4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - self.leakage_of(a) * p);
+        Actuator::new(dx, dv, dp, dz)
     }
 
     /// The monitor's sample: what the transducers read (with noise), then its decision.
@@ -249,8 +266,8 @@ impl HydraulicJoint {
             let m = Measurement {
                 supply: self.supply_of(a) + self.noise_pressure * noise[0],
                 load: y[PER * a + 2] + self.noise_pressure * noise[1],
-                spool: self.spool_of(a, &y) + self.noise_spool * noise[2],
-                command: self.command(a, &y, targets[a], nominal.orifice * self.rated_root(&nominal, y[PER * a + 2])).0,
+                spool: self.spool_of(a, y[PER * a]) + self.noise_spool * noise[2],
+                command: self.command(&actuator(&y, a), targets[a], nominal.orifice * self.rated_root(&nominal, y[PER * a + 2])).0,
                 theta_dot: self.theta_dot,
             };
             self.monitors[a].sample(&nominal, &self.settings, &m, dt);
@@ -414,7 +431,7 @@ impl Model for HydraulicJoint {
     fn update_outputs(&mut self) {
         let y = self.state;
         for a in 0..2 {
-            self.spool[a] = self.spool_of(a, &y);
+            self.spool[a] = self.spool_of(a, y[PER * a]);
             self.pressure[a] = y[PER * a + 2];
             self.health[a] = self.diagnosis[a] == Health::Healthy;
         }
@@ -449,10 +466,20 @@ impl Model for HydraulicJoint {
             let (mut solver, mut y) = (self.solver, self.state);
             if to > t {
                 let typical = self.typical();
-                solver.integrate_scaled(|_, y| self.derivative(y), t, to, &mut y, &typical)?;
+                if self.twins() && !self.whole {
+                    // One actuator for both: half the work, the same numbers (tested).
+                    let nominal = self.nominal();
+                    let mut s = actuator(&y, 0);
+                    let rate = |_: f64, s: &Actuator| self.actuator_rate(0, s, self.targets([s[2], s[2]])[0], &nominal);
+                    solver.integrate_repeated(rate, t, to, &mut s, &typical, 2)?;
+                    y = State::from_fn(|i, _| s[i % PER]);
+                } else {
+                    let typical = State::from_fn(|i, _| typical[i % PER]);
+                    solver.integrate_scaled(|_, y| self.derivative(y), t, to, &mut y, &typical)?;
+                }
             }
             for a in 0..2 {
-                y[PER * a] = self.spool_of(a, &y);
+                y[PER * a] = self.spool_of(a, y[PER * a]);
             }
             (self.solver, self.state, t) = (solver, y, to);
             if !sample {
@@ -540,6 +567,25 @@ mod tests {
         j.fault[1] = ActuatorFault::HardOver;
         run_on(&mut j, 0.5, 1e-3);
         assert!(j.pressure[1] > 0.9 * j.supply_pressure, "{}", j.pressure[1]);
+    }
+
+    #[test]
+    fn twin_actuators_integrated_as_one_give_the_numbers_of_both_bit_for_bit() {
+        // Healthy, then the same fault on both (still twins), then a supply loss on A alone.
+        let history = |whole: bool| {
+            let mut j = HydraulicJoint { torque_command: 700.0, theta_dot: 0.4, whole, ..HydraulicJoint::new() };
+            let mut torque = run(&mut j, 0.15, 1e-3);
+            let twins_when_healthy = j.twins();
+            j.fault = [ActuatorFault::Leakage; 2];
+            j.torque_command = -500.0;
+            torque.extend(run_on(&mut j, 0.15, 1e-3));
+            j.fault[0] = ActuatorFault::SupplyLoss;
+            torque.extend(run_on(&mut j, 0.1, 1e-3));
+            (torque.iter().map(|t| t.to_bits()).collect::<Vec<_>>(), j.state.map(f64::to_bits), j.diagnosis, twins_when_healthy, j.twins())
+        };
+        let (twin, whole) = (history(false), history(true));
+        assert!(twin.3 && !twin.4, "the twin path was taken, then left");
+        assert_eq!(twin, whole);
     }
 
     /// Step on from the current state and time (steps of whole monitor periods).

@@ -52,7 +52,9 @@ fn the_monitor_never_reads_the_injected_fault() {
             assert!(!line.contains(pattern), "monitor.rs:{}: {line}", n + 1);
         }
     }
-    // In the joint (its tests aside), the fault is read only by the physics' four accessors.
+    // In the joint (its tests aside), the fault is read only by the physics' four accessors,
+    // and by the integrator's check that both actuators have the same physics (`twins`: it
+    // only picks how the same numbers are computed).
     let joint = include_str!("../src/lib.rs");
     let joint = &joint[..joint.find("#[cfg(test)]").unwrap_or(joint.len())];
     let mut function = "";
@@ -64,7 +66,7 @@ fn the_monitor_never_reads_the_injected_fault() {
         if line.contains(".fault") {
             reads += 1;
             assert!(
-                ["supply_of", "leakage_of", "spool_of", "spool_moves", "variables"].contains(&function),
+                ["supply_of", "leakage_of", "spool_of", "spool_moves", "twins", "variables"].contains(&function),
                 "lib.rs:{}: the fault read in `{function}`: {line}",
                 n + 1
             );

@@ -121,6 +121,11 @@ pub(crate) struct Local {
     flags3: Vec<u8>,
     /// Enumeration buffer (FMI 3.0 Int64).
     wide: Vec<i64>,
+    /// The numbers of the other types as the typed calls take them, reused (`set_numbers`,
+    /// `get_numbers`).
+    ints: Vec<i32>,
+    bools: Vec<bool>,
+    longs: Vec<i64>,
     /// Raw room for any FMI 3.0 element type (8-byte aligned), reused: no allocation per step.
     raw: Vec<u64>,
     /// String and binary call buffers.
@@ -179,6 +184,9 @@ impl Local {
             flags2: Vec::new(),
             flags3: Vec::new(),
             wide: Vec::new(),
+            ints: Vec::new(),
+            bools: Vec::new(),
+            longs: Vec::new(),
             raw: Vec::new(),
             pointers: Vec::new(),
             sizes: Vec::new(),
@@ -472,16 +480,22 @@ impl Local {
                 r
             }
             (_, VarType::Boolean) => {
-                let mut flags = vec![false; out.len()];
-                self.get_boolean(vrs, &mut flags)?;
+                let mut flags = std::mem::take(&mut self.bools);
+                flags.clear();
+                flags.resize(out.len(), false);
+                let r = self.get_boolean(vrs, &mut flags);
                 out.iter_mut().zip(&flags).for_each(|(o, b)| *o = *b as u8 as f64);
-                Ok(())
+                self.bools = flags;
+                r
             }
             (Api::V3(_), VarType::Enumeration) => {
-                let mut wide = vec![0i64; out.len()];
-                self.get_enumeration(vrs, &mut wide)?;
+                let mut wide = std::mem::take(&mut self.longs);
+                wide.clear();
+                wide.resize(out.len(), 0);
+                let r = self.get_enumeration(vrs, &mut wide);
                 out.iter_mut().zip(&wide).for_each(|(o, i)| *o = *i as f64);
-                Ok(())
+                self.longs = wide;
+                r
             }
             (Api::V3(api), _) => {
                 let (f32_, i8_, u8_, i16_, u16_, u32_) =
@@ -508,16 +522,28 @@ impl Local {
         match (&self.fmu.loaded.api, ty) {
             (_, VarType::Real) => self.set_real(vrs, values),
             (Api::V2(_), VarType::Integer | VarType::Enumeration) | (Api::V3(_), VarType::Integer) => {
-                let ints: Vec<i32> = values.iter().map(|v| *v as i32).collect();
-                self.set_integer(vrs, &ints)
+                let mut ints = std::mem::take(&mut self.ints);
+                ints.clear();
+                ints.extend(values.iter().map(|v| *v as i32));
+                let r = self.set_integer(vrs, &ints);
+                self.ints = ints;
+                r
             }
             (_, VarType::Boolean) => {
-                let flags: Vec<bool> = values.iter().map(|v| *v != 0.0).collect();
-                self.set_boolean(vrs, &flags)
+                let mut flags = std::mem::take(&mut self.bools);
+                flags.clear();
+                flags.extend(values.iter().map(|v| *v != 0.0));
+                let r = self.set_boolean(vrs, &flags);
+                self.bools = flags;
+                r
             }
             (Api::V3(_), VarType::Enumeration) => {
-                let wide: Vec<i64> = values.iter().map(|v| *v as i64).collect();
-                self.set_enumeration(vrs, &wide)
+                let mut wide = std::mem::take(&mut self.longs);
+                wide.clear();
+                wide.extend(values.iter().map(|v| *v as i64));
+                let r = self.set_enumeration(vrs, &wide);
+                self.longs = wide;
+                r
             }
             (Api::V3(api), _) => {
                 let (f32_, i8_, u8_, i16_, u16_, u32_) =
