@@ -106,8 +106,9 @@ impl Dopri5 {
         self.integrate_repeated(f, t0, t1, y, typical, 1)
     }
 
-    /// [`Self::integrate_scaled`] for a state made of `copies` equal parts, of which `y` is one
-    /// (two redundant actuators in the same condition): `f` is the rate of one part, and the
+    /// [`Self::integrate_scaled`] for a state made of `copies` equal parts laid one after
+    /// another, of which `y` is one (two redundant actuators in the same condition): `f` is the
+    /// rate of one part, and the
     /// steps are those of the whole state bit for bit, since its error norm is summed over
     /// every copy in the whole state's order.
     pub fn integrate_repeated<const ROWS: usize, const COLS: usize>(

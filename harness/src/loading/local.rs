@@ -116,14 +116,14 @@ pub(crate) struct Local {
     log: Box<LogContext>,
     /// Kept alive for FMI 2.0, which may keep the pointer.
     _callbacks: Option<Box<fmi2::CallbackFunctions>>,
-    /// Boolean conversion buffers (FMI 2.0 int, FMI 3.0 byte), reused: no allocation per step.
+    /// Boolean conversion buffers (FMI 2.0 int, FMI 3.0 byte), reused: no allocation per step;
+    /// `flags2` also holds `get_numbers`' and `set_numbers`' Integers.
     flags2: Vec<c_int>,
     flags3: Vec<u8>,
     /// Enumeration buffer (FMI 3.0 Int64).
     wide: Vec<i64>,
-    /// The numbers of the other types as the typed calls take them, reused (`set_numbers`,
-    /// `get_numbers`).
-    ints: Vec<i32>,
+    /// `get_numbers`' and `set_numbers`' Booleans and FMI 3.0 Enumerations (the typed calls
+    /// use `flags2`, `flags3` and `wide` themselves).
     bools: Vec<bool>,
     longs: Vec<i64>,
     /// Raw room for any FMI 3.0 element type (8-byte aligned), reused: no allocation per step.
@@ -184,7 +184,6 @@ impl Local {
             flags2: Vec::new(),
             flags3: Vec::new(),
             wide: Vec::new(),
-            ints: Vec::new(),
             bools: Vec::new(),
             longs: Vec::new(),
             raw: Vec::new(),
@@ -468,35 +467,46 @@ impl Local {
 
     /// Get variables of one type that numbers hold exactly (every type but Int64, UInt64,
     /// String and Binary); `out` has one slot per value (array elements included).
+    /// `call` with the reused buffer `pick` names, emptied, which is put back afterwards: the
+    /// typed calls' conversions allocate nothing per step.
+    fn with_buffer<T, R>(&mut self, pick: fn(&mut Local) -> &mut Vec<T>, call: impl FnOnce(&mut Local, &mut Vec<T>) -> R) -> R {
+        let mut buffer = std::mem::take(pick(self));
+        buffer.clear();
+        let r = call(self, &mut buffer);
+        *pick(self) = buffer;
+        r
+    }
+
     pub fn get_numbers(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> Result<(), Error> {
         match (&self.fmu.loaded.api, ty) {
             (_, VarType::Real) => self.get_real(vrs, out),
-            (Api::V2(_), VarType::Integer | VarType::Enumeration) | (Api::V3(_), VarType::Integer) => {
-                self.flags2.resize(out.len(), 0);
-                let mut ints = std::mem::take(&mut self.flags2);
-                let r = self.get_integer(vrs, &mut ints);
-                out.iter_mut().zip(&ints).for_each(|(o, i)| *o = *i as f64);
-                self.flags2 = ints;
-                r
-            }
-            (_, VarType::Boolean) => {
-                let mut flags = std::mem::take(&mut self.bools);
-                flags.clear();
-                flags.resize(out.len(), false);
-                let r = self.get_boolean(vrs, &mut flags);
-                out.iter_mut().zip(&flags).for_each(|(o, b)| *o = *b as u8 as f64);
-                self.bools = flags;
-                r
-            }
-            (Api::V3(_), VarType::Enumeration) => {
-                let mut wide = std::mem::take(&mut self.longs);
-                wide.clear();
-                wide.resize(out.len(), 0);
-                let r = self.get_enumeration(vrs, &mut wide);
-                out.iter_mut().zip(&wide).for_each(|(o, i)| *o = *i as f64);
-                self.longs = wide;
-                r
-            }
+            (Api::V2(_), VarType::Integer | VarType::Enumeration) | (Api::V3(_), VarType::Integer) => self.with_buffer(
+                |l| &mut l.flags2,
+                |l, ints| {
+                    ints.resize(out.len(), 0);
+                    let r = l.get_integer(vrs, ints);
+                    out.iter_mut().zip(ints.iter()).for_each(|(o, i)| *o = *i as f64);
+                    r
+                },
+            ),
+            (_, VarType::Boolean) => self.with_buffer(
+                |l| &mut l.bools,
+                |l, flags| {
+                    flags.resize(out.len(), false);
+                    let r = l.get_boolean(vrs, flags);
+                    out.iter_mut().zip(flags.iter()).for_each(|(o, b)| *o = *b as u8 as f64);
+                    r
+                },
+            ),
+            (Api::V3(_), VarType::Enumeration) => self.with_buffer(
+                |l| &mut l.longs,
+                |l, wide| {
+                    wide.resize(out.len(), 0);
+                    let r = l.get_enumeration(vrs, wide);
+                    out.iter_mut().zip(wide.iter()).for_each(|(o, i)| *o = *i as f64);
+                    r
+                },
+            ),
             (Api::V3(api), _) => {
                 let (f32_, i8_, u8_, i16_, u16_, u32_) =
                     (api.get_float32, api.get_int8, api.get_uint8, api.get_int16, api.get_uint16, api.get_uint32);
@@ -521,30 +531,27 @@ impl Local {
     pub fn set_numbers(&mut self, ty: VarType, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
         match (&self.fmu.loaded.api, ty) {
             (_, VarType::Real) => self.set_real(vrs, values),
-            (Api::V2(_), VarType::Integer | VarType::Enumeration) | (Api::V3(_), VarType::Integer) => {
-                let mut ints = std::mem::take(&mut self.ints);
-                ints.clear();
-                ints.extend(values.iter().map(|v| *v as i32));
-                let r = self.set_integer(vrs, &ints);
-                self.ints = ints;
-                r
-            }
-            (_, VarType::Boolean) => {
-                let mut flags = std::mem::take(&mut self.bools);
-                flags.clear();
-                flags.extend(values.iter().map(|v| *v != 0.0));
-                let r = self.set_boolean(vrs, &flags);
-                self.bools = flags;
-                r
-            }
-            (Api::V3(_), VarType::Enumeration) => {
-                let mut wide = std::mem::take(&mut self.longs);
-                wide.clear();
-                wide.extend(values.iter().map(|v| *v as i64));
-                let r = self.set_enumeration(vrs, &wide);
-                self.longs = wide;
-                r
-            }
+            (Api::V2(_), VarType::Integer | VarType::Enumeration) | (Api::V3(_), VarType::Integer) => self.with_buffer(
+                |l| &mut l.flags2,
+                |l, ints| {
+                    ints.extend(values.iter().map(|v| *v as c_int));
+                    l.set_integer(vrs, ints)
+                },
+            ),
+            (_, VarType::Boolean) => self.with_buffer(
+                |l| &mut l.bools,
+                |l, flags| {
+                    flags.extend(values.iter().map(|v| *v != 0.0));
+                    l.set_boolean(vrs, flags)
+                },
+            ),
+            (Api::V3(_), VarType::Enumeration) => self.with_buffer(
+                |l| &mut l.longs,
+                |l, wide| {
+                    wide.extend(values.iter().map(|v| *v as i64));
+                    l.set_enumeration(vrs, wide)
+                },
+            ),
             (Api::V3(api), _) => {
                 let (f32_, i8_, u8_, i16_, u16_, u32_) =
                     (api.set_float32, api.set_int8, api.set_uint8, api.set_int16, api.set_uint16, api.set_uint32);
