@@ -27,6 +27,10 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The count is global: the tests take turns, so that one's allocations do not land in the
+/// other's count.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Counts calls and keeps nothing.
 struct Discard(usize);
 impl Observer for Discard {
@@ -64,6 +68,7 @@ fn allocations_while_running(steps: u32) -> usize {
 
 #[test]
 fn stepping_does_not_allocate() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let short = allocations_while_running(20);
     let long = allocations_while_running(2000);
     assert_eq!(short, long, "allocations grow with the number of steps");
@@ -86,6 +91,7 @@ fn fdi_allocations_while_running(steps: u32) -> usize {
 
 #[test]
 fn stepping_other_types_does_not_allocate() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let (short, long) = (fdi_allocations_while_running(20), fdi_allocations_while_running(2000));
     assert_eq!(short, long, "allocations grow with the number of steps");
 }
