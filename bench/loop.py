@@ -7,10 +7,11 @@ reported apart), as a real-time factor. Each row is a lever that can be switched
 beside the default, in the same run.
 
 Accuracy: the default run against a reference with the tight settings (the filters' Jacobian by
-central differences at every RK4 stage, HydraulicJoint at rtol 1e-10, the arm at 1e-12). The
+central differences at every RK4 stage, HydraulicJoint at rtol 1e-10 with its open bypasses integrated rather than at their
+flow balance, the arm at 1e-12). The
 bounds were fixed before the study: 1e-6 rad on the arm's joint angles, 1e-3 of range on the
 torques and on the FDI metrics. The same comparison for the old default (central differences at
-every stage, the joints at 1e-8) says how much of a deviation is the system's own sensitivity
+every stage, the joints at 1e-8, the bypasses integrated) says how much of a deviation is the system's own sensitivity
 rather than the speed-up; each with the encoders quantised (as shipped) and not.
 
 Usage: python bench/loop.py [--repeat 7] [--no-accuracy]
@@ -52,12 +53,17 @@ def sets(pairs):
     return [a for p in pairs for a in ("--set", p)]
 
 
+def integrated_bypasses(joints):
+    return [f"{j}.bypass_quasi_steady=false" for j in joints]
+
+
 def tight(joints):
-    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", "plant.rtol=1e-12", *[f"{j}.rtol=1e-10" for j in joints]])
+    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", "plant.rtol=1e-12", *[f"{j}.rtol=1e-10" for j in joints],
+                 *integrated_bypasses(joints)])
 
 
 def old_default(joints):
-    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *[f"{j}.rtol=1e-8" for j in joints]])
+    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *[f"{j}.rtol=1e-8" for j in joints], *integrated_bypasses(joints)])
 
 
 def speed(repeat):
@@ -70,9 +76,12 @@ def speed(repeat):
             # row before it.
             for name, extra in [("default (F in closed form at the first and last stages)", []),
                                 ("the joints at rtol 1e-7 (not the default)", sets([f"{j}.rtol=1e-7" for j in joints])),
-                                ("F by forward differences (the last stop's default)", sets(["fdi.jacobian=forward"])),
-                                ("and F at every RK4 stage", sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage"])),
-                                ("central differences, F at every stage", sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage"]))]:
+                                ("the open bypasses integrated (the last stop's model)", sets(integrated_bypasses(joints))),
+                                ("and F by forward differences", sets(["fdi.jacobian=forward", *integrated_bypasses(joints)])),
+                                ("and F at every RK4 stage",
+                                 sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints)])),
+                                ("central differences, F at every stage",
+                                 sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints)]))]:
                 runs = [harness(system, scenario, "--observe", "plant.theta_1", "--output", out, *extra) for _ in range(repeat)]
                 best = min(r[0] for r in runs)
                 print(f"| {label} | {name} | {best:.3f} | {stop / best:.0f} | {min(r[1] for r in runs):.3f} |")

@@ -218,7 +218,7 @@ pub fn read_trace(path: &Path) -> Result<MemoryObserver, Error> {
     let bad = |line: Option<usize>, message: String| Error::Data { file: file.clone(), line, message };
     let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(|e| bad(None, e.to_string()))?;
     let names: Vec<String> = reader.headers().map_err(|e| bad(Some(1), e.to_string()))?.iter().map(str::to_string).collect();
-    let mut trace = MemoryObserver { columns: names.iter().skip(1).cloned().collect(), ..MemoryObserver::default() };
+    let mut trace = MemoryObserver::from_rows(names.iter().skip(1).cloned().collect(), vec![], &[]);
     for record in reader.records() {
         let record = record.map_err(|e| bad(None, e.to_string()))?;
         let line = record.position().map(|p| p.line() as usize);
@@ -227,8 +227,7 @@ pub fn read_trace(path: &Path) -> Result<MemoryObserver, Error> {
         if numbers.len() != names.len() {
             return Err(bad(line, format!("{} values for {} columns", numbers.len(), names.len())));
         }
-        trace.time.push(numbers[0]);
-        trace.rows.push(numbers[1..].to_vec());
+        trace.push(numbers[0], &numbers[1..]);
     }
     Ok(trace)
 }
@@ -264,13 +263,13 @@ pub fn compare(ours: &MemoryObserver, theirs: &MemoryObserver, band: Band, max_s
         .iter()
         .enumerate()
         .map(|(j, signal)| {
-            let reference: Vec<f64> = ours.rows.iter().map(|r| r[j]).collect();
+            let reference: Vec<f64> = ours.rows().map(|r| r[j]).collect();
             let range = reference.iter().fold(f64::NEG_INFINITY, |m, x| m.max(*x)) - reference.iter().fold(f64::INFINITY, |m, x| m.min(*x));
             let allowed = band.atol + band.rtol * range.abs();
             let Some(k) = theirs.columns.iter().position(|c| c == signal) else {
                 return Agreement { signal: signal.clone(), shift: 0, error: f64::INFINITY, allowed, pass: false, first_miss: None };
             };
-            let other: Vec<f64> = theirs.rows.iter().map(|r| r[k]).collect();
+            let other: Vec<f64> = theirs.rows().map(|r| r[k]).collect();
             // Rows i of theirs and i + s of ours, where both exist; NaN counts as infinitely far.
             let (other, reference) = (&other, &reference);
             let differences = move |s: i64| {
@@ -324,10 +323,9 @@ mod tests {
 
     #[test]
     fn the_shift_that_fits_is_found_and_a_planted_difference_is_not_shifted_away() {
-        let trace = |values: Vec<f64>| MemoryObserver {
-            columns: vec!["a.y".into()],
-            time: (0..values.len()).map(|i| i as f64 * 0.1).collect(),
-            rows: values.into_iter().map(|v| vec![v]).collect(),
+        let trace = |values: Vec<f64>| {
+            let rows: Vec<Vec<f64>> = values.iter().map(|v| vec![*v]).collect();
+            MemoryObserver::from_rows(vec!["a.y".into()], (0..values.len()).map(|i| i as f64 * 0.1).collect(), &rows)
         };
         let ours = trace((0..50).map(|i| (i as f64 * 0.3).sin()).collect());
         // Two steps late (a chain of two Jacobi delays): their row i is our row i - 2.
@@ -340,7 +338,8 @@ mod tests {
         let planted = &compare(&ours, &off, band, 3)[0];
         assert!(!planted.pass && (planted.error - 0.01).abs() < 1e-12, "{planted:?}");
         assert_eq!(planted.first_miss, Some(3.0));
-        let missing = MemoryObserver { columns: vec!["b.z".into()], ..ours.clone() };
+        let mut missing = ours.clone();
+        missing.columns = vec!["b.z".into()];
         assert!(compare(&ours, &missing, band, 3)[0].error.is_infinite());
     }
 }

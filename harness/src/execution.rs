@@ -803,9 +803,8 @@ pub fn jacobi_step(system: &System, settings: &Settings, horizon: f64, halvings:
         Ok(record)
     };
     let reference = run(Method::GaussSeidel, h)?;
-    let largest: Vec<f64> = (0..reference.columns.len())
-        .map(|c| reference.rows.iter().map(|r| r[c].abs()).filter(|x| x.is_finite()).fold(0.0, f64::max))
-        .collect();
+    let largest: Vec<f64> =
+        (0..reference.columns.len()).map(|c| reference.rows().map(|r| r[c].abs()).filter(|x| x.is_finite()).fold(0.0, f64::max)).collect();
     let bound: Vec<f64> = largest.iter().map(|m| 10.0 * m + 1.0).collect();
     let mut unstable = None;
     for k in 0..=halvings {
@@ -814,8 +813,7 @@ pub fn jacobi_step(system: &System, settings: &Settings, horizon: f64, halvings:
             Err(e) => e.to_string(),
             Ok(record) => {
                 let outside = record
-                    .rows
-                    .iter()
+                    .rows()
                     .zip(&record.time)
                     .find_map(|(row, t)| row.iter().zip(&bound).position(|(x, b)| !(x.abs() <= *b)).map(|c| (c, *t, row[c])));
                 match outside {

@@ -435,20 +435,58 @@ impl Drop for CsvObserver {
     }
 }
 
-/// Keeps every observed row in memory (tests, tuning, plots): the numbers of each row (an
-/// Int64 or UInt64 as the nearest f64, a String or Binary as NaN).
+/// Keeps every observed row in memory (tests, tuning, plots, campaigns): the numbers of each
+/// row (an Int64 or UInt64 as the nearest f64, a String or Binary as NaN), one row after
+/// another in one buffer: a row costs no allocation, and a copy of the record (a campaign's
+/// prefix, at every forked run) copies two buffers rather than a row at a time.
 #[derive(Clone, Default, Debug)]
 pub struct MemoryObserver {
     pub columns: Vec<String>,
     pub time: Vec<f64>,
-    pub rows: Vec<Vec<f64>>,
+    /// The rows' numbers, `width` per row.
+    values: Vec<f64>,
+    width: usize,
 }
 
 impl MemoryObserver {
+    /// A record of `rows` (each as long as `columns`) at `time`.
+    pub fn from_rows(columns: Vec<String>, time: Vec<f64>, rows: &[Vec<f64>]) -> Self {
+        let mut record = MemoryObserver { width: columns.len(), columns, ..Default::default() };
+        for (t, row) in time.into_iter().zip(rows) {
+            record.push(t, row);
+        }
+        record
+    }
+
+    /// Add a row at `time`: as many numbers as every row before it.
+    pub fn push(&mut self, time: f64, numbers: &[f64]) {
+        if self.time.is_empty() {
+            self.width = numbers.len();
+        }
+        debug_assert_eq!(numbers.len(), self.width, "a row of another width");
+        self.time.push(time);
+        self.values.extend_from_slice(numbers);
+    }
+
+    /// Row k's numbers.
+    pub fn row(&self, k: usize) -> &[f64] {
+        &self.values[k * self.width..(k + 1) * self.width]
+    }
+
+    /// The rows in order.
+    pub fn rows(&self) -> impl ExactSizeIterator<Item = &[f64]> + '_ {
+        (0..self.time.len()).map(|k| self.row(k))
+    }
+
+    /// Every row's numbers, one row after another.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
     /// The series of one column.
     pub fn series(&self, column: &str) -> Option<Vec<f64>> {
         let i = self.columns.iter().position(|c| c == column)?;
-        Some(self.rows.iter().map(|r| r[i]).collect())
+        Some(self.rows().map(|r| r[i]).collect())
     }
 
     /// The same record with only `columns`, in that order.
@@ -465,7 +503,8 @@ impl MemoryObserver {
         Ok(MemoryObserver {
             columns: columns.to_vec(),
             time: self.time.clone(),
-            rows: self.rows.iter().map(|r| index.iter().map(|i| r[*i]).collect()).collect(),
+            values: self.rows().flat_map(|r| index.iter().map(|i| r[*i])).collect(),
+            width: index.len(),
         })
     }
 }
@@ -477,8 +516,7 @@ impl Observer for MemoryObserver {
     }
 
     fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
-        self.time.push(time);
-        self.rows.push(row.numbers.to_vec());
+        self.push(time, row.numbers);
         Ok(())
     }
 }

@@ -26,7 +26,7 @@ pub fn write_png(path: &Path, record: &MemoryObserver, title: &str) -> Result<()
     let root = root.titled(title, ("sans-serif", 22)).map_err(|e| fail(e.to_string()))?;
     let (t0, t1) = (record.time[0], *record.time.last().unwrap_or(&1.0));
     for (i, area) in root.split_evenly((panels, 1)).iter().enumerate() {
-        let series: Vec<(f64, f64)> = record.time.iter().zip(&record.rows).map(|(t, r)| (*t, r[i])).collect();
+        let series: Vec<(f64, f64)> = record.time.iter().zip(record.rows()).map(|(t, r)| (*t, r[i])).collect();
         let (lo, hi) = series.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, y)| (lo.min(*y), hi.max(*y)));
         let pad = ((hi - lo) * 0.05).max(1e-12);
         let mut chart = ChartBuilder::on(area)

@@ -93,7 +93,7 @@ pub fn integrate(record: &MemoryObserver, t0: f64, tf: f64, f: impl Fn(&[f64]) -
     for k in 1..record.time.len() {
         let (a, b) = (record.time[k - 1], record.time[k]);
         if a >= t0 - 1e-12 && b <= tf + 1e-12 {
-            total += 0.5 * (b - a) * (f(&record.rows[k - 1]) + f(&record.rows[k]));
+            total += 0.5 * (b - a) * (f(record.row(k - 1)) + f(record.row(k)));
         }
     }
     total
@@ -283,17 +283,13 @@ mod tests {
         for bad in ["a.b=1", "a.b@x=1", "a.b@1=1~0", "b@1=1", "a.b@1=nan"] {
             assert!(Constraint::parse(bad).is_err(), "{bad}");
         }
-        let record = MemoryObserver { columns: vec!["a.b".into()], time: vec![0.0, 1.0, 2.0], rows: vec![vec![0.0], vec![0.9], vec![1.5]] };
+        let record = MemoryObserver::from_rows(vec!["a.b".into()], vec![0.0, 1.0, 2.0], &[vec![0.0], vec![0.9], vec![1.5]]);
         assert!((Constraint::parse("a.b@1.1=1").unwrap().violation(&record) + 0.1).abs() < 1e-12);
     }
 
     #[test]
     fn the_trapezoid_rule_keeps_to_its_window() {
-        let record = MemoryObserver {
-            columns: vec!["q".into()],
-            time: vec![0.0, 1.0, 2.0, 3.0],
-            rows: vec![vec![0.0], vec![1.0], vec![2.0], vec![2.0]],
-        };
+        let record = MemoryObserver::from_rows(vec!["q".into()], vec![0.0, 1.0, 2.0, 3.0], &[vec![0.0], vec![1.0], vec![2.0], vec![2.0]]);
         // q over [1, 3]: (1 + 2)/2 + (2 + 2)/2 = 3.5; over [0, 1]: 0.5.
         assert!((integrate(&record, 1.0, 3.0, |r| r[0]) - 3.5).abs() < 1e-12);
         assert!((integrate(&record, 0.0, 1.0, |r| r[0]) - 0.5).abs() < 1e-12);

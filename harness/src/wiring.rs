@@ -100,6 +100,11 @@ pub struct Ports<T, S, M> {
     pub out_buf: Vec<T>,
     /// Int64/UInt64 outputs: each value's f64 shadow slot.
     shadows: Vec<usize>,
+    /// No input is connected and the FMU holds `in_buf` as this port last gave it, so an
+    /// unchanged `in_buf` need not be given again (a scenario's override of an unconnected
+    /// input: once, not at every step). Cleared where the FMU's inputs may have moved
+    /// under the port: `load` (its state set) and `clear_inputs` (a reset).
+    held: bool,
 }
 
 /// Ports of the types `values` holds.
@@ -123,6 +128,7 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
             out_mods: vec![],
             out_buf: vec![],
             shadows: vec![],
+            held: false,
         }
     }
 
@@ -197,6 +203,7 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
     /// Whether the saved values fit these ports (a scenario resolved since may have added some).
     fn load(&mut self, saved: &SavedPorts<T, M>) -> bool {
         let fits = saved.base.len() == self.base.len() && saved.out_buf.len() == self.out_buf.len();
+        self.held = false;
         if fits {
             self.base.clone_from(&saved.base);
             self.out_buf.clone_from(&saved.out_buf);
@@ -385,16 +392,21 @@ impl Node {
     fn set_other_numbers<const TRACK: bool>(&mut self, port: usize, values: &[f64]) -> Result<bool, Error> {
         let p = &mut self.ports[port];
         let ty = p.ty.unwrap_or(VarType::Real);
-        let changed = match p.fill::<TRACK>(values, |x| fit(ty, x)) {
+        let changed = match p.fill::<true>(values, |x| fit(ty, x)) {
             Ok(c) => c,
             Err((i, m)) => {
                 let vr = self.ports[port].input_vr(i);
                 return Err(self.bad_input("input", vr, m));
             }
         };
-        let p = &self.ports[port];
+        let p = &mut self.ports[port];
+        if p.held && !changed {
+            return Ok(false);
+        }
+        p.held = false;
         self.instance.set_numbers(ty, &p.in_vrs, &p.in_buf)?;
-        Ok(changed)
+        p.held = p.sources.iter().all(Option::is_none);
+        Ok(TRACK && changed)
     }
 
     #[cold]
@@ -560,7 +572,10 @@ impl Node {
 
     /// Forget the inputs last given (a new run compares against nothing).
     pub fn clear_inputs(&mut self) {
-        self.ports.iter_mut().for_each(|p| p.in_buf.iter_mut().for_each(|v| *v = f64::NAN));
+        self.ports.iter_mut().for_each(|p| {
+            p.in_buf.iter_mut().for_each(|v| *v = f64::NAN);
+            p.held = false;
+        });
         self.exact_ports.iter_mut().for_each(|p| p.in_buf.iter_mut().for_each(|v| *v = Value::Number(f64::NAN)));
     }
 

@@ -28,7 +28,7 @@ fn scenario(events: Vec<Event>) -> Scenario {
 }
 
 fn bits(record: &MemoryObserver) -> Vec<u64> {
-    record.time.iter().chain(record.rows.iter().flatten()).map(|x| x.to_bits()).collect()
+    record.time.iter().chain(record.values()).map(|x| x.to_bits()).collect()
 }
 
 fn fork_equals_the_whole_run(isolate: bool) {
@@ -88,4 +88,44 @@ fn a_paused_run_goes_on_as_if_never_paused_and_only_a_paused_run_forks() {
     simulation.run_until(&mut parts, &Pause::At(100)).unwrap();
     simulation.run(&mut parts, |_, _| {}).unwrap();
     assert_eq!(bits(&parts), bits(&whole));
+}
+
+#[test]
+fn an_override_of_an_unconnected_input_is_given_again_after_a_restore() {
+    // The harness gives an unconnected input (here an enumeration) to the FMU only when its
+    // value changes. A restore puts the FMU's inputs back to the fork's, so the first branch's
+    // last value, equal to the second branch's first (the fault comes at the fork's tick), must
+    // be given again: else the second branch runs on with the fork's `none` and its tachometer
+    // reads no bias.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sensors = root.join("../dist/fmi2/JointSensors.fmu").display().to_string();
+    let system = System::new("sensors", root).component("sensors", &sensors, &[]);
+    let fault = Event {
+        time: Some(0.2),
+        when: None,
+        model: "sensors".into(),
+        variable: "fault_tach_1".into(),
+        action: Action::Override(harness::manipulator::EventValue::Item("bias_jump".into())),
+        index: 1,
+    };
+    let settings = Settings::new(0.0, 0.5, 1e-3);
+    let mut simulation = Simulation::new(&system, &settings, None, Some(&scenario(vec![fault.clone()]))).unwrap();
+    let mut whole = MemoryObserver::default();
+    simulation.run(&mut whole, |_, _| {}).unwrap();
+    let tach = whole.series("sensors.tach_1").unwrap();
+    assert!(tach[150].abs() < 0.05 && tach[400].abs() > 0.05, "the bias shows from 0.2 s: {} {}", tach[150], tach[400]);
+
+    simulation.reset(&system).unwrap();
+    simulation.set_scenario(&scenario(vec![])).unwrap();
+    let mut prefix = MemoryObserver::default();
+    simulation.run_until(&mut prefix, &Pause::At(200)).unwrap();
+    let fork = simulation.fork().unwrap();
+    for branch in 0..2 {
+        simulation.set_scenario(&scenario(vec![fault.clone()])).unwrap();
+        simulation.restore(&fork).unwrap();
+        let mut record = prefix.clone();
+        simulation.run(&mut record, |_, _| {}).unwrap();
+        assert_eq!(bits(&record), bits(&whole), "branch {branch}");
+    }
+    simulation.free(fork).unwrap();
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{5e8d7433-f082-8c67-f8a3-be697d4427e4}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{aa5f3034-3820-d9d8-74cc-2756b489fc92}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -112,97 +112,99 @@
     <ScalarVariable name="redundancy" valueReference="18" description="Redundancy management: bypass a failed actuator, give its share to the healthy one" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="bypass_quasi_steady" valueReference="19" description="An open bypass's chamber pressure at its flow balance (it settles in V_t/(4 beta_e C_bypass), 36 us at the defaults); false: integrated" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="rtol" valueReference="20" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-8"/>
     </ScalarVariable>
-    <ScalarVariable name="monitor_period" valueReference="20" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="monitor_period" valueReference="21" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.001" unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="noise_pressure" valueReference="21" description="Noise (standard deviation) of the supply and load pressure transducers" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="noise_pressure" valueReference="22" description="Noise (standard deviation) of the supply and load pressure transducers" causality="parameter" variability="fixed" initial="exact">
       <Real start="50000" unit="Pa"/>
     </ScalarVariable>
-    <ScalarVariable name="noise_spool" valueReference="22" description="Noise of the spool LVDT (fraction of stroke)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="noise_spool" valueReference="23" description="Noise of the spool LVDT (fraction of stroke)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.005"/>
     </ScalarVariable>
-    <ScalarVariable name="seed" valueReference="23" description="Seed of the transducers' noise (same seed, same run)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seed" valueReference="24" description="Seed of the transducers' noise (same seed, same run)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="supply_fraction" valueReference="24" description="Monitor: supply lost below this fraction of P_s" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="supply_fraction" valueReference="25" description="Monitor: supply lost below this fraction of P_s" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="spool_threshold" valueReference="25" description="Monitor: spool off its nominal response by more (fraction of stroke)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="spool_threshold" valueReference="26" description="Monitor: spool off its nominal response by more (fraction of stroke)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="flow_threshold" valueReference="26" description="Monitor: flow unbalance beyond this fraction of the rated flow is leakage" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="flow_threshold" valueReference="27" description="Monitor: flow unbalance beyond this fraction of the rated flow is leakage" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="monitor_filter" valueReference="27" description="Monitor: time constant of the residuals' low-pass" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="monitor_filter" valueReference="28" description="Monitor: time constant of the residuals' low-pass" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.01" unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="monitor_confirm" valueReference="28" description="Monitor: samples in a row beyond a threshold before a decision" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="monitor_confirm" valueReference="29" description="Monitor: samples in a row beyond a threshold before a decision" causality="parameter" variability="fixed" initial="exact">
       <Integer start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="supply_confirm" valueReference="29" description="Monitor: samples in a row below the supply threshold before a decision" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="supply_confirm" valueReference="30" description="Monitor: samples in a row below the supply threshold before a decision" causality="parameter" variability="fixed" initial="exact">
       <Integer start="2"/>
     </ScalarVariable>
-    <ScalarVariable name="torque_command" valueReference="30" description="Commanded shaft torque" causality="input" variability="continuous">
+    <ScalarVariable name="torque_command" valueReference="31" description="Commanded shaft torque" causality="input" variability="continuous">
       <Real start="0" unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_dot" valueReference="31" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous">
+    <ScalarVariable name="theta_dot" valueReference="32" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous">
       <Real start="0" unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_A" valueReference="32" description="Fault of actuator A" causality="input" variability="discrete">
+    <ScalarVariable name="fault_A" valueReference="33" description="Fault of actuator A" causality="input" variability="discrete">
       <Enumeration declaredType="ActuatorFault" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="fault_B" valueReference="33" description="Fault of actuator B" causality="input" variability="discrete">
+    <ScalarVariable name="fault_B" valueReference="34" description="Fault of actuator B" causality="input" variability="discrete">
       <Enumeration declaredType="ActuatorFault" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="torque" valueReference="34" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="torque" valueReference="35" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="P_A" valueReference="35" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="P_A" valueReference="36" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <ScalarVariable name="x_v_A" valueReference="36" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="x_v_A" valueReference="37" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="healthy_A" valueReference="37" description="The monitor finds actuator A healthy" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="healthy_A" valueReference="38" description="The monitor finds actuator A healthy" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="diagnosis_A" valueReference="38" description="The monitor's decision about actuator A" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="diagnosis_A" valueReference="39" description="The monitor's decision about actuator A" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="ActuatorHealth"/>
     </ScalarVariable>
-    <ScalarVariable name="flow_residual_A" valueReference="39" description="Monitor: flow unbalance of actuator A (fraction of rated flow)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="flow_residual_A" valueReference="40" description="Monitor: flow unbalance of actuator A (fraction of rated flow)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="P_B" valueReference="40" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="P_B" valueReference="41" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <ScalarVariable name="x_v_B" valueReference="41" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="x_v_B" valueReference="42" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="healthy_B" valueReference="42" description="The monitor finds actuator B healthy" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="healthy_B" valueReference="43" description="The monitor finds actuator B healthy" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="diagnosis_B" valueReference="43" description="The monitor's decision about actuator B" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="diagnosis_B" valueReference="44" description="The monitor's decision about actuator B" causality="output" variability="discrete" initial="calculated">
       <Enumeration declaredType="ActuatorHealth"/>
     </ScalarVariable>
-    <ScalarVariable name="flow_residual_B" valueReference="44" description="Monitor: flow unbalance of actuator B (fraction of rated flow)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="flow_residual_B" valueReference="45" description="Monitor: flow unbalance of actuator B (fraction of rated flow)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <ScalarVariable name="capacity" valueReference="45" description="Torque capacity left: D_m P_s per actuator the monitor finds healthy" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="capacity" valueReference="46" description="Torque capacity left: D_m P_s per actuator the monitor finds healthy" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="locked" valueReference="46" description="Both actuators failed: the joint is locked by its brake" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="locked" valueReference="47" description="Both actuators failed: the joint is locked by its brake" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="omega_h" valueReference="47" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="omega_h" valueReference="48" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated">
       <Real unit="1/s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies=""/>
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
@@ -216,9 +218,9 @@
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="34"/>
       <Unknown index="35"/>
       <Unknown index="36"/>
       <Unknown index="37"/>
@@ -232,6 +234,7 @@
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
+      <Unknown index="48"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

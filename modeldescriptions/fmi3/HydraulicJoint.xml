@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{fecd91af-83f4-4c86-15a9-1673aaf9b0fb}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{643e15ee-666e-a7c8-cd0c-b9a5819a4d05}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -73,38 +73,38 @@
     <Boolean name="flow_feedforward" valueReference="16" description="Open the valve for the flow D_m theta_dot the moving shaft takes" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Float64 name="J_load" valueReference="17" description="Load inertia, for the natural-frequency output only" causality="parameter" variability="fixed" initial="exact" start="38.5" unit="kg.m2"/>
     <Boolean name="redundancy" valueReference="18" description="Redundancy management: bypass a failed actuator, give its share to the healthy one" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Float64 name="rtol" valueReference="19" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
-    <Float64 name="monitor_period" valueReference="20" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="s"/>
-    <Float64 name="noise_pressure" valueReference="21" description="Noise (standard deviation) of the supply and load pressure transducers" causality="parameter" variability="fixed" initial="exact" start="50000" unit="Pa"/>
-    <Float64 name="noise_spool" valueReference="22" description="Noise of the spool LVDT (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.005"/>
-    <Int32 name="seed" valueReference="23" description="Seed of the transducers' noise (same seed, same run)" causality="parameter" variability="fixed" initial="exact" start="1"/>
-    <Float64 name="supply_fraction" valueReference="24" description="Monitor: supply lost below this fraction of P_s" causality="parameter" variability="fixed" initial="exact" start="0.5"/>
-    <Float64 name="spool_threshold" valueReference="25" description="Monitor: spool off its nominal response by more (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.1"/>
-    <Float64 name="flow_threshold" valueReference="26" description="Monitor: flow unbalance beyond this fraction of the rated flow is leakage" causality="parameter" variability="fixed" initial="exact" start="0.05"/>
-    <Float64 name="monitor_filter" valueReference="27" description="Monitor: time constant of the residuals' low-pass" causality="parameter" variability="fixed" initial="exact" start="0.01" unit="s"/>
-    <Int32 name="monitor_confirm" valueReference="28" description="Monitor: samples in a row beyond a threshold before a decision" causality="parameter" variability="fixed" initial="exact" start="5"/>
-    <Int32 name="supply_confirm" valueReference="29" description="Monitor: samples in a row below the supply threshold before a decision" causality="parameter" variability="fixed" initial="exact" start="2"/>
-    <Float64 name="torque_command" valueReference="30" description="Commanded shaft torque" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="theta_dot" valueReference="31" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous" start="0" unit="rad/s"/>
-    <Enumeration name="fault_A" valueReference="32" description="Fault of actuator A" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
-    <Enumeration name="fault_B" valueReference="33" description="Fault of actuator B" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
-    <Float64 name="torque" valueReference="34" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="P_A" valueReference="35" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
-    <Float64 name="x_v_A" valueReference="36" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
-    <Boolean name="healthy_A" valueReference="37" description="The monitor finds actuator A healthy" causality="output" variability="discrete" initial="calculated"/>
-    <Enumeration name="diagnosis_A" valueReference="38" description="The monitor's decision about actuator A" causality="output" variability="discrete" initial="calculated" declaredType="ActuatorHealth"/>
-    <Float64 name="flow_residual_A" valueReference="39" description="Monitor: flow unbalance of actuator A (fraction of rated flow)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="P_B" valueReference="40" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
-    <Float64 name="x_v_B" valueReference="41" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
-    <Boolean name="healthy_B" valueReference="42" description="The monitor finds actuator B healthy" causality="output" variability="discrete" initial="calculated"/>
-    <Enumeration name="diagnosis_B" valueReference="43" description="The monitor's decision about actuator B" causality="output" variability="discrete" initial="calculated" declaredType="ActuatorHealth"/>
-    <Float64 name="flow_residual_B" valueReference="44" description="Monitor: flow unbalance of actuator B (fraction of rated flow)" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="capacity" valueReference="45" description="Torque capacity left: D_m P_s per actuator the monitor finds healthy" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Boolean name="locked" valueReference="46" description="Both actuators failed: the joint is locked by its brake" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="omega_h" valueReference="47" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Boolean name="bypass_quasi_steady" valueReference="19" description="An open bypass's chamber pressure at its flow balance (it settles in V_t/(4 beta_e C_bypass), 36 us at the defaults); false: integrated" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="rtol" valueReference="20" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
+    <Float64 name="monitor_period" valueReference="21" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="s"/>
+    <Float64 name="noise_pressure" valueReference="22" description="Noise (standard deviation) of the supply and load pressure transducers" causality="parameter" variability="fixed" initial="exact" start="50000" unit="Pa"/>
+    <Float64 name="noise_spool" valueReference="23" description="Noise of the spool LVDT (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.005"/>
+    <Int32 name="seed" valueReference="24" description="Seed of the transducers' noise (same seed, same run)" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Float64 name="supply_fraction" valueReference="25" description="Monitor: supply lost below this fraction of P_s" causality="parameter" variability="fixed" initial="exact" start="0.5"/>
+    <Float64 name="spool_threshold" valueReference="26" description="Monitor: spool off its nominal response by more (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.1"/>
+    <Float64 name="flow_threshold" valueReference="27" description="Monitor: flow unbalance beyond this fraction of the rated flow is leakage" causality="parameter" variability="fixed" initial="exact" start="0.05"/>
+    <Float64 name="monitor_filter" valueReference="28" description="Monitor: time constant of the residuals' low-pass" causality="parameter" variability="fixed" initial="exact" start="0.01" unit="s"/>
+    <Int32 name="monitor_confirm" valueReference="29" description="Monitor: samples in a row beyond a threshold before a decision" causality="parameter" variability="fixed" initial="exact" start="5"/>
+    <Int32 name="supply_confirm" valueReference="30" description="Monitor: samples in a row below the supply threshold before a decision" causality="parameter" variability="fixed" initial="exact" start="2"/>
+    <Float64 name="torque_command" valueReference="31" description="Commanded shaft torque" causality="input" variability="continuous" start="0" unit="N.m"/>
+    <Float64 name="theta_dot" valueReference="32" description="Joint rate (flow taken by the moving actuators)" causality="input" variability="continuous" start="0" unit="rad/s"/>
+    <Enumeration name="fault_A" valueReference="33" description="Fault of actuator A" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
+    <Enumeration name="fault_B" valueReference="34" description="Fault of actuator B" causality="input" variability="discrete" declaredType="ActuatorFault" start="0"/>
+    <Float64 name="torque" valueReference="35" description="Delivered shaft torque, sum of both actuators" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="P_A" valueReference="36" description="Load pressure of actuator A" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="x_v_A" valueReference="37" description="Spool position of actuator A (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="healthy_A" valueReference="38" description="The monitor finds actuator A healthy" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="diagnosis_A" valueReference="39" description="The monitor's decision about actuator A" causality="output" variability="discrete" initial="calculated" declaredType="ActuatorHealth"/>
+    <Float64 name="flow_residual_A" valueReference="40" description="Monitor: flow unbalance of actuator A (fraction of rated flow)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="P_B" valueReference="41" description="Load pressure of actuator B" causality="output" variability="continuous" initial="calculated" unit="Pa"/>
+    <Float64 name="x_v_B" valueReference="42" description="Spool position of actuator B (fraction of stroke)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="healthy_B" valueReference="43" description="The monitor finds actuator B healthy" causality="output" variability="discrete" initial="calculated"/>
+    <Enumeration name="diagnosis_B" valueReference="44" description="The monitor's decision about actuator B" causality="output" variability="discrete" initial="calculated" declaredType="ActuatorHealth"/>
+    <Float64 name="flow_residual_B" valueReference="45" description="Monitor: flow unbalance of actuator B (fraction of rated flow)" causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="capacity" valueReference="46" description="Torque capacity left: D_m P_s per actuator the monitor finds healthy" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Boolean name="locked" valueReference="47" description="Both actuators failed: the joint is locked by its brake" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="omega_h" valueReference="48" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="34" dependencies=""/>
     <Output valueReference="35" dependencies=""/>
     <Output valueReference="36" dependencies=""/>
     <Output valueReference="37" dependencies=""/>
@@ -118,7 +118,7 @@
     <Output valueReference="45" dependencies=""/>
     <Output valueReference="46" dependencies=""/>
     <Output valueReference="47" dependencies=""/>
-    <InitialUnknown valueReference="34"/>
+    <Output valueReference="48" dependencies=""/>
     <InitialUnknown valueReference="35"/>
     <InitialUnknown valueReference="36"/>
     <InitialUnknown valueReference="37"/>
@@ -132,5 +132,6 @@
     <InitialUnknown valueReference="45"/>
     <InitialUnknown valueReference="46"/>
     <InitialUnknown valueReference="47"/>
+    <InitialUnknown valueReference="48"/>
   </ModelStructure>
 </fmiModelDescription>

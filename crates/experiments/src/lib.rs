@@ -53,16 +53,16 @@ mod tests {
 
     #[test]
     fn eq_22_integrates_over_its_window_only() {
-        let record = MemoryObserver {
-            columns: vec!["r".into(), "x".into(), "q".into()],
-            time: vec![0.0, 1.0, 2.0, 3.0],
-            rows: vec![vec![1.0, 0.0, 0.0], vec![1.0, 0.5, 1.0], vec![1.0, 1.0, 2.0], vec![1.0, 1.0, 2.0]],
-        };
+        let record = MemoryObserver::from_rows(
+            vec!["r".into(), "x".into(), "q".into()],
+            vec![0.0, 1.0, 2.0, 3.0],
+            &[vec![1.0, 0.0, 0.0], vec![1.0, 0.5, 1.0], vec![1.0, 1.0, 2.0], vec![1.0, 1.0, 2.0]],
+        );
         let cost = Eq22 { reference: "r".into(), angle: "x".into(), mode: "q".into(), alpha: 1.0, beta: 2.0, t0: 1.0, tf: 3.0 };
         // (r - x)^2: 0.25, 0, 0 over [1, 3] -> 0.125; q^2: 1, 4, 4 -> 2.5 + 4 = 6.5, times 2.
         assert!((cost.evaluate(&record) - (0.125 + 13.0)).abs() < 1e-12);
         let eq24 = Eq24 { modes: vec!["q".into()], t0: 0.0, tf: 1.0 };
-        let one = MemoryObserver { columns: vec!["q".into()], time: vec![0.0, 1.0], rows: vec![vec![1.0], vec![3.0]] };
+        let one = MemoryObserver::from_rows(vec!["q".into()], vec![0.0, 1.0], &[vec![1.0], vec![3.0]]);
         assert!((eq24.evaluate(&one) - 5.0).abs() < 1e-12);
     }
 }

@@ -41,7 +41,7 @@ fn a_reset_run_equals_a_fresh_one() {
     sim.reset(&system).unwrap();
     let mut second = MemoryObserver::default();
     sim.run(&mut second, |_, _| {}).unwrap();
-    assert_eq!(first.rows, second.rows);
+    assert_eq!((first.time.len(), first.values()), (second.time.len(), second.values()));
     assert!((eq22().evaluate(&first) - 0.2976).abs() < 1e-3, "the report's J on [2, 4] s");
 }
 

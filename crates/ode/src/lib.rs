@@ -162,15 +162,19 @@ impl Dopri5 {
                 t = if last { t1 } else { t + h_try };
                 *y = y_new;
                 k1 = k7;
-                // 0.9 · norm^(−0.2 + 0.75 β) · previous^β.
                 let log_norm = norm.max(1e-300).ln();
-                let grow =
-                    if norm == 0.0 { 5.0 } else { (0.9 * ((-0.2 + 0.75 * BETA) * log_norm + BETA * self.log_error).exp()).clamp(0.2, 5.0) };
-                self.log_error = log_norm.max(first_log_error());
-                // The shortened last step says nothing about the step the dynamics allow.
+                // The shortened last step says nothing about the step the dynamics allow (and
+                // its `exp` is not taken).
                 if !last || h_try >= h {
+                    // 0.9 · norm^(−0.2 + 0.75 β) · previous^β.
+                    let grow = if norm == 0.0 {
+                        5.0
+                    } else {
+                        (0.9 * ((-0.2 + 0.75 * BETA) * log_norm + BETA * self.log_error).exp()).clamp(0.2, 5.0)
+                    };
                     h = (h_try * grow).min(h_max);
                 }
+                self.log_error = log_norm.max(first_log_error());
             } else {
                 stats.rejected += 1;
                 let shrink = if norm.is_finite() { (0.9 * norm.powf(-0.2 + 0.75 * BETA)).clamp(0.2, 1.0) } else { 0.2 };

@@ -16,8 +16,9 @@
 //! Holding one F over the period would need fewer still, but it is first order: it moves the
 //! replaced sensor's estimate by 1 % of its range (README, accuracy study): rejected.
 //!
-//! F P + P Fᵀ multiplies only θ̈'s rows of F (θ's are [0 I]), and the update takes the sensors
-//! one at a time (R is diagonal): both are the formulas above, tested against them.
+//! F P + P Fᵀ multiplies only θ̈'s rows of F (θ's are [0 I]) and works out its upper triangle
+//! only (P is made symmetric before the propagation, not after it), and the update takes the
+//! sensors one at a time (R is diagonal): both are the formulas above, tested against them.
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -114,17 +115,23 @@ pub fn differenced<const S: usize>(
     }
 }
 
-/// F P + P Fᵀ for a state x = [θ, θ̇]: θ's rows of F are [0 I], so only θ̈'s rows of F are
-/// multiplied. The sums run in the order of nalgebra's products and the [0 I] rows' products
-/// are exact, so these are the full products' numbers bit for bit (tested), in half the work.
+/// F P + P Fᵀ for a state x = [θ, θ̇] and a P symmetric bit for bit: θ's rows of F are [0 I],
+/// so only θ̈'s rows of F are multiplied, and only the upper triangle is worked out. The sums
+/// run in the order of nalgebra's products and the [0 I] rows' products are exact, so these are
+/// the full products' numbers bit for bit (tested): entry (j, i)'s terms are entry (i, j)'s
+/// with the factors of each product and the two sums swapped, which rounds alike.
 fn covariance_rate<const S: usize>(a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>) -> SMatrix<f64, S, S> {
     let n = S / 2;
     let dot = |f: &dyn Fn(usize) -> f64| (1..S).fold(f(0), |sum, k| sum + f(k));
-    SMatrix::from_fn(|i, j| {
-        let fp = if i < n { p[(n + i, j)] } else { dot(&|k| a[(i, k)] * p[(k, j)]) };
-        let pft = if j < n { p[(i, n + j)] } else { dot(&|k| p[(i, k)] * a[(j, k)]) };
-        fp + pft
-    })
+    let mut rate = SMatrix::zeros();
+    for j in 0..S {
+        for i in 0..=j {
+            let fp = if i < n { p[(n + i, j)] } else { dot(&|k| a[(i, k)] * p[(k, j)]) };
+            let pft = if j < n { p[(i, n + j)] } else { dot(&|k| p[(i, k)] * a[(j, k)]) };
+            (rate[(i, j)], rate[(j, i)]) = (fp + pft, fp + pft);
+        }
+    }
+    rate
 }
 
 impl<const S: usize> Filter<S> {
@@ -144,7 +151,9 @@ impl<const S: usize> Filter<S> {
     ) {
         let qm = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < S / 2 { 0.0 } else { q }));
         let middle = stages == CovarianceStages::Every;
-        let (x, p) = (self.x, self.p);
+        // The update leaves P symmetric only to rounding; the rate wants it so bit for bit (and
+        // then every stage, and the prediction, are).
+        let (x, p) = (self.x, (self.p + self.p.transpose()) * 0.5);
         // The state's stages first (they need no F), then the covariance's on their F.
         let (k1x, a1) = f_and_jacobian(&x, true);
         let (k2x, a2) = f_and_jacobian(&(x + k1x * (h / 2.0)), middle);
@@ -158,7 +167,6 @@ impl<const S: usize> Filter<S> {
         let k4p = rate(&a4, &(p + k3p * h));
         let x_p = x + (k1x + 2.0 * k2x + 2.0 * k3x + k4x) * (h / 6.0);
         let p_p = p + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0);
-        let p_p = (p_p + p_p.transpose()) * 0.5;
         // H selects: sensor s reads state measures(s); the excluded sensor carries no
         // information for this filter.
         let reads = |s: usize| (Some(s) != self.without).then(|| measures::<S>(s));
@@ -209,15 +217,16 @@ mod tests {
 
     #[test]
     fn the_covariance_rate_by_blocks_is_the_full_products_bit_for_bit() {
-        // F = [[0, I], [A, B]] with dense A and B, and a P that is not quite symmetric (as after
-        // an update), with a negative zero and mixed magnitudes.
+        // F = [[0, I], [A, B]] with dense A and B, and a symmetric P with a negative zero and
+        // mixed magnitudes.
         let mut f = Matrix4::from_fn(|i, j| ((i * 7 + j * 3) as f64 * 0.37).sin() * 10f64.powi(j as i32 - 2));
         for (i, j) in [(0, 0), (0, 1), (0, 3), (1, 0), (1, 1), (1, 2)] {
             f[(i, j)] = 0.0;
         }
         (f[(0, 2)], f[(1, 3)]) = (1.0, 1.0);
-        let mut p = Matrix4::from_fn(|i, j| 1e-3 / (1.0 + (i as f64 - j as f64).abs()) + 1e-9 * (i * 4 + j) as f64);
-        p[(2, 1)] = -0.0;
+        let mut p = Matrix4::from_fn(|i, j| 1e-3 / (1.0 + (i as f64 - j as f64).abs()) + 1e-9 * (i * j) as f64 + 1e-11 * (i + j) as f64);
+        (p[(2, 1)], p[(1, 2)]) = (-0.0, -0.0);
+        assert_eq!(p, p.transpose());
         let full = f * p + p * f.transpose();
         assert_eq!(covariance_rate(&f, &p).map(f64::to_bits), full.map(f64::to_bits));
     }

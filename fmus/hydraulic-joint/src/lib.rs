@@ -23,6 +23,13 @@
 //! monitor calls healthy; both failed, the joint is `locked` (its brake is the arm's business:
 //! the torque targets are zero and the output says so).
 //!
+//! An open bypass is wide (`C_bypass` = 1e-9: a few N·m of drag at the joint's rates), so its
+//! chamber settles in V_t / (4 β_e C_bypass) = 36 µs, 1/28 of a monitor period. That is the
+//! only fast mode, and an explicit integrator would have to follow it (9 Dormand-Prince steps a
+//! millisecond, against 2.4 for a healthy joint). With `bypass_quasi_steady` (the default) that
+//! chamber's pressure is taken where its flow balances, C_bypass P_L = Q − D_m θ̇ (Ṗ_L = 0, the
+//! singular-perturbation limit: the 36 µs lag dropped); off, it is integrated.
+//!
 //! Faults per actuator (enumeration inputs `fault_A`, `fault_B`, switchable by scenario events):
 //! loss of supply pressure, internal leakage × `leak_factor`, valve stuck where it is, valve
 //! hard-over (x_v = +1); see [`ActuatorFault`].
@@ -35,7 +42,7 @@
 pub mod monitor;
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
-use monitor::{ActuatorMonitor, Health, Measurement, Nominal, Settings};
+use monitor::{ActuatorMonitor, Health, Measurement, Nominal, Period, Settings};
 use nalgebra::SVector;
 use ode::Dopri5;
 use rand_chacha::rand_core::SeedableRng;
@@ -85,6 +92,7 @@ pub struct HydraulicJoint {
     pub feedforward: bool,
     pub load_inertia: f64,
     pub redundancy: bool,
+    pub bypass_quasi_steady: bool,
     pub rtol: f64,
     // The monitor: sensors, sample period, thresholds.
     pub monitor_period: f64,
@@ -103,6 +111,11 @@ pub struct HydraulicJoint {
     rng: Noise,
     /// Monitor samples taken (sample k at k · monitor_period).
     samples: u64,
+    /// The monitor's constants of a sample period.
+    period: Period,
+    /// Per actuator: the monitor had found it failed already at the sample before the last one
+    /// (its bypass has been open for a sample period: [`Self::quasi_steady`]).
+    bypass_settled: [bool; 2],
     /// Integrate both actuators even where they are twins (for the test that holds the two
     /// ways equal).
     #[serde(skip)]
@@ -166,6 +179,43 @@ impl HydraulicJoint {
         }
     }
 
+    /// Whether actuator a's chamber pressure is at its flow balance rather than integrated: its
+    /// managed failure's bypass has been open since the sample before (module doc; the
+    /// millisecond after it opens is integrated, so that the drain of the chamber reaches the
+    /// healthy actuator's target as it does).
+    fn quasi_steady(&self, a: usize) -> bool {
+        self.bypass_quasi_steady && self.redundancy && self.bypass_settled[a] && self.bypass > 0.0
+    }
+
+    /// The load pressure where actuator a's flow balances at spool state `x`: C P_L = Q(x_v,
+    /// P_L) − D_m θ̇, C its leakage (the pressure equation at Ṗ_L = 0). Unique: the left side
+    /// grows with P_L, Q does not. With σ the opening's sign and r = √(P_s − σ P_L), Q = σ k r
+    /// (k = C_d w x_max |x_v| / √ρ) and C r² + k r − q = 0, q = C P_s + σ D_m θ̇; for q ≤ 0 the
+    /// valve is shut against the chamber (Q = 0).
+    fn balanced_pressure(&self, a: usize, x: f64, nominal: &Nominal) -> f64 {
+        let (leakage, pumped, supply) = (self.leakage_of(a), self.displacement * self.theta_dot, self.supply_of(a));
+        let opening = self.spool_of(a, x);
+        let sigma = opening.signum();
+        let q = leakage * supply + sigma * pumped;
+        if q <= 0.0 {
+            return -pumped / leakage;
+        }
+        let k = nominal.orifice * opening.abs() * self.density.recip().sqrt();
+        // The root that is not the difference of near-equal numbers.
+        let r = 2.0 * q / (k + (k * k + 4.0 * leakage * q).sqrt());
+        sigma * (supply - r * r)
+    }
+
+    /// Actuator a's state `s` with its load pressure at the flow balance if it is `balanced`
+    /// ([`Self::quasi_steady`], asked once per stretch of integration); else `s`.
+    fn settled(&self, a: usize, s: &Actuator, nominal: &Nominal, balanced: bool) -> Actuator {
+        let mut s = *s;
+        if balanced {
+            s[2] = self.balanced_pressure(a, s[0], nominal);
+        }
+        s
+    }
+
     /// Whether its spool moves at all.
     fn spool_moves(&self, a: usize) -> bool {
         !matches!(self.fault[a], ActuatorFault::ValveStuck | ActuatorFault::HardOver)
@@ -215,10 +265,11 @@ impl HydraulicJoint {
         Actuator::new(1.0, self.valve_frequency, self.supply_pressure, 1.0 / self.loop_integral.abs().max(1e-3))
     }
 
-    fn derivative(&self, y: &State) -> State {
-        let targets = self.targets([y[2], y[PER + 2]]);
+    fn derivative(&self, y: &State, balanced: [bool; 2]) -> State {
         let nominal = self.nominal();
-        let [a, b] = [0, 1].map(|a| self.actuator_rate(a, &actuator(y, a), targets[a], &nominal));
+        let s = [0, 1].map(|a| self.settled(a, &actuator(y, a), &nominal, balanced[a]));
+        let targets = self.targets([s[0][2], s[1][2]]);
+        let [a, b] = [0, 1].map(|a| self.actuator_rate(a, &s[a], targets[a], &nominal, balanced[a]));
         State::from_fn(|i, _| if i < PER { a[i] } else { b[i - PER] })
     }
 
@@ -228,11 +279,12 @@ impl HydraulicJoint {
     fn twins(&self) -> bool {
         self.fault[0] == self.fault[1]
             && self.diagnosis[0] == self.diagnosis[1]
-            && (0..PER).all(|i| self.state[i].to_bits() == self.state[PER + i].to_bits())
+            && actuator(&self.state, 0).map(f64::to_bits) == actuator(&self.state, 1).map(f64::to_bits)
     }
 
-    /// ṡ of actuator a at state `s` asked for load pressure `target`.
-    fn actuator_rate(&self, a: usize, s: &Actuator, target: f64, nominal: &Nominal) -> Actuator {
+    /// ṡ of actuator a at state `s` (settled) asked for load pressure `target`; a quasi-steady
+    /// pressure does not move.
+    fn actuator_rate(&self, a: usize, s: &Actuator, target: f64, nominal: &Nominal, balanced: bool) -> Actuator {
         let (x, v, p) = (s[0], s[1], s[2]);
         let rated_root = self.rated_root(nominal, p);
         let (command, dz) = self.command(s, target, nominal.orifice * rated_root);
@@ -252,25 +304,50 @@ impl HydraulicJoint {
         let (opening, supply) = (self.spool_of(a, x), self.supply_of(a));
         let same = supply == self.supply_pressure && opening.signum() == self.theta_dot.signum();
         let flow = nominal.orifice * opening * if same { rated_root } else { nominal.root(supply, opening.signum() * p) };
-        let dp = 4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - self.leakage_of(a) * p);
+        let dp = if balanced {
+            0.0
+        } else {
+            4.0 * self.bulk_modulus / self.volume * (flow - self.displacement * self.theta_dot - self.leakage_of(a) * p)
+        };
         Actuator::new(dx, dv, dp, dz)
+    }
+
+    /// The state's quasi-steady pressures at their balance.
+    fn settle(&mut self) {
+        let nominal = self.nominal();
+        for a in 0..2 {
+            let s = self.settled(a, &actuator(&self.state, a), &nominal, self.quasi_steady(a));
+            self.state[PER * a + 2] = s[2];
+        }
     }
 
     /// The monitor's sample: what the transducers read (with noise), then its decision.
     fn sample_monitor(&mut self) {
         let y = self.state;
         let targets = self.targets([y[2], y[PER + 2]]);
-        let (nominal, dt) = (self.nominal(), self.monitor_period);
-        for a in 0..2 {
+        let (nominal, period) = (self.nominal(), self.period);
+        let commands = [0, 1].map(|a| {
+            let rated = nominal.orifice * self.rated_root(&nominal, y[PER * a + 2]);
+            self.command(&actuator(&y, a), targets[a], rated).0
+        });
+        // Twin actuators' nominal valves are one valve (bit for bit).
+        let valve_a = self.monitors[0].valve_after(&nominal, &period, commands[0]);
+        let valve_b = if self.monitors[1].same_valve(&self.monitors[0]) && commands[1].to_bits() == commands[0].to_bits() {
+            valve_a
+        } else {
+            self.monitors[1].valve_after(&nominal, &period, commands[1])
+        };
+        for (a, valve) in [valve_a, valve_b].into_iter().enumerate() {
+            self.bypass_settled[a] = self.diagnosis[a] != Health::Healthy;
             let noise: [f64; 3] = std::array::from_fn(|_| StandardNormal.sample(&mut self.rng.0));
             let m = Measurement {
                 supply: self.supply_of(a) + self.noise_pressure * noise[0],
                 load: y[PER * a + 2] + self.noise_pressure * noise[1],
                 spool: self.spool_of(a, y[PER * a]) + self.noise_spool * noise[2],
-                command: self.command(&actuator(&y, a), targets[a], nominal.orifice * self.rated_root(&nominal, y[PER * a + 2])).0,
+                command: commands[a],
                 theta_dot: self.theta_dot,
             };
-            self.monitors[a].sample(&nominal, &self.settings, &m, dt);
+            self.monitors[a].sample(&nominal, &self.settings, &period, &m, valve);
             self.diagnosis[a] = self.monitors[a].health;
             self.flow_residual[a] = self.monitors[a].flow_residual;
         }
@@ -325,6 +402,12 @@ impl Model for HydraulicJoint {
                 true,
                 "Redundancy management: bypass a failed actuator, give its share to the healthy one",
                 |m| &mut m.redundancy,
+            ),
+            V::boolean_parameter(
+                "bypass_quasi_steady",
+                true,
+                "An open bypass's chamber pressure at its flow balance (it settles in V_t/(4 beta_e C_bypass), 36 us at the defaults); false: integrated",
+                |m| &mut m.bypass_quasi_steady,
             ),
             // Not 1e-7, though it is 9 % faster and within the accuracy study's bounds: in the FDI
             // campaign it moves one of 976 isolation times by a sample against joints at 1e-10,
@@ -425,6 +508,8 @@ impl Model for HydraulicJoint {
         self.diagnosis = [Health::Healthy; 2];
         self.rng = Noise(ChaCha8Rng::seed_from_u64(self.seed as u64));
         self.samples = 0;
+        self.period = Period::new(&self.nominal(), &self.settings, self.monitor_period);
+        self.bypass_settled = [false; 2];
         Ok(())
     }
 
@@ -466,22 +551,27 @@ impl Model for HydraulicJoint {
             let (mut solver, mut y) = (self.solver, self.state);
             if to > t {
                 let typical = self.typical();
+                let balanced = [0, 1].map(|a| self.quasi_steady(a));
                 if self.twins() && !self.whole {
                     // One actuator for both: half the work, the same numbers (tested).
                     let nominal = self.nominal();
                     let mut s = actuator(&y, 0);
-                    let rate = |_: f64, s: &Actuator| self.actuator_rate(0, s, self.targets([s[2], s[2]])[0], &nominal);
+                    let rate = |_: f64, s: &Actuator| {
+                        let s = self.settled(0, s, &nominal, balanced[0]);
+                        self.actuator_rate(0, &s, self.targets([s[2], s[2]])[0], &nominal, balanced[0])
+                    };
                     solver.integrate_repeated(rate, t, to, &mut s, &typical, 2)?;
                     y = State::from_fn(|i, _| s[i % PER]);
                 } else {
                     let typical = State::from_fn(|i, _| typical[i % PER]);
-                    solver.integrate_scaled(|_, y| self.derivative(y), t, to, &mut y, &typical)?;
+                    solver.integrate_scaled(|_, y| self.derivative(y, balanced), t, to, &mut y, &typical)?;
                 }
             }
             for a in 0..2 {
                 y[PER * a] = self.spool_of(a, y[PER * a]);
             }
             (self.solver, self.state, t) = (solver, y, to);
+            self.settle();
             if !sample {
                 return Ok(());
             }
@@ -586,6 +676,73 @@ mod tests {
         let (twin, whole) = (history(false), history(true));
         assert!(twin.3 && !twin.4, "the twin path was taken, then left");
         assert_eq!(twin, whole);
+    }
+
+    #[test]
+    fn the_balanced_pressure_balances_the_flow() {
+        // Against the monitor's own orifice formula (`Nominal::flow`, written apart).
+        let mut j = HydraulicJoint { redundancy: true, ..HydraulicJoint::new() };
+        j.diagnosis = [Health::SupplyLost, Health::Leakage];
+        let nominal = j.nominal();
+        let mut worst = 0.0f64;
+        for fault in [ActuatorFault::SupplyLoss, ActuatorFault::None, ActuatorFault::HardOver] {
+            j.fault = [fault; 2];
+            for theta_dot in [-2.0, -0.3, -1e-6, 0.0, 1e-6, 0.3, 2.0] {
+                j.theta_dot = theta_dot;
+                for x in [-1.5, -1.0, -0.4, -1e-9, -0.0, 0.0, 1e-9, 0.15, 1.0] {
+                    for a in 0..2 {
+                        let p = j.balanced_pressure(a, x, &nominal);
+                        let unbalance = nominal.flow(j.spool_of(a, x), j.supply_of(a), p) - j.displacement * theta_dot - j.bypass * p;
+                        // Relative to the largest term: the flow a whole stroke passes.
+                        worst = worst.max(unbalance.abs() / nominal.rated_flow());
+                    }
+                }
+            }
+        }
+        // A few roundings of terms of the size of the rated flow.
+        assert!(worst < 1e-13, "{worst:e}");
+    }
+
+    #[test]
+    fn an_open_bypass_at_its_balance_moves_the_joint_as_the_integrated_one() {
+        // Supply lost on A, the joint moving and the command changing at every step.
+        let history = |quasi_steady: bool| {
+            let mut j = HydraulicJoint { bypass_quasi_steady: quasi_steady, ..HydraulicJoint::new() };
+            j.initialize().unwrap();
+            let mut out = Vec::new();
+            for k in 0..600 {
+                let t = k as f64 * 1e-3;
+                j.theta_dot = 0.3 + 0.5 * (7.0 * t).sin();
+                j.torque_command = 900.0 * (3.0 * t).cos();
+                if k == 100 {
+                    j.fault[0] = ActuatorFault::SupplyLoss;
+                }
+                j.do_step(t, 1e-3).unwrap();
+                j.update_outputs();
+                out.push((j.torque, j.pressure[0], j.diagnosis[0]));
+            }
+            out
+        };
+        let (balanced, integrated) = (history(true), history(false));
+        let mut worst = [0.0f64; 2];
+        for (k, (b, i)) in balanced.iter().zip(&integrated).enumerate() {
+            assert_eq!(b.2, i.2, "the diagnosis at step {k}");
+            if k <= 101 {
+                // Up to the bypass's first millisecond (it opens at the sample ending step 100 or
+                // 101), the same path bit for bit.
+                assert_eq!((b.0.to_bits(), b.1.to_bits()), (i.0.to_bits(), i.1.to_bits()), "step {k}");
+            }
+            worst = [worst[0].max((b.0 - i.0).abs()), worst[1].max((b.1 - i.1).abs())];
+        }
+        assert_eq!(balanced[150].2, Health::SupplyLost, "the bypass is open");
+        // What the balance drops is the chamber's lag: τ Ṗ_L, τ = V_t / (4 β_e C_bypass), and at
+        // the balance Ṗ_L ≈ D_m θ̈ / C_bypass, |θ̈| ≤ 3.5 rad/s² here. The healthy actuator's
+        // target follows A's pressure, so the torque may err by D_m times that twice.
+        let j = HydraulicJoint::new();
+        let lag = j.volume / (4.0 * j.bulk_modulus * j.bypass) * j.displacement * 3.5 / j.bypass;
+        assert!(worst[1] < lag && worst[0] < 2.0 * j.displacement * lag, "{worst:?} against a lag of {lag} Pa");
+        // And it is not nothing: the two are different models.
+        assert!(worst[1] > 1e-3 * lag, "{worst:?}");
     }
 
     /// Step on from the current state and time (steps of whole monitor periods).

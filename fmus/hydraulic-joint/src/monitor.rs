@@ -93,6 +93,37 @@ pub struct Settings {
     pub supply_confirm: i32,
 }
 
+/// What a sample's arithmetic takes from the parameters and the sample period, worked out once
+/// at initialization (an `exp`, a `sqrt` and divisions that would otherwise be on every
+/// actuator's sample).
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub struct Period {
+    dt: f64,
+    /// The nominal valve's explicit substeps over the sample, and their length.
+    substeps: usize,
+    h: f64,
+    /// The residuals' low-pass weight per sample.
+    alpha: f64,
+    /// V_t / 4β_e [m³/Pa].
+    compressibility: f64,
+    rated_flow: f64,
+}
+
+impl Period {
+    pub fn new(nominal: &Nominal, settings: &Settings, dt: f64) -> Self {
+        // The nominal valve, sub-stepped (exact enough at 1 kHz against a 50 Hz valve).
+        let substeps = ((dt * nominal.valve_frequency * 20.0).ceil() as usize).max(1);
+        Period {
+            dt,
+            substeps,
+            h: dt / substeps as f64,
+            alpha: if settings.filter > 0.0 { 1.0 - (-dt / settings.filter).exp() } else { 1.0 },
+            compressibility: nominal.volume / (4.0 * nominal.bulk_modulus),
+            rated_flow: nominal.rated_flow(),
+        }
+    }
+}
+
 /// One actuator's monitor state.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct ActuatorMonitor {
@@ -112,22 +143,32 @@ pub struct ActuatorMonitor {
 }
 
 impl ActuatorMonitor {
-    /// Take one sample `dt` after the previous one.
-    pub fn sample(&mut self, nominal: &Nominal, settings: &Settings, m: &Measurement, dt: f64) {
-        // The nominal valve, driven by the same command over the sample (exact enough at 1 kHz
-        // against a 50 Hz valve: a sub-stepped explicit update).
-        let (w, z) = (nominal.valve_frequency, nominal.valve_damping);
-        let substeps = ((dt * w * 20.0).ceil() as usize).max(1);
-        let h = dt / substeps as f64;
-        for _ in 0..substeps {
-            let [x, v] = self.spool_model;
-            let acc = w * w * (m.command - x) - 2.0 * z * w * v;
+    /// The nominal valve's spool and rate at the end of a sample in which it was driven by
+    /// `command` (a sub-stepped explicit update of its second-order lag, clamped stroke).
+    pub fn valve_after(&self, nominal: &Nominal, period: &Period, command: f64) -> [f64; 2] {
+        let (w, z, h) = (nominal.valve_frequency, nominal.valve_damping, period.h);
+        let mut spool = self.spool_model;
+        for _ in 0..period.substeps {
+            let [x, v] = spool;
+            let acc = w * w * (command - x) - 2.0 * z * w * v;
             let v_next = if (x >= 1.0 && acc > 0.0) || (x <= -1.0 && acc < 0.0) { 0.0 } else { v + h * acc };
-            self.spool_model = [(x + h * v_next).clamp(-1.0, 1.0), v_next];
+            spool = [(x + h * v_next).clamp(-1.0, 1.0), v_next];
         }
-        let alpha = if settings.filter > 0.0 { 1.0 - (-dt / settings.filter).exp() } else { 1.0 };
+        spool
+    }
+
+    /// Whether [`Self::valve_after`] gives `other`'s numbers for the same command: the same
+    /// nominal valve state bit for bit (twin actuators).
+    pub fn same_valve(&self, other: &ActuatorMonitor) -> bool {
+        self.spool_model.map(f64::to_bits) == other.spool_model.map(f64::to_bits)
+    }
+
+    /// Take one sample a period after the previous one, the nominal valve having come to
+    /// `valve` ([`Self::valve_after`] for `m.command`).
+    pub fn sample(&mut self, nominal: &Nominal, settings: &Settings, period: &Period, m: &Measurement, valve: [f64; 2]) {
+        self.spool_model = valve;
+        let (alpha, compressibility, dt) = (period.alpha, period.compressibility, period.dt);
         let terms = nominal.flow(m.spool, m.supply, m.load) - nominal.displacement * m.theta_dot - nominal.leakage * m.load;
-        let compressibility = nominal.volume / (4.0 * nominal.bulk_modulus);
         // The filters start from the joint's initial rest at zero pressure (Default), so that
         // the filtered flow terms and the derivative of the filtered pressure stay consistent.
         let previous_load = self.load_filtered;
@@ -135,7 +176,7 @@ impl ActuatorMonitor {
         self.load_filtered += alpha * (m.load - self.load_filtered);
         self.spool_residual += alpha * (m.spool - self.spool_model[0] - self.spool_residual);
         let unbalance = self.flow_terms - compressibility * (self.load_filtered - previous_load) / dt;
-        self.flow_residual = unbalance * m.load.signum() / nominal.rated_flow();
+        self.flow_residual = unbalance * m.load.signum() / period.rated_flow;
         self.spool_error = self.spool_residual;
         if self.health != Health::Healthy {
             return;

@@ -326,7 +326,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         if let (Some(file), Some(record)) = (&traces, &outcome.trace) {
             let (file, variables) = &mut *file.lock().unwrap_or_else(|p| p.into_inner());
             let at: Vec<Option<usize>> = variables.iter().map(|v| record.columns.iter().position(|c| c == v)).collect();
-            let rows: Vec<Vec<f64>> = record.rows.iter().map(|r| at.iter().map(|k| k.map_or(f64::NAN, |k| r[k])).collect()).collect();
+            let rows: Vec<Vec<f64>> = record.rows().map(|r| at.iter().map(|k| k.map_or(f64::NAN, |k| r[k])).collect()).collect();
             if let Err(e) = file.append(i, &record.time, &rows) {
                 written.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(std::io::Error::other(e.to_string()));
             }
