@@ -443,34 +443,31 @@ impl Drop for CsvObserver {
 pub struct MemoryObserver {
     pub columns: Vec<String>,
     pub time: Vec<f64>,
-    /// The rows' numbers, `width` per row.
+    /// The rows' numbers, one per column.
     values: Vec<f64>,
-    width: usize,
 }
 
 impl MemoryObserver {
     /// A record of `rows` (each as long as `columns`) at `time`.
     pub fn from_rows(columns: Vec<String>, time: Vec<f64>, rows: &[Vec<f64>]) -> Self {
-        let mut record = MemoryObserver { width: columns.len(), columns, ..Default::default() };
+        let mut record = MemoryObserver { columns, ..Default::default() };
         for (t, row) in time.into_iter().zip(rows) {
             record.push(t, row);
         }
         record
     }
 
-    /// Add a row at `time`: as many numbers as every row before it.
+    /// Add a row at `time`: a number per column.
     pub fn push(&mut self, time: f64, numbers: &[f64]) {
-        if self.time.is_empty() {
-            self.width = numbers.len();
-        }
-        debug_assert_eq!(numbers.len(), self.width, "a row of another width");
+        debug_assert_eq!(numbers.len(), self.columns.len(), "a row of another width");
         self.time.push(time);
         self.values.extend_from_slice(numbers);
     }
 
     /// Row k's numbers.
     pub fn row(&self, k: usize) -> &[f64] {
-        &self.values[k * self.width..(k + 1) * self.width]
+        let width = self.columns.len();
+        &self.values[k * width..(k + 1) * width]
     }
 
     /// The rows in order.
@@ -504,7 +501,6 @@ impl MemoryObserver {
             columns: columns.to_vec(),
             time: self.time.clone(),
             values: self.rows().flat_map(|r| index.iter().map(|i| r[*i])).collect(),
-            width: index.len(),
         })
     }
 }

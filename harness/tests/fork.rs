@@ -3,7 +3,7 @@
 //! 0.5 s, the fork's tick. Every recorded number is compared bit for bit, in this process and
 //! with each FMU in a worker process of its own (the states then live in the workers).
 
-use harness::execution::{Pause, Settings, Simulation};
+use harness::execution::{Fork, Pause, Settings, Simulation};
 use harness::manipulator::{Action, Event, Scenario};
 use harness::observer::MemoryObserver;
 use harness::system::System;
@@ -25,6 +25,15 @@ fn event(time: f64, action: Action) -> Event {
 
 fn scenario(events: Vec<Event>) -> Scenario {
     Scenario { file: "test".into(), events, end: None }
+}
+
+/// One branch from `fork` with `events`: the prefix recorded up to the fork, then the rest.
+fn branch(simulation: &mut Simulation, fork: &Fork, prefix: &MemoryObserver, events: Vec<Event>) -> MemoryObserver {
+    simulation.set_scenario(&scenario(events)).unwrap();
+    simulation.restore(fork).unwrap();
+    let mut record = prefix.clone();
+    simulation.run(&mut record, |_, _| {}).unwrap();
+    record
 }
 
 fn bits(record: &MemoryObserver) -> Vec<u64> {
@@ -49,10 +58,7 @@ fn fork_equals_the_whole_run(isolate: bool) {
     let fork = simulation.fork().unwrap();
     // Twice from the same fork: both runs equal the whole run.
     for _ in 0..2 {
-        simulation.set_scenario(&scenario(vec![end.clone()])).unwrap();
-        simulation.restore(&fork).unwrap();
-        let mut record = prefix.clone();
-        simulation.run(&mut record, |_, _| {}).unwrap();
+        let record = branch(&mut simulation, &fork, &prefix, vec![end.clone()]);
         assert_eq!(bits(&record), bits(&whole));
         assert_eq!(simulation.scenario_began(), Some(0.5));
     }
@@ -120,12 +126,9 @@ fn an_override_of_an_unconnected_input_is_given_again_after_a_restore() {
     let mut prefix = MemoryObserver::default();
     simulation.run_until(&mut prefix, &Pause::At(200)).unwrap();
     let fork = simulation.fork().unwrap();
-    for branch in 0..2 {
-        simulation.set_scenario(&scenario(vec![fault.clone()])).unwrap();
-        simulation.restore(&fork).unwrap();
-        let mut record = prefix.clone();
-        simulation.run(&mut record, |_, _| {}).unwrap();
-        assert_eq!(bits(&record), bits(&whole), "branch {branch}");
+    for k in 0..2 {
+        let record = branch(&mut simulation, &fork, &prefix, vec![fault.clone()]);
+        assert_eq!(bits(&record), bits(&whole), "branch {k}");
     }
     simulation.free(fork).unwrap();
 }
