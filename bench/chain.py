@@ -6,7 +6,11 @@ and 3.0 (libcosim is FMI 2 only), in
 - the harness (this project's master, Jacobi; timed inside the process with --timing),
 - libcosim (libcosimpy; simulate_until timed),
 - ecos (ecospy; step(10000) timed),
-- fmpy's Rust container FMU (one doStep over 10 s with a fixed internal step of 1 ms; timed).
+- fmpy's Rust container FMU (one doStep over 10 s with a fixed internal step of 1 ms; timed),
+- the bare loop (bench/bare.c, built with gcc): the calls a master must make (a set, a doStep,
+  a get per FMU and step) in C and nothing else, which is the time inside the FMUs. Below each
+  table, every master's own share per FMU-step is its figure minus the bare loop's (issue 23,
+  goal 1), with each peer's share over the harness's.
 
 Each number is the best of REPEAT runs, in µs per FMU-step (wall time / (steps · N)). Every
 master's result is checked: the chain's last output must equal the first input (all k = 1).
@@ -28,6 +32,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 ROOT = Path(__file__).resolve().parents[1]
+BARE = "bare loop (C)"
 GAIN = ROOT / "dist" / "fmi2" / "Gain.fmu"
 HARNESS = ROOT / "target" / "release" / "harness"
 STOP, STEP = 10.0, 1e-3
@@ -145,6 +150,13 @@ def ecos(chain: Chain, n: int, ssp: Path, work: Path, proxy: bool = False) -> fl
 
 
 def container(chain: Chain, n: int, work: Path) -> float:
+    us, last = container_run(chain, n, work)
+    check(chain, n, last, "container")
+    return us
+
+
+def container_run(chain: Chain, n: int, work: Path) -> tuple[float, float]:
+    """fmpy's container FMU of the chain: µs per FMU-step and the chain's last output."""
     from fmpy import read_model_description
     from fmpy.container_fmu import Configuration
     from fmpy.container_fmu.cli import create_container_fmu
@@ -167,11 +179,15 @@ def container(chain: Chain, n: int, work: Path) -> float:
     md.coSimulation = CoSimulation()
     md.coSimulation.modelIdentifier = "container_fmu"
     md.coSimulation.fixedInternalStepSize = STEP
-    u = ModelVariable(name="u", valueReference=0, type="Float64", causality="input", variability="continuous")
+    # The container's variables are value references 1, 2, ... in the order of its mappings:
+    # 0 is its independent variable time (fmpy's container-fmu tests number them so). With u
+    # at 0, reading y returned u's mapping (g1's input) and every chain passed unstepped.
+    time_ = ModelVariable(name="time", valueReference=0, type="Float64", causality="independent", variability="continuous")
+    u = ModelVariable(name="u", valueReference=1, type="Float64", causality="input", variability="continuous")
     u.start = str(U0)
-    y = ModelVariable(name="y", valueReference=1, type="Float64", causality="output", variability="continuous")
+    y = ModelVariable(name="y", valueReference=2, type="Float64", causality="output", variability="continuous")
     y.initial = "calculated"
-    md.modelVariables = [u, y]
+    md.modelVariables = [time_, u, y]
     md.outputs = [Unknown(variable=y)]
     connections = [Connection(startElement=components[i], startConnectors=[var[chain.output]], endElement=components[i + 1],
                               endConnectors=[var[chain.input]]) for i in range(n - 1)]
@@ -199,11 +215,41 @@ def container(chain: Chain, n: int, work: Path) -> float:
     start = time.perf_counter()
     slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=STOP)
     elapsed = time.perf_counter() - start
-    last = slave.getFloat64([1])[0]
+    last = slave.getFloat64([2])[0]
     slave.terminate()
     slave.freeInstance()
-    check(chain, n, last, "container")
-    return elapsed * 1e6 / (STEPS * n)
+    return elapsed * 1e6 / (STEPS * n), last
+
+
+def bare(chain: Chain, n: int, ssp: Path, work: Path) -> float:
+    """The bare C loop (bench/bare.c): the calls a master must make and nothing else, so its
+    figure is the time inside the FMUs, and a master's own share is its figure minus this."""
+    us, last = bare_run(chain, n, work)
+    check(chain, n, last, "bare loop")
+    return us
+
+
+def bare_run(chain: Chain, n: int, work: Path) -> tuple[float, float]:
+    """The bare loop's µs per FMU-step and the chain's last output."""
+    from fmpy import read_model_description
+    binary = work / "bare"
+    if not binary.exists():
+        subprocess.run(["gcc", "-std=c99", "-D_DEFAULT_SOURCE", "-O2", "-Wall", "-Wextra", "-Werror", ROOT / "bench" / "bare.c", "-o", binary,
+                        "-ldl"], check=True)
+    md = read_model_description(chain.fmu)
+    unzipped = work / f"bare-{chain.fmu.stem}{chain.fmi}"
+    if not unzipped.exists():
+        with zipfile.ZipFile(chain.fmu) as z:
+            z.extractall(unzipped)
+    library = next(unzipped.glob(f"binaries/*/{md.coSimulation.modelIdentifier}.so"))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    token = md.guid if chain.fmi == 2 else md.instantiationToken
+    out = subprocess.run([binary, library, str(chain.fmi), token, str(vr[chain.input]), str(vr[chain.output]), str(n), str(STEPS), str(STEP),
+                          str(U0)], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(out.stderr)
+    us, last = map(float, out.stdout.split())
+    return us, last
 
 
 def alltypes(version: int, directory: Path) -> Chain:
@@ -230,6 +276,7 @@ def main() -> None:
         "fmpy container": lambda c, n, ssp, work: container(c, n, work),
         "ecos": ecos,
         "libcosim": libcosim,
+        BARE: bare,
     }
     # Each FMU in a process of its own: the harness's workers beside ecos's proxyfmu.
     isolated = {
@@ -268,16 +315,33 @@ def table(title, chain, masters, sizes, work, repeat):
             # ecos now and then gives a chain output of 0 on a first run: the best of the runs
             # that passed their check counts, a cell fails only when every run did.
             results[(name, n)] = min(times) if times else failures[0]
+    W = 20  # a cell's width
     print(f"\nµs per FMU-step, {title}")
-    header = f"{'master':<18}" + "".join(f"{'N = ' + str(n):>14}" for n in sizes)
+    header = f"{'master':<18}" + "".join(f"{'N = ' + str(n):>{W}}" for n in sizes)
     print(header)
     print("-" * len(header))
     for name in masters:
         cells = []
         for n in sizes:
             r = results[(name, n)]
-            cells.append(f"{r:>14.4f}" if isinstance(r, float) else f"  {r}")
+            cells.append(f"{r:>{W}.4f}" if isinstance(r, float) else f"  {r}")
         print(f"{name:<18}" + "".join(cells))
+    if BARE in masters:
+        # Goal 1's figure: each master's own share, its time less the FMUs' (the bare loop's),
+        # and how many times the harness's each peer's is.
+        print("own share per FMU-step (master - bare loop), and the peer's over the harness's")
+        for name in masters:
+            if name == BARE:
+                continue
+            cells = []
+            for n in sizes:
+                r, b, h = results[(name, n)], results[(BARE, n)], results.get(("harness", n))
+                if not isinstance(r, float) or not isinstance(b, float):
+                    cells.append(f"{'-':>{W}}")
+                    continue
+                ratio = f" ({(r - b) / (h - b):.1f}x)" if name != "harness" and isinstance(h, float) and h > b else ""
+                cells.append(f"{f'{r - b:.4f}{ratio}':>{W}}")
+            print(f"{name:<18}" + "".join(cells))
 
 
 if __name__ == "__main__":
