@@ -426,10 +426,8 @@ pub fn grid_tick(time: f64, start: f64, step: f64) -> Option<u64> {
 fn change(e: &Resolved, network: &mut Network) -> Result<(), Error> {
     let node = &mut network.nodes[e.node];
     match (&e.target, &e.change) {
-        (&Target::Input { port, index, count }, Change::Number(m)) => node.ports[port].in_mods[index..index + count].fill(*m),
-        (&Target::ExactInput { port, index, count }, Change::Exact(m)) => {
-            node.exact_ports[port].in_mods[index..index + count].fill(m.clone())
-        }
+        (&Target::Input { port, index, count }, Change::Number(m)) => node.ports[port].set_modifiers(index, count, m),
+        (&Target::ExactInput { port, index, count }, Change::Exact(m)) => node.exact_ports[port].set_modifiers(index, count, m),
         (&Target::Output { port, index, count }, Change::Number(m)) => {
             let p = &mut node.ports[port];
             for i in index..index + count {

@@ -89,8 +89,9 @@ pub struct Ports<T, S, M> {
     in_first: Vec<usize>,
     /// Where each input value comes from (`None`: unconnected, kept at `base`).
     pub sources: Vec<Option<S>>,
-    pub base: Vec<T>,
-    pub in_mods: Vec<M>,
+    /// Private, as `in_mods` is: whatever changes them must clear `held` (the setters below).
+    base: Vec<T>,
+    in_mods: Vec<M>,
     pub in_buf: Vec<T>,
     pub out_vrs: Vec<u32>,
     out_first: Vec<usize>,
@@ -100,10 +101,12 @@ pub struct Ports<T, S, M> {
     pub out_buf: Vec<T>,
     /// Int64/UInt64 outputs: each value's f64 shadow slot.
     shadows: Vec<usize>,
-    /// No input is connected and the FMU holds `in_buf` as this port last gave it, so an
-    /// unchanged `in_buf` need not be given again (a scenario's override of an unconnected
-    /// input: once, not at every step). Cleared where the FMU's inputs may have moved
-    /// under the port: `load` (its state set) and `clear_inputs` (a reset).
+    /// No input is connected and the FMU holds `in_buf` as this port last gave it. Then the
+    /// values can only change with `base` or `in_mods`, so they are neither worked out nor
+    /// given again until one does (a scenario's override of an unconnected input: once, not
+    /// at every step). Cleared where those change (`input`, `connect`, `set_modifiers`, `set_base`,
+    /// `clear_modifiers`) and where the FMU's inputs may have moved under the port: `load` (its
+    /// state set) and `clear_inputs` (a reset).
     held: bool,
 }
 
@@ -139,6 +142,7 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
             return self.in_first[i];
         }
         let first = self.sources.len();
+        self.held = false;
         self.in_vrs.push(vr);
         self.in_first.push(first);
         self.sources.resize(first + count, None);
@@ -150,6 +154,7 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
 
     /// Connect the input values from `first` on; whether any was connected already.
     fn connect(&mut self, first: usize, sources: impl Iterator<Item = S>) -> bool {
+        self.held = false;
         let mut already = false;
         for (slot, source) in self.sources[first..].iter_mut().zip(sources) {
             already |= slot.replace(source).is_some();
@@ -189,6 +194,23 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
 
     fn is_empty(&self) -> bool {
         self.in_vrs.is_empty() && self.out_vrs.is_empty()
+    }
+
+    /// A scenario's change of input values `first..first + count`.
+    pub fn set_modifiers(&mut self, first: usize, count: usize, modifier: &M) {
+        self.in_mods[first..first + count].fill(modifier.clone());
+        self.held = false;
+    }
+
+    /// The values unconnected inputs `range` keep (the FMU's own, read in initialization mode).
+    fn set_base(&mut self, range: std::ops::Range<usize>) -> &mut [T] {
+        self.held = false;
+        &mut self.base[range]
+    }
+
+    fn clear_modifiers(&mut self) {
+        self.in_mods.iter_mut().chain(self.out_mods.iter_mut()).for_each(|m| *m = Default::default());
+        self.held = false;
     }
 
     fn save(&self) -> SavedPorts<T, M> {
@@ -391,6 +413,9 @@ impl Node {
     #[inline(never)]
     fn set_other_numbers<const TRACK: bool>(&mut self, port: usize, values: &[f64]) -> Result<bool, Error> {
         let p = &mut self.ports[port];
+        if p.held {
+            return Ok(false);
+        }
         let ty = p.ty.unwrap_or(VarType::Real);
         let changed = match p.fill::<true>(values, |x| fit(ty, x)) {
             Ok(c) => c,
@@ -400,10 +425,6 @@ impl Node {
             }
         };
         let p = &mut self.ports[port];
-        if p.held && !changed {
-            return Ok(false);
-        }
-        p.held = false;
         self.instance.set_numbers(ty, &p.in_vrs, &p.in_buf)?;
         p.held = p.sources.iter().all(Option::is_none);
         Ok(TRACK && changed)
@@ -541,7 +562,7 @@ impl Node {
             let ranges: Vec<_> = p.input_ranges().collect();
             for (vr, range) in ranges {
                 if p.sources[range.clone()].iter().any(Option::is_none) {
-                    self.instance.get_numbers(ty, &[vr], &mut p.base[range])?;
+                    self.instance.get_numbers(ty, &[vr], p.set_base(range))?;
                 }
             }
         }
@@ -550,7 +571,7 @@ impl Node {
             let ranges: Vec<_> = p.input_ranges().collect();
             for (vr, range) in ranges {
                 if p.sources[range.clone()].iter().any(Option::is_none) {
-                    self.instance.get_values(ty, &[vr], &mut p.base[range])?;
+                    self.instance.get_values(ty, &[vr], p.set_base(range))?;
                 }
             }
         }
@@ -581,12 +602,8 @@ impl Node {
 
     /// Drop every scenario modifier (a new run starts without the last run's overrides).
     pub fn clear_modifiers(&mut self) {
-        for p in &mut self.ports {
-            p.in_mods.iter_mut().chain(p.out_mods.iter_mut()).for_each(|m| *m = Default::default());
-        }
-        for p in &mut self.exact_ports {
-            p.in_mods.iter_mut().chain(p.out_mods.iter_mut()).for_each(|m| *m = Default::default());
-        }
+        self.ports.iter_mut().for_each(Ports::clear_modifiers);
+        self.exact_ports.iter_mut().for_each(Ports::clear_modifiers);
     }
 
     /// The names of the inputs (for messages).

@@ -62,6 +62,8 @@ pub trait Kind {
     /// "get <TYPE>" and "set <TYPE>", for messages without allocating per call.
     const GET: &'static str;
     const SET: &'static str;
+    /// This kind's bit in [`Permits`].
+    const BIT: u8;
     fn accepts<M>(access: &Access<M>, version: FmiVersion) -> bool;
     /// Only called where `accepts` holds.
     fn read<M>(access: &Access<M>, model: &mut M) -> Self::C;
@@ -100,6 +102,7 @@ pub mod kinds {
         const TYPE: &'static str = "Float64";
         const GET: &'static str = "get Float64";
         const SET: &'static str = "set Float64";
+        const BIT: u8 = 1;
         fn accepts<M>(access: &Access<M>, _: FmiVersion) -> bool {
             matches!(access, Access::Float64(_))
         }
@@ -128,6 +131,7 @@ pub mod kinds {
         const TYPE: &'static str = "Int32";
         const GET: &'static str = "get Int32";
         const SET: &'static str = "set Int32";
+        const BIT: u8 = 1 << 1;
         fn accepts<M>(access: &Access<M>, version: FmiVersion) -> bool {
             matches!(access, Access::Int32(_)) || (version == FmiVersion::V2 && matches!(access, Access::Enumeration { .. }))
         }
@@ -155,6 +159,7 @@ pub mod kinds {
         const TYPE: &'static str = "Int64";
         const GET: &'static str = "get Int64";
         const SET: &'static str = "set Int64";
+        const BIT: u8 = 1 << 2;
         fn accepts<M>(access: &Access<M>, version: FmiVersion) -> bool {
             version == FmiVersion::V3 && matches!(access, Access::Enumeration { .. })
         }
@@ -175,12 +180,13 @@ pub mod kinds {
     }
 
     macro_rules! boolean_kind {
-        ($kind:ident, $c:ty) => {
+        ($kind:ident, $c:ty, $bit:expr) => {
             impl Kind for $kind {
                 type C = $c;
                 const TYPE: &'static str = "Boolean";
                 const GET: &'static str = "get Boolean";
                 const SET: &'static str = "set Boolean";
+                const BIT: u8 = $bit;
                 fn accepts<M>(access: &Access<M>, _: FmiVersion) -> bool {
                     matches!(access, Access::Boolean(_))
                 }
@@ -198,8 +204,53 @@ pub mod kinds {
             }
         };
     }
-    boolean_kind!(Fmi2Boolean, c_int);
-    boolean_kind!(Fmi3Boolean, u8);
+    boolean_kind!(Fmi2Boolean, c_int, 1 << 3);
+    boolean_kind!(Fmi3Boolean, u8, 1 << 4);
+}
+
+/// What set may do with each variable (value reference − 1), a byte each: the kinds of call that
+/// reach it ([`Kind::BIT`]) and whether it may be set before and after initialization. Worked
+/// out once from the table, so that a set's checks read a byte per value, not the variable's
+/// row (which the writes read after them); a refused call is explained from the row (the same
+/// rules).
+struct Permits(Vec<u8>);
+
+const SET_BEFORE_INIT: u8 = 1 << 6;
+const SET_AFTER_INIT: u8 = 1 << 7;
+
+impl Permits {
+    fn of<M>(vars: &[Variable<M>], version: FmiVersion) -> Permits {
+        use kinds::*;
+        Permits(
+            vars.iter()
+                .map(|v| {
+                    let a = &v.access;
+                    let kinds = [
+                        (Float64::accepts(a, version), Float64::BIT),
+                        (Int32::accepts(a, version), Int32::BIT),
+                        (Int64::accepts(a, version), Int64::BIT),
+                        (Fmi2Boolean::accepts(a, version), Fmi2Boolean::BIT),
+                        (Fmi3Boolean::accepts(a, version), Fmi3Boolean::BIT),
+                    ];
+                    // The rules of `Instance::refuse_set`.
+                    let (before, after) = match v.causality {
+                        Causality::Input => (true, true),
+                        Causality::Parameter => (true, v.variability == Variability::Tunable),
+                        _ => (v.has_start(), false),
+                    };
+                    kinds.iter().filter(|(accepts, _)| *accepts).fold(0, |bits, (_, bit)| bits | bit)
+                        | if before { SET_BEFORE_INIT } else { 0 }
+                        | if after { SET_AFTER_INIT } else { 0 }
+                })
+                .collect(),
+        )
+    }
+
+    /// The permits of `vr`; none for 0 (time) and for an unknown reference.
+    #[inline]
+    fn at(&self, vr: u32) -> u8 {
+        (vr as usize).checked_sub(1).and_then(|i| self.0.get(i)).copied().unwrap_or(0)
+    }
 }
 
 /// What an FMU state holds: everything that a step depends on.
@@ -220,6 +271,7 @@ pub struct Instance<M: Model> {
     /// GUID (FMI 2.0) or instantiationToken (FMI 3.0) this instance was created with.
     token: String,
     vars: Vec<Variable<M>>,
+    permits: Permits,
     model: M,
     time: f64,
     start_time: f64,
@@ -247,12 +299,14 @@ impl<M: Model> Instance<M> {
         let mut model = M::new();
         let _ = model.initialize();
         model.update_outputs();
+        let vars = M::variables();
         Box::new(Instance {
             name: name.to_string(),
             c_name: CString::new(name.replace('\0', "")).unwrap_or_default(),
             version,
             token,
-            vars: M::variables(),
+            permits: Permits::of(&vars, version),
+            vars,
             model,
             time: 0.0,
             start_time: 0.0,
@@ -436,6 +490,8 @@ impl<M: Model> Instance<M> {
         // One pass: a bad reference fails the call, and what was written before it is only
         // the caller's buffer (the instance is unchanged).
         self.refresh()?;
+        // The variable's row is read anyway (its accessor), so its type is checked there: the
+        // permits would be a second load.
         for (vr, value) in vrs.iter().zip(values.iter_mut()) {
             *value = if *vr == 0 {
                 K::time(self.time).ok_or_else(|| Failure::error(format!("value reference 0 (time) is not of type {}", K::TYPE)))?
@@ -469,16 +525,11 @@ impl<M: Model> Instance<M> {
             return Err(Failure::error(format!("set {}: {} value references but {} values", K::TYPE, vrs.len(), values.len())));
         }
         // Check everything first so that a refused call changes nothing.
+        let settable = if matches!(self.state, State::Instantiated | State::InitializationMode) { SET_BEFORE_INIT } else { SET_AFTER_INIT };
         for (vr, value) in vrs.iter().zip(values) {
-            if *vr == 0 {
-                return Err(Failure::error("value reference 0 is the independent variable time and cannot be set"));
-            }
-            let var = self.typed::<K>(*vr)?;
-            if let Some(why) = self.refuse_set(*vr, var) {
-                return Err(Failure::error(why));
-            }
-            if let Some(why) = K::invalid(&var.access, *value) {
-                return Err(Failure::error(format!("value for variable \"{}\" (vr {vr}): {why}", var.name)));
+            let permits = self.permits.at(*vr);
+            if permits & K::BIT == 0 || permits & settable == 0 || K::invalid(&self.vars[*vr as usize - 1].access, *value).is_some() {
+                return Err(self.refusal::<K>(*vr, *value));
             }
         }
         for (vr, value) in vrs.iter().zip(values) {
@@ -486,6 +537,25 @@ impl<M: Model> Instance<M> {
         }
         self.dirty = true;
         Ok(())
+    }
+
+    /// Why `value` cannot be set at `vr` (the permits said it cannot).
+    #[cold]
+    fn refusal<K: Kind>(&self, vr: u32, value: K::C) -> Failure {
+        if vr == 0 {
+            return Failure::error("value reference 0 is the independent variable time and cannot be set");
+        }
+        let var = match self.typed::<K>(vr) {
+            Ok(var) => var,
+            Err(failure) => return failure,
+        };
+        if let Some(why) = self.refuse_set(vr, var) {
+            return Failure::error(why);
+        }
+        match K::invalid(&var.access, value) {
+            Some(why) => Failure::error(format!("value for variable \"{}\" (vr {vr}): {why}", var.name)),
+            None => Failure::error(format!("variable \"{}\" (vr {vr}) cannot be set", var.name)),
+        }
     }
 
     /// Get or set of a type this ABI's models never have (FMI 2.0 String, FMI 3.0 Float32, ...):
@@ -596,5 +666,118 @@ pub unsafe fn guard<M: Model>(handle: *mut c_void, function: &str, call: impl Fn
             instance.log(Status::Error, "logStatusError", &format!("{function}: the model panicked: {message}"));
             Status::Error
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{DefaultExperiment, Variable};
+
+    crate::enumeration! {
+        enum Mode: "Mode", "how fast" {
+            #[default]
+            Slow = 0 => "slow", "slowly",
+            Fast = 2 => "fast", "quickly",
+        }
+    }
+
+    /// A variable of every causality, variability and type the tables have.
+    #[derive(Clone, Default, Serialize, Deserialize)]
+    struct Every {
+        x: [f64; 4],
+        n: [i32; 2],
+        b: [bool; 2],
+        mode: [Mode; 3],
+    }
+
+    impl Model for Every {
+        const NAME: &'static str = "Every";
+        const DESCRIPTION: &'static str = "test model";
+        const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+        fn variables() -> Vec<Variable<Self>> {
+            type V = Variable<Every>;
+            vec![
+                V::parameter("fixed", 0.0, "m", "a fixed parameter", |m| &mut m.x[0]),
+                V::parameter("tuned", 0.0, "m", "a tunable parameter", |m| &mut m.x[1]).tunable(),
+                V::input("u", 0.0, "N", "an input", |m| &mut m.x[2]),
+                V::output("y", "m", "an output", |m| &mut m.x[3]),
+                V::integer_parameter("n", 0, "a count", |m| &mut m.n[0]),
+                V::integer_output("count", "a counted output", |m| &mut m.n[1]),
+                V::boolean_parameter("on", false, "a switch", |m| &mut m.b[0]),
+                V::boolean_output("flag", "a flag", |m| &mut m.b[1]),
+                V::enumeration_parameter("design", Mode::Slow, "a design", |m| &mut m.mode[0]),
+                V::enumeration_input("mode", Mode::Slow, "a mode", |m| &mut m.mode[1]),
+                V::enumeration_output("state", "a state", |m| &mut m.mode[2]),
+            ]
+        }
+
+        fn do_step(&mut self, _: f64, _: f64) -> std::result::Result<(), String> {
+            Ok(())
+        }
+    }
+
+    /// Whether set of kind K may reach `vr` in the instance's state by the variable's row (the
+    /// rules `Permits` packs).
+    fn by_row<K: Kind>(i: &Instance<Every>, vr: u32) -> bool {
+        vr != 0 && i.typed::<K>(vr).is_ok_and(|var| i.refuse_set(vr, var).is_none())
+    }
+
+    fn by_permits<K: Kind>(i: &Instance<Every>, vr: u32) -> bool {
+        let settable = if matches!(i.state, State::Instantiated | State::InitializationMode) { SET_BEFORE_INIT } else { SET_AFTER_INIT };
+        let permits = i.permits.at(vr);
+        permits & K::BIT != 0 && permits & settable != 0
+    }
+
+    #[test]
+    fn the_permits_of_set_are_the_rules_of_the_variables_rows() {
+        use kinds::*;
+        for version in [FmiVersion::V2, FmiVersion::V3] {
+            let mut i = Instance::<Every>::new("every", version, String::new(), LogSink::None, false, None);
+            let mut allowed = 0;
+            for state in [State::Instantiated, State::InitializationMode, State::StepMode, State::Terminated] {
+                i.state = state;
+                for vr in 0..=13 {
+                    let pairs = [
+                        (by_row::<Float64>(&i, vr), by_permits::<Float64>(&i, vr)),
+                        (by_row::<Int32>(&i, vr), by_permits::<Int32>(&i, vr)),
+                        (by_row::<Int64>(&i, vr), by_permits::<Int64>(&i, vr)),
+                        (by_row::<Fmi2Boolean>(&i, vr), by_permits::<Fmi2Boolean>(&i, vr)),
+                        (by_row::<Fmi3Boolean>(&i, vr), by_permits::<Fmi3Boolean>(&i, vr)),
+                    ];
+                    for (kind, (row, permits)) in pairs.iter().enumerate() {
+                        assert_eq!(row, permits, "{version:?}, {state:?}, vr {vr}, kind {kind}");
+                        allowed += usize::from(*row);
+                    }
+                }
+            }
+            // Not vacuous: before initialization (two states) fixed, tuned, u, n, design, mode
+            // and on (the enumerations as Int32 in FMI 2 and Int64 in 3; the Boolean by both
+            // Boolean kinds): 8 each. After it tuned, u and mode (3), in step mode and after
+            // termination alike: which state allows a set at all is `require`'s.
+            assert_eq!(allowed, 2 * 8 + 3 + 3, "{version:?}");
+        }
+    }
+
+    #[test]
+    fn a_refused_set_changes_nothing_and_says_why() {
+        let mut i = Instance::<Every>::new("every", FmiVersion::V2, String::new(), LogSink::None, false, None);
+        let cases: [(&[u32], &[f64], &str); 4] = [
+            (&[3, 0], &[1.0, 2.0], "value reference 0 is the independent variable time"),
+            (&[3, 99], &[1.0, 2.0], "unknown value reference 99"),
+            (&[3, 5], &[1.0, 2.0], "variable \"n\" (vr 5) is of type Int32, not Float64"),
+            (&[3, 3], &[1.0, f64::NAN], "value for variable \"u\" (vr 3): NaN is not finite"),
+        ];
+        for (vrs, values, message) in cases {
+            let failure = i.set::<kinds::Float64>(vrs, values).unwrap_err();
+            assert!(failure.message.contains(message), "{}", failure.message);
+            assert_eq!(i.model.x[2], 0.0, "nothing written");
+        }
+        i.state = State::StepMode;
+        let failure = i.set::<kinds::Float64>(&[1], &[1.0]).unwrap_err();
+        assert!(failure.message.contains("variable \"fixed\" (vr 1, causality Parameter, variability Fixed) cannot be set"), "{}", failure.message);
+        i.set::<kinds::Float64>(&[2, 3], &[4.0, 5.0]).unwrap();
+        assert_eq!((i.model.x[1], i.model.x[2]), (4.0, 5.0));
     }
 }

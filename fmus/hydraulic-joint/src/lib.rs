@@ -136,6 +136,7 @@ impl HydraulicJoint {
     /// Load pressure asked of each actuator, for load pressures `p`. Healthy pair: half the
     /// command each. One failed (and managed): the healthy one makes up the whole command
     /// minus what the bypassed one still pushes.
+    #[inline(always)]
     fn targets(&self, p: [f64; 2]) -> [f64; 2] {
         let full = self.torque_command / self.displacement;
         let failed = |a: usize| self.diagnosis[a] != Health::Healthy;
@@ -150,6 +151,7 @@ impl HydraulicJoint {
     // The physics: the only place the injected fault is read (a test holds it to that).
 
     /// The supply pressure actuator a actually gets [Pa].
+    #[inline(always)]
     fn supply_of(&self, a: usize) -> f64 {
         if self.fault[a] == ActuatorFault::SupplyLoss {
             0.0
@@ -159,6 +161,7 @@ impl HydraulicJoint {
     }
 
     /// Its leakage coefficient: the fault's, or the open bypass of a managed failure.
+    #[inline(always)]
     fn leakage_of(&self, a: usize) -> f64 {
         if self.redundancy && self.diagnosis[a] != Health::Healthy {
             return self.bypass;
@@ -171,6 +174,7 @@ impl HydraulicJoint {
     }
 
     /// Its spool position from the state's `x`: a hard-over valve is fully open.
+    #[inline(always)]
     fn spool_of(&self, a: usize, x: f64) -> f64 {
         if self.fault[a] == ActuatorFault::HardOver {
             1.0
@@ -208,6 +212,7 @@ impl HydraulicJoint {
 
     /// Actuator a's state `s` with its load pressure at the flow balance if it is `balanced`
     /// ([`Self::quasi_steady`], asked once per stretch of integration); else `s`.
+    #[inline(always)]
     fn settled(&self, a: usize, s: &Actuator, nominal: &Nominal, balanced: bool) -> Actuator {
         let mut s = *s;
         if balanced {
@@ -217,12 +222,14 @@ impl HydraulicJoint {
     }
 
     /// Whether its spool moves at all.
+    #[inline(always)]
     fn spool_moves(&self, a: usize) -> bool {
         !matches!(self.fault[a], ActuatorFault::ValveStuck | ActuatorFault::HardOver)
     }
 
     /// The orifice's root for a fully open valve at nominal supply against load pressure `p`,
     /// in the direction the shaft moves (the feedforward's rated flow is `orifice` times it).
+    #[inline(always)]
     fn rated_root(&self, nominal: &Nominal, p: f64) -> f64 {
         nominal.root(self.supply_pressure, self.theta_dot.signum() * p)
     }
@@ -230,6 +237,7 @@ impl HydraulicJoint {
     /// The pressure loop's valve command and the integrator's rate, for an actuator at state
     /// `s` whose valve fully open would pass `rated` (the joint's electronics: known to the
     /// monitor).
+    #[inline(always)]
     fn command(&self, s: &Actuator, target: f64, rated: f64) -> (f64, f64) {
         let (p, z) = (s[2], s[3]);
         // Times 1/P_s, off the critical path as in `Nominal::root`.
@@ -267,9 +275,12 @@ impl HydraulicJoint {
 
     fn derivative(&self, y: &State, balanced: [bool; 2]) -> State {
         let nominal = self.nominal();
-        let s = [0, 1].map(|a| self.settled(a, &actuator(y, a), &nominal, balanced[a]));
+        // Not `[0, 1].map`: its drain is not always optimized away, and this is the hot path.
+        let settled = |a: usize| self.settled(a, &actuator(y, a), &nominal, balanced[a]);
+        let s = [settled(0), settled(1)];
         let targets = self.targets([s[0][2], s[1][2]]);
-        let [a, b] = [0, 1].map(|a| self.actuator_rate(a, &s[a], targets[a], &nominal, balanced[a]));
+        let rate = |a: usize| self.actuator_rate(a, &s[a], targets[a], &nominal, balanced[a]);
+        let (a, b) = (rate(0), rate(1));
         State::from_fn(|i, _| if i < PER { a[i] } else { b[i - PER] })
     }
 
@@ -284,6 +295,7 @@ impl HydraulicJoint {
 
     /// ṡ of actuator a at state `s` (settled) asked for load pressure `target`; a quasi-steady
     /// pressure does not move.
+    #[inline(always)]
     fn actuator_rate(&self, a: usize, s: &Actuator, target: f64, nominal: &Nominal, balanced: bool) -> Actuator {
         let (x, v, p) = (s[0], s[1], s[2]);
         let rated_root = self.rated_root(nominal, p);

@@ -67,6 +67,7 @@ impl Nominal {
 
     /// The orifice's √(Δp / ρ) for supply `supply` against the load pressure `p` the opening
     /// works against (signed), zero where that is not positive [m/s].
+    #[inline(always)]
     pub fn root(&self, supply: f64, p: f64) -> f64 {
         // Times 1/ρ, which does not wait for p: a division by ρ after the subtraction was on
         // the critical path of HydraulicJoint's rate (about 5 % of fdi_ekf's supply-loss run).
