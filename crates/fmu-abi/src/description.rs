@@ -787,13 +787,7 @@ mod tests {
     use crate::{DefaultExperiment, Variable};
     use serde::{Deserialize, Serialize};
 
-    crate::enumeration! {
-        enum Mode: "Mode", "how fast" {
-            #[default]
-            Slow = 0 => "slow", "slowly",
-            Fast = 2 => "fast", "quickly",
-        }
-    }
+    use crate::testing::Mode;
 
     /// A model whose table a test can break: `variant` picks the defect.
     #[derive(Clone, Default, Serialize, Deserialize)]
@@ -812,7 +806,7 @@ mod tests {
     impl Model for Probe {
         const NAME: &'static str = "Probe";
         const DESCRIPTION: &'static str = "test model";
-        const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+        const DEFAULT_EXPERIMENT: DefaultExperiment = crate::testing::EXPERIMENT;
 
         fn variables() -> Vec<Variable<Self>> {
             type V = Variable<Probe>;

@@ -674,13 +674,7 @@ mod tests {
     use super::*;
     use crate::{DefaultExperiment, Variable};
 
-    crate::enumeration! {
-        enum Mode: "Mode", "how fast" {
-            #[default]
-            Slow = 0 => "slow", "slowly",
-            Fast = 2 => "fast", "quickly",
-        }
-    }
+    use crate::testing::Mode;
 
     /// A variable of every causality, variability and type the tables have.
     #[derive(Clone, Default, Serialize, Deserialize)]
@@ -694,7 +688,7 @@ mod tests {
     impl Model for Every {
         const NAME: &'static str = "Every";
         const DESCRIPTION: &'static str = "test model";
-        const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+        const DEFAULT_EXPERIMENT: DefaultExperiment = crate::testing::EXPERIMENT;
 
         fn variables() -> Vec<Variable<Self>> {
             type V = Variable<Every>;
@@ -776,7 +770,11 @@ mod tests {
         }
         i.state = State::StepMode;
         let failure = i.set::<kinds::Float64>(&[1], &[1.0]).unwrap_err();
-        assert!(failure.message.contains("variable \"fixed\" (vr 1, causality Parameter, variability Fixed) cannot be set"), "{}", failure.message);
+        assert!(
+            failure.message.contains("variable \"fixed\" (vr 1, causality Parameter, variability Fixed) cannot be set"),
+            "{}",
+            failure.message
+        );
         i.set::<kinds::Float64>(&[2, 3], &[4.0, 5.0]).unwrap();
         assert_eq!((i.model.x[1], i.model.x[2]), (4.0, 5.0));
     }

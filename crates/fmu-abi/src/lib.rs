@@ -28,6 +28,22 @@ pub mod resource;
 pub mod units;
 pub mod variable;
 
+/// What the unit tests of more than one module share.
+#[cfg(test)]
+mod testing {
+    /// The test models' default experiment.
+    pub const EXPERIMENT: crate::DefaultExperiment = crate::DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+    crate::enumeration! {
+        /// A test enumeration whose values are not 0, 1, ... (2 is its second item).
+        pub enum Mode: "Mode", "how fast" {
+            #[default]
+            Slow = 0 => "slow", "slowly",
+            Fast = 2 => "fast", "quickly",
+        }
+    }
+}
+
 pub use fmi_types;
 pub use variable::{Access, Causality, EnumItem, EnumType, Enumeration, Initial, Value, Variability, Variable};
 
