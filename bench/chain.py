@@ -181,7 +181,7 @@ def container_run(chain: Chain, n: int, work: Path) -> tuple[float, float]:
     md.coSimulation.fixedInternalStepSize = STEP
     # The container's variables are value references 1, 2, ... in the order of its mappings:
     # 0 is its independent variable time (fmpy's container-fmu tests number them so). With u
-    # at 0, reading y returned u's mapping (g1's input) and every chain passed unstepped.
+    # at 0, reading y returned u's mapping (g1's input), and the Gain chain's check passed on that.
     time_ = ModelVariable(name="time", valueReference=0, type="Float64", causality="independent", variability="continuous")
     u = ModelVariable(name="u", valueReference=1, type="Float64", causality="input", variability="continuous")
     u.start = str(U0)
@@ -231,7 +231,7 @@ def bare(chain: Chain, n: int, ssp: Path, work: Path) -> float:
 
 def bare_run(chain: Chain, n: int, work: Path) -> tuple[float, float]:
     """The bare loop's µs per FMU-step and the chain's last output."""
-    from fmpy import read_model_description
+    from fmpy import extract, read_model_description
     binary = work / "bare"
     if not binary.exists():
         subprocess.run(["gcc", "-std=c99", "-D_DEFAULT_SOURCE", "-O2", "-Wall", "-Wextra", "-Werror", ROOT / "bench" / "bare.c", "-o", binary,
@@ -239,8 +239,7 @@ def bare_run(chain: Chain, n: int, work: Path) -> tuple[float, float]:
     md = read_model_description(chain.fmu)
     unzipped = work / f"bare-{chain.fmu.stem}{chain.fmi}"
     if not unzipped.exists():
-        with zipfile.ZipFile(chain.fmu) as z:
-            z.extractall(unzipped)
+        extract(chain.fmu, unzipped)
     library = next(unzipped.glob(f"binaries/*/{md.coSimulation.modelIdentifier}.so"))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     token = md.guid if chain.fmi == 2 else md.instantiationToken

@@ -87,9 +87,10 @@ pub struct Ports<T, S, M> {
     pub ty: Option<VarType>,
     pub in_vrs: Vec<u32>,
     in_first: Vec<usize>,
-    /// Where each input value comes from (`None`: unconnected, kept at `base`).
-    pub sources: Vec<Option<S>>,
-    /// Private, as `in_mods` is: whatever changes them must clear `held` (the setters below).
+    /// Where each input value comes from (`None`: unconnected, kept at `base`). Private, as
+    /// `base` and `in_mods` are: whatever changes them must clear `held` (`connect` and the
+    /// setters below).
+    sources: Vec<Option<S>>,
     base: Vec<T>,
     in_mods: Vec<M>,
     pub in_buf: Vec<T>,

@@ -232,12 +232,7 @@ impl Permits {
                         (Fmi2Boolean::accepts(a, version), Fmi2Boolean::BIT),
                         (Fmi3Boolean::accepts(a, version), Fmi3Boolean::BIT),
                     ];
-                    // The rules of `Instance::refuse_set`.
-                    let (before, after) = match v.causality {
-                        Causality::Input => (true, true),
-                        Causality::Parameter => (true, v.variability == Variability::Tunable),
-                        _ => (v.has_start(), false),
-                    };
+                    let (before, after) = settable(v);
                     kinds.iter().filter(|(accepts, _)| *accepts).fold(0, |bits, (_, bit)| bits | bit)
                         | if before { SET_BEFORE_INIT } else { 0 }
                         | if after { SET_AFTER_INIT } else { 0 }
@@ -250,6 +245,16 @@ impl Permits {
     #[inline]
     fn at(&self, vr: u32) -> u8 {
         (vr as usize).checked_sub(1).and_then(|i| self.0.get(i)).copied().unwrap_or(0)
+    }
+}
+
+/// Whether `var` may be set (before initialization, after it): an input always, a parameter
+/// before and a tunable one after too, anything else before if it has a start value.
+fn settable<M>(var: &Variable<M>) -> (bool, bool) {
+    match var.causality {
+        Causality::Input => (true, true),
+        Causality::Parameter => (true, var.variability == Variability::Tunable),
+        _ => (var.has_start(), false),
     }
 }
 
@@ -465,7 +470,7 @@ impl<M: Model> Instance<M> {
 
     fn refresh(&mut self) -> Result<()> {
         if self.dirty {
-            if matches!(self.state, State::Instantiated | State::InitializationMode) {
+            if self.before_initialization() {
                 self.model.initialize().map_err(|m| Failure::error(format!("initialization failed: {m}")))?;
             }
             self.model.update_outputs();
@@ -505,12 +510,8 @@ impl<M: Model> Instance<M> {
 
     /// Why `var` cannot be set now, if it cannot.
     fn refuse_set(&self, vr: u32, var: &Variable<M>) -> Option<String> {
-        let before_init = matches!(self.state, State::Instantiated | State::InitializationMode);
-        let ok = match var.causality {
-            Causality::Input => true,
-            Causality::Parameter => before_init || var.variability == Variability::Tunable,
-            _ => before_init && var.has_start(),
-        };
+        let (before, after) = settable(var);
+        let ok = if self.before_initialization() { before } else { after };
         (!ok).then(|| {
             format!(
                 "variable \"{}\" (vr {vr}, causality {:?}, variability {:?}) cannot be set in state {:?}",
@@ -519,13 +520,26 @@ impl<M: Model> Instance<M> {
         })
     }
 
+    fn before_initialization(&self) -> bool {
+        matches!(self.state, State::Instantiated | State::InitializationMode)
+    }
+
+    /// The permit a set needs in the current state.
+    fn settable_bit(&self) -> u8 {
+        if self.before_initialization() {
+            SET_BEFORE_INIT
+        } else {
+            SET_AFTER_INIT
+        }
+    }
+
     pub fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C]) -> Result<()> {
         self.require(K::SET, &Self::SET_STATES)?;
         if vrs.len() != values.len() {
             return Err(Failure::error(format!("set {}: {} value references but {} values", K::TYPE, vrs.len(), values.len())));
         }
         // Check everything first so that a refused call changes nothing.
-        let settable = if matches!(self.state, State::Instantiated | State::InitializationMode) { SET_BEFORE_INIT } else { SET_AFTER_INIT };
+        let settable = self.settable_bit();
         for (vr, value) in vrs.iter().zip(values) {
             let permits = self.permits.at(*vr);
             if permits & K::BIT == 0 || permits & settable == 0 || K::invalid(&self.vars[*vr as usize - 1].access, *value).is_some() {
@@ -719,9 +733,8 @@ mod tests {
     }
 
     fn by_permits<K: Kind>(i: &Instance<Every>, vr: u32) -> bool {
-        let settable = if matches!(i.state, State::Instantiated | State::InitializationMode) { SET_BEFORE_INIT } else { SET_AFTER_INIT };
         let permits = i.permits.at(vr);
-        permits & K::BIT != 0 && permits & settable != 0
+        permits & K::BIT != 0 && permits & i.settable_bit() != 0
     }
 
     #[test]
