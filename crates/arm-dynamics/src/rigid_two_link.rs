@@ -77,7 +77,11 @@ impl Arm {
     }
 
     /// The trigonometry M and the bias need at q: one sine and cosine of θ2, and the
-    /// gravity's cosines only where there is gravity.
+    /// gravity's cosines only where there is gravity. Not inlined: where the caller uses a
+    /// sine and its cosine in different blocks (the plant's M and bias), LLVM calls `sin` and
+    /// `cos` apart rather than one `sincos`, which costs 0.7 of the two (glibc's are one code,
+    /// the same numbers bit for bit).
+    #[inline(never)]
     pub fn trig(&self, q: &Vector2<f64>) -> Trig {
         let (s2, c2) = q[1].sin_cos();
         let ((s1, c1), (s12, c12)) = if self.g == 0.0 { ((0.0, 0.0), (0.0, 0.0)) } else { (q[0].sin_cos(), (q[0] + q[1]).sin_cos()) };
@@ -137,11 +141,16 @@ impl Arm {
         solve_spd(mass, tau - bias)
     }
 
-    /// Kinetic plus potential energy.
+    /// Kinetic plus potential energy (on one [`Self::trig`]; the heights only under gravity).
     pub fn energy(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> f64 {
+        let t = self.trig(q);
+        let kinetic = 0.5 * v.dot(&(self.mass_on(&t) * v));
+        if self.g == 0.0 {
+            return kinetic;
+        }
         let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
-        let height = self.m[0] * lc1 * q[0].sin() + self.m[1] * (self.l[0] * q[0].sin() + lc2 * (q[0] + q[1]).sin());
-        0.5 * v.dot(&(self.mass(q) * v)) + self.g * height
+        let height = self.m[0] * lc1 * t.s1 + self.m[1] * (self.l[0] * t.s1 + lc2 * t.s12);
+        kinetic + self.g * height
     }
 }
 

@@ -394,8 +394,15 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         (state_rate(&v, &a), [at_x, at_c])
     }
 
-    /// f(x) and, if `with_jacobian`, F = ∂f/∂x of a filter (else zeros).
-    fn rates(&self, dynamics: Dynamics, x: &SVector<f64, S>, with_jacobian: bool) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
+    /// f(x) and, if `with_jacobian`, F = ∂f/∂x of a filter (else zeros), the arm at the angles
+    /// of `known` where they are the same ([`Self::encoder_view`]).
+    fn rates(
+        &self,
+        dynamics: Dynamics,
+        x: &SVector<f64, S>,
+        with_jacobian: bool,
+        known: &[&AtAngles<A::Frames, N>],
+    ) -> (SVector<f64, S>, SMatrix<f64, S, S>) {
         let failed = match dynamics {
             Dynamics::Nominal => {
                 // Linear: F = [[0, I], [−Kp, −Kd]].
@@ -409,7 +416,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
             Dynamics::Failed(s) => Some(s),
             Dynamics::OpenLoop => None,
         };
-        let (fx, [at_x, at_c]) = self.arm_rate(failed, x, &[]);
+        let (fx, [at_x, at_c]) = self.arm_rate(failed, x, known);
         if !with_jacobian {
             return (fx, SMatrix::zeros());
         }
@@ -464,6 +471,18 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         Some(jac)
     }
 
+    /// The arm at the controller's view of a failed encoder's filter at the sample's start
+    /// `x`, where its key is not x's own. The view keeps that encoder's signal over the sample,
+    /// so where the key is that angle alone (the two-link arm's encoder 2 in a horizontal
+    /// plane) it is the same at every RK4 stage and is taken once, bit for bit (the same key,
+    /// the same frames); elsewhere it serves the first stage, which would take it anyway.
+    fn encoder_view(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> Option<AtAngles<A::Frames, N>> {
+        let Dynamics::Failed(s) = dynamics else { return None };
+        let (q, _) = angles_and_rates(x);
+        let (view, _) = self.view(s, x);
+        (s.is_multiple_of(2) && self.arm.key(&view) != self.arm.key(&q)).then(|| self.at(&view, std::iter::empty()))
+    }
+
     fn variance(&self, sensor: usize) -> f64 {
         self.sigma[sensor % 2].powi(2)
     }
@@ -485,8 +504,9 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         let r = SVector::from_fn(|s, _| self.variance(s));
         let mut bank = std::mem::take(&mut self.bank);
         for (filter, dynamics) in bank.iter_mut().zip(&self.dynamics) {
+            let view = self.encoder_view(*dynamics, &filter.x);
             filter.sample(
-                |x, with_jacobian| self.rates(*dynamics, x, with_jacobian),
+                |x, with_jacobian| self.rates(*dynamics, x, with_jacobian, view.as_ref().as_slice()),
                 self.stages,
                 self.sample_period,
                 self.process_noise,
@@ -876,6 +896,38 @@ mod tests {
     }
 
     #[test]
+    fn a_failed_encoders_view_taken_once_per_sample_gives_the_same_rates_bit_for_bit() {
+        // Encoder 2's view keeps its signal's θ2 at every RK4 stage, and in a horizontal plane
+        // θ2 is the whole key: the view taken at the sample's start serves every stage. Encoder
+        // 1's view has x's own key there (taken from x's frames anyway); under gravity the key
+        // is all of θ and each encoder's view is its own.
+        for (g, taken) in [(0.0, [false, false, true, false]), (9.81, [true, false, true, false])] {
+            let mut bank = EkfFdi::new();
+            bank.arm.g = g;
+            bank.initialize().unwrap();
+            (bank.y_r, bank.y_r_dot, bank.y_r_ddot) = (SVector::from([0.3, -0.2]), SVector::from([0.5, 0.1]), SVector::from([-1.0, 2.0]));
+            bank.signal = SVector::from([0.31, 0.45, -0.18, 0.0]);
+            bank.tau = SVector::from([120.0, -40.0]);
+            let start = SVector::<f64, 4>::from([0.3, -0.21, 0.52, 0.08]);
+            // A later stage's state: every angle and rate moved.
+            let stage = start + SVector::from([1e-3, -2e-3, 0.5, -0.7]) * 1e-3;
+            assert!(bank.encoder_view(Dynamics::Nominal, &start).is_none());
+            for s in 0..4 {
+                let view = bank.encoder_view(Dynamics::Failed(s), &start);
+                assert_eq!(view.is_some(), taken[s], "g = {g}, sensor {s}");
+                let Some(view) = view else { continue };
+                let hit = bank.arm.key(&bank.view(s, &stage).0) == view.key;
+                assert_eq!(hit, g == 0.0, "g = {g}, sensor {s}: the view serves the later stage only in a horizontal plane");
+                for with_jacobian in [false, true] {
+                    let (fx, jac) = bank.rates(Dynamics::Failed(s), &stage, with_jacobian, &[&view]);
+                    let (fx_alone, jac_alone) = bank.rates(Dynamics::Failed(s), &stage, with_jacobian, &[]);
+                    assert_eq!((fx.map(f64::to_bits), jac.map(f64::to_bits)), (fx_alone.map(f64::to_bits), jac_alone.map(f64::to_bits)));
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_shared_frames_give_the_rates_of_the_plain_closed_loop() {
         // The bank's f and F (the frames, M and M⁻¹ taken once per θ, F of the nominal filter
         // analytic) against the closed loop written plainly on rigid_two_link's acceleration
@@ -918,7 +970,7 @@ mod tests {
                     Dynamics::Failed(2),
                     Dynamics::Failed(3),
                 ] {
-                    let (fx, jac) = bank.rates(dynamics, &x, true);
+                    let (fx, jac) = bank.rates(dynamics, &x, true, &[]);
                     // The closed form against the plain loop's central differences (δ = 1e-6:
                     // truncation δ² |f‴| and round-off 1e-16 |f| / δ, both below 1e-9 of F here);
                     // a term missing from it would be off by the order of F's entries.
@@ -949,7 +1001,7 @@ mod tests {
             let mut central = bank.clone();
             central.differences = Differences::Central;
             for dynamics in std::iter::once(Dynamics::OpenLoop).chain((0..6).map(Dynamics::Failed)) {
-                let ((fx, jac), (fx_central, jac_central)) = (bank.rates(dynamics, &x, true), central.rates(dynamics, &x, true));
+                let ((fx, jac), (fx_central, jac_central)) = (bank.rates(dynamics, &x, true, &[]), central.rates(dynamics, &x, true, &[]));
                 assert_eq!(fx, fx_central);
                 assert!((jac - jac_central).amax() < 1e-8 * jac.amax(), "g = {g}, {dynamics:?}: {jac} vs {jac_central}");
             }
