@@ -19,6 +19,9 @@
 //! F P + P Fᵀ multiplies only θ̈'s rows of F (θ's are [0 I]) and works out its upper triangle
 //! only (P is made symmetric before the propagation, not after it), and the update takes the
 //! sensors one at a time (R is diagonal): both are the formulas above, tested against them.
+//! P's part does not read x or z, so a filter whose F is the same at every stage (the nominal
+//! one) reaches a fixed point of P bit for bit and then takes P_p and the gains from the last
+//! sample ([`Steady`]).
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -70,11 +73,53 @@ pub struct Filter<const S: usize> {
     pub residual: SVector<f64, S>,
     /// Normalised innovation squared over the sensors the filter uses, at the last sample.
     pub nis: f64,
+    /// The covariance's fixed point, once reached ([`Steady`]); not part of the FMU state (a
+    /// restored filter finds it again).
+    #[serde(skip)]
+    steady: Option<Box<Steady<S>>>,
 }
 
 impl<const S: usize> Default for Filter<S> {
     fn default() -> Self {
-        Filter { x: SVector::zeros(), p: SMatrix::zeros(), without: None, residual: SVector::zeros(), nis: 0.0 }
+        Filter::new(SVector::zeros(), SMatrix::zeros(), None)
+    }
+}
+
+/// A sample that left P as it found it, bit for bit, with the same F at every stage. P's
+/// propagation and update do not read x or z, so a sample from the same P, F, h, q, R and
+/// sensors does the same again: the nominal filter (F constant) reaches its fixed point (after
+/// 535 samples at the defaults) and keeps it, and then takes P_p and the gains from here.
+#[derive(Clone, Debug)]
+struct Steady<const S: usize> {
+    p: SMatrix<f64, S, S>,
+    f: SMatrix<f64, S, S>,
+    h: f64,
+    q: f64,
+    r: SVector<f64, S>,
+    without: Option<usize>,
+    p_p: SMatrix<f64, S, S>,
+    gains: [Option<SVector<f64, S>>; S],
+}
+
+/// Bit for bit (NaN and −0.0 included), as the same arithmetic needs its inputs.
+fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) -> bool {
+    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+impl<const S: usize> Steady<S> {
+    fn holds(
+        &self,
+        p: &SMatrix<f64, S, S>,
+        f: [&SMatrix<f64, S, S>; 4],
+        h: f64,
+        q: f64,
+        r: &SVector<f64, S>,
+        without: Option<usize>,
+    ) -> bool {
+        (self.h.to_bits(), self.q.to_bits(), self.without) == (h.to_bits(), q.to_bits(), without)
+            && same(&self.r, r)
+            && f.iter().all(|f| same(&self.f, f))
+            && same(&self.p, p)
     }
 }
 
@@ -135,6 +180,11 @@ fn covariance_rate<const S: usize>(a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S
 }
 
 impl<const S: usize> Filter<S> {
+    /// A filter at estimate `x` with covariance `p`, without sensor `without` if any.
+    pub fn new(x: SVector<f64, S>, p: SMatrix<f64, S, S>, without: Option<usize>) -> Self {
+        Filter { x, p, without, residual: SVector::zeros(), nis: 0.0, steady: None }
+    }
+
     /// Propagate over `h` seconds with the dynamics `f_and_jacobian` (f(x), and F at x when
     /// asked; inputs held) and process noise `q` (a spectral density on the joint
     /// accelerations), F where `stages` says, then update with the measurements `z` of noise
@@ -149,44 +199,78 @@ impl<const S: usize> Filter<S> {
         z: &SVector<f64, S>,
         r: &SVector<f64, S>,
     ) {
-        let qm = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < S / 2 { 0.0 } else { q }));
         let middle = stages == CovarianceStages::Every;
-        // The update leaves P symmetric only to rounding; the rate wants it so bit for bit (and
-        // then every stage, and the prediction, are).
-        let (x, p) = (self.x, (self.p + self.p.transpose()) * 0.5);
+        let x = self.x;
         // The state's stages first (they need no F), then the covariance's on their F.
         let (k1x, a1) = f_and_jacobian(&x, true);
         let (k2x, a2) = f_and_jacobian(&(x + k1x * (h / 2.0)), middle);
         let (k3x, a3) = f_and_jacobian(&(x + k2x * (h / 2.0)), middle);
         let (k4x, a4) = f_and_jacobian(&(x + k3x * h), true);
         let (a2, a3) = if middle { (a2, a3) } else { ((a1 + a4) * 0.5, (a1 + a4) * 0.5) };
-        let rate = |a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>| covariance_rate(a, p) + qm;
-        let k1p = rate(&a1, &p);
-        let k2p = rate(&a2, &(p + k1p * (h / 2.0)));
-        let k3p = rate(&a3, &(p + k2p * (h / 2.0)));
-        let k4p = rate(&a4, &(p + k3p * h));
         let x_p = x + (k1x + 2.0 * k2x + 2.0 * k3x + k4x) * (h / 6.0);
-        let p_p = p + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0);
+        let f = [&a1, &a2, &a3, &a4];
+        let (p_p, gains, p) = match self.steady.as_deref().filter(|s| s.holds(&self.p, f, h, q, r, self.without)) {
+            Some(steady) => (steady.p_p, steady.gains, self.p),
+            None => {
+                let (p_p, gains, p) = self.covariance(f, h, q, r);
+                if same(&p, &self.p) && f.iter().all(|a| same(a, &a1)) {
+                    let (r, without) = (*r, self.without);
+                    self.steady = Some(Box::new(Steady { p, f: a1, h, q, r, without, p_p, gains }));
+                }
+                (p_p, gains, p)
+            }
+        };
         // H selects: sensor s reads state measures(s); the excluded sensor carries no
         // information for this filter.
         let reads = |s: usize| (Some(s) != self.without).then(|| measures::<S>(s));
         self.residual = SVector::from_fn(|s, _| z[s] - x_p[measures::<S>(s)]);
         self.nis = (0..S).filter_map(|s| reads(s).map(|j| self.residual[s].powi(2) / (p_p[(j, j)] + r[s]))).sum();
-        // One sensor at a time: R is diagonal, so these scalar updates are the batch update
-        // K = P Hᵀ (H P Hᵀ + R)⁻¹, x += K (z − H x), P = (I − K H) P (tested against it),
-        // without the S × S inverse and its products.
-        let (mut x, mut p) = (x_p, p_p);
-        for s in 0..S {
-            if let Some(j) = reads(s) {
-                let variance = p[(j, j)] + r[s];
-                if variance > 0.0 {
-                    let gain = p.column(j) / variance;
-                    x += gain * (z[s] - x[j]);
-                    p -= gain * p.row(j);
-                }
+        let mut x = x_p;
+        for (s, gain) in gains.iter().enumerate() {
+            if let Some(gain) = gain {
+                x += gain * (z[s] - x[measures::<S>(s)]);
             }
         }
         (self.x, self.p) = (x, p);
+    }
+
+    /// P's part of a sample, F at the four stages `f`: the prediction P_p, the gain of each
+    /// sensor's update (none where the filter does without it), and the updated P.
+    fn covariance(
+        &self,
+        f: [&SMatrix<f64, S, S>; 4],
+        h: f64,
+        q: f64,
+        r: &SVector<f64, S>,
+    ) -> (SMatrix<f64, S, S>, [Option<SVector<f64, S>>; S], SMatrix<f64, S, S>) {
+        let qm = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < S / 2 { 0.0 } else { q }));
+        // The update leaves P symmetric only to rounding; the rate wants it so bit for bit (and
+        // then every stage, and the prediction, are).
+        let p = (self.p + self.p.transpose()) * 0.5;
+        let rate = |a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>| covariance_rate(a, p) + qm;
+        let k1p = rate(f[0], &p);
+        let k2p = rate(f[1], &(p + k1p * (h / 2.0)));
+        let k3p = rate(f[2], &(p + k2p * (h / 2.0)));
+        let k4p = rate(f[3], &(p + k3p * h));
+        let p_p = p + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0);
+        // One sensor at a time: R is diagonal, so these scalar updates are the batch update
+        // K = P Hᵀ (H P Hᵀ + R)⁻¹, x += K (z − H x), P = (I − K H) P (tested against it),
+        // without the S × S inverse and its products. The gains do not depend on x.
+        let mut gains = [None; S];
+        let mut p = p_p;
+        for (s, gain) in gains.iter_mut().enumerate() {
+            if Some(s) == self.without {
+                continue;
+            }
+            let j = measures::<S>(s);
+            let variance = p[(j, j)] + r[s];
+            if variance > 0.0 {
+                let g = p.column(j) / variance;
+                p -= g * p.row(j);
+                *gain = Some(g);
+            }
+        }
+        (p_p, gains, p)
     }
 }
 
@@ -213,6 +297,45 @@ mod tests {
             assert!((p[(0, 2)] - q * h * h / 2.0).abs() < 1e-15);
             assert!((p[(2, 2)] - q * h).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn a_covariance_at_its_fixed_point_is_taken_from_the_last_sample_bit_for_bit() {
+        // The nominal filter's closed loop: F = [[0, I], [−Kp, −Kd]] at every stage, so P does
+        // not depend on x or z and settles bit for bit. A filter that finds its fixed point
+        // must give what one that works P out at every sample gives, also after R changes
+        // (the fixed point left, and found again) and after a state restored without it.
+        let (kp, kd) = (100.0, 20.0);
+        let jac = Matrix4::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, -kp, 0.0, -kd, 0.0, 0.0, -kp, 0.0, -kd);
+        let rates = |x: &Vector4<f64>, _: bool| (jac * x, jac);
+        // The FDI example's defaults: p0 (1e-4 rad, 1e-3 rad/s)², q 1e-2, σ (1e-4 rad, 1e-3 rad/s).
+        let p0 = Matrix4::from_diagonal(&Vector4::new(1e-8, 1e-8, 1e-6, 1e-6));
+        let start = Filter::<4>::new(Vector4::new(0.01, -0.02, 0.0, 0.0), p0, None);
+        let (mut steady, mut plain) = (start.clone(), start);
+        let mut reached = Vec::new();
+        for k in 0..2400 {
+            let t = k as f64 * 2e-3;
+            let z = Vector4::new(0.1 * (3.0 * t).sin(), 0.3 * (3.0 * t).cos(), -0.05 * t, 0.2);
+            let r = Vector4::new(1e-8, 1e-6, 1e-8, 1e-6) * if k < 1000 { 1.0 } else { 4.0 };
+            if k == 2200 {
+                // As restored from a serialized FMU state, which does not hold the fixed point.
+                steady.steady = None;
+            }
+            // Whether the filter holds this R's fixed point.
+            let holds = |f: &Filter<4>| f.steady.as_ref().is_some_and(|s| s.r == r);
+            let found = holds(&steady);
+            steady.sample(rates, CovarianceStages::Ends, 2e-3, 1e-2, &z, &r);
+            plain.steady = None;
+            plain.sample(rates, CovarianceStages::Ends, 2e-3, 1e-2, &z, &r);
+            if !found && holds(&steady) {
+                reached.push(k);
+            }
+            let bits = |f: &Filter<4>| (f.x.map(f64::to_bits), f.p.map(f64::to_bits), f.residual.map(f64::to_bits), f.nis.to_bits());
+            assert_eq!(bits(&steady), bits(&plain), "sample {k}");
+        }
+        // Found in the first 1.1 s, again some 1.4 s after R changed, and at once after the
+        // restore (P is still at it).
+        assert!(reached.len() == 3 && reached[0] < 600 && (1000..2200).contains(&reached[1]) && reached[2] == 2200, "{reached:?}");
     }
 
     #[test]

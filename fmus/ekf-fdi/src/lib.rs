@@ -806,7 +806,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
                 x0[measures::<S>(s)] = self.z[s] + self.initial_error[s % 2];
             }
             let p0 = SMatrix::from_diagonal(&SVector::from_fn(|i, _| self.p0[usize::from(i >= N)].powi(2)));
-            self.bank = self.layout().into_iter().map(|(_, without)| Filter { x: x0, p: p0, without, ..Default::default() }).collect();
+            self.bank = self.layout().into_iter().map(|(_, without)| Filter::new(x0, p0, without)).collect();
             self.signal = self.z;
         }
         for (f, ekf) in self.bank.iter().enumerate() {
