@@ -74,9 +74,9 @@ pub struct Filter<const S: usize> {
     /// Normalised innovation squared over the sensors the filter uses, at the last sample.
     pub nis: f64,
     /// The covariance's fixed point, once reached ([`Steady`]); not part of the FMU state (a
-    /// restored filter finds it again).
+    /// restored filter finds it again). Inline, not boxed: reaching it allocates nothing.
     #[serde(skip)]
-    steady: Option<Box<Steady<S>>>,
+    steady: Option<Steady<S>>,
 }
 
 impl<const S: usize> Default for Filter<S> {
@@ -103,7 +103,7 @@ struct Steady<const S: usize> {
 
 /// Bit for bit (NaN and −0.0 included), as the same arithmetic needs its inputs.
 fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) -> bool {
-    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
+    a.map(f64::to_bits) == b.map(f64::to_bits)
 }
 
 impl<const S: usize> Steady<S> {
@@ -209,13 +209,13 @@ impl<const S: usize> Filter<S> {
         let (a2, a3) = if middle { (a2, a3) } else { ((a1 + a4) * 0.5, (a1 + a4) * 0.5) };
         let x_p = x + (k1x + 2.0 * k2x + 2.0 * k3x + k4x) * (h / 6.0);
         let f = [&a1, &a2, &a3, &a4];
-        let (p_p, gains, p) = match self.steady.as_deref().filter(|s| s.holds(&self.p, f, h, q, r, self.without)) {
+        let (p_p, gains, p) = match self.steady.as_ref().filter(|s| s.holds(&self.p, f, h, q, r, self.without)) {
             Some(steady) => (steady.p_p, steady.gains, self.p),
             None => {
                 let (p_p, gains, p) = self.covariance(f, h, q, r);
                 if same(&p, &self.p) && f.iter().all(|a| same(a, &a1)) {
                     let (r, without) = (*r, self.without);
-                    self.steady = Some(Box::new(Steady { p, f: a1, h, q, r, without, p_p, gains }));
+                    self.steady = Some(Steady { p, f: a1, h, q, r, without, p_p, gains });
                 }
                 (p_p, gains, p)
             }

@@ -478,9 +478,11 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
     /// the same frames); elsewhere it serves the first stage, which would take it anyway.
     fn encoder_view(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> Option<AtAngles<A::Frames, N>> {
         let Dynamics::Failed(s) = dynamics else { return None };
-        let (q, _) = angles_and_rates(x);
-        let (view, _) = self.view(s, x);
-        (s.is_multiple_of(2) && self.arm.key(&view) != self.arm.key(&q)).then(|| self.at(&view, std::iter::empty()))
+        if !s.is_multiple_of(2) {
+            return None;
+        }
+        let ((q, _), (view, _)) = (angles_and_rates(x), self.view(s, x));
+        (self.arm.key(&view) != self.arm.key(&q)).then(|| self.at(&view, std::iter::empty()))
     }
 
     fn variance(&self, sensor: usize) -> f64 {
