@@ -14,14 +14,25 @@ torques and on the FDI metrics. The same comparison for the old default (central
 every stage, the joints at 1e-8, the bypasses integrated) says how much of a deviation is the system's own sensitivity
 rather than the speed-up; each with the encoders quantised (as shipped) and not.
 
-Usage: python bench/loop.py [--repeat 7] [--no-accuracy]
+For scale (no peer runs the loop with its scenario): each system healthy, exported as an SSP
+(`harness export-ssp`), in the harness under Gauss-Seidel at its own 1 ms, then under Jacobi at
+the step where Jacobi is stable (the export's `jacobiStepSize`), beside libcosim (FMI 2 only) and
+ecos at that step. Stepping time only, the best of REPEAT, pinned to one core; the peers' load
+and initialization apart. Each peer's last θ1 is checked against the harness's Jacobi run (the
+same system at the same step) where the export says the peers apply every binding.
+
+Usage: python bench/loop.py [--repeat 7] [--no-accuracy] [--no-peers]
 """
 import argparse
+import json
 import os
 import re
 import shutil
 import subprocess
+import sys
 import tempfile
+import time
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -137,12 +148,133 @@ def accuracy():
                     print(f"| {label} | {encoders} | {name} | {cells} | {'yes' if ok else 'no'} |")
 
 
+# The peers' rows: the healthy system as an SSP, 1 ms under Gauss-Seidel in the harness and
+# the export's Jacobi step everywhere.
+PEER_SYSTEMS = [("fdi_ekf", "fdi_ekf.ssd", 4.0), ("self_repair", "self_repair.ssd", 9.0)]
+PROBE = "plant.theta_1"
+
+
+def peer_run(tool, unpacked, stop, step, repeat):
+    """One peer on an unpacked SSP, in this process: {"stepping": best [s], "setup": [s],
+    "theta_1": the last value}. Run in a subprocess of its own (`--peer`): libcosim aborts its
+    process on an FMU it cannot load (FMI 3)."""
+    steps = round(stop / step)
+    best, setup, last = float("inf"), float("inf"), None
+    for _ in range(repeat):
+        clock = time.perf_counter()
+        if tool == "libcosim":
+            from libcosimpy.CosimExecution import CosimExecution
+            from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+            from libcosimpy.CosimObserver import CosimObserver
+            log_output_level(CosimLogLevel.ERROR)
+            execution = CosimExecution.from_ssp_file(str(unpacked), step_size=round(step * 1e9))
+            index = {s.name.decode(): s.index for s in execution.slave_infos()}
+            instance, variable = PROBE.split(".")
+            ref = {v.name.decode(): v.reference for v in execution.slave_variables(index[instance])}[variable]
+            observer = CosimObserver.create_last_value()
+            execution.add_observer(observer)
+            loaded = time.perf_counter()
+            # The integer-nanosecond grid: `steps` steps of `step`.
+            if not execution.simulate_until(steps * round(step * 1e9)):
+                raise SystemExit(f"libcosim stopped at t = {execution.status().current_time / 1e9:g} s (an FMU refused a step or its input)")
+            stepped = time.perf_counter()
+            last = observer.last_real_values(index[instance], [ref])[0]
+        else:
+            from ecospy import EcosSimulation
+            from ecospy.lib import EcosLib
+            EcosLib.set_log_level("err")
+            with EcosSimulation(ssp_path=str(unpacked), step_size=step) as sim:
+                sim.init(parameter_set="parameters")
+                loaded = time.perf_counter()
+                sim.step(steps)
+                stepped = time.perf_counter()
+                last = sim.get_real(PROBE.replace(".", "::"))
+                sim.terminate()
+        best, setup = min(best, stepped - loaded), min(setup, loaded - clock)
+    return {"stepping": best, "setup": setup, "theta_1": last}
+
+
+def last_value(csv, column):
+    return float(pd.read_csv(csv)[column].iloc[-1])
+
+
+def peers(repeat):
+    print(f"\nfor scale: each system healthy, as an SSP (stepping on one core, best of {repeat}; one variable observed)")
+    print("| system | master | algorithm, step | stepping [s] | x real time | set-up [s] | last theta_1 against the harness's Jacobi |")
+    print("|---|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, ssd, stop in PEER_SYSTEMS:
+            d = Path(tmp) / name
+            ssp, unpacked, out = d / "s.ssp", d / "u", d / "o.csv"
+            d.mkdir()
+            export = subprocess.run([HARNESS, "export-ssp", ROOT / "systems" / ssd, ssp], capture_output=True, text=True)
+            if export.returncode != 0:
+                raise SystemExit(export.stderr)
+            # Bindings the peers leave out (FMI 2 Enumerations away from their start): then they
+            # run another system, and their θ1 is not checked.
+            left_out = re.findall(r"warning: (\S+) = \S+ is an FMI 2 Enumeration", export.stderr)
+            with zipfile.ZipFile(ssp) as z:
+                z.extractall(unpacked)
+            jacobi = float(re.search(r'jacobiStepSize="([^"]+)"', (unpacked / "SystemStructure.ssd").read_text()).group(1))
+
+            def ours(algorithm, step):
+                cmd = [*PIN, HARNESS, "run", ssp, "--quiet", "--timing", "--algorithm", algorithm, "--step-size", str(step),
+                       "--stop-time", str(stop), "--observe", PROBE, "--output", out]
+                runs = []
+                for _ in range(repeat):
+                    result = subprocess.run(cmd, capture_output=True, text=True)
+                    if result.returncode != 0:
+                        raise SystemExit(f"{' '.join(map(str, cmd))}\n{result.stderr}")
+                    runs.append((float(re.search(r"steps x \d+ instances in ([0-9.]+) s", result.stderr).group(1)),
+                                 float(re.search(r"initializing took ([0-9.]+) s", result.stderr).group(1))))
+                return min(r[0] for r in runs), min(r[1] for r in runs), last_value(out, PROBE)
+
+            def row(master, algorithm, step, stepping, setup, check):
+                print(f"| {name} | {master} | {algorithm}, {step * 1e3:g} ms | {stepping:.3f} | {stop / stepping:.0f} | {setup:.3f} | {check} |")
+
+            gs = ours("gauss-seidel", 1e-3)
+            row("harness", "Gauss-Seidel", 1e-3, *gs[:2], "")
+            reference = ours("jacobi", jacobi)
+            row("harness", "Jacobi", jacobi, *reference[:2], "")
+            versions = {re.search(r'fmiVersion="([^"]+)"', zipfile.ZipFile(f).read("modelDescription.xml").decode()).group(1)
+                        for f in (unpacked / "resources").glob("*.fmu")}
+            for tool in ("libcosim", "ecos"):
+                if tool == "libcosim" and versions != {"2.0"}:
+                    print(f"| {name} | {tool} | cannot run it | | | | FMI 2 only; the system has FMI {', '.join(sorted(versions))} FMUs |")
+                    continue
+                cmd = [*PIN, sys.executable, __file__, "--peer", tool, unpacked, str(stop), str(jacobi), str(repeat)]
+                result = subprocess.run(cmd, capture_output=True, text=True)
+                if result.returncode != 0:
+                    # Informative, as the bench is: a peer that cannot run this system says why.
+                    lines = [l for l in (result.stdout + result.stderr).splitlines() if l.strip()]
+                    print(f"| {name} | {tool} | cannot run it | | | | {lines[-1][:120] if lines else result.returncode} |")
+                    continue
+                got = json.loads(result.stdout.splitlines()[-1])
+                difference = abs(got["theta_1"] - reference[2])
+                if left_out:
+                    check = f"{difference:.1e} rad (it leaves out {', '.join(left_out)}: another system)"
+                else:
+                    # The same FMUs, bindings and step under Jacobi: only the time grid differs
+                    # (libcosim's integer nanoseconds, ecos's running sum) and reaches the arm's
+                    # adaptive integrator, ~1e-11 on the report's examples (the cross-tool test).
+                    assert difference <= 1e-7, f"{tool} on {name}: last theta_1 off the harness's Jacobi run by {difference} rad"
+                    check = f"{difference:.1e} rad"
+                row(tool, "Jacobi", jacobi, got["stepping"], got["setup"], check)
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--peer":
+        tool, unpacked, stop, step, repeat = sys.argv[2:]
+        print(json.dumps(peer_run(tool, Path(unpacked), float(stop), float(step), int(repeat))))
+        return
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=7)
     parser.add_argument("--no-accuracy", action="store_true")
+    parser.add_argument("--no-peers", action="store_true")
     args = parser.parse_args()
     speed(args.repeat)
+    if not args.no_peers:
+        peers(args.repeat)
     if not args.no_accuracy:
         accuracy()
 

@@ -368,6 +368,34 @@ def test_the_reports_examples_run_alike_in_the_harness_libcosim_ecos_and_fmpy(tm
             agree(ecos[:, j], name, shift=1 if name in case["ecos_early"] else 0)
 
 
+def test_two_components_of_one_fmu_are_two_instances_in_libcosim_and_ecos(tmp_path):
+    # fdi_ekf's joints are two components of HydraulicJoint.fmu. ecos unloads an FMU's library
+    # between its instances with the first alive; before the library pinned itself (RTLD_NODELETE,
+    # fmu-abi's handle.rs) the second load handed out the first one's handle again, so ecos ran
+    # both joints as one: plant.tau_2 was joint 1's torque and θ1 went the wrong way. Under
+    # Jacobi at the export's stable step (0.125 ms), over 0.5 s, both peers follow the harness.
+    ssp = tmp_path / "s.ssp"
+    export = harness("export-ssp", ROOT / "systems" / "fdi_ekf.ssd", ssp)
+    assert export.returncode == 0, export.stderr
+    step, stop = 1.25e-4, 0.5
+    assert f'jacobiStepSize="{step}"' in zipfile.ZipFile(ssp).read("SystemStructure.ssd").decode()
+    names = ["plant.theta_1", "plant.theta_2", "joint1.torque", "joint2.torque"]
+    r = harness("run", ssp, "--algorithm", "jacobi", "--step-size", step, "--stop-time", stop, "--observe", ",".join(names),
+                "--output", tmp_path / "h.csv", "--quiet")
+    assert r.returncode == 0, r.stderr
+    ours = read_csv(tmp_path / "h.csv")
+    assert np.abs(ours["joint1.torque"] - ours["joint2.torque"]).max() > 1.0, "the joints carry different loads"
+    cosim = run_libcosim(ssp, tmp_path / "u", names, stop=stop, step=step)
+    ecos = run_ecos(tmp_path / "u", names, stop=stop, step=step)
+    for j, name in enumerate(names[:2]):
+        # The same FMUs at the same step: the time grids' last bits only (libcosim's integer
+        # nanoseconds, ecos's running sum) reach the arm's adaptive integrator. Measured over
+        # 4 s: 1.3e-14 and 1.3e-13 rad at the end.
+        span, rows = np.ptp(ours[name]), np.rint(cosim["time"] / step).astype(int)
+        assert np.abs(cosim[name] - ours[name][rows]).max() <= 1e-9 * span, (name, "libcosim")
+        assert np.abs(ecos[:, j] - ours[name]).max() <= 1e-9 * span, (name, "ecos")
+
+
 def test_an_enumeration_bound_as_an_integer_must_be_one_of_its_items(tmp_path):
     text = (ROOT / "systems" / "fdi_ctpd_rigid.ssd").read_text().replace('source="fmus/', f'source="{ROOT}/systems/fmus/')
     written = '<ssv:Parameter name="profile" description="quintic">\n                    <ssv:Integer value="5"/>'

@@ -6,6 +6,13 @@
 //! Slots are handed out in order and reused first-in first-out only once all 65 536 have been
 //! used, so a stale handle meets a new instance only after that many instantiations. The table
 //! is zero-initialised (.bss): only the pages of slots in use are ever touched.
+//!
+//! The table is the library's own memory, so it must outlive every instance: a host that
+//! unloads the library while an instance lives and loads it again (ecos does, between two
+//! instances of one FMU) would find it empty, hand the next instance the first slot again, and
+//! two components would be one instance. So the first instance pins the library
+//! (`RTLD_NODELETE`): it stays loaded for the rest of the process, as a library with live
+//! instances must.
 
 use crate::instance::Instance;
 use crate::Model;
@@ -45,8 +52,33 @@ fn index(handle: *mut c_void) -> Option<usize> {
     (offset.is_multiple_of(size) && offset / size < CAPACITY).then_some(offset / size)
 }
 
+/// Keep this library loaded for the rest of the process (module doc). Where it is not a
+/// library of its own (a test binary), or the loader refuses, nothing changes.
+#[cfg(unix)]
+fn pin_library() {
+    static PINNED: std::sync::Once = std::sync::Once::new();
+    PINNED.call_once(|| {
+        // SAFETY: all-zero is a valid Dl_info (null pointers), which dladdr fills in.
+        let mut info: libc::Dl_info = unsafe { std::mem::zeroed() };
+        // SAFETY: dladdr only looks the address up (one of this library's functions) and
+        // writes `info`, a valid out-parameter.
+        if unsafe { libc::dladdr(pin_library as *const c_void, &mut info) } == 0 || info.dli_fname.is_null() {
+            return;
+        }
+        // SAFETY: dli_fname is the loader's NUL-terminated path of the object that holds this
+        // function. RTLD_NOLOAD loads nothing: it takes one more reference to that object,
+        // already loaded, and RTLD_NODELETE marks it never to be unloaded. The reference is
+        // kept on purpose (never closed).
+        let _ = unsafe { libc::dlopen(info.dli_fname, libc::RTLD_NOW | libc::RTLD_NOLOAD | libc::RTLD_NODELETE) };
+    });
+}
+
+#[cfg(not(unix))]
+fn pin_library() {}
+
 /// Give an instance a handle; `None` when all slots are taken.
 pub fn register<M: Model>(instance: Box<Instance<M>>) -> Option<*mut c_void> {
+    pin_library();
     let i = {
         let mut free = FREE.lock().unwrap_or_else(|e| e.into_inner());
         if free.fresh < CAPACITY {

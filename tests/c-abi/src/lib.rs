@@ -49,6 +49,8 @@ pub struct Fmu {
     /// The first item value of each enumeration type, and one past its last.
     pub enumerations: HashMap<String, (i64, i64)>,
     pub resources: CString,
+    /// The extracted binary that `lib` is.
+    pub binary: PathBuf,
     _dir: tempfile::TempDir,
 }
 
@@ -88,6 +90,7 @@ impl Fmu {
             variables,
             enumerations,
             resources: CString::new(resources).unwrap(),
+            binary,
             _dir: dir,
         }
     }

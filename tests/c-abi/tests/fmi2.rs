@@ -312,3 +312,65 @@ fn instances_on_two_threads_give_the_same_results_as_one_at_a_time() {
     }
     assert!(sequential[0].iter().any(|x| x.abs() > 1e-3));
 }
+
+/// ecos, given two components of one FMU, loads the FMU's library for the first instance,
+/// unloads it with that instance alive, and loads it again for the second. Before the library
+/// pinned itself, the second load started from an empty handle table, handed out the first
+/// slot again, and the two components were one instance (ecos then ran `fdi_ekf`'s two joints
+/// as one). Now both keep their own values.
+#[test]
+fn an_instance_outlives_the_host_unloading_and_loading_the_library_again() {
+    let fmu = Fmu::load("fmi2", "Gain");
+    // A copy of the binary that only this test loads, so that closing it unloads it (a library
+    // another test holds open would stay loaded anyway).
+    let dir = tempfile::tempdir().unwrap();
+    let copy = dir.path().join("Gain.so");
+    std::fs::copy(&fmu.binary, &copy).unwrap();
+    let mut log = LogBuffer::new();
+    let callbacks = Fmi2Callbacks {
+        logger: Some(fmi2_test_logger),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: log.env(),
+    };
+    let u = fmu.vr("u");
+    let y = fmu.vr("y");
+    // SAFETY: the FMU's C ABI with the header's types, on a library loaded here.
+    let instantiate = |lib: &libloading::Library, name: &str, value: f64| unsafe {
+        let name = cstr(name);
+        let c = (*lib.get::<Instantiate>(b"fmi2Instantiate").unwrap())(
+            name.as_ptr(),
+            1,
+            fmu.token.as_ptr(),
+            fmu.resources.as_ptr(),
+            &callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!((*lib.get::<SetReal>(b"fmi2SetReal").unwrap())(c, &u, 1, &value), OK);
+        assert_eq!((*lib.get::<Setup>(b"fmi2SetupExperiment").unwrap())(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((*lib.get::<Call>(b"fmi2EnterInitializationMode").unwrap())(c), OK);
+        c
+    };
+    // SAFETY: as above.
+    let first = unsafe { libloading::Library::new(&copy) }.unwrap();
+    let a = instantiate(&first, "a", 1.0);
+    drop(first);
+    // SAFETY: as above.
+    let second = unsafe { libloading::Library::new(&copy) }.unwrap();
+    let b = instantiate(&second, "b", 5.0);
+    assert_ne!(a, b);
+    // SAFETY: as above; `a` is called through the second load, as ecos does.
+    unsafe {
+        let get = *second.get::<GetReal>(b"fmi2GetReal").unwrap();
+        let (mut ya, mut yb) = (f64::NAN, f64::NAN);
+        assert_eq!(get(a, &y, 1, &mut ya), OK, "{}", log.text());
+        assert_eq!(get(b, &y, 1, &mut yb), OK, "{}", log.text());
+        assert_eq!((ya, yb), (1.0, 5.0), "k = 1: y = u of each instance");
+        let free = *second.get::<Free>(b"fmi2FreeInstance").unwrap();
+        free(a);
+        free(b);
+    }
+}
