@@ -1,5 +1,12 @@
-"""Every FMU, both FMI versions: fmpy's validator finds no problem, simulate_fmu runs the
-default experiment, and an FMU state restored in fmpy reproduces a run to the last bit."""
+"""Every FMU, both FMI versions: fmpy's validator and fmu-manipulation-toolbox's `fmutool -check`
+find no problem, simulate_fmu runs the default experiment, and an FMU state restored in fmpy
+reproduces a run to the last bit."""
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -45,6 +52,35 @@ def test_every_fmu_of_the_workspace_is_tested():
 @pytest.mark.parametrize("version,model", CASES)
 def test_validate_reports_no_problem(version, model):
     assert validate_fmu(fmu_path(version, model)) == []
+
+
+def fmutool_check(path):
+    """`fmutool -input PATH -check`: (passed, its log). It passes with the schema's and the
+    standard's semantic checks clean."""
+    fmutool = Path(sys.executable).parent / "fmutool"
+    result = subprocess.run([fmutool, "-input", path, "-check"], capture_output=True, text=True, timeout=120)
+    log = result.stdout + result.stderr
+    passed = "seems to be compliant" in log and "No semantic error" in log and "ERROR" not in log
+    return passed, log
+
+
+@pytest.mark.parametrize("version,model", CASES)
+def test_fmutool_check_finds_no_error(version, model):
+    passed, log = fmutool_check(fmu_path(version, model))
+    assert passed, log[-2000:]
+
+
+def test_fmutool_check_finds_a_name_used_twice(tmp_path):
+    # The check above can fail: Gain with its output renamed to its input's name.
+    with zipfile.ZipFile(fmu_path("fmi2", "Gain")) as z:
+        z.extractall(tmp_path / "g")
+    md = tmp_path / "g" / "modelDescription.xml"
+    text = md.read_text()
+    assert 'name="y" valueReference="5"' in text
+    md.write_text(text.replace('name="y" valueReference="5"', 'name="u" valueReference="5"'))
+    shutil.make_archive(str(tmp_path / "bad"), "zip", tmp_path / "g")
+    passed, log = fmutool_check(tmp_path / "bad.zip")
+    assert not passed and "Name 'u' is used by several variables" in log, log[-2000:]
 
 
 @pytest.mark.parametrize("version,model", CASES)
