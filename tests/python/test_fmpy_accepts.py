@@ -145,3 +145,18 @@ def test_reset_returns_to_the_state_after_instantiation(version):
         d.step(k * 1e-3, 1e-3)
     assert d.get("x2")[0] == moved
     d.close()
+
+
+def test_simulate_fmu_in_a_loop_leaves_no_library_loaded():
+    # An FMU's library holds a reference to itself while an instance lives (fmu-abi's handle.rs:
+    # ecos unloads it between two instances otherwise) and gives it back with the last one, so
+    # fmpy's loop of extract, load, run, free, unload leaves nothing mapped. A permanent pin
+    # (RTLD_NODELETE) would keep one library, and its deleted file, per run.
+    def mapped():
+        with open("/proc/self/maps") as maps:
+            return sum("HydraulicJoint.so" in line for line in maps)
+
+    before = mapped()
+    for _ in range(10):
+        simulate_fmu(fmu_path("fmi2", "HydraulicJoint"), stop_time=0.01)
+    assert mapped() == before

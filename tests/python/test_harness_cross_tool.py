@@ -370,10 +370,11 @@ def test_the_reports_examples_run_alike_in_the_harness_libcosim_ecos_and_fmpy(tm
 
 def test_two_components_of_one_fmu_are_two_instances_in_libcosim_and_ecos(tmp_path):
     # fdi_ekf's joints are two components of HydraulicJoint.fmu. ecos unloads an FMU's library
-    # between its instances with the first alive; before the library pinned itself (RTLD_NODELETE,
-    # fmu-abi's handle.rs) the second load handed out the first one's handle again, so ecos ran
-    # both joints as one: plant.tau_2 was joint 1's torque and θ1 went the wrong way. Under
-    # Jacobi at the export's stable step (0.125 ms), over 0.5 s, both peers follow the harness.
+    # between its instances with the first alive; before the library held a reference to itself
+    # while instances live (fmu-abi's handle.rs) the second load handed out the first one's
+    # handle again, so ecos ran both joints as one: plant.tau_2 was joint 1's torque and θ1 went
+    # the wrong way. Under Jacobi at the export's stable step (0.125 ms), over 0.5 s, both peers
+    # follow the harness.
     ssp = tmp_path / "s.ssp"
     export = harness("export-ssp", ROOT / "systems" / "fdi_ekf.ssd", ssp)
     assert export.returncode == 0, export.stderr

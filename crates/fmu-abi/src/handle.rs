@@ -10,9 +10,10 @@
 //! The table is the library's own memory, so it must outlive every instance: a host that
 //! unloads the library while an instance lives and loads it again (ecos does, between two
 //! instances of one FMU) would find it empty, hand the next instance the first slot again, and
-//! two components would be one instance. So the first instance pins the library
-//! (`RTLD_NODELETE`): it stays loaded for the rest of the process, as a library with live
-//! instances must.
+//! two components would be one instance. So while any instance lives the library holds a
+//! reference to itself (`dlopen` with `RTLD_NOLOAD`), taken by the first instance and given back
+//! by the last one freed: a host's `dlclose` then unloads it only once no instance is left, and
+//! a host that loads and frees FMUs in a loop (fmpy's `simulate_fmu`) still unloads each.
 
 use crate::instance::Instance;
 use crate::Model;
@@ -38,9 +39,13 @@ struct Free {
     /// Slots below this index have been used.
     fresh: usize,
     released: VecDeque<usize>,
+    /// Instances alive.
+    live: usize,
+    /// The library's reference to itself while `live` > 0 (module doc).
+    pin: Pin,
 }
 
-static FREE: Mutex<Free> = Mutex::new(Free { fresh: 0, released: VecDeque::new() });
+static FREE: Mutex<Free> = Mutex::new(Free { fresh: 0, released: VecDeque::new(), live: 0, pin: Pin::NONE });
 
 fn model_tag<M: Model>() -> usize {
     M::NAME.as_ptr() as usize
@@ -52,41 +57,64 @@ fn index(handle: *mut c_void) -> Option<usize> {
     (offset.is_multiple_of(size) && offset / size < CAPACITY).then_some(offset / size)
 }
 
-/// Keep this library loaded for the rest of the process (module doc). Where it is not a
-/// library of its own (a test binary), or the loader refuses, nothing changes.
-#[cfg(unix)]
-fn pin_library() {
-    static PINNED: std::sync::Once = std::sync::Once::new();
-    PINNED.call_once(|| {
+/// A reference of the loader's to this library (a `dlopen` handle), or none.
+struct Pin(*mut c_void);
+
+// SAFETY: a dlopen handle is a token of the process's loader, valid on any thread.
+unsafe impl Send for Pin {}
+
+impl Pin {
+    const NONE: Pin = Pin(std::ptr::null_mut());
+
+    /// One more reference to the object that holds this code; none where it is not a library of
+    /// its own (a test binary) or the loader refuses.
+    #[cfg(unix)]
+    fn take() -> Pin {
         // SAFETY: all-zero is a valid Dl_info (null pointers), which dladdr fills in.
         let mut info: libc::Dl_info = unsafe { std::mem::zeroed() };
-        // SAFETY: dladdr only looks the address up (one of this library's functions) and
-        // writes `info`, a valid out-parameter.
-        if unsafe { libc::dladdr(pin_library as *const c_void, &mut info) } == 0 || info.dli_fname.is_null() {
-            return;
+        // SAFETY: dladdr only looks the address up (a function of this library) and writes
+        // `info`, a valid out-parameter.
+        if unsafe { libc::dladdr(Pin::take as *const c_void, &mut info) } == 0 || info.dli_fname.is_null() {
+            return Pin::NONE;
         }
         // SAFETY: dli_fname is the loader's NUL-terminated path of the object that holds this
-        // function. RTLD_NOLOAD loads nothing: it takes one more reference to that object,
-        // already loaded, and RTLD_NODELETE marks it never to be unloaded. The reference is
-        // kept on purpose (never closed).
-        let _ = unsafe { libc::dlopen(info.dli_fname, libc::RTLD_NOW | libc::RTLD_NOLOAD | libc::RTLD_NODELETE) };
-    });
-}
+        // function. RTLD_NOLOAD loads nothing: it takes one more reference to that object, which
+        // is loaded, or returns null.
+        Pin(unsafe { libc::dlopen(info.dli_fname, libc::RTLD_NOW | libc::RTLD_NOLOAD) })
+    }
 
-#[cfg(not(unix))]
-fn pin_library() {}
+    #[cfg(not(unix))]
+    fn take() -> Pin {
+        Pin::NONE
+    }
+
+    /// Give the reference back. Called from this library's code while the host calls it, so
+    /// through a handle of its own: the count does not reach zero here.
+    fn give_back(&mut self) {
+        #[cfg(unix)]
+        if !self.0.is_null() {
+            // SAFETY: a handle `take` got from dlopen, closed once (it is nulled).
+            unsafe { libc::dlclose(self.0) };
+        }
+        self.0 = std::ptr::null_mut();
+    }
+}
 
 /// Give an instance a handle; `None` when all slots are taken.
 pub fn register<M: Model>(instance: Box<Instance<M>>) -> Option<*mut c_void> {
-    pin_library();
     let i = {
         let mut free = FREE.lock().unwrap_or_else(|e| e.into_inner());
-        if free.fresh < CAPACITY {
+        let i = if free.fresh < CAPACITY {
             free.fresh += 1;
             free.fresh - 1
         } else {
             free.released.pop_front()?
+        };
+        free.live += 1;
+        if free.live == 1 {
+            free.pin = Pin::take();
         }
+        i
     };
     let slot = &SLOTS[i];
     slot.model.store(model_tag::<M>(), Ordering::Relaxed);
@@ -121,7 +149,13 @@ pub fn release<M: Model>(handle: *mut c_void) -> Option<Box<Instance<M>>> {
     if ptr.is_null() {
         return None;
     }
-    FREE.lock().unwrap_or_else(|e| e.into_inner()).released.push_back(i);
+    let mut free = FREE.lock().unwrap_or_else(|e| e.into_inner());
+    free.released.push_back(i);
+    free.live -= 1;
+    if free.live == 0 {
+        free.pin.give_back();
+    }
+    drop(free);
     // SAFETY: the slot held this Box (register) and the swap made us its only owner.
     Some(unsafe { Box::from_raw(ptr) })
 }

@@ -315,9 +315,10 @@ fn instances_on_two_threads_give_the_same_results_as_one_at_a_time() {
 
 /// ecos, given two components of one FMU, loads the FMU's library for the first instance,
 /// unloads it with that instance alive, and loads it again for the second. Before the library
-/// pinned itself, the second load started from an empty handle table, handed out the first
-/// slot again, and the two components were one instance (ecos then ran `fdi_ekf`'s two joints
-/// as one). Now both keep their own values.
+/// held a reference to itself while instances live, that unloaded it: the second load started
+/// from an empty handle table, handed out the first slot again, and the two components were one
+/// instance (ecos then ran `fdi_ekf`'s two joints as one). Now both keep their own values, and
+/// once both are freed the host's close unloads the library (as fmpy's loops need).
 #[test]
 fn an_instance_outlives_the_host_unloading_and_loading_the_library_again() {
     let fmu = Fmu::load("fmi2", "Gain");
@@ -358,6 +359,16 @@ fn an_instance_outlives_the_host_unloading_and_loading_the_library_again() {
     let first = unsafe { libloading::Library::new(&copy) }.unwrap();
     let a = instantiate(&first, "a", 1.0);
     drop(first);
+    let path = cstr(copy.to_str().unwrap());
+    // SAFETY: RTLD_NOLOAD loads nothing: a reference to the library if it is loaded, else null.
+    let loaded = || unsafe {
+        let h = libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_NOLOAD);
+        if !h.is_null() {
+            libc::dlclose(h);
+        }
+        !h.is_null()
+    };
+    assert!(loaded(), "instance a keeps the library loaded after the host's close");
     // SAFETY: as above.
     let second = unsafe { libloading::Library::new(&copy) }.unwrap();
     let b = instantiate(&second, "b", 5.0);
@@ -373,4 +384,7 @@ fn an_instance_outlives_the_host_unloading_and_loading_the_library_again() {
         free(a);
         free(b);
     }
+    assert!(loaded(), "the host still holds its second load");
+    drop(second);
+    assert!(!loaded(), "with no instance left, the host's close unloads the library");
 }
