@@ -397,6 +397,33 @@ def test_two_components_of_one_fmu_are_two_instances_in_libcosim_and_ecos(tmp_pa
         assert np.abs(ecos[:, j] - ours[name]).max() <= 1e-9 * span, (name, "ecos")
 
 
+def test_example1_as_an_fmu_manipulation_toolbox_container_runs_as_in_the_harness(tmp_path):
+    # Another vendor's composition: fmu-manipulation-toolbox's `fmucontainer` packs TwoMass and
+    # Pd into one container FMU (its PARALLEL mode: Jacobi), with Example 1's links and the step
+    # reference as a start value, and fmpy runs the container. Measured: equal to the harness's
+    # Jacobi run row for row, bit for bit; the bound allows the last bits.
+    for model in ("TwoMass", "Pd"):
+        shutil.copy(fmu_path("fmi2", model), tmp_path / f"{model}.fmu")
+    (tmp_path / "ex1.csv").write_text("\n".join([
+        "rule;from_fmu;from_port;to_fmu;to_port",
+        "FMU;TwoMass.fmu;;;", "FMU;Pd.fmu;;;",
+        "LINK;TwoMass.fmu;x1;Pd.fmu;y_1", "LINK;TwoMass.fmu;x1_dot;Pd.fmu;y_1_dot", "LINK;Pd.fmu;u_1;TwoMass.fmu;F",
+        "START;Pd.fmu;y_r_1;1.0;",
+        "OUTPUT;TwoMass.fmu;x1;;x1", "OUTPUT;TwoMass.fmu;x2;;x2", "OUTPUT;Pd.fmu;u_1;;u_1"]) + "\n")
+    build = subprocess.run([Path(sys.executable).parent / "fmucontainer", "-container", "ex1.csv:0.001", "-fmu-directory", tmp_path],
+                           capture_output=True, text=True, cwd=tmp_path)
+    assert (tmp_path / "ex1.fmu").exists(), build.stdout + build.stderr
+    theirs = simulate_fmu(str(tmp_path / "ex1.fmu"), stop_time=20.0, step_size=1e-3, output_interval=1e-3)
+    names = {"x1": "plant.x1", "x2": "plant.x2", "u_1": "pd.u_1"}
+    r = harness("run", ROOT / "systems" / "example1_pd.ssd", "--algorithm", "jacobi", "--stop-time", 20, "--observe",
+                ",".join(names.values()), "--output", tmp_path / "h.csv", "--quiet")
+    assert r.returncode == 0, r.stderr
+    ours = read_csv(tmp_path / "h.csv")
+    assert len(theirs) == len(ours["time"]) == 20001
+    for column, name in names.items():
+        assert np.abs(theirs[column] - ours[name]).max() <= 1e-12 * np.ptp(ours[name]), name
+
+
 def test_an_enumeration_bound_as_an_integer_must_be_one_of_its_items(tmp_path):
     text = (ROOT / "systems" / "fdi_ctpd_rigid.ssd").read_text().replace('source="fmus/', f'source="{ROOT}/systems/fmus/')
     written = '<ssv:Parameter name="profile" description="quintic">\n                    <ssv:Integer value="5"/>'
