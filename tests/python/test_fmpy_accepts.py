@@ -156,7 +156,9 @@ def test_simulate_fmu_in_a_loop_leaves_no_library_loaded():
         with open("/proc/self/maps") as maps:
             return sum("HydraulicJoint.so" in line for line in maps)
 
+    # At most as many as before: an instance another test left to the garbage collector may be
+    # freed meanwhile, never one of these kept.
     before = mapped()
     for _ in range(10):
         simulate_fmu(fmu_path("fmi2", "HydraulicJoint"), stop_time=0.01)
-    assert mapped() == before
+    assert mapped() <= before
