@@ -50,14 +50,19 @@ SYSTEMS = [
 ]
 
 
-def harness(system, scenario, *extra):
-    cmd = [*PIN, HARNESS, "run", ROOT / "systems" / system, "--scenario", ROOT / "systems" / scenario, "--quiet", "--timing", *extra]
+def timed(target, *extra):
+    """`harness run TARGET --timing` pinned: its stepping time and its set-up time [s]."""
+    cmd = [*PIN, HARNESS, "run", target, "--quiet", "--timing", *map(str, extra)]
     result = subprocess.run(cmd, capture_output=True, text=True)
     if result.returncode != 0:
         raise SystemExit(f"{' '.join(map(str, cmd))}\n{result.stderr}")
     stepping = float(re.search(r"steps x \d+ instances in ([0-9.]+) s", result.stderr).group(1))
     setup = float(re.search(r"initializing took ([0-9.]+) s", result.stderr).group(1))
     return stepping, setup
+
+
+def harness(system, scenario, *extra):
+    return timed(ROOT / "systems" / system, "--scenario", ROOT / "systems" / scenario, *extra)
 
 
 def sets(pairs):
@@ -218,15 +223,8 @@ def peers(repeat):
             jacobi = float(re.search(r'jacobiStepSize="([^"]+)"', (unpacked / "SystemStructure.ssd").read_text()).group(1))
 
             def ours(algorithm, step):
-                cmd = [*PIN, HARNESS, "run", ssp, "--quiet", "--timing", "--algorithm", algorithm, "--step-size", str(step),
-                       "--stop-time", str(stop), "--observe", PROBE, "--output", out]
-                runs = []
-                for _ in range(repeat):
-                    result = subprocess.run(cmd, capture_output=True, text=True)
-                    if result.returncode != 0:
-                        raise SystemExit(f"{' '.join(map(str, cmd))}\n{result.stderr}")
-                    runs.append((float(re.search(r"steps x \d+ instances in ([0-9.]+) s", result.stderr).group(1)),
-                                 float(re.search(r"initializing took ([0-9.]+) s", result.stderr).group(1))))
+                runs = [timed(ssp, "--algorithm", algorithm, "--step-size", step, "--stop-time", stop, "--observe", PROBE, "--output", out)
+                        for _ in range(repeat)]
                 return min(r[0] for r in runs), min(r[1] for r in runs), last_value(out, PROBE)
 
             def row(master, algorithm, step, stepping, setup, check):

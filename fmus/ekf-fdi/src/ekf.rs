@@ -220,11 +220,8 @@ impl<const S: usize> Filter<S> {
                 (p_p, gains, p)
             }
         };
-        // H selects: sensor s reads state measures(s); the excluded sensor carries no
-        // information for this filter.
-        let reads = |s: usize| (Some(s) != self.without).then(|| measures::<S>(s));
         self.residual = SVector::from_fn(|s, _| z[s] - x_p[measures::<S>(s)]);
-        self.nis = (0..S).filter_map(|s| reads(s).map(|j| self.residual[s].powi(2) / (p_p[(j, j)] + r[s]))).sum();
+        self.nis = (0..S).filter_map(|s| self.reads(s).map(|j| self.residual[s].powi(2) / (p_p[(j, j)] + r[s]))).sum();
         let mut x = x_p;
         for (s, gain) in gains.iter().enumerate() {
             if let Some(gain) = gain {
@@ -232,6 +229,12 @@ impl<const S: usize> Filter<S> {
             }
         }
         (self.x, self.p) = (x, p);
+    }
+
+    /// The state sensor `s` reads (H selects), or none for the sensor the filter does without:
+    /// it carries no information for this filter.
+    fn reads(&self, s: usize) -> Option<usize> {
+        (Some(s) != self.without).then(|| measures::<S>(s))
     }
 
     /// P's part of a sample, F at the four stages `f`: the prediction P_p, the gain of each
@@ -259,10 +262,7 @@ impl<const S: usize> Filter<S> {
         let mut gains = [None; S];
         let mut p = p_p;
         for (s, gain) in gains.iter_mut().enumerate() {
-            if Some(s) == self.without {
-                continue;
-            }
-            let j = measures::<S>(s);
+            let Some(j) = self.reads(s) else { continue };
             let variance = p[(j, j)] + r[s];
             if variance > 0.0 {
                 let g = p.column(j) / variance;
