@@ -7,11 +7,11 @@ reported apart), as a real-time factor. Each row is a lever that can be switched
 beside the default, in the same run.
 
 Accuracy: the default run against a reference with the tight settings (the filters' Jacobian by
-central differences at every RK4 stage, HydraulicJoint at rtol 1e-10 with its open bypasses integrated rather than at their
-flow balance, the arm at 1e-12). The
+central differences at every RK4 stage, HydraulicJoint at rtol 1e-10 (its default pair, Verner's 7(6)) with its open
+bypasses integrated rather than at their flow balance, the arm at 1e-12). The
 bounds were fixed before the study: 1e-6 rad on the arm's joint angles, 1e-3 of range on the
 torques and on the FDI metrics. The same comparison for the old default (central differences at
-every stage, the joints at 1e-8, the bypasses integrated) says how much of a deviation is the system's own sensitivity
+every stage, the joints at 1e-8 by Dormand-Prince, the bypasses integrated) says how much of a deviation is the system's own sensitivity
 rather than the speed-up; each with the encoders quantised (as shipped) and not.
 
 For scale (no peer runs the loop with its scenario): each system healthy, exported as an SSP
@@ -79,7 +79,12 @@ def tight(joints):
 
 
 def old_default(joints):
-    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *[f"{j}.rtol=1e-8" for j in joints], *integrated_bypasses(joints)])
+    return sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *[f"{j}.rtol=1e-8" for j in joints], *integrated_bypasses(joints),
+                 *dormand_prince(joints)])
+
+
+def dormand_prince(joints):
+    return [f"{j}.integration=dormand_prince_5" for j in joints]
 
 
 def speed(repeat):
@@ -90,14 +95,16 @@ def speed(repeat):
         for label, system, scenario, stop, joints in SYSTEMS:
             # The default, a looser lever not taken, then each row takes one lever back from the
             # row before it.
-            for name, extra in [("default (F in closed form at the first and last stages)", []),
-                                ("the joints at rtol 1e-7 (not the default)", sets([f"{j}.rtol=1e-7" for j in joints])),
-                                ("the open bypasses integrated (the last stop's model)", sets(integrated_bypasses(joints))),
-                                ("and F by forward differences", sets(["fdi.jacobian=forward", *integrated_bypasses(joints)])),
+            for name, extra in [("default (the joints by Verner's 7(6) pair)", []),
+                                ("the joints by Dormand-Prince 5(4) (the last stop's default)", sets(dormand_prince(joints))),
+                                ("and the open bypasses integrated", sets([*integrated_bypasses(joints), *dormand_prince(joints)])),
+                                ("and F by forward differences", sets(["fdi.jacobian=forward", *integrated_bypasses(joints), *dormand_prince(joints)])),
                                 ("and F at every RK4 stage",
-                                 sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints)])),
+                                 sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints),
+                                       *dormand_prince(joints)])),
                                 ("central differences, F at every stage",
-                                 sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints)]))]:
+                                 sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints),
+                                       *dormand_prince(joints)]))]:
                 runs = [harness(system, scenario, "--observe", "plant.theta_1", "--output", out, *extra) for _ in range(repeat)]
                 best = min(r[0] for r in runs)
                 print(f"| {label} | {name} | {best:.3f} | {stop / best:.0f} | {min(r[1] for r in runs):.3f} |")

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{aa5f3034-3820-d9d8-74cc-2756b489fc92}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicJoint" guid="{916fbd5e-08a8-4baf-8bf5-87b1749e0c16}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -47,6 +47,12 @@
         <Item name="leakage" value="2" description="flow unbalance of internal leakage"/>
         <Item name="valve_stuck" value="3" description="spool does not follow its command"/>
         <Item name="hard_over" value="4" description="spool at its positive stop against its command"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Integration" description="Embedded Runge-Kutta pair of the joint's integrator">
+      <Enumeration>
+        <Item name="dormand_prince_5" value="0" description="Dormand-Prince 5(4): about 2 steps of 6 evaluations a millisecond at rtol 1e-8"/>
+        <Item name="verner_7" value="1" description="Verner's 7(6): one step of 10 evaluations a millisecond at rtol 1e-8, and closer to a tight reference"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -115,7 +121,7 @@
     <ScalarVariable name="bypass_quasi_steady" valueReference="19" description="An open bypass's chamber pressure at its flow balance (it settles in V_t/(4 beta_e C_bypass), 36 us at the defaults); false: integrated" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="rtol" valueReference="20" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rtol" valueReference="20" description="Relative tolerance of the internal integrator" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-8"/>
     </ScalarVariable>
     <ScalarVariable name="monitor_period" valueReference="21" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact">
@@ -201,6 +207,9 @@
     </ScalarVariable>
     <ScalarVariable name="omega_h" valueReference="48" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated">
       <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="integration" valueReference="49" description="The internal integrator's Runge-Kutta pair" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Integration" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{643e15ee-666e-a7c8-cd0c-b9a5819a4d05}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="HydraulicJoint" instantiationToken="{868f392a-58a6-bdcb-a47d-df98d1847703}" description="One joint, two redundant servo-hydraulic rotary actuators of 2100 N.m each, with faults and redundancy management" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="HydraulicJoint" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -45,6 +45,10 @@
       <Item name="valve_stuck" value="3" description="spool does not follow its command"/>
       <Item name="hard_over" value="4" description="spool at its positive stop against its command"/>
     </EnumerationType>
+    <EnumerationType name="Integration" description="Embedded Runge-Kutta pair of the joint's integrator">
+      <Item name="dormand_prince_5" value="0" description="Dormand-Prince 5(4): about 2 steps of 6 evaluations a millisecond at rtol 1e-8"/>
+      <Item name="verner_7" value="1" description="Verner's 7(6): one step of 10 evaluations a millisecond at rtol 1e-8, and closer to a tight reference"/>
+    </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
@@ -74,7 +78,7 @@
     <Float64 name="J_load" valueReference="17" description="Load inertia, for the natural-frequency output only" causality="parameter" variability="fixed" initial="exact" start="38.5" unit="kg.m2"/>
     <Boolean name="redundancy" valueReference="18" description="Redundancy management: bypass a failed actuator, give its share to the healthy one" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Boolean name="bypass_quasi_steady" valueReference="19" description="An open bypass's chamber pressure at its flow balance (it settles in V_t/(4 beta_e C_bypass), 36 us at the defaults); false: integrated" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Float64 name="rtol" valueReference="20" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
+    <Float64 name="rtol" valueReference="20" description="Relative tolerance of the internal integrator" causality="parameter" variability="fixed" initial="exact" start="1e-8"/>
     <Float64 name="monitor_period" valueReference="21" description="Sample period of the joint monitor and its transducers" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="s"/>
     <Float64 name="noise_pressure" valueReference="22" description="Noise (standard deviation) of the supply and load pressure transducers" causality="parameter" variability="fixed" initial="exact" start="50000" unit="Pa"/>
     <Float64 name="noise_spool" valueReference="23" description="Noise of the spool LVDT (fraction of stroke)" causality="parameter" variability="fixed" initial="exact" start="0.005"/>
@@ -103,6 +107,7 @@
     <Float64 name="capacity" valueReference="46" description="Torque capacity left: D_m P_s per actuator the monitor finds healthy" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
     <Boolean name="locked" valueReference="47" description="Both actuators failed: the joint is locked by its brake" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="omega_h" valueReference="48" description="Hydraulic natural frequency of one actuator with J_load [rad/s]" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
+    <Enumeration name="integration" valueReference="49" description="The internal integrator's Runge-Kutta pair" causality="parameter" variability="fixed" initial="exact" declaredType="Integration" start="1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="35" dependencies=""/>

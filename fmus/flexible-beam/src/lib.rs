@@ -44,7 +44,7 @@ fmu_abi::enumeration! {
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{Matrix4, SVector, Vector4};
-use ode::Dopri5;
+use ode::Integrator;
 use serde::{Deserialize, Serialize};
 
 pub use sand97::appendix_a::{B, D, K_CENT, K_LIN};
@@ -74,7 +74,7 @@ pub struct FlexibleBeam {
     pub rtol: f64,
     pub tau: f64,
     state: State,
-    solver: Dopri5,
+    solver: Integrator,
     phi_tip: [f64; 3],
     pub x: Vector4<f64>,
     pub x_dot: Vector4<f64>,
@@ -200,7 +200,7 @@ impl Model for FlexibleBeam {
         }
         self.state.fixed_rows_mut::<4>(0).copy_from(&self.x0);
         self.state.fixed_rows_mut::<4>(4).copy_from(&self.x_dot0);
-        self.solver = Dopri5::with_rtol(self.rtol)?;
+        self.solver = Integrator::with_rtol(self.rtol)?;
         Ok(())
     }
 

@@ -7,7 +7,7 @@
 use arm_dynamics::flexible_two_link::{Dynamics, Links};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{SVector, Vector4};
-use ode::Dopri5;
+use ode::Integrator;
 use serde::{Deserialize, Serialize};
 
 type State = SVector<f64, 8>;
@@ -21,7 +21,7 @@ pub struct FlexibleTwoLink {
     pub tau: [f64; 2],
     dynamics: Option<Dynamics>,
     state: State,
-    solver: Dopri5,
+    solver: Integrator,
     pub x: Vector4<f64>,
     pub v: Vector4<f64>,
     pub elbow_deflection: f64,
@@ -93,7 +93,7 @@ impl Model for FlexibleTwoLink {
     fn initialize(&mut self) -> Result<(), String> {
         self.dynamics = Some(Dynamics::new(self.links.clone())?);
         self.state = State::from_iterator(self.x0.iter().chain(self.v0.iter()).copied());
-        self.solver = Dopri5::with_rtol(self.rtol)?;
+        self.solver = Integrator::with_rtol(self.rtol)?;
         Ok(())
     }
 

@@ -44,7 +44,7 @@ pub mod monitor;
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use monitor::{ActuatorMonitor, Health, Measurement, Nominal, Period, Settings};
 use nalgebra::SVector;
-use ode::Dopri5;
+use ode::{Integrator, Method};
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -59,6 +59,15 @@ fmu_abi::enumeration! {
         Leakage = 2 => "leakage", "internal leakage multiplied by leak_factor",
         ValveStuck = 3 => "valve_stuck", "servo-valve spool stuck where it is",
         HardOver = 4 => "hard_over", "servo-valve spool driven fully open",
+    }
+}
+
+fmu_abi::enumeration! {
+    /// The embedded Runge–Kutta pair the joint integrates with ([`ode::Method`]).
+    pub enum Integration: "Integration", "Embedded Runge-Kutta pair of the joint's integrator" {
+        DormandPrince5 = 0 => "dormand_prince_5", "Dormand-Prince 5(4): about 2 steps of 6 evaluations a millisecond at rtol 1e-8",
+        #[default]
+        Verner7 = 1 => "verner_7", "Verner's 7(6): one step of 10 evaluations a millisecond at rtol 1e-8, and closer to a tight reference",
     }
 }
 
@@ -94,6 +103,7 @@ pub struct HydraulicJoint {
     pub redundancy: bool,
     pub bypass_quasi_steady: bool,
     pub rtol: f64,
+    pub integration: Integration,
     // The monitor: sensors, sample period, thresholds.
     pub monitor_period: f64,
     pub noise_pressure: f64,
@@ -106,7 +116,7 @@ pub struct HydraulicJoint {
     pub fault: [ActuatorFault; 2],
     // State [x_v, ẋ_v, P_L] per actuator.
     state: State,
-    solver: Dopri5,
+    solver: Integrator,
     monitors: [ActuatorMonitor; 2],
     rng: Noise,
     /// Monitor samples taken (sample k at k · monitor_period).
@@ -421,10 +431,10 @@ impl Model for HydraulicJoint {
                 "An open bypass's chamber pressure at its flow balance (it settles in V_t/(4 beta_e C_bypass), 36 us at the defaults); false: integrated",
                 |m| &mut m.bypass_quasi_steady,
             ),
-            // Not 1e-7, though it is 9 % faster and within the accuracy study's bounds: in the FDI
-            // campaign it moves one of 976 isolation times by a sample against joints at 1e-10,
-            // where 1e-8 moves none (README, the accuracy study).
-            V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
+            // With Verner's pair a healthy joint takes one step per monitor sample at 1e-8, and the
+            // FDI campaign's 976 runs keep every isolation of the joints at 1e-10 (README, the
+            // loop's levers).
+            V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal integrator", |m| &mut m.rtol),
             V::parameter("monitor_period", 1e-3, "s", "Sample period of the joint monitor and its transducers", |m| &mut m.monitor_period),
             V::parameter("noise_pressure", 0.05e6, "Pa", "Noise (standard deviation) of the supply and load pressure transducers", |m| {
                 &mut m.noise_pressure
@@ -493,6 +503,10 @@ impl Model for HydraulicJoint {
         vars.push(V::output("omega_h", "1/s", "Hydraulic natural frequency of one actuator with J_load [rad/s]", |m| {
             &mut m.natural_frequency
         }));
+        // Last, so that the value references before it stay those of earlier releases.
+        vars.push(V::enumeration_parameter("integration", Integration::Verner7, "The internal integrator's Runge-Kutta pair", |m| {
+            &mut m.integration
+        }));
         vars
     }
 
@@ -515,7 +529,11 @@ impl Model for HydraulicJoint {
             return Err(format!("noise_pressure = {} and noise_spool = {} must not be negative", self.noise_pressure, self.noise_spool));
         }
         self.state = State::zeros();
-        self.solver = Dopri5::with_rtol(self.rtol)?;
+        let method = match self.integration {
+            Integration::DormandPrince5 => Method::DormandPrince5,
+            Integration::Verner7 => Method::Verner7,
+        };
+        self.solver = Integrator::with_rtol(self.rtol)?.with_method(method);
         self.monitors = Default::default();
         self.diagnosis = [Health::Healthy; 2];
         self.rng = Noise(ChaCha8Rng::seed_from_u64(self.seed as u64));
@@ -576,7 +594,7 @@ impl Model for HydraulicJoint {
                     y = State::from_fn(|i, _| s[i % PER]);
                 } else {
                     let typical = State::from_fn(|i, _| typical[i % PER]);
-                    solver.integrate_scaled(|_, y| self.derivative(y, balanced), t, to, &mut y, &typical)?;
+                    solver.integrate_repeated(|_, y| self.derivative(y, balanced), t, to, &mut y, &typical, 1)?;
                 }
             }
             for a in 0..2 {
@@ -631,6 +649,28 @@ mod tests {
             assert!((a - coarse[k]).abs() < 1e-5 * 800.0, "t = {}: {a} vs {}", (k + 1) as f64 * 2e-3, coarse[k]);
         }
         assert!((fine.last().unwrap() - 800.0).abs() < 8.0, "tracks the command: {}", fine.last().unwrap());
+    }
+
+    #[test]
+    fn verner_and_dormand_prince_give_the_same_torque() {
+        // Two integrators of different order at rtol 1e-8 on a moving shaft with the command
+        // changing at every step, then a supply loss: they agree to the tolerance's order
+        // (1e-8 of the 2100 N.m scale is 2e-5 N.m; allowed 100 times that, measured 4.5e-6).
+        let torques = |integration: Integration| {
+            let mut j = HydraulicJoint { integration, theta_dot: 0.3, ..HydraulicJoint::new() };
+            j.initialize().unwrap();
+            let mut torque = Vec::new();
+            for k in 0..600 {
+                j.torque_command = 800.0 + 400.0 * (k as f64 * 0.02).sin();
+                j.fault[0] = if k >= 300 { ActuatorFault::SupplyLoss } else { ActuatorFault::None };
+                torque.extend(run_on(&mut j, 1e-3, 1e-3));
+            }
+            torque
+        };
+        let (verner, dormand_prince) = (torques(Integration::Verner7), torques(Integration::DormandPrince5));
+        let worst = verner.iter().zip(&dormand_prince).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 2e-3, "largest difference {worst} N.m");
+        assert!(worst > 0.0, "two integrators, the same bits");
     }
 
     #[test]

@@ -16,7 +16,7 @@
 use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{SMatrix, SVector};
-use ode::Dopri5;
+use ode::Integrator;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -34,7 +34,7 @@ pub struct RigidArm<const N: usize> {
     model: PlanarArm<N>,
     /// Columns θ and θ̇.
     state: SMatrix<f64, N, 2>,
-    solver: Dopri5,
+    solver: Integrator,
     pub q: SVector<f64, N>,
     pub v: SVector<f64, N>,
     pub tip: [f64; 2],
@@ -57,7 +57,7 @@ impl<const N: usize> Default for RigidArm<N> {
             held: SVector::from_element(false),
             model: PlanarArm::default(),
             state: SMatrix::zeros(),
-            solver: Dopri5::default(),
+            solver: Integrator::default(),
             q: zero,
             v: zero,
             tip: [0.0; 2],
@@ -112,7 +112,7 @@ impl<const N: usize> Model for RigidArm<N> {
         self.state.set_column(0, &self.q0);
         self.state.set_column(1, &self.v0);
         self.held = SVector::from_element(false);
-        self.solver = Dopri5::with_rtol(self.rtol)?;
+        self.solver = Integrator::with_rtol(self.rtol)?;
         Ok(())
     }
 
@@ -129,7 +129,7 @@ impl<const N: usize> Model for RigidArm<N> {
             self.state.set_column(1, &lock(&self.model, &self.state.column(0).into_owned(), &v, &self.brake, &self.held));
             self.held = self.brake;
             // The rates jumped: the integrator's memory of the old ones is void.
-            self.solver = Dopri5::with_rtol(self.rtol)?;
+            self.solver = Integrator::with_rtol(self.rtol)?;
         }
         let (mut solver, model, tau, held, mut y) = (self.solver, self.model, self.tau, self.held, self.state);
         solver.integrate(

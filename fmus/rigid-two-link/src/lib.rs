@@ -5,7 +5,7 @@
 use arm_dynamics::rigid_two_link::{self, Arm};
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::{SVector, Vector2};
-use ode::Dopri5;
+use ode::Integrator;
 use serde::{Deserialize, Serialize};
 
 type State = SVector<f64, 4>;
@@ -18,7 +18,7 @@ pub struct RigidTwoLink {
     pub rtol: f64,
     pub tau: [f64; 2],
     state: State,
-    solver: Dopri5,
+    solver: Integrator,
     pub q: [f64; 2],
     pub v: [f64; 2],
     pub energy: f64,
@@ -56,7 +56,7 @@ impl Model for RigidTwoLink {
     fn initialize(&mut self) -> Result<(), String> {
         self.arm.check()?;
         self.state = State::new(self.q0[0], self.q0[1], self.v0[0], self.v0[1]);
-        self.solver = Dopri5::with_rtol(self.rtol)?;
+        self.solver = Integrator::with_rtol(self.rtol)?;
         Ok(())
     }
 

@@ -14,7 +14,7 @@
 
 use fmu_abi::{DefaultExperiment, Model, Variable};
 use nalgebra::Vector4;
-use ode::Dopri5;
+use ode::Integrator;
 use sand97::table2;
 use serde::{Deserialize, Serialize};
 
@@ -35,7 +35,7 @@ pub struct TwoMass {
     pub force: f64,
     // State [z1, z2, z1', z2'] and its integrator.
     state: Vector4<f64>,
-    solver: Dopri5,
+    solver: Integrator,
     // Outputs.
     pub x1: f64,
     pub x1_dot: f64,
@@ -95,7 +95,7 @@ impl Model for TwoMass {
             }
         }
         self.state = Vector4::new(self.z1_0, self.z2_0, self.z1_dot_0, self.z2_dot_0);
-        self.solver = Dopri5::with_rtol(self.rtol)?;
+        self.solver = Integrator::with_rtol(self.rtol)?;
         Ok(())
     }
 
