@@ -93,18 +93,17 @@ def speed(repeat):
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "o.csv"
         for label, system, scenario, stop, joints in SYSTEMS:
-            # The default, a looser lever not taken, then each row takes one lever back from the
-            # row before it.
-            for name, extra in [("default (the joints by Verner's 7(6) pair)", []),
-                                ("the joints by Dormand-Prince 5(4) (the last stop's default)", sets(dormand_prince(joints))),
-                                ("and the open bypasses integrated", sets([*integrated_bypasses(joints), *dormand_prince(joints)])),
-                                ("and F by forward differences", sets(["fdi.jacobian=forward", *integrated_bypasses(joints), *dormand_prince(joints)])),
-                                ("and F at every RK4 stage",
-                                 sets(["fdi.jacobian=forward", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints),
-                                       *dormand_prince(joints)])),
-                                ("central differences, F at every stage",
-                                 sets(["fdi.jacobian=central", "fdi.covariance_jacobians=every_stage", *integrated_bypasses(joints),
-                                       *dormand_prince(joints)]))]:
+            # The default, then each row takes one more lever back (a later setting of the same
+            # variable replaces the earlier one).
+            taken_back = {}
+            for name, settings in [("default (the joints by Verner's 7(6) pair)", []),
+                                   ("the joints by Dormand-Prince 5(4) (the last stop's default)", dormand_prince(joints)),
+                                   ("and the open bypasses integrated", integrated_bypasses(joints)),
+                                   ("and F by forward differences", ["fdi.jacobian=forward"]),
+                                   ("and F at every RK4 stage", ["fdi.covariance_jacobians=every_stage"]),
+                                   ("central differences, F at every stage", ["fdi.jacobian=central"])]:
+                taken_back.update(setting.split("=", 1) for setting in settings)
+                extra = sets(f"{variable}={value}" for variable, value in taken_back.items())
                 runs = [harness(system, scenario, "--observe", "plant.theta_1", "--output", out, *extra) for _ in range(repeat)]
                 best = min(r[0] for r in runs)
                 print(f"| {label} | {name} | {best:.3f} | {stop / best:.0f} | {min(r[1] for r in runs):.3f} |")

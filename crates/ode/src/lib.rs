@@ -420,6 +420,8 @@ mod tests {
     use super::*;
     use nalgebra::Vector2;
 
+    const METHODS: [Method; 2] = [Method::DormandPrince5, Method::Verner7];
+
     fn oscillator(omega: f64) -> impl FnMut(f64, &Vector2<f64>) -> Vector2<f64> {
         move |_, y| Vector2::new(y[1], -omega * omega * y[0])
     }
@@ -450,12 +452,14 @@ mod tests {
 
     #[test]
     fn lands_exactly_on_the_end_and_refuses_backwards() {
-        let mut y = Vector2::new(1.0, 0.0);
-        let mut solver = Integrator::new(1e-8, 1e-10);
-        let stats = solver.integrate(|_, y| -y, 0.0, 0.1, &mut y).unwrap();
-        assert!(stats.accepted >= 1);
-        assert!((y[0] - (-0.1f64).exp()).abs() < 1e-9);
-        assert!(solver.integrate(|_, y| -y, 1.0, 0.5, &mut y).is_err());
+        for method in METHODS {
+            let mut y = Vector2::new(1.0, 0.0);
+            let mut solver = Integrator::new(1e-8, 1e-10).with_method(method);
+            let stats = solver.integrate(|_, y| -y, 0.0, 0.1, &mut y).unwrap();
+            assert!(stats.accepted >= 1);
+            assert!((y[0] - (-0.1f64).exp()).abs() < 1e-9, "{method:?}");
+            assert!(solver.integrate(|_, y| -y, 1.0, 0.5, &mut y).is_err());
+        }
     }
 
     #[test]
@@ -511,23 +515,26 @@ mod tests {
             let (a, b) = (rate(&Vector2::new(y[0], y[1])), rate(&Vector2::new(y[2], y[3])));
             nalgebra::Vector4::new(a[0], a[1], b[0], b[1])
         };
-        let (mut whole, mut one) = (nalgebra::Vector4::new(0.7, -2.0, 0.7, -2.0), Vector2::new(0.7, -2.0));
-        let (mut solver_whole, mut solver_one) = (Integrator::new(1e-9, 1e-11), Integrator::new(1e-9, 1e-11));
-        let typical = Vector2::new(1.0, 6.0);
-        let typical_whole = nalgebra::Vector4::new(1.0, 6.0, 1.0, 6.0);
-        for k in 0..50 {
-            let (t0, t1) = (k as f64 * 0.02, (k + 1) as f64 * 0.02);
-            let a = solver_whole.integrate_scaled(both, t0, t1, &mut whole, &typical_whole).unwrap();
-            let b = solver_one.integrate_repeated(|_, y| rate(y), t0, t1, &mut one, &typical, 2).unwrap();
-            assert_eq!(a, b, "interval {k}");
-            assert_eq!((whole[0], whole[1], whole[2], whole[3]), (one[0], one[1], one[0], one[1]), "interval {k}");
+        for method in METHODS {
+            let solver = Integrator::new(1e-9, 1e-11).with_method(method);
+            let (mut whole, mut one) = (nalgebra::Vector4::new(0.7, -2.0, 0.7, -2.0), Vector2::new(0.7, -2.0));
+            let (mut solver_whole, mut solver_one) = (solver, solver);
+            let typical = Vector2::new(1.0, 6.0);
+            let typical_whole = nalgebra::Vector4::new(1.0, 6.0, 1.0, 6.0);
+            for k in 0..50 {
+                let (t0, t1) = (k as f64 * 0.02, (k + 1) as f64 * 0.02);
+                let a = solver_whole.integrate_scaled(both, t0, t1, &mut whole, &typical_whole).unwrap();
+                let b = solver_one.integrate_repeated(|_, y| rate(y), t0, t1, &mut one, &typical, 2).unwrap();
+                assert_eq!(a, b, "{method:?}, interval {k}");
+                assert_eq!((whole[0], whole[1], whole[2], whole[3]), (one[0], one[1], one[0], one[1]), "{method:?}, interval {k}");
+            }
+            assert_eq!(solver_whole, solver_one);
+            // With one copy counted, the norm is over a half, and the steps are not the same.
+            let mut single = Vector2::new(0.7, -2.0);
+            let mut solver_single = solver;
+            solver_single.integrate_repeated(|_, y| rate(y), 0.0, 1.0, &mut single, &typical, 1).unwrap();
+            assert_ne!(solver_single, solver_one, "{method:?}");
         }
-        assert_eq!(solver_whole, solver_one);
-        // With one copy counted, the norm is over a half, and the steps are not the same.
-        let mut single = Vector2::new(0.7, -2.0);
-        let mut solver_single = Integrator::new(1e-9, 1e-11);
-        solver_single.integrate_repeated(|_, y| rate(y), 0.0, 1.0, &mut single, &typical, 1).unwrap();
-        assert_ne!(solver_single, solver_one);
     }
 
     /// Σ_j a_ij = c_i, and the order conditions of the bushy trees (Σ b c^k = 1/(k+1)) and of
@@ -578,7 +585,7 @@ mod tests {
             assert_eq!(stats.rejected, 0);
             (y[0] - omega.cos()).hypot((y[1] + omega * omega.sin()) / omega)
         };
-        for (method, order) in [(Method::DormandPrince5, 5), (Method::Verner7, 7)] {
+        for (method, order) in METHODS.into_iter().zip([5, 7]) {
             let ratio = error(method, 1.0 / 16.0) / error(method, 1.0 / 32.0);
             let expected = 2f64.powi(order);
             assert!(ratio > 0.8 * expected && ratio < 1.25 * expected, "{method:?}: error ratio {ratio}, 2^{order} = {expected}");
@@ -605,30 +612,6 @@ mod tests {
         let ((dp_error, dp_evaluations), (v_error, v_evaluations)) = (run(Method::DormandPrince5), run(Method::Verner7));
         assert!(v_error < dp_error, "{v_error} vs {dp_error}");
         assert!(v_evaluations < dp_evaluations, "{v_evaluations} vs {dp_evaluations} evaluations");
-    }
-
-    #[test]
-    fn verner_lands_exactly_copies_bit_for_bit_and_refuses_backwards() {
-        let mut y = Vector2::new(1.0, 0.0);
-        let mut solver = Integrator::new(1e-8, 1e-10).with_method(Method::Verner7);
-        solver.integrate(|_, y| -y, 0.0, 0.1, &mut y).unwrap();
-        assert!((y[0] - (-0.1f64).exp()).abs() < 1e-9);
-        assert!(solver.integrate(|_, y| -y, 1.0, 0.5, &mut y).is_err());
-        let rate = |y: &Vector2<f64>| Vector2::new(y[1], -40.0 * y[0] - 0.3 * y[1] * y[1].abs());
-        let both = |_: f64, y: &nalgebra::Vector4<f64>| {
-            let (a, b) = (rate(&Vector2::new(y[0], y[1])), rate(&Vector2::new(y[2], y[3])));
-            nalgebra::Vector4::new(a[0], a[1], b[0], b[1])
-        };
-        let (mut whole, mut one) = (nalgebra::Vector4::new(0.7, -2.0, 0.7, -2.0), Vector2::new(0.7, -2.0));
-        let solver = Integrator::new(1e-9, 1e-11).with_method(Method::Verner7);
-        let (mut solver_whole, mut solver_one) = (solver, solver);
-        for k in 0..50 {
-            let (t0, t1) = (k as f64 * 0.02, (k + 1) as f64 * 0.02);
-            let a = solver_whole.integrate_scaled(both, t0, t1, &mut whole, &nalgebra::Vector4::new(1.0, 6.0, 1.0, 6.0)).unwrap();
-            let b = solver_one.integrate_repeated(|_, y| rate(y), t0, t1, &mut one, &Vector2::new(1.0, 6.0), 2).unwrap();
-            assert_eq!(a, b, "interval {k}");
-            assert_eq!((whole[0], whole[1], whole[2], whole[3]), (one[0], one[1], one[0], one[1]), "interval {k}");
-        }
     }
 
     #[test]

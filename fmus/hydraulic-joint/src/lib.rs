@@ -594,7 +594,7 @@ impl Model for HydraulicJoint {
                     y = State::from_fn(|i, _| s[i % PER]);
                 } else {
                     let typical = State::from_fn(|i, _| typical[i % PER]);
-                    solver.integrate_repeated(|_, y| self.derivative(y, balanced), t, to, &mut y, &typical, 1)?;
+                    solver.integrate_scaled(|_, y| self.derivative(y, balanced), t, to, &mut y, &typical)?;
                 }
             }
             for a in 0..2 {
