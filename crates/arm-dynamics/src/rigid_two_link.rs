@@ -44,8 +44,11 @@ impl Default for Arm {
     }
 }
 
+// The small functions are `#[inline]`: the plant, the controller and the filters call them from
+// their own crates, where thin LTO left them as calls (0.7 % of the FDI campaign's instructions).
 impl Arm {
     /// Centre of mass distance and inertia about it of link i (uniform rod).
+    #[inline]
     fn link(&self, i: usize) -> (f64, f64) {
         (0.5 * self.l[i], self.m[i] * self.l[i] * self.l[i] / 12.0)
     }
@@ -59,11 +62,13 @@ impl Arm {
         Ok(())
     }
 
+    #[inline]
     pub fn mass(&self, q: &Vector2<f64>) -> Matrix2<f64> {
         self.mass_at(q[1].cos())
     }
 
     /// M for cos θ2 = `c2`.
+    #[inline]
     fn mass_at(&self, c2: f64) -> Matrix2<f64> {
         let ((lc1, i1), (lc2, i2)) = (self.link(0), self.link(1));
         let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
@@ -72,6 +77,7 @@ impl Arm {
     }
 
     /// Velocity terms c(q, q̇) plus gravity G(q) plus friction D q̇.
+    #[inline]
     pub fn bias(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> Vector2<f64> {
         self.bias_on(&self.trig(q), v)
     }
@@ -89,11 +95,13 @@ impl Arm {
     }
 
     /// M on the trigonometry `t` of q.
+    #[inline]
     pub fn mass_on(&self, t: &Trig) -> Matrix2<f64> {
         self.mass_at(t.c2)
     }
 
     /// The bias on the trigonometry `t` of q.
+    #[inline]
     pub fn bias_on(&self, t: &Trig, v: &Vector2<f64>) -> Vector2<f64> {
         let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
         let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
@@ -112,6 +120,7 @@ impl Arm {
     /// of q, for the acceleration `w`: (∂τ/∂q, ∂τ/∂q̇). With h = m2 l1 lc2: ∂M/∂θ2 =
     /// −h sin θ2 [[2, 1], [1, 0]], the Coriolis terms' ∂/∂θ2 are h cos θ2 times theirs over
     /// h sin θ2, and gravity's cosines turn into minus sines.
+    #[inline]
     pub fn torque_jacobians_on(&self, t: &Trig, v: &Vector2<f64>, w: &Vector2<f64>) -> (Matrix2<f64>, Matrix2<f64>) {
         let ((lc1, _), (lc2, _)) = (self.link(0), self.link(1));
         let (m1, m2, l1) = (self.m[0], self.m[1], self.l[0]);
@@ -130,12 +139,14 @@ impl Arm {
     }
 
     /// M(q) and the bias at (q, q̇) on one sine and cosine of θ2.
+    #[inline]
     pub fn mass_and_bias(&self, q: &Vector2<f64>, v: &Vector2<f64>) -> (Matrix2<f64>, Vector2<f64>) {
         let t = self.trig(q);
         (self.mass_on(&t), self.bias_on(&t, v))
     }
 
     /// q̈ for torques τ.
+    #[inline]
     pub fn acceleration(&self, q: &Vector2<f64>, v: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
         let (mass, bias) = self.mass_and_bias(q, v);
         solve_spd(mass, tau - bias)

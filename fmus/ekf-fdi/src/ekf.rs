@@ -164,7 +164,9 @@ pub fn differenced<const S: usize>(
 /// so only θ̈'s rows of F are multiplied, and only the upper triangle is worked out. The sums
 /// run in the order of nalgebra's products and the [0 I] rows' products are exact, so these are
 /// the full products' numbers bit for bit (tested): entry (j, i)'s terms are entry (i, j)'s
-/// with the factors of each product and the two sums swapped, which rounds alike.
+/// with the factors of each product and the two sums swapped, which rounds alike. Inlined: a
+/// 6 × 6 result returned from a call (the three-joint filters) was a `memcpy`.
+#[inline(always)]
 fn covariance_rate<const S: usize>(a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>) -> SMatrix<f64, S, S> {
     let n = S / 2;
     let dot = |f: &dyn Fn(usize) -> f64| (1..S).fold(f(0), |sum, k| sum + f(k));

@@ -49,10 +49,14 @@ impl Iir {
         Iir { b, a, state }
     }
 
+    #[inline]
     pub fn filter(&mut self, x: f64) -> f64 {
-        let y = self.b[0] * x + self.state[0];
-        for i in 1..self.b.len() {
-            self.state[i - 1] = self.state[i] + self.b[i] * x - self.a[i] * y;
+        // Slices of one length, so that the loop's indexing needs no bounds checks.
+        let n = self.b.len();
+        let (b, a, state) = (&self.b[..n], &self.a[..n], &mut self.state[..n]);
+        let y = b[0] * x + state[0];
+        for i in 1..n {
+            state[i - 1] = state[i] + b[i] * x - a[i] * y;
         }
         y
     }
@@ -78,6 +82,7 @@ impl SimpsonWindow {
     }
 
     /// Add a sample; the average over the window (over what has arrived, until it is full).
+    #[inline]
     pub fn push(&mut self, x: f64) -> f64 {
         let n = self.samples.len();
         let leaving = std::mem::replace(&mut self.samples[self.next], x);

@@ -97,10 +97,13 @@ pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Seriali
     }
 }
 
-/// The FDI example's two-link arm, its parameters as RigidTwoLink's.
+/// The FDI example's two-link arm, its parameters as RigidTwoLink's. The evaluations are
+/// `#[inline]`: the bank reaches them through the trait, and as calls they were 7 % of its
+/// instructions (callgrind, the FDI campaign).
 impl FilterArm<2> for rigid_two_link::Arm {
     type Frames = rigid_two_link::Trig;
     /// Without gravity the trigonometry is θ2's alone.
+    #[inline]
     fn key(&self, q: &SVector<f64, 2>) -> SVector<f64, 2> {
         if self.g == 0.0 {
             Vector2::new(0.0, q[1])
@@ -114,15 +117,19 @@ impl FilterArm<2> for rigid_two_link::Arm {
     fn initialize(&mut self) -> Result<(), String> {
         self.check()
     }
+    #[inline]
     fn frames(&self, q: &SVector<f64, 2>) -> Self::Frames {
         self.trig(q)
     }
+    #[inline]
     fn mass(&self, e: &Self::Frames) -> SMatrix<f64, 2, 2> {
         self.mass_on(e)
     }
+    #[inline]
     fn bias(&self, e: &Self::Frames, v: &SVector<f64, 2>) -> SVector<f64, 2> {
         self.bias_on(e, v)
     }
+    #[inline]
     fn torque_jacobians(
         &self,
         e: &Self::Frames,
@@ -145,6 +152,7 @@ pub struct PlanarModel<const N: usize> {
 
 impl<const N: usize> FilterArm<N> for PlanarModel<N> {
     type Frames = [Vector2<f64>; N];
+    #[inline]
     fn key(&self, q: &SVector<f64, N>) -> SVector<f64, N> {
         let mut key = *q;
         if self.model.g == 0.0 {
@@ -166,12 +174,15 @@ impl<const N: usize> FilterArm<N> for PlanarModel<N> {
     fn frames(&self, q: &SVector<f64, N>) -> Self::Frames {
         PlanarArm::frames(&self.key(q))
     }
+    #[inline]
     fn mass(&self, e: &Self::Frames) -> SMatrix<f64, N, N> {
         self.model.mass_on(e)
     }
+    #[inline]
     fn bias(&self, e: &Self::Frames, v: &SVector<f64, N>) -> SVector<f64, N> {
         self.model.bias_on(e, v)
     }
+    #[inline]
     fn torque_jacobians(
         &self,
         e: &Self::Frames,
@@ -348,6 +359,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
     }
 
     /// The filter model at `q`: one of the `known` ones if taken at the same key, else anew.
+    /// Inlined: as a call, it and the copies of its result were 4 % of the bank's instructions.
+    #[inline(always)]
     fn at<'a>(&self, q: &SVector<f64, N>, mut known: impl Iterator<Item = &'a AtAngles<A::Frames, N>>) -> AtAngles<A::Frames, N> {
         let key = self.arm.key(q);
         known.find(|k| k.key == key).copied().unwrap_or_else(|| {
@@ -371,7 +384,9 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
 
     /// ẋ = f(x) of a filter on the arm (open loop, or failure mode `failed` of the closed loop),
     /// the arm at x's θ and at the controller's from `known` where they are the same; also
-    /// both, for the next evaluation.
+    /// both, for the next evaluation. Inlined: returned from a call, the pair (256 bytes) was a
+    /// `memcpy` per evaluation.
+    #[inline(always)]
     fn arm_rate(
         &self,
         failed: Option<usize>,
