@@ -150,6 +150,7 @@ pub struct PlanarModel<const N: usize> {
     model: PlanarArm<N>,
 }
 
+// The evaluations `#[inline]`, as the two-link arm's.
 impl<const N: usize> FilterArm<N> for PlanarModel<N> {
     type Frames = [Vector2<f64>; N];
     #[inline]
@@ -384,8 +385,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
 
     /// ẋ = f(x) of a filter on the arm (open loop, or failure mode `failed` of the closed loop),
     /// the arm at x's θ and at the controller's from `known` where they are the same; also
-    /// both, for the next evaluation. Inlined: returned from a call, the pair (256 bytes) was a
-    /// `memcpy` per evaluation.
+    /// both, for the next evaluation. Inlined: returned from a call, the pair (256 bytes for two
+    /// links) was a `memcpy` per evaluation.
     #[inline(always)]
     fn arm_rate(
         &self,
