@@ -49,6 +49,17 @@ fn perp(r: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-r.y, r.x)
 }
 
+/// The Newton–Euler recursion's values at one motion: the links' vectors to their centres of
+/// mass and to the next joints, their absolute rates and accelerations, and the force each
+/// link takes from the one before.
+struct Recursion<const N: usize> {
+    rc: [Vector2<f64>; N],
+    rl: [Vector2<f64>; N],
+    omega: [f64; N],
+    alpha: [f64; N],
+    force: [Vector2<f64>; N],
+}
+
 impl<const N: usize> PlanarArm<N> {
     /// Defaults: for two links the FDI example's arm (25 kg × 1 m, 15 kg × 0.8 m, as
     /// `rigid_two_link`); for three, 0.8 m each (the design section's Σl = 2.4 m) of 20, 15 and
@@ -143,15 +154,73 @@ impl<const N: usize> PlanarArm<N> {
 
     /// The derivatives of the inverse dynamics τ = M(θ) w + bias(θ, θ̇) (gravity and friction
     /// included) on link frames `e`: (∂τ/∂θ, ∂τ/∂θ̇), by the Newton–Euler recursion's tangents,
-    /// one pass per joint angle and rate. Turning joint j turns every link k ≥ j,
-    /// δe_k = perp(e_k) δθ_j, and its rate spins them, δω_k = δθ̇_j.
+    /// one pass per joint angle and rate. Turning joint j turns every link i ≥ j,
+    /// δe_i = perp(e_i) δθ_j, and its rate spins them, δω_i = δθ̇_j. What a pass takes from a
+    /// link it turns or spins does not depend on j, so it is taken once per link: the passes are
+    /// then sums, in the order of the plain tangent recursion (the test keeps that as the check,
+    /// equal to it bit for bit).
     pub fn torque_jacobians_on(
         &self,
         e: &[Vector2<f64>; N],
         v: &SVector<f64, N>,
         w: &SVector<f64, N>,
     ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-        // The recursion's own values: rates, accelerations, link vectors, forces.
+        let Recursion { rc, rl, omega, alpha, force } = self.recursion(e, v, w);
+        let passed = |i: usize| if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
+        // Per link i: its vector from centre of mass to the next joint; a turn's terms
+        // (δr = perp(r): the centre's acceleration, the next joint's, the moments of the
+        // forces it holds); a spin's (δ(ω²) r = 2ω r).
+        let beyond: [Vector2<f64>; N] = std::array::from_fn(|i| rl[i] - rc[i]);
+        let turn_alpha: [Vector2<f64>; N] = std::array::from_fn(|i| perp(perp(rc[i])) * alpha[i]);
+        let turn_omega: [Vector2<f64>; N] = std::array::from_fn(|i| perp(rc[i]) * (omega[i] * omega[i]));
+        let turn_joint: [Vector2<f64>; N] = std::array::from_fn(|i| perp(perp(rl[i])) * alpha[i] - perp(rl[i]) * (omega[i] * omega[i]));
+        let turn_moment: [(f64, f64); N] =
+            std::array::from_fn(|i| (cross(perp(rc[i]), force[i]), cross(perp(rl[i]) - perp(rc[i]), passed(i))));
+        let spin_com: [Vector2<f64>; N] = std::array::from_fn(|i| rc[i] * (2.0 * omega[i]));
+        let spin_joint: [Vector2<f64>; N] = std::array::from_fn(|i| rl[i] * (2.0 * omega[i]));
+        let mut d_com = [Vector2::zeros(); N];
+        let (mut by_angle, mut by_rate) = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());
+        for j in 0..N {
+            // Joint j's angle: outward from link j, then inward over every link.
+            let mut d_joint = Vector2::zeros();
+            for i in j..N {
+                d_com[i] = d_joint + turn_alpha[i] - turn_omega[i];
+                d_joint += turn_joint[i];
+            }
+            let (mut d_next, mut d_n) = (Vector2::zeros(), 0.0);
+            for i in (0..N).rev() {
+                if i >= j {
+                    let d_f = d_com[i] * self.m[i] + d_next;
+                    d_n += turn_moment[i].0 + cross(rc[i], d_f) + turn_moment[i].1 + cross(beyond[i], d_next);
+                    d_next = d_f;
+                } else {
+                    d_n += cross(rc[i], d_next) + cross(beyond[i], d_next);
+                }
+                by_angle[(i, j)] = d_n;
+            }
+            // Joint j's rate.
+            let mut d_joint = Vector2::zeros();
+            for i in j..N {
+                d_com[i] = d_joint - spin_com[i];
+                d_joint -= spin_joint[i];
+            }
+            let (mut d_next, mut d_n) = (Vector2::zeros(), 0.0);
+            for i in (0..N).rev() {
+                if i >= j {
+                    let d_f = d_com[i] * self.m[i] + d_next;
+                    d_n += cross(rc[i], d_f) + cross(beyond[i], d_next);
+                    d_next = d_f;
+                } else {
+                    d_n += cross(rc[i], d_next) + cross(beyond[i], d_next);
+                }
+                by_rate[(i, j)] = if i == j { d_n + self.friction[i] } else { d_n };
+            }
+        }
+        (by_angle, by_rate)
+    }
+
+    /// The Newton–Euler recursion's values at (e, θ̇, w) that its tangents need.
+    fn recursion(&self, e: &[Vector2<f64>; N], v: &SVector<f64, N>, w: &SVector<f64, N>) -> Recursion<N> {
         let (rc, rl): ([Vector2<f64>; N], [Vector2<f64>; N]) =
             (std::array::from_fn(|i| e[i] * self.lc[i]), std::array::from_fn(|i| e[i] * self.l[i]));
         let (mut omega, mut alpha, mut a_com) = ([0.0; N], [0.0; N], [Vector2::zeros(); N]);
@@ -162,40 +231,13 @@ impl<const N: usize> PlanarArm<N> {
             a_com[i] = a_joint + perp(rc[i]) * al - rc[i] * (om * om);
             a_joint += perp(rl[i]) * al - rl[i] * (om * om);
         }
-        // The force link i takes from link i − 1, and the one it passes to link i + 1.
+        // The force link i takes from link i − 1.
         let (mut force, mut next) = ([Vector2::zeros(); N], Vector2::zeros());
         for i in (0..N).rev() {
             force[i] = a_com[i] * self.m[i] + next;
             next = force[i];
         }
-        let passed = |i: usize| if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
-        // The tangent of τ for joint j's angle (`angle`) or rate.
-        let tangent = |j: usize, angle: bool| -> SVector<f64, N> {
-            let (mut d_rc, mut d_rl, mut d_com) = ([Vector2::zeros(); N], [Vector2::zeros(); N], [Vector2::zeros(); N]);
-            let mut d_joint = Vector2::zeros();
-            for i in j..N {
-                let (d_phi, d_omega) = if angle { (1.0, 0.0) } else { (0.0, 1.0) };
-                (d_rc[i], d_rl[i]) = (perp(rc[i]) * d_phi, perp(rl[i]) * d_phi);
-                let om = omega[i];
-                d_com[i] = d_joint + perp(d_rc[i]) * alpha[i] - d_rc[i] * (om * om) - rc[i] * (2.0 * om * d_omega);
-                d_joint += perp(d_rl[i]) * alpha[i] - d_rl[i] * (om * om) - rl[i] * (2.0 * om * d_omega);
-            }
-            let (mut d_next, mut d_n) = (Vector2::zeros(), 0.0);
-            let mut d_tau = SVector::zeros();
-            for i in (0..N).rev() {
-                let d_f = d_com[i] * self.m[i] + d_next;
-                d_n += cross(d_rc[i], force[i]) + cross(rc[i], d_f) + cross(d_rl[i] - d_rc[i], passed(i)) + cross(rl[i] - rc[i], d_next);
-                d_tau[i] = d_n + if !angle && i == j { self.friction[i] } else { 0.0 };
-                d_next = d_f;
-            }
-            d_tau
-        };
-        let (mut by_angle, mut by_rate) = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());
-        for j in 0..N {
-            by_angle.set_column(j, &tangent(j, true));
-            by_rate.set_column(j, &tangent(j, false));
-        }
-        (by_angle, by_rate)
+        Recursion { rc, rl, omega, alpha, force }
     }
 
     /// The inverse dynamics τ(θ, θ̇, θ̈) with gravity and friction.
@@ -421,6 +463,69 @@ mod tests {
             let d_v = (arm.torque(&q, &(v + e), &w) - arm.torque(&q, &(v - e), &w)) / (2.0 * delta);
             assert!((by_angle.column(j) - d_q).amax() < 1e-6 * by_angle.amax(), "dtau/dq_{j}: {} vs {d_q}", by_angle.column(j));
             assert!((by_rate.column(j) - d_v).amax() < 1e-6 * by_rate.amax(), "dtau/dv_{j}: {} vs {d_v}", by_rate.column(j));
+        }
+    }
+
+    /// The tangent recursion written plainly: joint j's angle turns link i ≥ j (δφ_i = 1), its
+    /// rate spins it (δω_i = 1), and the recursion's every term is differentiated.
+    fn plain_torque_jacobians<const N: usize>(
+        arm: &PlanarArm<N>,
+        e: &[Vector2<f64>; N],
+        v: &SVector<f64, N>,
+        w: &SVector<f64, N>,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        let Recursion { rc, rl, omega, alpha, force } = arm.recursion(e, v, w);
+        let passed = |i: usize| if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
+        let tangent = |j: usize, angle: bool| -> SVector<f64, N> {
+            let (mut d_rc, mut d_rl, mut d_com) = ([Vector2::zeros(); N], [Vector2::zeros(); N], [Vector2::zeros(); N]);
+            let mut d_joint = Vector2::zeros();
+            for i in j..N {
+                let (d_phi, d_omega) = if angle { (1.0, 0.0) } else { (0.0, 1.0) };
+                (d_rc[i], d_rl[i]) = (perp(rc[i]) * d_phi, perp(rl[i]) * d_phi);
+                let om = omega[i];
+                d_com[i] = d_joint + perp(d_rc[i]) * alpha[i] - d_rc[i] * (om * om) - rc[i] * (2.0 * om * d_omega);
+                d_joint += perp(d_rl[i]) * alpha[i] - d_rl[i] * (om * om) - rl[i] * (2.0 * om * d_omega);
+            }
+            let (mut d_next, mut d_n) = (Vector2::zeros(), 0.0);
+            let mut d_tau = SVector::zeros();
+            for i in (0..N).rev() {
+                let d_f = d_com[i] * arm.m[i] + d_next;
+                d_n += cross(d_rc[i], force[i]) + cross(rc[i], d_f) + cross(d_rl[i] - d_rc[i], passed(i)) + cross(rl[i] - rc[i], d_next);
+                d_tau[i] = d_n + if !angle && i == j { arm.friction[i] } else { 0.0 };
+                d_next = d_f;
+            }
+            d_tau
+        };
+        (SMatrix::from_fn(|i, j| tangent(j, true)[i]), SMatrix::from_fn(|i, j| tangent(j, false)[i]))
+    }
+
+    #[test]
+    fn the_torque_jacobians_are_the_plain_tangent_recursion_bit_for_bit() {
+        // The per-link terms taken once are the plain recursion's own products, summed in its
+        // order; only its additions of exact zeros are left out (which can change a zero's
+        // sign, hence == rather than bits). Two and three links, with and without gravity
+        // and friction, over angles, rates and accelerations of mixed signs and magnitudes.
+        fn check<const N: usize>(arm: PlanarArm<N>, k: usize) {
+            let x = |c: usize| {
+                SVector::<f64, N>::from_fn(|i, _| ((k * 7 + i * 3 + c) as f64 * 0.731).sin() * 10f64.powi((i + c) as i32 % 3 - 1))
+            };
+            let (q, v, w) = (x(0), x(1), x(2));
+            let e = PlanarArm::frames(&q);
+            let (plain, fast) = (plain_torque_jacobians(&arm, &e, &v, &w), arm.torque_jacobians_on(&e, &v, &w));
+            assert!(plain == fast, "{N} links, case {k}: {plain:?} vs {fast:?}");
+            assert!(fast.0.amax() > 0.0 && fast.1.amax() > 0.0);
+        }
+        let heavy = PlanarArm::<3> {
+            lc: Vector3::new(0.3, 0.5, 0.2),
+            inertia: Vector3::new(0.9, 0.4, 0.2),
+            friction: Vector3::new(3.0, 1.5, 0.7),
+            g: 9.81,
+            ..Default::default()
+        };
+        for k in 0..200 {
+            check(PlanarArm::<3>::default(), k);
+            check(heavy, k);
+            check(PlanarArm::<2> { g: 9.81, friction: Vector2::new(2.0, 1.0), ..Default::default() }, k);
         }
     }
 
