@@ -359,16 +359,12 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         SVector::from_fn(|i, _| self.y_r_ddot[i] + self.kd[i] * (self.y_r_dot[i] - v[i]) + self.kp[i] * (self.y_r[i] - q[i]))
     }
 
-    /// The filter model at `q`: one of the `known` ones if taken at the same key, else anew.
-    /// Inlined: as a call, it and the copies of its result were 4 % of the bank's instructions.
+    /// The filter model at `q`, anew.
     #[inline(always)]
-    fn at<'a>(&self, q: &SVector<f64, N>, mut known: impl Iterator<Item = &'a AtAngles<A::Frames, N>>) -> AtAngles<A::Frames, N> {
-        let key = self.arm.key(q);
-        known.find(|k| k.key == key).copied().unwrap_or_else(|| {
-            let frames = self.arm.frames(q);
-            let mass = self.arm.mass(&frames);
-            AtAngles { key, frames, mass, inverse: mass.try_inverse().unwrap_or(SMatrix::from_element(f64::NAN)) }
-        })
+    fn model(&self, key: SVector<f64, N>, q: &SVector<f64, N>) -> AtAngles<A::Frames, N> {
+        let frames = self.arm.frames(q);
+        let mass = self.arm.mass(&frames);
+        AtAngles { key, frames, mass, inverse: mass.try_inverse().unwrap_or(SMatrix::from_element(f64::NAN)) }
     }
 
     /// The controller's view (θ_c, θ̇_c) of state x when sensor s has failed: the state, but
@@ -384,30 +380,47 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
     }
 
     /// ẋ = f(x) of a filter on the arm (open loop, or failure mode `failed` of the closed loop),
-    /// the arm at x's θ and at the controller's from `known` where they are the same; also
-    /// both, for the next evaluation. Inlined: returned from a call, the pair (256 bytes for two
-    /// links) was a `memcpy` per evaluation.
+    /// the arm at x's θ and at the controller's from `known` where they are the same, handed
+    /// to `then` with both models. By reference and inlined: the three-joint arm's models
+    /// (216 bytes) were a `memcpy` per copy, and the pair returned from a call another.
     #[inline(always)]
-    fn arm_rate(
+    fn arm_rate<R>(
         &self,
         failed: Option<usize>,
         x: &SVector<f64, S>,
         known: &[&AtAngles<A::Frames, N>],
-    ) -> (SVector<f64, S>, [AtAngles<A::Frames, N>; 2]) {
+        then: impl FnOnce(SVector<f64, S>, &AtAngles<A::Frames, N>, &AtAngles<A::Frames, N>) -> R,
+    ) -> R {
         let (q, v) = angles_and_rates(x);
-        let at_x = self.at(&q, known.iter().copied());
+        let key = self.arm.key(&q);
+        let fresh_x;
+        let at_x = match known.iter().copied().find(|k| k.key == key) {
+            Some(known) => known,
+            None => {
+                fresh_x = self.model(key, &q);
+                &fresh_x
+            }
+        };
+        let fresh_c;
         let (tau, at_c) = match failed {
             // The computed-torque PD law on the controller's view, the filter's copy of the arm
             // as its model.
             Some(s) => {
                 let (cq, cv) = self.view(s, x);
-                let at_c = self.at(&cq, std::iter::once(&at_x).chain(known.iter().copied()));
+                let key = self.arm.key(&cq);
+                let at_c = match std::iter::once(at_x).chain(known.iter().copied()).find(|k| k.key == key) {
+                    Some(known) => known,
+                    None => {
+                        fresh_c = self.model(key, &cq);
+                        &fresh_c
+                    }
+                };
                 (at_c.mass * self.commanded(&cq, &cv) + self.arm.bias(&at_c.frames, &cv), at_c)
             }
             None => (self.tau, at_x),
         };
         let a = at_x.solve(tau - self.arm.bias(&at_x.frames, &v));
-        (state_rate(&v, &a), [at_x, at_c])
+        then(state_rate(&v, &a), at_x, at_c)
     }
 
     /// f(x) and, if `with_jacobian`, F = ∂f/∂x of a filter (else zeros), the arm at the angles
@@ -432,18 +445,19 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
             Dynamics::Failed(s) => Some(s),
             Dynamics::OpenLoop => None,
         };
-        let (fx, [at_x, at_c]) = self.arm_rate(failed, x, known);
-        if !with_jacobian {
-            return (fx, SMatrix::zeros());
-        }
-        if self.differences == Differences::Analytic {
-            if let Some(jac) = self.analytic_jacobian(failed, x, &fx, &at_x, &at_c) {
-                return (fx, jac);
+        self.arm_rate(failed, x, known, |fx, at_x, at_c| {
+            if !with_jacobian {
+                return (fx, SMatrix::zeros());
             }
-        }
-        // The rate columns and a failed encoder's own column keep θ or the view's: taken once.
-        let column = |up: &SVector<f64, S>| self.arm_rate(failed, up, &[&at_x, &at_c]).0;
-        (fx, ekf::jacobian(&column, x, &fx, self.differences))
+            if self.differences == Differences::Analytic {
+                if let Some(jac) = self.analytic_jacobian(failed, x, &fx, at_x, at_c) {
+                    return (fx, jac);
+                }
+            }
+            // The rate columns and a failed encoder's own column keep θ or the view's: taken once.
+            let column = |up: &SVector<f64, S>| self.arm_rate(failed, up, &[at_x, at_c], |f, _, _| f);
+            (fx, ekf::jacobian(&column, x, &fx, self.differences))
+        })
     }
 
     /// F in closed form, where the arm model has its inverse dynamics' derivatives: from
@@ -498,7 +512,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
             return None;
         }
         let ((q, _), (view, _)) = (angles_and_rates(x), self.view(s, x));
-        (self.arm.key(&view) != self.arm.key(&q)).then(|| self.at(&view, std::iter::empty()))
+        let key = self.arm.key(&view);
+        (key != self.arm.key(&q)).then(|| self.model(key, &view))
     }
 
     fn variance(&self, sensor: usize) -> f64 {
