@@ -164,21 +164,33 @@ pub fn differenced<const S: usize>(
 }
 
 /// F P + P Fᵀ for a state x = [θ, θ̇] and a P symmetric bit for bit: θ's rows of F are [0 I],
-/// so only θ̈'s rows of F are multiplied, and only the upper triangle is worked out. The sums
-/// run in the order of nalgebra's products and the [0 I] rows' products are exact, so these are
-/// the full products' numbers bit for bit (tested): entry (j, i)'s terms are entry (i, j)'s
-/// with the factors of each product and the two sums swapped, which rounds alike. Inlined: a
-/// 6 × 6 result returned from a call (the three-joint filters) was a `memcpy`.
+/// so F P's are P's θ̇ rows, and only θ̈'s rows G = F_θ̈ P are multiplied. P Fᵀ is (F P)ᵀ bit
+/// for bit: entry (i, j)'s products are entry (j, i)'s with their factors swapped, summed in
+/// the same order. Each of G's entries is summed over k in the order of nalgebra's products
+/// and the [0 I] rows' products are exact, so these are the full products' numbers bit for
+/// bit (tested). G is taken by columns, θ̈'s rows side by side (vectorised). Inlined: a 6 × 6
+/// result returned from a call (the three-joint filters) was a `memcpy`.
 #[inline(always)]
 fn covariance_rate<const S: usize>(a: &SMatrix<f64, S, S>, p: &SMatrix<f64, S, S>) -> SMatrix<f64, S, S> {
     let n = S / 2;
-    let dot = |f: &dyn Fn(usize) -> f64| (1..S).fold(f(0), |sum, k| sum + f(k));
+    // g[j][i] = (F P)(i, j) for θ̈'s rows i ≥ n.
+    let mut g = [[0.0; S]; S];
+    for (j, column) in g.iter_mut().enumerate() {
+        for i in n..S {
+            column[i] = a[(i, 0)] * p[(0, j)];
+        }
+        for k in 1..S {
+            for i in n..S {
+                column[i] += a[(i, k)] * p[(k, j)];
+            }
+        }
+    }
+    let fp = |i: usize, j: usize| if i < n { p[(n + i, j)] } else { g[j][i] };
     let mut rate = SMatrix::zeros();
     for j in 0..S {
         for i in 0..=j {
-            let fp = if i < n { p[(n + i, j)] } else { dot(&|k| a[(i, k)] * p[(k, j)]) };
-            let pft = if j < n { p[(i, n + j)] } else { dot(&|k| p[(i, k)] * a[(j, k)]) };
-            (rate[(i, j)], rate[(j, i)]) = (fp + pft, fp + pft);
+            let sum = fp(i, j) + fp(j, i);
+            (rate[(i, j)], rate[(j, i)]) = (sum, sum);
         }
     }
     rate
@@ -346,17 +358,25 @@ mod tests {
     #[test]
     fn the_covariance_rate_by_blocks_is_the_full_products_bit_for_bit() {
         // F = [[0, I], [A, B]] with dense A and B, and a symmetric P with a negative zero and
-        // mixed magnitudes.
-        let mut f = Matrix4::from_fn(|i, j| ((i * 7 + j * 3) as f64 * 0.37).sin() * 10f64.powi(j as i32 - 2));
-        for (i, j) in [(0, 0), (0, 1), (0, 3), (1, 0), (1, 1), (1, 2)] {
-            f[(i, j)] = 0.0;
+        // mixed magnitudes; two joints and three.
+        fn check<const S: usize>() {
+            let n = S / 2;
+            let mut f = SMatrix::<f64, S, S>::from_fn(|i, j| ((i * 7 + j * 3) as f64 * 0.37).sin() * 10f64.powi(j as i32 - 2));
+            for i in 0..n {
+                for j in 0..S {
+                    f[(i, j)] = if j == n + i { 1.0 } else { 0.0 };
+                }
+            }
+            let mut p = SMatrix::<f64, S, S>::from_fn(|i, j| {
+                1e-3 / (1.0 + (i as f64 - j as f64).abs()) + 1e-9 * (i * j) as f64 + 1e-11 * (i + j) as f64
+            });
+            (p[(2, 1)], p[(1, 2)]) = (-0.0, -0.0);
+            assert_eq!(p, p.transpose());
+            let full = f * p + p * f.transpose();
+            assert_eq!(covariance_rate(&f, &p).map(f64::to_bits), full.map(f64::to_bits), "S = {S}");
         }
-        (f[(0, 2)], f[(1, 3)]) = (1.0, 1.0);
-        let mut p = Matrix4::from_fn(|i, j| 1e-3 / (1.0 + (i as f64 - j as f64).abs()) + 1e-9 * (i * j) as f64 + 1e-11 * (i + j) as f64);
-        (p[(2, 1)], p[(1, 2)]) = (-0.0, -0.0);
-        assert_eq!(p, p.transpose());
-        let full = f * p + p * f.transpose();
-        assert_eq!(covariance_rate(&f, &p).map(f64::to_bits), full.map(f64::to_bits));
+        check::<4>();
+        check::<6>();
     }
 
     #[test]
