@@ -50,14 +50,15 @@ fn perp(r: Vector2<f64>) -> Vector2<f64> {
 }
 
 /// The Newton–Euler recursion's values at one motion: the links' vectors to their centres of
-/// mass and to the next joints, their absolute rates and accelerations, and the force each
-/// link takes from the one before.
+/// mass and to the next joints, their absolute rates and accelerations, the force each link
+/// takes from the one before and the one it passes on.
 struct Recursion<const N: usize> {
     rc: [Vector2<f64>; N],
     rl: [Vector2<f64>; N],
     omega: [f64; N],
     alpha: [f64; N],
     force: [Vector2<f64>; N],
+    passed: [Vector2<f64>; N],
 }
 
 impl<const N: usize> PlanarArm<N> {
@@ -165,8 +166,7 @@ impl<const N: usize> PlanarArm<N> {
         v: &SVector<f64, N>,
         w: &SVector<f64, N>,
     ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-        let Recursion { rc, rl, omega, alpha, force } = self.recursion(e, v, w);
-        let passed = |i: usize| if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
+        let Recursion { rc, rl, omega, alpha, force, passed } = self.recursion(e, v, w);
         // Per link i: its vector from centre of mass to the next joint; a turn's terms
         // (δr = perp(r): the centre's acceleration, the next joint's, the moments of the
         // forces it holds); a spin's (δ(ω²) r = 2ω r).
@@ -175,7 +175,7 @@ impl<const N: usize> PlanarArm<N> {
         let turn_omega: [Vector2<f64>; N] = std::array::from_fn(|i| perp(rc[i]) * (omega[i] * omega[i]));
         let turn_joint: [Vector2<f64>; N] = std::array::from_fn(|i| perp(perp(rl[i])) * alpha[i] - perp(rl[i]) * (omega[i] * omega[i]));
         let turn_moment: [(f64, f64); N] =
-            std::array::from_fn(|i| (cross(perp(rc[i]), force[i]), cross(perp(rl[i]) - perp(rc[i]), passed(i))));
+            std::array::from_fn(|i| (cross(perp(rc[i]), force[i]), cross(perp(rl[i]) - perp(rc[i]), passed[i])));
         let spin_com: [Vector2<f64>; N] = std::array::from_fn(|i| rc[i] * (2.0 * omega[i]));
         let spin_joint: [Vector2<f64>; N] = std::array::from_fn(|i| rl[i] * (2.0 * omega[i]));
         let mut d_com = [Vector2::zeros(); N];
@@ -237,7 +237,8 @@ impl<const N: usize> PlanarArm<N> {
             force[i] = a_com[i] * self.m[i] + next;
             next = force[i];
         }
-        Recursion { rc, rl, omega, alpha, force }
+        let passed = std::array::from_fn(|i| if i + 1 < N { force[i + 1] } else { Vector2::zeros() });
+        Recursion { rc, rl, omega, alpha, force, passed }
     }
 
     /// The inverse dynamics τ(θ, θ̇, θ̈) with gravity and friction.
@@ -442,18 +443,23 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_torque_jacobians_are_the_inverse_dynamics_differenced() {
-        // Three unequal links under gravity with friction; τ = M(θ) w + bias(θ, θ̇) differenced
-        // centrally with δ = 1e-5: truncation δ² |τ‴| ≈ 1e-8 and round-off 1e-16 |τ| / δ ≈
-        // 1e-9, far below 1e-6 of the largest entry, where a missing term is of its order.
-        let arm = PlanarArm::<3> {
+    /// Three unequal links under gravity, with friction.
+    fn unequal_links() -> PlanarArm<3> {
+        PlanarArm::<3> {
             lc: Vector3::new(0.3, 0.5, 0.2),
             inertia: Vector3::new(0.9, 0.4, 0.2),
             friction: Vector3::new(3.0, 1.5, 0.7),
             g: 9.81,
             ..Default::default()
-        };
+        }
+    }
+
+    #[test]
+    fn the_torque_jacobians_are_the_inverse_dynamics_differenced() {
+        // Three unequal links under gravity with friction; τ = M(θ) w + bias(θ, θ̇) differenced
+        // centrally with δ = 1e-5: truncation δ² |τ‴| ≈ 1e-8 and round-off 1e-16 |τ| / δ ≈
+        // 1e-9, far below 1e-6 of the largest entry, where a missing term is of its order.
+        let arm = unequal_links();
         let (q, v, w) = (Vector3::new(0.4, -1.1, 0.7), Vector3::new(0.7, 1.9, -1.3), Vector3::new(-2.0, 5.0, 1.0));
         let (by_angle, by_rate) = arm.torque_jacobians_on(&PlanarArm::frames(&q), &v, &w);
         let delta = 1e-5;
@@ -474,8 +480,7 @@ mod tests {
         v: &SVector<f64, N>,
         w: &SVector<f64, N>,
     ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-        let Recursion { rc, rl, omega, alpha, force } = arm.recursion(e, v, w);
-        let passed = |i: usize| if i + 1 < N { force[i + 1] } else { Vector2::zeros() };
+        let Recursion { rc, rl, omega, alpha, force, passed } = arm.recursion(e, v, w);
         let tangent = |j: usize, angle: bool| -> SVector<f64, N> {
             let (mut d_rc, mut d_rl, mut d_com) = ([Vector2::zeros(); N], [Vector2::zeros(); N], [Vector2::zeros(); N]);
             let mut d_joint = Vector2::zeros();
@@ -490,7 +495,7 @@ mod tests {
             let mut d_tau = SVector::zeros();
             for i in (0..N).rev() {
                 let d_f = d_com[i] * arm.m[i] + d_next;
-                d_n += cross(d_rc[i], force[i]) + cross(rc[i], d_f) + cross(d_rl[i] - d_rc[i], passed(i)) + cross(rl[i] - rc[i], d_next);
+                d_n += cross(d_rc[i], force[i]) + cross(rc[i], d_f) + cross(d_rl[i] - d_rc[i], passed[i]) + cross(rl[i] - rc[i], d_next);
                 d_tau[i] = d_n + if !angle && i == j { arm.friction[i] } else { 0.0 };
                 d_next = d_f;
             }
@@ -515,13 +520,7 @@ mod tests {
             assert!(plain == fast, "{N} links, case {k}: {plain:?} vs {fast:?}");
             assert!(fast.0.amax() > 0.0 && fast.1.amax() > 0.0);
         }
-        let heavy = PlanarArm::<3> {
-            lc: Vector3::new(0.3, 0.5, 0.2),
-            inertia: Vector3::new(0.9, 0.4, 0.2),
-            friction: Vector3::new(3.0, 1.5, 0.7),
-            g: 9.81,
-            ..Default::default()
-        };
+        let heavy = unequal_links();
         for k in 0..200 {
             check(PlanarArm::<3>::default(), k);
             check(heavy, k);
