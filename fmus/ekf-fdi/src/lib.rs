@@ -367,6 +367,22 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         AtAngles { key, frames, mass, inverse: mass.try_inverse().unwrap_or(SMatrix::from_element(f64::NAN)) }
     }
 
+    /// The filter model at `q`: one of the `known` ones if taken at the same key, borrowed, else
+    /// taken anew into `fresh` (not copied: the three-joint model is 216 bytes, a `memcpy`).
+    #[inline(always)]
+    fn at<'a>(
+        &self,
+        q: &SVector<f64, N>,
+        mut known: impl Iterator<Item = &'a AtAngles<A::Frames, N>>,
+        fresh: &'a mut Option<AtAngles<A::Frames, N>>,
+    ) -> &'a AtAngles<A::Frames, N> {
+        let key = self.arm.key(q);
+        match known.find(|k| k.key == key) {
+            Some(known) => known,
+            None => fresh.insert(self.model(key, q)),
+        }
+    }
+
     /// The controller's view (θ_c, θ̇_c) of state x when sensor s has failed: the state, but
     /// sensor s's signal (sensors in the order θ1, θ̇1, θ2, ...).
     fn view(&self, s: usize, x: &SVector<f64, S>) -> (SVector<f64, N>, SVector<f64, N>) {
@@ -392,29 +408,14 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         then: impl FnOnce(SVector<f64, S>, &AtAngles<A::Frames, N>, &AtAngles<A::Frames, N>) -> R,
     ) -> R {
         let (q, v) = angles_and_rates(x);
-        let key = self.arm.key(&q);
-        let fresh_x;
-        let at_x = match known.iter().copied().find(|k| k.key == key) {
-            Some(known) => known,
-            None => {
-                fresh_x = self.model(key, &q);
-                &fresh_x
-            }
-        };
-        let fresh_c;
+        let (mut fresh_x, mut fresh_c) = (None, None);
+        let at_x = self.at(&q, known.iter().copied(), &mut fresh_x);
         let (tau, at_c) = match failed {
             // The computed-torque PD law on the controller's view, the filter's copy of the arm
             // as its model.
             Some(s) => {
                 let (cq, cv) = self.view(s, x);
-                let key = self.arm.key(&cq);
-                let at_c = match std::iter::once(at_x).chain(known.iter().copied()).find(|k| k.key == key) {
-                    Some(known) => known,
-                    None => {
-                        fresh_c = self.model(key, &cq);
-                        &fresh_c
-                    }
-                };
+                let at_c = self.at(&cq, std::iter::once(at_x).chain(known.iter().copied()), &mut fresh_c);
                 (at_c.mass * self.commanded(&cq, &cv) + self.arm.bias(&at_c.frames, &cv), at_c)
             }
             None => (self.tau, at_x),
