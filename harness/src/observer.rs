@@ -251,11 +251,10 @@ pub struct CsvObserver {
     finished: bool,
     committed: bool,
     out: BufWriter<std::fs::File>,
-    line: String,
-    digits: ryu::Buffer,
+    line: Vec<u8>,
+    texts: Texts,
     formats: Vec<Format>,
-    /// Every column Float64: the plain loop.
-    all_real: bool,
+    recent: Vec<Recent>,
     /// Rows until the clock is read again, and how many rows that is each time: adapted so that
     /// the clock is read about every 10 ms whatever the row rate.
     until_check: u32,
@@ -291,49 +290,94 @@ impl Format {
     }
 }
 
-/// `,` and the shortest text that reads back as `x` (ryu; NaN and inf as Rust writes them).
-#[inline]
-fn push_number(line: &mut String, digits: &mut ryu::Buffer, x: f64) {
-    line.push(',');
-    line.push_str(digits.format(x));
+/// The text of a number: Float64 and Float32 the shortest that reads back as the value
+/// (`zmij`; NaN and inf as Rust writes them), whole numbers as integers (`itoa`).
+#[derive(Default)]
+struct Texts {
+    float: zmij::Buffer,
+    whole: itoa::Buffer,
 }
 
-/// The fields of a row with columns of several types.
-#[cold]
-fn write_typed(line: &mut String, digits: &mut ryu::Buffer, formats: &[Format], row: Row<'_>) {
-    use std::fmt::Write as _;
-    let mut exact = row.exact.iter();
-    for (format, v) in formats.iter().zip(row.numbers) {
-        let _ = match format {
-            Format::Float64 => {
-                push_number(line, digits, *v);
-                Ok(())
-            }
-            Format::Float32 => {
-                line.push(',');
-                line.push_str(digits.format(*v as f32));
-                Ok(())
-            }
-            Format::Whole if v.is_finite() => write!(line, ",{}", *v as i64),
-            Format::Whole => {
-                push_number(line, digits, *v);
-                Ok(())
-            }
-            Format::Exact => match exact.next() {
-                Some(Value::Integer(i)) => write!(line, ",{i}"),
-                Some(Value::Text(t)) => write!(line, ",{}", quoted(t)),
-                Some(Value::Bytes(b)) => {
-                    line.push_str(",0x");
-                    b.iter().try_for_each(|x| write!(line, "{x:02x}"))
-                }
-                Some(Value::Number(x)) => {
-                    push_number(line, digits, *x);
-                    Ok(())
-                }
-                None => write!(line, ","),
-            },
-        };
+impl Texts {
+    #[inline]
+    fn of(&mut self, format: Format, x: f64) -> &str {
+        match format {
+            Format::Float32 => self.float.format(x as f32),
+            Format::Whole if x.is_finite() => self.whole.format(x as i64),
+            _ => self.float.format(x),
+        }
     }
+}
+
+/// A column's last value and its field (`,` and the text). A value that repeats (a flag, a
+/// filter's output held between its samples, a settled output: about half of `fdi_ekf`'s
+/// values) is copied rather than formatted again. The field is copied whole, a fixed 32 bytes
+/// and then cut to its length, which is two moves where a copy of its length is a call.
+#[derive(Clone, Copy)]
+struct Recent {
+    bits: u64,
+    len: usize,
+    field: [u8; Recent::ROOM],
+}
+
+impl Recent {
+    /// Room for `,` and the longest text: 24 bytes for an f64 (`-2.2250738585072014e-308`),
+    /// 20 for an i64. A longer one is written but not kept.
+    const ROOM: usize = 32;
+    const NONE: Recent = Recent { bits: 0, len: 0, field: [b','; Recent::ROOM] };
+
+    /// `,` and the text of `x` in `format` (the column's, always the same).
+    #[inline]
+    fn push(&mut self, line: &mut Vec<u8>, texts: &mut Texts, format: Format, x: f64) {
+        let bits = x.to_bits();
+        if self.len == 0 || self.bits != bits {
+            let text = texts.of(format, x).as_bytes();
+            match self.field.get_mut(1..=text.len()) {
+                Some(room) => {
+                    room.copy_from_slice(text);
+                    (self.bits, self.len) = (bits, 1 + text.len());
+                }
+                None => {
+                    self.len = 0;
+                    line.push(b',');
+                    line.extend_from_slice(text);
+                    return;
+                }
+            }
+        }
+        let end = line.len() + self.len;
+        line.extend_from_slice(&self.field);
+        line.truncate(end);
+    }
+}
+
+/// A row's fields after the time: each number as its column's format says, the exact types
+/// from `row.exact`.
+fn write_fields(line: &mut Vec<u8>, texts: &mut Texts, formats: &[Format], recent: &mut [Recent], row: Row<'_>) {
+    let mut exact = row.exact.iter();
+    for ((format, recent), x) in formats.iter().zip(recent).zip(row.numbers) {
+        if *format == Format::Exact {
+            write_exact(line, texts, exact.next());
+        } else {
+            recent.push(line, texts, *format, *x);
+        }
+    }
+}
+
+/// An Int64, UInt64, String or Binary field (Writes to a `Vec` cannot fail.)
+#[cold]
+fn write_exact(line: &mut Vec<u8>, texts: &mut Texts, value: Option<&Value>) {
+    line.push(b',');
+    let _ = match value {
+        Some(Value::Integer(i)) => write!(line, "{i}"),
+        Some(Value::Text(t)) => line.write_all(quoted(t).as_bytes()),
+        Some(Value::Bytes(b)) => {
+            line.extend_from_slice(b"0x");
+            b.iter().try_for_each(|x| write!(line, "{x:02x}"))
+        }
+        Some(Value::Number(x)) => line.write_all(texts.of(Format::Float64, *x).as_bytes()),
+        None => Ok(()),
+    };
 }
 
 impl CsvObserver {
@@ -350,10 +394,10 @@ impl CsvObserver {
             finished: false,
             committed: false,
             out: BufWriter::with_capacity(1 << 16, file),
-            line: String::new(),
-            digits: ryu::Buffer::new(),
+            line: Vec::new(),
+            texts: Texts::default(),
             formats: vec![],
-            all_real: true,
+            recent: vec![],
             until_check: 1,
             check_every: 1,
             checked: std::time::Instant::now(),
@@ -375,23 +419,17 @@ impl Observer for CsvObserver {
     fn start(&mut self, columns: &[Column]) -> Result<(), Error> {
         let header: Vec<String> = std::iter::once("time").chain(columns.iter().map(|c| c.name.as_str())).map(quoted).collect();
         self.formats = columns.iter().map(|c| Format::of(c.ty)).collect();
-        self.all_real = self.formats.iter().all(|f| *f == Format::Float64);
+        self.recent = vec![Recent::NONE; columns.len()];
         writeln!(self.out, "{}", header.join(",")).map_err(|e| self.io(e))
     }
 
     fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
         self.line.clear();
-        self.line.push_str(self.digits.format(time));
-        if self.all_real {
-            for v in row.numbers {
-                push_number(&mut self.line, &mut self.digits, *v);
-            }
-        } else {
-            write_typed(&mut self.line, &mut self.digits, &self.formats, row);
-        }
-        self.line.push('\n');
+        self.line.extend_from_slice(self.texts.of(Format::Float64, time).as_bytes());
+        write_fields(&mut self.line, &mut self.texts, &self.formats, &mut self.recent, row);
+        self.line.push(b'\n');
         let line = std::mem::take(&mut self.line);
-        let result = self.out.write_all(line.as_bytes()).map_err(|e| self.io(e));
+        let result = self.out.write_all(&line).map_err(|e| self.io(e));
         self.line = line;
         self.until_check -= 1;
         if self.until_check == 0 {
@@ -559,6 +597,14 @@ impl<O: Observer> Observer for Unprefixed<O> {
 mod tests {
     use super::*;
 
+    /// A row's fields as the observer writes them, with fresh caches.
+    fn fields(formats: &[Format], numbers: &[f64], exact: &[Value]) -> String {
+        let mut line = Vec::new();
+        let mut recent = vec![Recent::NONE; formats.len()];
+        write_fields(&mut line, &mut Texts::default(), formats, &mut recent, Row { numbers, exact });
+        String::from_utf8(line).unwrap()
+    }
+
     #[test]
     fn each_type_is_written_as_it_reads_back() {
         let formats: Vec<Format> = [
@@ -570,31 +616,52 @@ mod tests {
             VarType::UInt64,
             VarType::String,
             VarType::Binary,
+            VarType::Integer,
         ]
         .into_iter()
         .map(Format::of)
         .collect();
-        let numbers = [0.1, 0.1f32 as f64, 255.0, 1.0, 3.0, 1.8446744073709552e19, f64::NAN, f64::NAN];
+        let numbers = [0.1, 0.1f32 as f64, 255.0, 1.0, 3.0, 1.8446744073709552e19, f64::NAN, f64::NAN, -2147483648.0];
         let exact = [Value::Integer(u64::MAX as i128), Value::Text("a,\"b\"".into()), Value::Bytes(vec![0, 0xab])];
-        let mut line = String::new();
-        write_typed(&mut line, &mut ryu::Buffer::new(), &formats, Row { numbers: &numbers, exact: &exact });
-        assert_eq!(line, ",0.1,0.1,255,1,3,18446744073709551615,\"a,\"\"b\"\"\",0x00ab");
+        assert_eq!(fields(&formats, &numbers, &exact), ",0.1,0.1,255,1,3,18446744073709551615,\"a,\"\"b\"\"\",0x00ab,-2147483648");
     }
 
     #[test]
     fn numbers_read_back_exactly_and_non_finite_ones_as_rust_writes_them() {
-        // ryu's shortest digits: every value reads back bit for bit (as with `{:?}`, whose
-        // text it matches in the common range); NaN and the infinities as Rust's parse takes.
-        let mut digits = ryu::Buffer::new();
-        for x in [0.001, 1.0010000000000001, -0.0, 5e-324, 1e-7, 1e16, 123456789.0, 2.0f64.sqrt(), f64::MAX] {
-            let mut line = String::new();
-            push_number(&mut line, &mut digits, x);
-            assert_eq!(line[1..].parse::<f64>().unwrap().to_bits(), x.to_bits(), "{line}");
+        // zmij's shortest digits: every value reads back bit for bit, and the text is Rust's
+        // `{:?}` but for a `+` in a positive exponent (1e+16 where Rust writes 1e16; C's,
+        // Python's and numpy's readers take both). NaN and the infinities as Rust's parse takes.
+        let mut texts = Texts::default();
+        for x in [0.001, 1.0010000000000001, -0.0, 5e-324, 1e-7, 1e16, 123456789.0, 2.0f64.sqrt(), f64::MAX, -f64::MIN_POSITIVE] {
+            let text = texts.of(Format::Float64, x);
+            assert_eq!(text.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{text}");
+            assert_eq!(text.replace("e+", "e"), format!("{x:?}"));
         }
-        for (x, text) in [(f64::NAN, ",NaN"), (f64::INFINITY, ",inf"), (f64::NEG_INFINITY, ",-inf"), (0.5, ",0.5"), (3.0, ",3.0")] {
-            let mut line = String::new();
-            push_number(&mut line, &mut digits, x);
-            assert_eq!(line, text);
+        for (x, text) in [(f64::NAN, "NaN"), (f64::INFINITY, "inf"), (f64::NEG_INFINITY, "-inf"), (0.5, "0.5"), (3.0, "3.0")] {
+            assert_eq!(texts.of(Format::Float64, x), text);
+        }
+        // A whole-number column that is not finite (a NaN output) is written as a float.
+        assert_eq!(texts.of(Format::Whole, f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn a_repeated_value_is_written_as_a_fresh_one() {
+        // Rows of values that repeat, change sign (0 and -0 are different bits) and turn NaN:
+        // the rows written one after another, with each column's last text kept, are each the
+        // row written alone; every float field is Rust's `{:?}` of its value (but `e+`).
+        let formats = [Format::Float64, Format::Whole, Format::Float32, Format::Float64];
+        let values = [0.0, -0.0, 1.5, 1.5, 1e300, f64::NAN, f64::NAN, 2.0, -0.0, 0.0];
+        let (mut line, mut texts, mut recent) = (Vec::new(), Texts::default(), vec![Recent::NONE; formats.len()]);
+        for k in 0..values.len() {
+            let numbers = [values[k], values[(k / 2) % 3] * 4.0, values[k] as f32 as f64, values[(k * 7) % values.len()]];
+            line.clear();
+            write_fields(&mut line, &mut texts, &formats, &mut recent, Row { numbers: &numbers, exact: &[] });
+            let written = String::from_utf8(line.clone()).unwrap();
+            assert_eq!(written, fields(&formats, &numbers, &[]), "row {k}");
+            let parts: Vec<&str> = written[1..].split(',').collect();
+            for j in [0, 3] {
+                assert_eq!(parts[j].replace("e+", "e"), format!("{:?}", numbers[j]), "row {k}, column {j}");
+            }
         }
     }
 
