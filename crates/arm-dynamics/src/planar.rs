@@ -50,15 +50,19 @@ fn perp(r: Vector2<f64>) -> Vector2<f64> {
 }
 
 /// The Newton–Euler recursion's values at one motion: the links' vectors to their centres of
-/// mass and to the next joints, their absolute rates and accelerations, the force each link
-/// takes from the one before and the one it passes on.
+/// mass and to the next joints, their absolute rates and accelerations, and the force each
+/// link takes from the one before.
 struct Recursion<const N: usize> {
     rc: [Vector2<f64>; N],
     rl: [Vector2<f64>; N],
     omega: [f64; N],
     alpha: [f64; N],
     force: [Vector2<f64>; N],
-    passed: [Vector2<f64>; N],
+}
+
+/// The force link i passes on: what the next link takes from it (none beyond the last).
+fn passed<const N: usize>(force: &[Vector2<f64>; N], i: usize) -> Vector2<f64> {
+    force.get(i + 1).copied().unwrap_or_else(Vector2::zeros)
 }
 
 impl<const N: usize> PlanarArm<N> {
@@ -166,7 +170,7 @@ impl<const N: usize> PlanarArm<N> {
         v: &SVector<f64, N>,
         w: &SVector<f64, N>,
     ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-        let Recursion { rc, rl, omega, alpha, force, passed } = self.recursion(e, v, w);
+        let Recursion { rc, rl, omega, alpha, force } = self.recursion(e, v, w);
         // Per link i: its vector from centre of mass to the next joint; a turn's terms
         // (δr = perp(r): the centre's acceleration, the next joint's, the moments of the
         // forces it holds); a spin's (δ(ω²) r = 2ω r).
@@ -175,7 +179,7 @@ impl<const N: usize> PlanarArm<N> {
         let turn_omega: [Vector2<f64>; N] = std::array::from_fn(|i| perp(rc[i]) * (omega[i] * omega[i]));
         let turn_joint: [Vector2<f64>; N] = std::array::from_fn(|i| perp(perp(rl[i])) * alpha[i] - perp(rl[i]) * (omega[i] * omega[i]));
         let turn_moment: [(f64, f64); N] =
-            std::array::from_fn(|i| (cross(perp(rc[i]), force[i]), cross(perp(rl[i]) - perp(rc[i]), passed[i])));
+            std::array::from_fn(|i| (cross(perp(rc[i]), force[i]), cross(perp(rl[i]) - perp(rc[i]), passed(&force, i))));
         let spin_com: [Vector2<f64>; N] = std::array::from_fn(|i| rc[i] * (2.0 * omega[i]));
         let spin_joint: [Vector2<f64>; N] = std::array::from_fn(|i| rl[i] * (2.0 * omega[i]));
         let mut d_com = [Vector2::zeros(); N];
@@ -237,8 +241,7 @@ impl<const N: usize> PlanarArm<N> {
             force[i] = a_com[i] * self.m[i] + next;
             next = force[i];
         }
-        let passed = std::array::from_fn(|i| if i + 1 < N { force[i + 1] } else { Vector2::zeros() });
-        Recursion { rc, rl, omega, alpha, force, passed }
+        Recursion { rc, rl, omega, alpha, force }
     }
 
     /// The inverse dynamics τ(θ, θ̇, θ̈) with gravity and friction.
@@ -480,7 +483,7 @@ mod tests {
         v: &SVector<f64, N>,
         w: &SVector<f64, N>,
     ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-        let Recursion { rc, rl, omega, alpha, force, passed } = arm.recursion(e, v, w);
+        let Recursion { rc, rl, omega, alpha, force } = arm.recursion(e, v, w);
         let tangent = |j: usize, angle: bool| -> SVector<f64, N> {
             let (mut d_rc, mut d_rl, mut d_com) = ([Vector2::zeros(); N], [Vector2::zeros(); N], [Vector2::zeros(); N]);
             let mut d_joint = Vector2::zeros();
@@ -495,7 +498,10 @@ mod tests {
             let mut d_tau = SVector::zeros();
             for i in (0..N).rev() {
                 let d_f = d_com[i] * arm.m[i] + d_next;
-                d_n += cross(d_rc[i], force[i]) + cross(rc[i], d_f) + cross(d_rl[i] - d_rc[i], passed[i]) + cross(rl[i] - rc[i], d_next);
+                d_n += cross(d_rc[i], force[i])
+                    + cross(rc[i], d_f)
+                    + cross(d_rl[i] - d_rc[i], passed(&force, i))
+                    + cross(rl[i] - rc[i], d_next);
                 d_tau[i] = d_n + if !angle && i == j { arm.friction[i] } else { 0.0 };
                 d_next = d_f;
             }
