@@ -150,7 +150,7 @@ bench-full: python libtbb gcc fmus
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000,100000
 	$(PYTHON) bench/campaign.py
 	$(PYTHON) bench/campaign.py --fdi-ekf 10000
-	$(PYTHON) bench/recording.py --stop 40 --repeat 7
+	$(PYTHON) bench/recording.py --stop 40 --repeat 7 --rounds 3
 	$(PYTHON) bench/loop.py --repeat 7
 
 clean:

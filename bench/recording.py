@@ -1,9 +1,17 @@
 """What recording costs (issue 23, goal 2): systems/fdi_ekf.ssd stepped for STOP seconds,
 recording every output to CSV, one column to CSV, and one column kept in memory only, each the
 best of REPEAT runs of its stepping time (`harness run --timing`: loading and initialization
-apart). The goal: every output at most 1.5x the run that writes nothing.
+apart; the time until the last row is flushed). The goal: every output at most 1.5x the run that
+writes nothing.
 
-Usage: python bench/recording.py [--stop 40] [--repeat 5]
+Two settings, interleaved round by round:
+- on one core (`taskset -c 1`): the harness formats every row in the stepping thread, so the
+  ratio is what recording costs in CPU time;
+- on the machine's two cores, as a user runs it: by default (`--writer auto`) the rows are
+  formatted on a thread of their own, and the stepping thread only reads and copies them. The
+  same run with `--writer inline` beside it.
+
+Usage: python bench/recording.py [--stop 40] [--repeat 5] [--rounds 1]
 """
 import argparse
 import os
@@ -16,17 +24,28 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 HARNESS = Path(os.environ.get("HARNESS", ROOT / "target" / "release" / "harness"))
 SYSTEM = ROOT / "systems" / "fdi_ekf.ssd"
-# Pinned to one core where taskset exists (less noise from the scheduler moving the run).
-PIN = ["taskset", "-c", "1"] if shutil.which("taskset") else []
+ONE_CORE = ["taskset", "-c", "1"] if shutil.which("taskset") else None
+
+NOTHING = ["--observe", "plant.theta_1"]
+CASES = [
+    # (setting, recording, pinned, arguments)
+    ("one core", "nothing written (one column observed)", True, NOTHING),
+    ("one core", "one column to CSV", True, [*NOTHING, "--output", "OUT"]),
+    ("one core", "every output to CSV (the default)", True, ["--output", "OUT"]),
+    ("two cores", "nothing written (one column observed)", False, NOTHING),
+    ("two cores", "every output to CSV (the default: a writer thread)", False, ["--output", "OUT"]),
+    ("two cores", "every output to CSV, --writer inline", False, ["--output", "OUT", "--writer", "inline"]),
+]
 
 
-def stepping(stop, repeat, *args):
+def stepping(stop, repeat, pinned, args):
     """The best stepping time [s] of `repeat` runs, and the CSV's size [bytes] (0: none)."""
     best, size = float("inf"), 0
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "out.csv"
         for _ in range(repeat):
-            cmd = [*PIN, HARNESS, "run", SYSTEM, "--stop-time", str(stop), "--timing", "--quiet", *[str(a).replace("OUT", str(out)) for a in args]]
+            pin = ONE_CORE if pinned and ONE_CORE else []
+            cmd = [*pin, HARNESS, "run", SYSTEM, "--stop-time", str(stop), "--timing", "--quiet", *[str(a).replace("OUT", str(out)) for a in args]]
             result = subprocess.run(cmd, capture_output=True, text=True)
             if result.returncode != 0:
                 raise SystemExit(result.stderr)
@@ -39,16 +58,21 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--stop", type=float, default=40.0)
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--rounds", type=int, default=1, help="rounds of every case, interleaved; the best of all")
     args = parser.parse_args()
-    cases = [("nothing written (one column observed)", ["--observe", "plant.theta_1"]),
-             ("one column to CSV", ["--observe", "plant.theta_1", "--output", "OUT"]),
-             ("every output to CSV (the default)", ["--output", "OUT"])]
-    rows = [(name, *stepping(args.stop, args.repeat, *extra)) for name, extra in cases]
-    base = rows[0][1]
-    print(f"\nrecording fdi_ekf.ssd for {args.stop:g} s at 1 ms (stepping time, best of {args.repeat})")
-    print("| recording | stepping [s] | x nothing | CSV [MB] |\n|---|---|---|---|")
-    for name, seconds, size in rows:
-        print(f"| {name} | {seconds:.3f} | {seconds / base:.2f} | {size / 1e6:.1f} |")
+    if ONE_CORE is None:
+        print("note: no taskset here, so the one-core rows run on every core the process may use")
+    best = [(float("inf"), 0)] * len(CASES)
+    for _ in range(args.rounds):
+        for i, (_, _, pinned, extra) in enumerate(CASES):
+            seconds, size = stepping(args.stop, args.repeat, pinned, extra)
+            best[i] = (min(best[i][0], seconds), size)
+    print(f"\nrecording fdi_ekf.ssd for {args.stop:g} s at 1 ms (stepping time, best of {args.repeat * args.rounds})")
+    print("| cores | recording | stepping [s] | x nothing | CSV [MB] |\n|---|---|---|---|---|")
+    base = {}
+    for (setting, name, _, _), (seconds, size) in zip(CASES, best):
+        base.setdefault(setting, seconds)
+        print(f"| {setting} | {name} | {seconds:.3f} | {seconds / base[setting]:.2f} | {size / 1e6:.1f} |")
 
 
 if __name__ == "__main__":

@@ -239,28 +239,45 @@ impl EventLog {
     }
 }
 
+/// Where a CSV's rows are formatted and written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Writing {
+    /// On a thread of their own where the process may run on more than one core
+    /// (`std::thread::available_parallelism`, which a `taskset` to one core makes 1), else in
+    /// the stepping thread.
+    #[default]
+    Auto,
+    /// On a thread of their own: the stepping thread only copies each row's numbers.
+    Thread,
+    /// In the stepping thread, as each row comes.
+    Inline,
+}
+
+impl Writing {
+    fn threaded(self) -> bool {
+        match self {
+            Writing::Auto => std::thread::available_parallelism().is_ok_and(|n| n.get() > 1),
+            Writing::Thread => true,
+            Writing::Inline => false,
+        }
+    }
+}
+
 /// A CSV file written as `<path>.partial` and renamed to `<path>` by [`CsvObserver::commit`]
 /// (or when dropped) after the run ended (also a failed or interrupted one), so a reader never
-/// takes a half-written file for a result. The buffer is flushed at least every
-/// [`CsvObserver::FLUSH_EVERY`], so a process killed hard loses at most that much of its rows
-/// (they are in the `.partial` file).
+/// takes a half-written file for a result. The rows are flushed at least every
+/// [`CsvObserver::FLUSH_EVERY`] of the run, so a process killed hard loses at most about that
+/// much of them (the rest are in the `.partial` file). Formatting takes about as long as
+/// stepping `fdi_ekf` does, so on a machine with a free core it is done there ([`Writing`]).
 pub struct CsvObserver {
     path: PathBuf,
     partial: PathBuf,
     /// The run ended (the rows are flushed); the file is renamed.
     finished: bool,
     committed: bool,
-    out: BufWriter<std::fs::File>,
-    line: Vec<u8>,
-    texts: Texts,
-    formats: Vec<Format>,
-    recent: Vec<Recent>,
-    /// Rows until the clock is read again, and how many rows that is each time: adapted so that
-    /// the clock is read about every 10 ms whatever the row rate.
-    until_check: u32,
-    check_every: u32,
-    checked: std::time::Instant,
-    flushed: std::time::Instant,
+    writing: Writing,
+    sink: Sink,
+    pace: Pace,
 }
 
 /// A CSV field: quoted, inner quotes doubled (RFC 4180).
@@ -380,10 +397,209 @@ fn write_exact(line: &mut Vec<u8>, texts: &mut Texts, value: Option<&Value>) {
     };
 }
 
+/// The CSV text of a run: the header, then a line per row, with each column's last field.
+struct CsvText<W> {
+    out: W,
+    line: Vec<u8>,
+    texts: Texts,
+    formats: Vec<Format>,
+    recent: Vec<Recent>,
+}
+
+impl<W: Write> CsvText<W> {
+    fn start(mut out: W, columns: &[Column]) -> std::io::Result<Self> {
+        let header: Vec<String> = std::iter::once("time").chain(columns.iter().map(|c| c.name.as_str())).map(quoted).collect();
+        writeln!(out, "{}", header.join(","))?;
+        let formats: Vec<Format> = columns.iter().map(|c| Format::of(c.ty)).collect();
+        Ok(CsvText { out, line: Vec::new(), texts: Texts::default(), recent: vec![Recent::NONE; formats.len()], formats })
+    }
+
+    #[inline]
+    fn row(&mut self, time: f64, row: Row<'_>) -> std::io::Result<()> {
+        self.line.clear();
+        self.line.extend_from_slice(self.texts.of(Format::Float64, time).as_bytes());
+        write_fields(&mut self.line, &mut self.texts, &self.formats, &mut self.recent, row);
+        self.line.push(b'\n');
+        self.out.write_all(&self.line)
+    }
+}
+
+/// Rows on their way to the writer thread: their times, then each row's numbers and exact
+/// values one row after another; `flush` once they are written.
+#[derive(Default)]
+struct Batch {
+    times: Vec<f64>,
+    numbers: Vec<f64>,
+    exact: Vec<Value>,
+    flush: bool,
+}
+
+impl Batch {
+    fn clear(&mut self) {
+        self.times.clear();
+        self.numbers.clear();
+        self.exact.clear();
+    }
+}
+
+/// The stepping thread's end of a writer thread. Batches go over a channel of two, so the
+/// stepping thread waits when the writer is behind (memory stays a few batches), and come back
+/// emptied to be filled again (no allocation per batch). The thread starts with the first batch
+/// sent: a run whose few rows fit in one (a benchmark's, a short test's) is written at its end
+/// without one.
+struct Writer<W> {
+    batch: Batch,
+    /// Rows per batch: about 256 KiB of numbers.
+    rows: usize,
+    /// The text, until the thread takes it.
+    text: Option<CsvText<W>>,
+    thread: Option<Running>,
+}
+
+/// A writer thread and the channels to and from it.
+struct Running {
+    to_writer: std::sync::mpsc::SyncSender<Batch>,
+    emptied: std::sync::mpsc::Receiver<Batch>,
+    handle: std::thread::JoinHandle<std::io::Result<()>>,
+}
+
+impl<W: Write + Send + 'static> Writer<W> {
+    fn new(text: CsvText<W>) -> Writer<W> {
+        let rows = ((1 << 15) / (text.formats.len() + 1)).max(1);
+        Writer { batch: Batch::default(), rows, text: Some(text), thread: None }
+    }
+
+    #[inline]
+    fn push(&mut self, time: f64, row: Row<'_>, flush: bool) -> std::io::Result<()> {
+        self.batch.times.push(time);
+        self.batch.numbers.extend_from_slice(row.numbers);
+        self.batch.exact.extend_from_slice(row.exact);
+        if flush || self.batch.times.len() >= self.rows {
+            self.send(flush)?;
+        }
+        Ok(())
+    }
+
+    fn send(&mut self, flush: bool) -> std::io::Result<()> {
+        if let Some(text) = self.text.take() {
+            let (to_writer, batches) = std::sync::mpsc::sync_channel::<Batch>(2);
+            let (to_stepping, emptied) = std::sync::mpsc::channel();
+            let handle = std::thread::Builder::new().name("csv-writer".into()).spawn(move || write_batches(text, batches, to_stepping))?;
+            self.thread = Some(Running { to_writer, emptied, handle });
+        }
+        let Some(running) = &self.thread else { return self.end() };
+        let next = running.emptied.try_recv().unwrap_or_default();
+        let mut batch = std::mem::replace(&mut self.batch, next);
+        batch.flush = flush;
+        match running.to_writer.send(batch) {
+            Ok(()) => Ok(()),
+            // The writer stopped: its error says why.
+            Err(_) => self.end(),
+        }
+    }
+
+    /// The rows still here written (by the thread, or here if it never started), the thread's
+    /// end waited for: the result (an error once).
+    fn end(&mut self) -> std::io::Result<()> {
+        let batch = std::mem::take(&mut self.batch);
+        if let Some(mut text) = self.text.take() {
+            return write_batch(&mut text, &batch).and_then(|()| text.out.flush());
+        }
+        let Some(running) = self.thread.take() else {
+            return Err(std::io::Error::other("the CSV writer had stopped after an earlier error"));
+        };
+        if !batch.times.is_empty() {
+            let _ = running.to_writer.send(batch);
+        }
+        drop(running.to_writer);
+        match running.handle.join() {
+            Ok(result) => result,
+            Err(_) => Err(std::io::Error::other("the CSV writer thread panicked")),
+        }
+    }
+}
+
+/// A batch's rows written.
+fn write_batch<W: Write>(text: &mut CsvText<W>, batch: &Batch) -> std::io::Result<()> {
+    let width = text.formats.len();
+    let exact = text.formats.iter().filter(|f| **f == Format::Exact).count();
+    for (k, &time) in batch.times.iter().enumerate() {
+        text.row(time, Row { numbers: &batch.numbers[k * width..(k + 1) * width], exact: &batch.exact[k * exact..(k + 1) * exact] })?;
+    }
+    if batch.flush {
+        text.out.flush()?;
+    }
+    Ok(())
+}
+
+/// The writer thread: every batch written, and flushed at the end.
+fn write_batches<W: Write>(
+    mut text: CsvText<W>,
+    batches: std::sync::mpsc::Receiver<Batch>,
+    emptied: std::sync::mpsc::Sender<Batch>,
+) -> std::io::Result<()> {
+    for mut batch in batches {
+        write_batch(&mut text, &batch)?;
+        batch.clear();
+        // The stepping thread may have ended (after an error of its own); nothing to return to.
+        let _ = emptied.send(batch);
+    }
+    text.out.flush()
+}
+
+/// Where the rows go.
+enum Sink {
+    /// Before [`Observer::start`].
+    File(BufWriter<std::fs::File>),
+    Inline(CsvText<BufWriter<std::fs::File>>),
+    Thread(Writer<BufWriter<std::fs::File>>),
+    /// Started again, or the file given to a writer that could not start.
+    Gone,
+}
+
+/// Says when a flush is due: the clock is read about every 10 ms of rows (adapted to the row
+/// rate), and a flush is due once [`CsvObserver::FLUSH_EVERY`] has passed.
+struct Pace {
+    until_check: u32,
+    check_every: u32,
+    checked: std::time::Instant,
+    flushed: std::time::Instant,
+}
+
+impl Pace {
+    fn new() -> Pace {
+        let now = std::time::Instant::now();
+        Pace { until_check: 1, check_every: 1, checked: now, flushed: now }
+    }
+
+    #[inline]
+    fn flush_due(&mut self) -> bool {
+        self.until_check -= 1;
+        if self.until_check != 0 {
+            return false;
+        }
+        let now = std::time::Instant::now();
+        let since = now - self.checked;
+        self.check_every =
+            if since < std::time::Duration::from_millis(10) { (self.check_every * 2).min(4096) } else { (self.check_every / 2).max(1) };
+        (self.until_check, self.checked) = (self.check_every, now);
+        let due = now - self.flushed >= CsvObserver::FLUSH_EVERY;
+        if due {
+            self.flushed = now;
+        }
+        due
+    }
+}
+
 impl CsvObserver {
     pub const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
 
+    /// Rows formatted where [`Writing::Auto`] says.
     pub fn create(path: &Path) -> Result<CsvObserver, Error> {
+        CsvObserver::create_writing(path, Writing::Auto)
+    }
+
+    pub fn create_writing(path: &Path, writing: Writing) -> Result<CsvObserver, Error> {
         let mut partial = path.as_os_str().to_owned();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
@@ -393,15 +609,9 @@ impl CsvObserver {
             partial,
             finished: false,
             committed: false,
-            out: BufWriter::with_capacity(1 << 16, file),
-            line: Vec::new(),
-            texts: Texts::default(),
-            formats: vec![],
-            recent: vec![],
-            until_check: 1,
-            check_every: 1,
-            checked: std::time::Instant::now(),
-            flushed: std::time::Instant::now(),
+            writing,
+            sink: Sink::File(BufWriter::with_capacity(1 << 16, file)),
+            pace: Pace::new(),
         })
     }
 
@@ -413,41 +623,44 @@ impl CsvObserver {
     fn io(&self, e: std::io::Error) -> Error {
         Error::Io { action: "writing", path: self.partial.clone(), source: e }
     }
+
+    /// The rows written (a writer thread's waited for) and flushed: any error on the way.
+    fn end(&mut self) -> std::io::Result<()> {
+        match &mut self.sink {
+            Sink::File(out) => out.flush(),
+            Sink::Inline(text) => text.out.flush(),
+            Sink::Thread(writer) => {
+                let ended = writer.end();
+                self.sink = Sink::Gone;
+                ended
+            }
+            Sink::Gone => Ok(()),
+        }
+    }
 }
 
 impl Observer for CsvObserver {
     fn start(&mut self, columns: &[Column]) -> Result<(), Error> {
-        let header: Vec<String> = std::iter::once("time").chain(columns.iter().map(|c| c.name.as_str())).map(quoted).collect();
-        self.formats = columns.iter().map(|c| Format::of(c.ty)).collect();
-        self.recent = vec![Recent::NONE; columns.len()];
-        writeln!(self.out, "{}", header.join(",")).map_err(|e| self.io(e))
+        let Sink::File(out) = std::mem::replace(&mut self.sink, Sink::Gone) else {
+            return Err(self.io(std::io::Error::other("the CSV was started twice")));
+        };
+        let text = CsvText::start(out, columns).map_err(|e| self.io(e))?;
+        self.sink = if self.writing.threaded() { Sink::Thread(Writer::new(text)) } else { Sink::Inline(text) };
+        Ok(())
     }
 
     fn observe(&mut self, time: f64, row: Row<'_>) -> Result<(), Error> {
-        self.line.clear();
-        self.line.extend_from_slice(self.texts.of(Format::Float64, time).as_bytes());
-        write_fields(&mut self.line, &mut self.texts, &self.formats, &mut self.recent, row);
-        self.line.push(b'\n');
-        let line = std::mem::take(&mut self.line);
-        let result = self.out.write_all(&line).map_err(|e| self.io(e));
-        self.line = line;
-        self.until_check -= 1;
-        if self.until_check == 0 {
-            let now = std::time::Instant::now();
-            let since = now - self.checked;
-            self.check_every =
-                if since < std::time::Duration::from_millis(10) { (self.check_every * 2).min(4096) } else { (self.check_every / 2).max(1) };
-            (self.until_check, self.checked) = (self.check_every, now);
-            if now - self.flushed >= Self::FLUSH_EVERY {
-                self.out.flush().map_err(|e| self.io(e))?;
-                self.flushed = now;
-            }
-        }
-        result
+        let flush = self.pace.flush_due();
+        let written = match &mut self.sink {
+            Sink::Inline(text) => text.row(time, row).and_then(|()| if flush { text.out.flush() } else { Ok(()) }),
+            Sink::Thread(writer) => writer.push(time, row, flush),
+            Sink::File(_) | Sink::Gone => Err(std::io::Error::other("a row for a CSV that was not started")),
+        };
+        written.map_err(|e| self.io(e))
     }
 
     fn finish(&mut self) -> Result<(), Error> {
-        self.out.flush().map_err(|e| self.io(e))?;
+        self.end().map_err(|e| self.io(e))?;
         self.finished = true;
         Ok(())
     }
@@ -467,6 +680,11 @@ impl CsvObserver {
 
 impl Drop for CsvObserver {
     fn drop(&mut self) {
+        // Rows still with a writer thread reach the `.partial` file even if the run never
+        // finished.
+        if let Err(e) = self.end() {
+            log::error!(target: "harness", "{}", self.io(e));
+        }
         if let Err(e) = self.commit() {
             log::error!(target: "harness", "{e}");
         }
@@ -663,6 +881,136 @@ mod tests {
                 assert_eq!(parts[j].replace("e+", "e"), format!("{:?}", numbers[j]), "row {k}, column {j}");
             }
         }
+    }
+
+    /// A writer others can read while a thread holds it, failing once `room` bytes are taken.
+    #[derive(Clone)]
+    struct Shared {
+        bytes: std::sync::Arc<std::sync::Mutex<Vec<u8>>>,
+        room: usize,
+    }
+
+    impl Write for Shared {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            let mut bytes = self.bytes.lock().unwrap();
+            let n = buf.len().min(self.room - bytes.len());
+            if n == 0 && !buf.is_empty() {
+                return Err(std::io::Error::other("disk full"));
+            }
+            bytes.extend_from_slice(&buf[..n]);
+            Ok(n)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn shared(room: usize) -> Shared {
+        Shared { bytes: Default::default(), room }
+    }
+
+    /// Columns of every format, and rows of them whose values repeat, change and go non-finite.
+    /// A row: its time, numbers and exact values.
+    type Owned = (f64, Vec<f64>, Vec<Value>);
+
+    fn columns_and_rows(count: usize) -> (Vec<Column>, Vec<Owned>) {
+        let types = [VarType::Real, VarType::Boolean, VarType::String, VarType::Float32, VarType::Int64, VarType::Real];
+        let columns = types.iter().enumerate().map(|(i, &ty)| Column { name: format!("c{i}"), ty }).collect();
+        let rows = (0..count)
+            .map(|k| {
+                let x = (k as f64 * 0.37).sin() * 10f64.powi((k % 7) as i32 - 3);
+                let numbers = vec![x, (k / 5 % 2) as f64, f64::NAN, x as f32 as f64, -(k as f64), if k % 11 == 0 { f64::NAN } else { 0.5 }];
+                (k as f64 * 1e-3, numbers, vec![Value::Text(format!("s{}", k / 3)), Value::Integer(-(k as i128) - (1 << 60))])
+            })
+            .collect();
+        (columns, rows)
+    }
+
+    #[test]
+    fn a_writer_thread_writes_what_the_stepping_thread_would() {
+        // 10 000 rows are three batches (one holds (1 << 15) / 7 = 4681 of these), one more
+        // sent early with a flush; 3000 rows are written at the end without a thread. Either
+        // text equals the text written row by row, with the exact values (strings, Int64) of
+        // every row in place.
+        for (count, threaded) in [(10_000, true), (3000, false)] {
+            let (columns, rows) = columns_and_rows(count);
+            let inline = shared(usize::MAX);
+            let mut text = CsvText::start(inline.clone(), &columns).unwrap();
+            let written = shared(usize::MAX);
+            let mut writer = Writer::new(CsvText::start(written.clone(), &columns).unwrap());
+            for (k, (time, numbers, exact)) in rows.iter().enumerate() {
+                let row = Row { numbers, exact };
+                text.row(*time, row).unwrap();
+                writer.push(*time, row, threaded && k == 1234).unwrap();
+            }
+            assert_eq!(writer.thread.is_some(), threaded);
+            writer.end().unwrap();
+            let (inline, written) = (inline.bytes.lock().unwrap().clone(), written.bytes.lock().unwrap().clone());
+            assert_eq!(String::from_utf8(inline.clone()).unwrap().lines().count(), count + 1);
+            assert!(inline == written, "{count} rows: the writer's text differs");
+            if threaded {
+                let last = String::from_utf8(inline).unwrap().lines().last().unwrap().to_string();
+                assert!(last.starts_with("9.999") && last.contains(",\"s3333\",") && last.contains(",-1152921504606856975,"), "{last}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_writers_error_comes_back_with_the_rows_before_it_kept() {
+        // The file takes 50 000 bytes, then fails: a later push or the end returns the error
+        // (once; after it, the writer says it had stopped), and the bytes before it are the
+        // inline text's first 50 000. With a thread (10 000 rows) and without (3000).
+        for count in [10_000, 3000] {
+            let (columns, rows) = columns_and_rows(count);
+            let all = shared(usize::MAX);
+            let mut text = CsvText::start(all.clone(), &columns).unwrap();
+            let failing = shared(50_000);
+            let mut writer = Writer::new(CsvText::start(failing.clone(), &columns).unwrap());
+            let mut error = None;
+            for (time, numbers, exact) in &rows {
+                text.row(*time, Row { numbers, exact }).unwrap();
+                if let Err(e) = writer.push(*time, Row { numbers, exact }, false) {
+                    error = Some(e);
+                    break;
+                }
+            }
+            let error = error.or_else(|| writer.end().err()).expect("the error is returned");
+            assert_eq!(error.to_string(), "disk full");
+            assert_eq!(writer.end().unwrap_err().to_string(), "the CSV writer had stopped after an earlier error");
+            let written = failing.bytes.lock().unwrap().clone();
+            assert_eq!(written.len(), 50_000);
+            assert!(all.bytes.lock().unwrap()[..50_000] == written[..], "{count} rows");
+        }
+    }
+
+    #[test]
+    fn every_writing_gives_the_same_file_and_an_unfinished_one_keeps_its_rows() {
+        // The observer with each writing: the same committed file; dropped without `finish`,
+        // the rows given it are all in the `.partial` file, which keeps that name.
+        let dir = std::env::temp_dir().join(format!("harness-csv-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (columns, rows) = columns_and_rows(10_000);
+        let mut files = vec![];
+        for (i, writing) in [Writing::Inline, Writing::Thread, Writing::Auto].into_iter().enumerate() {
+            for finished in [true, false] {
+                let path = dir.join(format!("out{i}{finished}.csv"));
+                let mut csv = CsvObserver::create_writing(&path, writing).unwrap();
+                csv.start(&columns).unwrap();
+                for (time, numbers, exact) in &rows {
+                    csv.observe(*time, Row { numbers, exact }).unwrap();
+                }
+                if finished {
+                    csv.finish().unwrap();
+                }
+                let partial = csv.partial_path().to_path_buf();
+                drop(csv);
+                let kept = if finished { path } else { partial };
+                files.push(std::fs::read(&kept).unwrap_or_else(|e| panic!("{}: {e}", kept.display())));
+            }
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(String::from_utf8_lossy(&files[0]).lines().count(), 10_001);
+        assert!(files.iter().all(|f| *f == files[0]), "the files differ");
     }
 
     #[test]

@@ -12,7 +12,7 @@ use harness::crosscheck::{InputTable, RefOpt};
 use harness::execution::{Method, Settings, Simulation};
 use harness::loading::{self, ModelInfo, VarType};
 use harness::manipulator::Scenario;
-use harness::observer::{CsvObserver, MemoryObserver, Observer, Observers, Unprefixed};
+use harness::observer::{CsvObserver, MemoryObserver, Observer, Observers, Unprefixed, Writing};
 use harness::system::{ParameterValue, System};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -34,6 +34,27 @@ enum Algorithm {
     Jacobi,
     /// Components step in connection order, reading the fresh outputs of those before them.
     GaussSeidel,
+}
+
+/// Where the CSV's rows are formatted (`harness::observer::Writing`).
+#[derive(Clone, Copy, ValueEnum)]
+enum Writer {
+    /// On a thread of its own if the process may use more than one core, else as stepping goes.
+    Auto,
+    /// On a thread of its own: stepping only copies each row's numbers.
+    Thread,
+    /// In the stepping thread, as each row comes (e.g. many runs side by side on every core).
+    Inline,
+}
+
+impl From<Writer> for Writing {
+    fn from(w: Writer) -> Writing {
+        match w {
+            Writer::Auto => Writing::Auto,
+            Writer::Thread => Writing::Thread,
+            Writer::Inline => Writing::Inline,
+        }
+    }
 }
 
 impl From<Algorithm> for Method {
@@ -104,6 +125,9 @@ struct RunArgs {
     /// Write results here (CSV, fmi-cross-check layout)
     #[arg(long, short)]
     output: Option<PathBuf>,
+    /// Where --output's rows are formatted and written
+    #[arg(long, value_enum, default_value_t = Writer::Auto)]
+    writer: Writer,
     /// Variables to record, as instance.variable, or bare for a single FMU (default: every
     /// output)
     #[arg(long, value_delimiter = ',')]
@@ -374,7 +398,7 @@ fn run(args: RunArgs) -> Result<()> {
     let events: Vec<String> = args.events.as_deref().unwrap_or(&system.events).iter().map(|n| qualified(&system, n)).collect();
     simulation.watch_events(&events)?;
 
-    let mut csv = args.output.as_deref().map(CsvObserver::create).transpose()?;
+    let mut csv = args.output.as_deref().map(|path| CsvObserver::create_writing(path, args.writer.into())).transpose()?;
     let control = simulation.control();
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
         signal_hook::flag::register_usize(signal, control.stop.clone(), signal as usize)?;
