@@ -439,6 +439,7 @@ impl Batch {
         self.times.clear();
         self.numbers.clear();
         self.exact.clear();
+        self.flush = false;
     }
 }
 
@@ -454,6 +455,8 @@ struct Writer<W> {
     /// The text, until the thread takes it.
     text: Option<CsvText<W>>,
     thread: Option<Running>,
+    /// No thread could be started: the text stays here.
+    inline: bool,
 }
 
 /// A writer thread and the channels to and from it.
@@ -466,7 +469,7 @@ struct Running {
 impl<W: Write + Send + 'static> Writer<W> {
     fn new(text: CsvText<W>) -> Writer<W> {
         let rows = ((1 << 15) / (text.formats.len() + 1)).max(1);
-        Writer { batch: Batch::default(), rows, text: Some(text), thread: None }
+        Writer { batch: Batch::default(), rows, text: Some(text), thread: None, inline: false }
     }
 
     #[inline]
@@ -481,20 +484,47 @@ impl<W: Write + Send + 'static> Writer<W> {
     }
 
     fn send(&mut self, flush: bool) -> std::io::Result<()> {
-        if let Some(text) = self.text.take() {
-            let (to_writer, batches) = std::sync::mpsc::sync_channel::<Batch>(2);
-            let (to_stepping, emptied) = std::sync::mpsc::channel();
-            let handle = std::thread::Builder::new().name("csv-writer".into()).spawn(move || write_batches(text, batches, to_stepping))?;
-            self.thread = Some(Running { to_writer, emptied, handle });
+        self.batch.flush = flush;
+        if self.thread.is_none() && !self.inline {
+            self.start_thread();
         }
-        let Some(running) = &self.thread else { return self.end() };
+        let Some(running) = &self.thread else {
+            // No thread (it could not start): the rows are written here.
+            let written = match self.text.as_mut() {
+                Some(text) => write_batch(text, &self.batch),
+                None => Err(std::io::Error::other("the CSV writer had stopped after an earlier error")),
+            };
+            self.batch.clear();
+            return written;
+        };
         let next = running.emptied.try_recv().unwrap_or_default();
-        let mut batch = std::mem::replace(&mut self.batch, next);
-        batch.flush = flush;
-        match running.to_writer.send(batch) {
+        match running.to_writer.send(std::mem::replace(&mut self.batch, next)) {
             Ok(()) => Ok(()),
             // The writer stopped: its error says why.
             Err(_) => self.end(),
+        }
+    }
+
+    /// The thread started with the text; if it cannot be, the text stays here and the rows are
+    /// written here from then on.
+    fn start_thread(&mut self) {
+        let Some(text) = self.text.take() else { return };
+        // The text goes to the thread through a slot, so that it is still here if the spawn fails.
+        let slot = std::sync::Arc::new(std::sync::Mutex::new(Some(text)));
+        let theirs = std::sync::Arc::clone(&slot);
+        let (to_writer, batches) = std::sync::mpsc::sync_channel::<Batch>(2);
+        let (to_stepping, emptied) = std::sync::mpsc::channel();
+        let spawned = std::thread::Builder::new().name("csv-writer".into()).spawn(move || {
+            let text = theirs.lock().unwrap_or_else(|e| e.into_inner()).take();
+            text.map_or(Ok(()), |text| write_batches(text, batches, to_stepping))
+        });
+        match spawned {
+            Ok(handle) => self.thread = Some(Running { to_writer, emptied, handle }),
+            Err(e) => {
+                log::warn!(target: "harness", "no thread for the CSV writer ({e}): its rows are written as stepping goes");
+                self.text = slot.lock().unwrap_or_else(|e| e.into_inner()).take();
+                self.inline = true;
+            }
         }
     }
 
@@ -929,19 +959,20 @@ mod tests {
     #[test]
     fn a_writer_thread_writes_what_the_stepping_thread_would() {
         // 10 000 rows are three batches (one holds (1 << 15) / 7 = 4681 of these), one more
-        // sent early with a flush; 3000 rows are written at the end without a thread. Either
-        // text equals the text written row by row, with the exact values (strings, Int64) of
-        // every row in place.
-        for (count, threaded) in [(10_000, true), (3000, false)] {
+        // sent early with a flush; 3000 rows are written at the end without a thread, and
+        // 10 000 by a writer whose thread could not start. Each text equals the text written
+        // row by row, with the exact values (strings, Int64) of every row in place.
+        for (count, threaded) in [(10_000, true), (3000, false), (10_000, false)] {
             let (columns, rows) = columns_and_rows(count);
             let inline = shared(usize::MAX);
             let mut text = CsvText::start(inline.clone(), &columns).unwrap();
             let written = shared(usize::MAX);
             let mut writer = Writer::new(CsvText::start(written.clone(), &columns).unwrap());
+            writer.inline = !threaded && count > 3000;
             for (k, (time, numbers, exact)) in rows.iter().enumerate() {
                 let row = Row { numbers, exact };
                 text.row(*time, row).unwrap();
-                writer.push(*time, row, threaded && k == 1234).unwrap();
+                writer.push(*time, row, count > 3000 && k == 1234).unwrap();
             }
             assert_eq!(writer.thread.is_some(), threaded);
             writer.end().unwrap();
