@@ -426,3 +426,36 @@ fn fmu_messages_go_to_the_log_with_the_instance_as_target() {
         "the error itself is always reported: {hidden}"
     );
 }
+
+#[test]
+fn every_writer_gives_the_same_csv_also_of_a_run_that_fails() {
+    // `--writer`: the FDI example (95 columns, 4001 rows: twelve batches for the thread), and
+    // a Gain pair whose second fails at 10 s (10 001 rows, past the first batch): each CSV is
+    // byte for byte the one formatted in the stepping thread, and the failing run keeps every
+    // row up to the failure.
+    let dir = tempfile::tempdir().unwrap();
+    let gain = dist("fmi2", "Gain");
+    let failing = ssd(
+        dir.path(),
+        new_system(dir.path())
+            .component("source", gain.to_str().unwrap(), &params(&[("u", 1.0)]))
+            .component("faulty", gain.to_str().unwrap(), &params(&[("fail_at_time", 10.0)]))
+            .connect("source.y", "faulty.u"),
+        20.0,
+    );
+    let (fdi, tach) = (systems("fdi_ekf.ssd"), systems("tach2_dead.json"));
+    for (args, rows, ok) in
+        [(vec![fdi.to_str().unwrap(), "--scenario", tach.to_str().unwrap()], 4001, true), (vec![failing.to_str().unwrap()], 10_001, false)]
+    {
+        let texts: Vec<Vec<Vec<String>>> = ["inline", "thread", "auto"]
+            .iter()
+            .map(|writer| {
+                let run = harness(dir.path(), &[&args[..], &["--writer", writer]].concat());
+                assert_eq!(run.ok, ok, "{writer}: {}", run.stderr);
+                assert_eq!(run.csv.len(), rows + 1, "{writer}: {}", run.stderr);
+                run.csv
+            })
+            .collect();
+        assert!(texts.iter().all(|t| *t == texts[0]), "{}: the writers' CSVs differ", args[0]);
+    }
+}
