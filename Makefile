@@ -138,7 +138,7 @@ bench: python libtbb gcc fmus
 	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 3 --alltypes 16
 	$(PYTHON) bench/scale.py --sizes 10000
 	$(PYTHON) bench/design.py --starts 50
-	$(PYTHON) bench/recording.py --stop 10 --repeat 3
+	$(PYTHON) bench/recording.py --stop 10 --repeat 5 --rounds 2
 	$(PYTHON) bench/loop.py --repeat 3
 	$(PYTHON) bench/campaign.py --fdi-ekf 250
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000

@@ -583,7 +583,7 @@ enum Sink {
     File(BufWriter<std::fs::File>),
     Inline(CsvText<BufWriter<std::fs::File>>),
     Thread(Writer<BufWriter<std::fs::File>>),
-    /// Started again, or the file given to a writer that could not start.
+    /// After a second `start`, or once a writer thread has ended (the run finished, or it failed).
     Gone,
 }
 
