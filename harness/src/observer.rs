@@ -452,11 +452,18 @@ struct Writer<W> {
     batch: Batch,
     /// Rows per batch: about 256 KiB of numbers.
     rows: usize,
-    /// The text, until the thread takes it.
-    text: Option<CsvText<W>>,
-    thread: Option<Running>,
-    /// No thread could be started: the text stays here.
-    inline: bool,
+    stage: Stage<W>,
+}
+
+/// Where a writer's rows go.
+enum Stage<W> {
+    /// No batch sent yet: the text is here, for the thread to take.
+    Waiting(CsvText<W>),
+    Running(Running),
+    /// No thread could be started: the rows are written here.
+    Here(CsvText<W>),
+    /// The thread ended (or `end` wrote the rows here).
+    Ended,
 }
 
 /// A writer thread and the channels to and from it.
@@ -466,10 +473,14 @@ struct Running {
     handle: std::thread::JoinHandle<std::io::Result<()>>,
 }
 
+fn stopped() -> std::io::Error {
+    std::io::Error::other("the CSV writer had stopped after an earlier error")
+}
+
 impl<W: Write + Send + 'static> Writer<W> {
     fn new(text: CsvText<W>) -> Writer<W> {
         let rows = ((1 << 15) / (text.formats.len() + 1)).max(1);
-        Writer { batch: Batch::default(), rows, text: Some(text), thread: None, inline: false }
+        Writer { batch: Batch::default(), rows, stage: Stage::Waiting(text) }
     }
 
     #[inline]
@@ -485,66 +496,63 @@ impl<W: Write + Send + 'static> Writer<W> {
 
     fn send(&mut self, flush: bool) -> std::io::Result<()> {
         self.batch.flush = flush;
-        if self.thread.is_none() && !self.inline {
-            self.start_thread();
-        }
-        let Some(running) = &self.thread else {
-            // No thread (it could not start): the rows are written here.
-            let written = match self.text.as_mut() {
-                Some(text) => write_batch(text, &self.batch),
-                None => Err(std::io::Error::other("the CSV writer had stopped after an earlier error")),
-            };
-            self.batch.clear();
-            return written;
+        self.stage = match std::mem::replace(&mut self.stage, Stage::Ended) {
+            Stage::Waiting(text) => start_thread(text),
+            stage => stage,
         };
-        let next = running.emptied.try_recv().unwrap_or_default();
-        match running.to_writer.send(std::mem::replace(&mut self.batch, next)) {
-            Ok(()) => Ok(()),
-            // The writer stopped: its error says why.
-            Err(_) => self.end(),
-        }
-    }
-
-    /// The thread started with the text; if it cannot be, the text stays here and the rows are
-    /// written here from then on.
-    fn start_thread(&mut self) {
-        let Some(text) = self.text.take() else { return };
-        // The text goes to the thread through a slot, so that it is still here if the spawn fails.
-        let slot = std::sync::Arc::new(std::sync::Mutex::new(Some(text)));
-        let theirs = std::sync::Arc::clone(&slot);
-        let (to_writer, batches) = std::sync::mpsc::sync_channel::<Batch>(2);
-        let (to_stepping, emptied) = std::sync::mpsc::channel();
-        let spawned = std::thread::Builder::new().name("csv-writer".into()).spawn(move || {
-            let text = theirs.lock().unwrap_or_else(|e| e.into_inner()).take();
-            text.map_or(Ok(()), |text| write_batches(text, batches, to_stepping))
-        });
-        match spawned {
-            Ok(handle) => self.thread = Some(Running { to_writer, emptied, handle }),
-            Err(e) => {
-                log::warn!(target: "harness", "no thread for the CSV writer ({e}): its rows are written as stepping goes");
-                self.text = slot.lock().unwrap_or_else(|e| e.into_inner()).take();
-                self.inline = true;
+        match &mut self.stage {
+            Stage::Running(running) => {
+                let next = running.emptied.try_recv().unwrap_or_default();
+                match running.to_writer.send(std::mem::replace(&mut self.batch, next)) {
+                    Ok(()) => Ok(()),
+                    // The writer stopped: its error says why.
+                    Err(_) => self.end(),
+                }
             }
+            Stage::Here(text) => {
+                let written = write_batch(text, &self.batch);
+                self.batch.clear();
+                written
+            }
+            Stage::Waiting(_) | Stage::Ended => Err(stopped()),
         }
     }
 
-    /// The rows still here written (by the thread, or here if it never started), the thread's
-    /// end waited for: the result (an error once).
+    /// The rows still here written (by the thread, or here if it never ran), the thread's end
+    /// waited for: the result (an error once).
     fn end(&mut self) -> std::io::Result<()> {
         let batch = std::mem::take(&mut self.batch);
-        if let Some(mut text) = self.text.take() {
-            return write_batch(&mut text, &batch).and_then(|()| text.out.flush());
+        match std::mem::replace(&mut self.stage, Stage::Ended) {
+            Stage::Waiting(mut text) | Stage::Here(mut text) => write_batch(&mut text, &batch).and_then(|()| text.out.flush()),
+            Stage::Running(running) => {
+                if !batch.times.is_empty() {
+                    let _ = running.to_writer.send(batch);
+                }
+                drop(running.to_writer);
+                running.handle.join().unwrap_or_else(|_| Err(std::io::Error::other("the CSV writer thread panicked")))
+            }
+            Stage::Ended => Err(stopped()),
         }
-        let Some(running) = self.thread.take() else {
-            return Err(std::io::Error::other("the CSV writer had stopped after an earlier error"));
-        };
-        if !batch.times.is_empty() {
-            let _ = running.to_writer.send(batch);
-        }
-        drop(running.to_writer);
-        match running.handle.join() {
-            Ok(result) => result,
-            Err(_) => Err(std::io::Error::other("the CSV writer thread panicked")),
+    }
+}
+
+/// The writer thread started with `text`; if it cannot be, the text stays here and the rows are
+/// written here from then on.
+fn start_thread<W: Write + Send + 'static>(text: CsvText<W>) -> Stage<W> {
+    // The text goes to the thread through a slot, so that it is still here if the spawn fails.
+    let slot = std::sync::Arc::new(std::sync::Mutex::new(Some(text)));
+    let theirs = std::sync::Arc::clone(&slot);
+    let (to_writer, batches) = std::sync::mpsc::sync_channel::<Batch>(2);
+    let (to_stepping, emptied) = std::sync::mpsc::channel();
+    let spawned = std::thread::Builder::new().name("csv-writer".into()).spawn(move || {
+        let text = theirs.lock().unwrap_or_else(|e| e.into_inner()).take();
+        text.map_or(Ok(()), |text| write_batches(text, batches, to_stepping))
+    });
+    match spawned {
+        Ok(handle) => Stage::Running(Running { to_writer, emptied, handle }),
+        Err(e) => {
+            log::warn!(target: "harness", "no thread for the CSV writer ({e}): its rows are written as stepping goes");
+            slot.lock().unwrap_or_else(|e| e.into_inner()).take().map_or(Stage::Ended, Stage::Here)
         }
     }
 }
@@ -624,12 +632,8 @@ impl Pace {
 impl CsvObserver {
     pub const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
 
-    /// Rows formatted where [`Writing::Auto`] says.
-    pub fn create(path: &Path) -> Result<CsvObserver, Error> {
-        CsvObserver::create_writing(path, Writing::Auto)
-    }
-
-    pub fn create_writing(path: &Path, writing: Writing) -> Result<CsvObserver, Error> {
+    /// The file `<path>.partial`, its rows formatted where `writing` says.
+    pub fn create(path: &Path, writing: Writing) -> Result<CsvObserver, Error> {
         let mut partial = path.as_os_str().to_owned();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
@@ -968,13 +972,18 @@ mod tests {
             let mut text = CsvText::start(inline.clone(), &columns).unwrap();
             let written = shared(usize::MAX);
             let mut writer = Writer::new(CsvText::start(written.clone(), &columns).unwrap());
-            writer.inline = !threaded && count > 3000;
+            if !threaded && count > 3000 {
+                // As after a failed spawn.
+                if let Stage::Waiting(text) = std::mem::replace(&mut writer.stage, Stage::Ended) {
+                    writer.stage = Stage::Here(text);
+                }
+            }
             for (k, (time, numbers, exact)) in rows.iter().enumerate() {
                 let row = Row { numbers, exact };
                 text.row(*time, row).unwrap();
                 writer.push(*time, row, count > 3000 && k == 1234).unwrap();
             }
-            assert_eq!(writer.thread.is_some(), threaded);
+            assert_eq!(matches!(writer.stage, Stage::Running(_)), threaded);
             writer.end().unwrap();
             let (inline, written) = (inline.bytes.lock().unwrap().clone(), written.bytes.lock().unwrap().clone());
             assert_eq!(String::from_utf8(inline.clone()).unwrap().lines().count(), count + 1);
@@ -1025,7 +1034,7 @@ mod tests {
         for (i, writing) in [Writing::Inline, Writing::Thread, Writing::Auto].into_iter().enumerate() {
             for finished in [true, false] {
                 let path = dir.join(format!("out{i}{finished}.csv"));
-                let mut csv = CsvObserver::create_writing(&path, writing).unwrap();
+                let mut csv = CsvObserver::create(&path, writing).unwrap();
                 csv.start(&columns).unwrap();
                 for (time, numbers, exact) in &rows {
                     csv.observe(*time, Row { numbers, exact }).unwrap();

@@ -398,7 +398,7 @@ fn run(args: RunArgs) -> Result<()> {
     let events: Vec<String> = args.events.as_deref().unwrap_or(&system.events).iter().map(|n| qualified(&system, n)).collect();
     simulation.watch_events(&events)?;
 
-    let mut csv = args.output.as_deref().map(|path| CsvObserver::create_writing(path, args.writer.into())).transpose()?;
+    let mut csv = args.output.as_deref().map(|path| CsvObserver::create(path, args.writer.into())).transpose()?;
     let control = simulation.control();
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
         signal_hook::flag::register_usize(signal, control.stop.clone(), signal as usize)?;
