@@ -144,7 +144,8 @@ bench: python libtbb gcc fmus
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000
 
 bench-full: python libtbb gcc fmus
-	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 5 --alltypes 16
+	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 7 --alltypes 16
+	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 5 --isolated-sizes 1 --stop 100
 	$(PYTHON) bench/scale.py --sizes 1000,10000,50000
 	$(PYTHON) bench/design.py --starts 300
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000,100000

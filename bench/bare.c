@@ -4,7 +4,10 @@
  * minus this one.
  *
  * Each step is Jacobi, as the harness's: instance i > 0 is given instance i - 1's output of the
- * step before (one set), every instance steps, every output is got (one get each).
+ * step before (one set), every instance steps, and every output another instance reads is got
+ * (one get each, all but the last instance's). The last instance's output, which nothing reads
+ * between steps, is got once after the last step (inside the timing): what fmpy's container and
+ * the harness (since it reads observed-only outputs at the observer's rows) do.
  *
  * Build: gcc -O2 bare.c -o bare -ldl
  * Usage: bare LIBRARY FMI_VERSION TOKEN INPUT_VR OUTPUT_VR N STEPS STEP_SIZE U0 (the first input)
@@ -110,8 +113,9 @@ int main(int argc, char **argv) {
             double t = (double)k * h;
             for (i = 1; i < n; i++) CHECK(set(c[i], &in, 1, &y[i - 1]), "fmi2SetReal");
             for (i = 0; i < n; i++) CHECK(step(c[i], t, h, 1), "fmi2DoStep");
-            for (i = 0; i < n; i++) CHECK(get(c[i], &out, 1, &y[i]), "fmi2GetReal");
+            for (i = 0; i + 1 < n; i++) CHECK(get(c[i], &out, 1, &y[i]), "fmi2GetReal");
         }
+        CHECK(get(c[n - 1], &out, 1, &y[n - 1]), "fmi2GetReal");
         clock_gettime(CLOCK_MONOTONIC, &t1);
     } else {
         Instantiate3 instantiate = (Instantiate3)symbol(lib, "fmi3InstantiateCoSimulation");
@@ -138,8 +142,9 @@ int main(int argc, char **argv) {
             double t = (double)k * h;
             for (i = 1; i < n; i++) CHECK(set(c[i], &in, 1, &y[i - 1], 1), "fmi3SetFloat64");
             for (i = 0; i < n; i++) CHECK(step(c[i], t, h, true, &event, &terminate, &early, &last), "fmi3DoStep");
-            for (i = 0; i < n; i++) CHECK(get(c[i], &out, 1, &y[i], 1), "fmi3GetFloat64");
+            for (i = 0; i + 1 < n; i++) CHECK(get(c[i], &out, 1, &y[i], 1), "fmi3GetFloat64");
         }
+        CHECK(get(c[n - 1], &out, 1, &y[n - 1], 1), "fmi3GetFloat64");
         clock_gettime(CLOCK_MONOTONIC, &t1);
     }
     double seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);

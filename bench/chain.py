@@ -8,7 +8,8 @@ and 3.0 (libcosim is FMI 2 only), in
 - ecos (ecospy; step(10000) timed),
 - fmpy's Rust container FMU (one doStep over 10 s with a fixed internal step of 1 ms; timed),
 - the bare loop (bench/bare.c, built with gcc): the calls a master must make (a set, a doStep,
-  a get per FMU and step) in C and nothing else, which is the time inside the FMUs. Below each
+  a get of each output another FMU reads per step, the chain's last output once at the end) in C
+  and nothing else, which is the time inside the FMUs. Below each
   table, every master's own share per FMU-step is its figure minus the bare loop's (issue 23,
   goal 1), with each peer's share over the harness's.
 
@@ -17,7 +18,7 @@ master's result is checked: the chain's last output must equal the first input (
 A second table puts each FMU in a process of its own: the harness's workers (`--isolate`) beside
 ecos's proxyfmu, with the in-process numbers of both in the same run.
 
-Usage: python bench/chain.py [--sizes 2,8,32] [--isolated-sizes 1,4] [--repeat 3] [--alltypes 16]
+Usage: python bench/chain.py [--sizes 2,8,32] [--isolated-sizes 1,4] [--repeat 3] [--alltypes 16] [--stop 10]
 """
 import argparse
 import json
@@ -260,12 +261,16 @@ def alltypes(version: int, directory: Path) -> Chain:
 
 
 def main() -> None:
+    global STOP, STEPS
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--sizes", default="2,8,32")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--isolated-sizes", default="1,4")
     parser.add_argument("--alltypes", default="", help="chain sizes of AllTypes C FMUs (FMI 2.0 and 3.0), e.g. 16")
+    parser.add_argument("--stop", type=float, default=STOP,
+                        help="simulated seconds (10: the issue's chains; 100 takes each process's warm-up out of a 2-FMU chain's figure)")
     args = parser.parse_args()
+    STOP, STEPS = args.stop, round(args.stop / STEP)
     for path in (GAIN, HARNESS):
         if not path.exists():
             sys.exit(f"{path} is missing: run `make fmus` first")
@@ -304,16 +309,20 @@ def table(title, chain, masters, sizes, work, repeat):
     results = {}
     for n in sizes:
         ssp = chain_ssd(chain, n, work)
-        for name, run in masters.items():
-            times, failures = [], []
-            for _ in range(repeat):
+        times = {name: [] for name in masters}
+        failures = {name: [] for name in masters}
+        # Round by round, every master once per round: this machine's slow phases (seconds
+        # long, up to 2x) then fall on all of them alike.
+        for _ in range(repeat):
+            for name, run in masters.items():
                 try:
-                    times.append(run(chain, n, ssp, work))
+                    times[name].append(run(chain, n, ssp, work))
                 except Exception as e:  # a peer that cannot run here is reported, not fatal
-                    failures.append(f"failed: {type(e).__name__}: {e}"[:60])
+                    failures[name].append(f"failed: {type(e).__name__}: {e}"[:60])
+        for name in masters:
             # ecos now and then gives a chain output of 0 on a first run: the best of the runs
             # that passed their check counts, a cell fails only when every run did.
-            results[(name, n)] = min(times) if times else failures[0]
+            results[(name, n)] = min(times[name]) if times[name] else failures[name][0]
     W = 20  # a cell's width
     print(f"\nµs per FMU-step, {title}")
     header = f"{'master':<18}" + "".join(f"{'N = ' + str(n):>{W}}" for n in sizes)

@@ -343,7 +343,9 @@ impl Simulation {
     }
 
     pub fn time_at(&self, tick: u64) -> f64 {
-        self.start + tick as f64 * self.step
+        // A tick fits an i64 (a run's tick count comes from an f64 quotient), and the signed
+        // conversion is one instruction where the unsigned one is a branch and several.
+        self.start + tick as i64 as f64 * self.step
     }
 
     /// The tick of `time`, if it is on the grid and within the run.
@@ -438,6 +440,7 @@ impl Simulation {
 
     fn observe(&mut self, tick: u64, observer: &mut dyn Observer) -> Result<(), Error> {
         let time = self.time_at(tick);
+        self.network.read_rows().map_err(|e| e.at(time))?;
         observer.observe(time, self.probes.read(&self.network))
     }
 
@@ -455,16 +458,24 @@ impl Simulation {
             Method::Jacobi => {
                 // The published values change only in the second loop: every component reads
                 // t_k's. Isolated components step in parallel between the two loops.
-                for node in &mut network.nodes {
+                let mut running = false;
+                for (i, node) in network.nodes.iter_mut().enumerate() {
                     if node.starts(k) {
                         node.set_inputs::<false>(&network.values, &network.exact).map_err(|e| e.at(t))?;
-                        node.instance.begin_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))?;
+                        match node.instance.begin_step(t, node.rate as f64 * self.step).map_err(|e| e.at(t))? {
+                            Some(StepEnd::Terminate { at }) => ask = ask.or(Some((i, at))),
+                            Some(StepEnd::Done) => {}
+                            None => running = true,
+                        }
                     }
                 }
                 for (i, node) in network.nodes.iter_mut().enumerate() {
-                    if node.starts(k) {
+                    if running && node.starts(k) && node.instance.is_isolated() {
                         if let StepEnd::Terminate { at } = node.instance.end_step().map_err(|e| e.at(t))? {
-                            ask = ask.or(Some((i, at)));
+                            // The first in node order, also before one in this process.
+                            if ask.is_none_or(|(j, _)| i < j) {
+                                ask = Some((i, at));
+                            }
                         }
                     }
                     if node.ends(k) {
@@ -512,6 +523,8 @@ impl Simulation {
 
     fn advance(&mut self, observer: &mut dyn Observer, pause: Option<&Pause>, mut progress: impl FnMut(u64, u64)) -> Result<Ended, Error> {
         observer.start(&self.probes.columns)?;
+        // Conditions and scenarios may have come since the last run.
+        self.network.plan_reads(self.output_every);
         let mut rows = 0;
         let result = (|| {
             let from = match self.paused.take() {
@@ -660,6 +673,13 @@ impl Simulation {
     /// The time the scenario's first event took effect in the last run.
     pub fn scenario_began(&self) -> Option<f64> {
         self.manipulator.first_applied().map(|k| self.time_at(k))
+    }
+
+    /// How many Float64 values a step reads from each instance, where the last run left the
+    /// others to the observer's rows (`None`: every one it publishes). See
+    /// [`Network::plan_reads`](crate::wiring::Network::plan_reads).
+    pub fn step_reads(&self) -> Vec<Option<usize>> {
+        self.network.nodes.iter().map(|n| n.step_reads()).collect()
     }
 
     /// Resolve a condition ("instance.output > 0.3") against this system, for [`Pause::When`].

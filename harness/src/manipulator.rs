@@ -259,6 +259,7 @@ impl Condition {
         let value = parameter_value(var, &info, &ParameterValue::parse_cli(value)).map_err(&bad)?;
         let value = value.number().ok_or_else(|| bad(format!("{} is not a number", value.text())))?;
         let slot = network.publish(node, &target.var.clone(), target.total) + target.first;
+        network.read_between_rows(slot);
         Ok(Condition { text: text.to_string(), slot, comparison, value })
     }
 

@@ -275,7 +275,8 @@ pub struct CsvObserver {
     /// The run ended (the rows are flushed); the file is renamed.
     finished: bool,
     committed: bool,
-    writing: Writing,
+    /// Rows go to a writer thread (what `Writing` came to on this machine).
+    threaded: bool,
     sink: Sink,
     pace: Pace,
 }
@@ -643,7 +644,9 @@ impl CsvObserver {
             partial,
             finished: false,
             committed: false,
-            writing,
+            // Decided here, out of the run's timing: `available_parallelism` reads the
+            // cgroup's files (about 0.1 ms).
+            threaded: writing.threaded(),
             sink: Sink::File(BufWriter::with_capacity(1 << 16, file)),
             pace: Pace::new(),
         })
@@ -679,7 +682,7 @@ impl Observer for CsvObserver {
             return Err(self.io(std::io::Error::other("the CSV was started twice")));
         };
         let text = CsvText::start(out, columns).map_err(|e| self.io(e))?;
-        self.sink = if self.writing.threaded() { Sink::Thread(Writer::new(text)) } else { Sink::Inline(text) };
+        self.sink = if self.threaded { Sink::Thread(Writer::new(text)) } else { Sink::Inline(text) };
         Ok(())
     }
 

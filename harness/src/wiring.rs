@@ -368,11 +368,24 @@ pub struct Node {
     pub exact_ports: Vec<ExactPorts>,
     /// Let NaN and infinite outputs through instead of stopping the run.
     pub allow_non_finite: bool,
+    /// The Float64 outputs a step reads when the others are read only at the observer's rows
+    /// ([`Network::plan_reads`]); `None`: every one, at every step.
+    step_reads: Option<StepReads>,
+}
+
+/// Float64 outputs that something reads between rows (an input, a condition), of a node whose
+/// other published Float64 outputs only an observer reads.
+#[derive(Clone, Debug, Default)]
+struct StepReads {
+    vrs: Vec<u32>,
+    /// Each value's index among the port's outputs.
+    values: Vec<usize>,
+    buf: Vec<f64>,
 }
 
 impl Node {
     pub fn new(instance: Instance, rate: u64) -> Node {
-        Node { instance, rate, ports: vec![NumberPorts::of(VarType::Real)], exact_ports: vec![], allow_non_finite: false }
+        Node { instance, rate, ports: vec![NumberPorts::of(VarType::Real)], exact_ports: vec![], allow_non_finite: false, step_reads: None }
     }
 
     /// Whether the node starts a step at tick k (no division for the common rate 1).
@@ -463,7 +476,7 @@ impl Node {
 
     /// Set every input from the published values. With `TRACK`, returns whether any input
     /// changed (initialization); stepping does not need to know.
-    #[inline]
+    #[inline(always)]
     pub fn set_inputs<const TRACK: bool>(&mut self, values: &[f64], exact: &[Value]) -> Result<bool, Error> {
         let mut changed = false;
         // The hot path: Float64, which needs no fitting.
@@ -535,9 +548,9 @@ impl Node {
         Ok(())
     }
 
-    /// Read every published output into `values` and `exact`.
-    #[inline]
-    pub fn get_outputs(&mut self, values: &mut [f64], exact: &mut [Value]) -> Result<(), Error> {
+    /// Read every published Float64 output into `values`.
+    #[inline(always)]
+    fn get_float64(&mut self, values: &mut [f64]) -> Result<(), Error> {
         let p = &mut self.ports[0];
         if !p.out_vrs.is_empty() {
             self.instance.get_real(&p.out_vrs, &mut p.out_buf)?;
@@ -549,10 +562,75 @@ impl Node {
                 values[*slot] = modifier.apply(*raw);
             }
         }
+        Ok(())
+    }
+
+    /// Read the Float64 outputs of [`Node::step_reads`] into `values`.
+    fn get_step_reads(&mut self, values: &mut [f64]) -> Result<(), Error> {
+        let Some(r) = &mut self.step_reads else { return Ok(()) };
+        self.instance.get_real(&r.vrs, &mut r.buf)?;
+        let p = &mut self.ports[0];
+        let mut failed = None;
+        for (&i, &raw) in r.values.iter().zip(&r.buf) {
+            p.out_buf[i] = raw;
+            if !raw.is_finite() && !self.allow_non_finite {
+                failed = Some(i);
+                break;
+            }
+            values[p.out_slots[i]] = p.out_mods[i].apply(raw);
+        }
+        failed.map_or(Ok(()), |i| Err(self.non_finite(0, i)))
+    }
+
+    /// Read the published outputs a step reads into `values` and `exact`: every one, or
+    /// those [`Network::plan_reads`] left to it.
+    #[inline(always)]
+    pub fn get_outputs(&mut self, values: &mut [f64], exact: &mut [Value]) -> Result<(), Error> {
+        match &self.step_reads {
+            None => self.get_float64(values)?,
+            // A chain's last link: nothing to read until the row.
+            Some(r) if r.vrs.is_empty() => {}
+            Some(_) => self.get_step_reads(values)?,
+        }
         if self.ports.len() > 1 || !self.exact_ports.is_empty() {
             self.get_other(values, exact)?;
         }
         Ok(())
+    }
+
+    /// Read the Float64 outputs that steps leave to the observer's rows (none unless
+    /// [`Network::plan_reads`] left some).
+    pub fn read_row(&mut self, values: &mut [f64]) -> Result<(), Error> {
+        if self.step_reads.is_some() {
+            self.get_float64(values)?;
+        }
+        Ok(())
+    }
+
+    /// How many Float64 values a step reads, when not every published one.
+    pub fn step_reads(&self) -> Option<usize> {
+        self.step_reads.as_ref().map(|r| r.values.len())
+    }
+
+    /// Let steps read only the Float64 outputs whose slot `stepped` marks (`lazy`), or every
+    /// one. A node of another rate reads all: between its step ends, the FMU is already past
+    /// what it published.
+    fn plan_reads(&mut self, lazy: bool, stepped: &[bool]) {
+        let p = &self.ports[0];
+        let mut reads = self.step_reads.take().unwrap_or_default();
+        reads.vrs.clear();
+        reads.values.clear();
+        let ends = p.out_first.iter().skip(1).copied().chain(std::iter::once(p.out_slots.len()));
+        for ((vr, first), end) in p.out_vrs.iter().zip(&p.out_first).zip(ends) {
+            if (*first..end).any(|i| stepped[p.out_slots[i]]) {
+                reads.vrs.push(*vr);
+                reads.values.extend(*first..end);
+            }
+        }
+        if lazy && self.rate == 1 && reads.values.len() < p.out_slots.len() {
+            reads.buf.resize(reads.values.len(), 0.0);
+            self.step_reads = Some(reads);
+        }
     }
 
     /// Keep every unconnected input at the value the FMU has now (its start value or a
@@ -682,6 +760,9 @@ pub struct Network {
     pub values: Vec<f64>,
     /// One exact value per published Int64, UInt64, String or Binary output value.
     pub exact: Vec<Value>,
+    /// Slots read between the observer's rows other than by inputs: conditions'. (An event
+    /// log watches discrete types, which steps always read.)
+    read_between_rows: Vec<usize>,
 }
 
 fn article(word: &str) -> &'static str {
@@ -768,7 +849,7 @@ impl Network {
     pub fn new(system: &System, nodes: Vec<Node>) -> Result<Network, Error> {
         let names: Vec<String> = system.components.iter().map(|c| c.name.clone()).collect();
         let by_name = names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
-        let mut network = Network { nodes, names, by_name, values: Vec::new(), exact: Vec::new() };
+        let mut network = Network { nodes, names, by_name, values: Vec::new(), exact: Vec::new(), read_between_rows: Vec::new() };
         let sys_err = |line: usize, message: String| Error::System { file: system.file.display().to_string(), line: Some(line), message };
         for c in &system.connections {
             let (a, b) = (network.index(&c.from.0).unwrap_or(0), network.index(&c.to.0).unwrap_or(0));
@@ -908,6 +989,44 @@ impl Network {
             return slot;
         }
         self.nodes[node].exact_ports.iter().find(|p| p.ty == Some(var.ty)).and_then(|p| p.shadow(slot)).unwrap_or(0)
+    }
+
+    /// Slot `slot` is read between the observer's rows (by a condition): steps read it.
+    pub fn read_between_rows(&mut self, slot: usize) {
+        self.read_between_rows.push(slot);
+    }
+
+    /// Let each step read only the Float64 outputs that something reads between the
+    /// observer's rows, which come every `rows_every` ticks: an input's source or a condition.
+    /// The others are read at the rows ([`Network::read_rows`]). A chain's last
+    /// output, observed every 100 ticks, is then read at those ticks only, as a hand-written
+    /// loop would.
+    pub fn plan_reads(&mut self, rows_every: u64) {
+        let mut stepped = vec![false; self.values.len()];
+        for node in &self.nodes {
+            for p in &node.ports {
+                p.sources.iter().flatten().for_each(|s| stepped[s.slot] = true);
+            }
+            for p in &node.exact_ports {
+                for s in p.sources.iter().flatten() {
+                    if let ExactSource::Number(s) = s {
+                        stepped[s.slot] = true;
+                    }
+                }
+            }
+        }
+        self.read_between_rows.iter().for_each(|&slot| stepped[slot] = true);
+        for node in &mut self.nodes {
+            node.plan_reads(rows_every > 1, &stepped);
+        }
+    }
+
+    /// Read what steps left to the observer's rows ([`Network::plan_reads`]).
+    pub fn read_rows(&mut self) -> Result<(), Error> {
+        for node in &mut self.nodes {
+            node.read_row(&mut self.values)?;
+        }
+        Ok(())
     }
 
     /// Done adding ports.

@@ -9,15 +9,7 @@ use harness::observer::MemoryObserver;
 use harness::system::System;
 use std::path::Path;
 
-fn system() -> System {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let fmu = |version: &str, model: &str| root.join(format!("../dist/{version}/{model}.fmu")).display().to_string();
-    System::new("loop", root)
-        .component("TwoMass", &fmu("fmi3", "TwoMass"), &[])
-        .component("ctrl", &fmu("fmi2", "Gain"), &[])
-        .connect_linear("TwoMass.x1", "ctrl.u", -5.0, 0.0)
-        .connect_linear("ctrl.y", "TwoMass.F", -5.0, 0.0)
-}
+mod common;
 
 fn event(time: f64, action: Action) -> Event {
     Event { time: Some(time), when: None, model: "ctrl".into(), variable: "y".into(), action, index: 1 }
@@ -44,7 +36,7 @@ fn fork_equals_the_whole_run(isolate: bool) {
     let (kick, end) = (event(0.2, Action::Bias(1.0)), event(0.5, Action::Reset));
     let mut settings = Settings::new(0.0, 1.0, 1e-3);
     settings.isolate = isolate;
-    let system = system();
+    let system = common::two_mass_loop();
     let mut simulation = Simulation::new(&system, &settings, None, Some(&scenario(vec![kick.clone(), end.clone()]))).unwrap();
     let mut whole = MemoryObserver::default();
     simulation.run(&mut whole, |_, _| {}).unwrap();
@@ -81,7 +73,7 @@ fn a_forked_run_of_isolated_fmus_equals_the_run_from_the_start() {
 
 #[test]
 fn a_paused_run_goes_on_as_if_never_paused_and_only_a_paused_run_forks() {
-    let system = system();
+    let system = common::two_mass_loop();
     let settings = Settings::new(0.0, 0.4, 1e-3);
     let kick = scenario(vec![event(0.1, Action::Bias(1.0))]);
     let mut simulation = Simulation::new(&system, &settings, None, Some(&kick)).unwrap();

@@ -151,7 +151,8 @@ struct RunArgs {
     /// enumeration item's name, a string, hex bytes for a Binary)
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
-    /// Record every n-th communication point, and the last
+    /// Record every n-th communication point, and the last (an output only the observer reads
+    /// is then read at those points only)
     #[arg(long, default_value_t = 1)]
     output_every: u64,
     /// Let NaN and infinite outputs through into the results (else the run stops, naming the
@@ -431,11 +432,13 @@ fn run(args: RunArgs) -> Result<()> {
         );
         bar
     });
+    // Initialization is set-up, not stepping: `--timing` reports it apart (issue #23 goal 3).
+    let initialized = simulation.initialize();
     let clock = std::time::Instant::now();
     let setup = setup_clock.elapsed().as_secs_f64();
     let mut last_line = clock;
     let (start, step) = (settings.start_time, settings.step_size);
-    let result = simulation.run(&mut all, |done, total| {
+    let result = initialized.and_then(|()| simulation.run(&mut all, |done, total| {
         let t = start + done as f64 * step;
         let wall = clock.elapsed().as_secs_f64();
         let rate = (t - start) / wall.max(1e-9);
@@ -450,7 +453,7 @@ fn run(args: RunArgs) -> Result<()> {
             }
             None => {}
         }
-    });
+    }));
     let elapsed = clock.elapsed().as_secs_f64();
     EXIT_WATCH.lock().unwrap_or_else(|e| e.into_inner()).take();
     if let Some(bar) = bar {

@@ -71,8 +71,6 @@ pub struct Instance {
     pub name: String,
     pub info: Arc<ModelInfo>,
     backend: Backend,
-    /// A step begun in this process, its outcome kept for [`Instance::end_step`].
-    finished: Option<StepEnd>,
 }
 
 /// The calls both backends have, forwarded.
@@ -92,14 +90,14 @@ impl Instance {
     /// Instantiate in this process.
     pub fn instantiate(fmu: &Fmu, name: &str) -> Result<Instance, Error> {
         let local = Local::instantiate(fmu, name)?;
-        Ok(Instance { name: name.to_string(), info: fmu.info.clone(), backend: Backend::Local(local), finished: None })
+        Ok(Instance { name: name.to_string(), info: fmu.info.clone(), backend: Backend::Local(local) })
     }
 
     /// Instantiate in a worker process of its own (the FMU is unpacked and loaded there, never
     /// in this process).
     pub fn isolated(path: &Path, name: &str, isolation: &Isolation) -> Result<Instance, Error> {
         let (isolated, info) = Isolated::spawn(path, name, isolation)?;
-        Ok(Instance { name: name.to_string(), info, backend: Backend::Isolated(Box::new(isolated)), finished: None })
+        Ok(Instance { name: name.to_string(), info, backend: Backend::Isolated(Box::new(isolated)) })
     }
 
     /// Whether the instance runs in a worker process.
@@ -139,7 +137,7 @@ impl Instance {
     }
 
     /// Set Float64 variables: the hot path.
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
         match &mut self.backend {
             Backend::Local(b) => b.set_real(vrs, values),
@@ -148,7 +146,7 @@ impl Instance {
     }
 
     /// Get Float64 variables: the hot path.
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Error> {
         match &mut self.backend {
             Backend::Local(b) => b.get_real(vrs, values),
@@ -156,24 +154,23 @@ impl Instance {
         }
     }
 
-    /// Start a step; [`Instance::end_step`] says how it ended. In this process the step is
-    /// taken at once; in a worker it runs while the master starts the steps of the others (so
-    /// isolated components step in parallel under Jacobi).
-    #[inline]
-    pub fn begin_step(&mut self, time: f64, step: f64) -> Result<(), Error> {
+    /// Start a step. In this process it is taken at once, and how it ended is returned; in
+    /// a worker it runs while the master starts the steps of the others (so isolated
+    /// components step in parallel under Jacobi), and `None` says to ask
+    /// [`Instance::end_step`].
+    #[inline(always)]
+    pub fn begin_step(&mut self, time: f64, step: f64) -> Result<Option<StepEnd>, Error> {
         match &mut self.backend {
-            Backend::Local(b) => {
-                self.finished = Some(b.do_step(time, step)?);
-                Ok(())
-            }
-            Backend::Isolated(b) => b.begin_step(time, step),
+            Backend::Local(b) => b.do_step(time, step).map(Some),
+            Backend::Isolated(b) => b.begin_step(time, step).map(|()| None),
         }
     }
 
+    /// How a step that [`Instance::begin_step`] left running ended.
     #[inline]
     pub fn end_step(&mut self) -> Result<StepEnd, Error> {
         match &mut self.backend {
-            Backend::Local(_) => Ok(self.finished.take().unwrap_or(StepEnd::Done)),
+            Backend::Local(_) => Ok(StepEnd::Done),
             Backend::Isolated(b) => b.end_step(),
         }
     }

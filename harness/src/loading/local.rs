@@ -269,7 +269,7 @@ impl Local {
         self.check(function, unsafe { reset(self.handle) })
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Error> {
         debug_assert_eq!(vrs.len(), values.len());
         // SAFETY: a live handle; both slices hold vrs.len() elements.
@@ -280,7 +280,7 @@ impl Local {
         self.check("set Real/Float64", status)
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Error> {
         debug_assert_eq!(vrs.len(), values.len());
         // SAFETY: as in set_real.
@@ -382,7 +382,7 @@ impl Local {
         self.check("get Boolean", status)
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<StepEnd, Error> {
         match &self.fmu.loaded.api {
             Api::V2(api) => {
