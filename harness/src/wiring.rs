@@ -763,6 +763,8 @@ pub struct Network {
     /// Slots read between the observer's rows other than by inputs: conditions'. (An event
     /// log watches discrete types, which steps always read.)
     read_between_rows: Vec<usize>,
+    /// Some node leaves outputs to the rows ([`Network::plan_reads`]).
+    rows_read: bool,
 }
 
 fn article(word: &str) -> &'static str {
@@ -849,7 +851,8 @@ impl Network {
     pub fn new(system: &System, nodes: Vec<Node>) -> Result<Network, Error> {
         let names: Vec<String> = system.components.iter().map(|c| c.name.clone()).collect();
         let by_name = names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
-        let mut network = Network { nodes, names, by_name, values: Vec::new(), exact: Vec::new(), read_between_rows: Vec::new() };
+        let mut network =
+            Network { nodes, names, by_name, values: Vec::new(), exact: Vec::new(), read_between_rows: Vec::new(), rows_read: false };
         let sys_err = |line: usize, message: String| Error::System { file: system.file.display().to_string(), line: Some(line), message };
         for c in &system.connections {
             let (a, b) = (network.index(&c.from.0).unwrap_or(0), network.index(&c.to.0).unwrap_or(0));
@@ -1019,10 +1022,15 @@ impl Network {
         for node in &mut self.nodes {
             node.plan_reads(rows_every > 1, &stepped);
         }
+        self.rows_read = self.nodes.iter().any(|n| n.step_reads.is_some());
     }
 
     /// Read what steps left to the observer's rows ([`Network::plan_reads`]).
+    #[inline]
     pub fn read_rows(&mut self) -> Result<(), Error> {
+        if !self.rows_read {
+            return Ok(());
+        }
         for node in &mut self.nodes {
             node.read_row(&mut self.values)?;
         }

@@ -125,6 +125,8 @@ impl Instance {
         fn get_values(&mut self, ty: VarType, vrs: &[u32], out: &mut [Value]) -> Result<(), Error>;
         /// Set Int64, UInt64, String or Binary variables (Int64/UInt64 already checked to fit).
         fn set_values(&mut self, ty: VarType, vrs: &[u32], values: &[Value]) -> Result<(), Error>;
+        /// Gauss-Seidel's step: inlined, as [`Instance::begin_step`] is for Jacobi.
+        #[inline(always)]
         fn do_step(&mut self, time: f64, step: f64) -> Result<StepEnd, Error>;
         /// Save the instance's state (needs canGetAndSetFMUstate).
         fn get_state(&mut self) -> Result<SavedState, Error>;
