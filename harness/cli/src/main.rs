@@ -433,7 +433,10 @@ fn run(args: RunArgs) -> Result<()> {
         bar
     });
     // Initialization is set-up, not stepping: `--timing` reports it apart (issue #23 goal 3).
-    let initialized = simulation.initialize();
+    let initialized = simulation.initialize().inspect_err(|_| {
+        // As when a run's own initialization fails: the CSV keeps its header.
+        let _ = all.start(simulation.columns()).and_then(|()| all.finish());
+    });
     let clock = std::time::Instant::now();
     let setup = setup_clock.elapsed().as_secs_f64();
     let mut last_line = clock;
