@@ -111,6 +111,12 @@ pub struct Ports<T, S, M> {
     held: bool,
 }
 
+/// Each variable's value range, from the first value of each (`first`) and the count of all.
+fn ranges<'a>(vrs: &'a [u32], first: &'a [usize], len: usize) -> impl Iterator<Item = (u32, std::ops::Range<usize>)> + 'a {
+    let ends = first.iter().skip(1).copied().chain(std::iter::once(len));
+    vrs.iter().zip(first.iter().zip(ends)).map(|(vr, (a, b))| (*vr, *a..b))
+}
+
 /// Ports of the types `values` holds.
 pub type NumberPorts = Ports<f64, Source, Modifier>;
 /// Ports of the types `exact` holds.
@@ -189,8 +195,12 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
 
     /// The value ranges of the inputs, variable by variable.
     fn input_ranges(&self) -> impl Iterator<Item = (u32, std::ops::Range<usize>)> + '_ {
-        let ends = self.in_first.iter().skip(1).copied().chain(std::iter::once(self.sources.len()));
-        self.in_vrs.iter().zip(self.in_first.iter().zip(ends)).map(|(vr, (a, b))| (*vr, *a..b))
+        ranges(&self.in_vrs, &self.in_first, self.sources.len())
+    }
+
+    /// The value ranges of the outputs, variable by variable.
+    fn output_ranges(&self) -> impl Iterator<Item = (u32, std::ops::Range<usize>)> + '_ {
+        ranges(&self.out_vrs, &self.out_first, self.out_slots.len())
     }
 
     fn is_empty(&self) -> bool {
@@ -620,11 +630,10 @@ impl Node {
         let mut reads = self.step_reads.take().unwrap_or_default();
         reads.vrs.clear();
         reads.values.clear();
-        let ends = p.out_first.iter().skip(1).copied().chain(std::iter::once(p.out_slots.len()));
-        for ((vr, first), end) in p.out_vrs.iter().zip(&p.out_first).zip(ends) {
-            if (*first..end).any(|i| stepped[p.out_slots[i]]) {
-                reads.vrs.push(*vr);
-                reads.values.extend(*first..end);
+        for (vr, range) in p.output_ranges() {
+            if range.clone().any(|i| stepped[p.out_slots[i]]) {
+                reads.vrs.push(vr);
+                reads.values.extend(range);
             }
         }
         if lazy && self.rate == 1 && reads.values.len() < p.out_slots.len() {
