@@ -22,6 +22,7 @@ use crate::Error;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
@@ -98,6 +99,15 @@ pub struct Ended {
     /// The instance that asked to end the simulation (FMI 3.0 terminateSimulation, FMI 2.0
     /// fmi2Discard with fmi2Terminated) and the last time it reached.
     pub requested_by: Option<(String, f64)>,
+    /// The wall time this call spent initializing the FMUs (zero when they were initialized
+    /// before it, or it went on from a pause): set-up, not stepping (`--timing`, issue #23).
+    pub initialization: Duration,
+}
+
+impl Ended {
+    fn at(tick: u64, rows: u64, requested_by: Option<(String, f64)>) -> Ended {
+        Ended { tick, rows, requested_by, initialization: Duration::ZERO }
+    }
 }
 
 impl Settings {
@@ -270,7 +280,7 @@ impl Simulation {
             }
             let timeout = settings.call_timeout.or(c.call_timeout);
             let instance = if settings.isolate || c.isolate || timeout.is_some() {
-                let call_timeout = timeout.map(|s| std::time::Duration::try_from_secs_f64(s).unwrap_or(std::time::Duration::MAX));
+                let call_timeout = timeout.map(|s| Duration::try_from_secs_f64(s).unwrap_or(Duration::MAX));
                 let isolation = Isolation { call_timeout, max_unpacked: settings.max_unpacked_size, stop: Some(control.stop.clone()) };
                 Instance::isolated(&c.path, &c.name, &isolation).map_err(at_line)?
             } else {
@@ -525,20 +535,22 @@ impl Simulation {
         observer.start(&self.probes.columns)?;
         // Conditions and scenarios may have come since the last run.
         self.network.plan_reads(self.output_every);
-        let mut rows = 0;
+        let (mut rows, mut initialization) = (0, Duration::ZERO);
         let result = (|| {
             let from = match self.paused.take() {
                 Some(k) => k,
                 None => {
                     if !self.initialized {
+                        let clock = Instant::now();
                         self.initialize()?;
+                        initialization = clock.elapsed();
                     }
                     if let Some(log) = &mut self.events {
                         log.restart();
                     }
                     if pause.is_some_and(|p| p.at(0, &self.network)) {
                         self.paused = Some(0);
-                        return Ok(Ended { tick: 0, rows, requested_by: None });
+                        return Ok(Ended::at(0, rows, None));
                     }
                     0
                 }
@@ -564,7 +576,7 @@ impl Simulation {
                 let ask = self.step(k)?;
                 if ask.is_none() && pause.is_some_and(|p| p.at(k + 1, &self.network)) {
                     self.paused = Some(k + 1);
-                    return Ok(Ended { tick: k + 1, rows, requested_by: None });
+                    return Ok(Ended::at(k + 1, rows, None));
                 }
                 if self.manipulator.pending() {
                     let t = self.time_at(k + 1);
@@ -582,7 +594,7 @@ impl Simulation {
                         rows += 1;
                     }
                     let last = if reached { k + 1 } else { k };
-                    return Ok(Ended { tick: last, rows, requested_by: Some((self.network.names[node].clone(), at)) });
+                    return Ok(Ended::at(last, rows, Some((self.network.names[node].clone(), at))));
                 }
                 if to_output == 0 {
                     to_output = self.output_every;
@@ -600,11 +612,11 @@ impl Simulation {
                 self.observe(self.ticks, observer)?;
                 rows += 1;
             }
-            Ok(Ended { tick: self.ticks, rows, requested_by: None })
+            Ok(Ended::at(self.ticks, rows, None))
         })();
         let finished = observer.finish();
         match (result, finished) {
-            (Ok(ended), Ok(())) => Ok(ended),
+            (Ok(ended), Ok(())) => Ok(Ended { initialization, ..ended }),
             (Err(e), _) | (Ok(_), Err(e)) => Err(e),
         }
     }

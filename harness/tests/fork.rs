@@ -83,9 +83,13 @@ fn a_paused_run_goes_on_as_if_never_paused_and_only_a_paused_run_forks() {
     simulation.run(&mut whole, |_, _| {}).unwrap();
     simulation.reset(&system).unwrap();
     let mut parts = MemoryObserver::default();
-    simulation.run_until(&mut parts, &Pause::At(100)).unwrap();
-    simulation.run(&mut parts, |_, _| {}).unwrap();
+    let first = simulation.run_until(&mut parts, &Pause::At(100)).unwrap();
+    let rest = simulation.run(&mut parts, |_, _| {}).unwrap();
     assert_eq!(bits(&parts), bits(&whole));
+    // The part that initialized says how long that took (`--timing` leaves it out of the
+    // stepping time); the part that went on from the pause initialized nothing.
+    assert!(first.initialization > std::time::Duration::ZERO);
+    assert_eq!(rest.initialization, std::time::Duration::ZERO);
 }
 
 #[test]

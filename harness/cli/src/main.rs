@@ -432,16 +432,11 @@ fn run(args: RunArgs) -> Result<()> {
         );
         bar
     });
-    // Initialization is set-up, not stepping: `--timing` reports it apart (issue #23 goal 3).
-    let initialized = simulation.initialize().inspect_err(|_| {
-        // As when a run's own initialization fails: the CSV keeps its header.
-        let _ = all.start(simulation.columns()).and_then(|()| all.finish());
-    });
     let clock = std::time::Instant::now();
-    let setup = setup_clock.elapsed().as_secs_f64();
+    let loading = setup_clock.elapsed();
     let mut last_line = clock;
     let (start, step) = (settings.start_time, settings.step_size);
-    let result = initialized.and_then(|()| simulation.run(&mut all, |done, total| {
+    let result = simulation.run(&mut all, |done, total| {
         let t = start + done as f64 * step;
         let wall = clock.elapsed().as_secs_f64();
         let rate = (t - start) / wall.max(1e-9);
@@ -456,8 +451,8 @@ fn run(args: RunArgs) -> Result<()> {
             }
             None => {}
         }
-    }));
-    let elapsed = clock.elapsed().as_secs_f64();
+    });
+    let elapsed = clock.elapsed();
     EXIT_WATCH.lock().unwrap_or_else(|e| e.into_inner()).take();
     if let Some(bar) = bar {
         bar.finish_and_clear();
@@ -484,12 +479,15 @@ fn run(args: RunArgs) -> Result<()> {
     }
     simulation.terminate()?;
     if args.timing {
+        // Initialization is set-up, not stepping (issue #23 goal 3): the run reports it apart.
+        let stepping = elapsed.saturating_sub(ended.initialization).as_secs_f64();
+        let setup = (loading + ended.initialization).as_secs_f64();
         let fmu_steps = ended.tick as f64 * system.components.len() as f64;
         eprintln!(
-            "timing: {} steps x {} instances in {elapsed:.6} s = {:.4} us per FMU-step",
+            "timing: {} steps x {} instances in {stepping:.6} s = {:.4} us per FMU-step",
             ended.tick,
             system.components.len(),
-            elapsed * 1e6 / fmu_steps.max(1.0)
+            stepping * 1e6 / fmu_steps.max(1.0)
         );
         eprintln!("timing: reading, loading, instantiating and initializing took {setup:.6} s before the first step");
     }

@@ -62,6 +62,24 @@ pub struct Component {
     pub line: usize,
 }
 
+impl Component {
+    /// An FMU with these parameter bindings and nothing else: one rate, in this process.
+    fn of(name: &str, source: &str, path: PathBuf, parameters: &[(&str, ParameterValue)]) -> Component {
+        Component {
+            name: name.to_string(),
+            source: source.to_string(),
+            path,
+            parameters: parameters.iter().map(|(n, v)| (n.to_string(), v.clone())).collect(),
+            connector_units: vec![],
+            overrides: vec![],
+            rate: 1,
+            isolate: false,
+            call_timeout: None,
+            line: 0,
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Connection {
     pub from: (String, String),
@@ -533,31 +551,9 @@ impl System {
     /// A system of one FMU, named after its file.
     pub fn single(fmu: &Path) -> System {
         let name = fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fmu".into());
-        System {
-            name: name.clone(),
-            file: fmu.to_path_buf(),
-            components: vec![Component {
-                name,
-                source: fmu.display().to_string(),
-                path: fmu.to_path_buf(),
-                parameters: vec![],
-                connector_units: vec![],
-                overrides: vec![],
-                rate: 1,
-                isolate: false,
-                call_timeout: None,
-                line: 0,
-            }],
-            connections: vec![],
-            start_time: None,
-            stop_time: None,
-            step_size: None,
-            algorithm: None,
-            jacobi_step_size: None,
-            events: Vec::new(),
-            units: Vec::new(),
-            _unpacked: None,
-        }
+        let mut system = System { file: fmu.to_path_buf(), ..System::new(&name, Path::new("")) };
+        system.components.push(Component::of(&name, &fmu.display().to_string(), fmu.to_path_buf(), &[]));
+        system
     }
 
     /// The component of a system made of one FMU (`harness run X.fmu`), whose names are bare
@@ -591,18 +587,7 @@ impl System {
     /// Add a component; `source` is written as given and resolved against the system's folder.
     pub fn component(mut self, name: &str, source: &str, parameters: &[(&str, ParameterValue)]) -> System {
         let base = self.file.parent().unwrap_or(Path::new(".")).to_path_buf();
-        self.components.push(Component {
-            name: name.to_string(),
-            source: source.to_string(),
-            path: base.join(source),
-            parameters: parameters.iter().map(|(n, v)| (n.to_string(), v.clone())).collect(),
-            connector_units: vec![],
-            overrides: vec![],
-            rate: 1,
-            isolate: false,
-            call_timeout: None,
-            line: 0,
-        });
+        self.components.push(Component::of(name, source, base.join(source), parameters));
         self
     }
 
