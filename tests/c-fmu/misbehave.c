@@ -21,8 +21,12 @@ typedef struct {
 __attribute__((constructor)) static void broken_constructor(void) { abort(); }
 #endif
 
+/* Each frame is under a page, so that the first access past the stack's end always lands in its
+ * guard page, which the worker's Rust handler reports ("has overflowed its stack", SIGABRT). With
+ * a 4096-byte array a frame's accesses were 4108 bytes apart and could step over the page: about
+ * one run in 300 died of a plain SIGSEGV. */
 __attribute__((noinline)) static int recurse(volatile int depth) {
-    volatile char frame[4096];
+    volatile char frame[1024];
     frame[0] = (char)depth;
     if (depth < 0) return 0; /* never: the recursion ends in the guard page */
     return recurse(depth + 1) + frame[0];
