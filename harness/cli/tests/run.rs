@@ -286,8 +286,8 @@ fn a_feedthrough_cycle_is_an_algebraic_loop_for_gauss_seidel_and_a_non_convergin
     expect_failure(&gs, &["algebraic loop", "a, b", "cycle of direct feedthrough"]);
     let jacobi = harness(dir.path(), &[system.to_str().unwrap()]);
     expect_failure(&jacobi, &["initialization", "did not settle after 100 rounds", "a.u", "b.u", "results up to the failure are in"]);
-    // The CLI initializes before its clock starts; failing there ends as a run's failure does:
-    // the CSV has its header and no rows, under its own name.
+    // A failing initialization ends as a run's failure does: the CSV has its header and no
+    // rows, under its own name.
     assert_eq!(jacobi.csv, [["\"time\"", "\"a.y\"", "\"b.y\""]]);
     assert!(!dir.path().join("out.csv.partial").exists());
 }
