@@ -4,9 +4,10 @@ use std::path::PathBuf;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// Reading or writing a file.
-    #[error("{action} {}: {source}", path.display())]
-    Io { action: &'static str, path: PathBuf, source: std::io::Error },
+    /// Reading or writing a file. The cause is in the message, and is not also the error's
+    /// `source()`: a chain printed whole (`{:#}`) would say it twice.
+    #[error("{action} {}: {cause}", path.display())]
+    Io { action: &'static str, path: PathBuf, cause: std::io::Error },
     /// An FMU archive or binary that cannot be used.
     #[error("{}: {message}", path.display())]
     Load { path: PathBuf, message: String },
@@ -74,7 +75,7 @@ impl Error {
 
     pub(crate) fn io(action: &'static str, path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Error {
         let path = path.into();
-        move |source| Error::Io { action, path, source }
+        move |cause| Error::Io { action, path, cause }
     }
 }
 

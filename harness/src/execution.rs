@@ -129,6 +129,27 @@ impl Settings {
         }
     }
 
+    /// The times are numbers a run can take: a finite start and stop, the stop not before the
+    /// start, a positive finite step and call timeout. [`Simulation::new`] checks them first.
+    pub fn check_times(&self) -> Result<(), Error> {
+        let (start, stop, step) = (self.start_time, self.stop_time, self.step_size);
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(Error::Settings(format!("step size {step} s must be positive and finite")));
+        }
+        if let Some(t) = self.call_timeout.filter(|t| !(*t > 0.0 && t.is_finite())) {
+            return Err(Error::Settings(format!("call timeout {t} s must be positive and finite")));
+        }
+        for (name, t) in [("start", start), ("stop", stop)] {
+            if !t.is_finite() {
+                return Err(Error::Settings(format!("{name} time {t} s is not a finite number")));
+            }
+        }
+        if stop < start {
+            return Err(Error::Settings(format!("stop time {stop} s must not be before start time {start} s")));
+        }
+        Ok(())
+    }
+
     /// The system's own experiment: its DefaultExperiment and step, else from its FMUs'
     /// DefaultExperiments (the smallest step, the latest stop; descriptions only, no binary is
     /// loaded), else 0 to 1 s at 1 ms.
@@ -218,16 +239,8 @@ impl Simulation {
     /// Load and instantiate every component, resolve connections, observed variables and
     /// scenario events. `observe`: "instance.variable" names; `None` means every output.
     pub fn new(system: &System, settings: &Settings, observe: Option<&[String]>, scenario: Option<&Scenario>) -> Result<Simulation, Error> {
+        settings.check_times()?;
         let (start, stop, step) = (settings.start_time, settings.stop_time, settings.step_size);
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(Error::Settings(format!("step size {step} s must be positive")));
-        }
-        if let Some(t) = settings.call_timeout.filter(|t| !(*t > 0.0 && t.is_finite())) {
-            return Err(Error::Settings(format!("call timeout {t} s must be positive")));
-        }
-        if !(start.is_finite() && stop.is_finite() && stop >= start) {
-            return Err(Error::Settings(format!("stop time {stop} s must not be before start time {start} s")));
-        }
         let n = (stop - start) / step;
         if n > settings.max_ticks as f64 + 0.5 {
             return Err(Error::Settings(format!(

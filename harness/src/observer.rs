@@ -658,7 +658,7 @@ impl CsvObserver {
     }
 
     fn io(&self, e: std::io::Error) -> Error {
-        Error::Io { action: "writing", path: self.partial.clone(), source: e }
+        Error::Io { action: "writing", path: self.partial.clone(), cause: e }
     }
 
     /// The rows written (a writer thread's waited for) and flushed: any error on the way.

@@ -90,6 +90,9 @@ def test_the_design_runs_as_a_system(tmp_path):
     (["--weights", "nan,1,1"], "weights"),
     (["--min-length=-1"], "minimum link length"),
     (["--evaluate", "30,60,-80,0.9,0,1.5"], "lengths must be positive"),
+    # Counted before any is enumerated: C(30, 15) lock sets would be gigabytes.
+    (["--links", "30", "--locked", "15"], "15 locked joints of 30: more than 1000 lock sets"),
+    (["--links", "51"], "at most 50"),
 ])
 def test_bad_input_is_a_clear_message_and_a_non_zero_exit(args, message):
     out = harness("design", *args)

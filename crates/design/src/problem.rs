@@ -97,10 +97,24 @@ fn combinations(n: usize, k: usize) -> Vec<Vec<usize>> {
     out
 }
 
+/// The most links a design may have: each evaluation works out σ for every lock set.
+pub const MAX_LINKS: usize = 50;
+/// The most lock sets (C(links, locked)) a design may weigh: enumerated at every evaluation.
+pub const MAX_LOCK_SETS: usize = 1000;
+
 impl Problem {
     /// The report's problem with `links` links: total length, target at radius `r` and angle
     /// `angle` [rad], hole weight `w_d`; lengths at least 1 % of the total, angles within ±π.
     pub fn new(links: usize, total_length: f64, r: f64, angle: f64, hole_weight: f64) -> Result<Problem, String> {
+        let p = Problem::unchecked(links, total_length, r, angle, hole_weight);
+        p.check()?;
+        Ok(p)
+    }
+
+    /// [`Problem::new`]'s problem before it is checked, for a caller that changes its settings
+    /// first (then [`Problem::check`]); the weights are 1 each where the lock sets are few
+    /// enough to count, else none (and `check` says why).
+    pub fn unchecked(links: usize, total_length: f64, r: f64, angle: f64, hole_weight: f64) -> Problem {
         let mut p = Problem {
             links,
             total_length,
@@ -111,16 +125,31 @@ impl Problem {
             weights: vec![],
             hole_weight,
         };
-        p.weights = vec![1.0; p.lock_sets().len()];
-        p.check()?;
-        Ok(p)
+        p.weights = vec![1.0; p.lock_set_count().unwrap_or(0)];
+        p
+    }
+
+    /// How many lock sets there are, C(links, locked), if at most [`MAX_LOCK_SETS`]: counted,
+    /// not enumerated, so that a wrong setting is an error rather than a huge allocation.
+    pub fn lock_set_count(&self) -> Result<usize, String> {
+        let (n, k) = (self.links, self.locked.min(self.links));
+        // C(n, i) from C(n, i − 1), exact in integers at each step, stopped past the bound.
+        let mut count = 1usize;
+        for i in 0..k {
+            count = count
+                .checked_mul(n - i)
+                .map(|c| c / (i + 1))
+                .filter(|c| *c <= MAX_LOCK_SETS)
+                .ok_or_else(|| format!("{} locked joints of {n}: more than {MAX_LOCK_SETS} lock sets to weigh", self.locked))?;
+        }
+        Ok(count)
     }
 
     /// Every problem setting in range, or what is not.
     pub fn check(&self) -> Result<(), String> {
         let n = self.links;
-        if n < 3 {
-            return Err(format!("{n} links: the design needs at least 3 (a redundant planar arm)"));
+        if !(3..=MAX_LINKS).contains(&n) {
+            return Err(format!("{n} links: the design needs at least 3 (a redundant planar arm) and at most {MAX_LINKS}"));
         }
         if !(self.total_length > 0.0 && self.total_length.is_finite()) {
             return Err(format!("total length {} must be positive", self.total_length));
@@ -138,7 +167,7 @@ impl Problem {
         if !(1..n - 1).contains(&self.locked) {
             return Err(format!("{} locked joints of {n}: between 1 and {} leave a planar task", self.locked, n - 2));
         }
-        let sets = self.lock_sets().len();
+        let sets = self.lock_set_count()?;
         if self.weights.len() != sets || self.weights.iter().any(|w| !w.is_finite()) || !self.hole_weight.is_finite() {
             return Err(format!("weights {:?} (w_d {}): one finite weight per lock set ({sets})", self.weights, self.hole_weight));
         }
@@ -285,6 +314,25 @@ mod tests {
         p.locked = 2;
         assert_eq!(p.lock_sets().len(), 6);
         assert_eq!(p.lock_sets()[5], vec![2, 3]);
+    }
+
+    #[test]
+    fn the_lock_sets_are_counted_without_enumerating_them() {
+        let mut p = Problem::new(12, 2.4, 2.0, 0.7, 0.0).unwrap();
+        for locked in 1..=10 {
+            p.locked = locked;
+            let count = p.lock_set_count().unwrap();
+            assert_eq!(count, p.lock_sets().len(), "C(12, {locked})");
+        }
+        // C(50, 2) = 1225 is past the bound and C(30, 15) ≈ 1.6e8 would be gigabytes of sets.
+        for (links, locked) in [(50, 2), (30, 15)] {
+            let mut p = Problem::unchecked(links, 2.4, 2.0, 0.7, 0.0);
+            p.locked = locked;
+            let err = p.check().unwrap_err();
+            assert!(err.contains(&format!("{locked} locked joints of {links}: more than {MAX_LOCK_SETS} lock sets")), "{err}");
+        }
+        assert!(Problem::new(MAX_LINKS + 1, 2.4, 2.0, 0.7, 0.0).unwrap_err().contains("at most 50"));
+        assert_eq!(Problem::new(MAX_LINKS, 2.4, 2.0, 0.7, 0.0).unwrap().weights.len(), MAX_LINKS);
     }
 
     #[test]

@@ -146,6 +146,11 @@ fn check_positive<const N: usize>(what: &str, v: &SVector<f64, N>) -> Result<(),
     Ok(())
 }
 
+/// The most stages a plan may take (grid segments, times subsamples between grid points): a
+/// bound on a plan's memory and time, so that a wrong number is an error, not a failed
+/// allocation. A 200-segment plan of the three-joint arm takes about 3 ms.
+pub const MAX_STAGES: usize = 1_000_000;
+
 impl<const N: usize> Planner<N> {
     pub fn new(arm: PlanarArm<N>, path: JointPath<N>, grid: Grid, mode: Mode, objective: Objective<N>) -> Result<Self, Error> {
         arm.check().map_err(|e| Error::Input(format!("arm: {e}")))?;
@@ -157,6 +162,20 @@ impl<const N: usize> Planner<N> {
             return Err(Error::Input(
                 "arm: joint friction must be 0 for planning (the friction torque B θ̇ is not of the form a s̈ + b ṡ² + c)".into(),
             ));
+        }
+        // Before the grid is built: a wrong segment count must not become an allocation.
+        let segments = match &grid {
+            Grid::Uniform(n) => *n,
+            Grid::Points(p) => p.len().saturating_sub(1),
+        };
+        let per_segment = match mode {
+            Mode::BetweenGridSafe { subsamples } => subsamples,
+            Mode::Collocation => 1,
+        };
+        if segments.saturating_mul(per_segment) > MAX_STAGES {
+            return Err(Error::Input(format!(
+                "grid: {segments} segments of {per_segment} stages each, more than the {MAX_STAGES} stages a plan may take"
+            )));
         }
         let (s0, s1) = (path.start(), path.end());
         let base = match grid {
@@ -617,6 +636,20 @@ mod tests {
         assert!(nan.to_string().contains("joint 1"), "{nan}");
         let rubbing = PlanarArm::<2> { friction: Vector2::new(0.1, 0.0), ..arm };
         assert!(Planner::new(rubbing, planner.path().clone(), Grid::Uniform(10), Mode::Collocation, Objective::Time).is_err());
+    }
+
+    #[test]
+    fn a_grid_beyond_the_stage_bound_is_refused_before_it_is_built() {
+        let (arm, path) = two_link();
+        let new = |grid, mode| Planner::new(arm, path.clone(), grid, mode, Objective::Time).map(|_| ()).map_err(|e| e.to_string());
+        // usize::MAX segments would be a failed allocation (an abort), not an error.
+        let err = new(Grid::Uniform(usize::MAX), Mode::Collocation).unwrap_err();
+        assert!(err.contains(&format!("{} segments of 1 stages each, more than the {MAX_STAGES}", usize::MAX)), "{err}");
+        // The bound counts the subsamples between grid points too, without overflow.
+        let err = new(Grid::Uniform(1000), Mode::BetweenGridSafe { subsamples: usize::MAX }).unwrap_err();
+        assert!(err.contains("1000 segments of"), "{err}");
+        assert!(new(Grid::Uniform(MAX_STAGES / 4), Mode::BetweenGridSafe { subsamples: 5 }).is_err());
+        assert_eq!(new(Grid::Uniform(MAX_STAGES / 4), Mode::BetweenGridSafe { subsamples: 4 }), Ok(()), "at the bound");
     }
 
     #[test]

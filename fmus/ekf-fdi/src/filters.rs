@@ -134,10 +134,37 @@ mod tests {
                 &[1.0, -2.0483951377645093, 1.8417858416781627, -0.7824401031209366, 0.13168071503869175],
             ),
         ];
-        for (i, (b, a)) in expected.iter().enumerate() {
-            let (bb, aa) = butterworth(i + 1, 60.0, 500.0);
+        // The highest order the FMU takes (MAX_BW_ORDER), printed the same way.
+        let eighth: (&[f64], &[f64]) = (
+            &[
+                8.218427107298559e-05,
+                0.0006574741685838847,
+                0.0023011595900435966,
+                0.004602319180087193,
+                0.005752898975108991,
+                0.004602319180087193,
+                0.0023011595900435966,
+                0.0006574741685838847,
+                8.218427107298559e-05,
+            ],
+            &[
+                1.0,
+                -4.143802958194565,
+                8.073026010442971,
+                -9.441837794626684,
+                7.176589681590152,
+                -3.60505532173209,
+                1.163211749572623,
+                -0.21961547662868183,
+                0.018523282970960172,
+            ],
+        );
+        let orders = expected.iter().enumerate().map(|(i, e)| (i + 1, e)).chain([(crate::MAX_BW_ORDER as usize, &eighth)]);
+        for (order, (b, a)) in orders {
+            let (bb, aa) = butterworth(order, 60.0, 500.0);
+            assert_eq!((bb.len(), aa.len()), (order + 1, order + 1));
             for (x, y) in bb.iter().zip(b.iter()).chain(aa.iter().zip(a.iter())) {
-                assert!((x - y).abs() < 1e-12, "order {}: {x} vs {y}", i + 1);
+                assert!((x - y).abs() < 1e-12, "order {order}: {x} vs {y}");
             }
         }
     }

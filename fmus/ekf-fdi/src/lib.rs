@@ -44,6 +44,11 @@ use serde::{Deserialize, Serialize};
 
 /// The most filter samples one doStep takes (200 s at 500 Hz): bounded work per call.
 pub const MAX_SAMPLES_PER_STEP: u64 = 100_000;
+/// The longest Simpson window [samples]: the three-joint bank keeps 48 of them.
+pub const MAX_WINDOW: i32 = 10_001;
+/// The highest Butterworth order: a direct-form transfer function's coefficients are still
+/// those of scipy.signal.butter to 1e-12 there (tested).
+pub const MAX_BW_ORDER: i32 = 8;
 
 /// The two-joint FMU (the FDI example's arm and parameter names).
 pub type EkfFdi = EkfFdiN<rigid_two_link::Arm, 2, 4>;
@@ -794,15 +799,34 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
 
     fn initialize(&mut self) -> Result<(), String> {
         self.arm.initialize()?;
-        if !(self.sample_period > 0.0)
-            || self.window < 3
-            || self.bw_order < 1
-            || !(self.bw_cutoff > 0.0 && self.bw_cutoff < 0.5 / self.sample_period)
-        {
-            return Err(format!(
-                "sample_period = {} s, window = {}, bw_order = {}, bw_cutoff = {} Hz (below Nyquist) are out of range",
-                self.sample_period, self.window, self.bw_order, self.bw_cutoff
-            ));
+        // Each parameter out of range is named, with what it must be.
+        let nyquist = 0.5 / self.sample_period;
+        let wrong: Vec<String> = [
+            (!(self.sample_period > 0.0 && self.sample_period.is_finite()))
+                .then(|| format!("sample_period = {} s must be positive and finite", self.sample_period)),
+            // Simpson's rule takes an even number of intervals: an odd count of samples.
+            // Bounded: the bank keeps S² + 2S windows of this many samples.
+            (!(3..=MAX_WINDOW).contains(&self.window) || self.window % 2 == 0)
+                .then(|| format!("window = {} must be odd, from 3 to {MAX_WINDOW}", self.window)),
+            // The transfer function's coefficients lose their digits beyond a few orders.
+            (!(1..=MAX_BW_ORDER).contains(&self.bw_order))
+                .then(|| format!("bw_order = {} must be from 1 to {MAX_BW_ORDER}", self.bw_order)),
+            (self.confirm_samples < 0).then(|| format!("confirm_samples = {} must not be negative", self.confirm_samples)),
+            // The metrics are divided by the thresholds (the consistency).
+            (!self.threshold.iter().all(|t| *t > 0.0 && t.is_finite()))
+                .then(|| format!("threshold_encoder, threshold_tach = {:?} must be positive and finite", self.threshold)),
+            // Variances and a spectral density: a negative one makes a covariance indefinite.
+            (!self.sigma.iter().chain([&self.process_noise]).all(|x| *x >= 0.0 && x.is_finite())).then(|| {
+                format!("sigma_encoder, sigma_tach = {:?} and q_accel = {} must be finite and not negative", self.sigma, self.process_noise)
+            }),
+            (!(self.bw_cutoff > 0.0 && self.bw_cutoff < nyquist))
+                .then(|| format!("bw_cutoff = {} Hz must be positive and below Nyquist ({nyquist} Hz)", self.bw_cutoff)),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        if !wrong.is_empty() {
+            return Err(wrong.join("; "));
         }
         if self.initial_error.iter().chain(&self.p0).any(|x| !x.is_finite()) || self.p0.iter().any(|x| !(*x > 0.0)) {
             return Err(format!("initial errors {:?} must be finite and p0 {:?} positive", self.initial_error, self.p0));
@@ -1051,5 +1075,31 @@ mod tests {
             assert!(names.iter().any(|n| n == expected), "{expected}");
         }
         assert_eq!(sensors(3), ["encoder_1", "tach_1", "encoder_2", "tach_2", "encoder_3", "tach_3"]);
+    }
+
+    #[test]
+    fn each_signal_processing_parameter_out_of_range_is_named() {
+        let refused = |edit: fn(&mut EkfFdi)| {
+            let mut bank = EkfFdi::new();
+            edit(&mut bank);
+            bank.initialize().unwrap_err()
+        };
+        assert!(EkfFdi::new().initialize().is_ok(), "the defaults are in range");
+        assert_eq!(refused(|b| b.window = 20), "window = 20 must be odd, from 3 to 10001");
+        assert_eq!(refused(|b| b.window = i32::MAX), format!("window = {} must be odd, from 3 to 10001", i32::MAX));
+        assert_eq!(refused(|b| b.bw_order = 9), "bw_order = 9 must be from 1 to 8");
+        assert_eq!(refused(|b| b.confirm_samples = -1), "confirm_samples = -1 must not be negative");
+        // A zero threshold made the consistency metric NaN.
+        assert_eq!(refused(|b| b.threshold[1] = 0.0), "threshold_encoder, threshold_tach = [0.002, 0.0] must be positive and finite");
+        assert!(refused(|b| b.process_noise = -1e-2).contains("q_accel = -0.01 must be finite and not negative"));
+        // 0.002 s: Nyquist is 250 Hz.
+        assert_eq!(refused(|b| b.bw_cutoff = 250.0), "bw_cutoff = 250 Hz must be positive and below Nyquist (250 Hz)");
+        // Every one that is wrong, not the first only.
+        let both = refused(|b| (b.sample_period, b.bw_order) = (f64::NAN, 0));
+        assert!(both.starts_with("sample_period = NaN s must be positive and finite; bw_order = 0"), "{both}");
+        // The largest of each is taken.
+        let mut bank = EkfFdi::new();
+        (bank.window, bank.bw_order) = (MAX_WINDOW, MAX_BW_ORDER);
+        assert!(bank.initialize().is_ok());
     }
 }

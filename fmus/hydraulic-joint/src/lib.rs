@@ -511,22 +511,49 @@ impl Model for HydraulicJoint {
     }
 
     fn initialize(&mut self) -> Result<(), String> {
-        for (name, value) in [
+        // The physics' sizes divide or take roots: positive. Leakages, damping, noise and the
+        // monitor's thresholds are a size or nothing: not negative. A zero orifice, say, would
+        // make the monitor's flow residual (a fraction of the rated flow) infinite.
+        let s = &self.settings;
+        let positive = [
             ("P_s", self.supply_pressure),
             ("D_m", self.displacement),
             ("V_t", self.volume),
             ("beta_e", self.bulk_modulus),
             ("rho", self.density),
-        ] {
-            if !(value > 0.0) {
-                return Err(format!("{name} = {value} must be positive"));
+            ("C_d", self.discharge),
+            ("w", self.area_gradient),
+            ("x_max", self.stroke),
+            ("omega_v", self.valve_frequency),
+            ("J_load", self.load_inertia),
+            ("monitor_period", self.monitor_period),
+        ];
+        let not_negative = [
+            ("C_tp", self.leakage),
+            ("leak_factor", self.leak_factor),
+            ("C_bypass", self.bypass),
+            ("zeta_v", self.valve_damping),
+            ("noise_pressure", self.noise_pressure),
+            ("noise_spool", self.noise_spool),
+            ("supply_fraction", s.supply_fraction),
+            ("spool_threshold", s.spool_threshold),
+            ("flow_threshold", s.flow_threshold),
+            ("monitor_filter", s.filter),
+        ];
+        for (name, value) in positive {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(format!("{name} = {value} must be positive and finite"));
             }
         }
-        if !(self.monitor_period > 0.0 && self.monitor_period.is_finite()) {
-            return Err(format!("monitor_period = {} must be positive", self.monitor_period));
+        for (name, value) in not_negative {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(format!("{name} = {value} must be finite and not negative"));
+            }
         }
-        if !(self.noise_pressure >= 0.0 && self.noise_spool >= 0.0) {
-            return Err(format!("noise_pressure = {} and noise_spool = {} must not be negative", self.noise_pressure, self.noise_spool));
+        for (name, count) in [("monitor_confirm", self.settings.confirm), ("supply_confirm", self.settings.supply_confirm)] {
+            if count < 0 {
+                return Err(format!("{name} = {count} must not be negative (samples in a row)"));
+            }
         }
         self.state = State::zeros();
         let method = match self.integration {
@@ -635,6 +662,23 @@ mod tests {
         let torque = run(&mut j, 0.5, 1e-3);
         assert!((torque.last().unwrap() - 2000.0).abs() < 20.0, "{}", torque.last().unwrap());
         assert_eq!((j.diagnosis[0], j.capacity), (Health::SupplyLost, 2100.0));
+    }
+
+    #[test]
+    fn a_parameter_out_of_range_is_named_at_initialization() {
+        let refused = |edit: fn(&mut HydraulicJoint)| {
+            let mut j = HydraulicJoint::new();
+            edit(&mut j);
+            j.initialize().unwrap_err()
+        };
+        assert!(HydraulicJoint::new().initialize().is_ok(), "the defaults are in range");
+        assert_eq!(refused(|j| j.supply_pressure = f64::INFINITY), "P_s = inf must be positive and finite");
+        assert_eq!(refused(|j| j.volume = 0.0), "V_t = 0 must be positive and finite");
+        assert_eq!(refused(|j| j.noise_spool = -0.1), "noise_spool = -0.1 must be finite and not negative");
+        // The orifice: zero made the monitor's flow residual infinite.
+        assert_eq!(refused(|j| j.area_gradient = 0.0), "w = 0 must be positive and finite");
+        assert_eq!(refused(|j| j.load_inertia = -1.0), "J_load = -1 must be positive and finite");
+        assert_eq!(refused(|j| j.settings.supply_confirm = -1), "supply_confirm = -1 must not be negative (samples in a row)");
     }
 
     #[test]

@@ -44,8 +44,8 @@ pub struct CampaignArgs {
     /// variable)
     #[arg(long, default_value = "long")]
     trace_layout: Layout,
-    /// Threads (one simulation each, FMUs loaded once per thread)
-    #[arg(long, default_value_t = 1)]
+    /// Threads (one simulation each, FMUs loaded once per thread), at least 1
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     threads: usize,
     /// Run every run from the start instead of forking from the shared healthy prefix
     #[arg(long)]

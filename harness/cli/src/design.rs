@@ -58,7 +58,9 @@ pub struct DesignArgs {
 
 fn problem(args: &DesignArgs) -> Result<Problem> {
     let [r, angle] = args.target[..] else { bail!("--target needs radius,angle") };
-    let mut p = Problem::new(args.links, args.total_length, r, angle.to_radians(), args.hole_weight).map_err(anyhow::Error::msg)?;
+    // Every option applied before the one check, so that a default (the 1 % shortest link)
+    // is not held against options that change it.
+    let mut p = Problem::unchecked(args.links, args.total_length, r, angle.to_radians(), args.hole_weight);
     p.locked = args.locked;
     p.max_angle = args.max_angle.to_radians();
     if let Some(m) = args.min_length {
@@ -66,7 +68,7 @@ fn problem(args: &DesignArgs) -> Result<Problem> {
     }
     p.weights = match &args.weights {
         Some(w) => w.clone(),
-        None => vec![1.0; p.lock_sets().len()],
+        None => vec![1.0; p.lock_set_count().map_err(anyhow::Error::msg).context("the design problem")?],
     };
     p.check().map_err(anyhow::Error::msg).context("the design problem")?;
     Ok(p)

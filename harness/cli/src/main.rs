@@ -90,13 +90,13 @@ struct RunArgs {
     #[command(flatten)]
     trust: Trust,
     /// Start time [s] (default: the system's, or 0)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     start_time: Option<f64>,
     /// Stop time [s] (default: the system's DefaultExperiment, the scenario's end, or 1)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     stop_time: Option<f64>,
     /// Communication step [s] (default: the system's, the smallest FMU default, or 0.001)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     step_size: Option<f64>,
     /// Coupling (default: what the system's harness annotation says, else jacobi)
     #[arg(long, value_enum)]
@@ -198,9 +198,9 @@ struct TuneArgs {
     /// Cost window t0,tf [s]
     #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [2.0, 4.0])]
     window: Vec<f64>,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     stop_time: Option<f64>,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     step_size: Option<f64>,
     /// Coupling (default: what the system's harness annotation says, else gauss-seidel)
     #[arg(long, value_enum)]
@@ -246,10 +246,10 @@ enum Command {
         #[command(flatten)]
         trust: Trust,
         /// Stop time to write into the DefaultExperiment
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         stop_time: Option<f64>,
         /// Communication step to write into the harness annotation
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         step_size: Option<f64>,
         /// For a system that needs Gauss-Seidel: find the largest stable Jacobi step over
         /// this many seconds of the run (0: do not look) and record it as `jacobiStepSize`
@@ -633,6 +633,8 @@ fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: O
     let defaults = Settings::for_system(&system)?;
     system.stop_time = Some(stop.or(system.stop_time).unwrap_or(defaults.stop_time));
     system.step_size = Some(step.or(system.step_size).unwrap_or(defaults.step_size));
+    // The archive's DefaultExperiment must be one a master can run.
+    Settings::for_system(&system)?.check_times().with_context(|| format!("exporting {}", path.display()))?;
     if system.algorithm.as_deref() == Some("gauss-seidel") && jacobi_horizon > 0.0 {
         // Jacobi masters (libcosim, ecos, fmpy) cannot follow the annotation's algorithm: say
         // what step they need.

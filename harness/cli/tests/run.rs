@@ -193,6 +193,45 @@ fn malformed_system_xml_names_the_file_and_line() {
     expect_failure(&run, &["bad.ssd", "line 4", "not well-formed"]);
 }
 
+#[test]
+fn bad_times_are_refused_with_what_is_wrong_and_export_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (system, _) = chain(dir.path(), "fmi2");
+    let system = system.to_str().unwrap();
+    // A negative number is the option's value (refused for what it is), not an unknown flag.
+    for (args, message) in [
+        (&["--step-size", "-1e-3"][..], "step size -0.001 s must be positive and finite"),
+        (&["--step-size", "nan"][..], "step size NaN s must be positive and finite"),
+        (&["--stop-time", "-1"][..], "stop time -1 s must not be before start time 0 s"),
+        (&["--stop-time", "inf"][..], "stop time inf s is not a finite number"),
+        (&["--start-time", "nan"][..], "start time NaN s is not a finite number"),
+    ] {
+        let run = harness(dir.path(), &[&[system][..], args].concat());
+        expect_failure(&run, &[message]);
+        assert!(run.csv.is_empty(), "{args:?}: no CSV for a run that never started");
+    }
+    let ssp = dir.path().join("bad.ssp");
+    for (args, message) in [(["--stop-time", "nan"], "stop time NaN s is not a finite number"), (["--step-size", "-1"], "step size -1 s")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_harness"))
+            .args(["export-ssp", system, ssp.to_str().unwrap(), "--allow-outside-sources"])
+            .args(args)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && stderr.contains("exporting") && stderr.contains(message), "{args:?}: {stderr}");
+        assert!(!ssp.exists(), "{args:?}: no archive with a DefaultExperiment no master can run");
+    }
+}
+
+#[test]
+fn a_missing_file_is_named_with_the_reason_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nope.ssd");
+    let run = harness(dir.path(), &[missing.to_str().unwrap()]);
+    expect_failure(&run, &["opening", "nope.ssd", "No such file or directory"]);
+    assert_eq!(run.stderr.matches("No such file or directory").count(), 1, "{}", run.stderr);
+}
+
 /// A copy of `fmu` with its modelDescription edited or its binaries removed.
 fn tampered(dir: &Path, fmu: &Path, edit: impl Fn(&str) -> String, keep_binaries: bool) -> PathBuf {
     let mut source = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();

@@ -529,16 +529,31 @@ impl System {
         }
         let experiment = root.child("DefaultExperiment");
         let settings = experiment.and_then(harness_settings);
+        // Each named at its line: a run would refuse them later without it.
+        let start_time = experiment.map(|e| number(file, e, "startTime")).transpose()?.flatten();
+        let stop_time = experiment.map(|e| number(file, e, "stopTime")).transpose()?.flatten();
+        if let (Some(e), Some(start), Some(stop)) = (experiment, start_time, stop_time) {
+            if stop < start {
+                return Err(system_error(file, Some(e.line), format!("<{}> stopTime={stop} is before startTime={start}", e.name)));
+            }
+        }
+        let step = |attribute: &str| -> Result<Option<f64>, Error> {
+            let Some(s) = settings else { return Ok(None) };
+            match number(file, s, attribute)? {
+                Some(h) if h <= 0.0 => Err(system_error(file, Some(s.line), format!("<{}> {attribute}={h} must be positive", s.name))),
+                h => Ok(h),
+            }
+        };
         Ok(System {
             name: sys.attribute("name").or(root.attribute("name")).unwrap_or("system").to_string(),
             file: file.to_path_buf(),
             components,
             connections,
-            start_time: experiment.map(|e| number(file, e, "startTime")).transpose()?.flatten(),
-            stop_time: experiment.map(|e| number(file, e, "stopTime")).transpose()?.flatten(),
-            step_size: settings.map(|s| number(file, s, "stepSize")).transpose()?.flatten(),
+            start_time,
+            stop_time,
+            step_size: step("stepSize")?,
             algorithm: settings.and_then(|s| s.attribute("algorithm")).map(str::to_string),
-            jacobi_step_size: settings.map(|s| number(file, s, "jacobiStepSize")).transpose()?.flatten(),
+            jacobi_step_size: step("jacobiStepSize")?,
             events: settings
                 .and_then(|s| s.attribute("events"))
                 .map(|v| v.split(',').map(|e| e.trim().to_string()).filter(|e| !e.is_empty()).collect())
@@ -989,6 +1004,20 @@ mod tests {
         let bad = SSD.replace("offset=\"-1\"", "offset=\"nan\"");
         let err = System::parse(&bad, Path::new("s.ssd"), Path::new(".")).unwrap_err().to_string();
         assert!(err.starts_with("s.ssd:18: <LinearTransformation> offset=\"nan\""), "{err}");
+        // The experiment's times, at the line that gives them.
+        let experiment = |start: &str, stop: &str, step: &str| {
+            let annotation = format!(
+                r#"<ssd:DefaultExperiment startTime="{start}" stopTime="{stop}">
+    <ssd:Annotations><ssc:Annotation type="org.self-repairing-arm.harness"><Harness stepSize="{step}"/></ssc:Annotation></ssd:Annotations>
+  </ssd:DefaultExperiment>"#
+            );
+            let text = SSD.replace(r#"<ssd:DefaultExperiment startTime="0" stopTime="2"/>"#, &annotation);
+            System::parse(&text, Path::new("s.ssd"), Path::new(".")).map(|s| s.step_size).map_err(|e| e.to_string())
+        };
+        assert_eq!(experiment("0", "2", "0.001"), Ok(Some(0.001)));
+        assert_eq!(experiment("0", "2", "-0.001"), Err("s.ssd:23: <Harness> stepSize=-0.001 must be positive".into()));
+        assert_eq!(experiment("0", "2", "0"), Err("s.ssd:23: <Harness> stepSize=0 must be positive".into()));
+        assert_eq!(experiment("3", "2", "0.001"), Err("s.ssd:22: <DefaultExperiment> stopTime=2 is before startTime=3".into()));
     }
 
     #[test]

@@ -28,21 +28,28 @@ impl Fmi2Host {
             step_finished: None,
             component_environment: log.env(),
         });
+        let mut host = Fmi2Host { fmu, log, _callbacks: callbacks, c: std::ptr::null_mut() };
+        host.c = host.instantiate();
+        host
+    }
+
+    /// A new instance of the loaded FMU, logging into the host's buffer.
+    fn instantiate(&self) -> *mut c_void {
         let name = cstr("sweep");
         // SAFETY: FMI 2.0 arguments that live through the call.
         let c = unsafe {
-            fmu.get::<fmi2::Instantiate>("fmi2Instantiate")(
+            self.fmu.get::<fmi2::Instantiate>("fmi2Instantiate")(
                 name.as_ptr(),
                 fmi2::CO_SIMULATION,
-                fmu.token.as_ptr(),
-                fmu.resources.as_ptr(),
-                &*callbacks,
+                self.fmu.token.as_ptr(),
+                self.fmu.resources.as_ptr(),
+                &*self._callbacks,
                 0,
                 0,
             )
         };
-        assert!(!c.is_null(), "{model}: {}", log.text());
-        Fmi2Host { fmu, log, _callbacks: callbacks, c }
+        assert!(!c.is_null(), "{}", self.log.text());
+        c
     }
 
     /// Read every variable with the getter of its type; return the Real ones.
@@ -152,6 +159,67 @@ fn every_fmi2_fmu_survives_a_faulty_host() {
         }
         std::mem::forget(host); // already freed
     }
+}
+
+#[test]
+fn every_parameter_at_an_extreme_is_refused_or_stepped_and_never_aborts() {
+    // Each Real and Integer parameter of every FMU at values a typo or a wrong unit gives: the
+    // FMU refuses it (at the set or at initialization) or steps with it; nothing aborts (a
+    // Butterworth order of i32::MAX once did, allocating its polynomial) or hangs (a Simpson
+    // window of i32::MAX samples). What an accepted extreme computes is the model's business:
+    // a non-finite output is the master's to catch (harness: `--allow-non-finite`).
+    const REALS: [f64; 4] = [-1.0, 0.0, 1e300, -1e300];
+    const INTEGERS: [i32; 4] = [-1, 0, i32::MAX, i32::MIN];
+    let mut tried = 0;
+    for model in Fmu::all("fmi2") {
+        let mut host = Fmi2Host::new(&model);
+        // SAFETY: the instance `new` made, freed once: each setting below takes a fresh one.
+        unsafe { host.fmu.get::<fmi2::FreeInstance>("fmi2FreeInstance")(host.c) };
+        let parameters: Vec<(String, u32, String)> = host
+            .fmu
+            .variables
+            .iter()
+            .filter(|v| v.causality == "parameter" && (v.ty == "Real" || v.ty == "Integer"))
+            // Gain's hook that ends the host on purpose (the isolation tests' faulty FMU).
+            .filter(|v| !(model == "Gain" && v.name == "exit_at_time"))
+            .map(|v| (v.name.clone(), v.vr, v.ty.clone()))
+            .collect();
+        for (name, vr, ty) in parameters {
+            for k in 0..4 {
+                host.c = host.instantiate();
+                let (f, c) = (&host.fmu, host.c);
+                let (clock, logged) = (std::time::Instant::now(), host.log.text().len());
+                // SAFETY: FMI 2.0 calls on a live instance, one value reference and one value.
+                unsafe {
+                    assert_eq!(f.get::<fmi2::SetupExperiment>("fmi2SetupExperiment")(c, 0, 0.0, 0.0, 0, 0.0), OK, "{model}");
+                    assert_eq!(f.get::<fmi2::ComponentCall>("fmi2EnterInitializationMode")(c), OK, "{model}");
+                    let set = match ty.as_str() {
+                        "Real" => f.get::<fmi2::SetReal>("fmi2SetReal")(c, &vr, 1, &REALS[k]),
+                        _ => f.get::<fmi2::SetInteger>("fmi2SetInteger")(c, &vr, 1, &INTEGERS[k]),
+                    };
+                    let init = f.get::<fmi2::ComponentCall>("fmi2ExitInitializationMode")(c);
+                    let what = format!("{model}.{name} = {}", if ty == "Real" { REALS[k].to_string() } else { INTEGERS[k].to_string() });
+                    assert!([OK, ERROR].contains(&set) && [OK, ERROR].contains(&init), "{what}: {set}, {init}: {}", host.log.text());
+                    if set == OK && init == OK {
+                        for step in 0..10 {
+                            let status = host.step(step as f64 * 1e-3, 1e-3);
+                            assert!([OK, ERROR].contains(&status), "{what}: step {step} returned {status}");
+                            if status == ERROR {
+                                break;
+                            }
+                        }
+                    } else {
+                        // The refusal is in the log (its words are each model's: "link 1: mass").
+                        assert!(host.log.text().len() > logged, "{what}: refused without a message");
+                    }
+                    assert!(clock.elapsed().as_secs_f64() < 5.0, "{what}: bounded work, took {:?}", clock.elapsed());
+                    f.get::<fmi2::FreeInstance>("fmi2FreeInstance")(c);
+                }
+                tried += 1;
+            }
+        }
+    }
+    assert!(tried > 1000, "{tried} settings: every FMU's parameters");
 }
 
 struct Fmi3Host {
