@@ -196,7 +196,7 @@ struct TuneArgs {
     #[arg(long, value_delimiter = ',', required = true)]
     columns: Vec<String>,
     /// Cost window t0,tf [s]
-    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [2.0, 4.0])]
+    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [2.0, 4.0], allow_hyphen_values = true)]
     window: Vec<f64>,
     #[arg(long, allow_hyphen_values = true)]
     stop_time: Option<f64>,
@@ -535,6 +535,11 @@ fn tune(args: TuneArgs) -> Result<()> {
     settings.method =
         args.algorithm.map(Method::from).unwrap_or(if system.algorithm.is_some() { settings.method } else { Method::GaussSeidel });
     let (t0, tf) = (args.window[0], args.window[1]);
+    settings.check_times()?;
+    // A window outside the run would integrate less than it says (or nothing: a cost of 0).
+    if !(t0.is_finite() && tf.is_finite() && t0 < tf && t0 >= settings.start_time && tf <= settings.stop_time) {
+        bail!("--window {t0} {tf}: the cost window must be t0 < tf within the run, {} to {} s", settings.start_time, settings.stop_time);
+    }
     let cost: Box<dyn harness::tune::Cost> = match args.cost {
         CostKind::Eq22 => {
             let [reference, angle, mode] = &args.columns[..] else { bail!("--cost eq22 needs --columns REFERENCE,ANGLE,MODE") };

@@ -395,6 +395,37 @@ fn systems(name: &str) -> PathBuf {
 }
 
 #[test]
+fn tune_moves_a_parameter_within_its_bounds_and_refuses_a_window_outside_the_run() {
+    let system = systems("example2_ofsmc.ssd");
+    let tune = |window: &[&str]| {
+        let args = [system.to_str().unwrap(), "--param", "ofsmc.W_11=1.9:1:3", "--cost", "eq24", "--columns", "plant.q1"];
+        let out = Command::new(env!("CARGO_BIN_EXE_harness"))
+            .arg("tune")
+            .args(args)
+            .args(["--stop-time", "4", "--max-evaluations", "3", "--window"])
+            .args(window)
+            .output()
+            .unwrap();
+        (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let (ok, stdout, stderr) = tune(&["2", "4"]);
+    assert!(ok, "{stderr}");
+    // A few Nelder-Mead runs ("about" the budget): the best point found, inside [1, 3], and
+    // a cost no higher than the start's.
+    let rerun = stdout.lines().find_map(|l| l.strip_prefix("rerun with: --set ofsmc.W_11=")).unwrap_or_else(|| panic!("{stdout}"));
+    let tuned: f64 = rerun.trim().parse().unwrap();
+    let costs = stdout.lines().find_map(|l| l.strip_prefix("cost: ")).unwrap_or_else(|| panic!("{stdout}"));
+    let [start, end]: [f64; 2] =
+        costs.split(" after ").next().unwrap().split(" -> ").map(|c| c.parse().unwrap()).collect::<Vec<_>>().try_into().unwrap();
+    assert!((1.0..=3.0).contains(&tuned) && start > 0.0 && end <= start, "{stdout}");
+    // t0 after tf integrated nothing (a cost of 0, "tuned"); past the stop, less than it said.
+    for window in [["3", "1"], ["0", "20"], ["-1", "2"]] {
+        let (ok, _, stderr) = tune(&window);
+        assert!(!ok && stderr.contains("the cost window must be t0 < tf within the run, 0 to 4 s"), "{window:?}: {stderr}");
+    }
+}
+
+#[test]
 fn enumeration_items_are_named_in_scenarios_settings_and_inspect_and_numbers_stay_valid() {
     let dir = tempfile::tempdir().unwrap();
     let system = systems("fdi_hydraulic.ssd");
