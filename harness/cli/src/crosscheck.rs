@@ -34,20 +34,20 @@ pub struct CrosscheckArgs {
     #[arg(long, value_delimiter = ',')]
     observe: Option<Vec<String>>,
     /// Stop time [s] (default: the system's)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     stop_time: Option<f64>,
     /// Communication step [s] (default: the system's)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     step_size: Option<f64>,
     /// Relative band: a signal agrees within atol + rtol x its range in the harness's run
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
     rtol: f64,
     /// Absolute band
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
     atol: f64,
     /// The largest shift of whole rows the alignment may infer
     #[arg(long, default_value_t = 3)]
-    max_shift: i64,
+    max_shift: u32,
     /// Set a value in every tool's run (instance.variable=value)
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
@@ -201,6 +201,11 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     settings.stop_time = args.stop_time.unwrap_or(settings.stop_time);
     settings.step_size = args.step_size.unwrap_or(settings.step_size);
     settings.method = Method::Jacobi;
+    // Before the report's folder is made: a run that cannot start writes nothing.
+    settings.check_times()?;
+    if !(args.rtol >= 0.0 && args.atol >= 0.0 && args.rtol.is_finite() && args.atol.is_finite()) {
+        bail!("--rtol {} and --atol {}: the agreement band must be finite and not negative", args.rtol, args.atol);
+    }
     let dir = args.report.clone().unwrap_or_else(|| PathBuf::from(format!("crosscheck-{}", system.name)));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     std::fs::write(dir.join("crosscheck_peers.py"), PEERS)?;
@@ -289,7 +294,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
             tools.push(report(status, causes, tail));
             continue;
         };
-        let signals = compare(&ours, &theirs, band, args.max_shift);
+        let signals = compare(&ours, &theirs, band, i64::from(args.max_shift));
         let (shift, label_offset) = alignment(&signals, &ours, &theirs, settings.step_size);
         let agrees = code == 0 && signals.iter().all(|a| a.pass);
         tools.push(ToolReport {
@@ -306,7 +311,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         stop_time: settings.stop_time,
         step_size: settings.step_size,
         band,
-        max_shift: args.max_shift,
+        max_shift: i64::from(args.max_shift),
         tools,
     };
     std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;

@@ -426,6 +426,29 @@ fn tune_moves_a_parameter_within_its_bounds_and_refuses_a_window_outside_the_run
 }
 
 #[test]
+fn crosscheck_refuses_a_band_or_step_no_comparison_can_use_before_it_writes_a_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = systems("example1_pd.ssd");
+    for (args, message) in [
+        (&["--rtol", "-1"][..], "the agreement band must be finite and not negative"),
+        (&["--atol", "nan"][..], "the agreement band must be finite and not negative"),
+        (&["--step-size", "-1"][..], "step size -1 s must be positive and finite"),
+        // A count of rows: a negative one compared without any shift.
+        (&["--max-shift=-5"][..], "invalid value '-5'"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_harness"))
+            .current_dir(dir.path())
+            .args(["crosscheck", system.to_str().unwrap(), "--tools", "harness", "--stop-time", "0.1"])
+            .args(args)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && stderr.contains(message), "{args:?}: {stderr}");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "{args:?}: no report folder");
+    }
+}
+
+#[test]
 fn enumeration_items_are_named_in_scenarios_settings_and_inspect_and_numbers_stay_valid() {
     let dir = tempfile::tempdir().unwrap();
     let system = systems("fdi_hydraulic.ssd");
