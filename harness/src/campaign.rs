@@ -90,6 +90,9 @@ pub struct Spec {
     /// The spec as written (for the provenance).
     #[serde(skip)]
     pub source: serde_json::Value,
+    /// The file it was read from (for messages).
+    #[serde(skip)]
+    pub file: PathBuf,
 }
 
 impl Spec {
@@ -98,7 +101,7 @@ impl Spec {
         let bad = |e: serde_json::Error| Error::Settings(format!("campaign {}: {e}", path.display()));
         let source: serde_json::Value = serde_json::from_str(&text).map_err(bad)?;
         let mut spec: Spec = serde_json::from_value(source.clone()).map_err(bad)?;
-        spec.source = source;
+        (spec.source, spec.file) = (source, path.to_path_buf());
         if spec.system.is_relative() {
             spec.system = path.parent().unwrap_or(Path::new(".")).join(&spec.system);
         }
@@ -245,6 +248,32 @@ fn metrics(spec: &Spec, record: &MemoryObserver) -> Result<Vec<f64>, Error> {
 /// A fresh run of `seed` on the thread's simulation: reset, the spec's values, the seed.
 fn begin(simulation: &mut Simulation, system: &System, spec: &Spec, seed: Option<i64>) -> Result<(), Error> {
     simulation.reset(system)?;
+    apply(simulation, spec, seed)
+}
+
+/// What every run would trip on, said once before any run: a fault time that is not a tick of
+/// the run (or is past its end, where the "fault" run would be a healthy one), a metric named
+/// twice, a `set` value or a seed its variable cannot take (each set once on a simulation of
+/// its own), a metric of a variable the system lacks.
+pub fn check(spec: &Spec, system: &System, settings: &Settings) -> Result<(), Error> {
+    let bad = |message: String| Error::Settings(format!("campaign {}: {message}", spec.file.display()));
+    let (start, stop, step) = (settings.start_time, settings.stop_time, settings.step_size);
+    if let Some(t) = spec.times.iter().find(|&&t| !(start..=stop).contains(&t) || crate::manipulator::grid_tick(t, start, step).is_none()) {
+        return Err(bad(format!("fault time {t} s is not a tick of the run ({start} to {stop} s at {step} s)")));
+    }
+    if let Some((_, m)) = spec.metrics.iter().enumerate().find(|(i, m)| spec.metrics[..*i].iter().any(|n| n.name == m.name)) {
+        return Err(bad(format!("two metrics are named \"{}\": the table's columns would be ambiguous", m.name)));
+    }
+    let observe: Vec<String> = spec.metrics.iter().map(|m| m.of.clone()).collect();
+    let mut simulation = Simulation::new(system, settings, Some(&observe), None)?;
+    for seed in spec.seeds.iter().copied().map(Some).chain([None]) {
+        apply(&mut simulation, spec, seed).map_err(|e| bad(format!("{}{e}", seed.map(|s| format!("seed {s}: ")).unwrap_or_default())))?;
+    }
+    Ok(())
+}
+
+/// The spec's values and the seed, on a simulation before its run.
+fn apply(simulation: &mut Simulation, spec: &Spec, seed: Option<i64>) -> Result<(), Error> {
     for (name, value) in &spec.set {
         let (instance, variable) = split(name)?;
         simulation.set(instance, variable, &ParameterValue::parse_cli(value))?;
@@ -470,6 +499,7 @@ pub fn execute(
     options: Options,
     done: impl Fn(usize, &Outcome) + Sync,
 ) -> Result<Vec<Option<Outcome>>, Error> {
+    check(spec, system, settings)?;
     let observe: Vec<String> = spec.metrics.iter().map(|m| m.of.clone()).collect();
     let units = units(runs, skip, options.fork, options.threads);
     let next = AtomicUsize::new(0);

@@ -111,6 +111,22 @@ def test_a_bad_condition_names_the_event_and_the_variable(tmp_path):
     assert "event 1 (when plant.theta_9 > 1)" in result.stderr and "theta_9" in result.stderr, result.stderr
 
 
+@pytest.mark.parametrize("changes,message", [
+    # Past the end, each "fault" run was a healthy run under the fault's name.
+    ({"times": [0.8, 12.0]}, "fault time 12 s is not a tick of the run (0 to 9 s at 0.001 s)"),
+    ({"times": [0.8005]}, "fault time 0.8005 s is not a tick of the run"),
+    ({"seeds": [1, 2**40]}, "seed 1099511627776: sensors.seed: 1099511627776 is outside the Int32 range"),
+    ({"seed_variables": ["sensors.nothing"]}, 'seed 1: sensors has no variable "nothing"'),
+    ({"metrics": [{"name": "m", "of": "task.status", "reduce": "final"}] * 2}, 'two metrics are named "m"'),
+])
+def test_a_spec_every_run_would_trip_on_is_one_error_before_any_run_or_file(tmp_path, changes, message):
+    path = spec(tmp_path, **changes)
+    for args in (["--list"], ["--output", tmp_path / "table.csv"]):
+        result = harness("campaign", path, *args)
+        assert result.returncode != 0 and f"campaign {path}: {message}" in result.stderr, result.stderr
+    assert not list(tmp_path.glob("table*")), "nothing written, no journal to resume from"
+
+
 def test_a_pair_of_faults_runs_as_the_same_two_events_alone(tmp_path):
     # Tachometer 2 dead and joint 1's actuator A without supply, both at 2.2 s: the pair's row
     # equals a harness run of a scenario with those two events.

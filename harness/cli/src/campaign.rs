@@ -241,6 +241,8 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     let spec = Spec::read(spec_path)?;
     let system = load_system(&spec.system, &args.trust).with_context(|| format!("the campaign's system {}", spec.system.display()))?;
     let settings = Settings::for_system(&system)?;
+    // Before anything is listed or written: a spec every run would trip on is one error.
+    harness::campaign::check(&spec, &system, &settings)?;
     let infos = descriptions(&system)?;
     let faults = match &spec.faults {
         Some(list) => list.clone(),
