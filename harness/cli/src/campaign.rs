@@ -45,7 +45,7 @@ pub struct CampaignArgs {
     #[arg(long, default_value = "long")]
     trace_layout: Layout,
     /// Threads (one simulation each, FMUs loaded once per thread), at least 1
-    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    #[arg(long, default_value_t = 1, value_parser = crate::count())]
     threads: usize,
     /// Run every run from the start instead of forking from the shared healthy prefix
     #[arg(long)]

@@ -34,13 +34,13 @@ pub struct DesignArgs {
     #[arg(long, default_value_t = 180.0)]
     max_angle: f64,
     /// Starts of the global search
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = crate::count())]
     starts: usize,
     /// Seed of the starts (the same seed, the same minima)
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Minima to print
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, value_parser = crate::count())]
     best: usize,
     /// Evaluate this design instead of searching: theta_1,...,theta_n [deg] then l_1,...,l_n
     #[arg(long, value_delimiter = ',')]

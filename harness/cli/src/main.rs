@@ -17,6 +17,12 @@ use harness::system::{ParameterValue, System};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
+/// A count of at least one (threads, starts, repeats): zero would do nothing, or say something
+/// wrong about why.
+fn count() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
+}
+
 #[derive(Parser)]
 #[command(name = "harness", version, about = "Couple FMI 2.0 / 3.0 co-simulation FMUs: run SSP systems on integer ticks, inject faults")]
 struct Cli {
@@ -211,7 +217,7 @@ struct TuneArgs {
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
     /// Upper bound on the number of runs
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = count())]
     max_evaluations: usize,
     /// An equality constraint on each run: instance.variable@time=target[~tolerance] (repeat);
     /// met by an augmented Lagrangian (Example 3's joint angles: plant.theta_1@4=1)

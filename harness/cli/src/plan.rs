@@ -27,7 +27,7 @@ pub struct PlanArgs {
     #[arg(long)]
     problem: PathBuf,
     /// Plan this many times on the same planner and report the fastest (buffers reused)
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::count())]
     repeat: usize,
     /// Leave the per-point arrays out of the output
     #[arg(long)]
@@ -205,7 +205,7 @@ fn solve<const N: usize>(p: &Problem, args: &PlanArgs) -> Result<Value> {
     let lim = limits::<N>("limits", &p.limits)?;
     let mut planner = Planner::new(arm, path.clone(), grid.clone(), mode, objective.clone()).context("planner")?;
     let mut best = f64::INFINITY;
-    for _ in 0..args.repeat.max(1) {
+    for _ in 0..args.repeat {
         let start = Instant::now();
         planner.plan(&lim).context("plan")?;
         best = best.min(start.elapsed().as_secs_f64());

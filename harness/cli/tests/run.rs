@@ -224,6 +224,23 @@ fn bad_times_are_refused_with_what_is_wrong_and_export_writes_nothing() {
 }
 
 #[test]
+fn a_count_of_zero_is_refused_by_the_option_parser() {
+    // Zero threads, starts or repeats did nothing (or said why wrongly: "no feasible design in
+    // 0 starts, widen the bounds?").
+    for args in [
+        &["campaign", "spec.json", "--threads", "0"][..],
+        &["design", "--starts", "0"][..],
+        &["design", "--best", "0"][..],
+        &["plan", "--problem", "p.json", "--repeat", "0"][..],
+        &["tune", "s.ssd", "--param", "a.b=1:0:2", "--cost", "eq24", "--columns", "a.c", "--max-evaluations", "0"][..],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_harness")).args(args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && stderr.contains("invalid value '0'") && stderr.contains("0 is not in 1.."), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
 fn a_missing_file_is_named_with_the_reason_once() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("nope.ssd");
