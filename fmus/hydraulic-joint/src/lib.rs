@@ -540,14 +540,12 @@ impl Model for HydraulicJoint {
             ("flow_threshold", s.flow_threshold),
             ("monitor_filter", s.filter),
         ];
-        for (name, value) in positive {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(format!("{name} = {value} must be positive and finite"));
-            }
-        }
-        for (name, value) in not_negative {
-            if !(value >= 0.0 && value.is_finite()) {
-                return Err(format!("{name} = {value} must be finite and not negative"));
+        let sizes =
+            positive.map(|(name, value)| (name, value, false)).into_iter().chain(not_negative.map(|(name, value)| (name, value, true)));
+        for (name, value, zero_allowed) in sizes {
+            if !((value > 0.0 || (zero_allowed && value == 0.0)) && value.is_finite()) {
+                let bound = if zero_allowed { "finite and not negative" } else { "positive and finite" };
+                return Err(format!("{name} = {value} must be {bound}"));
             }
         }
         for (name, count) in [("monitor_confirm", self.settings.confirm), ("supply_confirm", self.settings.supply_confirm)] {
