@@ -161,67 +161,6 @@ fn every_fmi2_fmu_survives_a_faulty_host() {
     }
 }
 
-#[test]
-fn every_parameter_at_an_extreme_is_refused_or_stepped_and_never_aborts() {
-    // Each Real and Integer parameter of every FMU at values a typo or a wrong unit gives: the
-    // FMU refuses it (at the set or at initialization) or steps with it; nothing aborts (a
-    // Butterworth order of i32::MAX once did, allocating its polynomial) or hangs (a Simpson
-    // window of i32::MAX samples). What an accepted extreme computes is the model's business:
-    // a non-finite output is the master's to catch (harness: `--allow-non-finite`).
-    const REALS: [f64; 4] = [-1.0, 0.0, 1e300, -1e300];
-    const INTEGERS: [i32; 4] = [-1, 0, i32::MAX, i32::MIN];
-    let mut tried = 0;
-    for model in Fmu::all("fmi2") {
-        let mut host = Fmi2Host::new(&model);
-        // SAFETY: the instance `new` made, freed once: each setting below takes a fresh one.
-        unsafe { host.fmu.get::<fmi2::FreeInstance>("fmi2FreeInstance")(host.c) };
-        let parameters: Vec<(String, u32, String)> = host
-            .fmu
-            .variables
-            .iter()
-            .filter(|v| v.causality == "parameter" && (v.ty == "Real" || v.ty == "Integer"))
-            // Gain's hook that ends the host on purpose (the isolation tests' faulty FMU).
-            .filter(|v| !(model == "Gain" && v.name == "exit_at_time"))
-            .map(|v| (v.name.clone(), v.vr, v.ty.clone()))
-            .collect();
-        for (name, vr, ty) in parameters {
-            for k in 0..4 {
-                host.c = host.instantiate();
-                let (f, c) = (&host.fmu, host.c);
-                let (clock, logged) = (std::time::Instant::now(), host.log.text().len());
-                // SAFETY: FMI 2.0 calls on a live instance, one value reference and one value.
-                unsafe {
-                    assert_eq!(f.get::<fmi2::SetupExperiment>("fmi2SetupExperiment")(c, 0, 0.0, 0.0, 0, 0.0), OK, "{model}");
-                    assert_eq!(f.get::<fmi2::ComponentCall>("fmi2EnterInitializationMode")(c), OK, "{model}");
-                    let set = match ty.as_str() {
-                        "Real" => f.get::<fmi2::SetReal>("fmi2SetReal")(c, &vr, 1, &REALS[k]),
-                        _ => f.get::<fmi2::SetInteger>("fmi2SetInteger")(c, &vr, 1, &INTEGERS[k]),
-                    };
-                    let init = f.get::<fmi2::ComponentCall>("fmi2ExitInitializationMode")(c);
-                    let what = format!("{model}.{name} = {}", if ty == "Real" { REALS[k].to_string() } else { INTEGERS[k].to_string() });
-                    assert!([OK, ERROR].contains(&set) && [OK, ERROR].contains(&init), "{what}: {set}, {init}: {}", host.log.text());
-                    if set == OK && init == OK {
-                        for step in 0..10 {
-                            let status = host.step(step as f64 * 1e-3, 1e-3);
-                            assert!([OK, ERROR].contains(&status), "{what}: step {step} returned {status}");
-                            if status == ERROR {
-                                break;
-                            }
-                        }
-                    } else {
-                        // The refusal is in the log (its words are each model's: "link 1: mass").
-                        assert!(host.log.text().len() > logged, "{what}: refused without a message");
-                    }
-                    assert!(clock.elapsed().as_secs_f64() < 5.0, "{what}: bounded work, took {:?}", clock.elapsed());
-                    f.get::<fmi2::FreeInstance>("fmi2FreeInstance")(c);
-                }
-                tried += 1;
-            }
-        }
-    }
-    assert!(tried > 1000, "{tried} settings: every FMU's parameters");
-}
-
 struct Fmi3Host {
     fmu: Fmu,
     log: Box<LogBuffer>,
@@ -230,29 +169,34 @@ struct Fmi3Host {
 
 impl Fmi3Host {
     fn new(model: &str) -> Fmi3Host {
-        let fmu = Fmu::load("fmi3", model);
-        let mut log = LogBuffer::new();
+        let mut host = Fmi3Host { fmu: Fmu::load("fmi3", model), log: LogBuffer::new(), c: std::ptr::null_mut() };
+        host.c = host.instantiate();
+        host
+    }
+
+    /// A new instance of the loaded FMU, logging into the host's buffer.
+    fn instantiate(&mut self) -> *mut c_void {
         let name = cstr("sweep3");
         let logger: fmi3::LogMessageCallback = fmi3_test_logger;
         // SAFETY: FMI 3.0 arguments that live through the call.
         let c = unsafe {
-            fmu.get::<fmi3::InstantiateCoSimulation>("fmi3InstantiateCoSimulation")(
+            self.fmu.get::<fmi3::InstantiateCoSimulation>("fmi3InstantiateCoSimulation")(
                 name.as_ptr(),
-                fmu.token.as_ptr(),
-                fmu.resources.as_ptr(),
+                self.fmu.token.as_ptr(),
+                self.fmu.resources.as_ptr(),
                 0,
                 0,
                 0,
                 0,
                 std::ptr::null(),
                 0,
-                log.env(),
+                self.log.env(),
                 Some(logger),
                 None,
             )
         };
-        assert!(!c.is_null(), "{model}: {}", log.text());
-        Fmi3Host { fmu, log, c }
+        assert!(!c.is_null(), "{}", self.log.text());
+        c
     }
 
     fn read_all(&self, model: &str) -> Vec<f64> {
@@ -293,6 +237,154 @@ impl Fmi3Host {
         let (mut event, mut terminate, mut early, mut last) = (0, 0, 0, 0.0);
         // SAFETY: a live instance and writable out arguments.
         unsafe { self.fmu.get::<fmi3::DoStep>("fmi3DoStep")(self.c, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) }
+    }
+}
+
+/// What the parameter sweep asks of a host, in either FMI version.
+trait Sweep {
+    /// The FMI version's names of the Real / Float64 and Integer / Int32 types.
+    const TYPES: [&'static str; 2];
+    fn load(model: &str) -> Self;
+    fn fmu(&self) -> &Fmu;
+    fn log(&self) -> &LogBuffer;
+    /// A fresh instance with `vr` set to `value` (a Real or an Integer) in initialization mode:
+    /// the set's and the initialization's statuses.
+    fn begin(&mut self, vr: u32, value: Extreme) -> (i32, i32);
+    fn step(&self, t: f64, h: f64) -> i32;
+    fn free(&mut self);
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Extreme {
+    Real(f64),
+    Integer(i32),
+}
+
+impl Sweep for Fmi2Host {
+    const TYPES: [&'static str; 2] = ["Real", "Integer"];
+    fn load(model: &str) -> Self {
+        Fmi2Host::new(model)
+    }
+    fn fmu(&self) -> &Fmu {
+        &self.fmu
+    }
+    fn log(&self) -> &LogBuffer {
+        &self.log
+    }
+    fn begin(&mut self, vr: u32, value: Extreme) -> (i32, i32) {
+        self.c = self.instantiate();
+        let (f, c) = (&self.fmu, self.c);
+        // SAFETY: FMI 2.0 calls on the live instance, one value reference and one value.
+        unsafe {
+            assert_eq!(f.get::<fmi2::SetupExperiment>("fmi2SetupExperiment")(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(f.get::<fmi2::ComponentCall>("fmi2EnterInitializationMode")(c), OK);
+            let set = match value {
+                Extreme::Real(x) => f.get::<fmi2::SetReal>("fmi2SetReal")(c, &vr, 1, &x),
+                Extreme::Integer(i) => f.get::<fmi2::SetInteger>("fmi2SetInteger")(c, &vr, 1, &i),
+            };
+            (set, f.get::<fmi2::ComponentCall>("fmi2ExitInitializationMode")(c))
+        }
+    }
+    fn step(&self, t: f64, h: f64) -> i32 {
+        Fmi2Host::step(self, t, h)
+    }
+    fn free(&mut self) {
+        // SAFETY: the live instance, freed once (the next `begin` makes another).
+        unsafe { self.fmu.get::<fmi2::FreeInstance>("fmi2FreeInstance")(self.c) };
+    }
+}
+
+impl Sweep for Fmi3Host {
+    const TYPES: [&'static str; 2] = ["Float64", "Int32"];
+    fn load(model: &str) -> Self {
+        Fmi3Host::new(model)
+    }
+    fn fmu(&self) -> &Fmu {
+        &self.fmu
+    }
+    fn log(&self) -> &LogBuffer {
+        &self.log
+    }
+    fn begin(&mut self, vr: u32, value: Extreme) -> (i32, i32) {
+        self.c = self.instantiate();
+        let (f, c) = (&self.fmu, self.c);
+        // SAFETY: FMI 3.0 calls on the live instance, one value reference and one value.
+        unsafe {
+            assert_eq!(f.get::<fmi3::EnterInitializationMode>("fmi3EnterInitializationMode")(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            let set = match value {
+                Extreme::Real(x) => f.get::<fmi3::Setter<f64>>("fmi3SetFloat64")(c, &vr, 1, &x, 1),
+                Extreme::Integer(i) => f.get::<fmi3::Setter<i32>>("fmi3SetInt32")(c, &vr, 1, &i, 1),
+            };
+            (set, f.get::<fmi3::InstanceCall>("fmi3ExitInitializationMode")(c))
+        }
+    }
+    fn step(&self, t: f64, h: f64) -> i32 {
+        Fmi3Host::step(self, t, h)
+    }
+    fn free(&mut self) {
+        // SAFETY: the live instance, freed once (the next `begin` makes another).
+        unsafe { self.fmu.get::<fmi3::FreeInstance>("fmi3FreeInstance")(self.c) };
+    }
+}
+
+/// Each Real and Integer parameter of every FMU of `version` at values a typo or a wrong unit
+/// gives: the FMU refuses it (at the set or at initialization) with a message, or steps with
+/// it; nothing aborts (a Butterworth order of i32::MAX once did, allocating its polynomial) or
+/// hangs (a Simpson window of i32::MAX samples). What an accepted extreme computes is the
+/// model's business: a non-finite output is the master's to catch (harness:
+/// `--allow-non-finite`). The number of settings tried.
+fn every_parameter_at_an_extreme<H: Sweep>(version: &str) -> usize {
+    const REALS: [f64; 4] = [-1.0, 0.0, 1e300, -1e300];
+    const INTEGERS: [i32; 4] = [-1, 0, i32::MAX, i32::MIN];
+    let mut tried = 0;
+    for model in Fmu::all(version) {
+        let mut host = H::load(&model);
+        host.free();
+        let parameters: Vec<(String, u32, bool)> = host
+            .fmu()
+            .variables
+            .iter()
+            .filter(|v| v.causality == "parameter" && H::TYPES.contains(&v.ty.as_str()))
+            // Gain's hook that ends the host on purpose (the isolation tests' faulty FMU).
+            .filter(|v| !(model == "Gain" && v.name == "exit_at_time"))
+            .map(|v| (v.name.clone(), v.vr, v.ty == H::TYPES[0]))
+            .collect();
+        for (name, vr, real) in parameters {
+            for k in 0..4 {
+                let value = if real { Extreme::Real(REALS[k]) } else { Extreme::Integer(INTEGERS[k]) };
+                let what = format!("{version} {model}.{name} = {value:?}");
+                // Messages are counted: the buffer's text stops growing when it is full.
+                let (clock, logged) = (std::time::Instant::now(), host.log().count);
+                let (set, init) = host.begin(vr, value);
+                assert!([OK, ERROR].contains(&set) && [OK, ERROR].contains(&init), "{what}: {set}, {init}: {}", host.log().text());
+                if set == OK && init == OK {
+                    for step in 0..10 {
+                        let status = host.step(step as f64 * 1e-3, 1e-3);
+                        assert!([OK, ERROR].contains(&status), "{what}: step {step} returned {status}");
+                        if status == ERROR {
+                            break;
+                        }
+                    }
+                } else {
+                    // The refusal is in the log (its words are each model's: "link 1: mass").
+                    let log = host.log();
+                    assert!(log.count > logged && log.last_status == ERROR, "{what}: refused without an error message");
+                }
+                assert!(clock.elapsed().as_secs_f64() < 5.0, "{what}: bounded work, took {:?}", clock.elapsed());
+                host.free();
+                tried += 1;
+            }
+        }
+    }
+    tried
+}
+
+#[test]
+fn every_parameter_at_an_extreme_is_refused_or_stepped_and_never_aborts() {
+    for (version, tried) in
+        [("fmi2", every_parameter_at_an_extreme::<Fmi2Host>("fmi2")), ("fmi3", every_parameter_at_an_extreme::<Fmi3Host>("fmi3"))]
+    {
+        assert!(tried > 1000, "{version}: {tried} settings, every FMU's parameters");
     }
 }
 
