@@ -327,13 +327,14 @@ impl Sweep for Fmi3Host {
     }
 }
 
-/// Each Real and Integer parameter of every FMU of `version` at values a typo or a wrong unit
-/// gives: the FMU refuses it (at the set or at initialization) with a message, or steps with
+/// Each Real and Integer parameter and input of every FMU of `version` at values a typo or a
+/// wrong unit gives (an input set before the first step, as a master's first value): the FMU
+/// refuses it (at the set or at initialization) with a message, or steps with
 /// it; nothing aborts (a Butterworth order of i32::MAX once did, allocating its polynomial) or
 /// hangs (a Simpson window of i32::MAX samples). What an accepted extreme computes is the
 /// model's business: a non-finite output is the master's to catch (harness:
 /// `--allow-non-finite`). The number of settings tried.
-fn every_parameter_at_an_extreme<H: Sweep>(version: &str) -> usize {
+fn sweep_extremes<H: Sweep>(version: &str) -> usize {
     const REALS: [f64; 4] = [-1.0, 0.0, 1e300, -1e300];
     const INTEGERS: [i32; 4] = [-1, 0, i32::MAX, i32::MIN];
     let mut tried = 0;
@@ -344,7 +345,7 @@ fn every_parameter_at_an_extreme<H: Sweep>(version: &str) -> usize {
             .fmu()
             .variables
             .iter()
-            .filter(|v| v.causality == "parameter" && H::TYPES.contains(&v.ty.as_str()))
+            .filter(|v| (v.causality == "parameter" || v.causality == "input") && H::TYPES.contains(&v.ty.as_str()))
             // Gain's hook that ends the host on purpose (the isolation tests' faulty FMU).
             .filter(|v| !(model == "Gain" && v.name == "exit_at_time"))
             .map(|v| (v.name.clone(), v.vr, v.ty == H::TYPES[0]))
@@ -380,11 +381,9 @@ fn every_parameter_at_an_extreme<H: Sweep>(version: &str) -> usize {
 }
 
 #[test]
-fn every_parameter_at_an_extreme_is_refused_or_stepped_and_never_aborts() {
-    for (version, tried) in
-        [("fmi2", every_parameter_at_an_extreme::<Fmi2Host>("fmi2")), ("fmi3", every_parameter_at_an_extreme::<Fmi3Host>("fmi3"))]
-    {
-        assert!(tried > 1000, "{version}: {tried} settings, every FMU's parameters");
+fn every_parameter_and_input_at_an_extreme_is_refused_or_stepped_and_never_aborts() {
+    for (version, tried) in [("fmi2", sweep_extremes::<Fmi2Host>("fmi2")), ("fmi3", sweep_extremes::<Fmi3Host>("fmi3"))] {
+        assert!(tried > 1000, "{version}: {tried} settings, every FMU's parameters and inputs");
     }
 }
 
