@@ -16,7 +16,7 @@
 //! other FMUs and the observers see; on a parameter, `override` and `bias` set it once. A value
 //! is a number, true/false, or the name of an item of the variable's enumeration.
 
-use crate::loading::{Causality, Value, VarInfo, VarType};
+use crate::loading::{Causality, Value, VarInfo, VarType, Variability};
 use crate::system::ParameterValue;
 use crate::wiring::{get_one, is_exact, parameter_value, set_one, ExactModifier, Modifier, Network};
 use crate::Error;
@@ -351,6 +351,17 @@ impl Manipulator {
                     return Err(bad(format!("reset applies to inputs and outputs; {} is a {other}", e.variable)))
                 }
                 _ if v.is_array() => return Err(bad(format!("{} is an array parameter, which a scenario cannot set", e.variable))),
+                // Events apply after initialization, where FMI lets only tunable ones change:
+                // said here, not by the FMU at the event's tick with the run half done.
+                _ if v.variability != Variability::Tunable => {
+                    return Err(bad(format!(
+                        "{}.{} is a {} {}, which cannot change during a run (set it before: --set or the system's bindings)",
+                        e.model,
+                        e.variable,
+                        v.variability.as_str(),
+                        v.causality
+                    )))
+                }
                 _ => Target::Parameter { var: v.clone() },
             };
             let when = e.when.as_deref().map(|text| Condition::parse(text, network)).transpose().map_err(&bad)?;

@@ -360,6 +360,20 @@ fn a_scenario_naming_a_missing_instance_is_refused() {
         scenario(dir.path(), r#"{"events": [{"time": 0.0005, "model": "g1", "variable": "u", "action": "override", "value": 1}]}"#);
     let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", off_grid.to_str().unwrap()]);
     expect_failure(&run, &["not on the communication grid"]);
+    // A fixed parameter cannot change once initialized: refused before the run, not by the FMU
+    // at the event's tick. A tunable one (the gain k) changes there.
+    let fixed =
+        scenario(dir.path(), r#"{"events": [{"time": 0.1, "model": "g1", "variable": "fail_at_time", "action": "override", "value": 5}]}"#);
+    let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", fixed.to_str().unwrap()]);
+    expect_failure(&run, &["event 1 (t = 0.1 s): g1.fail_at_time is a fixed parameter, which cannot change during a run"]);
+    assert!(run.csv.len() <= 1, "no rows: {:?}", run.csv.get(1));
+    let tunable = scenario(dir.path(), r#"{"events": [{"time": 0.1, "model": "g1", "variable": "k", "action": "override", "value": 3}]}"#);
+    let run = harness(dir.path(), &[system.to_str().unwrap(), "--scenario", tunable.to_str().unwrap()]);
+    assert!(run.ok, "{}", run.stderr);
+    // g1.y = k u with u = 1: 2 through the event's row (its outputs were read at the step
+    // before), 3 once the FMU has stepped with the new k.
+    let y = run.column("g1.y");
+    assert!(y[..=100].iter().all(|v| *v == 2.0) && y[101..].iter().all(|v| *v == 3.0), "{:?}", &y[95..105]);
 }
 
 #[test]
