@@ -251,7 +251,8 @@ fn begin(simulation: &mut Simulation, system: &System, spec: &Spec, seed: Option
     apply(simulation, spec, seed)
 }
 
-/// What every run would trip on, said once before any run: a fault time that is not a tick of
+/// What every run would trip on, said once before any run (callers of [`execute`] check first;
+/// the CLI does, before it lists the runs or opens a journal): a fault time that is not a tick of
 /// the run (or is past its end, where the "fault" run would be a healthy one), a metric named
 /// twice, a `set` value or a seed its variable cannot take (each set once on a simulation of
 /// its own), a metric of a variable the system lacks.
@@ -489,7 +490,8 @@ pub struct Options {
 }
 
 /// Run the runs not marked in `skip` (done before: a resumed campaign), `threads` at a time;
-/// `done(run, outcome)` after each, in the order they finish.
+/// `done(run, outcome)` after each, in the order they finish. [`check`] the spec first: a
+/// spec every run trips on otherwise ends in an error in every row.
 pub fn execute(
     system: &System,
     settings: &Settings,
@@ -499,7 +501,6 @@ pub fn execute(
     options: Options,
     done: impl Fn(usize, &Outcome) + Sync,
 ) -> Result<Vec<Option<Outcome>>, Error> {
-    check(spec, system, settings)?;
     let observe: Vec<String> = spec.metrics.iter().map(|m| m.of.clone()).collect();
     let units = units(runs, skip, options.fork, options.threads);
     let next = AtomicUsize::new(0);
