@@ -32,9 +32,9 @@ apt = @if ! ( $(1) ) >/dev/null 2>&1; then \
 libclang:
 	$(call apt,ldconfig -p | grep -q 'libclang\(-[0-9.]*\)\?\.so',libclang-dev,for the fmi crate's bindings)
 
-# The use-after-free test runs a host under valgrind.
+# The use-after-free test runs a host under valgrind; bench/budget.py counts instructions with it.
 valgrind:
-	$(call apt,command -v valgrind,valgrind,for the use-after-free test)
+	$(call apt,command -v valgrind,valgrind,for the use-after-free test and bench/budget.py)
 
 # The tests build a C test FMU (tests/c-fmu) with gcc.
 gcc:
@@ -134,16 +134,17 @@ monitor-table:
 
 # Master overhead beside libcosim, ecos and fmpy's container FMU (prints a table). `bench` is
 # the reduced table CI prints; `bench-full` the one README quotes.
-bench: python libtbb gcc fmus
+bench: python libtbb gcc valgrind fmus
 	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 3 --alltypes 16
 	$(PYTHON) bench/scale.py --sizes 10000
 	$(PYTHON) bench/design.py --starts 50
 	$(PYTHON) bench/recording.py --stop 10 --repeat 5 --rounds 2
 	$(PYTHON) bench/loop.py --repeat 3
+	$(PYTHON) bench/budget.py --repeat 3
 	$(PYTHON) bench/campaign.py --fdi-ekf 250
 	$(PYTHON) bench/plan.py --sizes 100,1000,10000
 
-bench-full: python libtbb gcc fmus
+bench-full: python libtbb gcc valgrind fmus
 	$(PYTHON) bench/chain.py --sizes 2,8,32 --repeat 7 --alltypes 16
 	$(PYTHON) bench/chain.py --sizes 2,8 --repeat 5 --isolated-sizes 1 --stop 100
 	$(PYTHON) bench/scale.py --sizes 1000,10000,50000
@@ -153,6 +154,7 @@ bench-full: python libtbb gcc fmus
 	$(PYTHON) bench/campaign.py --fdi-ekf 10000
 	$(PYTHON) bench/recording.py --stop 40 --repeat 7 --rounds 3
 	$(PYTHON) bench/loop.py --repeat 7
+	$(PYTHON) bench/budget.py --repeat 7
 
 clean:
 	rm -rf $(DIST) $(OUT)

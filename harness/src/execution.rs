@@ -471,7 +471,9 @@ impl Simulation {
     /// before it (and before tick k was observed), so a row shows what holds from its time on.
     /// The step is finished by every component also when one asks to end the simulation; the
     /// first to ask is returned, with the last time it reached.
-    #[inline]
+    // Never inlined: `bench/budget.py` counts the stepping's instructions from this symbol (a
+    // call a tick; it was not inlined anyway).
+    #[inline(never)]
     fn step(&mut self, k: u64) -> Result<Option<(usize, f64)>, Error> {
         // Outputs are read at the step's end: their errors carry that time.
         let (t, t1) = (self.time_at(k), self.time_at(k + 1));
