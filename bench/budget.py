@@ -6,9 +6,9 @@ and the coupling between them; reading, loading, initialization and the observer
 out), with each system's fault scenario and one variable observed. It is the same on every run,
 where wall time swings by ±30 % on this machine. The libm and libc calls an FMU makes are its
 own (the inclusive cost of each call from its object). The budget converts the goal into
-instructions: this machine's rate (the run's instructions over its pinned stepping time, best of
-REPEAT, the same count by `--timing`, which times a little more: the observer) times the time a
-tick may take, 1 ms / factor. Beside it, Amdahl's bound: the real-time factor the system would
+instructions: this machine's rate (the run's instructions over its pinned `--timing` stepping
+time, best of REPEAT; that time also holds the observer, which the count leaves out, so the rate
+and the budget lean low) times the time a tick may take, 1 ms / factor. Beside it, Amdahl's bound: the real-time factor the system would
 reach if its two largest FMUs cost nothing and the rest stayed as it is.
 
 Needs valgrind (`make valgrind`). Usage: python bench/budget.py [--repeat 5] [--systems fdi_ekf,self_repair]
@@ -105,7 +105,7 @@ def main():
     for name, system, scenario, stop, _ in SYSTEMS:
         if system.removesuffix(".ssd") not in wanted:
             continue
-        ticks = round(stop / 1e-3)
+        ticks = round(stop / 1e-3)  # both systems step at 1 ms
         objects, total, stepping = profile(system, scenario, args.repeat)
         rate = total / (stepping * 1e9)
         budget = rate * 1e6 / GOAL[system]
