@@ -8,8 +8,9 @@ where wall time swings by ±30 % on this machine. The libm and libc calls an FMU
 own (the inclusive cost of each call from its object). The budget converts the goal into
 instructions: this machine's rate (the run's instructions over its pinned `--timing` stepping
 time, best of REPEAT; that time also holds the observer, which the count leaves out, so the rate
-and the budget lean low) times the time a tick may take, 1 ms / factor. Beside it, Amdahl's bound: the real-time factor the system would
-reach if its two largest FMUs cost nothing and the rest stayed as it is.
+and the budget lean low) times the time a tick may take, 1 ms / factor. Beside it, Amdahl's
+bound: the real-time factor the system would reach if its two largest FMUs cost nothing and the
+rest stayed as it is.
 
 Needs valgrind (`make valgrind`). Usage: python bench/budget.py [--repeat 5] [--systems fdi_ekf,self_repair]
 """
@@ -22,7 +23,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from loop import HARNESS, ROOT, SYSTEMS, harness  # noqa: E402
+from loop import HARNESS, PROBE, ROOT, SYSTEMS, harness  # noqa: E402
 
 # Goal 3's real-time factors.
 GOAL = {"fdi_ekf.ssd": 1000, "self_repair.ssd": 300}
@@ -80,15 +81,14 @@ def callgrind(out, *run):
 def profile(system, scenario, repeat):
     with tempfile.TemporaryDirectory() as tmp:
         out, csv = Path(tmp) / "callgrind.out", Path(tmp) / "o.csv"
-        cmd = callgrind(out, ROOT / "systems" / system, "--scenario", ROOT / "systems" / scenario, "--observe", "plant.theta_1",
-                        "--output", csv)
+        cmd = callgrind(out, ROOT / "systems" / system, "--scenario", ROOT / "systems" / scenario, "--observe", PROBE, "--output", csv)
         result = subprocess.run(cmd, capture_output=True, text=True)
         if result.returncode != 0:
             raise SystemExit(f"{' '.join(map(str, cmd))}\n{result.stderr}")
         objects, total = per_object(out)
         if total == 0:
             raise SystemExit("callgrind counted nothing in harness::execution::Simulation::step (renamed?)")
-        stepping = min(harness(system, scenario, "--observe", "plant.theta_1", "--output", csv)[0] for _ in range(repeat))
+        stepping = min(harness(system, scenario, "--observe", PROBE, "--output", csv)[0] for _ in range(repeat))
     return objects, total, stepping
 
 
