@@ -183,13 +183,14 @@ impl Scenario {
     }
 }
 
-/// Where a resolved event acts: values `index..index + count` of a port, or a parameter.
+/// Where a resolved event acts: values `index..index + count` of a port, or a parameter (its
+/// description boxed: it is ten times the other targets' size).
 enum Target {
     Input { port: usize, index: usize, count: usize },
     Output { port: usize, index: usize, count: usize },
     ExactInput { port: usize, index: usize, count: usize },
     ExactOutput { port: usize, index: usize, count: usize },
-    Parameter { var: VarInfo },
+    Parameter { var: Box<VarInfo> },
 }
 
 /// What a resolved event does.
@@ -362,7 +363,7 @@ impl Manipulator {
                         v.causality
                     )))
                 }
-                _ => Target::Parameter { var: v.clone() },
+                _ => Target::Parameter { var: Box::new(v.clone()) },
             };
             let when = e.when.as_deref().map(|text| Condition::parse(text, network)).transpose().map_err(&bad)?;
             events.push(Resolved { tick, node, target, change, bias: matches!(e.action, Action::Bias(_)), when });

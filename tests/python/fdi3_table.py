@@ -81,11 +81,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "fdi3_table.md")
+    parser.add_argument("--docs", action="store_true", help="also rewrite the table in the documentation's pages")
     args = parser.parse_args()
     text = table(campaign(args.seeds), args.seeds)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text)
     print(text)
+    if args.docs:
+        from docs_blocks import write_block
+        write_block("fdi3-table", text)
 
 
 if __name__ == "__main__":

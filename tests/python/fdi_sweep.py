@@ -126,11 +126,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "fdi_sweep.md")
+    parser.add_argument("--docs", action="store_true", help="also rewrite the table in the documentation's pages")
     args = parser.parse_args()
     text = table(sweep(args.seeds), args.seeds)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text)
     print(text)
+    if args.docs:
+        from docs_blocks import write_block
+        write_block("fdi-sweep", text)
 
 
 if __name__ == "__main__":

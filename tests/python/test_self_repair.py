@@ -2,12 +2,14 @@
 `make demo`): the event timeline `harness run` prints, asserted with bounded delays; the healthy
 run against the arrival times the deadlines are built from; the same faults with the FDI's
 replacement, the redundancy management or the replanning off each fail the task by at least ten
-times its 5 mm tolerance."""
+times its 5 mm tolerance. The timeline and the outcome table README and the docs show are
+these runs' (docs_blocks.check_block)."""
 import re
 
 import pytest
 
 from conftest import ROOT, harness, read_csv
+from docs_blocks import check_block
 
 SSD = ROOT / "systems" / "self_repair.ssd"
 FAULTS = ROOT / "systems" / "self_repair.json"
@@ -27,8 +29,12 @@ def run(tmp_path, name, *sets, scenario=True):
     result = harness(*args)
     assert result.returncode == 0, result.stderr
     events = [(float(t), var, old, new) for t, var, old, new in
-              re.findall(r"^\s*([\d.]+) s\s+(\S+)\s+(\S+) -> (\S+)$", result.stdout, re.M)]
+              re.findall(TIMELINE, result.stdout, re.M)]
     return read_csv(tmp_path / f"{name}.csv"), events, result.stdout
+
+
+# A line of the event timeline `harness run` prints: time, variable, old -> new.
+TIMELINE = r"^\s*([\d.]+) s\s+(\S+)\s+(\S+) -> (\S+)$"
 
 
 def first(events, variable, to=None, after=0.0):
@@ -85,14 +91,45 @@ def test_the_healthy_run_arrives_when_the_deadlines_assume_and_isolates_nothing(
     assert not any(v.endswith("replans") for _, v, _, _ in events)
 
 
-@pytest.mark.parametrize("switch", ["fdi.replace=false", "joint1.redundancy=false", "reference.replan=false"])
-def test_without_each_repair_the_task_fails_by_ten_tolerances(tmp_path, switch):
-    results, _, _ = run(tmp_path, switch.split(".")[0], switch)
-    end = {k: v[-1] for k, v in results.items()}
+SWITCHES = {"fdi.replace=false": "no FDI replacement", "joint1.redundancy=false": "no redundancy management",
+            "reference.replan=false": "no replanning"}
+
+
+@pytest.fixture(scope="module")
+def repairs_off(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("repairs_off")
+    return {switch: {k: v[-1] for k, v in run(tmp, switch.split(".")[0], switch)[0].items()} for switch in SWITCHES}
+
+
+@pytest.mark.parametrize("switch", list(SWITCHES))
+def test_without_each_repair_the_task_fails_by_ten_tolerances(repairs_off, switch):
+    end = repairs_off[switch]
     assert end["task.status"] == 2, "failed"
     worst = max(end[f"task.miss_{k}"] for k in (1, 2, 3, 4))
-    # Measured: 0.35 m (no replacement), 0.36 m (no management), 0.13 m (no replanning).
     assert worst >= 10 * TOLERANCE, f"{switch}: worst miss {worst} m"
+
+
+def outcome_row(label, end):
+    """A run's goals as the docs' table shows them: when each was reached, or by how much it was
+    missed (Task's miss_k: the tightest tolerance the tip held it to over a dwell)."""
+    cells = []
+    for k in (1, 2, 3, 4):
+        t = end[f"task.reached_{k}_time"]
+        cells.append(f"{t:.3f} s" if t >= 0 else f"missed by {end[f'task.miss_{k}']:.3f} m")
+    status = {1: "done", 2: "failed"}.get(int(end["task.status"]), "running")
+    return f"| {label} | " + " | ".join(cells) + f" | {status} |"
+
+
+def test_the_docs_show_this_timeline_and_these_outcomes(headline, repairs_off, tmp_path):
+    _, _, stdout = headline
+    lines = [line.rstrip() for line in stdout.splitlines() if re.match(TIMELINE, line)]
+    check_block("self-repair-timeline", "```\n" + "\n".join(lines) + "\n```")
+    healthy = {k: v[-1] for k, v in run(tmp_path, "healthy", scenario=False)[0].items()}
+    rows = ["| run | goal 1 | goal 2 | goal 3 | goal 4 | task |", "|---|---|---|---|---|---|",
+            outcome_row("healthy, no fault", healthy),
+            outcome_row("the faults, every repair on", {k: v[-1] for k, v in headline[0].items()})]
+    rows += [outcome_row(f"the faults, {label}", repairs_off[switch]) for switch, label in SWITCHES.items()]
+    check_block("self-repair-outcome", "\n".join(rows))
 
 
 def test_the_ofsmc_variant_repairs_itself_too(tmp_path):
@@ -108,18 +145,25 @@ def test_the_ofsmc_variant_repairs_itself_too(tmp_path):
 
 
 def test_under_jacobi_the_system_needs_half_a_millisecond(tmp_path):
-    # Jacobi (what libcosim, ecos and fmpy's SSP runner do) feeds every input from the last step:
-    # at the shipped 1 ms that lag in the hydraulic pressure loops makes joint 3's monitor call
-    # its supply loss a stuck valve and the FDI isolate the wrong tachometer; at 0.5 ms the run
-    # is the Gauss-Seidel one's within a few ms of arrival.
+    # Jacobi (what libcosim, ecos and fmpy's SSP runner do) feeds every input from the last step.
+    # At the shipped 1 ms that lag in the hydraulic pressure loops makes joint 3's monitor decide
+    # both its valves are stuck at 0.3 s, with no fault injected at all: the joint locks, the FDI
+    # then isolates tach 3, and the task fails. At 0.5 ms the run is the Gauss-Seidel one's within
+    # a few ms of arrival.
     outcome = {}
-    for h in ("1e-3", "5e-4"):
-        args = ["run", SSD, "--scenario", FAULTS, "--algorithm", "jacobi", "--step-size", h, "--observe", TASK,
-                "--output", tmp_path / f"j{h}.csv", "--quiet"]
+    for h, scenario in (("1e-3", False), ("1e-3", True), ("5e-4", True)):
+        args = ["run", SSD, "--algorithm", "jacobi", "--step-size", h, "--observe", TASK,
+                "--output", tmp_path / f"j{h}{scenario}.csv", "--quiet"] + (["--scenario", FAULTS] if scenario else [])
         result = harness(*args)
         assert result.returncode == 0, result.stderr
-        end = {k: v[-1] for k, v in read_csv(tmp_path / f"j{h}.csv").items()}
-        outcome[h] = end
-    assert outcome["1e-3"]["task.status"] == 2 and outcome["1e-3"]["fdi.isolated"] != 4
-    assert outcome["5e-4"]["task.status"] == 1 and outcome["5e-4"]["fdi.isolated"] == 4
-    assert outcome["5e-4"]["task.reached_4_time"] == pytest.approx(7.743, abs=0.05)
+        end = {k: v[-1] for k, v in read_csv(tmp_path / f"j{h}{scenario}.csv").items()}
+        outcome[h, scenario] = end, result.stdout
+    healthy, stdout = outcome["1e-3", False]
+    decisions = [line.rstrip() for line in stdout.splitlines()
+                 if re.match(TIMELINE, line) and re.search(r"diagnosis|locked|isolated", line)]
+    assert decisions and all(" 0.30" in line for line in decisions), decisions
+    assert healthy["task.status"] == 2
+    check_block("self-repair-jacobi-1ms", "```\n" + "\n".join(decisions) + "\n```")
+    assert outcome["1e-3", True][0]["task.status"] == 2 and outcome["1e-3", True][0]["fdi.isolated"] != 4
+    assert outcome["5e-4", True][0]["task.status"] == 1 and outcome["5e-4", True][0]["fdi.isolated"] == 4
+    assert outcome["5e-4", True][0]["task.reached_4_time"] == pytest.approx(7.743, abs=0.05)

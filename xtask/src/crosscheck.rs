@@ -120,42 +120,34 @@ fn tolerance(info: &ModelInfo) -> f64 {
     info.variable("rtol").and_then(|v| v.start.as_deref()).and_then(|s| s.trim().parse().ok()).unwrap_or(1e-6)
 }
 
-/// `documentation/index.html`: what the model is, its variables, and how its reference result
-/// (beside it) was made.
-fn documentation(info: &ModelInfo, fmi: &str, how: &str, reference: &str) -> String {
-    let rows: String = info
-        .variables
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Input | Causality::Output | Causality::Parameter))
-        .map(|v| {
-            format!(
-                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                html_escape(&v.name),
-                v.causality,
-                html_escape(&v.type_name),
-                html_escape(v.unit.as_deref().unwrap_or("")),
-                html_escape(v.start.as_deref().unwrap_or("")),
-                html_escape(v.description.as_deref().unwrap_or(""))
-            )
-        })
-        .collect();
-    format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n<h1>{name}</h1>\n<p>{description}</p>\n\
-         <p>FMI {fmi} co-simulation, from the self-repairing arm project (SAND97-0522).</p>\n\
-         <h2>Reference result</h2>\n<p>{how} It is <a href=\"{reference}\">{reference}</a>, beside this page.</p>\n\
-         <h2>Variables</h2>\n<table border=\"1\">\n<tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
-        name = html_escape(&info.model_name),
-        description = html_escape(info.description.as_deref().unwrap_or("")),
-        how = html_escape(how),
-    )
+/// `documentation/index.html`: the packaged FMU's own page (the model, its variables) with a
+/// section on how its reference result (beside it) was made.
+fn documentation(fmu: &Path, how: &str, reference: &str) -> Result<String> {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu)?)?;
+    let mut page = String::new();
+    archive
+        .by_name("documentation/index.html")
+        .with_context(|| format!("{} has no documentation/index.html: package it again", fmu.display()))?
+        .read_to_string(&mut page)?;
+    let section = format!(
+        "<h2>Reference result</h2>\n<p>{}</p>\n<p>It is <a href=\"{reference}\">{reference}</a>, beside this page.</p>\n",
+        html_escape(how)
+    );
+    let at = page.rfind("</body>").context("the FMU's page has no </body>")?;
+    page.insert_str(at, &section);
+    Ok(page)
 }
 
-/// A copy of `fmu` with `extra` files added.
+/// A copy of `fmu` with `extra` files added, or replacing the entries of their names.
 fn with_files(fmu: &Path, out: &Path, extra: &[(String, Vec<u8>)]) -> Result<()> {
     let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu)?)?;
     let mut zip = zip::ZipWriter::new(std::fs::File::create(out)?);
     for i in 0..archive.len() {
-        zip.raw_copy_file(archive.by_index(i)?)?;
+        let entry = archive.by_index_raw(i)?;
+        if extra.iter().any(|(name, _)| name == entry.name()) {
+            continue;
+        }
+        zip.raw_copy_file(entry)?;
     }
     let deflate = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     for (name, bytes) in extra {
@@ -220,7 +212,7 @@ pub fn write(dist: &Path, out: &Path) -> Result<()> {
             );
             let mut reference = Vec::new();
             std::fs::File::open(&ref_csv)?.read_to_end(&mut reference)?;
-            let page = documentation(&info, &format!("{major}.0"), &how, &format!("{model}_ref.csv"));
+            let page = documentation(&fmu, &how, &format!("{model}_ref.csv"))?;
             with_files(
                 &fmu,
                 &dir.join(format!("{model}.fmu")),

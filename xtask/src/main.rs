@@ -6,12 +6,15 @@
 //! - `descriptions` writes the same XML to `modeldescriptions/`;
 //! - `systems [--check]` writes (or compares) `systems/*.ssd` from `systems.rs`;
 //! - `crosscheck-artefacts [DIST] [OUT]` writes every FMU in the fmi-cross-check layout, with
-//!   its reference result made by the harness (`crosscheck.rs`).
+//!   its reference result made by the harness (`crosscheck.rs`);
+//! - `docs [--check]` writes (or compares) every FMU's page `docs/fmus/<Model>.md`, the page that
+//!   `package` also puts into each archive as `documentation/index.html` (`docs.rs`).
 //!
 //! The FMUs are the workspace's cdylib crates under `fmus/`, as `cargo metadata` lists them:
 //! adding an FMU crate to the workspace is all it takes to package it.
 
 mod crosscheck;
+mod docs;
 mod systems;
 
 use anyhow::{bail, Context, Result};
@@ -19,9 +22,15 @@ use std::ffi::{c_char, c_int};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The FMU libraries' names (Cargo turns `two-mass` into `libtwo_mass.so`): every cdylib of a
-/// workspace package under `fmus/`.
-fn libraries() -> Result<Vec<String>> {
+/// An FMU crate: its library's name (Cargo turns `two-mass` into `libtwo_mass.so`) and its
+/// folder.
+struct Library {
+    name: String,
+    dir: PathBuf,
+}
+
+/// Every cdylib of a workspace package under `fmus/`.
+fn libraries() -> Result<Vec<Library>> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let out = std::process::Command::new(cargo)
         .args(["metadata", "--format-version", "1", "--no-deps"])
@@ -33,7 +42,7 @@ fn libraries() -> Result<Vec<String>> {
     }
     let metadata: serde_json::Value = serde_json::from_slice(&out.stdout)?;
     let fmus = workspace_root().join("fmus");
-    let mut names = Vec::new();
+    let mut libraries = Vec::new();
     for package in metadata["packages"].as_array().context("cargo metadata has no packages")? {
         let manifest = Path::new(package["manifest_path"].as_str().unwrap_or_default());
         if !manifest.starts_with(&fmus) {
@@ -41,12 +50,15 @@ fn libraries() -> Result<Vec<String>> {
         }
         for target in package["targets"].as_array().into_iter().flatten() {
             if target["crate_types"].as_array().into_iter().flatten().any(|k| k == "cdylib") {
-                names.push(target["name"].as_str().unwrap_or_default().replace('-', "_"));
+                libraries.push(Library {
+                    name: target["name"].as_str().unwrap_or_default().replace('-', "_"),
+                    dir: manifest.parent().unwrap_or(&fmus).to_path_buf(),
+                });
             }
         }
     }
-    names.sort();
-    Ok(names)
+    libraries.sort_by(|a, b| a.name.cmp(&b.name));
+    Ok(libraries)
 }
 
 struct Platform {
@@ -95,9 +107,16 @@ fn model_identifier(xml: &str) -> Result<String> {
     Ok(xml[start..start + len].to_string())
 }
 
+/// The FMU's page (Markdown) from one version's description and its crate's text.
+fn page(library: &Library, xml: &str) -> Result<(String, String)> {
+    let info = harness::loading::description::parse(xml, &library.name)?;
+    let crate_path = library.dir.strip_prefix(workspace_root()).unwrap_or(&library.dir).display().to_string();
+    Ok((info.model_name.clone(), docs::model_page(&info, &docs::model_text(&library.dir)?, &crate_path)))
+}
+
 fn package(dist: &Path) -> Result<()> {
-    for name in libraries()? {
-        let library = library_path(&name);
+    for lib in libraries()? {
+        let library = library_path(&lib.name);
         if !library.exists() {
             bail!("{} is missing: run `cargo build --release` first", library.display());
         }
@@ -112,6 +131,9 @@ fn package(dist: &Path) -> Result<()> {
             let deflate = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
             zip.start_file("modelDescription.xml", deflate)?;
             zip.write_all(xml.as_bytes())?;
+            let (title, markdown) = page(&lib, &xml)?;
+            zip.start_file("documentation/index.html", deflate)?;
+            zip.write_all(docs::html(&markdown, &title).as_bytes())?;
             zip.add_directory(format!("{}/", platform.binaries), deflate)?;
             zip.start_file(format!("{}/{model}.so", platform.binaries), deflate.unix_permissions(0o755))?;
             zip.write_all(&binary)?;
@@ -129,8 +151,8 @@ fn package(dist: &Path) -> Result<()> {
 }
 
 fn descriptions(root: &Path) -> Result<()> {
-    for name in libraries()? {
-        let library = library_path(&name);
+    for lib in libraries()? {
+        let library = library_path(&lib.name);
         for platform in &PLATFORMS {
             let xml = description(&library, platform.major)?;
             let path = root.join(platform.dir).join(format!("{}.xml", model_identifier(&xml)?));
@@ -140,6 +162,30 @@ fn descriptions(root: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// `docs/fmus/<Model>.md` from the FMI 3.0 descriptions; with `check`, the names of those that
+/// differ (or are missing) instead.
+fn model_pages(root: &Path, check: bool) -> Result<Vec<String>> {
+    let mut differing = Vec::new();
+    std::fs::create_dir_all(root)?;
+    for lib in libraries()? {
+        let library = library_path(&lib.name);
+        if !library.exists() {
+            bail!("{} is missing: run `cargo build --release` first", library.display());
+        }
+        let (model, markdown) = page(&lib, &description(&library, 3)?)?;
+        let path = root.join(format!("{model}.md"));
+        if check {
+            if std::fs::read_to_string(&path).ok().as_deref() != Some(markdown.as_str()) {
+                differing.push(path.display().to_string());
+            }
+        } else {
+            std::fs::write(&path, markdown)?;
+            println!("{}", path.display());
+        }
+    }
+    Ok(differing)
 }
 
 fn main() -> Result<()> {
@@ -155,10 +201,18 @@ fn main() -> Result<()> {
             }
             Ok(())
         }
+        Some("docs") => {
+            let check = args.get(1).map(String::as_str) == Some("--check");
+            let differing = model_pages(&workspace_root().join("docs").join("fmus"), check)?;
+            if !differing.is_empty() {
+                bail!("{} differ from the FMUs' descriptions and crate texts; run `make docs-pages`", differing.join(", "));
+            }
+            Ok(())
+        }
         Some("crosscheck-artefacts") => {
             let dist = args.get(1).map(PathBuf::from).unwrap_or_else(|| workspace_root().join("dist"));
             crosscheck::write(&dist, &args.get(2).map(PathBuf::from).unwrap_or_else(|| workspace_root().join("out").join("crosscheck")))
         }
-        _ => bail!("usage: cargo run -p xtask -- package [DIST] | descriptions | systems [--check] | crosscheck-artefacts [DIST] [OUT]"),
+        _ => bail!("usage: cargo run -p xtask -- package [DIST] | descriptions | systems [--check] | crosscheck-artefacts [DIST] [OUT] | docs [--check]"),
     }
 }

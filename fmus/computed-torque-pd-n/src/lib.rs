@@ -5,7 +5,7 @@
 //!   τ = M̂(q) [q̈_r + Kd (q̇_r − q̇) + Kp (q_r − q)] + ĉ(q, q̇) + Ĝ(q) + B̂ q̇,
 //!
 //! one inverse dynamics of the controller's own model (`arm_dynamics::planar`, parameters by the
-//! RigidArm<n> names, so one `.ssv` binds both). With `feedforward` on, the planner's torque of
+//! `RigidArm<n>` names, so one `.ssv` binds both). With `feedforward` on, the planner's torque of
 //! the reference motion replaces the model's: τ = τ_ff + M̂(q) [Kd ė + Kp e].
 
 use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};

@@ -122,6 +122,9 @@ pub use fmi_types::{Causality, Variability};
 pub struct EnumerationType {
     pub name: String,
     pub items: Vec<(String, i64)>,
+    /// The type's own description and each item's (in `items`' order), for documentation.
+    pub description: Option<String>,
+    pub item_descriptions: Vec<Option<String>>,
 }
 
 impl EnumerationType {
@@ -153,6 +156,9 @@ pub struct VarInfo {
     pub initial: Option<String>,
     pub start: Option<String>,
     pub unit: Option<String>,
+    /// The declared bounds, as written (`min`, `max`), if any.
+    pub min: Option<String>,
+    pub max: Option<String>,
     pub description: Option<String>,
     /// Array dimensions (FMI 3.0 `<Dimension>`); empty for a scalar.
     pub dimensions: Vec<Dimension>,
@@ -371,6 +377,9 @@ struct TypeDefinitions {
 struct SimpleType {
     #[serde(rename = "@name")]
     name: Option<String>,
+    /// FMI 2.0 describes the type here, not on its Enumeration child.
+    #[serde(rename = "@description")]
+    description: Option<String>,
     #[serde(rename = "Enumeration")]
     enumeration: Option<EnumerationElement>,
 }
@@ -379,6 +388,8 @@ struct SimpleType {
 struct EnumerationElement {
     #[serde(rename = "@name")]
     name: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
     #[serde(rename = "Item", default)]
     items: Vec<Item>,
 }
@@ -389,6 +400,8 @@ struct Item {
     name: Option<String>,
     #[serde(rename = "@value")]
     value: Option<i64>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -441,6 +454,10 @@ struct Attributes {
     start: Option<String>,
     #[serde(rename = "@unit")]
     unit: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
     #[serde(rename = "Dimension", default)]
     dimensions: Vec<DimensionElement>,
     /// FMI 3.0 String and Binary starts are child elements.
@@ -480,6 +497,10 @@ struct TypeAttributes {
     start: Option<String>,
     #[serde(rename = "@unit")]
     unit: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -638,16 +659,25 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
                 .or_else(|| typed.and_then(|t| t.start.clone()))
                 .or_else(|| a.starts.first().and_then(|s| s.value.clone())),
             unit: a.unit.clone().or_else(|| typed.and_then(|t| t.unit.clone())),
+            min: a.min.clone().or_else(|| typed.and_then(|t| t.min.clone())),
+            max: a.max.clone().or_else(|| typed.and_then(|t| t.max.clone())),
             description: a.description.clone(),
             dimensions,
         });
     }
     let mut enumerations = Vec::new();
     if let Some(types) = root.types {
-        let named = types.simple.into_iter().filter_map(|s| s.enumeration.map(|e| (s.name, e)));
+        let named = types.simple.into_iter().filter_map(|s| {
+            let description = s.description;
+            s.enumeration.map(|mut e| {
+                e.description = e.description.or(description);
+                (s.name, e)
+            })
+        });
         let fmi3 = types.enumerations.into_iter().map(|e| (e.name.clone(), e));
         for (name, e) in named.chain(fmi3) {
             let name = name.ok_or_else(|| bad("an enumeration type has no name".into()))?;
+            let item_descriptions = e.items.iter().map(|i| i.description.clone()).collect();
             let items = e
                 .items
                 .into_iter()
@@ -656,7 +686,7 @@ pub fn parse(xml: &str, file: &str) -> Result<ModelInfo, Error> {
                     _ => Err(bad(format!("enumeration {name}: an Item lacks its name or integer value"))),
                 })
                 .collect::<Result<_, _>>()?;
-            enumerations.push(EnumerationType { name, items });
+            enumerations.push(EnumerationType { name, items, description: e.description, item_descriptions });
         }
     }
     let mut outputs = Vec::new();
