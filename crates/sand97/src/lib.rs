@@ -1,6 +1,6 @@
 //! The numbers of SAND97-0522, as printed, in one place, and the clamped-free mode shapes of
 //! Appendix A (corrected A-10) that both flexible plants use. Other corrections live with the
-//! models that apply them (see `../shared/seed/ERRATA.md`).
+//! models that apply them (see `docs/errata.md`).
 
 pub mod modes;
 pub mod rebuild;
