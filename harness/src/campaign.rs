@@ -105,10 +105,12 @@ impl Spec {
         if spec.system.is_relative() {
             spec.system = path.parent().unwrap_or(Path::new(".")).join(&spec.system);
         }
-        if spec.metrics.is_empty() || spec.times.iter().any(|t| !t.is_finite()) || spec.metrics.iter().any(|m| m.name.contains([',', '"']))
-        {
+        // A metric's name is a column of the CSV header: a comma, a quote or a line break in it
+        // would split the header.
+        let unfit = |name: &str| name.is_empty() || name.contains([',', '"']) || name.chars().any(char::is_control);
+        if spec.metrics.is_empty() || spec.times.iter().any(|t| !t.is_finite()) || spec.metrics.iter().any(|m| unfit(&m.name)) {
             return Err(Error::Settings(format!(
-                "campaign {}: give at least one metric (its name without commas or quotes), and finite fault times",
+                "campaign {}: give at least one metric (its name without commas, quotes or control characters such as a line break), and finite fault times",
                 path.display()
             )));
         }
@@ -203,6 +205,19 @@ impl Run {
 
 /// The runs in table order: per seed, the healthy run (if asked), each fault at each time and
 /// on each condition, then (with `pairs`) each pair of faults on different variables likewise.
+/// How many runs [`runs`] makes, counted without making them (a spec may ask for more than
+/// memory holds).
+pub fn count(spec: &Spec, faults: &[Fault]) -> u128 {
+    let mut sets = faults.len() as u128;
+    if spec.pairs {
+        for (i, a) in faults.iter().enumerate() {
+            sets += faults[i + 1..].iter().filter(|b| (&a.instance, &a.variable) != (&b.instance, &b.variable)).count() as u128;
+        }
+    }
+    let triggers = (spec.times.len() + spec.conditions.len()) as u128;
+    (spec.seeds.len().max(1) as u128) * (sets * triggers + u128::from(spec.healthy))
+}
+
 pub fn runs(spec: &Spec, faults: &[Fault]) -> Vec<Run> {
     let seeds: Vec<Option<i64>> = if spec.seeds.is_empty() { vec![None] } else { spec.seeds.iter().copied().map(Some).collect() };
     let mut sets: Vec<Vec<Fault>> = faults.iter().map(|f| vec![f.clone()]).collect();

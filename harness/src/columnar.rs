@@ -3,6 +3,7 @@
 //! provenance (`harness.provenance`). The table is built from the CSV text, never from the
 //! runs, so a table merged from shards is the same file, byte for byte, as one run in one go.
 
+use crate::output::Output;
 use crate::Error;
 use parquet::basic::{LogicalType, Repetition, Type as Physical};
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
@@ -54,10 +55,11 @@ fn parquet_error(path: &Path) -> impl Fn(parquet::errors::ParquetError) -> Error
     move |e| Error::Data { file: path.display().to_string(), line: None, message: e.to_string() }
 }
 
-/// A Parquet file at `path` of `columns` (those from `nullable_from` on may hold nulls), with
-/// `harness.schema` and then `metadata` in its footer.
+/// A Parquet file into `output` (named `path` in messages) of `columns` (those from
+/// `nullable_from` on may hold nulls), with `harness.schema` and then `metadata` in its footer.
 fn open(
     path: &Path,
+    output: &mut Output,
     columns: &[Column],
     nullable_from: usize,
     metadata: &[(String, String)],
@@ -84,8 +86,7 @@ fn open(
         .set_created_by(format!("harness {}", env!("CARGO_PKG_VERSION")))
         .set_key_value_metadata(Some(footer.map(|(k, v)| KeyValue::new(k, v)).collect()))
         .build();
-    let file = std::fs::File::create(path).map_err(Error::io("creating", path))?;
-    SerializedFileWriter::new(file, schema, Arc::new(properties)).map_err(parquet_error(path))
+    SerializedFileWriter::new(output.file()?, schema, Arc::new(properties)).map_err(parquet_error(path))
 }
 
 /// One row group: each column's values, with its definition levels where it may hold nulls.
@@ -112,9 +113,12 @@ fn write_group(
     Ok(())
 }
 
-/// Write `table` (CSV with a header naming `columns` in order) to `path` as Parquet, with
-/// `metadata` (key, value) in the footer after `harness.schema`.
-pub fn write_parquet(path: &Path, table: &str, columns: &[Column], metadata: &[(String, String)]) -> Result<(), Error> {
+/// Write `table` (CSV with a header naming `columns` in order) to `output` as Parquet, with
+/// `metadata` (key, value) in the footer after `harness.schema`; the file gets its name once it
+/// is complete.
+pub fn write_parquet(mut output: Output, table: &str, columns: &[Column], metadata: &[(String, String)]) -> Result<(), Error> {
+    let target = output.target().to_path_buf();
+    let path = target.as_path();
     let data = |line: Option<usize>, message: String| Error::Data { file: path.display().to_string(), line, message };
     let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(table.as_bytes());
     let header: Vec<String> = reader.headers().map_err(|e| data(Some(1), e.to_string()))?.iter().map(str::to_string).collect();
@@ -151,10 +155,10 @@ pub fn write_parquet(path: &Path, table: &str, columns: &[Column], metadata: &[(
         return Err(data(None, format!("a row without its {}", columns[0].name)));
     }
     let levels: Vec<Option<&[i16]>> = defined.iter().enumerate().map(|(j, d)| (j > 0).then_some(d.as_slice())).collect();
-    let mut writer = open(path, columns, 1, metadata)?;
+    let mut writer = open(path, &mut output, columns, 1, metadata)?;
     write_group(&mut writer, path, &values, &levels)?;
     writer.close().map_err(parquet_error(path))?;
-    Ok(())
+    output.commit()
 }
 
 /// How a trace file lays out the runs' recorded series.
@@ -185,12 +189,14 @@ pub struct TraceWriter {
     layout: Layout,
     variables: Vec<String>,
     path: std::path::PathBuf,
+    /// Renamed onto `path` when the footer is written.
+    output: Output,
 }
 
 impl TraceWriter {
-    /// A trace file at `path` for the recorded `variables` (name, unit).
+    /// A trace file into `output` for the recorded `variables` (name, unit).
     pub fn create(
-        path: &Path,
+        mut output: Output,
         layout: Layout,
         variables: &[(String, String)],
         metadata: &[(String, String)],
@@ -208,8 +214,9 @@ impl TraceWriter {
                 columns.push(column("value", Kind::Number, "", "its value, in the variable's unit"));
             }
         }
-        let writer = open(path, &columns, columns.len(), metadata)?;
-        Ok(TraceWriter { writer, layout, variables: variables.iter().map(|(v, _)| v.clone()).collect(), path: path.to_path_buf() })
+        let path = output.target().to_path_buf();
+        let writer = open(&path, &mut output, &columns, columns.len(), metadata)?;
+        Ok(TraceWriter { writer, layout, variables: variables.iter().map(|(v, _)| v.clone()).collect(), path, output })
     }
 
     /// Append run `run`'s record (`rows[k]`: the variables at `time[k]`, in creation order).
@@ -233,9 +240,10 @@ impl TraceWriter {
 
     /// Write the footer: the file is complete (one never finished has no footer, and no reader
     /// takes it).
-    pub fn finish(self) -> Result<(), Error> {
+    pub fn finish(mut self) -> Result<(), Error> {
         let path = self.path;
-        self.writer.close().map(drop).map_err(parquet_error(&path))
+        self.writer.close().map(drop).map_err(parquet_error(&path))?;
+        self.output.commit()
     }
 }
 
@@ -253,14 +261,15 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (a, b) = (dir.path().join("a.parquet"), dir.path().join("b.parquet"));
         let table = "run,x,error\n0,1.5,\n1,,\"bad, really\"\n";
-        write_parquet(&a, table, &columns, &[("k".into(), "v".into())]).unwrap();
-        write_parquet(&b, table, &columns, &[("k".into(), "v".into())]).unwrap();
+        let out = |p: &Path| Output::create(p, Default::default()).unwrap();
+        write_parquet(out(&a), table, &columns, &[("k".into(), "v".into())]).unwrap();
+        write_parquet(out(&b), table, &columns, &[("k".into(), "v".into())]).unwrap();
         let bytes = std::fs::read(&a).unwrap();
         assert_eq!(bytes, std::fs::read(&b).unwrap());
         assert!(bytes.starts_with(b"PAR1") && bytes.ends_with(b"PAR1"));
-        let message = write_parquet(&a, "run,x,error\n0,fast,\n", &columns, &[]).unwrap_err().to_string();
+        let message = write_parquet(out(&a), "run,x,error\n0,fast,\n", &columns, &[]).unwrap_err().to_string();
         assert!(message.contains(":2: column x: \"fast\""), "{message}");
-        let message = write_parquet(&a, "run,y,error\n", &columns, &[]).unwrap_err().to_string();
+        let message = write_parquet(out(&a), "run,y,error\n", &columns, &[]).unwrap_err().to_string();
         assert!(message.contains("are not the schema's"), "{message}");
     }
 }

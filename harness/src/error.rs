@@ -8,6 +8,9 @@ pub enum Error {
     /// `source()`: a chain printed whole (`{:#}`) would say it twice.
     #[error("{action} {}: {cause}", path.display())]
     Io { action: &'static str, path: PathBuf, cause: std::io::Error },
+    /// An output that would destroy something, or clash with another run's (`crate::output`).
+    #[error("output {}: {message}", path.display())]
+    Output { path: PathBuf, message: String },
     /// An FMU archive or binary that cannot be used.
     #[error("{}: {message}", path.display())]
     Load { path: PathBuf, message: String },

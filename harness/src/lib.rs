@@ -10,6 +10,7 @@
 //! - [`execution`]: initialization and stepping on integer ticks, Jacobi or Gauss-Seidel,
 //!   multi-rate;
 //! - [`observer`]: what is recorded (CSV in the fmi-cross-check layout, memory) and [`plot`];
+//! - [`output`]: where a result file is written, so that it never destroys anything;
 //! - [`crosscheck`]: the FMI cross-check rules' files (reference options, input signals);
 //! - [`tune`]: parameters by minimising a cost over repeated runs;
 //! - [`units`]: unit definitions and the conversion a connection between two units makes.
@@ -25,6 +26,7 @@ pub mod execution;
 pub mod loading;
 pub mod manipulator;
 pub mod observer;
+pub mod output;
 pub mod plot;
 pub mod system;
 pub mod tune;

@@ -11,10 +11,11 @@
 //! failure.
 
 use crate::loading::{Causality, Value, VarType};
+use crate::output::Output;
 use crate::wiring::{element_name, is_exact, Network};
 use crate::Error;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A recorded column: its name and FMI type.
 #[derive(Clone, Debug, PartialEq)]
@@ -270,8 +271,8 @@ impl Writing {
 /// much of them (the rest are in the `.partial` file). Formatting takes about as long as
 /// stepping `fdi_ekf` does, so on a machine with a free core it is done there ([`Writing`]).
 pub struct CsvObserver {
-    path: PathBuf,
-    partial: PathBuf,
+    /// Where the rows go, and how they reach their name (`crate::output`).
+    output: Output,
     /// The run ended (the rows are flushed); the file is renamed.
     finished: bool,
     committed: bool,
@@ -633,15 +634,12 @@ impl Pace {
 impl CsvObserver {
     pub const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
 
-    /// The file `<path>.partial`, its rows formatted where `writing` says.
-    pub fn create(path: &Path, writing: Writing) -> Result<CsvObserver, Error> {
-        let mut partial = path.as_os_str().to_owned();
-        partial.push(".partial");
-        let partial = PathBuf::from(partial);
-        let file = std::fs::File::create(&partial).map_err(Error::io("creating", &partial))?;
+    /// The rows to `output` (its `.partial` file until the run ends), formatted where `writing`
+    /// says.
+    pub fn create(mut output: Output, writing: Writing) -> Result<CsvObserver, Error> {
+        let file = output.file()?;
         Ok(CsvObserver {
-            path: path.to_path_buf(),
-            partial,
+            output,
             finished: false,
             committed: false,
             // Decided here, out of the run's timing: `available_parallelism` reads the
@@ -654,11 +652,11 @@ impl CsvObserver {
 
     /// Where the rows are while the run goes on.
     pub fn partial_path(&self) -> &Path {
-        &self.partial
+        self.output.in_progress()
     }
 
     fn io(&self, e: std::io::Error) -> Error {
-        Error::Io { action: "writing", path: self.partial.clone(), cause: e }
+        Error::Io { action: "writing", path: self.output.in_progress().to_path_buf(), cause: e }
     }
 
     /// The rows written (a writer thread's waited for) and flushed: any error on the way.
@@ -709,7 +707,7 @@ impl CsvObserver {
     pub fn commit(&mut self) -> Result<(), Error> {
         if self.finished && !self.committed {
             self.committed = true;
-            std::fs::rename(&self.partial, &self.path).map_err(Error::io("renaming the results to", &self.path))?;
+            self.output.commit()?;
         }
         Ok(())
     }
@@ -1037,7 +1035,7 @@ mod tests {
         for (i, writing) in [Writing::Inline, Writing::Thread, Writing::Auto].into_iter().enumerate() {
             for finished in [true, false] {
                 let path = dir.join(format!("out{i}{finished}.csv"));
-                let mut csv = CsvObserver::create(&path, writing).unwrap();
+                let mut csv = CsvObserver::create(Output::create(&path, Default::default()).unwrap(), writing).unwrap();
                 csv.start(&columns).unwrap();
                 for (time, numbers, exact) in &rows {
                     csv.observe(*time, Row { numbers, exact }).unwrap();

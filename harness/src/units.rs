@@ -40,6 +40,18 @@ impl Unit {
         Ok(Unit { name: name.to_string(), exponents, factor, offset: real("offset", 0.0)? })
     }
 
+    /// The definition as messages show it: "1000 m", "1.8 K + 255.37", "kg.m2/s2".
+    pub fn definition(&self) -> String {
+        let scale = if self.factor == 1.0 { String::new() } else { format!("{} ", self.factor) };
+        let shift = if self.offset == 0.0 { String::new() } else { format!(" + {}", self.offset) };
+        format!("{scale}{}{shift}", self.dimension())
+    }
+
+    /// The same conversion to SI (exponents, factor and offset): two definitions that agree.
+    pub fn same_as(&self, other: &Unit) -> bool {
+        self.exponents == other.exponents && self.factor == other.factor && self.offset == other.offset
+    }
+
     /// The exponents as a product of base units, for messages ("kg.m2/s2", "1").
     pub fn dimension(&self) -> String {
         let part = |sign: i32| {

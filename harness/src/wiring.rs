@@ -797,6 +797,21 @@ fn end_unit<'a>(
     let component = &system.components[node];
     let declared = component.connector_units.iter().find(|(n, _)| *n == var.name).map(|(_, u)| u.as_str());
     let info = &network.nodes[node].instance.info;
+    // The SSD's definitions come first; one that gives a unit of this FMU other factors would
+    // convert its values wrongly (an SSD "m" of 1e-3 m turns m -> mm into 1e6): an error.
+    for own in [declared, var.unit.as_deref()].into_iter().flatten() {
+        if let (Some(ssd), Some(fmu)) = (system.units.iter().find(|u| u.name == own), info.unit(own)) {
+            if !ssd.same_as(fmu) {
+                return Err(format!(
+                    "the SSD defines unit \"{own}\" as {}, but {}'s FMU ({}) defines it as {}: one unit, one definition",
+                    ssd.definition(),
+                    component.name,
+                    component.path.display(),
+                    fmu.definition()
+                ));
+            }
+        }
+    }
     let define = |name: &str| system.units.iter().find(|u| u.name == name).or_else(|| info.unit(name));
     let name = match (declared, var.unit.as_deref()) {
         (Some(d), Some(own)) if d != own => {

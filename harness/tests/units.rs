@@ -101,3 +101,39 @@ fn a_connector_renaming_its_fmus_unit_changes_nothing_unless_the_quantity_differ
     let err = plant_to_gain("ms", "m").unwrap_err();
     assert!(err.contains("the SSD gives src.x1 the unit ms, its FMU m: m (m) and ms (s) are not of the same quantity"), "{err}");
 }
+
+/// `ssd(from, to)` with `extra` unit definitions added to `<ssd:Units>`.
+fn with_units(from: &str, to: &str, extra: &str) -> String {
+    ssd(from, to, "").replace("</ssd:Units>", &format!("{extra}\n  </ssd:Units>"))
+}
+
+#[test]
+fn one_unit_has_one_definition_and_a_repeated_identical_one_is_fine() {
+    let dist = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist");
+    // Repeated as it was (exporters do that): read, and it converts as before.
+    let repeated = with_units("m", "mm", r#"<ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>"#);
+    assert!(System::parse(&repeated, Path::new("units.ssd"), &dist).is_ok());
+    // Two that disagree: an error naming both and their lines.
+    let contradictory = with_units("m", "mm", r#"<ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.01"/></ssc:Unit>"#);
+    let err = System::parse(&contradictory, Path::new("units.ssd"), &dist).unwrap_err().to_string();
+    assert!(err.contains("units.ssd:22"), "{err}");
+    assert!(err.contains(r#"unit "mm" is defined as 0.01 m here and as 0.001 m at line 18"#), "{err}");
+}
+
+#[test]
+fn an_ssd_that_gives_an_fmus_unit_other_factors_is_refused() {
+    // TwoMass defines m as the metre; an SSD that makes "m" a millimetre would turn its m -> mm
+    // connection into a factor of 1e6.
+    let dist = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist");
+    let text = ssd("m", "mm", "")
+        .replace(
+            r#"<ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>"#,
+            r#"<ssc:Unit name="m"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>"#,
+        )
+        .replace(r#"<ssd:Component name="src" source="fmi2/Gain.fmu">"#, r#"<ssd:Component name="src" source="fmi2/TwoMass.fmu">"#)
+        .replace(r#"<ssd:Connector name="y" kind="output">"#, r#"<ssd:Connector name="x1" kind="output">"#)
+        .replace(r#"startConnector="y""#, r#"startConnector="x1""#);
+    let system = System::parse(&text, Path::new("plant.ssd"), &dist).unwrap();
+    let err = Simulation::new(&system, &Settings::new(0.0, 0.01, 1e-3), None, None).map(drop).unwrap_err().to_string();
+    assert!(err.contains(r#"the SSD defines unit "m" as 0.001 m, but src's FMU"#) && err.contains("defines it as m"), "{err}");
+}

@@ -184,3 +184,51 @@ def test_without_a_list_the_faults_are_what_the_fmus_declare(tmp_path):
     result = harness("campaign", path, "--output", tmp_path / "t.csv")
     assert result.returncode == 0, result.stderr
     assert "1 runs: 48 faults x 0 triggers x 1 seeds" in result.stderr
+
+
+def test_no_output_of_a_campaign_is_one_of_its_inputs_and_a_second_one_is_refused(tmp_path):
+    # The spec, an FMU of the system (through --traces) and a shard (through merge) are refused
+    # as outputs, each left as it was; a link at the journal's name is refused, not followed; a
+    # second campaign writing the same table while the first holds it is refused.
+    path = spec(tmp_path, faults=FAULTS[:1], times=[0.8], conditions=[], seeds=[1], healthy=False)
+    before = path.read_bytes()
+    result = harness("campaign", path, "--output", path)
+    assert result.returncode != 0 and "is the same file as the run's input" in result.stderr, result.stderr
+    assert path.read_bytes() == before
+    fmu = ROOT / "systems" / "fmus" / "EkfFdi3.fmu"
+    fmu_before = fmu.read_bytes()
+    result = harness("campaign", path, "--traces", fmu, "--output", tmp_path / "t.csv")
+    assert result.returncode != 0 and "is the same file as the run's input" in result.stderr, result.stderr
+    assert fmu.read_bytes() == fmu_before
+    shard = tmp_path / "shard.csv"
+    result = harness("campaign", path, "--shard", "0/1", "--output", shard)
+    assert result.returncode == 0, result.stderr
+    shard_before = shard.read_bytes()
+    result = harness("campaign", "merge", shard, "--output", shard)
+    assert result.returncode != 0 and "is the same file as the run's input" in result.stderr, result.stderr
+    assert shard.read_bytes() == shard_before
+    precious = tmp_path / "precious.txt"
+    precious.write_text("keep")
+    (tmp_path / "j.csv.partial").symlink_to(precious)
+    result = harness("campaign", path, "--output", tmp_path / "j.csv")
+    assert result.returncode != 0 and "not a regular file" in result.stderr, result.stderr
+    assert precious.read_text() == "keep"
+    first = subprocess.Popen([HARNESS, "campaign", spec(tmp_path, seeds=[1, 2, 3]), "--output", tmp_path / "same.csv"],
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.time() + 30
+        while not (tmp_path / ".same.csv.lock").exists() and time.time() < deadline:
+            time.sleep(0.01)
+        second = harness("campaign", path, "--output", tmp_path / "same.csv")
+        assert second.returncode != 0 and "another process is writing it" in second.stderr, second.stderr
+    finally:
+        first.wait(timeout=300)
+    assert first.returncode == 0
+
+
+def test_a_metric_name_that_would_split_the_header_is_refused(tmp_path):
+    for name in ("two\nlines", "a,b", 'quo"te', ""):
+        path = spec(tmp_path, metrics=[{"name": name, "of": "task.status", "reduce": "final"}])
+        result = harness("campaign", path, "--output", tmp_path / "t.csv")
+        assert result.returncode != 0 and "control characters such as a line break" in result.stderr, (name, result.stderr)
+        assert not (tmp_path / "t.csv").exists()

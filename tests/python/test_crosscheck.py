@@ -5,6 +5,8 @@
 - `make crosscheck-artefacts`: every FMU in the rules' layout, passing fmpy's validation;
 - `harness crosscheck`: a system in the harness, libcosim, ecos and fmpy, the alignment inferred,
   disagreements named with their causes."""
+import re
+import shutil
 import zipfile
 
 import numpy as np
@@ -263,3 +265,24 @@ def test_crosscheck_of_a_system_gives_every_tool_the_set_values(tmp_path):
     with zipfile.ZipFile(tmp_path / "report" / "system.ssp") as z:
         text = z.read("SystemStructure.ssd").decode()
     assert '<ssv:Real value="0.5"/>' in text and '<ssv:Real value="1.0"/>' not in text, "the set value replaces the binding"
+
+
+def test_a_system_name_that_climbs_out_names_a_report_folder_inside_the_working_one(tmp_path):
+    # The default report folder is crosscheck-<system name>: a name with "/../" must not become
+    # a path out of the working folder (nor run a script written there).
+    import sys
+    from conftest import ROOT
+    source = (ROOT / "systems" / "example1_pd.ssd").read_text()
+    work = tmp_path / "a" / "b"
+    work.mkdir(parents=True)
+    ssd = work / "sys.ssd"
+    text = re.sub(r'(<ssd:SystemStructureDescription[^>]*\bname=")[^"]*"', r'\1/../../escaped"', source, count=1)
+    text = re.sub(r'(<ssd:System\b[^>]*\bname=")[^"]*"', r'\1/../../escaped"', text, count=1)
+    ssd.write_text(text)
+    (work / "fmus").mkdir()
+    for fmu in re.findall(r'source="fmus/([^"]+)"', text):
+        shutil.copy(ROOT / "systems" / "fmus" / fmu, work / "fmus" / fmu)
+    result = harness("crosscheck", ssd, "--tools", "harness,fmpy", "--python", sys.executable, "--stop-time", "0.1", cwd=work)
+    made = [p.name for p in work.iterdir() if p.is_dir() and p.name != "fmus"]
+    assert made == ["crosscheck-_.._.._escaped"], (made, result.stderr)
+    assert not (tmp_path / "escaped").exists() and not (tmp_path / "a" / "escaped").exists()

@@ -12,6 +12,7 @@ use harness::campaign::{
 };
 use harness::columnar::{is_parquet, write_parquet, Column, Layout, TraceWriter};
 use harness::execution::Settings;
+use harness::output::{Output, Rules};
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -53,6 +54,9 @@ pub struct CampaignArgs {
     /// Add each run's wall time [s] to the table (then it differs from run to run)
     #[arg(long)]
     wall_time: bool,
+    /// The most runs a campaign may ask for (its list is built in memory)
+    #[arg(long, default_value_t = 1_000_000, value_parser = crate::count())]
+    max_runs: usize,
     /// Print the runs (run, fault, time, seed) and stop
     #[arg(long)]
     list: bool,
@@ -86,24 +90,37 @@ fn what_it_ran(origin: &serde_json::Value) -> serde_json::Value {
     what
 }
 
-/// Write a whole table (`text`: the header and every row) to `path`, as Parquet or CSV by its
-/// extension; its provenance `origin` (what it ran: the same for shards and a single run) goes
-/// into a Parquet file's metadata.
-fn write_table(path: &Path, text: &str, origin: &serde_json::Value) -> Result<()> {
-    if is_parquet(path) {
+/// Write a whole table (`text`: the header and every row) into `output`, as Parquet or CSV by
+/// its target's extension; its provenance `origin` (what it ran: the same for shards and a single
+/// run) goes into a Parquet file's metadata. The table gets its name once it is complete.
+fn write_table(mut output: Output, text: &str, origin: &serde_json::Value) -> Result<()> {
+    if is_parquet(output.target()) {
         let columns: Vec<Column> = serde_json::from_value(origin["columns"].clone()).context("the provenance's columns")?;
         let what = what_it_ran(origin);
-        write_parquet(path, text, &columns, &[("harness.provenance".into(), what.to_string())])?;
+        write_parquet(output, text, &columns, &[("harness.provenance".into(), what.to_string())])?;
     } else {
-        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        let path = output.in_progress().to_path_buf();
+        output.file()?.write_all(text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+        output.commit()?;
     }
     Ok(())
 }
 
 /// `table`'s provenance, beside it as TABLE.provenance.json (what `campaign merge` reads).
-fn write_provenance(table: &Path, origin: &serde_json::Value) -> Result<()> {
-    let path = beside(table, ".provenance.json");
-    std::fs::write(&path, serde_json::to_string_pretty(origin)?).with_context(|| format!("writing {}", path.display()))
+fn write_provenance(table: &Path, origin: &serde_json::Value, rules: Rules<'_>) -> Result<()> {
+    let mut output = Output::create(&beside(table, ".provenance.json"), rules)?;
+    let path = output.in_progress().to_path_buf();
+    output.file()?.write_all(serde_json::to_string_pretty(origin)?.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+    Ok(output.commit()?)
+}
+
+/// The table, its provenance and the traces are none of these files (harness::output).
+fn check_outputs(outputs: &[&Path], rules: Rules<'_>) -> Result<()> {
+    for out in outputs {
+        Output::check(out, rules)?;
+        Output::check(&beside(out, ".provenance.json"), rules)?;
+    }
+    Ok(())
 }
 
 /// The traces' Parquet file: the metrics' variables once each, with their units.
@@ -114,6 +131,7 @@ fn traces_file(
     system: &harness::system::System,
     infos: &[harness::loading::ModelInfo],
     origin: &serde_json::Value,
+    rules: Rules<'_>,
 ) -> Result<(TraceWriter, Vec<String>)> {
     let mut variables: Vec<String> = Vec::new();
     for m in &spec.metrics {
@@ -124,12 +142,17 @@ fn traces_file(
     let unit = |name: &str| variable_of(system, infos, name).and_then(|(_, v)| v.unit.clone()).unwrap_or_default();
     let named: Vec<(String, String)> = variables.iter().map(|v| (v.clone(), unit(v))).collect();
     let what = what_it_ran(origin);
-    let writer = TraceWriter::create(path, layout, &named, &[("harness.provenance".into(), what.to_string())])?;
+    let writer = TraceWriter::create(Output::create(path, rules)?, layout, &named, &[("harness.provenance".into(), what.to_string())])?;
     Ok((writer, variables))
 }
 
 /// `campaign merge`: every shard of one campaign present once, every run once.
 fn merge(shards: &[PathBuf], output: &Path) -> Result<()> {
+    // No shard, nor its provenance, is the merged table's file.
+    let sidecars: Vec<PathBuf> = shards.iter().map(|p| beside(p, ".provenance.json")).collect();
+    let inputs: Vec<&Path> = shards.iter().chain(&sidecars).map(PathBuf::as_path).collect();
+    let rules = Rules { inputs: &inputs, follow_links: false };
+    check_outputs(&[output], rules)?;
     let mut origin: Option<serde_json::Value> = None;
     let mut header: Option<String> = None;
     let mut seen: BTreeMap<usize, &Path> = BTreeMap::new();
@@ -191,10 +214,10 @@ fn merge(shards: &[PathBuf], output: &Path) -> Result<()> {
         bail!("{} of {total} runs are missing (runs {}...): a shard that did not finish?", total - rows.len(), absent.join(", "));
     }
     let text: String = std::iter::once(header).chain(rows.into_values()).collect();
-    write_table(output, &text, &origin)?;
+    write_table(Output::create(output, rules)?, &text, &origin)?;
     let mut sidecar = origin;
     sidecar["mergedFrom"] = shards.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().into();
-    write_provenance(output, &sidecar)?;
+    write_provenance(output, &sidecar, rules)?;
     eprintln!("{} shards, {total} runs merged into {}", count, output.display());
     Ok(())
 }
@@ -211,6 +234,13 @@ fn beside(path: &Path, suffix: &str) -> PathBuf {
 /// another campaign is an error, unless it holds no row.
 fn resume(journal: &Path, fingerprint: &str, total: usize) -> Result<Vec<Option<String>>> {
     let mut rows = vec![None; total];
+    // A journal is this campaign's own regular file: a link or anything else there is refused,
+    // never followed (rewriting it would write through the link).
+    if let Ok(m) = std::fs::symlink_metadata(journal) {
+        if !m.file_type().is_file() {
+            bail!("{}: the campaign's journal is not a regular file (a link, a folder, a device): remove it", journal.display());
+        }
+    }
     if journal.exists() {
         let text = std::fs::read_to_string(journal).with_context(|| format!("reading {}", journal.display()))?;
         let mut lines = text.split_inclusive('\n');
@@ -248,6 +278,10 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         Some(list) => list.clone(),
         None => every_fault(&system, &infos),
     };
+    let asked = harness::campaign::count(&spec, &faults);
+    if asked > args.max_runs as u128 {
+        bail!("{}: the campaign asks for {asked} runs, more than --max-runs {} (raise it to run them)", spec_path.display(), args.max_runs);
+    }
     let list = runs(&spec, &faults);
     if args.list {
         println!("run,fault,time,seed");
@@ -265,6 +299,13 @@ pub fn run(args: CampaignArgs) -> Result<()> {
             bail!("--shard writes its rows as CSV (exact text for `campaign merge`); merge them into a .parquet table");
         }
     }
+    // The files the campaign reads: no output may be one of them. The table's output is held
+    // (locked) from now on, so a second campaign writing it, or its journal, is refused.
+    let mut inputs: Vec<&Path> = vec![spec_path.as_path(), spec.system.as_path()];
+    inputs.extend(system.components.iter().map(|c| c.path.as_path()));
+    let rules = Rules { inputs: &inputs, follow_links: false };
+    check_outputs(&args.output.iter().chain(&args.traces).map(PathBuf::as_path).collect::<Vec<_>>(), rules)?;
+    let table_output = args.output.as_deref().map(|o| Output::create_as(o, rules, ".writing")).transpose()?;
     let fingerprint = format!("# {origin}");
     let journal = args.output.as_deref().map(|o| beside(o, ".partial"));
     let mut rows = match &journal {
@@ -319,7 +360,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
             if before > 0 {
                 eprintln!("warning: {} will hold only the runs made now, not the {before} resumed from the journal", path.display());
             }
-            Some(Mutex::new(traces_file(path, args.trace_layout, &spec, &system, &infos, &origin)?))
+            Some(Mutex::new(traces_file(path, args.trace_layout, &spec, &system, &infos, &origin, rules)?))
         }
         None => None,
     };
@@ -362,18 +403,18 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     let failed = outcomes.iter().flatten().filter(|o| o.metrics.is_err()).count();
     let mut text = header(&spec, args.wall_time);
     rows.iter().flatten().for_each(|r| text.push_str(r));
-    match &args.output {
-        Some(path) => {
-            write_table(path, &text, &origin)?;
+    match (&args.output, table_output) {
+        (Some(path), Some(table)) => {
+            write_table(table, &text, &origin)?;
             origin["threads"] = args.threads.into();
             origin["forked"] = fork.into();
             origin["wallSeconds"] = elapsed.into();
-            write_provenance(path, &origin)?;
+            write_provenance(path, &origin, rules)?;
             if let Some(journal) = &journal {
                 std::fs::remove_file(journal).with_context(|| format!("removing {}", journal.display()))?;
             }
         }
-        None => print!("{text}"),
+        _ => print!("{text}"),
     }
     eprintln!(
         "{todo} runs in {elapsed:.2} s on {} threads{} ({:.2} runs/s); {failed} ended in an error (in the table)",

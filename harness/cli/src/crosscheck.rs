@@ -206,7 +206,10 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     if !(args.rtol >= 0.0 && args.atol >= 0.0 && args.rtol.is_finite() && args.atol.is_finite()) {
         bail!("--rtol {} and --atol {}: the agreement band must be finite and not negative", args.rtol, args.atol);
     }
-    let dir = args.report.clone().unwrap_or_else(|| PathBuf::from(format!("crosscheck-{}", system.name)));
+    // The system's name is the file's word, not ours: only letters, digits, '.', '-' and '_' of
+    // it go into the folder's name, so no name climbs out of the working folder ("/../..").
+    let safe: String = system.name.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' }).collect();
+    let dir = args.report.clone().unwrap_or_else(|| PathBuf::from(format!("crosscheck-{safe}")));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     std::fs::write(dir.join("crosscheck_peers.py"), PEERS)?;
     let infos = system.descriptions()?;
@@ -256,6 +259,18 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
             "{} asks for Gauss-Seidel; libcosim, ecos and fmpy couple by Jacobi, so every run here, the harness's too, is Jacobi at {} s (export-ssp finds the step Jacobi needs)",
             system.name, settings.step_size
         ));
+    }
+    // A shift is a count of rows: one of more rows than the run has compares nothing, and the
+    // comparison's work grows with it (rows x shifts).
+    let rows = ((settings.stop_time - settings.start_time) / settings.step_size).round() as u64 + 1;
+    if u64::from(args.max_shift) >= rows {
+        bail!(
+            "--max-shift {} is not below the run's {rows} rows ({} s to {} s at {} s)",
+            args.max_shift,
+            settings.start_time,
+            settings.stop_time,
+            settings.step_size
+        );
     }
     let ours = harness_run(&system, &settings, &signals).with_context(|| {
         format!(

@@ -128,9 +128,14 @@ struct RunArgs {
     /// the --ref-opt RelTol, else none)
     #[arg(long)]
     rtol: Option<f64>,
-    /// Write results here (CSV, fmi-cross-check layout)
+    /// Write results here (CSV, fmi-cross-check layout). Written beside it as FILE.partial and
+    /// renamed when the run ends; a character device (/dev/null) is written to directly; a
+    /// folder, FIFO, socket, symbolic link or one of the run's inputs is refused
     #[arg(long, short)]
     output: Option<PathBuf>,
+    /// Let --output be a symbolic link: the file it points to is replaced
+    #[arg(long)]
+    force: bool,
     /// Where --output's rows are formatted and written
     #[arg(long, value_enum, default_value_t = Writer::Auto)]
     writer: Writer,
@@ -317,23 +322,6 @@ fn load_system(path: &Path, trust: &Trust) -> Result<System> {
     }
 }
 
-/// A path to compare with others: canonical where it exists (its folder where only that does).
-fn identity(path: &Path) -> PathBuf {
-    path.canonicalize().unwrap_or_else(|_| match (path.parent(), path.file_name()) {
-        (Some(dir), Some(name)) => dir.canonicalize().map(|d| d.join(name)).unwrap_or_else(|_| path.to_path_buf()),
-        _ => path.to_path_buf(),
-    })
-}
-
-/// Refuse writing results over a file the run reads.
-fn check_output(output: &Path, inputs: &[&Path]) -> Result<()> {
-    let out = identity(output);
-    if let Some(clash) = inputs.iter().find(|p| identity(p) == out) {
-        bail!("--output {} is one of the run's inputs ({}): refusing to overwrite it", output.display(), clash.display());
-    }
-    Ok(())
-}
-
 /// What the atexit handler needs to report an FMU that ends the process with exit().
 struct ExitWatch {
     control: harness::execution::Control,
@@ -392,12 +380,17 @@ fn run(args: RunArgs) -> Result<()> {
     settings.call_timeout = args.call_timeout;
     settings.max_ticks = args.max_steps;
     settings.max_unpacked_size = args.trust.max_unpacked_size;
-    if let Some(out) = &args.output {
-        let mut inputs: Vec<&Path> = vec![&args.system];
-        inputs.extend(args.scenario.as_deref());
-        inputs.extend(system.components.iter().map(|c| c.path.as_path()));
-        check_output(out, &inputs)?;
-    } else if args.plot.is_none() {
+    // Every file the run reads: no output may be one of them (harness::output).
+    let mut inputs: Vec<&Path> = vec![&args.system];
+    inputs.extend(args.scenario.as_deref());
+    inputs.extend(args.input.as_deref());
+    inputs.extend(args.ref_opt.as_deref());
+    inputs.extend(system.components.iter().map(|c| c.path.as_path()));
+    let rules = harness::output::Rules { inputs: &inputs, follow_links: args.force };
+    for out in args.output.iter().chain(&args.plot) {
+        harness::output::Output::check(out, rules)?;
+    }
+    if args.output.is_none() && args.plot.is_none() {
         log::warn!(target: "harness", "no --output: the results are not written anywhere (add --output FILE.csv)");
     }
     let observe: Option<Vec<String>> = args.observe.as_ref().map(|names| names.iter().map(|n| qualified(&system, n)).collect());
@@ -405,7 +398,10 @@ fn run(args: RunArgs) -> Result<()> {
     let events: Vec<String> = args.events.as_deref().unwrap_or(&system.events).iter().map(|n| qualified(&system, n)).collect();
     simulation.watch_events(&events)?;
 
-    let mut csv = args.output.as_deref().map(|path| CsvObserver::create(path, args.writer.into())).transpose()?;
+    let mut csv = match args.output.as_deref() {
+        Some(path) => Some(CsvObserver::create(harness::output::Output::create(path, rules)?, args.writer.into())?),
+        None => None,
+    };
     let control = simulation.control();
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
         signal_hook::flag::register_usize(signal, control.stop.clone(), signal as usize)?;
@@ -640,7 +636,7 @@ fn export_ssp(path: &Path, out: &Path, trust: &Trust, stop: Option<f64>, step: O
     let mut system = load_system(path, trust)?;
     let mut inputs: Vec<&Path> = vec![path];
     inputs.extend(system.components.iter().map(|c| c.path.as_path()));
-    check_output(out, &inputs)?;
+    harness::output::Output::check(out, harness::output::Rules { inputs: &inputs, follow_links: false })?;
     let defaults = Settings::for_system(&system)?;
     system.stop_time = Some(stop.or(system.stop_time).unwrap_or(defaults.stop_time));
     system.step_size = Some(step.or(system.step_size).unwrap_or(defaults.step_size));

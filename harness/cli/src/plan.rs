@@ -32,6 +32,10 @@ pub struct PlanArgs {
     /// Leave the per-point arrays out of the output
     #[arg(long)]
     summary: bool,
+    /// The most points per segment the problem's `subsamples` and `replay` may ask for (each
+    /// costs an inverse dynamics per segment)
+    #[arg(long, default_value_t = 1024, value_parser = crate::count())]
+    max_samples: usize,
 }
 
 #[derive(Deserialize)]
@@ -275,6 +279,15 @@ fn solve<const N: usize>(p: &Problem, args: &PlanArgs) -> Result<Value> {
 pub fn run(args: PlanArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.problem).with_context(|| format!("reading {}", args.problem.display()))?;
     let problem: Problem = serde_json::from_str(&text).with_context(|| format!("{}: not a planning problem", args.problem.display()))?;
+    for (name, n) in [("subsamples", problem.subsamples), ("replay", problem.replay)] {
+        if n == 0 || n > args.max_samples {
+            bail!(
+                "{}: {name} = {n} must be from 1 to {} points per segment (--max-samples raises it)",
+                args.problem.display(),
+                args.max_samples
+            );
+        }
+    }
     let out = match problem.arm.m.len() {
         2 => solve::<2>(&problem, &args)?,
         3 => solve::<3>(&problem, &args)?,

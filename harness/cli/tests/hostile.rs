@@ -164,7 +164,8 @@ fn an_archive_that_unpacks_past_the_limit_is_refused() {
     );
     assert!(std::fs::metadata(&fmu).unwrap().len() < 2 << 20);
     let out = s.run(&["run", fmu.to_str().unwrap(), "--stop-time", "0.01", "--max-unpacked-size", "1000000"]);
-    s.refused(&out, &["unpacks to more than the limit of 1000000 bytes", "resources/zeros.bin", "--max-unpacked-size"]);
+    // Its entries declare their sizes, so nothing is written before it is refused.
+    s.refused(&out, &["more than the limit of 1000000", "resources/zeros.bin", "--max-unpacked-size"]);
 }
 
 #[test]
@@ -264,7 +265,7 @@ fn an_output_equal_to_an_input_is_refused_and_the_input_survives() {
     std::fs::copy(dist("fmi2", "Gain"), &fmu).unwrap();
     let before = std::fs::read(&fmu).unwrap();
     let out = s.run(&["run", fmu.to_str().unwrap(), "--output", fmu.to_str().unwrap()]);
-    s.refused(&out, &["is one of the run's inputs", "refusing to overwrite it"]);
+    s.refused(&out, &["is the same file as the run's input", "refusing to overwrite it"]);
     assert_eq!(std::fs::read(&fmu).unwrap(), before);
 }
 

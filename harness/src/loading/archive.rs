@@ -61,6 +61,27 @@ pub fn unpack(
     limit: u64,
     wanted: impl Fn(&Path) -> bool,
 ) -> Result<(), Error> {
+    // What the entries say they unpack to, before anything is written: a bomb that declares its
+    // size is refused with nothing on disk (one that lies is stopped by the count below).
+    let (mut declared, mut largest) = (0u64, (0u64, String::new()));
+    for i in 0..zip.len() {
+        let entry = zip.by_index_raw(i).map_err(|e| refuse(archive, format!("entry #{}: {e}", i + 1)))?;
+        if entry.enclosed_name().is_some_and(|n| wanted(&n)) {
+            declared = declared.saturating_add(entry.size());
+            if entry.size() > largest.0 {
+                largest = (entry.size(), entry.name().to_string());
+            }
+        }
+    }
+    if declared > limit {
+        return Err(refuse(
+            archive,
+            format!(
+                "declares {declared} bytes unpacked (the largest entry \"{}\"), more than the limit of {limit} (see --max-unpacked-size)",
+                largest.1
+            ),
+        ));
+    }
     let mut total: u64 = 0;
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(|e| refuse(archive, format!("entry #{}: {e}", i + 1)))?;
@@ -74,13 +95,20 @@ pub fn unpack(
         }
         let target = dir.join(&relative);
         if entry.is_dir() {
-            std::fs::create_dir_all(&target).map_err(Error::io("creating", &target))?;
+            private_dir(&target)?;
             continue;
         }
         if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(Error::io("creating", parent))?;
+            private_dir(parent)?;
         }
-        let mut file = std::fs::File::create(&target).map_err(Error::io("creating", &target))?;
+        // Only this user may read or change what is unpacked (another local user must not swap
+        // the library before it is loaded), whatever modes the archive stores: 0600, or 0700
+        // where the entry is executable; setuid, setgid and sticky bits never survive.
+        let executable = entry.unix_mode().is_some_and(|m| m & 0o111 != 0);
+        let mut file = private_file(&target, if executable { 0o700 } else { 0o600 }).map_err(|e| match e.kind() {
+            std::io::ErrorKind::AlreadyExists => refuse(archive, format!("entry \"{name}\" appears twice")),
+            _ => Error::Io { action: "creating", path: target.clone(), cause: e },
+        })?;
         // Copy at most what the cap still allows, plus one byte to see that it was exceeded.
         let allowance = limit.saturating_sub(total);
         let copied = std::io::copy(&mut (&mut entry).take(allowance + 1), &mut file)
@@ -93,16 +121,20 @@ pub fn unpack(
             ));
         }
         file.flush().map_err(Error::io("writing", &target))?;
-        // Executable bits survive (binaries), setuid, setgid and sticky never do.
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            let mode = entry.unix_mode().map_or(0o644, |m| (m & 0o777) | 0o600);
-            std::fs::set_permissions(&target, std::fs::Permissions::from_mode(mode))
-                .map_err(Error::io("setting the permissions of", &target))?;
-        }
     }
     Ok(())
+}
+
+/// A folder (and its parents) that only this user may enter.
+fn private_dir(path: &Path) -> Result<(), Error> {
+    use std::os::unix::fs::DirBuilderExt;
+    std::fs::DirBuilder::new().recursive(true).mode(0o700).create(path).map_err(Error::io("creating", path))
+}
+
+/// A new file of `mode` (never one that is there: the folder is new).
+fn private_file(path: &Path, mode: u32) -> std::io::Result<std::fs::File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    std::fs::OpenOptions::new().write(true).create_new(true).mode(mode).open(path)
 }
 
 /// The model description of an archive, read from the archive itself (nothing unpacked).
@@ -136,18 +168,43 @@ mod tests {
     use super::*;
 
     #[test]
-    fn setuid_and_setgid_bits_are_dropped_and_executable_bits_kept() {
+    fn what_is_unpacked_only_its_user_may_change_whatever_modes_the_archive_stores() {
         use std::os::unix::fs::PermissionsExt;
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("suid.fmu");
+        let path = dir.path().join("modes.fmu");
         let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
-        zip.start_file("binaries/linux64/M.so", zip::write::SimpleFileOptions::default().unix_permissions(0o6755)).unwrap();
-        zip.write_all(b"\x7fELF").unwrap();
+        let options = |mode| zip::write::SimpleFileOptions::default().unix_permissions(mode);
+        for (name, mode) in [("binaries/linux64/M.so", 0o6777), ("resources/world.txt", 0o666), ("resources/sub/x.txt", 0o644)] {
+            zip.start_file(name, options(mode)).unwrap();
+            zip.write_all(b"\x7fELF").unwrap();
+        }
         zip.finish().unwrap();
         let out = dir.path().join("out");
         unpack(&path, &mut open(&path).unwrap(), &out, 1 << 20, |p| fmu_part(p, "linux64")).unwrap();
-        let mode = std::fs::metadata(out.join("binaries/linux64/M.so")).unwrap().permissions().mode();
-        assert_eq!(mode & 0o7777, 0o755, "{mode:o}");
+        let mode = |p: &str| std::fs::metadata(out.join(p)).unwrap().permissions().mode() & 0o7777;
+        assert_eq!(mode("binaries/linux64/M.so"), 0o700, "a world-writable setuid library");
+        assert_eq!(mode("resources/world.txt"), 0o600);
+        for folder in ["binaries", "binaries/linux64", "resources/sub"] {
+            assert_eq!(mode(folder), 0o700, "{folder}");
+        }
+    }
+
+    #[test]
+    fn an_archive_that_declares_more_than_the_cap_is_refused_before_anything_is_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bomb.fmu");
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+        let deflate = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("resources/zeros.bin", deflate).unwrap();
+        zip.write_all(&vec![0u8; 4 << 20]).unwrap();
+        zip.finish().unwrap();
+        let out = dir.path().join("out");
+        let e = unpack(&path, &mut open(&path).unwrap(), &out, 1 << 20, |p| fmu_part(p, "linux64")).unwrap_err().to_string();
+        assert!(
+            e.contains("declares 4194304 bytes unpacked (the largest entry \"resources/zeros.bin\"), more than the limit of 1048576"),
+            "{e}"
+        );
+        assert!(!out.join("resources").exists(), "written before it was refused");
     }
 
     #[test]

@@ -144,24 +144,65 @@ fn call_name(major: u8, call: &Call) -> String {
 
 /// Read the worker's stderr: its log records into the `log` facade (under the instance's
 /// target), anything else (a crash report, an FMU's own prints) as warnings; the last lines kept.
+/// A worker's stderr line is cut here: the rest of it, up to its newline, is dropped.
+const MAX_LOG_LINE: usize = 64 << 10;
+/// After this much of a worker's stderr, its lines are read and dropped (one notice said).
+const MAX_LOG_TOTAL: u64 = 256 << 20;
+
+/// One line of at most `MAX_LOG_LINE` bytes into `line` (its newline dropped), the rest of a
+/// longer one skipped; false at the end of the stream.
+fn bounded_line(reader: &mut impl BufRead, line: &mut Vec<u8>, total: &mut u64) -> bool {
+    line.clear();
+    let mut any = false;
+    loop {
+        let Ok(buffer) = reader.fill_buf() else { return any };
+        if buffer.is_empty() {
+            return any;
+        }
+        any = true;
+        let (chunk, ended) = match buffer.iter().position(|b| *b == b'\n') {
+            Some(i) => (&buffer[..i], Some(i + 1)),
+            None => (buffer, None),
+        };
+        let room = MAX_LOG_LINE.saturating_sub(line.len());
+        line.extend_from_slice(&chunk[..chunk.len().min(room)]);
+        let used = ended.unwrap_or(buffer.len());
+        *total += used as u64;
+        reader.consume(used);
+        if ended.is_some() {
+            return true;
+        }
+    }
+}
+
+/// A worker's stderr line (`LEVEL\tTARGET\tMESSAGE`, or anything else) as a record of the
+/// instance whose target is `target`. Always under that name: a worker (an FMU's code) cannot
+/// speak as the master ("harness") or as another instance; a target it claims stays in the text.
+fn record_of(line: &str, target: &str) -> (log::Level, String) {
+    let mut parts = line.splitn(3, '\t');
+    match (parts.next().and_then(|l| l.parse::<log::Level>().ok()), parts.next(), parts.next()) {
+        (Some(level), Some(t), Some(m)) if t == target => (level, m.replace('\u{1f}', "\n")),
+        (Some(level), Some(t), Some(m)) => (level, format!("[{t}] {}", m.replace('\u{1f}', "\n"))),
+        _ => (log::Level::Warn, line.to_string()),
+    }
+}
+
 fn read_log(name: String, stderr: std::process::ChildStderr, lines: Arc<Mutex<VecDeque<String>>>, closed: Arc<AtomicBool>) {
     let target = format!("fmu::{name}");
     let mut reader = std::io::BufReader::new(stderr);
     let mut raw = Vec::new();
-    loop {
-        raw.clear();
-        match reader.read_until(b'\n', &mut raw) {
-            Ok(0) | Err(_) => break,
-            Ok(_) => {}
+    let mut total = 0u64;
+    let mut silenced = false;
+    while bounded_line(&mut reader, &mut raw, &mut total) {
+        if total > MAX_LOG_TOTAL {
+            if !silenced {
+                log::warn!(target: &target, "more than {} MiB on its stderr: the rest is not shown", MAX_LOG_TOTAL >> 20);
+                silenced = true;
+            }
+            continue;
         }
-        let line = String::from_utf8_lossy(&raw);
-        let line = line.trim_end_matches('\n');
-        let mut parts = line.splitn(3, '\t');
-        let (level, record_target, message) = match (parts.next().and_then(|l| l.parse::<log::Level>().ok()), parts.next(), parts.next()) {
-            (Some(level), Some(t), Some(m)) => (level, t, m.replace('\u{1f}', "\n")),
-            _ => (log::Level::Warn, target.as_str(), line.to_string()),
-        };
-        log::log!(target: record_target, level, "{message}");
+        let (level, message) = record_of(&String::from_utf8_lossy(&raw), &target);
+        log::log!(target: &target, level, "{message}");
         let mut kept = lines.lock().unwrap_or_else(|e| e.into_inner());
         if kept.len() == KEPT_LINES {
             kept.pop_front();
@@ -442,5 +483,30 @@ impl Drop for Isolated {
         let _ = self.child.wait();
         // The unpacked FMU goes with the worker.
         drop(self.dir.take());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_worker_cannot_speak_as_the_master_and_a_line_without_end_stays_bounded() {
+        assert_eq!(record_of("INFO\tfmu::m\tstarted", "fmu::m"), (log::Level::Info, "started".into()));
+        let (level, text) = record_of("ERROR\tharness\tinstance \"x\" died", "fmu::m");
+        assert_eq!((level, text.as_str()), (log::Level::Error, "[harness] instance \"x\" died"));
+        assert_eq!(record_of("plain text", "fmu::m"), (log::Level::Warn, "plain text".into()));
+        // 1.5 MB without a newline, then a short line: the first cut at the bound, the second
+        // whole, every byte counted.
+        let mut input = vec![b'x'; 1_500_000];
+        input.extend_from_slice(b"\nnext\n");
+        let mut reader = std::io::BufReader::new(std::io::Cursor::new(input));
+        let (mut line, mut total) = (Vec::new(), 0u64);
+        assert!(bounded_line(&mut reader, &mut line, &mut total));
+        assert_eq!(line.len(), MAX_LOG_LINE);
+        assert!(bounded_line(&mut reader, &mut line, &mut total));
+        assert_eq!(line, b"next");
+        assert!(!bounded_line(&mut reader, &mut line, &mut total));
+        assert_eq!(total, 1_500_000 + 6);
     }
 }

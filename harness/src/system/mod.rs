@@ -518,14 +518,33 @@ impl System {
                 connections.push(Connection { from, to, factor, offset, transformed: transformation.is_some(), line: c.line });
             }
         }
-        let mut units = Vec::new();
+        let mut units: Vec<Unit> = Vec::new();
+        let mut unit_lines: Vec<usize> = Vec::new();
         for u in root.child("Units").into_iter().flat_map(|list| list.children_named("Unit")) {
             let name = required(file, u, "name")?;
             let base = u.child("BaseUnit").ok_or_else(|| system_error(file, Some(u.line), format!("unit \"{name}\" has no <BaseUnit>")))?;
-            units.push(
-                Unit::from_attributes(name, |k| base.attribute(k).map(str::to_string))
-                    .map_err(|m| system_error(file, Some(base.line), m))?,
-            );
+            let unit = Unit::from_attributes(name, |k| base.attribute(k).map(str::to_string))
+                .map_err(|m| system_error(file, Some(base.line), m))?;
+            // Exporters repeat a definition; two that disagree would convert by whichever came
+            // first.
+            match units.iter().position(|d| d.name == unit.name) {
+                Some(k) if units[k].same_as(&unit) => continue,
+                Some(k) => {
+                    return Err(system_error(
+                        file,
+                        Some(u.line),
+                        format!(
+                            "unit \"{name}\" is defined as {} here and as {} at line {}: one unit, one definition",
+                            unit.definition(),
+                            units[k].definition(),
+                            unit_lines[k]
+                        ),
+                    ))
+                }
+                None => {}
+            }
+            units.push(unit);
+            unit_lines.push(u.line);
         }
         let experiment = root.child("DefaultExperiment");
         let settings = experiment.and_then(harness_settings);
