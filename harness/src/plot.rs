@@ -2,6 +2,7 @@
 //! the `dejavu` crate, so no system font library is needed).
 
 use crate::observer::MemoryObserver;
+use crate::output::Output;
 use crate::Error;
 use plotters::prelude::*;
 use std::path::Path;
@@ -21,7 +22,12 @@ pub fn write_png(path: &Path, record: &MemoryObserver, title: &str) -> Result<()
         return Err(fail("nothing to plot".into()));
     }
     let panels = record.columns.len();
-    let root = BitMapBackend::new(path, (900, 120 + 220 * panels as u32)).into_drawing_area();
+    // Drawn into a new file beside `path`, renamed when complete (crate::output); the new file
+    // keeps the extension, by which the encoder picks the format.
+    let extension = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "png".into());
+    let mut output = Output::create_as(path, Default::default(), &format!(".partial.{extension}"))?;
+    let partial = output.in_progress().to_path_buf();
+    let root = BitMapBackend::new(&partial, (900, 120 + 220 * panels as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(|e| fail(e.to_string()))?;
     let (t0, t1) = (record.time[0], *record.time.last().unwrap_or(&1.0));
@@ -39,7 +45,8 @@ pub fn write_png(path: &Path, record: &MemoryObserver, title: &str) -> Result<()
         chart.configure_mesh().x_desc("time [s]").draw().map_err(|e| fail(e.to_string()))?;
         chart.draw_series(LineSeries::new(series, &BLUE)).map_err(|e| fail(e.to_string()))?;
     }
-    root.present().map_err(|e| fail(e.to_string()))
+    root.present().map_err(|e| fail(e.to_string()))?;
+    output.commit()
 }
 
 /// One panel of one signal as several runs give it (the harness's and another tool's), each

@@ -129,3 +129,19 @@ fn a_second_writer_of_one_output_is_refused_while_the_first_holds_it() {
     let out = run(&target, &[]);
     assert!(out.status.success(), "once the first has let go: {}", stderr(&out));
 }
+
+#[test]
+fn a_plot_is_written_beside_and_renamed_and_never_onto_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("p.png");
+    let out = run(&dir.path().join("o.csv"), &["--plot", png.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert!(left.iter().all(|n| n == "p.png" || n == "o.csv"), "{left:?}");
+    let input = dir.path().join("in.csv");
+    std::fs::write(&input, "\"time\",\"F\"\n0,0\n1,1\n").unwrap();
+    let out = run(&dir.path().join("o2.csv"), &["--input", input.to_str().unwrap(), "--plot", input.to_str().unwrap()]);
+    assert!(stderr(&out).contains("is the same file as the run's input"), "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(&input).unwrap(), "\"time\",\"F\"\n0,0\n1,1\n");
+}

@@ -842,7 +842,9 @@ impl System {
             c.source = format!("resources/{}", Self::resource_name(c));
         }
         let ssd = packed.to_ssd_with(infos)?;
-        let mut zip = zip::ZipWriter::new(std::fs::File::create(out).map_err(Error::io("creating", out))?);
+        // Packed into a new file beside `out`, renamed when complete (crate::output).
+        let mut output = crate::output::Output::create(out, Default::default())?;
+        let mut zip = zip::ZipWriter::new(output.file()?);
         let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("SystemStructure.ssd", options).map_err(zip_error)?;
         zip.write_all(ssd.as_bytes()).map_err(io)?;
@@ -870,7 +872,7 @@ impl System {
             zip.write_all(ssv_document(PARAMETER_SET, &all).as_bytes()).map_err(Error::io("writing", out))?;
         }
         zip.finish().map_err(zip_error)?;
-        Ok(())
+        output.commit()
     }
 
     /// The system without its unpacked archive (which only the original owns).
