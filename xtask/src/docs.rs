@@ -179,9 +179,8 @@ pub fn model_page(info: &ModelInfo, model_text: &str, crate_path: &str) -> Strin
             )
         })
         .unwrap_or_else(|| "none".into());
-    out.push_str("| | |\n|---|---|\n");
+    let _ = writeln!(out, "| model identifier | `{}` |\n|---|---|", info.model_identifier);
     let _ = writeln!(out, "| archives | `dist/fmi2/{name}.fmu` (FMI 2.0), `dist/fmi3/{name}.fmu` (FMI 3.0), Co-Simulation |");
-    let _ = writeln!(out, "| model identifier | `{}` |", info.model_identifier);
     let _ = writeln!(out, "| default experiment | {experiment} |");
     let _ = writeln!(out, "| source | `{crate_path}` |");
     let _ = writeln!(
