@@ -30,10 +30,20 @@ def misbehave(tmp_path_factory):
     return built
 
 
-def workers():
-    """The harness-worker processes alive now."""
-    out = subprocess.run(["pgrep", "-x", "harness-worker"], capture_output=True, text=True)
-    return out.stdout.split()
+def workers(private):
+    """The harness-worker processes alive now that this test started: those whose environment
+    has its private TMPDIR (a worker inherits its master's). Another harness on the machine,
+    or another test's, is not counted."""
+    mine = f"TMPDIR={private}".encode()
+    found = []
+    for proc in Path("/proc").iterdir():
+        try:
+            if proc.name.isdigit() and (proc / "comm").read_text().strip() == "harness-worker" \
+                    and mine in (proc / "environ").read_bytes().split(b"\0"):
+                found.append(proc.name)
+        except OSError:  # ended meanwhile, or not ours to read
+            continue
+    return found
 
 
 def run_isolated(fmu_or_system, tmp_path, *args):
@@ -44,7 +54,7 @@ def run_isolated(fmu_or_system, tmp_path, *args):
     out = tmp_path / "out.csv"
     result = harness("run", fmu_or_system, "--step-size", 0.1, "--stop-time", 1, "--output", out, *args, env=env)
     assert list(private.iterdir()) == [], "a temporary directory was left behind"
-    assert workers() == [], "a worker process outlived the run"
+    assert workers(private) == [], "a worker process outlived the run"
     return result, out
 
 
@@ -187,7 +197,7 @@ def start_hanging(fmu, tmp_path):
                                 "--set", "Misbehave.mode=hang", "--step-size", "0.1", "--output", str(out), "--quiet"],
                                stderr=subprocess.PIPE, text=True, env=env)
     for _ in range(500):
-        if workers() and out.with_name("out.csv.partial").exists():
+        if workers(private) and out.with_name("out.csv.partial").exists():
             break
         time.sleep(0.01)
     time.sleep(0.2)  # into the hanging step
@@ -196,12 +206,12 @@ def start_hanging(fmu, tmp_path):
 
 def test_a_worker_killed_from_outside_is_reported(misbehave, tmp_path):
     process, out, private = start_hanging(misbehave[2], tmp_path)
-    (worker,) = workers()
+    (worker,) = workers(private)
     os.kill(int(worker), signal.SIGKILL)
     _, stderr = process.communicate(timeout=20)
     assert process.returncode == 1
     assert 'instance "Misbehave" died (SIGKILL) in fmi2DoStep at t = 0.5 s' in stderr, stderr
-    assert len(rows(out)) == 6 and list(private.iterdir()) == [] and workers() == []
+    assert len(rows(out)) == 6 and list(private.iterdir()) == [] and workers(private) == []
 
 
 def test_ctrl_c_ends_a_hang(misbehave, tmp_path):
@@ -210,4 +220,4 @@ def test_ctrl_c_ends_a_hang(misbehave, tmp_path):
     _, stderr = process.communicate(timeout=20)
     assert process.returncode != 0
     assert "killed: the run was stopped by signal 2" in stderr, stderr
-    assert len(rows(out)) == 6 and list(private.iterdir()) == [] and workers() == []
+    assert len(rows(out)) == 6 and list(private.iterdir()) == [] and workers(private) == []
