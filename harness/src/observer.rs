@@ -273,9 +273,8 @@ impl Writing {
 pub struct CsvObserver {
     /// Where the rows go, and how they reach their name (`crate::output`).
     output: Output,
-    /// The run ended (the rows are flushed); the file is renamed.
+    /// The run ended (the rows are flushed); the file is renamed (once: `Output::commit` is).
     finished: bool,
-    committed: bool,
     /// Rows go to a writer thread (what `Writing` came to on this machine).
     threaded: bool,
     sink: Sink,
@@ -641,7 +640,6 @@ impl CsvObserver {
         Ok(CsvObserver {
             output,
             finished: false,
-            committed: false,
             // Decided here, out of the run's timing: `available_parallelism` reads the
             // cgroup's files (about 0.1 ms).
             threaded: writing.threaded(),
@@ -705,8 +703,7 @@ impl CsvObserver {
     /// Give the finished file its name (kept out of `finish`, so that a run's timing does not
     /// include the file system's rename).
     pub fn commit(&mut self) -> Result<(), Error> {
-        if self.finished && !self.committed {
-            self.committed = true;
+        if self.finished {
             self.output.commit()?;
         }
         Ok(())

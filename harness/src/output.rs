@@ -170,7 +170,8 @@ impl Output {
         &self.target
     }
 
-    /// Gives the written file its name and lets the lock go.
+    /// Gives the written file its name and lets the lock go; once (a second call, also after a
+    /// failed rename, does nothing).
     pub fn commit(&mut self) -> Result<(), Error> {
         if let Some(partial) = self.partial.take() {
             std::fs::rename(&partial, &self.target).map_err(Error::io("renaming the results to", &self.target))?;

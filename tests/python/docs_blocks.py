@@ -27,7 +27,11 @@ def _pattern(name):
     return re.compile(r"(<!-- begin: " + re.escape(name) + r"\b[^>]*-->\n)(.*?)(<!-- end: " + re.escape(name) + r" -->)", re.S)
 
 
-def check_block(name, text):
+def check_block(name, text, update=None):
+    """Block NAME must hold `text` in every page that has it; with `update` (default: DOCS_UPDATE=1)
+    it is rewritten instead."""
+    if update is None:
+        update = os.environ.get("DOCS_UPDATE") == "1"
     text = text.rstrip("\n") + "\n"
     pattern = _pattern(name)
     found = []
@@ -36,7 +40,7 @@ def check_block(name, text):
         if not pattern.search(source):
             continue
         found.append(page)
-        if os.environ.get("DOCS_UPDATE") == "1":
+        if update:
             page.write_text(pattern.sub(lambda m: m.group(1) + text + m.group(3), source))
         else:
             shown = pattern.search(source).group(2)
@@ -49,12 +53,4 @@ def check_block(name, text):
 def write_block(name, text):
     """Rewrite block NAME in every page that has it (for a `make` target whose run is too long
     for the tests: `make fdi3-table`, `make fdi-sweep`)."""
-    previous = os.environ.get("DOCS_UPDATE")
-    os.environ["DOCS_UPDATE"] = "1"
-    try:
-        check_block(name, text)
-    finally:
-        if previous is None:
-            del os.environ["DOCS_UPDATE"]
-        else:
-            os.environ["DOCS_UPDATE"] = previous
+    check_block(name, text, update=True)
