@@ -405,12 +405,18 @@ fn forked_runs(
                 .and_then(|()| simulation.restore(saved))
                 .and_then(|()| simulation.run(&mut record, |_, _| {}))
                 .and_then(|_| metrics(spec, &record));
+            let failed = result.is_err();
             deliver(Outcome {
                 metrics: result.map_err(|e| e.to_string()),
                 fault_time: simulation.scenario_began(),
                 wall: share + clock.elapsed().as_secs_f64(),
                 trace: traces.then_some(record),
             });
+            if failed {
+                // It may have left the FMUs unusable (a worker that died): the runs left are
+                // run whole, on FMUs loaded afresh.
+                return None;
+            }
         }
     }
     if let Some(fork) = fork {
@@ -524,14 +530,14 @@ pub fn execute(
     std::thread::scope(|scope| {
         for _ in 0..options.threads.clamp(1, units.len().max(1)) {
             scope.spawn(|| {
-                let simulation =
-                    Simulation::new(system, settings, Some(&observe), None).and_then(|mut s| prepare(&mut s, runs, spec).map(|()| s));
-                let mut simulation = match simulation {
+                let fresh =
+                    || Simulation::new(system, settings, Some(&observe), None).and_then(|mut s| prepare(&mut s, runs, spec).map(|()| s));
+                let give_up = |e: Error| {
+                    failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                };
+                let mut simulation = match fresh() {
                     Ok(simulation) => simulation,
-                    Err(e) => {
-                        failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-                        return;
-                    }
+                    Err(e) => return give_up(e),
                 };
                 while let Some(unit) = units.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let order: Vec<usize> = unit.iter().flatten().copied().collect();
@@ -543,13 +549,34 @@ pub fn execute(
                         outcome.trace = None;
                         results.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(outcome);
                     };
+                    // A run that failed may have left its FMUs unusable (an isolated worker that
+                    // died, an FMU in its error state): the next run gets them loaded afresh, so
+                    // that a failure is its own run's only.
+                    let renew = |simulation: &mut Simulation| match fresh() {
+                        Ok(s) => {
+                            *simulation = s;
+                            true
+                        }
+                        Err(e) => {
+                            give_up(e);
+                            false
+                        }
+                    };
                     if options.fork {
                         let groups: Vec<Vec<&Run>> = unit.iter().map(|g| g.iter().map(|i| &runs[*i]).collect()).collect();
                         // A walk that cannot go on leaves its runs not delivered to be run whole.
-                        let _ = forked_runs(&mut simulation, system, spec, &groups, options.traces, deliver);
+                        let walked = forked_runs(&mut simulation, system, spec, &groups, options.traces, deliver);
+                        if walked.is_none() && !renew(&mut simulation) {
+                            return;
+                        }
                     }
                     for i in order[delivered.get()..].iter().copied() {
-                        deliver(full_run(&mut simulation, system, spec, &runs[i], options.traces));
+                        let outcome = full_run(&mut simulation, system, spec, &runs[i], options.traces);
+                        let failed = outcome.metrics.is_err();
+                        deliver(outcome);
+                        if failed && !renew(&mut simulation) {
+                            return;
+                        }
                     }
                 }
             });

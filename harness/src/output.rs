@@ -156,6 +156,17 @@ impl Output {
         Err(refuse(target, format!("its lock {} keeps changing", path.display())))
     }
 
+    /// Writes `bytes` as the whole of `target` by the rules above (a report's page, a script):
+    /// the file appears complete or not at all.
+    pub fn write(target: &Path, rules: Rules<'_>, bytes: impl AsRef<[u8]>) -> Result<(), Error> {
+        use std::io::Write;
+        let mut output = Self::create(target, rules)?;
+        let mut file = output.file()?;
+        file.write_all(bytes.as_ref()).map_err(Error::io("writing", output.in_progress()))?;
+        drop(file);
+        output.commit()
+    }
+
     /// The file to write.
     pub fn file(&mut self) -> Result<File, Error> {
         self.file.take().ok_or_else(|| refuse(&self.target, "was opened once already"))

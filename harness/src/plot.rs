@@ -22,11 +22,7 @@ pub fn write_png(path: &Path, record: &MemoryObserver, title: &str) -> Result<()
         return Err(fail("nothing to plot".into()));
     }
     let panels = record.columns.len();
-    // Drawn into a new file beside `path`, renamed when complete (crate::output); the new file
-    // keeps the extension, by which the encoder picks the format.
-    let extension = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "png".into());
-    let mut output = Output::create_as(path, Default::default(), &format!(".partial.{extension}"))?;
-    let partial = output.in_progress().to_path_buf();
+    let (mut output, partial) = beside(path)?;
     let root = BitMapBackend::new(&partial, (900, 120 + 220 * panels as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(|e| fail(e.to_string()))?;
@@ -65,7 +61,8 @@ pub fn write_comparison(path: &Path, title: &str, series: &[(&str, &[f64], &[f64
         return Err(fail("nothing to plot".into()));
     }
     let pad = ((hi - lo) * 0.05).max(1e-12);
-    let root = BitMapBackend::new(path, (900, 420)).into_drawing_area();
+    let (mut output, partial) = beside(path)?;
+    let root = BitMapBackend::new(&partial, (900, 420)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
     let mut chart = ChartBuilder::on(&root)
         .margin(10)
@@ -84,5 +81,15 @@ pub fn write_comparison(path: &Path, title: &str, series: &[(&str, &[f64], &[f64
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
     }
     chart.configure_series_labels().background_style(WHITE).border_style(BLACK).draw().map_err(|e| fail(e.to_string()))?;
-    root.present().map_err(|e| fail(e.to_string()))
+    root.present().map_err(|e| fail(e.to_string()))?;
+    output.commit()
+}
+
+/// A plot is drawn into a new file beside `path`, renamed when complete (crate::output); the
+/// new file keeps the extension, by which the encoder picks the format.
+fn beside(path: &Path) -> Result<(Output, std::path::PathBuf), Error> {
+    let extension = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "png".into());
+    let output = Output::create_as(path, Default::default(), &format!(".partial.{extension}"))?;
+    let partial = output.in_progress().to_path_buf();
+    Ok((output, partial))
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorquePd" guid="{306f3ae0-d86a-1980-c3f5-c96532478541}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorquePd" guid="{fb761c4f-1614-fd5d-1184-10f8d3bf5b0c}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ComputedTorquePd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -39,37 +39,37 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="m_1" valueReference="1" description="Controller model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="25" unit="kg"/>
+      <Real start="25" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="b_1" valueReference="3" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_2" valueReference="4" description="Controller model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15" unit="kg"/>
+      <Real start="15" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="5" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="b_2" valueReference="6" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="7" description="Controller model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+      <Real start="0" unit="m/s2" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_1" valueReference="8" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_1" valueReference="9" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_2" valueReference="10" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_2" valueReference="11" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="y_1" valueReference="12" description="Measured angle of joint 1" causality="input" variability="continuous">
       <Real start="0" unit="rad"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorquePd3" guid="{91c912a4-917b-5264-e23e-f6dc7eadbd7a}" description="Computed-torque cancellation of the planar rigid arm's dynamics plus PD, planner feed-forward as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ComputedTorquePd3" guid="{9d999255-ee4c-67ff-4e21-b5cf4cdcde90}" description="Computed-torque cancellation of the planar rigid arm's dynamics plus PD, planner feed-forward as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ComputedTorquePd3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -42,52 +42,52 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="m_1" valueReference="1" description="Controller model: mass of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20" unit="kg"/>
+      <Real start="20" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_1" valueReference="3" description="Controller model: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_1" valueReference="4" description="Controller model: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0666666666666669" unit="kg.m2"/>
+      <Real start="1.0666666666666669" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_1" valueReference="5" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_2" valueReference="6" description="Controller model: mass of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15" unit="kg"/>
+      <Real start="15" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="7" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_2" valueReference="8" description="Controller model: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_2" valueReference="9" description="Controller model: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8000000000000002" unit="kg.m2"/>
+      <Real start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_2" valueReference="10" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_3" valueReference="11" description="Controller model: mass of link 3" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="kg"/>
+      <Real start="10" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_3" valueReference="12" description="Controller model: length of link 3" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_3" valueReference="13" description="Controller model: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_3" valueReference="14" description="Controller model: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.5333333333333334" unit="kg.m2"/>
+      <Real start="0.5333333333333334" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_3" valueReference="15" description="Controller model: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="16" description="Controller model: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+      <Real start="0" unit="m/s2" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
@@ -150,22 +150,22 @@
       <Real start="0" unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_1" valueReference="37" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_1" valueReference="38" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_2" valueReference="39" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_2" valueReference="40" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_3" valueReference="41" description="Proportional gain of joint 3" causality="parameter" variability="tunable" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_3" valueReference="42" description="Derivative gain of joint 3" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="tau_1" valueReference="43" description="Torque command of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi3" guid="{0f5738dc-a9fc-2577-aa39-3b93f36bfb4f}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EkfFdi3" guid="{9435ea06-2692-2eb5-ef57-181d15caf323}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EkfFdi3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -77,52 +77,52 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.002"/>
   <ModelVariables>
     <ScalarVariable name="m_1" valueReference="1" description="Filter model: mass of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20" unit="kg"/>
+      <Real start="20" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="2" description="Filter model: length of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_1" valueReference="3" description="Filter model: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_1" valueReference="4" description="Filter model: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0666666666666669" unit="kg.m2"/>
+      <Real start="1.0666666666666669" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_1" valueReference="5" description="Filter model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_2" valueReference="6" description="Filter model: mass of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15" unit="kg"/>
+      <Real start="15" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="7" description="Filter model: length of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_2" valueReference="8" description="Filter model: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_2" valueReference="9" description="Filter model: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8000000000000002" unit="kg.m2"/>
+      <Real start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_2" valueReference="10" description="Filter model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_3" valueReference="11" description="Filter model: mass of link 3" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="kg"/>
+      <Real start="10" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_3" valueReference="12" description="Filter model: length of link 3" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_3" valueReference="13" description="Filter model: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_3" valueReference="14" description="Filter model: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.5333333333333334" unit="kg.m2"/>
+      <Real start="0.5333333333333334" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_3" valueReference="15" description="Filter model: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="16" description="Filter model: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+      <Real start="0" unit="m/s2" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
@@ -134,73 +134,73 @@
       <Enumeration declaredType="JacobianDifferences" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_1" valueReference="20" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_1" valueReference="21" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_2" valueReference="22" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_2" valueReference="23" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_3" valueReference="24" description="The closed-loop model's proportional gain of joint 3 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="100" unit="1/s2"/>
+      <Real start="100" unit="1/s2" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_3" valueReference="25" description="The closed-loop model's derivative gain of joint 3 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20" unit="1/s"/>
+      <Real start="20" unit="1/s" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="sample_period" valueReference="26" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="s"/>
+      <Real start="0.002" unit="s" min="0.0001" max="0.005"/>
     </ScalarVariable>
     <ScalarVariable name="bw_order" valueReference="27" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="2"/>
+      <Integer start="2" min="1" max="8"/>
     </ScalarVariable>
     <ScalarVariable name="bw_cutoff" valueReference="28" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="60"/>
+      <Real start="60" min="0.1" max="240"/>
     </ScalarVariable>
     <ScalarVariable name="window" valueReference="29" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="21"/>
+      <Integer start="21" min="3" max="10001"/>
     </ScalarVariable>
     <ScalarVariable name="threshold_encoder" valueReference="30" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="rad"/>
+      <Real start="0.002" unit="rad" min="1e-9" max="10"/>
     </ScalarVariable>
     <ScalarVariable name="threshold_tach" valueReference="31" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.02" unit="rad/s"/>
+      <Real start="0.02" unit="rad/s" min="1e-9" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="arming_time" valueReference="32" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.3" unit="s"/>
+      <Real start="0.3" unit="s" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_encoder" valueReference="33" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="rad"/>
+      <Real start="0.0001" unit="rad" min="1e-9" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_tach" valueReference="34" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s"/>
+      <Real start="0.001" unit="rad/s" min="1e-9" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="q_accel" valueReference="35" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.01"/>
+      <Real start="0.01" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="initial_error_angle" valueReference="36" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.02" unit="rad"/>
+      <Real start="0.02" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <ScalarVariable name="initial_error_rate" valueReference="37" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="rad/s"/>
+      <Real start="0.2" unit="rad/s" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="p0_angle" valueReference="38" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="rad"/>
+      <Real start="0.0001" unit="rad" min="1e-9" max="10"/>
     </ScalarVariable>
     <ScalarVariable name="p0_rate" valueReference="39" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s"/>
+      <Real start="0.001" unit="rad/s" min="1e-9" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="replace" valueReference="40" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="confirm_samples" valueReference="41" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="0"/>
+      <Integer start="0" min="0" max="100000"/>
     </ScalarVariable>
     <ScalarVariable name="unobservable_factor" valueReference="42" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.4"/>
+      <Real start="1.4" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_1" valueReference="43" description="Measured encoder_1" causality="input" variability="continuous">
       <Real start="0" unit="rad"/>

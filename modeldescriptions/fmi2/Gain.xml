@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{cab034db-1b1e-2de6-7602-6e4a8152b6b4}" description="Test FMU: y = k u with direct feedthrough, and hooks that fail or panic a step" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Gain" guid="{50c2dbc4-4867-a0f8-4fc5-e9fac9ce7f99}" description="Test FMU: y = k u with direct feedthrough, and hooks that fail or panic a step" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Gain" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -15,13 +15,13 @@
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="k" valueReference="1" description="Gain" causality="parameter" variability="tunable" initial="exact">
-      <Real start="1"/>
+      <Real start="1" min="-1000000000000" max="1000000000000"/>
     </ScalarVariable>
     <ScalarVariable name="fail_at_time" valueReference="2" description="A step starting at or after this time returns an error; negative: never" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1" unit="s"/>
+      <Real start="-1" unit="s" min="-1000000000" max="1000000000"/>
     </ScalarVariable>
     <ScalarVariable name="panic_at_time" valueReference="3" description="A step starting at or after this time panics in the model; negative: never" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1" unit="s"/>
+      <Real start="-1" unit="s" min="-1000000000" max="1000000000"/>
     </ScalarVariable>
     <ScalarVariable name="u" valueReference="4" description="Input" causality="input" variability="continuous">
       <Real start="0"/>
@@ -30,7 +30,7 @@
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="exit_at_time" valueReference="6" description="A step starting at or after this time calls exit(0), ending the host; negative: never" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1" unit="s"/>
+      <Real start="-1" unit="s" min="-1000000000" max="1000000000"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc" guid="{39712de0-3953-7405-473f-06588fe92188}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc" guid="{0abcd2ac-d15a-50b8-eafa-6551c7fd075f}" description="Output feedback sliding mode controller (SAND97-0522 EQ 4-14, corrected EQ 9)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Ofsmc" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -36,76 +36,76 @@
       <Enumeration declaredType="OfsmcDesign" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="W_11" valueReference="2" description="W row 1, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="1.9"/>
+      <Real start="1.9" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="W_12" valueReference="3" description="W row 1, column 2: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="W_21" valueReference="4" description="W row 2, column 1: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="W_22" valueReference="5" description="W row 2, column 2: sliding-surface matrix of EQ 4 [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="1.9"/>
+      <Real start="1.9" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="A_11" valueReference="6" description="A row 1, column 1: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.4"/>
+      <Real start="0.4" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="A_12" valueReference="7" description="A row 1, column 2: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="A_21" valueReference="8" description="A row 2, column 1: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="A_22" valueReference="9" description="A row 2, column 2: reaching matrix of EQ 9, positive for stability (errata) [1/s]" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.4"/>
+      <Real start="0.4" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="phi" valueReference="10" description="Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="use_pinv" valueReference="11" description="C* is the pseudo-inverse of C (EQ 7); false: the C_star parameters" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_11" valueReference="12" description="C* row 1, column 1: x_hat_1 gets C*_11 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_12" valueReference="13" description="C* row 1, column 2: x_hat_1 gets C*_12 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_21" valueReference="14" description="C* row 2, column 1: x_hat_2 gets C*_21 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_22" valueReference="15" description="C* row 2, column 2: x_hat_2 gets C*_22 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_31" valueReference="16" description="C* row 3, column 1: x_hat_3 gets C*_31 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_32" valueReference="17" description="C* row 3, column 2: x_hat_3 gets C*_32 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_41" valueReference="18" description="C* row 4, column 1: x_hat_4 gets C*_41 y_1 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="C_star_42" valueReference="19" description="C* row 4, column 2: x_hat_4 gets C*_42 y_2 (EQ 7, Tables 5 and 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-1000" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="m1" valueReference="20" description="Two-mass design: mass 1 (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="kg"/>
+      <Real start="1" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="m2" valueReference="21" description="Two-mass design: mass 2 (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1" unit="kg"/>
+      <Real start="0.1" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="C" valueReference="22" description="Two-mass design: damping (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="kg/s"/>
+      <Real start="0.2" unit="kg/s" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="K_l" valueReference="23" description="Two-mass design: linear spring (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="8" unit="N/m"/>
+      <Real start="8" unit="N/m" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="K_nl" valueReference="24" description="Two-mass design: cubic spring (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="50" unit="N/m3"/>
+      <Real start="50" unit="N/m3" min="0" max="100000000"/>
     </ScalarVariable>
     <ScalarVariable name="cb_override" valueReference="25" description="Beam design: C B used instead of the model's B[1] when positive" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="rigid_cb" valueReference="26" description="Two-link design: C B and C N from the rigid-body joint inertia (modes held)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>

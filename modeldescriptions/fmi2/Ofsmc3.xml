@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc3" guid="{1f423176-3c5a-0bab-d1f8-ac8c96616f08}" description="Output feedback sliding mode control (SAND97-0522 EQ 4-14) of the planar rigid arm, planner feed-forward as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Ofsmc3" guid="{3860e014-761b-4bda-6714-abd0a8ec5422}" description="Output feedback sliding mode control (SAND97-0522 EQ 4-14) of the planar rigid arm, planner feed-forward as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Ofsmc3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -39,52 +39,52 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="m_1" valueReference="1" description="Controller model: mass of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20" unit="kg"/>
+      <Real start="20" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_1" valueReference="3" description="Controller model: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_1" valueReference="4" description="Controller model: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0666666666666669" unit="kg.m2"/>
+      <Real start="1.0666666666666669" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_1" valueReference="5" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_2" valueReference="6" description="Controller model: mass of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15" unit="kg"/>
+      <Real start="15" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="7" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_2" valueReference="8" description="Controller model: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_2" valueReference="9" description="Controller model: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8000000000000002" unit="kg.m2"/>
+      <Real start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_2" valueReference="10" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_3" valueReference="11" description="Controller model: mass of link 3" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="kg"/>
+      <Real start="10" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_3" valueReference="12" description="Controller model: length of link 3" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_3" valueReference="13" description="Controller model: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_3" valueReference="14" description="Controller model: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.5333333333333334" unit="kg.m2"/>
+      <Real start="0.5333333333333334" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_3" valueReference="15" description="Controller model: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="16" description="Controller model: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+      <Real start="0" unit="m/s2" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
@@ -147,25 +147,25 @@
       <Real start="0" unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="W_1" valueReference="37" description="Sliding surface slope of joint 1 (EQ 4)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="10" unit="1/s"/>
+      <Real start="10" unit="1/s" min="0" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="A_1" valueReference="38" description="Reaching gain of joint 1 (EQ 9; positive, ERRATA)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="rad/s2"/>
+      <Real start="20" unit="rad/s2" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="W_2" valueReference="39" description="Sliding surface slope of joint 2 (EQ 4)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="10" unit="1/s"/>
+      <Real start="10" unit="1/s" min="0" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="A_2" valueReference="40" description="Reaching gain of joint 2 (EQ 9; positive, ERRATA)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="rad/s2"/>
+      <Real start="20" unit="rad/s2" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="W_3" valueReference="41" description="Sliding surface slope of joint 3 (EQ 4)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="10" unit="1/s"/>
+      <Real start="10" unit="1/s" min="0" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="A_3" valueReference="42" description="Reaching gain of joint 3 (EQ 9; positive, ERRATA)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20" unit="rad/s2"/>
+      <Real start="20" unit="rad/s2" min="-10000" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="phi" valueReference="43" description="Boundary layer of sat(s/phi) (0: the sign of the report)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.5" unit="rad/s"/>
+      <Real start="0.5" unit="rad/s" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="tau_1" valueReference="44" description="Torque command of joint 1" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Pd" guid="{d40622ff-17ad-87b3-a039-54441c8d7c2b}" description="Proportional-derivative controller, two channels (SAND97-0522 EQ 20)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Pd" guid="{4a28459f-9bb2-9bc4-f856-2238d2c79319}" description="Proportional-derivative controller, two channels (SAND97-0522 EQ 20)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Pd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset and termination"/>
@@ -10,10 +10,10 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="Kp_1" valueReference="1" description="Proportional gain of channel 1 (EQ 20; Table 3: 5 kg/s2)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="5"/>
+      <Real start="5" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_1" valueReference="2" description="Derivative gain of channel 1 (EQ 20; Table 3: 7 kg/s)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="7"/>
+      <Real start="7" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="y_1" valueReference="3" description="Measured output y of channel 1" causality="input" variability="continuous">
       <Real start="0"/>
@@ -28,10 +28,10 @@
       <Real start="0"/>
     </ScalarVariable>
     <ScalarVariable name="Kp_2" valueReference="7" description="Proportional gain of channel 2 (EQ 20; Table 3: 5 kg/s2)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="5"/>
+      <Real start="5" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="Kd_2" valueReference="8" description="Derivative gain of channel 2 (EQ 20; Table 3: 7 kg/s)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="7"/>
+      <Real start="7" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="y_2" valueReference="9" description="Measured output y of channel 2" causality="input" variability="continuous">
       <Real start="0"/>

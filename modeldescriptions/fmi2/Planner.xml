@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{b909d14b-17b2-46ae-0363-8992a0c29779}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Planner" guid="{a0b4dbfe-f2b2-8e6b-b3af-15c33d4be3ec}" description="Point-to-point joint references: step, cubic or quintic, two joints" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Planner" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -55,91 +55,91 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="start_1" valueReference="1" description="Reference of joint 1 before t_start" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="goal_1" valueReference="2" description="Reference of joint 1 from t_start + duration on" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+      <Real start="1" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="start_2" valueReference="3" description="Reference of joint 2 before t_start" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="goal_2" valueReference="4" description="Reference of joint 2 from t_start + duration on" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1"/>
+      <Real start="1" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="t_start" valueReference="5" description="Start of the motion" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="s"/>
+      <Real start="0" unit="s" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="duration" valueReference="6" description="Duration of the motion (ignored by the step)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2" unit="s"/>
+      <Real start="2" unit="s" min="0.001" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="profile" valueReference="7" description="Shape of the reference from start to goal" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Profile" start="5"/>
     </ScalarVariable>
     <ScalarVariable name="m_1" valueReference="8" description="Arm (time_optimal; the RigidArm2 names): mass of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="25" unit="kg"/>
+      <Real start="25" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="9" description="Arm (time_optimal; the RigidArm2 names): length of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_1" valueReference="10" description="Arm (time_optimal; the RigidArm2 names): centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.5" unit="m"/>
+      <Real start="0.5" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_1" valueReference="11" description="Arm (time_optimal; the RigidArm2 names): inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.0833333333333335" unit="kg.m2"/>
+      <Real start="2.0833333333333335" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_1" valueReference="12" description="Arm (time_optimal; the RigidArm2 names): viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_2" valueReference="13" description="Arm (time_optimal; the RigidArm2 names): mass of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15" unit="kg"/>
+      <Real start="15" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="14" description="Arm (time_optimal; the RigidArm2 names): length of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_2" valueReference="15" description="Arm (time_optimal; the RigidArm2 names): centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_2" valueReference="16" description="Arm (time_optimal; the RigidArm2 names): inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8000000000000002" unit="kg.m2"/>
+      <Real start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_2" valueReference="17" description="Arm (time_optimal; the RigidArm2 names): viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="18" description="Arm (time_optimal; the RigidArm2 names): gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+      <Real start="0" unit="m/s2" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="uniform_links" valueReference="19" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="torque_margin" valueReference="20" description="Fraction of each torque limit the plan may use (the rest is the feedback's)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.9"/>
+      <Real start="0.9" min="0.01" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="segments" valueReference="21" description="Path segments of the time-optimal plan" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="200"/>
+      <Integer start="200" min="1" max="100000"/>
     </ScalarVariable>
     <ScalarVariable name="between_grid_safe" valueReference="22" description="Keep the limits between grid points too" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="via_count" valueReference="23" description="Via points of the path (0-2; 0: the straight line)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="0"/>
+      <Integer start="0" min="0" max="2"/>
     </ScalarVariable>
     <ScalarVariable name="via_1_1" valueReference="24" description="Via point 1, joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="via_1_2" valueReference="25" description="Via point 1, joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="via_2_1" valueReference="26" description="Via point 2, joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="via_2_2" valueReference="27" description="Via point 2, joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max_1" valueReference="28" description="Torque limit of joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1000" unit="N.m"/>
+      <Real start="1000" unit="N.m" min="0.001" max="10000000"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_max_1" valueReference="29" description="Speed limit of joint 1 (0: none)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad/s"/>
+      <Real start="0" unit="rad/s" min="0" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="available_torque_1" valueReference="30" description="Torque joint 1 can deliver now (HydraulicJoint.capacity)" causality="input" variability="continuous">
       <Real start="1000000000" unit="N.m"/>
@@ -148,10 +148,10 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="tau_max_2" valueReference="32" description="Torque limit of joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1000" unit="N.m"/>
+      <Real start="1000" unit="N.m" min="0.001" max="10000000"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_max_2" valueReference="33" description="Speed limit of joint 2 (0: none)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad/s"/>
+      <Real start="0" unit="rad/s" min="0" max="1000"/>
     </ScalarVariable>
     <ScalarVariable name="available_torque_2" valueReference="34" description="Torque joint 2 can deliver now (HydraulicJoint.capacity)" causality="input" variability="continuous">
       <Real start="1000000000" unit="N.m"/>

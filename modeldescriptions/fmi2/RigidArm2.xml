@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidArm2" guid="{2f9154d3-5aa8-c141-c92d-2e942ebbf927}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidArm2" guid="{445881d9-5299-2dca-cb50-50949d8cf107}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidArm2" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -33,55 +33,55 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="m_1" valueReference="1" description="Arm: mass of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="25" unit="kg"/>
+      <Real start="25" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_1" valueReference="3" description="Arm: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.5" unit="m"/>
+      <Real start="0.5" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_1" valueReference="4" description="Arm: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.0833333333333335" unit="kg.m2"/>
+      <Real start="2.0833333333333335" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_1" valueReference="5" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_2" valueReference="6" description="Arm: mass of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15" unit="kg"/>
+      <Real start="15" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="7" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="lc_2" valueReference="8" description="Arm: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4" unit="m"/>
+      <Real start="0.4" unit="m" min="0" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="I_2" valueReference="9" description="Arm: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8000000000000002" unit="kg.m2"/>
+      <Real start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="b_2" valueReference="10" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="11" description="Arm: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+      <Real start="0" unit="m/s2" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="uniform_links" valueReference="12" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="theta_1_0" valueReference="13" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="theta_1_dot_0" valueReference="14" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad/s"/>
+      <Real start="0" unit="rad/s" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="theta_2_0" valueReference="15" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="theta_2_dot_0" valueReference="16" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad/s"/>
+      <Real start="0" unit="rad/s" min="-100" max="100"/>
     </ScalarVariable>
-    <ScalarVariable name="rtol" valueReference="17" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-10"/>
+    <ScalarVariable name="rtol" valueReference="17" description="Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-10" min="1e-12" max="0.005"/>
     </ScalarVariable>
     <ScalarVariable name="tau_1" valueReference="18" description="Torque at joint 1" causality="input" variability="continuous">
       <Real start="0" unit="N.m"/>

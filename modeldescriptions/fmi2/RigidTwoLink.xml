@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RigidTwoLink" guid="{f3225a0c-4dd0-01d9-b54e-b599c20d6907}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RigidTwoLink" guid="{8ea72242-c2ef-ae40-1e40-463e3a5079e3}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RigidTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -30,40 +30,40 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="m_1" valueReference="1" description="Arm: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="25" unit="kg"/>
+      <Real start="25" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="b_1" valueReference="3" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="m_2" valueReference="4" description="Arm: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15" unit="kg"/>
+      <Real start="15" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="l_2" valueReference="5" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.8" unit="m"/>
+      <Real start="0.8" unit="m" min="0.001" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="b_2" valueReference="6" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="200"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="7" description="Arm: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s2"/>
+      <Real start="0" unit="m/s2" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="theta_1_0" valueReference="8" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="theta_1_dot_0" valueReference="9" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad/s"/>
+      <Real start="0" unit="rad/s" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="theta_2_0" valueReference="10" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad"/>
+      <Real start="0" unit="rad" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="theta_2_dot_0" valueReference="11" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad/s"/>
+      <Real start="0" unit="rad/s" min="-100" max="100"/>
     </ScalarVariable>
-    <ScalarVariable name="rtol" valueReference="12" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-10"/>
+    <ScalarVariable name="rtol" valueReference="12" description="Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-10" min="1e-12" max="0.005"/>
     </ScalarVariable>
     <ScalarVariable name="tau_1" valueReference="13" description="Torque at joint 1" causality="input" variability="continuous">
       <Real start="0" unit="N.m"/>

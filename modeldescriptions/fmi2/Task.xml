@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Task" guid="{9730d040-b59f-d27f-9b77-ec3c2488f39a}" description="A sequence of end-effector goals in the plane with a tolerance and deadlines: the active goal, when each was reached, task_done" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Task" guid="{fb574ae7-9533-f69f-49c6-9196fd1c0cda}" description="A sequence of end-effector goals in the plane with a tolerance and deadlines: the active goal, when each was reached, task_done" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Task" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -27,49 +27,49 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="goal_count" valueReference="1" description="Goals in the task (1-4)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+      <Integer start="1" min="1" max="4"/>
     </ScalarVariable>
     <ScalarVariable name="goal_1_x" valueReference="2" description="Goal 1, x" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="goal_1_y" valueReference="3" description="Goal 1, y" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m"/>
+      <Real start="0" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="deadline_1" valueReference="4" description="Goal 1 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="s"/>
+      <Real start="10" unit="s" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="goal_2_x" valueReference="5" description="Goal 2, x" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="goal_2_y" valueReference="6" description="Goal 2, y" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m"/>
+      <Real start="0" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="deadline_2" valueReference="7" description="Goal 2 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="s"/>
+      <Real start="10" unit="s" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="goal_3_x" valueReference="8" description="Goal 3, x" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="goal_3_y" valueReference="9" description="Goal 3, y" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m"/>
+      <Real start="0" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="deadline_3" valueReference="10" description="Goal 3 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="s"/>
+      <Real start="10" unit="s" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="goal_4_x" valueReference="11" description="Goal 4, x" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="m"/>
+      <Real start="1" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="goal_4_y" valueReference="12" description="Goal 4, y" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m"/>
+      <Real start="0" unit="m" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="deadline_4" valueReference="13" description="Goal 4 must be reached by this time" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="s"/>
+      <Real start="10" unit="s" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="tolerance" valueReference="14" description="How close the tip must come to a goal" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.005" unit="m"/>
+      <Real start="0.005" unit="m" min="1e-6" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="dwell" valueReference="15" description="How long the tip must stay that close" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1" unit="s"/>
+      <Real start="0.1" unit="s" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="tip_x" valueReference="16" description="End effector, x (an external tracker)" causality="input" variability="continuous">
       <Real start="0" unit="m"/>

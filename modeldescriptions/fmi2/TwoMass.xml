@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TwoMass" guid="{2f3d18b7-2174-3895-97fc-8b066a7bdbe9}" description="Two masses joined by a hardening spring and a damper, force on mass 1 (SAND97-0522 Example 1, EQ 15-18)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TwoMass" guid="{d5b8ce0d-85da-60fc-8fd1-a6984e841a7e}" description="Two masses joined by a hardening spring and a damper, force on mass 1 (SAND97-0522 Example 1, EQ 15-18)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TwoMass" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -33,34 +33,34 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="m1" valueReference="1" description="Mass 1, driven by F (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="kg"/>
+      <Real start="1" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="m2" valueReference="2" description="Mass 2 (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1" unit="kg"/>
+      <Real start="0.1" unit="kg" min="0.001" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="C" valueReference="3" description="Damping coefficient between the masses (Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="kg/s"/>
+      <Real start="0.2" unit="kg/s" min="0" max="10000"/>
     </ScalarVariable>
     <ScalarVariable name="K_l" valueReference="4" description="Linear spring constant (EQ 15, Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="8" unit="N/m"/>
+      <Real start="8" unit="N/m" min="0" max="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="K_nl" valueReference="5" description="Cubic hardening spring constant (EQ 15, Table 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="50" unit="N/m3"/>
+      <Real start="50" unit="N/m3" min="0" max="100000000"/>
     </ScalarVariable>
     <ScalarVariable name="z1_0" valueReference="6" description="Initial position of mass 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m"/>
+      <Real start="0" unit="m" min="-10" max="10"/>
     </ScalarVariable>
     <ScalarVariable name="z2_0" valueReference="7" description="Initial position of mass 2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m"/>
+      <Real start="0" unit="m" min="-10" max="10"/>
     </ScalarVariable>
     <ScalarVariable name="z1_dot_0" valueReference="8" description="Initial velocity of mass 1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s"/>
+      <Real start="0" unit="m/s" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="z2_dot_0" valueReference="9" description="Initial velocity of mass 2 (the report's disturbance case)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m/s"/>
+      <Real start="0" unit="m/s" min="-100" max="100"/>
     </ScalarVariable>
-    <ScalarVariable name="rtol" valueReference="10" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-10"/>
+    <ScalarVariable name="rtol" valueReference="10" description="Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-10" min="1e-12" max="0.005"/>
     </ScalarVariable>
     <ScalarVariable name="F" valueReference="11" description="Force on mass 1 (EQ 15), held over each communication step" causality="input" variability="continuous">
       <Real start="0" unit="N"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorquePd" instantiationToken="{5749e826-5c67-e41d-bec1-560dedf36d99}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorquePd" instantiationToken="{21eb7e55-5543-56a0-78a5-42f716fa5c14}" description="Computed-torque cancellation of the rigid two-link dynamics plus PD (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ComputedTorquePd" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -42,17 +42,17 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Controller model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="b_1" valueReference="3" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="4" description="Controller model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="5" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="b_2" valueReference="6" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="7" description="Controller model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
-    <Float64 name="Kp_1" valueReference="8" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_1" valueReference="9" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="Kp_2" valueReference="10" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_2" valueReference="11" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="m_1" valueReference="1" description="Controller model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="0.001" max="100"/>
+    <Float64 name="b_1" valueReference="3" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_2" valueReference="4" description="Controller model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_2" valueReference="5" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="b_2" valueReference="6" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="g" valueReference="7" description="Controller model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2" min="-100" max="100"/>
+    <Float64 name="Kp_1" valueReference="8" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2" min="0" max="10000"/>
+    <Float64 name="Kd_1" valueReference="9" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s" min="0" max="200"/>
+    <Float64 name="Kp_2" valueReference="10" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2" min="0" max="10000"/>
+    <Float64 name="Kd_2" valueReference="11" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s" min="0" max="200"/>
     <Float64 name="y_1" valueReference="12" description="Measured angle of joint 1" causality="input" variability="continuous" start="0" unit="rad"/>
     <Float64 name="y_1_dot" valueReference="13" description="Measured rate of joint 1" causality="input" variability="continuous" start="0" unit="rad/s"/>
     <Float64 name="y_2" valueReference="14" description="Measured angle of joint 2" causality="input" variability="continuous" start="0" unit="rad"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorquePd3" instantiationToken="{6997e041-c3a5-6541-3268-3bbf6e5bc8a9}" description="Computed-torque cancellation of the planar rigid arm's dynamics plus PD, planner feed-forward as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ComputedTorquePd3" instantiationToken="{9ce9888a-b892-2396-6033-6ba28fe0ad90}" description="Computed-torque cancellation of the planar rigid arm's dynamics plus PD, planner feed-forward as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ComputedTorquePd3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -45,22 +45,22 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Controller model: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="20" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="lc_1" valueReference="3" description="Controller model: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
-    <Float64 name="I_1" valueReference="4" description="Controller model: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="1.0666666666666669" unit="kg.m2"/>
-    <Float64 name="b_1" valueReference="5" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="6" description="Controller model: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="7" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="lc_2" valueReference="8" description="Controller model: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
-    <Float64 name="I_2" valueReference="9" description="Controller model: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2"/>
-    <Float64 name="b_2" valueReference="10" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_3" valueReference="11" description="Controller model: mass of link 3" causality="parameter" variability="fixed" initial="exact" start="10" unit="kg"/>
-    <Float64 name="l_3" valueReference="12" description="Controller model: length of link 3" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="lc_3" valueReference="13" description="Controller model: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
-    <Float64 name="I_3" valueReference="14" description="Controller model: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5333333333333334" unit="kg.m2"/>
-    <Float64 name="b_3" valueReference="15" description="Controller model: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="16" description="Controller model: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="m_1" valueReference="1" description="Controller model: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="20" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_1" valueReference="2" description="Controller model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_1" valueReference="3" description="Controller model: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m" min="0" max="100"/>
+    <Float64 name="I_1" valueReference="4" description="Controller model: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="1.0666666666666669" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_1" valueReference="5" description="Controller model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_2" valueReference="6" description="Controller model: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_2" valueReference="7" description="Controller model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_2" valueReference="8" description="Controller model: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m" min="0" max="100"/>
+    <Float64 name="I_2" valueReference="9" description="Controller model: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_2" valueReference="10" description="Controller model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_3" valueReference="11" description="Controller model: mass of link 3" causality="parameter" variability="fixed" initial="exact" start="10" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_3" valueReference="12" description="Controller model: length of link 3" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_3" valueReference="13" description="Controller model: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m" min="0" max="100"/>
+    <Float64 name="I_3" valueReference="14" description="Controller model: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5333333333333334" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_3" valueReference="15" description="Controller model: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="g" valueReference="16" description="Controller model: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2" min="-100" max="100"/>
     <Boolean name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Boolean name="feedforward" valueReference="18" description="Take the planner's torque tau_ff_i instead of the model's for the reference motion" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Float64 name="y_1" valueReference="19" description="Measured angle of joint 1" causality="input" variability="continuous" start="0" unit="rad"/>
@@ -81,12 +81,12 @@
     <Float64 name="y_r_3_dot" valueReference="34" description="Reference rate of joint 3" causality="input" variability="continuous" start="0" unit="rad/s"/>
     <Float64 name="y_r_3_ddot" valueReference="35" description="Reference acceleration of joint 3" causality="input" variability="continuous" start="0" unit="rad/s2"/>
     <Float64 name="tau_ff_3" valueReference="36" description="Planner's torque of the reference motion at joint 3" causality="input" variability="continuous" start="0" unit="N.m"/>
-    <Float64 name="Kp_1" valueReference="37" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_1" valueReference="38" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="Kp_2" valueReference="39" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_2" valueReference="40" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="Kp_3" valueReference="41" description="Proportional gain of joint 3" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_3" valueReference="42" description="Derivative gain of joint 3" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s"/>
+    <Float64 name="Kp_1" valueReference="37" description="Proportional gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2" min="0" max="10000"/>
+    <Float64 name="Kd_1" valueReference="38" description="Derivative gain of joint 1" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s" min="0" max="200"/>
+    <Float64 name="Kp_2" valueReference="39" description="Proportional gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2" min="0" max="10000"/>
+    <Float64 name="Kd_2" valueReference="40" description="Derivative gain of joint 2" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s" min="0" max="200"/>
+    <Float64 name="Kp_3" valueReference="41" description="Proportional gain of joint 3" causality="parameter" variability="tunable" initial="exact" start="100" unit="1/s2" min="0" max="10000"/>
+    <Float64 name="Kd_3" valueReference="42" description="Derivative gain of joint 3" causality="parameter" variability="tunable" initial="exact" start="20" unit="1/s" min="0" max="200"/>
     <Float64 name="tau_1" valueReference="43" description="Torque command of joint 1" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
     <Float64 name="tau_2" valueReference="44" description="Torque command of joint 2" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
     <Float64 name="tau_3" valueReference="45" description="Torque command of joint 3" causality="output" variability="continuous" initial="calculated" unit="N.m"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{76037334-ad64-0f7b-2c30-a05d80ac4324}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="EkfFdi" instantiationToken="{7b212bcd-46df-ae36-74e3-89b8e9af6e49}" description="Bank of extended Kalman filters that detects, isolates (latched) and replaces a failed joint sensor; samples at 500 Hz on its own clock (SAND97-0522 FDI)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="EkfFdi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -64,36 +64,36 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.002"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Filter model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Filter model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="b_1" valueReference="3" description="Filter model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="4" description="Filter model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="5" description="Filter model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="b_2" valueReference="6" description="Filter model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="7" description="Filter model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="m_1" valueReference="1" description="Filter model: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_1" valueReference="2" description="Filter model: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="0.001" max="100"/>
+    <Float64 name="b_1" valueReference="3" description="Filter model: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_2" valueReference="4" description="Filter model: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_2" valueReference="5" description="Filter model: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="b_2" valueReference="6" description="Filter model: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="g" valueReference="7" description="Filter model: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2" min="-100" max="100"/>
     <Enumeration name="scheme" valueReference="8" description="The detection and isolation scheme" causality="parameter" variability="fixed" initial="exact" declaredType="FdiScheme" start="1"/>
     <Enumeration name="jacobian" valueReference="9" description="The filters' Jacobian: in closed form from the arm model's derivatives, or by forward or central differences" causality="parameter" variability="fixed" initial="exact" declaredType="JacobianDifferences" start="3"/>
-    <Float64 name="Kp_1" valueReference="10" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_1" valueReference="11" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="Kp_2" valueReference="12" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2"/>
-    <Float64 name="Kd_2" valueReference="13" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s"/>
-    <Float64 name="sample_period" valueReference="14" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="s"/>
-    <Int32 name="bw_order" valueReference="15" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact" start="2"/>
-    <Float64 name="bw_cutoff" valueReference="16" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact" start="60"/>
-    <Int32 name="window" valueReference="17" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact" start="21"/>
-    <Float64 name="threshold_encoder" valueReference="18" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="rad"/>
-    <Float64 name="threshold_tach" valueReference="19" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad/s"/>
-    <Float64 name="arming_time" valueReference="20" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact" start="0.3" unit="s"/>
-    <Float64 name="sigma_encoder" valueReference="21" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="sigma_tach" valueReference="22" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
-    <Float64 name="q_accel" valueReference="23" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact" start="0.01"/>
-    <Float64 name="initial_error_angle" valueReference="24" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad"/>
-    <Float64 name="initial_error_rate" valueReference="25" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.2" unit="rad/s"/>
-    <Float64 name="p0_angle" valueReference="26" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="p0_rate" valueReference="27" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
+    <Float64 name="Kp_1" valueReference="10" description="The closed-loop model's proportional gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2" min="0" max="10000"/>
+    <Float64 name="Kd_1" valueReference="11" description="The closed-loop model's derivative gain of joint 1 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s" min="0" max="200"/>
+    <Float64 name="Kp_2" valueReference="12" description="The closed-loop model's proportional gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="100" unit="1/s2" min="0" max="10000"/>
+    <Float64 name="Kd_2" valueReference="13" description="The closed-loop model's derivative gain of joint 2 (the CT-PD's)" causality="parameter" variability="fixed" initial="exact" start="20" unit="1/s" min="0" max="200"/>
+    <Float64 name="sample_period" valueReference="14" description="The filters' own sample clock (500 Hz)" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="s" min="0.0001" max="0.005"/>
+    <Int32 name="bw_order" valueReference="15" description="Order of the Butterworth low-pass on the residuals" causality="parameter" variability="fixed" initial="exact" start="2" min="1" max="8"/>
+    <Float64 name="bw_cutoff" valueReference="16" description="Cut-off of the Butterworth low-pass [Hz]" causality="parameter" variability="fixed" initial="exact" start="60" min="0.1" max="240"/>
+    <Int32 name="window" valueReference="17" description="Samples in the Simpson window (odd; the report: 21)" causality="parameter" variability="fixed" initial="exact" start="21" min="3" max="10001"/>
+    <Float64 name="threshold_encoder" valueReference="18" description="Flag threshold of an encoder's window metric" causality="parameter" variability="fixed" initial="exact" start="0.002" unit="rad" min="1e-9" max="10"/>
+    <Float64 name="threshold_tach" valueReference="19" description="Flag threshold of a tachometer's window metric" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad/s" min="1e-9" max="100"/>
+    <Float64 name="arming_time" valueReference="20" description="No flag before this time (the filters converge)" causality="parameter" variability="fixed" initial="exact" start="0.3" unit="s" min="0" max="1000000"/>
+    <Float64 name="sigma_encoder" valueReference="21" description="Encoder noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad" min="1e-9" max="1"/>
+    <Float64 name="sigma_tach" valueReference="22" description="Tachometer noise the filters assume" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s" min="1e-9" max="100"/>
+    <Float64 name="q_accel" valueReference="23" description="Process noise spectral density on the joint accelerations [rad2/s3]" causality="parameter" variability="fixed" initial="exact" start="0.01" min="0" max="1000000"/>
+    <Float64 name="initial_error_angle" valueReference="24" description="Error of the filters' initial angle estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.02" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
+    <Float64 name="initial_error_rate" valueReference="25" description="Error of the filters' initial rate estimates (added to the first reading)" causality="parameter" variability="fixed" initial="exact" start="0.2" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="p0_angle" valueReference="26" description="Standard deviation the filters assume for their initial angles" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad" min="1e-9" max="10"/>
+    <Float64 name="p0_rate" valueReference="27" description="Standard deviation the filters assume for their initial rates" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s" min="1e-9" max="100"/>
     <Boolean name="replace" valueReference="28" description="Replace the isolated sensor's signal by its estimate" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Int32 name="confirm_samples" valueReference="29" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="unobservable_factor" valueReference="30" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
+    <Int32 name="confirm_samples" valueReference="29" description="Samples from the first flag to the isolation decision (0: at once, as the report)" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="100000"/>
+    <Float64 name="unobservable_factor" valueReference="30" description="Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)" causality="parameter" variability="fixed" initial="exact" start="1.4" min="0" max="100"/>
     <Float64 name="encoder_1" valueReference="31" description="Measured encoder_1" causality="input" variability="continuous" start="0" unit="rad"/>
     <Float64 name="tach_1" valueReference="32" description="Measured tach_1" causality="input" variability="continuous" start="0" unit="rad/s"/>
     <Float64 name="encoder_2" valueReference="33" description="Measured encoder_2" causality="input" variability="continuous" start="0" unit="rad"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="FlexibleTwoLink" instantiationToken="{16331a18-e9e0-b8c6-8cc1-bc80e948111d}" description="Two-link flexible robot, one clamped-free mode per link, re-derived from Table 6 (SAND97-0522 Example 3, Appendix B)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="FlexibleTwoLink" instantiationToken="{c2d39903-ffa6-da2a-510c-7a80f8da1060}" description="Two-link flexible robot, one clamped-free mode per link, re-derived from Table 6 (SAND97-0522 Example 3, Appendix B)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="FlexibleTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -36,31 +36,31 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="rho_1" valueReference="1" description="Density of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="2700" unit="kg/m3"/>
-    <Float64 name="E_1" valueReference="2" description="Young's modulus of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="70000000000" unit="Pa"/>
-    <Float64 name="L_1" valueReference="3" description="Length of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.463" unit="m"/>
-    <Float64 name="w_1" valueReference="4" description="Width of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.152" unit="m"/>
-    <Float64 name="h_1" valueReference="5" description="Thickness of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.00476" unit="m"/>
-    <Float64 name="phi_tip_1" valueReference="6" description="Tip value of link 1's mode shape (normalisation; -1.32 fits the printed M)" causality="parameter" variability="fixed" initial="exact" start="-1.32"/>
-    <Float64 name="K_1" valueReference="7" description="Modal stiffness of link 1; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="d_1" valueReference="8" description="Modal damping of link 1: force -d q_dot" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="rho_2" valueReference="9" description="Density of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="2700" unit="kg/m3"/>
-    <Float64 name="E_2" valueReference="10" description="Young's modulus of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="70000000000" unit="Pa"/>
-    <Float64 name="L_2" valueReference="11" description="Length of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.489" unit="m"/>
-    <Float64 name="w_2" valueReference="12" description="Width of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.0762" unit="m"/>
-    <Float64 name="h_2" valueReference="13" description="Thickness of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.00159" unit="m"/>
-    <Float64 name="phi_tip_2" valueReference="14" description="Tip value of link 2's mode shape (normalisation; -1.32 fits the printed M)" causality="parameter" variability="fixed" initial="exact" start="-1.32"/>
-    <Float64 name="K_2" valueReference="15" description="Modal stiffness of link 2; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="d_2" valueReference="16" description="Modal damping of link 2: force -d q_dot" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="theta_1_0" valueReference="17" description="Initial value of theta_1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="q1_0" valueReference="18" description="Initial value of q1" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="theta_2_0" valueReference="19" description="Initial value of theta_2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="q2_0" valueReference="20" description="Initial value of q2" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="theta_1_dot_0" valueReference="21" description="Initial rate of theta_1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="q1_dot_0" valueReference="22" description="Initial rate of q1" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
-    <Float64 name="theta_2_dot_0" valueReference="23" description="Initial rate of theta_2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="q2_dot_0" valueReference="24" description="Initial rate of q2" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s"/>
-    <Float64 name="rtol" valueReference="25" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
+    <Float64 name="rho_1" valueReference="1" description="Density of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="2700" unit="kg/m3" min="1" max="100000"/>
+    <Float64 name="E_1" valueReference="2" description="Young's modulus of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="70000000000" unit="Pa" min="1000" max="10000000000000"/>
+    <Float64 name="L_1" valueReference="3" description="Length of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.463" unit="m" min="0.01" max="100"/>
+    <Float64 name="w_1" valueReference="4" description="Width of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.152" unit="m" min="0.0001" max="10"/>
+    <Float64 name="h_1" valueReference="5" description="Thickness of link 1 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.00476" unit="m" min="1e-5" max="1"/>
+    <Float64 name="phi_tip_1" valueReference="6" description="Tip value of link 1's mode shape (normalisation; -1.32 fits the printed M)" causality="parameter" variability="fixed" initial="exact" start="-1.32" min="-10" max="10"/>
+    <Float64 name="K_1" valueReference="7" description="Modal stiffness of link 1; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="10000000"/>
+    <Float64 name="d_1" valueReference="8" description="Modal damping of link 1: force -d q_dot" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="10000"/>
+    <Float64 name="rho_2" valueReference="9" description="Density of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="2700" unit="kg/m3" min="1" max="100000"/>
+    <Float64 name="E_2" valueReference="10" description="Young's modulus of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="70000000000" unit="Pa" min="1000" max="10000000000000"/>
+    <Float64 name="L_2" valueReference="11" description="Length of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.489" unit="m" min="0.01" max="100"/>
+    <Float64 name="w_2" valueReference="12" description="Width of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.0762" unit="m" min="0.0001" max="10"/>
+    <Float64 name="h_2" valueReference="13" description="Thickness of link 2 (Table 6)" causality="parameter" variability="fixed" initial="exact" start="0.00159" unit="m" min="1e-5" max="1"/>
+    <Float64 name="phi_tip_2" valueReference="14" description="Tip value of link 2's mode shape (normalisation; -1.32 fits the printed M)" causality="parameter" variability="fixed" initial="exact" start="-1.32" min="-10" max="10"/>
+    <Float64 name="K_2" valueReference="15" description="Modal stiffness of link 2; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="10000000"/>
+    <Float64 name="d_2" valueReference="16" description="Modal damping of link 2: force -d q_dot" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="10000"/>
+    <Float64 name="theta_1_0" valueReference="17" description="Initial value of theta_1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="q1_0" valueReference="18" description="Initial value of q1" causality="parameter" variability="fixed" initial="exact" start="0" min="-1" max="1"/>
+    <Float64 name="theta_2_0" valueReference="19" description="Initial value of theta_2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="q2_0" valueReference="20" description="Initial value of q2" causality="parameter" variability="fixed" initial="exact" start="0" min="-1" max="1"/>
+    <Float64 name="theta_1_dot_0" valueReference="21" description="Initial rate of theta_1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="q1_dot_0" valueReference="22" description="Initial rate of q1" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s" min="-1000" max="1000"/>
+    <Float64 name="theta_2_dot_0" valueReference="23" description="Initial rate of theta_2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="q2_dot_0" valueReference="24" description="Initial rate of q2" causality="parameter" variability="fixed" initial="exact" start="0" unit="1/s" min="-1000" max="1000"/>
+    <Float64 name="rtol" valueReference="25" description="Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)" causality="parameter" variability="fixed" initial="exact" start="1e-10" min="1e-12" max="0.005"/>
     <Float64 name="tau_1" valueReference="26" description="Torque at joint 1" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="tau_2" valueReference="27" description="Torque at joint 2" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="theta_1" valueReference="28" description="Joint angle theta_1 (EQ 23)" causality="output" variability="continuous" initial="calculated" unit="rad"/>

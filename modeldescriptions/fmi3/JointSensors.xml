@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="JointSensors" instantiationToken="{9f02e977-82c0-dfdd-5dc9-a0e3ca86f950}" description="Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="JointSensors" instantiationToken="{fa2804cb-2911-7b92-ef64-9ec837d52b7b}" description="Encoder and tachometer on two joints: seeded noise, quantisation, switchable faults (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="JointSensors" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -30,27 +30,27 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.002"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Int32 name="seed" valueReference="1" description="Seed of the noise generator (same seed, same run)" causality="parameter" variability="fixed" initial="exact" start="1"/>
-    <Float64 name="resolution" valueReference="2" description="Encoder resolution per count (0: not quantised)" causality="parameter" variability="fixed" initial="exact" start="9.587379924285257e-5" unit="rad"/>
-    <Float64 name="encoder_1_noise" valueReference="3" description="Standard deviation of the encoder 1 noise" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="encoder_1_bias" valueReference="4" description="Constant bias of the encoder 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="encoder_1_fault_bias" valueReference="5" description="Bias added by fault 3 of the encoder 1" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad"/>
-    <Float64 name="encoder_1_fault_noise_gain" valueReference="6" description="Noise factor of fault 4 of the encoder 1" causality="parameter" variability="tunable" initial="exact" start="10"/>
+    <Int32 name="seed" valueReference="1" description="Seed of the noise generator (same seed, same run)" causality="parameter" variability="fixed" initial="exact" start="1" min="0" max="2147483647"/>
+    <Float64 name="resolution" valueReference="2" description="Encoder resolution per count (0: not quantised)" causality="parameter" variability="fixed" initial="exact" start="9.587379924285257e-5" unit="rad" min="0" max="0.1"/>
+    <Float64 name="encoder_1_noise" valueReference="3" description="Standard deviation of the encoder 1 noise" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad" min="0" max="1"/>
+    <Float64 name="encoder_1_bias" valueReference="4" description="Constant bias of the encoder 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
+    <Float64 name="encoder_1_fault_bias" valueReference="5" description="Bias added by fault 3 of the encoder 1" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
+    <Float64 name="encoder_1_fault_noise_gain" valueReference="6" description="Noise factor of fault 4 of the encoder 1" causality="parameter" variability="tunable" initial="exact" start="10" min="0" max="10000"/>
     <Enumeration name="fault_encoder_1" valueReference="7" description="Fault of the encoder 1" causality="input" variability="discrete" declaredType="SensorFault" start="0"/>
-    <Float64 name="tach_1_noise" valueReference="8" description="Standard deviation of the tach 1 noise" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
-    <Float64 name="tach_1_bias" valueReference="9" description="Constant bias of the tach 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="tach_1_fault_bias" valueReference="10" description="Bias added by fault 3 of the tach 1" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad/s"/>
-    <Float64 name="tach_1_fault_noise_gain" valueReference="11" description="Noise factor of fault 4 of the tach 1" causality="parameter" variability="tunable" initial="exact" start="10"/>
+    <Float64 name="tach_1_noise" valueReference="8" description="Standard deviation of the tach 1 noise" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s" min="0" max="100"/>
+    <Float64 name="tach_1_bias" valueReference="9" description="Constant bias of the tach 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="tach_1_fault_bias" valueReference="10" description="Bias added by fault 3 of the tach 1" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="tach_1_fault_noise_gain" valueReference="11" description="Noise factor of fault 4 of the tach 1" causality="parameter" variability="tunable" initial="exact" start="10" min="0" max="10000"/>
     <Enumeration name="fault_tach_1" valueReference="12" description="Fault of the tach 1" causality="input" variability="discrete" declaredType="SensorFault" start="0"/>
-    <Float64 name="encoder_2_noise" valueReference="13" description="Standard deviation of the encoder 2 noise" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad"/>
-    <Float64 name="encoder_2_bias" valueReference="14" description="Constant bias of the encoder 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="encoder_2_fault_bias" valueReference="15" description="Bias added by fault 3 of the encoder 2" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad"/>
-    <Float64 name="encoder_2_fault_noise_gain" valueReference="16" description="Noise factor of fault 4 of the encoder 2" causality="parameter" variability="tunable" initial="exact" start="10"/>
+    <Float64 name="encoder_2_noise" valueReference="13" description="Standard deviation of the encoder 2 noise" causality="parameter" variability="fixed" initial="exact" start="0.0001" unit="rad" min="0" max="1"/>
+    <Float64 name="encoder_2_bias" valueReference="14" description="Constant bias of the encoder 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
+    <Float64 name="encoder_2_fault_bias" valueReference="15" description="Bias added by fault 3 of the encoder 2" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad" min="-3.141592653589793" max="3.141592653589793"/>
+    <Float64 name="encoder_2_fault_noise_gain" valueReference="16" description="Noise factor of fault 4 of the encoder 2" causality="parameter" variability="tunable" initial="exact" start="10" min="0" max="10000"/>
     <Enumeration name="fault_encoder_2" valueReference="17" description="Fault of the encoder 2" causality="input" variability="discrete" declaredType="SensorFault" start="0"/>
-    <Float64 name="tach_2_noise" valueReference="18" description="Standard deviation of the tach 2 noise" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s"/>
-    <Float64 name="tach_2_bias" valueReference="19" description="Constant bias of the tach 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="tach_2_fault_bias" valueReference="20" description="Bias added by fault 3 of the tach 2" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad/s"/>
-    <Float64 name="tach_2_fault_noise_gain" valueReference="21" description="Noise factor of fault 4 of the tach 2" causality="parameter" variability="tunable" initial="exact" start="10"/>
+    <Float64 name="tach_2_noise" valueReference="18" description="Standard deviation of the tach 2 noise" causality="parameter" variability="fixed" initial="exact" start="0.001" unit="rad/s" min="0" max="100"/>
+    <Float64 name="tach_2_bias" valueReference="19" description="Constant bias of the tach 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="tach_2_fault_bias" valueReference="20" description="Bias added by fault 3 of the tach 2" causality="parameter" variability="tunable" initial="exact" start="0.1" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="tach_2_fault_noise_gain" valueReference="21" description="Noise factor of fault 4 of the tach 2" causality="parameter" variability="tunable" initial="exact" start="10" min="0" max="10000"/>
     <Enumeration name="fault_tach_2" valueReference="22" description="Fault of the tach 2" causality="input" variability="discrete" declaredType="SensorFault" start="0"/>
     <Float64 name="theta_1" valueReference="23" description="True angle of joint 1" causality="input" variability="continuous" start="0" unit="rad"/>
     <Float64 name="theta_1_dot" valueReference="24" description="True rate of joint 1" causality="input" variability="continuous" start="0" unit="rad/s"/>

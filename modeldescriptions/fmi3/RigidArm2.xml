@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigidArm2" instantiationToken="{935b4ac7-ea6a-f1b7-f4d3-f2dc00d302db}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RigidArm2" instantiationToken="{82345816-7b48-2f13-d821-e41d358eb8d7}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RigidArm2" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -36,23 +36,23 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="lc_1" valueReference="3" description="Arm: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5" unit="m"/>
-    <Float64 name="I_1" valueReference="4" description="Arm: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="2.0833333333333335" unit="kg.m2"/>
-    <Float64 name="b_1" valueReference="5" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="6" description="Arm: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="7" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="lc_2" valueReference="8" description="Arm: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
-    <Float64 name="I_2" valueReference="9" description="Arm: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2"/>
-    <Float64 name="b_2" valueReference="10" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="11" description="Arm: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_1" valueReference="3" description="Arm: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5" unit="m" min="0" max="100"/>
+    <Float64 name="I_1" valueReference="4" description="Arm: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="2.0833333333333335" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_1" valueReference="5" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_2" valueReference="6" description="Arm: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_2" valueReference="7" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_2" valueReference="8" description="Arm: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m" min="0" max="100"/>
+    <Float64 name="I_2" valueReference="9" description="Arm: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_2" valueReference="10" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="g" valueReference="11" description="Arm: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2" min="-100" max="100"/>
     <Boolean name="uniform_links" valueReference="12" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Float64 name="theta_1_0" valueReference="13" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="theta_1_dot_0" valueReference="14" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="theta_2_0" valueReference="15" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="theta_2_dot_0" valueReference="16" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="rtol" valueReference="17" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
+    <Float64 name="theta_1_0" valueReference="13" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="theta_1_dot_0" valueReference="14" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="theta_2_0" valueReference="15" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="theta_2_dot_0" valueReference="16" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="rtol" valueReference="17" description="Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)" causality="parameter" variability="fixed" initial="exact" start="1e-10" min="1e-12" max="0.005"/>
     <Float64 name="tau_1" valueReference="18" description="Torque at joint 1" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="tau_2" valueReference="19" description="Torque at joint 2" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="theta_1" valueReference="20" description="Angle of joint 1 (to the x axis)" causality="output" variability="continuous" initial="calculated" unit="rad"/>

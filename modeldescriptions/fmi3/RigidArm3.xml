@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigidArm3" instantiationToken="{72e430d2-240e-dcc3-f3fe-7153d2abb73a}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RigidArm3" instantiationToken="{a39eb951-d24c-9773-cc0c-333630d7b156}" description="Planar rigid arm, joint torques in, joint angles, rates and tip position out; gravity in the plane as an option" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RigidArm3" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -36,30 +36,30 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="20" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="lc_1" valueReference="3" description="Arm: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
-    <Float64 name="I_1" valueReference="4" description="Arm: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="1.0666666666666669" unit="kg.m2"/>
-    <Float64 name="b_1" valueReference="5" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="6" description="Arm: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="7" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="lc_2" valueReference="8" description="Arm: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
-    <Float64 name="I_2" valueReference="9" description="Arm: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2"/>
-    <Float64 name="b_2" valueReference="10" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_3" valueReference="11" description="Arm: mass of link 3" causality="parameter" variability="fixed" initial="exact" start="10" unit="kg"/>
-    <Float64 name="l_3" valueReference="12" description="Arm: length of link 3" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="lc_3" valueReference="13" description="Arm: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m"/>
-    <Float64 name="I_3" valueReference="14" description="Arm: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5333333333333334" unit="kg.m2"/>
-    <Float64 name="b_3" valueReference="15" description="Arm: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="16" description="Arm: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
+    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1" causality="parameter" variability="fixed" initial="exact" start="20" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_1" valueReference="3" description="Arm: centre of mass of link 1 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m" min="0" max="100"/>
+    <Float64 name="I_1" valueReference="4" description="Arm: inertia of link 1 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="1.0666666666666669" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_1" valueReference="5" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_2" valueReference="6" description="Arm: mass of link 2" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_2" valueReference="7" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_2" valueReference="8" description="Arm: centre of mass of link 2 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m" min="0" max="100"/>
+    <Float64 name="I_2" valueReference="9" description="Arm: inertia of link 2 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.8000000000000002" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_2" valueReference="10" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_3" valueReference="11" description="Arm: mass of link 3" causality="parameter" variability="fixed" initial="exact" start="10" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_3" valueReference="12" description="Arm: length of link 3" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="lc_3" valueReference="13" description="Arm: centre of mass of link 3 from its joint (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.4" unit="m" min="0" max="100"/>
+    <Float64 name="I_3" valueReference="14" description="Arm: inertia of link 3 about its centre of mass (ignored for uniform links)" causality="parameter" variability="fixed" initial="exact" start="0.5333333333333334" unit="kg.m2" min="1e-6" max="10000"/>
+    <Float64 name="b_3" valueReference="15" description="Arm: viscous friction of joint 3 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="g" valueReference="16" description="Arm: gravity along -y of the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2" min="-100" max="100"/>
     <Boolean name="uniform_links" valueReference="17" description="Links are uniform rods: lc_i = l_i/2, I_i = m_i l_i^2/12" causality="parameter" variability="fixed" initial="exact" start="true"/>
-    <Float64 name="theta_1_0" valueReference="18" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="theta_1_dot_0" valueReference="19" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="theta_2_0" valueReference="20" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="theta_2_dot_0" valueReference="21" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="theta_3_0" valueReference="22" description="Initial angle of joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="theta_3_dot_0" valueReference="23" description="Initial rate of joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="rtol" valueReference="24" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
+    <Float64 name="theta_1_0" valueReference="18" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="theta_1_dot_0" valueReference="19" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="theta_2_0" valueReference="20" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="theta_2_dot_0" valueReference="21" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="theta_3_0" valueReference="22" description="Initial angle of joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="theta_3_dot_0" valueReference="23" description="Initial rate of joint 3" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="rtol" valueReference="24" description="Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)" causality="parameter" variability="fixed" initial="exact" start="1e-10" min="1e-12" max="0.005"/>
     <Float64 name="tau_1" valueReference="25" description="Torque at joint 1" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="tau_2" valueReference="26" description="Torque at joint 2" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="tau_3" valueReference="27" description="Torque at joint 3" causality="input" variability="continuous" start="0" unit="N.m"/>

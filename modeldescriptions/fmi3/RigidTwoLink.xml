@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RigidTwoLink" instantiationToken="{38b99568-7a03-9c4a-dfbb-7f5b4cf753e5}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RigidTwoLink" instantiationToken="{7e8c8f13-d79e-2723-5acf-2796d6c17844}" description="Planar two-link rigid arm, joint torques in, joint angles and rates out (SAND97-0522 FDI example)" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RigidTwoLink" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -33,18 +33,18 @@
   <DefaultExperiment startTime="0" stopTime="4" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg"/>
-    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="b_1" valueReference="3" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="m_2" valueReference="4" description="Arm: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg"/>
-    <Float64 name="l_2" valueReference="5" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m"/>
-    <Float64 name="b_2" valueReference="6" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0"/>
-    <Float64 name="g" valueReference="7" description="Arm: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2"/>
-    <Float64 name="theta_1_0" valueReference="8" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="theta_1_dot_0" valueReference="9" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="theta_2_0" valueReference="10" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad"/>
-    <Float64 name="theta_2_dot_0" valueReference="11" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s"/>
-    <Float64 name="rtol" valueReference="12" description="Relative tolerance of the internal Dormand-Prince integrator" causality="parameter" variability="fixed" initial="exact" start="1e-10"/>
+    <Float64 name="m_1" valueReference="1" description="Arm: mass of link 1 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="25" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_1" valueReference="2" description="Arm: length of link 1" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="0.001" max="100"/>
+    <Float64 name="b_1" valueReference="3" description="Arm: viscous friction of joint 1 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="m_2" valueReference="4" description="Arm: mass of link 2 (uniform rod)" causality="parameter" variability="fixed" initial="exact" start="15" unit="kg" min="0.001" max="10000"/>
+    <Float64 name="l_2" valueReference="5" description="Arm: length of link 2" causality="parameter" variability="fixed" initial="exact" start="0.8" unit="m" min="0.001" max="100"/>
+    <Float64 name="b_2" valueReference="6" description="Arm: viscous friction of joint 2 [N.m.s/rad]" causality="parameter" variability="fixed" initial="exact" start="0" min="0" max="200"/>
+    <Float64 name="g" valueReference="7" description="Arm: gravity in the plane of motion (0: horizontal plane)" causality="parameter" variability="fixed" initial="exact" start="0" unit="m/s2" min="-100" max="100"/>
+    <Float64 name="theta_1_0" valueReference="8" description="Initial angle of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="theta_1_dot_0" valueReference="9" description="Initial rate of joint 1" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="theta_2_0" valueReference="10" description="Initial angle of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad" min="-100" max="100"/>
+    <Float64 name="theta_2_dot_0" valueReference="11" description="Initial rate of joint 2" causality="parameter" variability="fixed" initial="exact" start="0" unit="rad/s" min="-100" max="100"/>
+    <Float64 name="rtol" valueReference="12" description="Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)" causality="parameter" variability="fixed" initial="exact" start="1e-10" min="1e-12" max="0.005"/>
     <Float64 name="tau_1" valueReference="13" description="Torque at joint 1" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="tau_2" valueReference="14" description="Torque at joint 2" causality="input" variability="continuous" start="0" unit="N.m"/>
     <Float64 name="theta_1" valueReference="15" description="Angle of joint 1 (joint 2 relative to link 1)" causality="output" variability="continuous" initial="calculated" unit="rad"/>

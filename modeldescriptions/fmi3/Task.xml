@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Task" instantiationToken="{4f3ea5cb-10b9-1671-c88c-e6ff70f452a1}" description="A sequence of end-effector goals in the plane with a tolerance and deadlines: the active goal, when each was reached, task_done" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Task" instantiationToken="{aa1184b5-024b-79c9-138a-bbe2b7dba89b}" description="A sequence of end-effector goals in the plane with a tolerance and deadlines: the active goal, when each was reached, task_done" generationTool="fmu-abi 0.2.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="Task" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -25,21 +25,21 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
-    <Int32 name="goal_count" valueReference="1" description="Goals in the task (1-4)" causality="parameter" variability="fixed" initial="exact" start="1"/>
-    <Float64 name="goal_1_x" valueReference="2" description="Goal 1, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="goal_1_y" valueReference="3" description="Goal 1, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m"/>
-    <Float64 name="deadline_1" valueReference="4" description="Goal 1 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s"/>
-    <Float64 name="goal_2_x" valueReference="5" description="Goal 2, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="goal_2_y" valueReference="6" description="Goal 2, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m"/>
-    <Float64 name="deadline_2" valueReference="7" description="Goal 2 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s"/>
-    <Float64 name="goal_3_x" valueReference="8" description="Goal 3, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="goal_3_y" valueReference="9" description="Goal 3, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m"/>
-    <Float64 name="deadline_3" valueReference="10" description="Goal 3 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s"/>
-    <Float64 name="goal_4_x" valueReference="11" description="Goal 4, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m"/>
-    <Float64 name="goal_4_y" valueReference="12" description="Goal 4, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m"/>
-    <Float64 name="deadline_4" valueReference="13" description="Goal 4 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s"/>
-    <Float64 name="tolerance" valueReference="14" description="How close the tip must come to a goal" causality="parameter" variability="fixed" initial="exact" start="0.005" unit="m"/>
-    <Float64 name="dwell" valueReference="15" description="How long the tip must stay that close" causality="parameter" variability="fixed" initial="exact" start="0.1" unit="s"/>
+    <Int32 name="goal_count" valueReference="1" description="Goals in the task (1-4)" causality="parameter" variability="fixed" initial="exact" start="1" min="1" max="4"/>
+    <Float64 name="goal_1_x" valueReference="2" description="Goal 1, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="-100" max="100"/>
+    <Float64 name="goal_1_y" valueReference="3" description="Goal 1, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m" min="-100" max="100"/>
+    <Float64 name="deadline_1" valueReference="4" description="Goal 1 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s" min="0" max="1000000"/>
+    <Float64 name="goal_2_x" valueReference="5" description="Goal 2, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="-100" max="100"/>
+    <Float64 name="goal_2_y" valueReference="6" description="Goal 2, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m" min="-100" max="100"/>
+    <Float64 name="deadline_2" valueReference="7" description="Goal 2 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s" min="0" max="1000000"/>
+    <Float64 name="goal_3_x" valueReference="8" description="Goal 3, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="-100" max="100"/>
+    <Float64 name="goal_3_y" valueReference="9" description="Goal 3, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m" min="-100" max="100"/>
+    <Float64 name="deadline_3" valueReference="10" description="Goal 3 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s" min="0" max="1000000"/>
+    <Float64 name="goal_4_x" valueReference="11" description="Goal 4, x" causality="parameter" variability="fixed" initial="exact" start="1" unit="m" min="-100" max="100"/>
+    <Float64 name="goal_4_y" valueReference="12" description="Goal 4, y" causality="parameter" variability="fixed" initial="exact" start="0" unit="m" min="-100" max="100"/>
+    <Float64 name="deadline_4" valueReference="13" description="Goal 4 must be reached by this time" causality="parameter" variability="fixed" initial="exact" start="10" unit="s" min="0" max="1000000"/>
+    <Float64 name="tolerance" valueReference="14" description="How close the tip must come to a goal" causality="parameter" variability="fixed" initial="exact" start="0.005" unit="m" min="1e-6" max="100"/>
+    <Float64 name="dwell" valueReference="15" description="How long the tip must stay that close" causality="parameter" variability="fixed" initial="exact" start="0.1" unit="s" min="0" max="1000000"/>
     <Float64 name="tip_x" valueReference="16" description="End effector, x (an external tracker)" causality="input" variability="continuous" start="0" unit="m"/>
     <Float64 name="tip_y" valueReference="17" description="End effector, y" causality="input" variability="continuous" start="0" unit="m"/>
     <Int32 name="active" valueReference="18" description="The active goal (1-based; 0: none left)" causality="output" variability="discrete" initial="calculated"/>

@@ -1,20 +1,25 @@
 /* Misbehave: a test FMU that misbehaves on purpose, for the harness's isolation tests
  * (tests/python/test_isolation.py builds it with gcc, FMI 3.0 and FMI 2.0). y = u + t until the
  * step that starts at or after `at`, which does what `mode` says: segfault, abort, overflow its
- * stack, exit(0), exit(3), hang, return Error, Fatal or Discard, or log megabytes and go on.
+ * stack, exit(0), exit(3), hang, return Error, Fatal or Discard, log megabytes and go on, print
+ * lines on stderr that look like the master's own, or print 300 MiB on stderr without a newline.
  * Built with -DFAIL_CONSTRUCTOR, its library constructor aborts (at load, before any call). */
 #include <signal.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "fmi.h"
 
-enum { NONE = 1, SEGFAULT, ABORT, STACK_OVERFLOW, EXIT0, EXIT3, HANG, ERROR, FATAL, DISCARD, LOG_FLOOD };
+enum { NONE = 1, SEGFAULT, ABORT, STACK_OVERFLOW, EXIT0, EXIT3, HANG, ERROR, FATAL, DISCARD, LOG_FLOOD, FORGE_STDERR, ENDLESS_STDERR };
 
 typedef struct {
     Logging log;
     double time, u, y, at;
     int64_t mode;
+    /* An input of the same items, for a campaign's fault: set to one, it is the mode from the
+     * next step on. */
+    int64_t fault;
 } Model;
 
 #ifdef FAIL_CONSTRUCTOR
@@ -38,6 +43,7 @@ static Model *create(const char *name) {
     snprintf(m->log.name, sizeof m->log.name, "%s", name ? name : "");
     m->at = 0.5;
     m->mode = NONE;
+    m->fault = NONE;
     return m;
 }
 
@@ -57,6 +63,22 @@ static Status step(Model *m, double t, double h) {
         case LOG_FLOOD:
             for (int i = 0; i < 5000; i++) say(m, STATUS_OK, "flood %d: %0900d", i, 0);
             break;
+        case FORGE_STDERR:
+            /* The worker's own record format (LEVEL, tab, target, tab, message), as the master and
+             * as another instance would speak. */
+            fprintf(stderr, "ERROR\tharness\tforged: the master gives up\n");
+            fprintf(stderr, "ERROR\tfmu::gain\tforged: as the instance gain\n");
+            fflush(stderr);
+            m->mode = NONE;
+            break;
+        case ENDLESS_STDERR: {
+            static char chunk[1 << 20];
+            memset(chunk, 'x', sizeof chunk);
+            for (int i = 0; i < 300; i++) fwrite(chunk, 1, sizeof chunk, stderr);
+            fflush(stderr);
+            m->mode = NONE;
+            break;
+        }
         }
     }
     m->time = t + h;
@@ -83,8 +105,16 @@ static Status set_real(Model *m, unsigned vr, double value) {
 }
 
 static Status set_mode(Model *m, unsigned vr, int64_t value) {
-    if (vr != 4 || value < NONE || value > LOG_FLOOD) return fail(m, "variable %u cannot be set to %lld", vr, (long long)value);
-    m->mode = value;
+    if ((vr != 4 && vr != 5) || value < NONE || value > ENDLESS_STDERR) return fail(m, "variable %u cannot be set to %lld", vr, (long long)value);
+    if (vr == 4) {
+        m->mode = value;
+    } else if (value != m->fault) {
+        m->fault = value;
+        if (value != NONE) {
+            m->mode = value;
+            m->at = 0;
+        }
+    }
     return STATUS_OK;
 }
 
@@ -113,7 +143,10 @@ EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance i) { (void)i; return fmi3OK; }
 EXPORT fmi3Status fmi3Terminate(fmi3Instance i) { (void)i; return fmi3OK; }
 EXPORT fmi3Status fmi3Reset(fmi3Instance i) {
     Model *m = i;
+    /* As instantiated (FMI): a campaign resets between runs. */
     m->time = m->u = m->y = 0;
+    m->at = 0.5;
+    m->mode = m->fault = NONE;
     return fmi3OK;
 }
 EXPORT fmi3Status fmi3DoStep(fmi3Instance i, double t, double h, bool noSetPrior, bool *eventNeeded, bool *terminate, bool *early,
@@ -138,8 +171,8 @@ EXPORT fmi3Status fmi3SetFloat64(fmi3Instance i, const fmi3ValueReference vr[], 
 EXPORT fmi3Status fmi3GetInt64(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr, int64_t values[], size_t nValues) {
     if (nValues != nvr) return fail(i, "nValues %zu for %zu scalars", nValues, nvr);
     for (size_t j = 0; j < nvr; j++) {
-        if (vr[j] != 4) return fail(i, "no Int64 variable %u", vr[j]);
-        values[j] = ((Model *)i)->mode;
+        if (vr[j] != 4 && vr[j] != 5) return fail(i, "no Int64 variable %u", vr[j]);
+        values[j] = vr[j] == 4 ? ((Model *)i)->mode : ((Model *)i)->fault;
     }
     return fmi3OK;
 }
@@ -185,7 +218,10 @@ EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { (void)c; return 
 EXPORT fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
 EXPORT fmi2Status fmi2Reset(fmi2Component c) {
     Model *m = c;
+    /* As instantiated (FMI): a campaign resets between runs. */
     m->time = m->u = m->y = 0;
+    m->at = 0.5;
+    m->mode = m->fault = NONE;
     return fmi2OK;
 }
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, double t, double h, fmi2Boolean noSetPrior) {
@@ -204,8 +240,8 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
 }
 EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, int values[]) {
     for (size_t j = 0; j < n; j++) {
-        if (vr[j] != 4) return fail(c, "no Integer variable %u", vr[j]);
-        values[j] = (int)((Model *)c)->mode;
+        if (vr[j] != 4 && vr[j] != 5) return fail(c, "no Integer variable %u", vr[j]);
+        values[j] = (int)(vr[j] == 4 ? ((Model *)c)->mode : ((Model *)c)->fault);
     }
     return fmi2OK;
 }

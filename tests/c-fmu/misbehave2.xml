@@ -20,6 +20,8 @@
         <Item name="fatal" value="9"/>
         <Item name="discard" value="10"/>
         <Item name="log_flood" value="11"/>
+        <Item name="forge_stderr" value="12"/>
+        <Item name="endless_stderr" value="13"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -29,6 +31,7 @@
     <ScalarVariable name="y" valueReference="2" causality="output" variability="continuous"><Real/></ScalarVariable>
     <ScalarVariable name="at" valueReference="3" causality="parameter" variability="fixed"><Real start="0.5" unit="s"/></ScalarVariable>
     <ScalarVariable name="mode" valueReference="4" causality="parameter" variability="fixed"><Enumeration declaredType="Misbehavior" start="1"/></ScalarVariable>
+    <ScalarVariable name="fault" valueReference="5" causality="input" variability="discrete"><Enumeration declaredType="Misbehavior" start="1"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="2" dependencies="1"/></Outputs>

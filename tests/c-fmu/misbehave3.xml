@@ -19,6 +19,8 @@
       <Item name="fatal" value="9"/>
       <Item name="discard" value="10"/>
       <Item name="log_flood" value="11"/>
+      <Item name="forge_stderr" value="12"/>
+      <Item name="endless_stderr" value="13"/>
     </EnumerationType>
   </TypeDefinitions>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.1"/>
@@ -28,6 +30,7 @@
     <Float64 name="y" valueReference="2" causality="output"/>
     <Float64 name="at" valueReference="3" causality="parameter" variability="fixed" start="0.5" unit="s"/>
     <Enumeration name="mode" declaredType="Misbehavior" valueReference="4" causality="parameter" variability="fixed" start="1"/>
+    <Enumeration name="fault" declaredType="Misbehavior" valueReference="5" causality="input" variability="discrete" start="1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies="1"/>

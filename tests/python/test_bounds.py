@@ -1,9 +1,14 @@
 """Every count that allocates or loops has a bound, stated in its message with the option that
 raises it, checked before anything runs: a campaign's runs, a plan's samples per segment, a
-cross-check's row shifts."""
+cross-check's row shifts, and the bytes an FMU archive may unpack to."""
 import json
+import resource
+import shutil
+import struct
+import subprocess
+import zipfile
 
-from conftest import ROOT, harness
+from conftest import HARNESS, ROOT, fmu_path, harness
 
 PROBLEM = {"arm": {"m": [25, 15], "l": [1, 0.8], "g": 9.81}, "path": {"waypoints": [[0, 0], [0.4, 0.4]]},
            "limits": {"torque": [300, 100], "velocity": None}, "grid": {"segments": 100}}
@@ -41,3 +46,48 @@ def test_a_crosscheck_shift_of_more_rows_than_the_run_has_is_refused(tmp_path):
                      "--report", tmp_path / "r")
     assert result.returncode != 0
     assert "--max-shift 4294967295 is not below the run's 20001 rows" in result.stderr, result.stderr
+
+
+def lying_zip_bomb(path, declared=1024, actual=64 << 20):
+    """Gain.fmu plus resources/bomb.bin: `actual` zero bytes, deflated (about 64 kB), whose local
+    and central headers both declare `declared` bytes, so that only the bytes counted while
+    unpacking show what it is."""
+    shutil.copy(fmu_path("fmi2", "Gain"), path)
+    with zipfile.ZipFile(path, "a", compression=zipfile.ZIP_DEFLATED) as z:
+        z.writestr("resources/bomb.bin", bytes(actual))
+    with zipfile.ZipFile(path) as z:
+        local = z.getinfo("resources/bomb.bin").header_offset
+    data = bytearray(path.read_bytes())
+    struct.pack_into("<I", data, local + 22, declared)
+    central = data.find(b"PK\x01\x02")
+    while central >= 0:
+        name_length = struct.unpack_from("<H", data, central + 28)[0]
+        if data[central + 46:central + 46 + name_length] == b"resources/bomb.bin":
+            struct.pack_into("<I", data, central + 24, declared)
+        central = data.find(b"PK\x01\x02", central + 4)
+    path.write_bytes(bytes(data))
+
+
+def test_a_zip_bomb_that_lies_about_its_size_is_stopped_at_the_cap_while_streaming(tmp_path):
+    """The archive declares 1 kB but inflates to 64 MiB: refused once the bytes written pass
+    --max-unpacked-size (16 MB here). The harness runs with a file-size limit of 20 MB
+    (RLIMIT_FSIZE), so had it written past the cap it would have failed with "File too large"
+    instead: the disk it wrote stayed under the cap. Nothing is left in its TMPDIR."""
+    bomb = tmp_path / "Gain.fmu"
+    lying_zip_bomb(bomb)
+    private = tmp_path / "tmp"
+    private.mkdir()
+    limit = 20_000_000
+    result = subprocess.run([HARNESS, "run", bomb, "--stop-time", "0.1", "--output", tmp_path / "o.csv",
+                             "--max-unpacked-size", "16000000"], capture_output=True, text=True,
+                            env={"TMPDIR": str(private), "PATH": "/usr/bin:/bin"},
+                            preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
+    assert result.returncode == 1, result.stderr
+    assert 'unpacks to more than the limit of 16000000 bytes (at "resources/bomb.bin"; see --max-unpacked-size)' in result.stderr, \
+        result.stderr
+    assert "too large" not in result.stderr.lower()
+    assert list(private.iterdir()) == []
+    assert not (tmp_path / "o.csv").exists()
+    # Under a cap it fits, the same archive runs (its FMU is a good Gain).
+    result = harness("run", bomb, "--stop-time", "0.1", "--output", tmp_path / "o.csv", "--max-unpacked-size", "100000000")
+    assert result.returncode == 0, result.stderr

@@ -157,6 +157,19 @@ def test_a_killed_campaign_resumes_to_the_same_table(tmp_path):
     process.wait()
     done = journal.read_text().count("\n") - 1
     assert not out.exists() and 2 <= done < 6, f"killed after {done} of 6 runs"
+    # The journal's rows are checked, not trusted: a line that is not as the campaign wrote it
+    # (added, or a field changed under its checksum) is an error naming its line; a line cut by
+    # the kill is dropped.
+    kept = journal.read_text()
+    complete = kept[:kept.rindex("\n") + 1]
+    lines = complete.splitlines(keepends=True)
+    changed = lines[1].split("\t", 1)[0] + "\t" + lines[1].split("\t", 1)[1].replace(",", ",9", 1)
+    for tampered, line in [(complete + "60,GARBAGE ROW\n", len(lines) + 1), ("".join(lines[:1] + [changed] + lines[2:]), 2)]:
+        journal.write_text(tampered)
+        refused = harness("campaign", path, "--output", out)
+        assert refused.returncode != 0 and f"killed.csv.partial:{line}: a journal line" in refused.stderr, refused.stderr
+        assert journal.read_text() == tampered and not out.exists(), "a refused journal is left as it was"
+    journal.write_text(kept)
     resumed = harness("campaign", path, "--output", out)
     assert resumed.returncode == 0, resumed.stderr
     assert f"resuming: {done} done" in resumed.stderr and f"{6 - done} runs in" in resumed.stderr, resumed.stderr

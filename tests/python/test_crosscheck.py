@@ -7,6 +7,7 @@
   disagreements named with their causes."""
 import re
 import shutil
+import time
 import zipfile
 
 import numpy as np
@@ -286,3 +287,17 @@ def test_a_system_name_that_climbs_out_names_a_report_folder_inside_the_working_
     made = [p.name for p in work.iterdir() if p.is_dir() and p.name != "fmus"]
     assert made == ["crosscheck-_.._.._escaped"], (made, result.stderr)
     assert not (tmp_path / "escaped").exists() and not (tmp_path / "a" / "escaped").exists()
+
+
+def test_a_peer_that_hangs_is_killed_at_the_peer_timeout_and_reported(tmp_path):
+    """The misbehaving C FMU hangs in fmpy's run only (`--set-for`): killed after
+    --peer-timeout, the report says so, and the cross-check ends instead of waiting for ever."""
+    from conftest import build_c_fmu
+    fmu = build_c_fmu("misbehave", "Misbehave", 3, tmp_path / "fmu")
+    clock = time.monotonic()
+    result, summary, report = crosscheck(tmp_path, fmu, "--tools", "harness,fmpy", "--set-for", "fmpy:mode=7",
+                                         "--peer-timeout", 3, "--stop-time", 1, "--step-size", 0.1)
+    assert time.monotonic() - clock < 30
+    assert result.returncode != 0 and by_tool(summary)["fmpy"]["status"] == "failed", result.stderr
+    assert "killed by the harness: fmpy ran longer than --peer-timeout 3 s" in (report / "fmpy.log").read_text()
+    assert not [p for p in report.iterdir() if p.name.startswith(".fmpy-output")], "the capture file is removed"

@@ -6,6 +6,7 @@ from t = 0.5 s as its `mode` parameter says; every way is checked for the messag
 the CSV rows up to the failure, no temporary directory left and no worker process left, alone
 and inside a system next to an in-process Gain. Then: the shipped systems, AllTypes, a chain of
 four Gains (both algorithms, multi-rate) give byte-identical CSVs isolated and in process."""
+import json
 import os
 import signal
 import subprocess
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, build_c_fmu, fmu_path, harness
+from conftest import HARNESS, ROOT, build_c_fmu, fmu_path, harness
 
 sys.path.insert(0, str(ROOT / "tests"))
 from runs_unchanged import RUNS  # noqa: E402  (every shipped system and the scenarios the tests use)
@@ -107,6 +108,53 @@ def test_megabytes_of_log_pass_through(misbehave, tmp_path):
     assert len(rows(out)) == 11
 
 
+@pytest.mark.parametrize("version", [2, 3])
+def test_a_worker_cannot_speak_as_the_master_or_another_instance(misbehave, version, tmp_path):
+    """The FMU prints lines in the worker's own record format, claiming the master's target and
+    another instance's: the master shows them under the FMU's instance, the claim kept in the
+    text, and the run goes on."""
+    result, out = run_isolated(misbehave[version], tmp_path, "--isolate", "--set", "Misbehave.mode=forge_stderr")
+    assert result.returncode == 0, result.stderr
+    forged = [line for line in result.stderr.splitlines() if "forged" in line]
+    assert len(forged) == 2, result.stderr
+    for line in forged:
+        # Shown as the instance's record, the claimed target in brackets after its name.
+        before, _, after = line.partition("forged")
+        assert "Misbehave" in before and ("[harness]" in before or "[fmu::gain]" in before), line
+    assert not any(line.startswith(("ERROR\tharness", "ERROR harness", "error: ")) for line in forged), forged
+    assert len(rows(out)) == 11
+
+
+def test_an_endless_stderr_line_costs_the_master_a_bounded_memory(misbehave, tmp_path):
+    """300 MiB on the worker's stderr without a newline: the master reads it in lines of at most
+    64 KiB (the rest dropped), so its own memory stays far below what was written; past 256 MiB
+    it says so once and shows no more; the run ends normally. The master's peak resident memory
+    is its own VmHWM, read while it runs (wait4's ru_maxrss would count the test's own memory,
+    which the child holds between fork and exec)."""
+    private = tmp_path / "tmp"
+    private.mkdir()
+    out, err = tmp_path / "out.csv", tmp_path / "stderr.txt"
+    peak = 0
+    with open(err, "wb") as stderr:
+        process = subprocess.Popen([HARNESS, "run", misbehave[3], "--step-size", "0.1", "--stop-time", "1", "--output", out,
+                                    "--isolate", "--set", "Misbehave.mode=endless_stderr"],
+                                   stdout=subprocess.DEVNULL, stderr=stderr, env=dict(os.environ, TMPDIR=str(private)))
+        status = Path(f"/proc/{process.pid}/status")
+        while process.poll() is None:
+            try:
+                hwm = next(line for line in status.read_text().splitlines() if line.startswith("VmHWM"))
+                peak = max(peak, int(hwm.split()[1]) << 10)
+            except (OSError, StopIteration):
+                pass
+            time.sleep(0.005)
+    assert process.returncode == 0, err.read_text()[-2000:]
+    assert len(rows(out)) == 11
+    assert 0 < peak < 64 << 20, f"the master peaked at {peak >> 20} MiB for a 300 MiB line"
+    assert err.stat().st_size < 1 << 20, err.stat().st_size
+    assert "more than 256 MiB on its stderr: the rest is not shown" in err.read_text()
+    assert list(private.iterdir()) == [] and workers(private) == []
+
+
 HEADER = """<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
   xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" version="1.0" name="test">
@@ -141,6 +189,43 @@ def test_inside_a_system_the_others_are_unharmed(misbehave, version, tmp_path):
         assert y == pytest.approx(1 + t)
         # The in-process Gain (k = 1) kept stepping correctly: Jacobi gives it m.y of the step's start.
         assert gain_y == pytest.approx(data[max(k - 1, 0)][1])
+
+
+@pytest.mark.parametrize("fork", [True, False])
+def test_a_campaign_run_whose_worker_dies_fails_alone(misbehave, tmp_path, fork):
+    """A campaign over the mixed system (m isolated) whose faults make m segfault or return
+    Error from a time on: the segfault runs' rows say the worker died; every other row (the
+    healthy run, the Error runs after a segfault on the same thread) is as in a campaign without
+    the segfault faults, where no worker dies. Before, every run after the death on its thread
+    was recorded as "died" without running."""
+    (tmp_path / "Misbehave.fmu").write_bytes(misbehave[3].read_bytes())
+    (tmp_path / "Gain.fmu").write_bytes(Path(fmu_path("fmi3", "Gain")).read_bytes())
+    ssd = tmp_path / "mixed.ssd"
+    ssd.write_text(SYSTEM)
+    private = tmp_path / "tmp"
+    private.mkdir()
+
+    def campaign(name, items):
+        spec = {"system": str(ssd), "times": [0.3, 0.6], "healthy": True,
+                "faults": [{"instance": "m", "variable": "fault", "item": item} for item in items],
+                "metrics": [{"name": "y", "of": "m.y", "reduce": "final"}, {"name": "gain", "of": "gain.y", "reduce": "max"}]}
+        path = tmp_path / f"{name}.json"
+        path.write_text(json.dumps(spec))
+        out = tmp_path / f"{name}.csv"
+        result = harness("campaign", path, "--output", out, "--threads", 1, *([] if fork else ["--no-fork"]),
+                         env=dict(os.environ, TMPDIR=str(private)))
+        assert result.returncode == 0, result.stderr
+        return [line.split(",", 1)[1] for line in out.read_text().splitlines()[1:]]
+
+    both = campaign("both", ["segfault", "error"])
+    alone = campaign("alone", ["error"])
+    # Runs: healthy, segfault at 0.3 and 0.6, error at 0.3 and 0.6 (alone: healthy, the errors).
+    assert len(both) == 5 and len(alone) == 3
+    assert [both[0], both[3], both[4]] == alone, "\n".join(both + alone)
+    for row in both[1:3]:
+        assert "died (SIGSEGV)" in row, row
+    assert "misbehaving on purpose" in alone[1] and "died" not in alone[1]
+    assert list(private.iterdir()) == [] and workers(private) == []
 
 
 def runs():

@@ -233,7 +233,9 @@ pub fn model_page(info: &ModelInfo, model_text: &str, crate_path: &str) -> Strin
         &mut out,
         "Parameters",
         "A tunable parameter may also change during the run (a scenario event); a fixed one only before initialization. \
-         A value the model cannot compute with is refused at initialization with a message naming it.\n\n",
+         Each Float64 and Int32 parameter declares the range (min, max) within which the model computes finite outputs: \
+         a value outside is refused when it is set, with a message naming the parameter and its range; \
+         values that cannot go together are refused at initialization, naming them.\n\n",
         &parameter_columns,
         &parameters,
     );

@@ -11,7 +11,7 @@
 //! M is the inverse dynamics of unit accelerations with θ̇ = 0 and g = 0, column by column; the
 //! bias c + G + B θ̇ that of θ̈ = 0.
 
-use crate::{row, solve_spd, ParameterRow};
+use crate::{range, row, solve_spd, ParameterRow};
 use nalgebra::{SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -347,13 +347,14 @@ impl<const N: usize> PlanarArm<N> {
         let mut rows: Vec<ParameterRow<Self>> = Vec::new();
         for i in 0..N {
             let n = i + 1;
-            rows.push(row::<Self>(format!("m_{n}"), d.m[i], "kg", format!("mass of link {n}"), move |a| &mut a.m[i]));
-            rows.push(row::<Self>(format!("l_{n}"), d.l[i], "m", format!("length of link {n}"), move |a| &mut a.l[i]));
+            rows.push(row::<Self>(format!("m_{n}"), d.m[i], "kg", format!("mass of link {n}"), range::MASS, move |a| &mut a.m[i]));
+            rows.push(row::<Self>(format!("l_{n}"), d.l[i], "m", format!("length of link {n}"), range::LENGTH, move |a| &mut a.l[i]));
             rows.push(row::<Self>(
                 format!("lc_{n}"),
                 d.lc[i],
                 "m",
                 format!("centre of mass of link {n} from its joint (ignored for uniform links)"),
+                range::CENTRE_OF_MASS,
                 move |a| &mut a.lc[i],
             ));
             rows.push(row::<Self>(
@@ -361,15 +362,26 @@ impl<const N: usize> PlanarArm<N> {
                 d.inertia[i],
                 "kg.m2",
                 format!("inertia of link {n} about its centre of mass (ignored for uniform links)"),
+                range::INERTIA,
                 move |a| &mut a.inertia[i],
             ));
-            rows.push(row::<Self>(format!("b_{n}"), d.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| {
-                &mut a.friction[i]
-            }));
+            rows.push(row::<Self>(
+                format!("b_{n}"),
+                d.friction[i],
+                "",
+                format!("viscous friction of joint {n} [N.m.s/rad]"),
+                range::FRICTION,
+                move |a| &mut a.friction[i],
+            ));
         }
-        rows.push(row::<Self>("g".into(), d.g, "m/s2", "gravity along -y of the plane of motion (0: horizontal plane)".into(), |a| {
-            &mut a.g
-        }));
+        rows.push(row::<Self>(
+            "g".into(),
+            d.g,
+            "m/s2",
+            "gravity along -y of the plane of motion (0: horizontal plane)".into(),
+            range::GRAVITY,
+            |a| &mut a.g,
+        ));
         rows
     }
 }

@@ -10,7 +10,7 @@
 //! test-bed (2100 N·m per joint): link 1 25 kg × 1.0 m, link 2 15 kg × 0.8 m; every value is a
 //! parameter.
 
-use crate::{row, solve_spd, ParameterRow};
+use crate::{range, row, solve_spd, ParameterRow};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -172,13 +172,27 @@ pub fn parameters() -> Vec<ParameterRow<Arm>> {
     let defaults = Arm::default();
     for i in 0..2 {
         let n = i + 1;
-        rows.push(row::<Arm>(format!("m_{n}"), defaults.m[i], "kg", format!("mass of link {n} (uniform rod)"), move |a| &mut a.m[i]));
-        rows.push(row::<Arm>(format!("l_{n}"), defaults.l[i], "m", format!("length of link {n}"), move |a| &mut a.l[i]));
-        rows.push(row::<Arm>(format!("b_{n}"), defaults.friction[i], "", format!("viscous friction of joint {n} [N.m.s/rad]"), move |a| {
-            &mut a.friction[i]
+        rows.push(row::<Arm>(format!("m_{n}"), defaults.m[i], "kg", format!("mass of link {n} (uniform rod)"), range::MASS, move |a| {
+            &mut a.m[i]
         }));
+        rows.push(row::<Arm>(format!("l_{n}"), defaults.l[i], "m", format!("length of link {n}"), range::LENGTH, move |a| &mut a.l[i]));
+        rows.push(row::<Arm>(
+            format!("b_{n}"),
+            defaults.friction[i],
+            "",
+            format!("viscous friction of joint {n} [N.m.s/rad]"),
+            range::FRICTION,
+            move |a| &mut a.friction[i],
+        ));
     }
-    rows.push(row::<Arm>("g".into(), defaults.g, "m/s2", "gravity in the plane of motion (0: horizontal plane)".into(), |a| &mut a.g));
+    rows.push(row::<Arm>(
+        "g".into(),
+        defaults.g,
+        "m/s2",
+        "gravity in the plane of motion (0: horizontal plane)".into(),
+        range::GRAVITY,
+        |a| &mut a.g,
+    ));
     rows
 }
 

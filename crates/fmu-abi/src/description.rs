@@ -227,6 +227,10 @@ struct TypedStart {
     start: Option<String>,
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
     unit: Option<&'static str>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -351,6 +355,10 @@ struct Fmi3Scalar {
     start: Option<String>,
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
     unit: Option<&'static str>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -410,6 +418,8 @@ struct Row {
     enumeration: Option<Arc<EnumType>>,
     start: Option<String>,
     unit: Option<&'static str>,
+    /// The declared (min, max), as description text.
+    range: Option<(String, String)>,
     /// Value references of the inputs an output depends on.
     depends_on: Vec<u32>,
 }
@@ -430,6 +440,7 @@ fn rows<M: Model>() -> Result<Vec<Row>, String> {
         enumeration: None,
         start: None,
         unit: Some("s"),
+        range: None,
         depends_on: vec![],
     }];
     for (i, var) in vars.iter().enumerate() {
@@ -469,6 +480,7 @@ fn rows<M: Model>() -> Result<Vec<Row>, String> {
                 return Err(format!("{place}: the model holds {held:?} after Model::new, but the table's start is {start:?}"));
             }
         }
+        let range = declared_range(var, &place)?;
         let mut depends_on = Vec::new();
         for input in &var.depends_on {
             let j = vars
@@ -488,10 +500,48 @@ fn rows<M: Model>() -> Result<Vec<Row>, String> {
             enumeration,
             start: var.start.map(format_value),
             unit: var.unit,
+            range,
             depends_on,
         });
     }
     Ok(out)
+}
+
+/// A parameter's declared (min, max) as text: every Float64 and Int32 parameter declares one
+/// that holds its start (so an importer and the docs show what the model computes), and no
+/// other variable does.
+fn declared_range<M>(var: &Variable<M>, place: &str) -> Result<Option<(String, String)>, String> {
+    let numeric = matches!(var.access, Access::Float64(_) | Access::Int32(_));
+    let Some((min, max)) = var.range else {
+        return match numeric && var.causality == Causality::Parameter {
+            true => Err(format!("{place}: a Float64 or Int32 parameter declares min and max (Variable::within)")),
+            false => Ok(None),
+        };
+    };
+    if !numeric || var.causality != Causality::Parameter {
+        return Err(format!("{place}: only Float64 and Int32 parameters declare a range"));
+    }
+    if !(min <= max) {
+        return Err(format!("{place}: min {min} is not at most max {max}"));
+    }
+    let start = match var.start {
+        Some(Value::Float64(x)) => x,
+        Some(Value::Int32(i)) => i as f64,
+        _ => f64::NAN,
+    };
+    if !(min..=max).contains(&start) {
+        return Err(format!("{place}: start {start} is outside [{min}, {max}]"));
+    }
+    let text = |x: f64| match var.access {
+        Access::Int32(_) => format_value(Value::Int32(x as i32)),
+        _ => format_f64(x),
+    };
+    if let Access::Int32(_) = var.access {
+        if min.fract() != 0.0 || max.fract() != 0.0 || min < i32::MIN as f64 || max > i32::MAX as f64 {
+            return Err(format!("{place}: an Int32 range [{min}, {max}] of whole Int32 values"));
+        }
+    }
+    Ok(Some((text(min), text(max))))
 }
 
 fn unit_definitions<'a>(rows: impl Iterator<Item = &'a Row>) -> Option<UnitDefinitions> {
@@ -562,7 +612,13 @@ fn fmi2_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi2Descr
     let variables = rows
         .iter()
         .map(|r| {
-            let typed = TypedStart { declared_type: r.enumeration.as_ref().map(|t| t.name.clone()), start: r.start.clone(), unit: r.unit };
+            let typed = TypedStart {
+                declared_type: r.enumeration.as_ref().map(|t| t.name.clone()),
+                start: r.start.clone(),
+                unit: r.unit,
+                min: r.range.as_ref().map(|r| r.0.clone()),
+                max: r.range.as_ref().map(|r| r.1.clone()),
+            };
             Fmi2ScalarVariable {
                 name: r.name.clone(),
                 value_reference: r.vr,
@@ -638,6 +694,8 @@ fn fmi3_xml<M: Model>(rows: &[Row], enumerations: &[Arc<EnumType>]) -> Fmi3Descr
                 declared_type: r.enumeration.as_ref().map(|t| t.name.clone()),
                 start: r.start.clone(),
                 unit: r.unit,
+                min: r.range.as_ref().map(|r| r.0.clone()),
+                max: r.range.as_ref().map(|r| r.1.clone()),
             };
             match r.type_name {
                 "Int32" => Fmi3Variable::Int32(scalar),
@@ -812,8 +870,8 @@ mod tests {
             type V = Variable<Probe>;
             let defect = DEFECT.with(|d| d.get());
             let mut vars = vec![
-                V::parameter("a", 0.0, "m", "a length", |m| &mut m.a),
-                V::integer_parameter("n", 0, "a count", |m| &mut m.n),
+                V::parameter("a", 0.0, "m", "a length", |m| &mut m.a).within((-1.0, 1.0)),
+                V::integer_parameter("n", 0, "a count", |m| &mut m.n).within((0.0, 10.0)),
                 V::boolean_output("flag", "a flag", |m| &mut m.flag),
                 V::input("u", 0.0, "N", "a force", |m| &mut m.b),
                 V::output("y", "m", "an output", |m| &mut m.a).depends_on(&["u"]),
@@ -824,7 +882,11 @@ mod tests {
                 2 => vars.push(V::output("z", "furlong", "unknown unit", |m| &mut m.a)),
                 3 => vars.push(V::output("z", "m", "depends on a parameter", |m| &mut m.a).depends_on(&["a"])),
                 4 => vars.push(V::output("a", "m", "a second a", |m| &mut m.a)),
-                5 => vars.push(V::parameter("a2", 3.0, "m", "a second start on the field of a", |m| &mut m.a)),
+                5 => vars.push(V::parameter("a2", 3.0, "m", "a second start on the field of a", |m| &mut m.a).within((0.0, 9.0))),
+                6 => vars.push(V::parameter("a3", 0.0, "m", "a parameter without a range", |m| &mut m.a)),
+                7 => vars.push(V::parameter("a4", 0.0, "m", "a start outside the range", |m| &mut m.a).within((1.0, 2.0))),
+                8 => vars.push(V::integer_parameter("n2", 0, "a fractional range", |m| &mut m.n).within((-0.5, 2.0))),
+                9 => vars.push(V::input("u2", 0.0, "m", "an input with a range", |m| &mut m.a).within((-1.0, 1.0))),
                 _ => {}
             }
             vars
@@ -850,6 +912,10 @@ mod tests {
             (3, "depends on \"a\", which is not an input"),
             (4, "the name is not unique"),
             (5, "variable \"a\" (vr 1): the model holds Float64(3.0) after Model::new, but the table's start is Float64(0.0)"),
+            (6, "variable \"a3\" (vr 7): a Float64 or Int32 parameter declares min and max"),
+            (7, "variable \"a4\" (vr 7): start 0 is outside [1, 2]"),
+            (8, "variable \"n2\" (vr 7): an Int32 range [-0.5, 2] of whole Int32 values"),
+            (9, "variable \"u2\" (vr 7): only Float64 and Int32 parameters declare a range"),
         ];
         for (defect, message) in cases {
             let err = with_defect(defect, || model_description::<Probe>(FmiVersion::V2)).unwrap_err();
@@ -875,7 +941,7 @@ mod tests {
         assert!(!v2.contains("name=\"time\""));
         assert!(v2.contains("<Unknown index=\"3\" dependencies=\"\"/>"), "{v2}");
         assert!(v2.contains("<Unknown index=\"5\" dependencies=\"4\"/>"), "{v2}");
-        assert!(v2.contains("<Integer start=\"0\"/>") && v2.contains("<Boolean/>"));
+        assert!(v2.contains("<Integer start=\"0\" min=\"0\" max=\"10\"/>") && v2.contains("<Boolean/>"));
         assert!(v2.contains("<Real start=\"0\" unit=\"N\"/>"));
         let v3 = model_description::<Probe>(FmiVersion::V3).unwrap();
         assert!(v3.contains("<Output valueReference=\"5\" dependencies=\"4\"/>"), "{v3}");

@@ -2,9 +2,10 @@
 //! [`export_fmi2!`](crate::export_fmi2) stamps out the `#[no_mangle]` symbols for one model and
 //! checks each against its `fmi_types::fmi2` signature at compile time.
 
+use crate::call::guard;
 use crate::description::{self, FmiVersion};
 use crate::ffi::{categories, out, slice, slice_mut, string};
-use crate::instance::{guard, kinds, Failure, Instance, Kind, Result, Snapshot, State, Status};
+use crate::instance::{kinds, Failure, Instance, Kind, Result, Snapshot, State, Status};
 use crate::logging::{emit, LogSink};
 use crate::{handle, resource, Model};
 use fmi_types::fmi2::{self, Boolean, CallbackFunctions, Component, FmuState, StatusKind};

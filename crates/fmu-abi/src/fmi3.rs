@@ -2,9 +2,10 @@
 //! stamps out every function of the FMI 3.0 API (the model-exchange and scheduled-execution ones
 //! refuse with a message), each checked against its `fmi_types::fmi3` signature.
 
+use crate::call::guard;
 use crate::description::{self, FmiVersion};
 use crate::ffi::{categories, out, slice, slice_mut, string};
-use crate::instance::{guard, kinds, Failure, Instance, Kind, Result, State, Status};
+use crate::instance::{kinds, Failure, Instance, Kind, Result, State, Status};
 use crate::logging::{emit, LogSink};
 use crate::{handle, Model};
 use fmi_types::fmi3::{self, Boolean, InstanceEnvironment, LogMessageCallback};

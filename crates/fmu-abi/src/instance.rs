@@ -11,8 +11,7 @@ use crate::logging::{category_bit, emit, LogSink, LOG_ALL, LOG_CALLS, LOG_CATEGO
 use crate::variable::{Access, Causality, Variability, Variable};
 use crate::Model;
 use serde::{Deserialize, Serialize};
-use std::ffi::{c_int, c_void, CString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ffi::{c_int, CString};
 use std::path::PathBuf;
 
 /// The states of the FMI 2.0 / 3.0 co-simulation state machines that this ABI supports
@@ -68,7 +67,7 @@ pub trait Kind {
     /// Only called where `accepts` holds.
     fn read<M>(access: &Access<M>, model: &mut M) -> Self::C;
     /// Why `value` may not be written to the variable, if it may not.
-    fn invalid<M>(_access: &Access<M>, _value: Self::C) -> Option<String> {
+    fn invalid<M>(_var: &Variable<M>, _value: Self::C) -> Option<String> {
         None
     }
     fn write<M>(access: &Access<M>, model: &mut M, value: Self::C);
@@ -113,8 +112,11 @@ pub mod kinds {
                 f64::NAN
             }
         }
-        fn invalid<M>(_: &Access<M>, value: f64) -> Option<String> {
-            (!value.is_finite()).then(|| format!("{value} is not finite"))
+        fn invalid<M>(var: &Variable<M>, value: f64) -> Option<String> {
+            if !value.is_finite() {
+                return Some(format!("{value} is not finite"));
+            }
+            var.out_of_range(value)
         }
         fn write<M>(access: &Access<M>, model: &mut M, value: f64) {
             if let Access::Float64(f) = access {
@@ -142,8 +144,8 @@ pub mod kinds {
                 _ => 0,
             }
         }
-        fn invalid<M>(access: &Access<M>, value: i32) -> Option<String> {
-            not_an_item(access, value as i64)
+        fn invalid<M>(var: &Variable<M>, value: i32) -> Option<String> {
+            not_an_item(&var.access, value as i64).or_else(|| var.out_of_range(value as f64))
         }
         fn write<M>(access: &Access<M>, model: &mut M, value: i32) {
             match access {
@@ -169,8 +171,8 @@ pub mod kinds {
                 _ => 0,
             }
         }
-        fn invalid<M>(access: &Access<M>, value: i64) -> Option<String> {
-            not_an_item(access, value)
+        fn invalid<M>(var: &Variable<M>, value: i64) -> Option<String> {
+            not_an_item(&var.access, value)
         }
         fn write<M>(access: &Access<M>, model: &mut M, value: i64) {
             if let Access::Enumeration { set, .. } = access {
@@ -284,7 +286,7 @@ pub struct Instance<M: Model> {
     /// A value was set since the outputs were last computed.
     dirty: bool,
     logger: LogSink,
-    log_mask: u8,
+    pub(crate) log_mask: u8,
     pub resource_dir: Option<PathBuf>,
 }
 
@@ -381,14 +383,21 @@ impl<M: Model> Instance<M> {
                 return Err(Failure::error(format!("stop time {stop} is before start time {start_time}")));
             }
         }
-        let rtol = self.vars.iter().find(|v| v.name == "rtol" && v.causality == Causality::Parameter);
-        match (tolerance, rtol.map(|v| &v.access)) {
-            (Some(tol), Some(Access::Float64(field))) if tol > 0.0 && tol < 1e-2 => {
+        let rtol = self.vars.iter().find(|v| v.name == crate::variable::RTOL && v.causality == Causality::Parameter);
+        match (tolerance, rtol) {
+            (Some(tol), Some(var @ Variable { access: Access::Float64(field), .. }))
+                if tol.is_finite() && var.out_of_range(tol).is_none() =>
+            {
                 *field(&mut self.model) = tol;
                 self.log(Status::Ok, "logEvents", &format!("rtol = {tol}: the importer's tolerance"));
             }
-            (Some(tol), Some(_)) => {
-                self.log(Status::Warning, "logStatusWarning", &format!("tolerance {tol} left unused: the integrator takes 0 < rtol < 0.01"))
+            (Some(tol), Some(var)) => {
+                let (min, max) = var.range.unwrap_or((0.0, 0.0));
+                self.log(
+                    Status::Warning,
+                    "logStatusWarning",
+                    &format!("tolerance {tol} left unused: rtol is declared within [{min}, {max}]"),
+                )
             }
             // A model without an integrator has no use for it.
             _ => {}
@@ -542,7 +551,7 @@ impl<M: Model> Instance<M> {
         let settable = self.settable_bit();
         for (vr, value) in vrs.iter().zip(values) {
             let permits = self.permits.at(*vr);
-            if permits & K::BIT == 0 || permits & settable == 0 || K::invalid(&self.vars[*vr as usize - 1].access, *value).is_some() {
+            if permits & K::BIT == 0 || permits & settable == 0 || K::invalid(&self.vars[*vr as usize - 1], *value).is_some() {
                 return Err(self.refusal::<K>(*vr, *value));
             }
         }
@@ -566,7 +575,7 @@ impl<M: Model> Instance<M> {
         if let Some(why) = self.refuse_set(vr, var) {
             return Failure::error(why);
         }
-        match K::invalid(&var.access, value) {
+        match K::invalid(var, value) {
             Some(why) => Failure::error(format!("value for variable \"{}\" (vr {vr}): {why}", var.name)),
             None => Failure::error(format!("variable \"{}\" (vr {vr}) cannot be set", var.name)),
         }
@@ -648,41 +657,6 @@ fn lookup<M>(vars: &[Variable<M>], vr: u32) -> Result<&Variable<M>> {
     (vr as usize).checked_sub(1).and_then(|i| vars.get(i)).ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))
 }
 
-/// Run one exported call on an instance: catch unwinding, log the failure, return the status.
-/// A panic puts the instance into the `Error` state. A handle that is not a live instance of
-/// this model (NULL, foreign, freed) is refused without being dereferenced.
-///
-/// # Safety
-/// The host must not call the same instance from two threads at once (FMI 2.0 §2.1.4,
-/// FMI 3.0 §2.2.1), so that the instance is borrowed exclusively here.
-pub unsafe fn guard<M: Model>(handle: *mut c_void, function: &str, call: impl FnOnce(&mut Instance<M>) -> Result<Status>) -> Status {
-    // SAFETY: exclusive use is the caller's contract.
-    let Some(instance) = (unsafe { crate::handle::get::<M>(handle) }) else {
-        return Status::Error;
-    };
-    if instance.log_mask & LOG_CALLS != 0 {
-        instance.log(Status::Ok, "logCalls", function);
-    }
-    match catch_unwind(AssertUnwindSafe(|| call(&mut *instance))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(failure)) => {
-            let category = if failure.status >= Status::Error { "logStatusError" } else { "logStatusWarning" };
-            instance.log(failure.status, category, &format!("{function}: {}", failure.message));
-            failure.status
-        }
-        Err(payload) => {
-            instance.state = State::Error;
-            let message = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            instance.log(Status::Error, "logStatusError", &format!("{function}: the model panicked: {message}"));
-            Status::Error
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -707,11 +681,11 @@ mod tests {
         fn variables() -> Vec<Variable<Self>> {
             type V = Variable<Every>;
             vec![
-                V::parameter("fixed", 0.0, "m", "a fixed parameter", |m| &mut m.x[0]),
-                V::parameter("tuned", 0.0, "m", "a tunable parameter", |m| &mut m.x[1]).tunable(),
+                V::parameter("fixed", 0.0, "m", "a fixed parameter", |m| &mut m.x[0]).within((-10.0, 10.0)),
+                V::parameter("tuned", 0.0, "m", "a tunable parameter", |m| &mut m.x[1]).within((-10.0, 10.0)).tunable(),
                 V::input("u", 0.0, "N", "an input", |m| &mut m.x[2]),
                 V::output("y", "m", "an output", |m| &mut m.x[3]),
-                V::integer_parameter("n", 0, "a count", |m| &mut m.n[0]),
+                V::integer_parameter("n", 0, "a count", |m| &mut m.n[0]).within((0.0, 100.0)),
                 V::integer_output("count", "a counted output", |m| &mut m.n[1]),
                 V::boolean_parameter("on", false, "a switch", |m| &mut m.b[0]),
                 V::boolean_output("flag", "a flag", |m| &mut m.b[1]),
@@ -790,5 +764,17 @@ mod tests {
         );
         i.set::<kinds::Float64>(&[2, 3], &[4.0, 5.0]).unwrap();
         assert_eq!((i.model.x[1], i.model.x[2]), (4.0, 5.0));
+        // Beyond the declared range, in step mode as before initialization: refused by name.
+        let failure = i.set::<kinds::Float64>(&[2, 3], &[10.5, 6.0]).unwrap_err();
+        assert!(
+            failure.message.contains("value for variable \"tuned\" (vr 2): 10.5 is outside its declared range [-10, 10]"),
+            "{}",
+            failure.message
+        );
+        assert_eq!((i.model.x[1], i.model.x[2]), (4.0, 5.0), "nothing written");
+        i.set::<kinds::Float64>(&[2], &[-10.0]).unwrap();
+        i.state = State::InitializationMode;
+        let failure = i.set::<kinds::Int32>(&[5], &[101]).unwrap_err();
+        assert!(failure.message.contains("variable \"n\" (vr 5): 101 is outside its declared range [0, 100]"), "{}", failure.message);
     }
 }

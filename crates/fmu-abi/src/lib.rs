@@ -17,6 +17,7 @@
 //! - [`logging`], [`ffi`], [`units`], [`resource`]: log categories and the host's logger, C
 //!   argument conversion, SI units, resource URIs.
 
+pub mod call;
 pub mod description;
 pub mod ffi;
 pub mod fmi2;

@@ -164,7 +164,13 @@ pub struct Variable<M> {
     pub start: Option<Value>,
     /// For outputs: the names of the inputs it depends on directly (feedthrough).
     pub depends_on: Vec<String>,
+    /// For Float64 and Int32 parameters: the declared `min` and `max` (both inclusive), within
+    /// which the model computes finite outputs; a value outside is refused when it is set.
+    pub range: Option<(f64, f64)>,
 }
+
+/// The name of a model's integrator tolerance ([`Variable::integrator_tolerance`]).
+pub const RTOL: &str = "rtol";
 
 /// (causality, variability, initial) of the row kinds below.
 const PARAMETER: (Causality, Variability, Option<Initial>) = (Causality::Parameter, Variability::Fixed, Some(Initial::Exact));
@@ -193,6 +199,7 @@ impl<M: 'static> Variable<M> {
             access,
             start,
             depends_on: Vec::new(),
+            range: None,
         }
     }
 
@@ -349,19 +356,35 @@ impl<M: 'static> Variable<M> {
     }
 
     /// Fixed parameters of a physics struct `T` the model holds in a field (`outer`), from rows
-    /// of (name, start, unit, description, field of `T`): physics crates describe their
-    /// parameters so without depending on this crate. `whose` starts each description.
+    /// of (name, start, unit, description, (min, max), field of `T`): physics crates describe
+    /// their parameters so without depending on this crate. `whose` starts each description.
     #[allow(clippy::type_complexity)]
     pub fn parameters_of<T: 'static>(
-        rows: Vec<(String, f64, &'static str, String, Box<dyn Fn(&mut T) -> &mut f64 + Send + Sync>)>,
+        rows: Vec<(String, f64, &'static str, String, (f64, f64), Box<dyn Fn(&mut T) -> &mut f64 + Send + Sync>)>,
         whose: &str,
         outer: impl Fn(&mut M) -> &mut T + Copy + Send + Sync + 'static,
     ) -> Vec<Self> {
         rows.into_iter()
-            .map(|(name, start, unit, description, inner)| {
-                Self::parameter(name, start, unit, format!("{whose}: {description}"), move |m| inner(outer(m)))
+            .map(|(name, start, unit, description, (min, max), inner)| {
+                let description = if whose.is_empty() { description } else { format!("{whose}: {description}") };
+                Self::parameter(name, start, unit, description, move |m| inner(outer(m))).within((min, max))
             })
             .collect()
+    }
+
+    /// The model's integrator tolerance `rtol` within `range`: where an importer's tolerance
+    /// goes (toleranceDefined, `Instance::setup_experiment`), if it is within the range.
+    pub fn integrator_tolerance(start: f64, range: (f64, f64), field: impl Fn(&mut M) -> &mut f64 + Send + Sync + 'static) -> Self {
+        let what = "Relative tolerance of the internal integrator (an importer's tolerance within the range replaces it)";
+        Self::parameter(RTOL, start, "", what, field).within(range)
+    }
+
+    /// Declare a Float64 or Int32 parameter's `min` and `max` (inclusive): the values within
+    /// which the model computes finite outputs (the C-ABI tests step every FMU at each of them).
+    /// The FMU refuses a value outside when it is set, naming the variable and the range.
+    pub fn within(mut self, (min, max): (f64, f64)) -> Self {
+        self.range = Some((min, max));
+        self
     }
 
     /// Declare that this output depends on no input within the same step.
@@ -384,6 +407,14 @@ impl<M: 'static> Variable<M> {
 }
 
 impl<M> Variable<M> {
+    /// Why `value` is outside the declared range, if it is.
+    pub fn out_of_range(&self, value: f64) -> Option<String> {
+        let (min, max) = self.range?;
+        let text = crate::description::format_f64;
+        (!(min..=max).contains(&value))
+            .then(|| format!("{} is outside its declared range [{}, {}] (min and max)", text(value), text(min), text(max)))
+    }
+
     /// True where the variable has a start value (and so may be set before initialization).
     pub fn has_start(&self) -> bool {
         self.start.is_some()

@@ -287,6 +287,11 @@ impl Integrator {
 
     /// The settings the FMUs expose as one parameter `rtol`: absolute tolerance `rtol / 100`.
     /// A tolerance outside (0, 0.01) is an error naming it.
+    /// The relative tolerances a model's `rtol` parameter declares (min, max): tighter than
+    /// 1e-12 asks for digits a double does not hold over a step; looser than 5e-3 is below
+    /// `with_rtol`'s open bound of 0.01 with room.
+    pub const RTOL_RANGE: (f64, f64) = (1e-12, 5e-3);
+
     pub fn with_rtol(rtol: f64) -> Result<Self, String> {
         if rtol > 0.0 && rtol < 1e-2 {
             Ok(Integrator::new(rtol, rtol * 1e-2))

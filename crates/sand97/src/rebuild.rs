@@ -148,10 +148,95 @@ pub fn implied(k_lin: &Matrix4<f64>, b: &Vector4<f64>, link: &Link) -> Result<Im
     Ok(Implied { m, mass_scale, amplitudes })
 }
 
+/// An entry of EQ 21's K_lin (row, column; 0-based) or B (row) for [`implied_range`].
+#[derive(Clone, Copy, Debug)]
+pub enum Entry {
+    KLin(usize, usize),
+    B(usize),
+}
+
+/// The range one entry may take, the other entries as in `k_lin` and `b`, over which the
+/// matrices still imply a mass matrix with a positive diagonal ([`implied`], which the tip's
+/// normalisation needs): the distance to where that first fails each way, halved (a mass
+/// matrix near singular gives mode amplitudes of any size), kept to three significant digits
+/// and capped at ±`cap`. The printed matrices are rounded near that edge: K_lin[1, 2] may
+/// rise by only 0.1 % before the implied modal mass of mode 1 turns negative.
+pub fn implied_range(k_lin: &Matrix4<f64>, b: &Vector4<f64>, entry: Entry, cap: f64) -> (f64, f64) {
+    let link = Link::TABLE_4;
+    let start = match entry {
+        Entry::KLin(i, j) => k_lin[(i, j)],
+        Entry::B(i) => b[i],
+    };
+    let valid = |x: f64| {
+        let (mut k, mut b) = (*k_lin, *b);
+        match entry {
+            Entry::KLin(i, j) => k[(i, j)] = x,
+            Entry::B(i) => b[i] = x,
+        }
+        implied(&k, &b, &link).is_ok()
+    };
+    let end = |sign: f64| {
+        let reach = (sign * cap - start).abs();
+        // Outward in 10 % steps from a hundred-thousandth of the value to the first failure,
+        // then bisected.
+        let (mut good, mut d) = (0.0, start.abs().max(1.0) * 1e-5);
+        while d < reach && valid(start + sign * d) {
+            (good, d) = (d, d * 1.1);
+        }
+        if d >= reach && valid(start + sign * reach) {
+            return sign * cap;
+        }
+        let mut bad = d.min(reach);
+        for _ in 0..60 {
+            let mid = 0.5 * (good + bad);
+            if valid(start + sign * mid) {
+                good = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        let half = 0.5 * good;
+        let digits = 10f64.powf(half.log10().floor() - 2.0);
+        start + sign * (half / digits).floor() * digits
+    };
+    (end(-1.0), end(1.0))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::appendix_a;
+
+    #[test]
+    fn an_entry_s_range_keeps_the_implied_mass_matrix_and_its_edge_does_not() {
+        let (k, b) = printed();
+        for entry in [Entry::KLin(0, 1), Entry::KLin(1, 1), Entry::KLin(2, 3), Entry::B(0), Entry::B(3)] {
+            let (lo, hi) = implied_range(&k, &b, entry, 1e7);
+            let start = match entry {
+                Entry::KLin(i, j) => k[(i, j)],
+                Entry::B(i) => b[i],
+            };
+            assert!(lo < start && start < hi, "{entry:?}: [{lo}, {hi}] around {start}");
+            let at = |x: f64| {
+                let (mut k, mut b) = (k, b);
+                match entry {
+                    Entry::KLin(i, j) => k[(i, j)] = x,
+                    Entry::B(i) => b[i] = x,
+                }
+                implied(&k, &b, &Link::TABLE_4).is_ok()
+            };
+            assert!(at(lo) && at(hi), "{entry:?}: the ends hold");
+            // Twice as far out as an end that is not the cap fails (the range is the halved
+            // distance to the edge, rounded down).
+            for end in [lo, hi] {
+                if end.abs() < 1e7 {
+                    assert!(!at(start + 2.2 * (end - start)), "{entry:?}: beyond {end}");
+                }
+            }
+        }
+        // A zero entry of the rigid mode's column does not enter the mass matrix: the cap.
+        assert_eq!(implied_range(&k, &b, Entry::KLin(0, 0), 1e7), (-1e7, 1e7));
+    }
 
     fn printed() -> (Matrix4<f64>, Vector4<f64>) {
         (Matrix4::from_fn(|i, j| appendix_a::K_LIN[i][j]), Vector4::from_column_slice(&appendix_a::B))

@@ -157,13 +157,12 @@ impl<const N: usize> Model for ComputedTorquePdN<N> {
     fn variables() -> Vec<Variable<Self>> {
         type V<const N: usize> = Variable<ComputedTorquePdN<N>>;
         let mut vars = Signals::variables(|m: &mut Self| &mut m.signals);
-        for i in 0..N {
-            let n = i + 1;
-            vars.extend([
-                V::parameter(format!("Kp_{n}"), 100.0, "1/s2", format!("Proportional gain of joint {n}"), move |m| &mut m.kp[i]).tunable(),
-                V::parameter(format!("Kd_{n}"), 20.0, "1/s", format!("Derivative gain of joint {n}"), move |m| &mut m.kd[i]).tunable(),
-            ]);
-        }
+        // Tunable: a scenario may retune them during the run.
+        vars.extend(
+            V::parameters_of(arm_dynamics::pd_gains(N, |m: &mut Self, i| &mut m.kp[i], |m, i| &mut m.kd[i]), "", |m| m)
+                .into_iter()
+                .map(V::tunable),
+        );
         let inputs = Signals::<N>::inputs();
         for i in 0..N {
             let n = i + 1;

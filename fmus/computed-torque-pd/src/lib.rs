@@ -47,13 +47,12 @@ impl Model for ComputedTorquePd {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<ComputedTorquePd>;
         let mut vars = V::parameters_of(rigid_two_link::parameters(), "Controller model", |m: &mut ComputedTorquePd| &mut m.arm);
-        for i in 0..2 {
-            let n = i + 1;
-            vars.extend([
-                V::parameter(format!("Kp_{n}"), 100.0, "1/s2", format!("Proportional gain of joint {n}"), move |m| &mut m.kp[i]).tunable(),
-                V::parameter(format!("Kd_{n}"), 20.0, "1/s", format!("Derivative gain of joint {n}"), move |m| &mut m.kd[i]).tunable(),
-            ]);
-        }
+        // Tunable: a scenario may retune them during the run.
+        vars.extend(
+            V::parameters_of(arm_dynamics::pd_gains(2, |m: &mut ComputedTorquePd, i| &mut m.kp[i], |m, i| &mut m.kd[i]), "", |m| m)
+                .into_iter()
+                .map(V::tunable),
+        );
         for i in 0..2 {
             let n = i + 1;
             vars.extend([

@@ -34,6 +34,7 @@ pub mod ekf;
 pub mod filters;
 
 use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
+use arm_dynamics::range::{DERIVATIVE_GAIN, PROPORTIONAL_GAIN};
 use arm_dynamics::rigid_two_link;
 use ekf::{measures, CovarianceStages, Differences, Filter};
 use filters::{butterworth, Iir, SimpsonWindow};
@@ -659,59 +660,74 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
                     "1/s2",
                     format!("The closed-loop model's proportional gain of joint {n} (the CT-PD's)"),
                     move |m| &mut m.kp[i],
-                ),
+                )
+                .within(PROPORTIONAL_GAIN),
                 V::parameter(
                     format!("Kd_{n}"),
                     20.0,
                     "1/s",
                     format!("The closed-loop model's derivative gain of joint {n} (the CT-PD's)"),
                     move |m| &mut m.kd[i],
-                ),
+                )
+                .within(DERIVATIVE_GAIN),
             ]);
         }
         vars.extend([
-            V::parameter("sample_period", 0.002, "s", "The filters' own sample clock (500 Hz)", |m| &mut m.sample_period),
-            V::integer_parameter("bw_order", 2, "Order of the Butterworth low-pass on the residuals", |m| &mut m.bw_order),
-            V::parameter("bw_cutoff", 60.0, "", "Cut-off of the Butterworth low-pass [Hz]", |m| &mut m.bw_cutoff),
-            V::integer_parameter("window", 21, "Samples in the Simpson window (odd; the report: 21)", |m| &mut m.window),
-            V::parameter("threshold_encoder", 2e-3, "rad", "Flag threshold of an encoder's window metric", |m| &mut m.threshold[0]),
-            V::parameter("threshold_tach", 2e-2, "rad/s", "Flag threshold of a tachometer's window metric", |m| &mut m.threshold[1]),
-            V::parameter("arming_time", 0.3, "s", "No flag before this time (the filters converge)", |m| &mut m.arming_time),
-            V::parameter("sigma_encoder", 1e-4, "rad", "Encoder noise the filters assume", |m| &mut m.sigma[0]),
-            V::parameter("sigma_tach", 1e-3, "rad/s", "Tachometer noise the filters assume", |m| &mut m.sigma[1]),
+            V::parameter("sample_period", 0.002, "s", "The filters' own sample clock (500 Hz)", |m| &mut m.sample_period)
+                .within((1e-4, 5e-3)),
+            V::integer_parameter("bw_order", 2, "Order of the Butterworth low-pass on the residuals", |m| &mut m.bw_order)
+                .within((1.0, MAX_BW_ORDER as f64)),
+            V::parameter("bw_cutoff", 60.0, "", "Cut-off of the Butterworth low-pass [Hz]", |m| &mut m.bw_cutoff).within((0.1, 240.0)),
+            V::integer_parameter("window", 21, "Samples in the Simpson window (odd; the report: 21)", |m| &mut m.window)
+                .within((3.0, MAX_WINDOW as f64)),
+            V::parameter("threshold_encoder", 2e-3, "rad", "Flag threshold of an encoder's window metric", |m| &mut m.threshold[0])
+                .within((1e-9, 10.0)),
+            V::parameter("threshold_tach", 2e-2, "rad/s", "Flag threshold of a tachometer's window metric", |m| &mut m.threshold[1])
+                .within((1e-9, 100.0)),
+            V::parameter("arming_time", 0.3, "s", "No flag before this time (the filters converge)", |m| &mut m.arming_time)
+                .within((0.0, 1e6)),
+            V::parameter("sigma_encoder", 1e-4, "rad", "Encoder noise the filters assume", |m| &mut m.sigma[0]).within((1e-9, 1.0)),
+            V::parameter("sigma_tach", 1e-3, "rad/s", "Tachometer noise the filters assume", |m| &mut m.sigma[1]).within((1e-9, 100.0)),
             V::parameter("q_accel", 1e-2, "", "Process noise spectral density on the joint accelerations [rad2/s3]", |m| {
                 &mut m.process_noise
-            }),
+            })
+            .within((0.0, 1e6)),
             V::parameter(
                 "initial_error_angle",
                 0.02,
                 "rad",
                 "Error of the filters' initial angle estimates (added to the first reading)",
                 |m| &mut m.initial_error[0],
-            ),
+            )
+            .within((-std::f64::consts::PI, std::f64::consts::PI)),
             V::parameter(
                 "initial_error_rate",
                 0.2,
                 "rad/s",
                 "Error of the filters' initial rate estimates (added to the first reading)",
                 |m| &mut m.initial_error[1],
-            ),
-            V::parameter("p0_angle", 1e-4, "rad", "Standard deviation the filters assume for their initial angles", |m| &mut m.p0[0]),
-            V::parameter("p0_rate", 1e-3, "rad/s", "Standard deviation the filters assume for their initial rates", |m| &mut m.p0[1]),
+            )
+            .within((-100.0, 100.0)),
+            V::parameter("p0_angle", 1e-4, "rad", "Standard deviation the filters assume for their initial angles", |m| &mut m.p0[0])
+                .within((1e-9, 10.0)),
+            V::parameter("p0_rate", 1e-3, "rad/s", "Standard deviation the filters assume for their initial rates", |m| &mut m.p0[1])
+                .within((1e-9, 100.0)),
             V::boolean_parameter("replace", true, "Replace the isolated sensor's signal by its estimate", |m| &mut m.replace),
             V::integer_parameter(
                 "confirm_samples",
                 0,
                 "Samples from the first flag to the isolation decision (0: at once, as the report)",
                 |m| &mut m.confirm_samples,
-            ),
+            )
+            .within((0.0, 100_000.0)),
             V::parameter(
                 "unobservable_factor",
                 1.4,
                 "",
                 "Report scheme: weight of the disagreement of a failure mode that leaves a joint angle unobservable (an encoder's)",
                 |m| &mut m.unobservable_factor,
-            ),
+            )
+            .within((0.0, 100.0)),
         ]);
         let names = sensors(N);
         for (s, name) in names.iter().enumerate() {

@@ -99,12 +99,13 @@ impl FlexibleBeam {
 const COORDINATES: [&str; 4] = ["theta", "q1", "q2", "q3"];
 
 /// One parameter per entry of a 4×4 matrix, named `<name>_<row><column>` (1-based), starting
-/// at the printed matrix `start`.
+/// at the printed matrix `start`, each within `range(row, column)`.
 fn matrix_parameters(
     name: &'static str,
     start: [[f64; 4]; 4],
     unit: &'static str,
     what: &'static str,
+    range: impl Fn(usize, usize) -> (f64, f64),
     matrix: fn(&mut FlexibleBeam) -> &mut Matrix4<f64>,
 ) -> Vec<Variable<FlexibleBeam>> {
     let entries = (0..4).flat_map(|i| (0..4).map(move |j| (i, j)));
@@ -114,8 +115,14 @@ fn matrix_parameters(
             Variable::parameter(format!("{name}_{r}{c}"), start[i][j], unit, format!("{name} row {r}, column {c}: {what}"), move |m| {
                 &mut matrix(m)[(i, j)]
             })
+            .within(range(i, j))
         })
         .collect()
+}
+
+/// The printed K_lin and B, for the ranges of their entries.
+fn printed() -> (Matrix4<f64>, Vector4<f64>) {
+    (Matrix4::from_fn(|i, j| K_LIN[i][j]), Vector4::from_column_slice(&B))
 }
 
 impl Model for FlexibleBeam {
@@ -127,25 +134,51 @@ impl Model for FlexibleBeam {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<FlexibleBeam>;
         let mut vars = Vec::new();
-        vars.extend(matrix_parameters("K_lin", K_LIN, "1/s2", "mass-normalised linear stiffness (EQ 21, A-12)", |m| &mut m.k_lin));
-        vars.extend(matrix_parameters("K_cent", K_CENT, "", "centrifugal stiffening per theta_dot^2 (EQ 21, A-13)", |m| &mut m.k_cent));
-        vars.extend(matrix_parameters("D", D, "1/s", "mass-normalised material damping (EQ 21, A-14)", |m| &mut m.d));
+        // K_lin and B imply the mass matrix the tip's normalisation takes: each entry
+        // within the range where, the others printed, that matrix stays positive
+        // (`rebuild::implied_range`; only 0.1 % for some, as printed they are near its edge).
+        // K_cent and D do not enter it: within about 20 times their largest printed entry.
+        // Entries changed together are checked at initialization, and can still make the
+        // model unstable together, which the master's finite check stops.
+        let (k, b) = printed();
+        let implied = move |entry| rebuild::implied_range(&k, &b, entry, 1e7);
+        vars.extend(matrix_parameters(
+            "K_lin",
+            K_LIN,
+            "1/s2",
+            "mass-normalised linear stiffness (EQ 21, A-12)",
+            move |i, j| implied(rebuild::Entry::KLin(i, j)),
+            |m| &mut m.k_lin,
+        ));
+        vars.extend(matrix_parameters(
+            "K_cent",
+            K_CENT,
+            "",
+            "centrifugal stiffening per theta_dot^2 (EQ 21, A-13)",
+            |_, _| (-1e4, 1e4),
+            |m| &mut m.k_cent,
+        ));
+        vars.extend(matrix_parameters("D", D, "1/s", "mass-normalised material damping (EQ 21, A-14)", |_, _| (-1e3, 1e3), |m| &mut m.d));
         for i in 0..4 {
-            vars.push(V::parameter(
-                format!("B_{}", i + 1),
-                B[i],
-                "",
-                format!("B row {}: acceleration of {} per unit hub torque (EQ 21, A-15)", i + 1, COORDINATES[i]),
-                move |m| &mut m.b[i],
-            ));
+            vars.push(
+                V::parameter(
+                    format!("B_{}", i + 1),
+                    B[i],
+                    "",
+                    format!("B row {}: acceleration of {} per unit hub torque (EQ 21, A-15)", i + 1, COORDINATES[i]),
+                    move |m| &mut m.b[i],
+                )
+                .within(rebuild::implied_range(&k, &b, rebuild::Entry::B(i), 1e5)),
+            );
         }
         vars.extend([
-            V::parameter("rho", table4::RHO, "kg/m3", "Density of the link (Table 4), for the mode shapes", |m| &mut m.rho),
-            V::parameter("E", table4::E, "Pa", "Young's modulus of the link (Table 4), for the rebuild", |m| &mut m.e),
-            V::parameter("w", table4::W, "m", "Width of the link (Table 4)", |m| &mut m.width),
-            V::parameter("h", table4::H, "m", "Thickness of the link (Table 4)", |m| &mut m.thickness),
-            V::parameter("L", table4::L, "m", "Length of the link (Table 4)", |m| &mut m.length),
-            V::parameter("zeta", 0.002, "", "Modal damping ratio of the rebuild (the report's 0.2 %)", |m| &mut m.zeta),
+            V::parameter("rho", table4::RHO, "kg/m3", "Density of the link (Table 4), for the mode shapes", |m| &mut m.rho)
+                .within((1.0, 1e5)),
+            V::parameter("E", table4::E, "Pa", "Young's modulus of the link (Table 4), for the rebuild", |m| &mut m.e).within((1e3, 1e13)),
+            V::parameter("w", table4::W, "m", "Width of the link (Table 4)", |m| &mut m.width).within((1e-4, 10.0)),
+            V::parameter("h", table4::H, "m", "Thickness of the link (Table 4)", |m| &mut m.thickness).within((1e-5, 1.0)),
+            V::parameter("L", table4::L, "m", "Length of the link (Table 4)", |m| &mut m.length).within((1e-2, 100.0)),
+            V::parameter("zeta", 0.002, "", "Modal damping ratio of the rebuild (the report's 0.2 %)", |m| &mut m.zeta).within((0.0, 1.0)),
         ]);
         vars.push(V::enumeration_parameter("matrices", Matrices::Printed, "Where the matrices of EQ 21 come from", |m| &mut m.matrices));
         vars.push(V::enumeration_parameter(
@@ -155,14 +188,23 @@ impl Model for FlexibleBeam {
             |m| &mut m.tip_normalisation,
         ));
         for i in 0..4 {
-            let (name, unit) = if i == 0 { ("theta", "rad") } else { (COORDINATES[i], "") };
-            vars.push(V::parameter(format!("{name}_0"), 0.0, unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
+            // EQ 21's quadratic modes hold for small deflections: from 0.1 (11 cm at the tip) for
+            // mode 1 to 0.003 for mode 3, each stays finite over a second; beyond, the
+            // coupling terms blow up within tenths of a second.
+            let (name, unit, bound) = if i == 0 { ("theta", "rad", 100.0) } else { (COORDINATES[i], "", [0.1, 0.01, 0.003][i - 1]) };
+            vars.push(
+                V::parameter(format!("{name}_0"), 0.0, unit, format!("Initial value of {name}"), move |m| &mut m.x0[i])
+                    .within((-bound, bound)),
+            );
         }
         for i in 0..4 {
-            let (name, unit) = if i == 0 { ("theta", "rad/s") } else { (COORDINATES[i], "1/s") };
-            vars.push(V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| &mut m.x_dot0[i]));
+            let (name, unit, bound) = if i == 0 { ("theta", "rad/s", 100.0) } else { (COORDINATES[i], "1/s", [3.0, 1.0, 0.5][i - 1]) };
+            vars.push(
+                V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| &mut m.x_dot0[i])
+                    .within((-bound, bound)),
+            );
         }
-        vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.push(V::integrator_tolerance(1e-10, Integrator::RTOL_RANGE, |m| &mut m.rtol));
         vars.push(V::input("tau", 0.0, "N.m", "Hub torque (EQ 21), held over each communication step", |m| &mut m.tau));
         vars.push(V::output("theta", "rad", "Hub angle", |m| &mut m.x[0]));
         vars.push(V::output("theta_dot", "rad/s", "Hub angular rate", |m| &mut m.x_dot[0]));

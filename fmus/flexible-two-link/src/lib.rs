@@ -44,39 +44,53 @@ impl Model for FlexibleTwoLink {
         for i in 0..2 {
             let n = i + 1;
             vars.extend([
-                V::parameter(format!("rho_{n}"), d.rho[i], "kg/m3", format!("Density of link {n} (Table 6)"), move |m| &mut m.links.rho[i]),
-                V::parameter(format!("E_{n}"), d.e[i], "Pa", format!("Young's modulus of link {n} (Table 6)"), move |m| &mut m.links.e[i]),
-                V::parameter(format!("L_{n}"), d.l[i], "m", format!("Length of link {n} (Table 6)"), move |m| &mut m.links.l[i]),
-                V::parameter(format!("w_{n}"), d.w[i], "m", format!("Width of link {n} (Table 6)"), move |m| &mut m.links.w[i]),
-                V::parameter(format!("h_{n}"), d.h[i], "m", format!("Thickness of link {n} (Table 6)"), move |m| &mut m.links.h[i]),
+                V::parameter(format!("rho_{n}"), d.rho[i], "kg/m3", format!("Density of link {n} (Table 6)"), move |m| &mut m.links.rho[i])
+                    .within((1.0, 1e5)),
+                V::parameter(format!("E_{n}"), d.e[i], "Pa", format!("Young's modulus of link {n} (Table 6)"), move |m| &mut m.links.e[i])
+                    .within((1e3, 1e13)),
+                V::parameter(format!("L_{n}"), d.l[i], "m", format!("Length of link {n} (Table 6)"), move |m| &mut m.links.l[i])
+                    .within((1e-2, 100.0)),
+                V::parameter(format!("w_{n}"), d.w[i], "m", format!("Width of link {n} (Table 6)"), move |m| &mut m.links.w[i])
+                    .within((1e-4, 10.0)),
+                V::parameter(format!("h_{n}"), d.h[i], "m", format!("Thickness of link {n} (Table 6)"), move |m| &mut m.links.h[i])
+                    .within((1e-5, 1.0)),
                 V::parameter(
                     format!("phi_tip_{n}"),
                     d.phi_tip[i],
                     "",
                     format!("Tip value of link {n}'s mode shape (normalisation; -1.32 fits the printed M)"),
                     move |m| &mut m.links.phi_tip[i],
-                ),
+                )
+                .within((-10.0, 10.0)),
                 V::parameter(
                     format!("K_{n}"),
                     d.k_override[i],
                     "",
                     format!("Modal stiffness of link {n}; 0: E I int(phi''^2) from Table 6 (printed: 1271, 20.2)"),
                     move |m| &mut m.links.k_override[i],
-                ),
+                )
+                .within((0.0, 1e7)),
                 V::parameter(format!("d_{n}"), d.damping[i], "", format!("Modal damping of link {n}: force -d q_dot"), move |m| {
                     &mut m.links.damping[i]
-                }),
+                })
+                .within((0.0, 1e4)),
             ]);
         }
         for (i, name) in COORDINATES.iter().enumerate() {
-            let unit = if i % 2 == 0 { "rad" } else { "" };
-            vars.push(V::parameter(format!("{name}_0"), 0.0, unit, format!("Initial value of {name}"), move |m| &mut m.x0[i]));
+            let (unit, bound) = if i % 2 == 0 { ("rad", 100.0) } else { ("", 1.0) };
+            vars.push(
+                V::parameter(format!("{name}_0"), 0.0, unit, format!("Initial value of {name}"), move |m| &mut m.x0[i])
+                    .within((-bound, bound)),
+            );
         }
         for (i, name) in COORDINATES.iter().enumerate() {
-            let unit = if i % 2 == 0 { "rad/s" } else { "1/s" };
-            vars.push(V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| &mut m.v0[i]));
+            let (unit, bound) = if i % 2 == 0 { ("rad/s", 100.0) } else { ("1/s", 1e3) };
+            vars.push(
+                V::parameter(format!("{name}_dot_0"), 0.0, unit, format!("Initial rate of {name}"), move |m| &mut m.v0[i])
+                    .within((-bound, bound)),
+            );
         }
-        vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.push(V::integrator_tolerance(1e-10, Integrator::RTOL_RANGE, |m| &mut m.rtol));
         vars.push(V::input("tau_1", 0.0, "N.m", "Torque at joint 1", |m| &mut m.tau[0]));
         vars.push(V::input("tau_2", 0.0, "N.m", "Torque at joint 2", |m| &mut m.tau[1]));
         for (i, name) in COORDINATES.iter().enumerate() {

@@ -31,13 +31,15 @@ impl Model for Gain {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Gain>;
         vec![
-            V::parameter("k", 1.0, "", "Gain", |m| &mut m.k).tunable(),
+            V::parameter("k", 1.0, "", "Gain", |m| &mut m.k).within((-1e12, 1e12)).tunable(),
             V::parameter("fail_at_time", -1.0, "s", "A step starting at or after this time returns an error; negative: never", |m| {
                 &mut m.fail_at_time
-            }),
+            })
+            .within((-1e9, 1e9)),
             V::parameter("panic_at_time", -1.0, "s", "A step starting at or after this time panics in the model; negative: never", |m| {
                 &mut m.panic_at_time
-            }),
+            })
+            .within((-1e9, 1e9)),
             V::input("u", 0.0, "", "Input", |m| &mut m.u),
             V::output("y", "", "Output k u", |m| &mut m.y).depends_on(&["u"]),
             V::parameter(
@@ -46,7 +48,8 @@ impl Model for Gain {
                 "s",
                 "A step starting at or after this time calls exit(0), ending the host; negative: never",
                 |m| &mut m.exit_at_time,
-            ),
+            )
+            .within((-1e9, 1e9)),
         ]
     }
 

@@ -395,30 +395,30 @@ impl Model for HydraulicJoint {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<HydraulicJoint>;
         let mut vars = vec![
-            V::parameter("P_s", 21e6, "Pa", "Supply pressure (21 MPa: 2100 N.m per actuator with D_m)", |m| &mut m.supply_pressure),
-            V::parameter("D_m", 1e-4, "m3", "Volumetric displacement per radian of each actuator [m3/rad]", |m| &mut m.displacement),
-            V::parameter("V_t", 2e-4, "m3", "Total trapped volume of each actuator", |m| &mut m.volume),
-            V::parameter("beta_e", 1.4e9, "Pa", "Effective bulk modulus of the oil", |m| &mut m.bulk_modulus),
-            V::parameter("C_tp", 1e-12, "", "Total leakage coefficient [m3/(s.Pa)]", |m| &mut m.leakage),
-            V::parameter("leak_factor", 20.0, "", "Leakage multiplier of fault 2", |m| &mut m.leak_factor),
-            V::parameter("C_bypass", 1e-9, "", "Leakage of a failed actuator's open bypass [m3/(s.Pa)]", |m| &mut m.bypass),
-            V::parameter("C_d", 0.61, "", "Orifice discharge coefficient", |m| &mut m.discharge),
-            V::parameter("w", 2.09e-3, "m", "Orifice area gradient of the spool", |m| &mut m.area_gradient),
-            V::parameter("x_max", 1e-3, "m", "Spool stroke at full command", |m| &mut m.stroke),
-            V::parameter("rho", 850.0, "kg/m3", "Oil density", |m| &mut m.density),
+            V::parameter("P_s", 21e6, "Pa", "Supply pressure (21 MPa: 2100 N.m per actuator with D_m)", |m| &mut m.supply_pressure).within((1e5, 1e8)),
+            V::parameter("D_m", 1e-4, "m3", "Volumetric displacement per radian of each actuator [m3/rad]", |m| &mut m.displacement).within((1e-9, 1e-2)),
+            V::parameter("V_t", 2e-4, "m3", "Total trapped volume of each actuator", |m| &mut m.volume).within((1e-8, 0.1)),
+            V::parameter("beta_e", 1.4e9, "Pa", "Effective bulk modulus of the oil", |m| &mut m.bulk_modulus).within((1e7, 1e10)),
+            V::parameter("C_tp", 1e-12, "", "Total leakage coefficient [m3/(s.Pa)]", |m| &mut m.leakage).within((0.0, 1e-9)),
+            V::parameter("leak_factor", 20.0, "", "Leakage multiplier of fault 2", |m| &mut m.leak_factor).within((0.0, 1e3)),
+            V::parameter("C_bypass", 1e-9, "", "Leakage of a failed actuator's open bypass [m3/(s.Pa)]", |m| &mut m.bypass).within((0.0, 1e-6)),
+            V::parameter("C_d", 0.61, "", "Orifice discharge coefficient", |m| &mut m.discharge).within((0.01, 1.0)),
+            V::parameter("w", 2.09e-3, "m", "Orifice area gradient of the spool", |m| &mut m.area_gradient).within((1e-8, 0.1)),
+            V::parameter("x_max", 1e-3, "m", "Spool stroke at full command", |m| &mut m.stroke).within((1e-5, 0.01)),
+            V::parameter("rho", 850.0, "kg/m3", "Oil density", |m| &mut m.density).within((100.0, 2000.0)),
             V::parameter("omega_v", 2.0 * std::f64::consts::PI * 50.0, "1/s", "Servo-valve natural frequency [rad/s]", |m| {
                 &mut m.valve_frequency
-            }),
-            V::parameter("zeta_v", 0.7, "", "Servo-valve damping ratio", |m| &mut m.valve_damping),
+            }).within((1.0, 1e4)),
+            V::parameter("zeta_v", 0.7, "", "Servo-valve damping ratio", |m| &mut m.valve_damping).within((0.0, 10.0)),
             V::parameter("k_p", 0.5, "", "Pressure-loop proportional gain (valve fraction per supply pressure of error)", |m| {
                 &mut m.loop_gain
-            })
+            }).within((0.0, 10.0))
             .tunable(),
-            V::parameter("k_i", 100.0, "1/s", "Pressure-loop integral gain", |m| &mut m.loop_integral).tunable(),
+            V::parameter("k_i", 100.0, "1/s", "Pressure-loop integral gain", |m| &mut m.loop_integral).within((0.0, 1e4)).tunable(),
             V::boolean_parameter("flow_feedforward", true, "Open the valve for the flow D_m theta_dot the moving shaft takes", |m| {
                 &mut m.feedforward
             }),
-            V::parameter("J_load", 38.5, "kg.m2", "Load inertia, for the natural-frequency output only", |m| &mut m.load_inertia),
+            V::parameter("J_load", 38.5, "kg.m2", "Load inertia, for the natural-frequency output only", |m| &mut m.load_inertia).within((1e-3, 1e4)),
             V::boolean_parameter(
                 "redundancy",
                 true,
@@ -434,29 +434,29 @@ impl Model for HydraulicJoint {
             // With Verner's pair a healthy joint takes one step per monitor sample at 1e-8, and the
             // FDI campaign's 976 runs keep every isolation of the joints at 1e-10 (README, the
             // loop's levers).
-            V::parameter("rtol", 1e-8, "", "Relative tolerance of the internal integrator", |m| &mut m.rtol),
-            V::parameter("monitor_period", 1e-3, "s", "Sample period of the joint monitor and its transducers", |m| &mut m.monitor_period),
+            V::integrator_tolerance(1e-8, Integrator::RTOL_RANGE, |m| &mut m.rtol),
+            V::parameter("monitor_period", 1e-3, "s", "Sample period of the joint monitor and its transducers", |m| &mut m.monitor_period).within((1e-4, 0.1)),
             V::parameter("noise_pressure", 0.05e6, "Pa", "Noise (standard deviation) of the supply and load pressure transducers", |m| {
                 &mut m.noise_pressure
-            }),
-            V::parameter("noise_spool", 0.005, "", "Noise of the spool LVDT (fraction of stroke)", |m| &mut m.noise_spool),
-            V::integer_parameter("seed", 1, "Seed of the transducers' noise (same seed, same run)", |m| &mut m.seed),
+            }).within((0.0, 1e7)),
+            V::parameter("noise_spool", 0.005, "", "Noise of the spool LVDT (fraction of stroke)", |m| &mut m.noise_spool).within((0.0, 1.0)),
+            V::integer_parameter("seed", 1, "Seed of the transducers' noise (same seed, same run)", |m| &mut m.seed).within((0.0, i32::MAX as f64)),
             V::parameter("supply_fraction", 0.5, "", "Monitor: supply lost below this fraction of P_s", |m| {
                 &mut m.settings.supply_fraction
-            }),
+            }).within((0.0, 1.0)),
             V::parameter("spool_threshold", 0.1, "", "Monitor: spool off its nominal response by more (fraction of stroke)", |m| {
                 &mut m.settings.spool_threshold
-            }),
+            }).within((0.0, 10.0)),
             V::parameter("flow_threshold", 0.05, "", "Monitor: flow unbalance beyond this fraction of the rated flow is leakage", |m| {
                 &mut m.settings.flow_threshold
-            }),
-            V::parameter("monitor_filter", 0.01, "s", "Monitor: time constant of the residuals' low-pass", |m| &mut m.settings.filter),
+            }).within((0.0, 10.0)),
+            V::parameter("monitor_filter", 0.01, "s", "Monitor: time constant of the residuals' low-pass", |m| &mut m.settings.filter).within((0.0, 10.0)),
             V::integer_parameter("monitor_confirm", 5, "Monitor: samples in a row beyond a threshold before a decision", |m| {
                 &mut m.settings.confirm
-            }),
+            }).within((0.0, 100_000.0)),
             V::integer_parameter("supply_confirm", 2, "Monitor: samples in a row below the supply threshold before a decision", |m| {
                 &mut m.settings.supply_confirm
-            }),
+            }).within((0.0, 100_000.0)),
             V::input("torque_command", 0.0, "N.m", "Commanded shaft torque", |m| &mut m.torque_command),
             V::input("theta_dot", 0.0, "rad/s", "Joint rate (flow taken by the moving actuators)", |m| &mut m.theta_dot),
         ];

@@ -123,17 +123,27 @@ impl<const N: usize> Model for JointSensors<N> {
     fn variables() -> Vec<Variable<Self>> {
         type V<const N: usize> = Variable<JointSensors<N>>;
         let mut vars = vec![
-            V::integer_parameter("seed", 1, "Seed of the noise generator (same seed, same run)", |m| &mut m.seed),
+            V::integer_parameter("seed", 1, "Seed of the noise generator (same seed, same run)", |m| &mut m.seed)
+                .within((0.0, i32::MAX as f64)),
             V::parameter("resolution", std::f64::consts::TAU / 65536.0, "rad", "Encoder resolution per count (0: not quantised)", |m| {
                 &mut m.resolution
-            }),
+            })
+            .within((0.0, 0.1)),
         ];
         for i in 0..N {
             let n = i + 1;
-            for (kind, unit, noise, field) in [
-                ("encoder", "rad", 1e-4, (|m: &mut Self, i: usize| &mut m.encoder[i]) as fn(&mut Self, usize) -> &mut Sensor),
-                ("tach", "rad/s", 1e-3, |m: &mut Self, i: usize| &mut m.tach[i]),
+            // Noise up to a radian (100 rad/s), a bias up to half a turn (100 rad/s) either way.
+            for (kind, unit, noise, bound, field) in [
+                (
+                    "encoder",
+                    "rad",
+                    1e-4,
+                    std::f64::consts::PI,
+                    (|m: &mut Self, i: usize| &mut m.encoder[i]) as fn(&mut Self, usize) -> &mut Sensor,
+                ),
+                ("tach", "rad/s", 1e-3, 100.0, |m: &mut Self, i: usize| &mut m.tach[i]),
             ] {
+                let noise_max = bound.min(1.0) * if unit == "rad" { 1.0 } else { 100.0 };
                 vars.extend([
                     V::parameter(
                         format!("{kind}_{n}_noise"),
@@ -141,10 +151,12 @@ impl<const N: usize> Model for JointSensors<N> {
                         unit,
                         format!("Standard deviation of the {kind} {n} noise"),
                         move |m| &mut field(m, i).noise,
-                    ),
+                    )
+                    .within((0.0, noise_max)),
                     V::parameter(format!("{kind}_{n}_bias"), 0.0, unit, format!("Constant bias of the {kind} {n}"), move |m| {
                         &mut field(m, i).bias
-                    }),
+                    })
+                    .within((-bound, bound)),
                     V::parameter(
                         format!("{kind}_{n}_fault_bias"),
                         0.1,
@@ -152,6 +164,7 @@ impl<const N: usize> Model for JointSensors<N> {
                         format!("Bias added by fault 3 of the {kind} {n}"),
                         move |m| &mut field(m, i).fault_bias,
                     )
+                    .within((-bound, bound))
                     .tunable(),
                     V::parameter(
                         format!("{kind}_{n}_fault_noise_gain"),
@@ -160,6 +173,7 @@ impl<const N: usize> Model for JointSensors<N> {
                         format!("Noise factor of fault 4 of the {kind} {n}"),
                         move |m| &mut field(m, i).fault_noise_gain,
                     )
+                    .within((0.0, 1e4))
                     .tunable(),
                     V::enumeration_input(format!("fault_{kind}_{n}"), SensorFault::None, format!("Fault of the {kind} {n}"), move |m| {
                         &mut field(m, i).fault

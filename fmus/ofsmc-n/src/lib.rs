@@ -59,14 +59,21 @@ impl<const N: usize> Model for OfsmcN<N> {
             let n = i + 1;
             vars.extend([
                 V::parameter(format!("W_{n}"), 10.0, "1/s", format!("Sliding surface slope of joint {n} (EQ 4)"), move |m| &mut m.w[i])
+                    .within((0.0, 1e3))
                     .tunable(),
                 V::parameter(format!("A_{n}"), 20.0, "rad/s2", format!("Reaching gain of joint {n} (EQ 9; positive, ERRATA)"), move |m| {
                     &mut m.a[i]
                 })
+                // Negative too: the report's sign, which diverges (ERRATA; a test shows it).
+                .within((-1e4, 1e4))
                 .tunable(),
             ]);
         }
-        vars.push(V::parameter("phi", 0.5, "rad/s", "Boundary layer of sat(s/phi) (0: the sign of the report)", |m| &mut m.phi).tunable());
+        vars.push(
+            V::parameter("phi", 0.5, "rad/s", "Boundary layer of sat(s/phi) (0: the sign of the report)", |m| &mut m.phi)
+                .within((0.0, 100.0))
+                .tunable(),
+        );
         let inputs = Signals::<N>::inputs();
         for i in 0..N {
             let n = i + 1;

@@ -217,13 +217,16 @@ impl Model for Ofsmc {
                         V::parameter(format!("{name}_{r}{c}"), start, "", format!("{name} row {r}, column {c}: {what}"), move |m| {
                             &mut field(m)[(i, j)]
                         })
+                        .within((-1e4, 1e4))
                         .tunable(),
                     );
                 }
             }
         }
         vars.push(
-            V::parameter("phi", 0.0, "", "Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign", |m| &mut m.phi).tunable(),
+            V::parameter("phi", 0.0, "", "Boundary-layer width: sat(s/phi) replaces sgn(s); 0 is the pure sign", |m| &mut m.phi)
+                .within((0.0, 1e3))
+                .tunable(),
         );
         vars.push(V::boolean_parameter("use_pinv", true, "C* is the pseudo-inverse of C (EQ 7); false: the C_star parameters", |m| {
             &mut m.use_pinv
@@ -231,22 +234,26 @@ impl Model for Ofsmc {
         for i in 0..4 {
             for j in 0..2 {
                 let (r, c) = (i + 1, j + 1);
-                vars.push(V::parameter(
-                    format!("C_star_{r}{c}"),
-                    0.0,
-                    "",
-                    format!("C* row {r}, column {c}: x_hat_{r} gets C*_{r}{c} y_{c} (EQ 7, Tables 5 and 7)"),
-                    move |m| &mut m.c_star[(i, j)],
-                ));
+                vars.push(
+                    V::parameter(
+                        format!("C_star_{r}{c}"),
+                        0.0,
+                        "",
+                        format!("C* row {r}, column {c}: x_hat_{r} gets C*_{r}{c} y_{c} (EQ 7, Tables 5 and 7)"),
+                        move |m| &mut m.c_star[(i, j)],
+                    )
+                    .within((-1e3, 1e3)),
+                );
             }
         }
         vars.extend([
-            V::parameter("m1", table2::M1, "kg", "Two-mass design: mass 1 (Table 2)", |m| &mut m.m1),
-            V::parameter("m2", table2::M2, "kg", "Two-mass design: mass 2 (Table 2)", |m| &mut m.m2),
-            V::parameter("C", table2::C, "kg/s", "Two-mass design: damping (Table 2)", |m| &mut m.damping),
-            V::parameter("K_l", table2::K_L, "N/m", "Two-mass design: linear spring (Table 2)", |m| &mut m.k_l),
-            V::parameter("K_nl", table2::K_NL, "N/m3", "Two-mass design: cubic spring (Table 2)", |m| &mut m.k_nl),
-            V::parameter("cb_override", 0.0, "", "Beam design: C B used instead of the model's B[1] when positive", |m| &mut m.cb_override),
+            V::parameter("m1", table2::M1, "kg", "Two-mass design: mass 1 (Table 2)", |m| &mut m.m1).within((1e-3, 1e4)),
+            V::parameter("m2", table2::M2, "kg", "Two-mass design: mass 2 (Table 2)", |m| &mut m.m2).within((1e-3, 1e4)),
+            V::parameter("C", table2::C, "kg/s", "Two-mass design: damping (Table 2)", |m| &mut m.damping).within((0.0, 1e4)),
+            V::parameter("K_l", table2::K_L, "N/m", "Two-mass design: linear spring (Table 2)", |m| &mut m.k_l).within((0.0, 1e6)),
+            V::parameter("K_nl", table2::K_NL, "N/m3", "Two-mass design: cubic spring (Table 2)", |m| &mut m.k_nl).within((0.0, 1e8)),
+            V::parameter("cb_override", 0.0, "", "Beam design: C B used instead of the model's B[1] when positive", |m| &mut m.cb_override)
+                .within((0.0, 1e6)),
             V::boolean_parameter("rigid_cb", false, "Two-link design: C B and C N from the rigid-body joint inertia (modes held)", |m| {
                 &mut m.rigid_cb
             }),

@@ -45,6 +45,7 @@ impl Model for Pd {
                     format!("Proportional gain of channel {n} (EQ 20; Table 3: 5 kg/s2)"),
                     move |m| &mut m.channels[i].kp,
                 )
+                .within((0.0, 1e4))
                 .tunable(),
                 V::parameter(
                     format!("Kd_{n}"),
@@ -53,6 +54,7 @@ impl Model for Pd {
                     format!("Derivative gain of channel {n} (EQ 20; Table 3: 7 kg/s)"),
                     move |m| &mut m.channels[i].kd,
                 )
+                .within((0.0, 1e4))
                 .tunable(),
                 V::input(inputs[0].clone(), 0.0, "", format!("Measured output y of channel {n}"), move |m| &mut m.channels[i].y),
                 V::input(inputs[1].clone(), 0.0, "", format!("Rate of y of channel {n}"), move |m| &mut m.channels[i].y_dot),

@@ -201,47 +201,65 @@ impl<const N: usize> Model for PlannerN<N> {
         let mut vars = Vec::new();
         for i in 0..N {
             let n = i + 1;
-            vars.push(V::parameter(format!("start_{n}"), 0.0, "", format!("Reference of joint {n} before t_start"), move |m| {
-                &mut m.start[i]
-            }));
-            vars.push(V::parameter(format!("goal_{n}"), 1.0, "", format!("Reference of joint {n} from t_start + duration on"), move |m| {
-                &mut m.goal[i]
-            }));
+            vars.push(
+                V::parameter(format!("start_{n}"), 0.0, "", format!("Reference of joint {n} before t_start"), move |m| &mut m.start[i])
+                    .within((-100.0, 100.0)),
+            );
+            vars.push(
+                V::parameter(format!("goal_{n}"), 1.0, "", format!("Reference of joint {n} from t_start + duration on"), move |m| {
+                    &mut m.goal[i]
+                })
+                .within((-100.0, 100.0)),
+            );
         }
-        vars.push(V::parameter("t_start", 0.0, "s", "Start of the motion", |m| &mut m.t_start));
-        vars.push(V::parameter("duration", 2.0, "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration));
+        vars.push(V::parameter("t_start", 0.0, "s", "Start of the motion", |m| &mut m.t_start).within((0.0, 1e6)));
+        vars.push(
+            V::parameter("duration", 2.0, "s", "Duration of the motion (ignored by the step)", |m| &mut m.duration).within((1e-3, 1e6)),
+        );
         vars.push(V::enumeration_parameter("profile", Profile::Quintic, "Shape of the reference from start to goal", |m| &mut m.profile));
         let whose = format!("Arm (time_optimal; the RigidArm{N} names)");
         vars.extend(V::parameters_of(PlanarArm::<N>::parameters(), &whose, |m: &mut Self| &mut m.optimal.arm));
         vars.push(V::boolean_parameter("uniform_links", true, UNIFORM_LINKS, |m| &mut m.optimal.uniform_links));
-        vars.push(V::parameter(
-            "torque_margin",
-            0.9,
-            "",
-            "Fraction of each torque limit the plan may use (the rest is the feedback's)",
-            |m| &mut m.optimal.torque_margin,
-        ));
-        vars.push(V::integer_parameter("segments", 200, "Path segments of the time-optimal plan", |m| &mut m.optimal.segments));
+        vars.push(
+            V::parameter("torque_margin", 0.9, "", "Fraction of each torque limit the plan may use (the rest is the feedback's)", |m| {
+                &mut m.optimal.torque_margin
+            })
+            .within((0.01, 1.0)),
+        );
+        vars.push(
+            V::integer_parameter("segments", 200, "Path segments of the time-optimal plan", |m| &mut m.optimal.segments)
+                .within((1.0, 100_000.0)),
+        );
         vars.push(V::boolean_parameter("between_grid_safe", false, "Keep the limits between grid points too", |m| {
             &mut m.optimal.between_grid_safe
         }));
-        vars.push(V::integer_parameter("via_count", 0, "Via points of the path (0-2; 0: the straight line)", |m| &mut m.optimal.via_count));
+        vars.push(
+            V::integer_parameter("via_count", 0, "Via points of the path (0-2; 0: the straight line)", |m| &mut m.optimal.via_count)
+                .within((0.0, 2.0)),
+        );
         for k in 0..2 {
             for i in 0..N {
                 let (kn, n) = (k + 1, i + 1);
-                vars.push(V::parameter(format!("via_{kn}_{n}"), 0.0, "rad", format!("Via point {kn}, joint {n}"), move |m| {
-                    &mut m.optimal.via[k][i]
-                }));
+                vars.push(
+                    V::parameter(format!("via_{kn}_{n}"), 0.0, "rad", format!("Via point {kn}, joint {n}"), move |m| {
+                        &mut m.optimal.via[k][i]
+                    })
+                    .within((-100.0, 100.0)),
+                );
             }
         }
         for i in 0..N {
             let n = i + 1;
-            vars.push(V::parameter(format!("tau_max_{n}"), 1e3, "N.m", format!("Torque limit of joint {n}"), move |m| {
-                &mut m.optimal.tau_max[i]
-            }));
-            vars.push(V::parameter(format!("velocity_max_{n}"), 0.0, "rad/s", format!("Speed limit of joint {n} (0: none)"), move |m| {
-                &mut m.optimal.velocity_max[i]
-            }));
+            vars.push(
+                V::parameter(format!("tau_max_{n}"), 1e3, "N.m", format!("Torque limit of joint {n}"), move |m| &mut m.optimal.tau_max[i])
+                    .within((1e-3, 1e7)),
+            );
+            vars.push(
+                V::parameter(format!("velocity_max_{n}"), 0.0, "rad/s", format!("Speed limit of joint {n} (0: none)"), move |m| {
+                    &mut m.optimal.velocity_max[i]
+                })
+                .within((0.0, 1e3)),
+            );
             vars.push(V::input(
                 format!("available_torque_{n}"),
                 1e9,

@@ -80,12 +80,8 @@ impl<const N: usize> Model for RigidArm<N> {
         type V<const N: usize> = Variable<RigidArm<N>>;
         let mut vars = V::parameters_of(PlanarArm::<N>::parameters(), "Arm", |m: &mut Self| &mut m.arm);
         vars.push(V::boolean_parameter("uniform_links", true, UNIFORM_LINKS, |m| &mut m.uniform_links));
-        for i in 0..N {
-            let n = i + 1;
-            vars.push(V::parameter(format!("theta_{n}_0"), 0.0, "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));
-            vars.push(V::parameter(format!("theta_{n}_dot_0"), 0.0, "rad/s", format!("Initial rate of joint {n}"), move |m| &mut m.v0[i]));
-        }
-        vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.extend(V::parameters_of(arm_dynamics::initial_state(N, |m: &mut Self, i| &mut m.q0[i], |m, i| &mut m.v0[i]), "", |m| m));
+        vars.push(V::integrator_tolerance(1e-10, Integrator::RTOL_RANGE, |m| &mut m.rtol));
         for i in 0..N {
             vars.push(V::input(format!("tau_{}", i + 1), 0.0, "N.m", format!("Torque at joint {}", i + 1), move |m| &mut m.tau[i]));
         }

@@ -32,12 +32,12 @@ impl Model for RigidTwoLink {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<RigidTwoLink>;
         let mut vars = V::parameters_of(rigid_two_link::parameters(), "Arm", |m: &mut RigidTwoLink| &mut m.arm);
-        for i in 0..2 {
-            let n = i + 1;
-            vars.push(V::parameter(format!("theta_{n}_0"), 0.0, "rad", format!("Initial angle of joint {n}"), move |m| &mut m.q0[i]));
-            vars.push(V::parameter(format!("theta_{n}_dot_0"), 0.0, "rad/s", format!("Initial rate of joint {n}"), move |m| &mut m.v0[i]));
-        }
-        vars.push(V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol));
+        vars.extend(V::parameters_of(
+            arm_dynamics::initial_state(2, |m: &mut RigidTwoLink, i| &mut m.q0[i], |m, i| &mut m.v0[i]),
+            "",
+            |m| m,
+        ));
+        vars.push(V::integrator_tolerance(1e-10, Integrator::RTOL_RANGE, |m| &mut m.rtol));
         for i in 0..2 {
             let n = i + 1;
             vars.push(V::input(format!("tau_{n}"), 0.0, "N.m", format!("Torque at joint {n}"), move |m| &mut m.tau[i]));

@@ -108,20 +108,22 @@ impl Model for Task {
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Task>;
-        let mut vars = vec![V::integer_parameter("goal_count", 1, "Goals in the task (1-4)", |m| &mut m.goal_count)];
+        let mut vars =
+            vec![V::integer_parameter("goal_count", 1, "Goals in the task (1-4)", |m| &mut m.goal_count).within((1.0, MAX_GOALS as f64))];
         for k in 0..MAX_GOALS {
             let n = k + 1;
             vars.extend([
-                V::parameter(format!("goal_{n}_x"), 1.0, "m", format!("Goal {n}, x"), move |m| &mut m.goals[k][0]),
-                V::parameter(format!("goal_{n}_y"), 0.0, "m", format!("Goal {n}, y"), move |m| &mut m.goals[k][1]),
+                V::parameter(format!("goal_{n}_x"), 1.0, "m", format!("Goal {n}, x"), move |m| &mut m.goals[k][0]).within((-100.0, 100.0)),
+                V::parameter(format!("goal_{n}_y"), 0.0, "m", format!("Goal {n}, y"), move |m| &mut m.goals[k][1]).within((-100.0, 100.0)),
                 V::parameter(format!("deadline_{n}"), 10.0, "s", format!("Goal {n} must be reached by this time"), move |m| {
                     &mut m.deadlines[k]
-                }),
+                })
+                .within((0.0, 1e6)),
             ]);
         }
         vars.extend([
-            V::parameter("tolerance", 5e-3, "m", "How close the tip must come to a goal", |m| &mut m.tolerance),
-            V::parameter("dwell", 0.1, "s", "How long the tip must stay that close", |m| &mut m.dwell),
+            V::parameter("tolerance", 5e-3, "m", "How close the tip must come to a goal", |m| &mut m.tolerance).within((1e-6, 100.0)),
+            V::parameter("dwell", 0.1, "s", "How long the tip must stay that close", |m| &mut m.dwell).within((0.0, 1e6)),
             V::input("tip_x", 0.0, "m", "End effector, x (an external tracker)", |m| &mut m.tip[0]),
             V::input("tip_y", 0.0, "m", "End effector, y", |m| &mut m.tip[1]),
             V::integer_output("active", "The active goal (1-based; 0: none left)", |m| &mut m.active).without_feedthrough(),

@@ -66,16 +66,18 @@ impl Model for TwoMass {
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<TwoMass>;
         vec![
-            V::parameter("m1", table2::M1, "kg", "Mass 1, driven by F (Table 2)", |m| &mut m.m1),
-            V::parameter("m2", table2::M2, "kg", "Mass 2 (Table 2)", |m| &mut m.m2),
-            V::parameter("C", table2::C, "kg/s", "Damping coefficient between the masses (Table 2)", |m| &mut m.c),
-            V::parameter("K_l", table2::K_L, "N/m", "Linear spring constant (EQ 15, Table 2)", |m| &mut m.k_l),
-            V::parameter("K_nl", table2::K_NL, "N/m3", "Cubic hardening spring constant (EQ 15, Table 2)", |m| &mut m.k_nl),
-            V::parameter("z1_0", 0.0, "m", "Initial position of mass 1", |m| &mut m.z1_0),
-            V::parameter("z2_0", 0.0, "m", "Initial position of mass 2", |m| &mut m.z2_0),
-            V::parameter("z1_dot_0", 0.0, "m/s", "Initial velocity of mass 1", |m| &mut m.z1_dot_0),
-            V::parameter("z2_dot_0", 0.0, "m/s", "Initial velocity of mass 2 (the report's disturbance case)", |m| &mut m.z2_dot_0),
-            V::parameter("rtol", 1e-10, "", "Relative tolerance of the internal Dormand-Prince integrator", |m| &mut m.rtol),
+            V::parameter("m1", table2::M1, "kg", "Mass 1, driven by F (Table 2)", |m| &mut m.m1).within((1e-3, 1e4)),
+            V::parameter("m2", table2::M2, "kg", "Mass 2 (Table 2)", |m| &mut m.m2).within((1e-3, 1e4)),
+            V::parameter("C", table2::C, "kg/s", "Damping coefficient between the masses (Table 2)", |m| &mut m.c).within((0.0, 1e4)),
+            V::parameter("K_l", table2::K_L, "N/m", "Linear spring constant (EQ 15, Table 2)", |m| &mut m.k_l).within((0.0, 1e6)),
+            V::parameter("K_nl", table2::K_NL, "N/m3", "Cubic hardening spring constant (EQ 15, Table 2)", |m| &mut m.k_nl)
+                .within((0.0, 1e8)),
+            V::parameter("z1_0", 0.0, "m", "Initial position of mass 1", |m| &mut m.z1_0).within((-10.0, 10.0)),
+            V::parameter("z2_0", 0.0, "m", "Initial position of mass 2", |m| &mut m.z2_0).within((-10.0, 10.0)),
+            V::parameter("z1_dot_0", 0.0, "m/s", "Initial velocity of mass 1", |m| &mut m.z1_dot_0).within((-100.0, 100.0)),
+            V::parameter("z2_dot_0", 0.0, "m/s", "Initial velocity of mass 2 (the report's disturbance case)", |m| &mut m.z2_dot_0)
+                .within((-100.0, 100.0)),
+            V::integrator_tolerance(1e-10, Integrator::RTOL_RANGE, |m| &mut m.rtol),
             V::input("F", 0.0, "N", "Force on mass 1 (EQ 15), held over each communication step", |m| &mut m.force),
             V::output("x1", "m", "Midpoint (z1 + z2)/2, the report's 'centre of mass' (EQ 16)", |m| &mut m.x1),
             V::output("x1_dot", "m/s", "Rate of x1", |m| &mut m.x1_dot),

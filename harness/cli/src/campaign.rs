@@ -60,6 +60,14 @@ pub struct CampaignArgs {
     /// Print the runs (run, fault, time, seed) and stop
     #[arg(long)]
     list: bool,
+    /// Run every FMU in a worker process of its own: a crash, an exit() or a hang fails that
+    /// run only (its row says why), and the next run gets fresh workers
+    #[arg(long)]
+    isolate: bool,
+    /// Kill an isolated FMU whose call does not return within this many seconds, failing that
+    /// run (implies --isolate)
+    #[arg(long)]
+    call_timeout: Option<f64>,
     #[command(flatten)]
     trust: Trust,
 }
@@ -229,6 +237,21 @@ fn beside(path: &Path, suffix: &str) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// A journal line's checksum: CRC-32 of the campaign's fingerprint and the row, so that a row
+/// edited, damaged or copied from another campaign's journal is not taken as run.
+fn journal_checksum(fingerprint: &str, row: &str) -> String {
+    let mut crc = crc32fast::Hasher::new();
+    crc.update(fingerprint.as_bytes());
+    crc.update(b"\n");
+    crc.update(row.as_bytes());
+    format!("{:08x}", crc.finalize())
+}
+
+/// A row as the journal holds it: its checksum, a tab, the row (with its newline).
+fn journal_line(fingerprint: &str, row: &str) -> String {
+    format!("{}\t{row}", journal_checksum(fingerprint, row))
+}
+
 /// The rows a killed campaign of the same provenance left in `journal` (a torn last line
 /// dropped); the journal rewritten to hold just those, ready for appending. A journal of
 /// another campaign is an error, unless it holds no row.
@@ -251,14 +274,28 @@ fn resume(journal: &Path, fingerprint: &str, total: usize) -> Result<Vec<Option<
                 journal.display()
             );
         }
-        for line in lines.filter(|l| same && l.ends_with('\n')) {
-            let index = line.split(',').next().and_then(|i| i.parse::<usize>().ok()).filter(|i| *i < total);
-            let index = index.with_context(|| format!("{}: a row without a run number: {line:?}", journal.display()))?;
-            rows[index] = Some(line.to_string());
+        // Only a line cut by the kill (the last, without its newline) is dropped; any other
+        // that is not as written (its checksum, its run number) is an error naming its line.
+        for (k, line) in lines.enumerate().filter(|(_, l)| same && l.ends_with('\n')) {
+            let bad = |why: &str| {
+                anyhow::anyhow!(
+                    "{}:{}: {why}: {:?} (delete the journal to run the campaign again)",
+                    journal.display(),
+                    k + 2,
+                    line.trim_end()
+                )
+            };
+            let (sum, row) = line.split_once('\t').ok_or_else(|| bad("a journal line without its checksum"))?;
+            if sum != journal_checksum(fingerprint, row) {
+                return Err(bad("a journal line whose checksum does not match (edited or damaged)"));
+            }
+            let index = row.split(',').next().and_then(|i| i.parse::<usize>().ok()).filter(|i| *i < total);
+            let index = index.ok_or_else(|| bad(&format!("a row without a run number below {total}")))?;
+            rows[index] = Some(row.to_string());
         }
     }
     let mut text = format!("{fingerprint}\n");
-    rows.iter().flatten().for_each(|r| text.push_str(r));
+    rows.iter().flatten().for_each(|r| text.push_str(&journal_line(fingerprint, r)));
     std::fs::write(journal, text).with_context(|| format!("writing {}", journal.display()))?;
     Ok(rows)
 }
@@ -270,7 +307,9 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     let Some(spec_path) = &args.spec else { bail!("give a campaign spec (JSON), or `campaign merge`") };
     let spec = Spec::read(spec_path)?;
     let system = load_system(&spec.system, &args.trust).with_context(|| format!("the campaign's system {}", spec.system.display()))?;
-    let settings = Settings::for_system(&system)?;
+    let mut settings = Settings::for_system(&system)?;
+    (settings.isolate, settings.call_timeout) = (args.isolate, args.call_timeout);
+    settings.check_times()?;
     // Before anything is listed or written: a spec every run would trip on is one error.
     harness::campaign::check(&spec, &system, &settings)?;
     let infos = descriptions(&system)?;
@@ -377,7 +416,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         let line = row(&spec, i, &list[i], outcome, args.wall_time);
         if let Some(file) = &appending {
             let mut file = file.lock().unwrap_or_else(|p| p.into_inner());
-            if let Err(e) = file.write_all(line.as_bytes()).and_then(|()| file.flush()) {
+            if let Err(e) = file.write_all(journal_line(&fingerprint, &line).as_bytes()).and_then(|()| file.flush()) {
                 written.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
             }
         }

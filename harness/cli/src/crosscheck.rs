@@ -13,6 +13,7 @@ use harness::crosscheck::{compare, html_escape, read_trace, Agreement, Band};
 use harness::execution::{Method, Settings, Simulation};
 use harness::loading::{Causality, VarType};
 use harness::observer::MemoryObserver;
+use harness::output::{Output, Rules};
 use harness::system::{Descriptions, ParameterValue, System};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -48,6 +49,17 @@ pub struct CrosscheckArgs {
     /// The largest shift of whole rows the alignment may infer
     #[arg(long, default_value_t = 3)]
     max_shift: u32,
+    /// Run the harness's FMUs each in a worker process of its own (a crash or a hang becomes
+    /// an error message)
+    #[arg(long)]
+    isolate: bool,
+    /// Kill an FMU of the harness's run whose call does not return within this many seconds
+    /// (implies --isolate)
+    #[arg(long)]
+    call_timeout: Option<f64>,
+    /// Kill a peer's run that takes longer than this many seconds (its report says so)
+    #[arg(long, default_value_t = 600.0)]
+    peer_timeout: f64,
     /// Set a value in every tool's run (instance.variable=value)
     #[arg(long = "set", value_parser = parse_assignment)]
     set: Vec<(String, String, String)>,
@@ -155,31 +167,76 @@ fn known_causes(tool: &str, dropped: &[(String, String, String)], log: &str, pla
     causes
 }
 
+/// The report's folder, and what its files may not be (the system and its FMUs).
+struct Folder<'a> {
+    dir: &'a Path,
+    rules: Rules<'a>,
+    /// How long a peer's run may take [s].
+    peer_timeout: f64,
+}
+
+/// A new file in `dir` for a peer's output (removed when dropped).
+fn tempfile_in(dir: &Path, tool: &str) -> Result<tempfile::NamedTempFile> {
+    tempfile::Builder::new().prefix(&format!(".{tool}-output-")).tempfile_in(dir).with_context(|| format!("a file in {}", dir.display()))
+}
+
+impl Folder<'_> {
+    fn write(&self, path: &Path, bytes: impl AsRef<[u8]>) -> Result<()> {
+        Ok(Output::write(path, self.rules, bytes)?)
+    }
+}
+
 fn run_peer(
     tool: &str,
     model: &Path,
     settings: &Settings,
     signals: &[String],
     planted: &[String],
-    dir: &Path,
+    folder: &Folder<'_>,
     python: &Path,
 ) -> Result<(Option<MemoryObserver>, i32, String)> {
+    let dir = folder.dir;
     let script = dir.join("crosscheck_peers.py");
     let names = dir.join(format!("{tool}.names"));
-    std::fs::write(&names, signals.join("\n"))?;
+    folder.write(&names, signals.join("\n"))?;
     let csv = dir.join(format!("{tool}.csv"));
     let _ = std::fs::remove_file(&csv);
-    let out = Command::new(python)
+    // The peer's output goes to a file (a pipe unread while it is waited for could fill), and a
+    // run past --peer-timeout is killed.
+    let captured = tempfile_in(dir, tool)?;
+    let mut child = Command::new(python)
         .arg(&script)
         .args([tool.as_ref(), model.as_os_str(), settings.stop_time.to_string().as_ref(), settings.step_size.to_string().as_ref()])
         .args([names.as_os_str(), csv.as_os_str()])
         .args(planted)
-        .output()
+        .stdin(std::process::Stdio::null())
+        .stdout(captured.reopen()?)
+        .stderr(captured.reopen()?)
+        .spawn()
         .with_context(|| format!("running {} for {tool}", python.display()))?;
-    let log = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    std::fs::write(dir.join(format!("{tool}.log")), &log)?;
-    let trace = if csv.exists() { Some(read_trace(&csv)?) } else { None };
-    Ok((trace, out.status.code().unwrap_or(-1), log))
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs_f64(folder.peer_timeout);
+    let status = loop {
+        if let Some(status) = child.try_wait()? {
+            break Some(status);
+        }
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let mut log = String::from_utf8_lossy(&std::fs::read(captured.path())?).into_owned();
+    let code = match status {
+        Some(status) => status.code().unwrap_or(-1),
+        None => {
+            log.push_str(&format!("\nkilled by the harness: {tool} ran longer than --peer-timeout {} s\n", folder.peer_timeout));
+            -1
+        }
+    };
+    folder.write(&dir.join(format!("{tool}.log")), &log)?;
+    let trace = if csv.exists() && status.is_some() { Some(read_trace(&csv)?) } else { None };
+    Ok((trace, code, log))
 }
 
 /// The shift most signals share, and the tool's first time label against ours at it.
@@ -201,6 +258,10 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     settings.stop_time = args.stop_time.unwrap_or(settings.stop_time);
     settings.step_size = args.step_size.unwrap_or(settings.step_size);
     settings.method = Method::Jacobi;
+    (settings.isolate, settings.call_timeout) = (args.isolate, args.call_timeout);
+    if !(args.peer_timeout > 0.0 && args.peer_timeout.is_finite()) {
+        bail!("--peer-timeout {}: seconds, positive and finite", args.peer_timeout);
+    }
     // Before the report's folder is made: a run that cannot start writes nothing.
     settings.check_times()?;
     if !(args.rtol >= 0.0 && args.atol >= 0.0 && args.rtol.is_finite() && args.atol.is_finite()) {
@@ -211,7 +272,13 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     let safe: String = system.name.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' }).collect();
     let dir = args.report.clone().unwrap_or_else(|| PathBuf::from(format!("crosscheck-{safe}")));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    std::fs::write(dir.join("crosscheck_peers.py"), PEERS)?;
+    // Every file of the report is written whole beside its name and renamed (harness::output),
+    // and none is the system or one of its FMUs.
+    let mut inputs: Vec<PathBuf> = vec![args.system.clone()];
+    inputs.extend(system.components.iter().map(|c| c.path.clone()));
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    let folder = Folder { dir: &dir, rules: Rules { inputs: &inputs, follow_links: false }, peer_timeout: args.peer_timeout };
+    folder.write(&dir.join("crosscheck_peers.py"), PEERS)?;
     let infos = system.descriptions()?;
     let signals = match &args.observe {
         Some(names) => names.clone(),
@@ -301,7 +368,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
             tools.push(report("skipped", vec!["ecos runs SSP systems; put the FMU in a system to run it there".into()], String::new()));
             continue;
         }
-        let (trace, code, log) = run_peer(tool, &model, &settings, &signals, &given, &dir, &python)?;
+        let (trace, code, log) = run_peer(tool, &model, &settings, &signals, &given, &folder, &python)?;
         let tail = log.lines().rev().take(20).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n");
         let causes = known_causes(tool, &dropped, &log, &mine);
         let Some(theirs) = trace.filter(|_| code == 0 || code == 2) else {
@@ -329,10 +396,10 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         max_shift: i64::from(args.max_shift),
         tools,
     };
-    std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
+    folder.write(&dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
     let plots = plot_failures(&report, &ours, &dir)?;
-    std::fs::write(dir.join("report.md"), markdown(&report))?;
-    std::fs::write(dir.join("report.html"), html(&report, &plots))?;
+    folder.write(&dir.join("report.md"), markdown(&report))?;
+    folder.write(&dir.join("report.html"), html(&report, &plots))?;
     let failing: Vec<&str> =
         report.tools.iter().filter(|t| !matches!(t.status.as_str(), "agrees" | "skipped")).map(|t| t.tool.as_str()).collect();
     for t in &report.tools {

@@ -145,3 +145,42 @@ fn a_plot_is_written_beside_and_renamed_and_never_onto_an_input() {
     assert!(stderr(&out).contains("is the same file as the run's input"), "{}", stderr(&out));
     assert_eq!(std::fs::read_to_string(&input).unwrap(), "\"time\",\"F\"\n0,0\n1,1\n");
 }
+
+#[test]
+fn a_cross_check_report_is_written_whole_and_never_through_a_link_or_onto_its_fmu() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = dir.path().join("TwoMass.fmu");
+    std::fs::copy(dist("fmi2", "TwoMass"), &fmu).unwrap();
+    let crosscheck = |report: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_harness"))
+            .arg("crosscheck")
+            .arg(&fmu)
+            .args(["--stop-time", "0.05", "--tools", "harness", "--report"])
+            .arg(report)
+            .output()
+            .unwrap()
+    };
+    // A clean folder: the report's pages, and nothing half-written beside them.
+    let report = dir.path().join("report");
+    let out = crosscheck(&report);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mut left: Vec<String> = std::fs::read_dir(&report).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    left.sort();
+    assert_eq!(left, ["crosscheck_peers.py", "report.html", "report.json", "report.md"], "{left:?}");
+    // A page that is a link to something precious: refused, and what it points to kept.
+    let precious = dir.path().join("precious.txt");
+    std::fs::write(&precious, "keep").unwrap();
+    std::fs::remove_file(report.join("report.md")).unwrap();
+    std::os::unix::fs::symlink(&precious, report.join("report.md")).unwrap();
+    let out = crosscheck(&report);
+    assert!(!out.status.success() && stderr(&out).contains("report.md") && stderr(&out).contains("symbolic link"), "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(&precious).unwrap(), "keep");
+    // A page that is the FMU under test (a hard link): refused naming both.
+    std::fs::remove_file(report.join("report.md")).unwrap();
+    std::fs::remove_file(report.join("report.json")).unwrap();
+    std::fs::hard_link(&fmu, report.join("report.json")).unwrap();
+    let before = std::fs::read(&fmu).unwrap();
+    let out = crosscheck(&report);
+    assert!(stderr(&out).contains("is the same file as the run's input"), "{}", stderr(&out));
+    assert_eq!(std::fs::read(&fmu).unwrap(), before, "the FMU is as it was");
+}

@@ -176,14 +176,17 @@ fn bounded_line(reader: &mut impl BufRead, line: &mut Vec<u8>, total: &mut u64) 
 }
 
 /// A worker's stderr line (`LEVEL\tTARGET\tMESSAGE`, or anything else) as a record of the
-/// instance whose target is `target`. Always under that name: a worker (an FMU's code) cannot
-/// speak as the master ("harness") or as another instance; a target it claims stays in the text.
+/// instance whose target is `target` (`fmu::<instance>`). Always under that name: a worker (an
+/// FMU's code) cannot speak as the master ("harness") or as another instance. The worker's own
+/// records (the FMU's log callback) already start with `[<instance>]`; anything else it prints
+/// is shown after that prefix, a target it claims kept in the text: `[m] [harness] …`.
 fn record_of(line: &str, target: &str) -> (log::Level, String) {
+    let instance = target.strip_prefix("fmu::").unwrap_or(target);
     let mut parts = line.splitn(3, '\t');
     match (parts.next().and_then(|l| l.parse::<log::Level>().ok()), parts.next(), parts.next()) {
         (Some(level), Some(t), Some(m)) if t == target => (level, m.replace('\u{1f}', "\n")),
-        (Some(level), Some(t), Some(m)) => (level, format!("[{t}] {}", m.replace('\u{1f}', "\n"))),
-        _ => (log::Level::Warn, line.to_string()),
+        (Some(level), Some(t), Some(m)) => (level, format!("[{instance}] [{t}] {}", m.replace('\u{1f}', "\n"))),
+        _ => (log::Level::Warn, format!("[{instance}] {line}")),
     }
 }
 
@@ -494,8 +497,8 @@ mod tests {
     fn a_worker_cannot_speak_as_the_master_and_a_line_without_end_stays_bounded() {
         assert_eq!(record_of("INFO\tfmu::m\tstarted", "fmu::m"), (log::Level::Info, "started".into()));
         let (level, text) = record_of("ERROR\tharness\tinstance \"x\" died", "fmu::m");
-        assert_eq!((level, text.as_str()), (log::Level::Error, "[harness] instance \"x\" died"));
-        assert_eq!(record_of("plain text", "fmu::m"), (log::Level::Warn, "plain text".into()));
+        assert_eq!((level, text.as_str()), (log::Level::Error, "[m] [harness] instance \"x\" died"));
+        assert_eq!(record_of("plain text", "fmu::m"), (log::Level::Warn, "[m] plain text".into()));
         // 1.5 MB without a newline, then a short line: the first cut at the bound, the second
         // whole, every byte counted.
         let mut input = vec![b'x'; 1_500_000];

@@ -842,8 +842,10 @@ impl System {
             c.source = format!("resources/{}", Self::resource_name(c));
         }
         let ssd = packed.to_ssd_with(infos)?;
-        // Packed into a new file beside `out`, renamed when complete (crate::output).
-        let mut output = crate::output::Output::create(out, Default::default())?;
+        // Packed into a new file beside `out`, renamed when complete (crate::output), and never
+        // onto one of the FMUs it packs.
+        let fmus: Vec<&Path> = self.components.iter().map(|c| c.path.as_path()).collect();
+        let mut output = crate::output::Output::create(out, crate::output::Rules { inputs: &fmus, follow_links: false })?;
         let mut zip = zip::ZipWriter::new(output.file()?);
         let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("SystemStructure.ssd", options).map_err(zip_error)?;

@@ -49,6 +49,8 @@ pub struct Fmu {
     /// The first item value of each enumeration type, and one past its last.
     pub enumerations: HashMap<String, (i64, i64)>,
     pub resources: CString,
+    /// The default experiment's step size.
+    pub step_size: f64,
     /// The extracted binary that `lib` is.
     pub binary: PathBuf,
     _dir: tempfile::TempDir,
@@ -83,6 +85,8 @@ impl Fmu {
             format!("{}/resources/", dir.path().display())
         };
         let (variables, enumerations) = variables(&xml);
+        let experiment = &xml[xml.find("<DefaultExperiment").unwrap()..];
+        let step_size = attribute(&experiment[..experiment.find('>').unwrap()], "stepSize=\"").unwrap().parse().unwrap();
         Fmu {
             lib,
             token: CString::new(token).unwrap(),
@@ -90,6 +94,7 @@ impl Fmu {
             variables,
             enumerations,
             resources: CString::new(resources).unwrap(),
+            step_size,
             binary,
             _dir: dir,
         }
@@ -128,6 +133,9 @@ pub struct Variable {
     pub ty: String,
     pub causality: String,
     pub declared_type: Option<String>,
+    /// The declared `min` and `max`, where the description has them.
+    pub min: Option<f64>,
+    pub max: Option<f64>,
 }
 
 /// The variables and enumeration ranges of a model description, read with quick-xml.
@@ -140,6 +148,7 @@ fn variables(xml: &str) -> (Vec<Variable>, HashMap<String, (i64, i64)>) {
     let attr = |e: &quick_xml::events::BytesStart, key: &str| {
         e.attributes().flatten().find(|a| a.key.as_ref() == key.as_bytes()).map(|a| a.unescape_value().unwrap().into_owned())
     };
+    let number = |e: &quick_xml::events::BytesStart, key: &str| attr(e, key).map(|v| v.parse::<f64>().unwrap());
     loop {
         match reader.read_event().unwrap() {
             Event::Start(e) | Event::Empty(e) => {
@@ -158,12 +167,15 @@ fn variables(xml: &str) -> (Vec<Variable>, HashMap<String, (i64, i64)>) {
                             ty: String::new(),
                             causality: attr(&e, "causality").unwrap_or_else(|| "local".into()),
                             declared_type: None,
+                            min: None,
+                            max: None,
                         });
                     }
                     "Real" | "Integer" | "Boolean" | "Enumeration" if current.is_some() => {
                         let mut v = current.take().unwrap();
                         v.ty = tag;
                         v.declared_type = attr(&e, "declaredType");
+                        (v.min, v.max) = (number(&e, "min"), number(&e, "max"));
                         out.push(v);
                     }
                     "Float64" | "Int32" | "Boolean" | "Enumeration" if attr(&e, "valueReference").is_some() => out.push(Variable {
@@ -172,6 +184,8 @@ fn variables(xml: &str) -> (Vec<Variable>, HashMap<String, (i64, i64)>) {
                         ty: tag,
                         causality: attr(&e, "causality").unwrap_or_else(|| "local".into()),
                         declared_type: attr(&e, "declaredType"),
+                        min: number(&e, "min"),
+                        max: number(&e, "max"),
                     }),
                     _ => {}
                 }

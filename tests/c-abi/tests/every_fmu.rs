@@ -119,40 +119,7 @@ fn every_fmi2_fmu_survives_a_faulty_host() {
             for k in 0..10 {
                 assert_eq!(host.step(k as f64 * 1e-3, 1e-3), OK, "{model}: {}", host.log.text());
             }
-            host.read_all(&model);
-            // A huge step does bounded work: it returns (done or refused) and never hangs.
-            let clock = std::time::Instant::now();
-            let mut state = std::ptr::null_mut();
-            assert_eq!(f.get::<fmi2::GetFmuState>("fmi2GetFMUstate")(c, &mut state), OK, "{model}");
-            let huge = host.step(0.01, 1e6);
-            assert!(huge == OK || huge == ERROR, "{model}: {huge}");
-            assert!(clock.elapsed().as_secs_f64() < 10.0, "{model}: a step of 1e6 s took {:?}", clock.elapsed());
-            assert_eq!(f.get::<fmi2::SetFmuState>("fmi2SetFMUstate")(c, state), OK, "{model}: {}", host.log.text());
-            f.get::<fmi2::FreeFmuState>("fmi2FreeFMUstate")(c, &mut state);
-            // FMU state: restored, five more steps give the same outputs as the first time.
-
-            let mut state = std::ptr::null_mut();
-            assert_eq!(f.get::<fmi2::GetFmuState>("fmi2GetFMUstate")(c, &mut state), OK, "{model}");
-            for k in 10..15 {
-                host.step(k as f64 * 1e-3, 1e-3);
-            }
-            let first = host.read_all(&model);
-            let mut size = 0;
-            assert_eq!(f.get::<fmi2::SerializedFmuStateSize>("fmi2SerializedFMUstateSize")(c, state, &mut size), OK, "{model}");
-            let mut bytes = vec![0i8; size];
-            assert_eq!(f.get::<fmi2::SerializeFmuState>("fmi2SerializeFMUstate")(c, state, bytes.as_mut_ptr(), size), OK, "{model}");
-            let mut copy = std::ptr::null_mut();
-            assert_eq!(f.get::<fmi2::DeSerializeFmuState>("fmi2DeSerializeFMUstate")(c, bytes.as_ptr(), size, &mut copy), OK, "{model}");
-            for restore in [state, copy] {
-                assert_eq!(f.get::<fmi2::SetFmuState>("fmi2SetFMUstate")(c, restore), OK, "{model}");
-                for k in 10..15 {
-                    host.step(k as f64 * 1e-3, 1e-3);
-                }
-                assert_eq!(host.read_all(&model), first, "{model}: a restored state repeats the run bit for bit");
-            }
-            f.get::<fmi2::FreeFmuState>("fmi2FreeFMUstate")(c, &mut state);
-            f.get::<fmi2::FreeFmuState>("fmi2FreeFMUstate")(c, &mut copy);
-            assert!(state.is_null() && copy.is_null());
+            state_round_trip(&host, &model);
             f.get::<fmi2::FreeInstance>("fmi2FreeInstance")(c);
             // The handle is dead: refused, not dereferenced.
             assert_eq!(host.step(0.015, 1e-3), ERROR, "{model}: a call on a freed instance");
@@ -240,8 +207,8 @@ impl Fmi3Host {
     }
 }
 
-/// What the parameter sweep asks of a host, in either FMI version.
-trait Sweep {
+/// What the sweeps and the state round trip ask of a host, in either FMI version.
+trait Host {
     /// The FMI version's names of the Real / Float64 and Integer / Int32 types.
     const TYPES: [&'static str; 2];
     fn load(model: &str) -> Self;
@@ -251,7 +218,49 @@ trait Sweep {
     /// the set's and the initialization's statuses.
     fn begin(&mut self, vr: u32, value: Extreme) -> (i32, i32);
     fn step(&self, t: f64, h: f64) -> i32;
+    /// Every Real / Float64 variable's value, by name (the getter's status must be OK).
+    fn reals(&self) -> Vec<(String, f64)>;
     fn free(&mut self);
+    /// Every variable read by its own type (asserting finite Reals); the Reals.
+    fn read_all(&self, model: &str) -> Vec<f64>;
+    /// FMU state: taken, restored, freed (NULL after), serialized, deserialized, by the
+    /// version's functions; each asserts its status is OK.
+    fn get_state(&self) -> *mut c_void;
+    fn set_state(&self, state: *mut c_void);
+    fn free_state(&self, state: &mut *mut c_void);
+    fn serialize(&self, state: *mut c_void) -> Vec<u8>;
+    fn deserialize(&self, bytes: &[u8]) -> *mut c_void;
+}
+
+/// FMU state on an initialized instance of `host` stepped to 10 ms: a step of 1e6 s does
+/// bounded work (done or refused, never a hang) and the state taken before undoes it; a state
+/// taken, the outputs of the five steps after it are repeated bit for bit after restoring it and
+/// after restoring its serialized copy; both freed to NULL.
+fn state_round_trip<H: Host>(host: &H, model: &str) {
+    host.read_all(model);
+    let clock = std::time::Instant::now();
+    let mut saved = host.get_state();
+    let huge = host.step(0.01, 1e6);
+    assert!(huge == OK || huge == ERROR, "{model}: {huge}");
+    assert!(clock.elapsed().as_secs_f64() < 10.0, "{model}: a step of 1e6 s took {:?}", clock.elapsed());
+    host.set_state(saved);
+    host.free_state(&mut saved);
+    let mut state = host.get_state();
+    let five = || {
+        for k in 10..15 {
+            host.step(k as f64 * 1e-3, 1e-3);
+        }
+        host.read_all(model)
+    };
+    let first = five();
+    let mut copy = host.deserialize(&host.serialize(state));
+    for restore in [state, copy] {
+        host.set_state(restore);
+        assert_eq!(five(), first, "{model}: a restored state repeats the run bit for bit");
+    }
+    host.free_state(&mut state);
+    host.free_state(&mut copy);
+    assert!(state.is_null() && copy.is_null(), "{model}: freed states are NULL");
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -260,7 +269,7 @@ enum Extreme {
     Integer(i32),
 }
 
-impl Sweep for Fmi2Host {
+impl Host for Fmi2Host {
     const TYPES: [&'static str; 2] = ["Real", "Integer"];
     fn load(model: &str) -> Self {
         Fmi2Host::new(model)
@@ -272,6 +281,9 @@ impl Sweep for Fmi2Host {
         &self.log
     }
     fn begin(&mut self, vr: u32, value: Extreme) -> (i32, i32) {
+        // A fresh log per instance (the last one was freed), so its messages are this one's.
+        self.log = LogBuffer::new();
+        self._callbacks.component_environment = self.log.env();
         self.c = self.instantiate();
         let (f, c) = (&self.fmu, self.c);
         // SAFETY: FMI 2.0 calls on the live instance, one value reference and one value.
@@ -288,13 +300,65 @@ impl Sweep for Fmi2Host {
     fn step(&self, t: f64, h: f64) -> i32 {
         Fmi2Host::step(self, t, h)
     }
+    fn read_all(&self, model: &str) -> Vec<f64> {
+        Fmi2Host::read_all(self, model)
+    }
+    fn get_state(&self) -> *mut c_void {
+        let mut state = std::ptr::null_mut();
+        // SAFETY: the live instance and a writable slot for the state.
+        let status = unsafe { self.fmu.get::<fmi2::GetFmuState>("fmi2GetFMUstate")(self.c, &mut state) };
+        assert_eq!(status, OK, "get FMU state: {}", self.log.text());
+        state
+    }
+    fn set_state(&self, state: *mut c_void) {
+        // SAFETY: a state of this instance.
+        let status = unsafe { self.fmu.get::<fmi2::SetFmuState>("fmi2SetFMUstate")(self.c, state) };
+        assert_eq!(status, OK, "set FMU state: {}", self.log.text());
+    }
+    fn free_state(&self, state: &mut *mut c_void) {
+        // SAFETY: a state of this instance, freed once (the FMU sets it to NULL).
+        unsafe { self.fmu.get::<fmi2::FreeFmuState>("fmi2FreeFMUstate")(self.c, state) };
+    }
+    fn serialize(&self, state: *mut c_void) -> Vec<u8> {
+        let f = &self.fmu;
+        let mut size = 0;
+        // SAFETY: a state of this instance, and a buffer of the size the FMU asked for.
+        unsafe {
+            assert_eq!(f.get::<fmi2::SerializedFmuStateSize>("fmi2SerializedFMUstateSize")(self.c, state, &mut size), OK);
+            let mut bytes = vec![0i8; size];
+            assert_eq!(f.get::<fmi2::SerializeFmuState>("fmi2SerializeFMUstate")(self.c, state, bytes.as_mut_ptr(), size), OK);
+            bytes.into_iter().map(|b| b as u8).collect()
+        }
+    }
+    fn deserialize(&self, bytes: &[u8]) -> *mut c_void {
+        let mut copy = std::ptr::null_mut();
+        // SAFETY: the bytes a serialization of this FMU gave, and a writable slot.
+        let status = unsafe {
+            self.fmu.get::<fmi2::DeSerializeFmuState>("fmi2DeSerializeFMUstate")(self.c, bytes.as_ptr().cast(), bytes.len(), &mut copy)
+        };
+        assert_eq!(status, OK, "deserialize FMU state: {}", self.log.text());
+        copy
+    }
+    fn reals(&self) -> Vec<(String, f64)> {
+        let get = |vr: &u32| {
+            let mut x = f64::NAN;
+            // SAFETY: one value reference and one value slot.
+            let status = unsafe { self.fmu.get::<fmi2::GetReal>("fmi2GetReal")(self.c, vr, 1, &mut x) };
+            if status == OK {
+                x
+            } else {
+                f64::NAN
+            }
+        };
+        self.fmu.variables.iter().filter(|v| v.ty == "Real").map(|v| (v.name.clone(), get(&v.vr))).collect()
+    }
     fn free(&mut self) {
         // SAFETY: the live instance, freed once (the next `begin` makes another).
         unsafe { self.fmu.get::<fmi2::FreeInstance>("fmi2FreeInstance")(self.c) };
     }
 }
 
-impl Sweep for Fmi3Host {
+impl Host for Fmi3Host {
     const TYPES: [&'static str; 2] = ["Float64", "Int32"];
     fn load(model: &str) -> Self {
         Fmi3Host::new(model)
@@ -306,6 +370,7 @@ impl Sweep for Fmi3Host {
         &self.log
     }
     fn begin(&mut self, vr: u32, value: Extreme) -> (i32, i32) {
+        self.log = LogBuffer::new();
         self.c = self.instantiate();
         let (f, c) = (&self.fmu, self.c);
         // SAFETY: FMI 3.0 calls on the live instance, one value reference and one value.
@@ -321,6 +386,57 @@ impl Sweep for Fmi3Host {
     fn step(&self, t: f64, h: f64) -> i32 {
         Fmi3Host::step(self, t, h)
     }
+    fn read_all(&self, model: &str) -> Vec<f64> {
+        Fmi3Host::read_all(self, model)
+    }
+    fn get_state(&self) -> *mut c_void {
+        let mut state = std::ptr::null_mut();
+        // SAFETY: the live instance and a writable slot for the state.
+        let status = unsafe { self.fmu.get::<fmi3::GetFmuState>("fmi3GetFMUState")(self.c, &mut state) };
+        assert_eq!(status, OK, "get FMU state: {}", self.log.text());
+        state
+    }
+    fn set_state(&self, state: *mut c_void) {
+        // SAFETY: a state of this instance.
+        let status = unsafe { self.fmu.get::<fmi3::SetFmuState>("fmi3SetFMUState")(self.c, state) };
+        assert_eq!(status, OK, "set FMU state: {}", self.log.text());
+    }
+    fn free_state(&self, state: &mut *mut c_void) {
+        // SAFETY: a state of this instance, freed once (the FMU sets it to NULL).
+        unsafe { self.fmu.get::<fmi3::FreeFmuState>("fmi3FreeFMUState")(self.c, state) };
+    }
+    fn serialize(&self, state: *mut c_void) -> Vec<u8> {
+        let f = &self.fmu;
+        let mut size = 0;
+        // SAFETY: a state of this instance, and a buffer of the size the FMU asked for.
+        unsafe {
+            assert_eq!(f.get::<fmi3::SerializedFmuStateSize>("fmi3SerializedFMUStateSize")(self.c, state, &mut size), OK);
+            let mut bytes = vec![0u8; size];
+            assert_eq!(f.get::<fmi3::SerializeFmuState>("fmi3SerializeFMUState")(self.c, state, bytes.as_mut_ptr(), size), OK);
+            bytes
+        }
+    }
+    fn deserialize(&self, bytes: &[u8]) -> *mut c_void {
+        let mut copy = std::ptr::null_mut();
+        // SAFETY: the bytes a serialization of this FMU gave, and a writable slot.
+        let status =
+            unsafe { self.fmu.get::<fmi3::DeserializeFmuState>("fmi3DeserializeFMUState")(self.c, bytes.as_ptr(), bytes.len(), &mut copy) };
+        assert_eq!(status, OK, "deserialize FMU state: {}", self.log.text());
+        copy
+    }
+    fn reals(&self) -> Vec<(String, f64)> {
+        let get = |vr: &u32| {
+            let mut x = f64::NAN;
+            // SAFETY: one value reference and one value slot.
+            let status = unsafe { self.fmu.get::<fmi3::Getter<f64>>("fmi3GetFloat64")(self.c, vr, 1, &mut x, 1) };
+            if status == OK {
+                x
+            } else {
+                f64::NAN
+            }
+        };
+        self.fmu.variables.iter().filter(|v| v.ty == "Float64").map(|v| (v.name.clone(), get(&v.vr))).collect()
+    }
     fn free(&mut self) {
         // SAFETY: the live instance, freed once (the next `begin` makes another).
         unsafe { self.fmu.get::<fmi3::FreeInstance>("fmi3FreeInstance")(self.c) };
@@ -334,7 +450,7 @@ impl Sweep for Fmi3Host {
 /// hangs (a Simpson window of i32::MAX samples). What an accepted extreme computes is the
 /// model's business: a non-finite output is the master's to catch (harness:
 /// `--allow-non-finite`). The number of settings tried.
-fn sweep_extremes<H: Sweep>(version: &str) -> usize {
+fn sweep_extremes<H: Host>(version: &str) -> usize {
     const REALS: [f64; 4] = [-1.0, 0.0, 1e300, -1e300];
     const INTEGERS: [i32; 4] = [-1, 0, i32::MAX, i32::MIN];
     let mut tried = 0;
@@ -354,8 +470,7 @@ fn sweep_extremes<H: Sweep>(version: &str) -> usize {
             for k in 0..4 {
                 let value = if real { Extreme::Real(REALS[k]) } else { Extreme::Integer(INTEGERS[k]) };
                 let what = format!("{version} {model}.{name} = {value:?}");
-                // Messages are counted: the buffer's text stops growing when it is full.
-                let (clock, logged) = (std::time::Instant::now(), host.log().count);
+                let clock = std::time::Instant::now();
                 let (set, init) = host.begin(vr, value);
                 assert!([OK, ERROR].contains(&set) && [OK, ERROR].contains(&init), "{what}: {set}, {init}: {}", host.log().text());
                 if set == OK && init == OK {
@@ -369,7 +484,7 @@ fn sweep_extremes<H: Sweep>(version: &str) -> usize {
                 } else {
                     // The refusal is in the log (its words are each model's: "link 1: mass").
                     let log = host.log();
-                    assert!(log.count > logged && log.last_status == ERROR, "{what}: refused without an error message");
+                    assert!(log.count > 0 && log.last_status == ERROR, "{what}: refused without an error message");
                 }
                 assert!(clock.elapsed().as_secs_f64() < 5.0, "{what}: bounded work, took {:?}", clock.elapsed());
                 host.free();
@@ -378,6 +493,93 @@ fn sweep_extremes<H: Sweep>(version: &str) -> usize {
         }
     }
     tried
+}
+
+/// Each Real and Integer parameter of every FMU of `version` declares a `min` and `max`. At
+/// each of them (the others at their starts) the FMU initializes and every Real is finite at
+/// t = 0 and after stepping 1 s at the default step size; just beyond either (the next
+/// integer, or a millionth of the value's size) the set is refused with a message naming the
+/// variable and its range. The failures, one line each.
+fn sweep_declared_ranges<H: Host>(version: &str) -> (usize, Vec<String>) {
+    let (mut tried, mut failures) = (0, Vec::new());
+    for model in Fmu::all(version) {
+        let mut host = H::load(&model);
+        host.free();
+        let h = host.fmu().step_size;
+        let parameters: Vec<_> = host
+            .fmu()
+            .variables
+            .iter()
+            .filter(|v| v.causality == "parameter" && H::TYPES.contains(&v.ty.as_str()))
+            // Gain's hook that ends the host on purpose (the isolation tests' faulty FMU).
+            .filter(|v| !(model == "Gain" && v.name == "exit_at_time"))
+            .cloned()
+            .collect();
+        for v in parameters {
+            let (Some(min), Some(max)) = (v.min, v.max) else {
+                failures.push(format!("{version} {model}.{}: no min and max declared", v.name));
+                continue;
+            };
+            let real = v.ty == H::TYPES[0];
+            let value = |x: f64| if real { Extreme::Real(x) } else { Extreme::Integer(x as i32) };
+            for end in [min, max] {
+                let what = format!("{version} {model}.{} = {end} (declared [{min}, {max}])", v.name);
+                let clock = std::time::Instant::now();
+                let (set, init) = host.begin(v.vr, value(end));
+                tried += 1;
+                if (set, init) != (OK, OK) {
+                    failures.push(format!("{what}: set {set}, initialization {init}: {}", host.log().text()));
+                    host.free();
+                    continue;
+                }
+                let mut bad = |at: &str, reals: Vec<(String, f64)>| {
+                    let wrong: Vec<String> = reals.into_iter().filter(|(_, x)| !x.is_finite()).map(|(n, x)| format!("{n} = {x}")).collect();
+                    if !wrong.is_empty() {
+                        failures.push(format!("{what}: at {at}: {}", wrong.join(", ")));
+                    }
+                    !wrong.is_empty()
+                };
+                if !bad("t = 0", host.reals()) {
+                    let steps = (1.0 / h).round() as usize;
+                    match (0..steps).map(|k| (k, host.step(k as f64 * h, h))).find(|(_, status)| *status != OK) {
+                        Some((k, status)) => failures.push(format!("{what}: step {k} returned {status}: {}", host.log().text())),
+                        None => {
+                            bad("t = 1 s", host.reals());
+                        }
+                    }
+                }
+                if clock.elapsed().as_secs_f64() > 5.0 {
+                    failures.push(format!("{what}: 1 s took {:?}", clock.elapsed()));
+                }
+                host.free();
+            }
+            let beyond = |x: f64, sign: f64| if real { x + sign * x.abs().max(1.0) * 1e-6 } else { x + sign };
+            for outside in [beyond(min, -1.0), beyond(max, 1.0)] {
+                if !real && !(i32::MIN as f64..=i32::MAX as f64).contains(&outside) {
+                    continue;
+                }
+                let what = format!("{version} {model}.{} = {outside} (declared [{min}, {max}])", v.name);
+                let (set, _) = host.begin(v.vr, value(outside));
+                let log = host.log().text();
+                if set != ERROR || !log.contains(&format!("\"{}\"", v.name)) || !log.contains("outside its declared range") {
+                    failures.push(format!("{what}: set {set}, not refused by name and range: {log}"));
+                }
+                host.free();
+                tried += 1;
+            }
+        }
+    }
+    (tried, failures)
+}
+
+#[test]
+fn every_parameter_computes_finite_outputs_at_its_declared_ends_and_is_refused_beyond() {
+    for (version, (tried, failures)) in
+        [("fmi2", sweep_declared_ranges::<Fmi2Host>("fmi2")), ("fmi3", sweep_declared_ranges::<Fmi3Host>("fmi3"))]
+    {
+        assert!(failures.is_empty(), "{version}: {} of {tried} settings failed:\n{}", failures.len(), failures.join("\n"));
+        assert!(tried > 1500, "{version}: {tried} settings, four per parameter of every FMU");
+    }
 }
 
 #[test]
@@ -418,37 +620,7 @@ fn every_fmi3_fmu_survives_a_faulty_host() {
             for k in 0..10 {
                 assert_eq!(host.step(k as f64 * 1e-3, 1e-3), OK, "{model}: {}", host.log.text());
             }
-            host.read_all(&model);
-            let clock = std::time::Instant::now();
-            let mut saved = std::ptr::null_mut();
-            assert_eq!(f.get::<fmi3::GetFmuState>("fmi3GetFMUState")(c, &mut saved), OK, "{model}");
-            let huge = host.step(0.01, 1e6);
-            assert!(huge == OK || huge == ERROR, "{model}: {huge}");
-            assert!(clock.elapsed().as_secs_f64() < 10.0, "{model}: a step of 1e6 s took {:?}", clock.elapsed());
-            assert_eq!(f.get::<fmi3::SetFmuState>("fmi3SetFMUState")(c, saved), OK, "{model}: {}", host.log.text());
-            f.get::<fmi3::FreeFmuState>("fmi3FreeFMUState")(c, &mut saved);
-            let mut state = std::ptr::null_mut();
-
-            assert_eq!(f.get::<fmi3::GetFmuState>("fmi3GetFMUState")(c, &mut state), OK, "{model}");
-            for k in 10..15 {
-                host.step(k as f64 * 1e-3, 1e-3);
-            }
-            let first = host.read_all(&model);
-            let mut size = 0;
-            assert_eq!(f.get::<fmi3::SerializedFmuStateSize>("fmi3SerializedFMUStateSize")(c, state, &mut size), OK, "{model}");
-            let mut bytes = vec![0u8; size];
-            assert_eq!(f.get::<fmi3::SerializeFmuState>("fmi3SerializeFMUState")(c, state, bytes.as_mut_ptr(), size), OK, "{model}");
-            let mut copy = std::ptr::null_mut();
-            assert_eq!(f.get::<fmi3::DeserializeFmuState>("fmi3DeserializeFMUState")(c, bytes.as_ptr(), size, &mut copy), OK, "{model}");
-            for restore in [state, copy] {
-                assert_eq!(f.get::<fmi3::SetFmuState>("fmi3SetFMUState")(c, restore), OK, "{model}");
-                for k in 10..15 {
-                    host.step(k as f64 * 1e-3, 1e-3);
-                }
-                assert_eq!(host.read_all(&model), first, "{model}: a restored state repeats the run bit for bit");
-            }
-            f.get::<fmi3::FreeFmuState>("fmi3FreeFMUState")(c, &mut state);
-            f.get::<fmi3::FreeFmuState>("fmi3FreeFMUState")(c, &mut copy);
+            state_round_trip(&host, &model);
             f.get::<fmi3::FreeInstance>("fmi3FreeInstance")(c);
             assert_eq!(host.step(0.015, 1e-3), ERROR, "{model}: a call on a freed instance");
         }
