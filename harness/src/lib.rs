@@ -13,6 +13,8 @@
 //! - [`output`]: where a result file is written, so that it never destroys anything;
 //! - [`crosscheck`]: the FMI cross-check rules' files (reference options, input signals);
 //! - [`tune`]: parameters by minimising a cost over repeated runs;
+//! - [`campaign`]: many runs of one system over faults, times and seeds, into one table, and
+//!   [`columnar`]: that table and the runs' traces as Parquet;
 //! - [`units`]: unit definitions and the conversion a connection between two units makes.
 //!
 //! Messages go through the `log` facade: the FMUs' own messages with target `fmu::<instance>`

@@ -6,6 +6,7 @@
 
 use crate::logging::LOG_CATEGORIES;
 use crate::units::base_unit;
+pub use crate::variable::format_f64;
 use crate::variable::{Access, Causality, EnumType, Initial, Value, Variability, Variable};
 use crate::Model;
 use serde::Serialize;
@@ -385,15 +386,6 @@ fn initial(i: Option<Initial>) -> Option<&'static str> {
         Initial::Approx => "approx",
         Initial::Calculated => "calculated",
     })
-}
-
-/// xs:double text that reads back to the same f64.
-pub fn format_f64(x: f64) -> String {
-    if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
 }
 
 fn format_value(v: Value) -> String {

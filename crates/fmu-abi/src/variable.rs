@@ -169,6 +169,15 @@ pub struct Variable<M> {
     pub range: Option<(f64, f64)>,
 }
 
+/// xs:double text that reads back to the same f64.
+pub fn format_f64(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// The name of a model's integrator tolerance ([`Variable::integrator_tolerance`]).
 pub const RTOL: &str = "rtol";
 
@@ -410,7 +419,7 @@ impl<M> Variable<M> {
     /// Why `value` is outside the declared range, if it is.
     pub fn out_of_range(&self, value: f64) -> Option<String> {
         let (min, max) = self.range?;
-        let text = crate::description::format_f64;
+        let text = format_f64;
         (!(min..=max).contains(&value))
             .then(|| format!("{} is outside its declared range [{}, {}] (min and max)", text(value), text(min), text(max)))
     }

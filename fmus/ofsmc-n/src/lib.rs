@@ -11,8 +11,8 @@
 //! W and A are diagonal, one entry per joint. With `feedforward`, the planner's τ_ff replaces
 //! the model's torque of the reference motion: U = τ_ff + M̂ [−W ė − A sat(s/φ)].
 
-use computed_torque_pd_n::Signals;
 use fmu_abi::{DefaultExperiment, Model, Variable};
+use joint_control::Signals;
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 

@@ -4,60 +4,11 @@
 
 use super::isolated::{Isolated, Isolation};
 use super::local::Local;
+pub use super::values::{SavedState, StepEnd, Value};
 use super::{Fmu, ModelInfo, VarType};
 use crate::Error;
-use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Arc;
-
-/// A value outside the f64 fast path: exact 64-bit integers, strings, binaries (and numbers,
-/// where one API takes any type).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Value {
-    Number(f64),
-    Integer(i128),
-    Text(String),
-    Bytes(Vec<u8>),
-}
-
-impl Default for Value {
-    fn default() -> Value {
-        Value::Number(0.0)
-    }
-}
-
-impl Value {
-    /// The value as text, for messages.
-    pub fn text(&self) -> String {
-        match self {
-            Value::Number(x) => x.to_string(),
-            Value::Integer(i) => i.to_string(),
-            Value::Text(t) => format!("{t:?}"),
-            Value::Bytes(b) => format!("0x{}", b.iter().map(|x| format!("{x:02x}")).collect::<String>()),
-        }
-    }
-
-    /// The value as a number, where it is one.
-    pub fn number(&self) -> Option<f64> {
-        match self {
-            Value::Number(x) => Some(*x),
-            Value::Integer(i) => Some(*i as f64),
-            _ => None,
-        }
-    }
-}
-
-/// How a step ended: done, or done with the FMU asking to end the simulation at `at` (FMI 3.0
-/// `terminateSimulation`, FMI 2.0 `fmi2Discard` with `fmi2Terminated`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum StepEnd {
-    Done,
-    Terminate { at: f64 },
-}
-
-/// An FMU state saved by [`Instance::get_state`]; give it back to [`Instance::free_state`].
-#[derive(Debug, PartialEq, Eq)]
-pub struct SavedState(pub(crate) u64);
 
 // The in-process variant is the hot path: inline, no pointer to follow per call.
 #[allow(clippy::large_enum_variant)]

@@ -1,7 +1,7 @@
 //! One FMU instance in this process and its calls. Its log messages go to the `log` facade
 //! (target `fmu::<instance>`, field `instance`), and the last ones are kept for error messages.
 
-use super::instance::{SavedState, StepEnd, Value};
+use super::values::{SavedState, StepEnd, Value};
 use super::{Api, Fmu, VarType};
 use crate::Error;
 use fmi_types::{fmi2, fmi3, status};

@@ -10,6 +10,7 @@ pub mod description;
 mod instance;
 mod isolated;
 mod local;
+mod values;
 pub mod worker;
 
 pub use description::{Causality, ModelInfo, VarInfo, VarType, Variability};
