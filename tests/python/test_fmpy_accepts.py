@@ -1,6 +1,6 @@
 """Every FMU, both FMI versions: fmpy's validator and fmu-manipulation-toolbox's `fmutool -check`
-find no problem, simulate_fmu runs the default experiment, and an FMU state restored in fmpy
-reproduces a run to the last bit."""
+find no problem, simulate_fmu runs the default experiment, an FMU state restored in fmpy
+reproduces a run to the last bit, and fmpy reads every number parameter's declared range."""
 import shutil
 import subprocess
 import sys
@@ -162,3 +162,24 @@ def test_simulate_fmu_in_a_loop_leaves_no_library_loaded():
     for _ in range(10):
         simulate_fmu(fmu_path("fmi2", "HydraulicJoint"), stop_time=0.01)
     assert mapped() <= before
+
+
+@pytest.mark.parametrize("version,model", CASES)
+def test_fmpy_reads_every_number_parameter_s_range_and_its_start_lies_in_it(version, model):
+    """fmpy gives every Float64/Real and Int32/Integer parameter's declared min and max; the
+    start is within them, and simulate_fmu refuses a value past max (an FMU error naming it)."""
+    md = read_model_description(fmu_path(version, model))
+    numbers = [v for v in md.modelVariables if v.causality == "parameter" and v.type in ("Real", "Float64", "Integer", "Int32")]
+    assert numbers, model
+    for v in numbers:
+        assert v.min is not None and v.max is not None, f"{model}.{v.name}"
+        assert float(v.min) <= float(v.start) <= float(v.max), f"{model}.{v.name}: {v.start} in [{v.min}, {v.max}]"
+    if model == "Gain":
+        return  # its hooks are the isolation tests' (exit_at_time ends the process)
+    first = next(v for v in numbers if v.type in ("Real", "Float64"))
+    beyond = float(first.max) + max(abs(float(first.max)), 1.0)
+    messages = []
+    with pytest.raises(Exception):
+        simulate_fmu(fmu_path(version, model), stop_time=0.01, start_values={first.name: beyond},
+                     logger=lambda *args: messages.append(str(args[-1])))
+    assert any(first.name in m and "outside its declared range" in m for m in messages), messages

@@ -191,6 +191,30 @@ def test_inside_a_system_the_others_are_unharmed(misbehave, version, tmp_path):
         assert gain_y == pytest.approx(data[max(k - 1, 0)][1])
 
 
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_second_signal_ends_a_run_hung_in_process(misbehave, tmp_path, sig):
+    """In process, the FMU hangs in its step from t = 0.5 s. The first signal asks the run to stop
+    at the next step boundary, which it never reaches; the second ends the process at once, with
+    a message naming the rows' file and exit status 128 + signal (before, neither signal
+    stopped it)."""
+    out = tmp_path / "out.csv"
+    process = subprocess.Popen([HARNESS, "run", misbehave[3], "--step-size", "0.1", "--stop-time", "1", "--output", out,
+                                "--set", "Misbehave.mode=hang"], stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(1.0)
+        process.send_signal(sig)
+        time.sleep(0.5)
+        assert process.poll() is None, "the first signal waits for a step boundary"
+        process.send_signal(sig)
+        _, err = process.communicate(timeout=10)
+    finally:
+        process.kill()  # the test's own process, whatever happened
+        process.wait()
+    assert process.returncode == 128 + sig, (process.returncode, err)
+    assert "a second signal while an FMU call has not returned: the run ends at once" in err, err
+    assert f"{out}.partial" in err, err
+
+
 @pytest.mark.parametrize("fork", [True, False])
 def test_a_campaign_run_whose_worker_dies_fails_alone(misbehave, tmp_path, fork):
     """A campaign over the mixed system (m isolated) whose faults make m segfault or return

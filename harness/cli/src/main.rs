@@ -344,6 +344,35 @@ extern "C" fn on_exit() {
     }
 }
 
+/// The first SIGINT, SIGTERM or SIGHUP stops the run at the next step boundary, its results
+/// kept; an FMU call that never returns (a hung in-process FMU) never reaches one, so a second
+/// signal ends the process at once: a message, then exit status 128 + signal. The rows flushed
+/// so far stay in the `.partial` file (`--isolate` or `--call-timeout` end such a run with
+/// every row kept).
+fn second_signal_ends_at_once(signal: i32, partial: Option<&Path>) -> Result<()> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let kept = partial.map(|p| format!("; the rows written so far are in {}", p.display())).unwrap_or_default();
+    // Made now: the handler only writes these bytes (write(2) and _exit are async-signal-safe).
+    let message: &'static [u8] =
+        format!("error: a second signal while an FMU call has not returned: the run ends at once{kept} (--isolate or --call-timeout keep every row)\n")
+            .into_bytes()
+            .leak();
+    let armed = std::sync::Arc::new(AtomicBool::new(false));
+    let action = move || {
+        if armed.swap(true, Ordering::SeqCst) {
+            // SAFETY: write(2) on stderr from bytes that live for ever, then _exit: both
+            // async-signal-safe, neither touches the interrupted thread's state.
+            unsafe {
+                libc::write(2, message.as_ptr().cast(), message.len());
+                libc::_exit(128 + signal);
+            }
+        }
+    };
+    // SAFETY: the action above is async-signal-safe (an atomic swap, write, _exit).
+    unsafe { signal_hook::low_level::register(signal, action) }?;
+    Ok(())
+}
+
 fn run(args: RunArgs) -> Result<()> {
     let setup_clock = std::time::Instant::now();
     let mut system = load_system(&args.system, &args.trust)?;
@@ -403,7 +432,9 @@ fn run(args: RunArgs) -> Result<()> {
         None => None,
     };
     let control = simulation.control();
+    let partial = csv.as_ref().map(|c| c.partial_path().to_path_buf());
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
+        second_signal_ends_at_once(signal, partial.as_deref())?;
         signal_hook::flag::register_usize(signal, control.stop.clone(), signal as usize)?;
     }
     *EXIT_WATCH.lock().unwrap_or_else(|e| e.into_inner()) = Some(ExitWatch {
