@@ -165,21 +165,32 @@ def test_simulate_fmu_in_a_loop_leaves_no_library_loaded():
 
 
 @pytest.mark.parametrize("version,model", CASES)
-def test_fmpy_reads_every_number_parameter_s_range_and_its_start_lies_in_it(version, model):
+def test_fmpy_reads_every_number_parameter_s_range_and_its_start_lies_in_it(version, model, tmp_path, capsys):
     """fmpy gives every Float64/Real and Int32/Integer parameter's declared min and max; the
-    start is within them, and simulate_fmu refuses a value past max (an FMU error naming it)."""
-    md = read_model_description(fmu_path(version, model))
+    start is within them, and a value past max is refused by the FMU, its message naming the
+    parameter. (The instance is freed and its library unloaded here: simulate_fmu leaves both
+    behind when a set fails, and a container FMU loaded later in the process then crashed.)"""
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
+    path = fmu_path(version, model)
+    md = read_model_description(path)
     numbers = [v for v in md.modelVariables if v.causality == "parameter" and v.type in ("Real", "Float64", "Integer", "Int32")]
     assert numbers, model
     for v in numbers:
         assert v.min is not None and v.max is not None, f"{model}.{v.name}"
         assert float(v.min) <= float(v.start) <= float(v.max), f"{model}.{v.name}: {v.start} in [{v.min}, {v.max}]"
-    if model == "Gain":
-        return  # its hooks are the isolation tests' (exit_at_time ends the process)
     first = next(v for v in numbers if v.type in ("Real", "Float64"))
     beyond = float(first.max) + max(abs(float(first.max)), 1.0)
-    messages = []
-    with pytest.raises(Exception):
-        simulate_fmu(fmu_path(version, model), stop_time=0.01, start_values={first.name: beyond},
-                     logger=lambda *args: messages.append(str(args[-1])))
-    assert any(first.name in m and "outside its declared range" in m for m in messages), messages
+    unzipped = extract(path, unzipdir=tmp_path / "fmu")
+    slave = (FMU2Slave if version == "fmi2" else FMU3Slave)(guid=md.guid, unzipDirectory=unzipped,
+                                                           modelIdentifier=md.coSimulation.modelIdentifier, instanceName="range")
+    slave.instantiate(loggingOn=True)
+    try:
+        with pytest.raises(Exception):
+            (slave.setReal if version == "fmi2" else slave.setFloat64)([first.valueReference], [beyond])
+    finally:
+        slave.freeInstance()
+        slave.freeLibrary()
+    printed = capsys.readouterr().out
+    assert first.name in printed and "outside its declared range" in printed, printed
