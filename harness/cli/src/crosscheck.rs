@@ -175,14 +175,19 @@ struct Folder<'a> {
     peer_timeout: f64,
 }
 
-/// A new file in `dir` for a peer's output (removed when dropped).
-fn tempfile_in(dir: &Path, tool: &str) -> Result<tempfile::NamedTempFile> {
-    tempfile::Builder::new().prefix(&format!(".{tool}-output-")).tempfile_in(dir).with_context(|| format!("a file in {}", dir.display()))
-}
-
 impl Folder<'_> {
-    fn write(&self, path: &Path, bytes: impl AsRef<[u8]>) -> Result<()> {
-        Ok(Output::write(path, self.rules, bytes)?)
+    /// The report's file `name`, written whole (harness::output).
+    fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> Result<()> {
+        Ok(Output::write(&self.dir.join(name), self.rules, bytes)?)
+    }
+
+    /// A new file in the folder for a peer's output (removed when dropped).
+    fn scratch(&self, tool: &str) -> Result<tempfile::NamedTempFile> {
+        let dir = self.dir;
+        tempfile::Builder::new()
+            .prefix(&format!(".{tool}-output-"))
+            .tempfile_in(dir)
+            .with_context(|| format!("a file in {}", dir.display()))
     }
 }
 
@@ -198,12 +203,12 @@ fn run_peer(
     let dir = folder.dir;
     let script = dir.join("crosscheck_peers.py");
     let names = dir.join(format!("{tool}.names"));
-    folder.write(&names, signals.join("\n"))?;
+    folder.write(&format!("{tool}.names"), signals.join("\n"))?;
     let csv = dir.join(format!("{tool}.csv"));
     let _ = std::fs::remove_file(&csv);
     // The peer's output goes to a file (a pipe unread while it is waited for could fill), and a
     // run past --peer-timeout is killed.
-    let captured = tempfile_in(dir, tool)?;
+    let captured = folder.scratch(tool)?;
     let mut child = Command::new(python)
         .arg(&script)
         .args([tool.as_ref(), model.as_os_str(), settings.stop_time.to_string().as_ref(), settings.step_size.to_string().as_ref()])
@@ -234,7 +239,7 @@ fn run_peer(
             -1
         }
     };
-    folder.write(&dir.join(format!("{tool}.log")), &log)?;
+    folder.write(&format!("{tool}.log"), &log)?;
     let trace = if csv.exists() && status.is_some() { Some(read_trace(&csv)?) } else { None };
     Ok((trace, code, log))
 }
@@ -278,7 +283,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     inputs.extend(system.components.iter().map(|c| c.path.clone()));
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     let folder = Folder { dir: &dir, rules: Rules { inputs: &inputs, follow_links: false }, peer_timeout: args.peer_timeout };
-    folder.write(&dir.join("crosscheck_peers.py"), PEERS)?;
+    folder.write("crosscheck_peers.py", PEERS)?;
     let infos = system.descriptions()?;
     let signals = match &args.observe {
         Some(names) => names.clone(),
@@ -396,10 +401,10 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         max_shift: i64::from(args.max_shift),
         tools,
     };
-    folder.write(&dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
+    folder.write("report.json", serde_json::to_string_pretty(&report)?)?;
     let plots = plot_failures(&report, &ours, &dir)?;
-    folder.write(&dir.join("report.md"), markdown(&report))?;
-    folder.write(&dir.join("report.html"), html(&report, &plots))?;
+    folder.write("report.md", markdown(&report))?;
+    folder.write("report.html", html(&report, &plots))?;
     let failing: Vec<&str> =
         report.tools.iter().filter(|t| !matches!(t.status.as_str(), "agrees" | "skipped")).map(|t| t.tool.as_str()).collect();
     for t in &report.tools {
