@@ -75,7 +75,7 @@ def callgrind(out, *run):
     """`harness run RUN` under callgrind, counting `Simulation::step` only, into `out`."""
     return [str(a) for a in ("valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", "--compress-strings=no",
                              "--compress-pos=no", "--collect-atstart=no", "--toggle-collect=harness::execution::Simulation::step",
-                             HARNESS, "run", *run, "--quiet")]
+                             HARNESS, "run", *run, "--quiet", "--no-supervisor")]
 
 
 def profile(system, scenario, repeat):

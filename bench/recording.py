@@ -5,11 +5,12 @@ apart; the time until the last row is flushed). The goal: every output at most 1
 writes nothing.
 
 Two settings, interleaved round by round:
-- on one core (`taskset -c 1`): the harness formats every row in the stepping thread, so the
-  ratio is what recording costs in CPU time;
-- on the machine's two cores, as a user runs it: by default (`--writer auto`) the rows are
-  formatted on a thread of their own, and the stepping thread only reads and copies them. The
-  same run with `--writer inline` beside it.
+- on one core (`taskset -c 1`): the ratio is what recording costs in CPU time;
+- on the machine's two cores, as a user runs it.
+In each: the default, where the run's process copies each row into memory shared with the
+supervising process, which formats and writes it (so an FMU that kills the run costs no row),
+beside `--no-supervisor`, one process where a writer thread (`--writer auto`, on more than one
+core) or the stepping thread (`--writer inline`, and on one core) formats the rows.
 
 Usage: python bench/recording.py [--stop 40] [--repeat 5] [--rounds 1]
 """
@@ -31,10 +32,12 @@ CASES = [
     # (setting, recording, pinned, arguments)
     ("one core", "nothing written (one column observed)", True, NOTHING),
     ("one core", "one column to CSV", True, [*NOTHING, "--output", "OUT"]),
-    ("one core", "every output to CSV (the default)", True, ["--output", "OUT"]),
+    ("one core", "every output to CSV (the default: the supervisor writes)", True, ["--output", "OUT"]),
+    ("one core", "every output to CSV, --no-supervisor (the stepping thread writes)", True, ["--output", "OUT", "--no-supervisor"]),
     ("two cores", "nothing written (one column observed)", False, NOTHING),
-    ("two cores", "every output to CSV (the default: a writer thread)", False, ["--output", "OUT"]),
-    ("two cores", "every output to CSV, --writer inline", False, ["--output", "OUT", "--writer", "inline"]),
+    ("two cores", "every output to CSV (the default: the supervisor writes)", False, ["--output", "OUT"]),
+    ("two cores", "every output to CSV, --no-supervisor (a writer thread)", False, ["--output", "OUT", "--no-supervisor"]),
+    ("two cores", "every output to CSV, --no-supervisor --writer inline", False, ["--output", "OUT", "--no-supervisor", "--writer", "inline"]),
 ]
 
 

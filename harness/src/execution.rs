@@ -13,6 +13,7 @@
 //! A component with rate m > 1 steps once every m ticks with step m·h; its inputs are taken at
 //! the start of its step and its outputs published at its end.
 
+use crate::loading::calls::{self, Function};
 use crate::loading::{self, Fmu, Instance, Isolation, SavedState, StepEnd};
 use crate::manipulator::{Condition, Manipulator, Scenario};
 use crate::observer::{Column, EventLog, MemoryObserver, Observer, Probes};
@@ -127,6 +128,12 @@ impl Settings {
             call_timeout: None,
             tolerance: None,
         }
+    }
+
+    /// Whether component `c` runs in this process (else in a worker of its own: `isolate`, its
+    /// annotation, or a call timeout, which only a worker can enforce).
+    pub fn in_process(&self, c: &crate::system::Component) -> bool {
+        !(self.isolate || c.isolate || self.call_timeout.or(c.call_timeout).is_some())
     }
 
     /// The times are numbers a run can take: a finite start and stop, the stop not before the
@@ -292,7 +299,7 @@ impl Simulation {
                 return Err(Error::Settings(format!("component \"{}\": rate {rate} does not divide the {ticks} steps of the run", c.name)));
             }
             let timeout = settings.call_timeout.or(c.call_timeout);
-            let instance = if settings.isolate || c.isolate || timeout.is_some() {
+            let instance = if !settings.in_process(c) {
                 let call_timeout = timeout.map(|s| Duration::try_from_secs_f64(s).unwrap_or(Duration::MAX));
                 let isolation = Isolation { call_timeout, max_unpacked: settings.max_unpacked_size, stop: Some(control.stop.clone()) };
                 Instance::isolated(&c.path, &c.name, &isolation).map_err(at_line)?
@@ -300,6 +307,8 @@ impl Simulation {
                 let fmu = match loaded.get(&c.path) {
                     Some(f) => f.clone(),
                     None => {
+                        // A library constructor that kills the process is named to a supervisor.
+                        let _loading = calls::enter(calls::register(&c.name), 0, Function::Load);
                         let f = Fmu::load_with_limit(&c.path, settings.max_unpacked_size).map_err(at_line)?;
                         loaded.insert(c.path.clone(), f.clone());
                         f

@@ -30,6 +30,7 @@ pub mod manipulator;
 pub mod observer;
 pub mod output;
 pub mod plot;
+pub mod supervised;
 pub mod system;
 pub mod tune;
 pub mod units;

@@ -710,6 +710,15 @@ impl CsvObserver {
     }
 }
 
+impl CsvObserver {
+    /// No run came: the `.partial` file removed, the target left as it was.
+    pub fn abandon(mut self) {
+        self.sink = Sink::Gone;
+        self.finished = false;
+        self.output.abandon();
+    }
+}
+
 impl Drop for CsvObserver {
     fn drop(&mut self) {
         // Rows still with a writer thread reach the `.partial` file even if the run never

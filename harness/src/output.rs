@@ -89,7 +89,23 @@ impl Output {
 
     /// Opens `target` for writing by the rules above, through `<target>.partial`.
     pub fn create(target: &Path, rules: Rules<'_>) -> Result<Output, Error> {
-        Self::create_as(target, rules, ".partial")
+        Self::create_as(target, rules, Self::PARTIAL)
+    }
+
+    /// What a result is written as until it is committed: `<target>.partial`.
+    pub const PARTIAL: &'static str = ".partial";
+
+    /// Where `create` writes `target`'s rows while the run goes on (the target itself for a
+    /// device).
+    pub fn in_progress_of(target: &Path) -> PathBuf {
+        match std::fs::metadata(target) {
+            Ok(m) if m.file_type().is_char_device() => target.to_path_buf(),
+            _ => {
+                let mut partial = target.as_os_str().to_owned();
+                partial.push(Self::PARTIAL);
+                PathBuf::from(partial)
+            }
+        }
     }
 
     /// The same through `<target><suffix>`: for a target whose `.partial` is already a file of
@@ -189,6 +205,15 @@ impl Output {
         }
         self.release();
         Ok(())
+    }
+
+    /// Nothing was written: the `.partial` file removed and the lock let go (the target as it
+    /// was).
+    pub fn abandon(&mut self) {
+        if let Some(partial) = self.partial.take() {
+            let _ = std::fs::remove_file(partial);
+        }
+        self.release();
     }
 
     fn release(&mut self) {

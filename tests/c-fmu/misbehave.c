@@ -2,7 +2,8 @@
  * (tests/python/test_isolation.py builds it with gcc, FMI 3.0 and FMI 2.0). y = u + t until the
  * step that starts at or after `at`, which does what `mode` says: segfault, abort, overflow its
  * stack, exit(0), exit(3), hang, return Error, Fatal or Discard, log megabytes and go on, print
- * lines on stderr that look like the master's own, or print 300 MiB on stderr without a newline.
+ * lines on stderr that look like the master's own, print 300 MiB on stderr without a newline, or
+ * free a block twice (glibc aborts, its allocator's lock held).
  * Built with -DFAIL_CONSTRUCTOR, its library constructor aborts (at load, before any call). */
 #include <signal.h>
 #include <stdlib.h>
@@ -11,7 +12,7 @@
 
 #include "fmi.h"
 
-enum { NONE = 1, SEGFAULT, ABORT, STACK_OVERFLOW, EXIT0, EXIT3, HANG, ERROR, FATAL, DISCARD, LOG_FLOOD, FORGE_STDERR, ENDLESS_STDERR };
+enum { NONE = 1, SEGFAULT, ABORT, STACK_OVERFLOW, EXIT0, EXIT3, HANG, ERROR, FATAL, DISCARD, LOG_FLOOD, FORGE_STDERR, ENDLESS_STDERR, DOUBLE_FREE };
 
 typedef struct {
     Logging log;
@@ -71,6 +72,12 @@ static Status step(Model *m, double t, double h) {
             fflush(stderr);
             m->mode = NONE;
             break;
+        case DOUBLE_FREE: {
+            char *volatile block = malloc(64);
+            free(block);
+            free(block);
+            break;
+        }
         case ENDLESS_STDERR: {
             static char chunk[1 << 20];
             memset(chunk, 'x', sizeof chunk);
@@ -105,7 +112,7 @@ static Status set_real(Model *m, unsigned vr, double value) {
 }
 
 static Status set_mode(Model *m, unsigned vr, int64_t value) {
-    if ((vr != 4 && vr != 5) || value < NONE || value > ENDLESS_STDERR) return fail(m, "variable %u cannot be set to %lld", vr, (long long)value);
+    if ((vr != 4 && vr != 5) || value < NONE || value > DOUBLE_FREE) return fail(m, "variable %u cannot be set to %lld", vr, (long long)value);
     if (vr == 4) {
         m->mode = value;
     } else if (value != m->fault) {

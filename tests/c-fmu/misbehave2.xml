@@ -22,6 +22,7 @@
         <Item name="log_flood" value="11"/>
         <Item name="forge_stderr" value="12"/>
         <Item name="endless_stderr" value="13"/>
+        <Item name="double_free" value="14"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>

@@ -21,6 +21,7 @@
       <Item name="log_flood" value="11"/>
       <Item name="forge_stderr" value="12"/>
       <Item name="endless_stderr" value="13"/>
+      <Item name="double_free" value="14"/>
     </EnumerationType>
   </TypeDefinitions>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.1"/>

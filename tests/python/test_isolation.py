@@ -33,14 +33,15 @@ def misbehave(tmp_path_factory):
 
 def workers(private):
     """The harness-worker processes alive now that this test started: those whose environment
-    has its private TMPDIR (a worker inherits its master's). Another harness on the machine,
-    or another test's, is not counted."""
+    has its private TMPDIR or a folder in it (a worker inherits its master's, and a supervised
+    run gives its simulation a folder of its own in it). Another harness on the machine, or
+    another test's, is not counted."""
     mine = f"TMPDIR={private}".encode()
     found = []
     for proc in Path("/proc").iterdir():
         try:
             if proc.name.isdigit() and (proc / "comm").read_text().strip() == "harness-worker" \
-                    and mine in (proc / "environ").read_bytes().split(b"\0"):
+                    and any(v == mine or v.startswith(mine + b"/") for v in (proc / "environ").read_bytes().split(b"\0")):
                 found.append(proc.name)
         except OSError:  # ended meanwhile, or not ours to read
             continue
@@ -191,15 +192,58 @@ def test_inside_a_system_the_others_are_unharmed(misbehave, version, tmp_path):
         assert gain_y == pytest.approx(data[max(k - 1, 0)][1])
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
-def test_a_second_signal_ends_a_run_hung_in_process(misbehave, tmp_path, sig):
-    """In process, the FMU hangs in its step from t = 0.5 s. The first signal asks the run to stop
-    at the next step boundary, which it never reaches; the second ends the process at once, with
-    a message naming the rows' file and exit status 128 + signal (before, neither signal
-    stopped it)."""
+# In process (no --isolate): how each death reads, and the exit status of all of them.
+IN_PROCESS = {
+    "segfault": "died (SIGSEGV)",
+    "abort": "died (SIGABRT)",
+    "double_free": "died (SIGABRT)",
+    "stack_overflow": "died (SIGABRT)",
+    "exit0": "died (exit code 0)",
+    "exit3": "died (exit code 3)",
+}
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("mode", list(IN_PROCESS))
+def test_an_fmu_that_kills_the_process_costs_no_row(misbehave, version, mode, tmp_path):
+    """In process (the default), the FMU ends the run's process in its step from t = 0.5 s. The
+    supervisor (the process the user started) names the instance, the call and the time, hints
+    at --isolate, exits 70, and every completed row is in the named file: t = 0 ... 0.5, a run
+    of a few milliseconds, so no periodic flush could have saved them. No temporary folder is
+    left (the unpacked FMU was the run's)."""
+    private = tmp_path / "tmp"
+    private.mkdir()
     out = tmp_path / "out.csv"
-    process = subprocess.Popen([HARNESS, "run", misbehave[3], "--step-size", "0.1", "--stop-time", "1", "--output", out,
-                                "--set", "Misbehave.mode=hang"], stderr=subprocess.PIPE, text=True)
+    result = subprocess.run([HARNESS, "run", misbehave[version], "--step-size", "0.1", "--stop-time", "1", "--output", out,
+                             "--set", f"Misbehave.mode={mode}", "--quiet"],
+                            capture_output=True, text=True, timeout=10, env=dict(os.environ, TMPDIR=str(private)))
+    assert result.returncode == 70, result.stderr
+    said = f'instance "Misbehave" {IN_PROCESS[mode]} in fmi{version}DoStep at t = 0.5 s'
+    assert said in result.stderr and "--isolate" in result.stderr, result.stderr
+    assert f"the 6 rows before it are in {out};" in result.stderr, result.stderr
+    assert [float(r.split(",")[0]) for r in rows(out)] == pytest.approx([0.1 * k for k in range(6)])
+    assert not out.with_name("out.csv.partial").exists() and not out.with_name(".out.csv.lock").exists()
+    assert list(private.iterdir()) == [], "a temporary directory was left behind"
+
+
+def test_a_library_constructor_that_aborts_in_process_is_named(misbehave, tmp_path):
+    """Before any call: the supervisor names the loading, and no file is made."""
+    out = tmp_path / "out.csv"
+    result = subprocess.run([HARNESS, "run", misbehave["constructor"], "--output", out], capture_output=True, text=True, timeout=10)
+    assert result.returncode == 70, result.stderr
+    assert 'instance "Misbehave" died (SIGABRT) in loading the FMU\'s library' in result.stderr, result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def hung(misbehave, tmp_path, *args):
+    """A run of Misbehave (FMI 3.0) whose step from t = 0.5 s never returns, started."""
+    out = tmp_path / "out.csv"
+    command = [HARNESS, "run", misbehave[3], "--step-size", "0.1", "--stop-time", "1", "--output", out, "--set", "Misbehave.mode=hang", *args]
+    return out, subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+
+
+def signal_twice(process, sig):
+    """The first signal after a second, the next half a second later: stderr."""
     try:
         time.sleep(1.0)
         process.send_signal(sig)
@@ -210,6 +254,28 @@ def test_a_second_signal_ends_a_run_hung_in_process(misbehave, tmp_path, sig):
     finally:
         process.kill()  # the test's own process, whatever happened
         process.wait()
+    return err
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_second_signal_ends_a_run_hung_in_process(misbehave, tmp_path, sig):
+    """In process, the FMU hangs in its step from t = 0.5 s. The first signal asks the run to stop
+    at the next step boundary, which it never reaches; the second makes the supervisor end it at
+    once: a message naming the instance, the call and the time, every row before it in the named
+    file, exit status 128 + signal (before, neither signal stopped it)."""
+    out, process = hung(misbehave, tmp_path)
+    err = signal_twice(process, sig)
+    assert process.returncode == 128 + sig, (process.returncode, err)
+    assert 'a second signal while instance "Misbehave" was in fmi3DoStep at t = 0.5 s: the run was ended at once' in err, err
+    assert f"the 6 rows before it are in {out}" in err, err
+    assert [float(r.split(",")[0]) for r in rows(out)] == pytest.approx([0.1 * k for k in range(6)])
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM])
+def test_a_second_signal_ends_a_run_hung_in_one_process(misbehave, tmp_path, sig):
+    """The same with --no-supervisor: the process ends itself at once, naming the rows' file."""
+    out, process = hung(misbehave, tmp_path, "--no-supervisor")
+    err = signal_twice(process, sig)
     assert process.returncode == 128 + sig, (process.returncode, err)
     assert "a second signal while an FMU call has not returned: the run ends at once" in err, err
     assert f"{out}.partial" in err, err

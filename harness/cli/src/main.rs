@@ -5,6 +5,7 @@ mod campaign;
 mod crosscheck;
 mod design;
 mod plan;
+mod supervise;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -136,9 +137,14 @@ struct RunArgs {
     /// Let --output be a symbolic link: the file it points to is replaced
     #[arg(long)]
     force: bool,
-    /// Where --output's rows are formatted and written
+    /// Where --output's rows are formatted and written, with --no-supervisor
     #[arg(long, value_enum, default_value_t = Writer::Auto)]
     writer: Writer,
+    /// Run in one process. By default, while any FMU runs in process, the rows go through
+    /// shared memory to a supervising process that writes them, so that an FMU that crashes,
+    /// calls exit() or hangs costs no row and is named with its call and time
+    #[arg(long)]
+    no_supervisor: bool,
     /// Variables to record, as instance.variable, or bare for a single FMU (default: every
     /// output)
     #[arg(long, value_delimiter = ',')]
@@ -322,6 +328,26 @@ fn load_system(path: &Path, trust: &Trust) -> Result<System> {
     }
 }
 
+/// Where `run`'s rows go: written here, or sent to the supervisor.
+// One of them a run, held on the stack: the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
+enum Rows {
+    Here(CsvObserver),
+    Shared(harness::supervised::RowSender),
+}
+
+/// An exit status a command ends with, its messages already printed.
+#[derive(Debug)]
+struct ExitStatus(u8);
+
+impl std::fmt::Display for ExitStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "exit status {}", self.0)
+    }
+}
+
+impl std::error::Error for ExitStatus {}
+
 /// What the atexit handler needs to report an FMU that ends the process with exit().
 struct ExitWatch {
     control: harness::execution::Control,
@@ -422,34 +448,57 @@ fn run(args: RunArgs) -> Result<()> {
     if args.output.is_none() && args.plot.is_none() {
         log::warn!(target: "harness", "no --output: the results are not written anywhere (add --output FILE.csv)");
     }
+    // Forked before any FMU is loaded (supervise.rs): the rows are written by the supervisor.
+    let supervised = !args.no_supervisor && system.components.iter().any(|c| settings.in_process(c));
+    let mut rows: Option<Rows> = None;
+    if supervised {
+        let output = args.output.as_deref().map(|path| harness::output::Output::create(path, rules)).transpose()?;
+        match supervise::fork(output)? {
+            supervise::Role::Done(0) => return Ok(()),
+            supervise::Role::Done(code) => return Err(ExitStatus(code).into()),
+            supervise::Role::Run(sender) => rows = sender.map(Rows::Shared),
+        }
+    }
     let observe: Option<Vec<String>> = args.observe.as_ref().map(|names| names.iter().map(|n| qualified(&system, n)).collect());
     let mut simulation = Simulation::new(&system, &settings, observe.as_deref(), scenario.as_ref())?;
     let events: Vec<String> = args.events.as_deref().unwrap_or(&system.events).iter().map(|n| qualified(&system, n)).collect();
     simulation.watch_events(&events)?;
 
-    let mut csv = match args.output.as_deref() {
-        Some(path) => Some(CsvObserver::create(harness::output::Output::create(path, rules)?, args.writer.into())?),
-        None => None,
-    };
+    if !supervised {
+        if let Some(path) = args.output.as_deref() {
+            rows = Some(Rows::Here(CsvObserver::create(harness::output::Output::create(path, rules)?, args.writer.into())?));
+        }
+    }
     let control = simulation.control();
-    let partial = csv.as_ref().map(|c| c.partial_path().to_path_buf());
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
-        second_signal_ends_at_once(signal, partial.as_deref())?;
+        if let Some(Rows::Here(csv)) = &rows {
+            // The supervisor ends a hung run on its second signal; alone, the process does.
+            second_signal_ends_at_once(signal, Some(csv.partial_path()))?;
+        } else if !supervised {
+            second_signal_ends_at_once(signal, None)?;
+        }
         signal_hook::flag::register_usize(signal, control.stop.clone(), signal as usize)?;
     }
-    *EXIT_WATCH.lock().unwrap_or_else(|e| e.into_inner()) = Some(ExitWatch {
-        control: control.clone(),
-        start: settings.start_time,
-        step: settings.step_size,
-        partial: csv.as_ref().map(|c| c.partial_path().to_path_buf()),
-    });
-    // SAFETY: registering a handler with no arguments; it only reads a mutex-guarded value.
-    unsafe { libc::atexit(on_exit) };
+    if !supervised {
+        *EXIT_WATCH.lock().unwrap_or_else(|e| e.into_inner()) = Some(ExitWatch {
+            control: control.clone(),
+            start: settings.start_time,
+            step: settings.step_size,
+            partial: match &rows {
+                Some(Rows::Here(csv)) => Some(csv.partial_path().to_path_buf()),
+                _ => None,
+            },
+        });
+        // SAFETY: registering a handler with no arguments; it only reads a mutex-guarded value.
+        unsafe { libc::atexit(on_exit) };
+    }
 
     let mut memory = MemoryObserver::default();
     let mut observers: Vec<&mut dyn Observer> = Vec::new();
-    if let Some(csv) = csv.as_mut() {
-        observers.push(csv);
+    match rows.as_mut() {
+        Some(Rows::Here(csv)) => observers.push(csv),
+        Some(Rows::Shared(sender)) => observers.push(sender),
+        None => {}
     }
     if args.plot.is_some() {
         observers.push(&mut memory);
@@ -494,7 +543,11 @@ fn run(args: RunArgs) -> Result<()> {
     if let Some(log) = simulation.events() {
         print_timeline(log);
     }
-    let committed = csv.as_mut().map_or(Ok(()), |c| c.commit());
+    // A supervisor gives the file its name once this process has ended.
+    let committed = match rows.as_mut() {
+        Some(Rows::Here(csv)) => csv.commit(),
+        _ => Ok(()),
+    };
     let ended = match result {
         Ok(ended) => ended,
         Err(e) => {
@@ -533,7 +586,9 @@ fn run(args: RunArgs) -> Result<()> {
     }
     if let Some(path) = &args.output {
         eprintln!("{} rows to t = {} s written to {}", ended.rows, simulation.time_at(ended.tick), path.display());
-        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        // A supervisor renames the file once this process ended: until then it is the partial.
+        let written = if supervised { harness::output::Output::in_progress_of(path) } else { path.clone() };
+        let size = std::fs::metadata(written).map(|m| m.len()).unwrap_or(0);
         if ref_opt.is_some() && size > harness::crosscheck::MAX_CSV_BYTES {
             let every = (size as f64 / harness::crosscheck::MAX_CSV_BYTES as f64 * args.output_every as f64).ceil();
             log::warn!(target: "harness", "{}: {size} bytes, over the cross-check rules' 1 MB: record fewer variables (--observe) or thin the rows (--output-every {every})", path.display());
@@ -748,6 +803,9 @@ fn main() -> std::process::ExitCode {
             if let Some(harness::Error::Interrupted { signal, .. }) = e.downcast_ref::<harness::Error>() {
                 eprintln!("error: {e:#}");
                 return std::process::ExitCode::from((128 + signal) as u8);
+            }
+            if let Some(ExitStatus(code)) = e.downcast_ref::<ExitStatus>() {
+                return std::process::ExitCode::from(*code);
             }
             // A closed pipe (inspect | head) is not an error worth a message.
             if e.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) {

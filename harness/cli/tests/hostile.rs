@@ -403,11 +403,24 @@ fn progress_lines_show_simulation_time_and_rate_when_stderr_is_not_a_terminal() 
 fn an_fmu_calling_exit_is_reported_with_a_failing_exit_code() {
     let s = Sandbox::new();
     let gain = dist("fmi2", "Gain");
-    let out = s.run(&["run", gain.to_str().unwrap(), "--stop-time", "2", "--set", "Gain.exit_at_time=0.5", "--output", "out.csv"]);
+    let run = ["run", gain.to_str().unwrap(), "--stop-time", "2", "--set", "Gain.exit_at_time=0.5", "--output"];
+    // Supervised (the default): the supervisor names the instance and the call, and every row
+    // up to the step's start (t = 0, 0.001 .. 0.5: 501) is in the named file.
+    let out = s.run(&[&run[..], &["out.csv"]].concat());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(70), "{stderr}");
+    assert!(stderr.contains("instance \"Gain\" died (exit code 0) in fmi2DoStep at t = 0.5 s"), "{stderr}");
+    assert!(stderr.contains("the 501 rows before it are in out.csv;"), "{stderr}");
+    let text = std::fs::read_to_string(s.path("out.csv")).unwrap();
+    assert_eq!(text.lines().count(), 1 + 501);
+    assert!(text.lines().last().unwrap().starts_with("0.5,"), "{text}");
+    assert!(!s.path("out.csv.partial").exists());
+    // In one process, its atexit handler says what it can: the step's time and the file so far.
+    let out = s.run(&[&run[..], &["alone.csv", "--no-supervisor"]].concat());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(70), "{stderr}");
     assert!(stderr.contains("an FMU ended the process with exit() during the step from t = 0.5 s"), "{stderr}");
-    assert!(stderr.contains("out.csv.partial"), "{stderr}");
+    assert!(stderr.contains("alone.csv.partial"), "{stderr}");
 }
 
 #[test]

@@ -5,6 +5,7 @@
 //! master and the other components go on to end the run cleanly. The FMU is unpacked into a
 //! directory the master owns and removes, so a killed worker leaves nothing behind.
 
+use super::calls::{signal_name, Function};
 use super::channel::{Channel, Overflow, Reader, Side, Writer};
 use super::worker::{op, Answer, Call, RemoteError, CHANNEL_FD};
 use super::{read_description, ModelInfo, SavedState, StepEnd, Value, VarType};
@@ -85,23 +86,6 @@ fn worker_binary() -> Result<PathBuf, Error> {
     })
 }
 
-/// The name of a signal, for messages.
-fn signal_name(signal: i32) -> String {
-    let name = match signal {
-        libc::SIGSEGV => "SIGSEGV",
-        libc::SIGABRT => "SIGABRT",
-        libc::SIGBUS => "SIGBUS",
-        libc::SIGILL => "SIGILL",
-        libc::SIGFPE => "SIGFPE",
-        libc::SIGKILL => "SIGKILL",
-        libc::SIGTERM => "SIGTERM",
-        libc::SIGPIPE => "SIGPIPE",
-        libc::SIGTRAP => "SIGTRAP",
-        other => return format!("signal {other}"),
-    };
-    name.to_string()
-}
-
 /// What a worker's end was, in words.
 fn how_it_ended(status: ExitStatus) -> String {
     match (status.signal(), status.code()) {
@@ -112,34 +96,23 @@ fn how_it_ended(status: ExitStatus) -> String {
 }
 
 /// The FMI function a call is, for messages.
-fn get_set(major: u8, get: bool, ty: VarType) -> String {
-    let verb = if get { "Get" } else { "Set" };
-    let kind = match (major, ty) {
-        (2, VarType::Real) => "Real",
-        (2, VarType::Integer | VarType::Enumeration) => "Integer",
-        (_, VarType::Enumeration) => "Int64",
-        (_, t) => t.name(),
-    };
-    format!("fmi{major}{verb}{kind}")
-}
-
 fn call_name(major: u8, call: &Call) -> String {
-    let f = |name: &str| format!("fmi{major}{name}");
-    match call {
-        Call::Instantiate { .. } => format!("loading the FMU and fmi{major}Instantiate{}", if major == 3 { "CoSimulation" } else { "" }),
-        Call::EnterInitializationMode { .. } => f("EnterInitializationMode"),
-        Call::ExitInitializationMode => f("ExitInitializationMode"),
-        Call::Terminate => f("Terminate"),
-        Call::Reset => f("Reset"),
-        Call::GetValues { ty, .. } => get_set(major, true, *ty),
-        Call::SetValues { ty, .. } => get_set(major, false, *ty),
-        Call::GetState => f(if major == 2 { "GetFMUstate" } else { "GetFMUState" }),
-        Call::SetState(_) => f(if major == 2 { "SetFMUstate" } else { "SetFMUState" }),
-        Call::FreeState(_) => f(if major == 2 { "FreeFMUstate" } else { "FreeFMUState" }),
-        Call::SerializeState(_) => f(if major == 2 { "SerializeFMUstate" } else { "SerializeFMUState" }),
-        Call::DeserializeState(_) => f(if major == 2 { "DeSerializeFMUstate" } else { "DeserializeFMUState" }),
-        Call::Free => f("FreeInstance"),
-    }
+    let function = match call {
+        Call::Instantiate { .. } => Function::LoadAndInstantiate,
+        Call::EnterInitializationMode { .. } => Function::EnterInitializationMode,
+        Call::ExitInitializationMode => Function::ExitInitializationMode,
+        Call::Terminate => Function::Terminate,
+        Call::Reset => Function::Reset,
+        Call::GetValues { ty, .. } => Function::Get(*ty),
+        Call::SetValues { ty, .. } => Function::Set(*ty),
+        Call::GetState => Function::GetState,
+        Call::SetState(_) => Function::SetState,
+        Call::FreeState(_) => Function::FreeState,
+        Call::SerializeState(_) => Function::SerializeState,
+        Call::DeserializeState(_) => Function::DeserializeState,
+        Call::Free => Function::FreeInstance,
+    };
+    function.name(major)
 }
 
 /// Read the worker's stderr: its log records into the `log` facade (under the instance's
@@ -381,7 +354,7 @@ impl Isolated {
             w.u32s(vrs)?;
             w.u32(out.len() as u32)
         })?;
-        let function = get_set(self.major, true, ty);
+        let function = Function::Get(ty).name(self.major);
         let name = self.name.clone();
         self.receive(&function)?
             .f64s_into(out)
@@ -396,7 +369,7 @@ impl Isolated {
             w.u32s(vrs)?;
             w.f64s(values)
         })?;
-        self.receive(&get_set(self.major, false, ty)).map(|_| ())
+        self.receive(&Function::Set(ty).name(self.major)).map(|_| ())
     }
 
     pub fn get_values(&mut self, ty: VarType, vrs: &[u32], out: &mut [Value]) -> Result<(), Error> {

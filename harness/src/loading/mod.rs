@@ -5,6 +5,7 @@
 //! instantiation of it. [`read_description`] reads only the XML, loading no binary.
 
 pub mod archive;
+pub mod calls;
 mod channel;
 pub mod description;
 mod instance;
