@@ -164,6 +164,7 @@ bench: python libtbb gcc valgrind fmus
 	$(PYTHON) bench/scale.py --sizes 10000
 	$(PYTHON) bench/design.py --starts 50
 	$(PYTHON) bench/recording.py --stop 10 --repeat 5 --rounds 2
+	$(PYTHON) bench/isolation.py --stop 1 --repeat 2
 	$(PYTHON) bench/loop.py --repeat 3
 	$(PYTHON) bench/budget.py --repeat 3
 	$(PYTHON) bench/campaign.py --fdi-ekf 250
@@ -178,6 +179,7 @@ bench-full: python libtbb gcc valgrind fmus
 	$(PYTHON) bench/campaign.py
 	$(PYTHON) bench/campaign.py --fdi-ekf 10000
 	$(PYTHON) bench/recording.py --stop 40 --repeat 7 --rounds 3
+	$(PYTHON) bench/isolation.py --stop 4 --repeat 5
 	$(PYTHON) bench/loop.py --repeat 7
 	$(PYTHON) bench/budget.py --repeat 7
 

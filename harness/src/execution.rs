@@ -14,7 +14,7 @@
 //! the start of its step and its outputs published at its end.
 
 use crate::loading::calls::{self, Function};
-use crate::loading::{self, Fmu, Instance, Isolation, SavedState, StepEnd};
+use crate::loading::{self, Fmu, Instance, Isolation, SavedState, StepEnd, WorkerPool};
 use crate::manipulator::{Condition, Manipulator, Scenario};
 use crate::observer::{Column, EventLog, MemoryObserver, Observer, Probes};
 use crate::system::{ParameterValue, System};
@@ -83,6 +83,9 @@ pub struct Settings {
     /// Run every component in a worker process of its own (else those whose SSD annotation
     /// says `isolate="true"`).
     pub isolate: bool,
+    /// Isolated components share this many worker processes (dealt to them in turn), instead
+    /// of one each: `--isolate=group` gives one fewer than the cores (the master's).
+    pub shared_workers: Option<usize>,
     /// A call to an isolated component that does not return within this long [s] kills its
     /// worker and ends the run (over the SSD annotation's `callTimeout`). Implies isolation.
     pub call_timeout: Option<f64>,
@@ -125,6 +128,7 @@ impl Settings {
             max_unpacked_size: loading::archive::DEFAULT_MAX_UNPACKED,
             allow_non_finite: false,
             isolate: false,
+            shared_workers: None,
             call_timeout: None,
             tolerance: None,
         }
@@ -285,6 +289,7 @@ impl Simulation {
         // Load each FMU once, instantiate each component.
         let mut loaded: HashMap<std::path::PathBuf, Fmu> = HashMap::new();
         let mut nodes = Vec::new();
+        let mut pool = settings.shared_workers.map(WorkerPool::new);
         for c in &system.components {
             let at_line = |e: Error| match e {
                 Error::Load { path, message } if c.line > 0 => Error::System {
@@ -302,7 +307,10 @@ impl Simulation {
             let instance = if !settings.in_process(c) {
                 let call_timeout = timeout.map(|s| Duration::try_from_secs_f64(s).unwrap_or(Duration::MAX));
                 let isolation = Isolation { call_timeout, max_unpacked: settings.max_unpacked_size, stop: Some(control.stop.clone()) };
-                Instance::isolated(&c.path, &c.name, &isolation).map_err(at_line)?
+                match pool.as_mut() {
+                    Some(pool) => Instance::isolated_in(pool, &c.path, &c.name, &isolation).map_err(at_line)?,
+                    None => Instance::isolated(&c.path, &c.name, &isolation).map_err(at_line)?,
+                }
             } else {
                 let fmu = match loaded.get(&c.path) {
                     Some(f) => f.clone(),
@@ -501,6 +509,12 @@ impl Simulation {
                             Some(StepEnd::Done) => {}
                             None => running = true,
                         }
+                    }
+                }
+                if running {
+                    // Every worker's queued sets and steps sent before any is waited for.
+                    for node in network.nodes.iter_mut() {
+                        node.instance.post();
                     }
                 }
                 for (i, node) in network.nodes.iter_mut().enumerate() {

@@ -64,8 +64,15 @@ fn fmu_state_round_trips_in_a_worker_as_in_process() {
 fn errors_of_an_isolated_fmu_are_its_own() {
     let path = dist("fmi3", "TwoMass");
     let mut isolated = Instance::isolated(&path, "plant", &Isolation::default()).unwrap();
-    let err = isolated.set_numbers(VarType::Real, &[9999], &[1.0]).unwrap_err().to_string();
+    // A set is queued, and goes with the next call that needs an answer: that call returns the
+    // set's error, named as the set.
+    isolated.set_numbers(VarType::Real, &[9999], &[1.0]).unwrap();
+    let err = isolated.do_step(0.0, 1e-3).unwrap_err().to_string();
     assert!(err.contains("instance \"plant\": set Real/Float64 returned Error") && err.contains("unknown value reference 9999"), "{err}");
+    // Nothing of the failed request is left queued: the next call answers for itself (a get
+    // before initialization, refused by the FMU as such).
+    let err = isolated.get_numbers(VarType::Real, &[0], &mut [0.0]).unwrap_err().to_string();
+    assert!(err.contains("get Real/Float64 returned Error") && err.contains("illegal call sequence"), "{err}");
     let err = isolated.get_values(VarType::String, &[1], &mut [Default::default()]).unwrap_err().to_string();
     assert!(err.contains("plant"), "{err}");
 }

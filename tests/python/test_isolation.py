@@ -257,6 +257,35 @@ def signal_twice(process, sig):
     return err
 
 
+# The mixed system without its annotation: --isolate=group isolates both.
+GROUPED = SYSTEM.replace(SYSTEM[SYSTEM.index("        <ssd:Annotations>"):SYSTEM.index("      </ssd:Component>")], "")
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("workers", [1, 2])
+def test_in_a_group_the_member_that_died_is_named_and_its_log_is_its_own(misbehave, version, workers, tmp_path):
+    """m and the Gain dealt to one worker (or one each): m segfaults in its step from t = 0.5 s.
+    The message names m and its call (the worker's progress word says which of the request's
+    calls it died in, though the Gain's set and step went in the same request), the rows up to
+    then are kept, no worker or folder is left. Then m returns Error: its log is shown under its
+    own name, in a worker it shares."""
+    (tmp_path / "Misbehave.fmu").write_bytes(misbehave[version].read_bytes())
+    (tmp_path / "Gain.fmu").write_bytes(Path(fmu_path(f"fmi{version}", "Gain")).read_bytes())
+    ssd = tmp_path / "grouped.ssd"
+    ssd.write_text(GROUPED)
+    assert "isolate" not in GROUPED
+    group = ["--isolate=group", "--workers", workers, "--set", "m.u=1", "--observe", "m.y,gain.y"]
+    result, out = run_isolated(ssd, tmp_path, "--set", "m.mode=segfault", *group)
+    assert result.returncode == 1
+    assert f'instance "m" died (SIGSEGV) in fmi{version}DoStep at t = 0.5 s' in result.stderr, result.stderr
+    assert [float(r.split(",")[0]) for r in rows(out)] == pytest.approx([0.1 * k for k in range(6)])
+    result, out = run_isolated(ssd, tmp_path, "--set", "m.mode=error", *group)
+    assert result.returncode == 1
+    assert f'instance "m": fmi{version}DoStep returned Error at t = 0.5 s' in result.stderr, result.stderr
+    assert "[m]" in result.stderr and "misbehaving on purpose" in result.stderr
+    assert "[m+gain]" not in result.stderr, "the FMU's own records are its instance's"
+
+
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_a_second_signal_ends_a_run_hung_in_process(misbehave, tmp_path, sig):
     """In process, the FMU hangs in its step from t = 0.5 s. The first signal asks the run to stop
@@ -330,15 +359,20 @@ def runs():
     return cases
 
 
+# In process; a worker each; the FMUs dealt to one worker, and to three.
+ISOLATIONS = ([], ["--isolate"], ["--isolate=group", "--workers", 1], ["--isolate=group", "--workers", 3])
+
+
 @pytest.mark.parametrize("name,args", runs(), ids=[n for n, _ in runs()])
 def test_isolated_and_in_process_runs_are_byte_identical(name, args, tmp_path):
     outputs = []
-    for isolate in ([], ["--isolate"]):
+    for isolate in ISOLATIONS:
         out = tmp_path / f"out{len(outputs)}.csv"
         result = harness("run", *args, "--output", out, "--quiet", *isolate)
         assert result.returncode == 0, result.stderr
         outputs.append(out.read_bytes())
-    assert outputs[0] == outputs[1], f"{name}: the isolated run differs"
+    for isolate, output in zip(ISOLATIONS[1:], outputs[1:]):
+        assert output == outputs[0], f"{name}: the run with {isolate} differs"
 
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
@@ -354,12 +388,12 @@ def test_four_isolated_gains_multi_rate_and_every_type(algorithm, tmp_path, tmp_
              ([alltypes, "--step-size", 0.1, "--set", "AllTypes.terminate_at=0.5", "--set", "AllTypes.String_input=isolated"])]
     for args in cases:
         outputs = []
-        for isolate in ([], ["--isolate"]):
+        for isolate in ISOLATIONS:
             out = tmp_path / "out.csv"
             result = harness("run", *args, "--output", out, "--quiet", *isolate)
             assert result.returncode == 0, result.stderr
             outputs.append(out.read_bytes())
-        assert outputs[0] == outputs[1], args[0]
+        assert all(output == outputs[0] for output in outputs), args[0]
 
 
 def start_hanging(fmu, tmp_path):

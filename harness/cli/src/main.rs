@@ -43,6 +43,24 @@ enum Algorithm {
     GaussSeidel,
 }
 
+/// How `--isolate` gives FMUs worker processes.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Isolate {
+    /// A worker for each FMU.
+    Each,
+    /// The FMUs dealt in turn to one fewer workers than the machine has cores (at least one):
+    /// each worker steps its FMUs in one round trip.
+    Group,
+}
+
+impl Isolate {
+    /// The workers isolated components share (`None`: one each).
+    fn shared_workers(self) -> Option<usize> {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        (self == Isolate::Group).then_some(cores.saturating_sub(1).max(1))
+    }
+}
+
 /// Where the CSV's rows are formatted (`harness::observer::Writing`).
 #[derive(Clone, Copy, ValueEnum)]
 enum Writer {
@@ -176,10 +194,15 @@ struct RunArgs {
     /// instance, output and time)
     #[arg(long)]
     allow_non_finite: bool,
-    /// Run every FMU in a worker process of its own: a crash, an exit() or a hang becomes an
-    /// error message (slower per step; the SSD annotation isolate="true" picks components)
-    #[arg(long)]
-    isolate: bool,
+    /// Run the FMUs in worker processes: a crash, an exit() or a hang becomes an error message
+    /// and the other FMUs go on. --isolate (=each) gives each FMU a worker; --isolate=group
+    /// deals them to one fewer workers than cores, cheaper per step (the SSD annotation
+    /// isolate="true" picks components)
+    #[arg(long, value_enum, num_args = 0..=1, require_equals = true, default_missing_value = "each")]
+    isolate: Option<Isolate>,
+    /// With --isolate=group: this many workers (default: one fewer than the cores)
+    #[arg(long, requires = "isolate")]
+    workers: Option<usize>,
     /// Kill an isolated FMU whose call does not return within this many seconds, and end the
     /// run with an error (implies --isolate)
     #[arg(long)]
@@ -431,7 +454,11 @@ fn run(args: RunArgs) -> Result<()> {
     settings.rates = args.rate.clone();
     settings.output_every = args.output_every;
     settings.allow_non_finite = args.allow_non_finite;
-    settings.isolate = args.isolate;
+    settings.isolate = args.isolate.is_some();
+    settings.shared_workers = args.isolate.and_then(Isolate::shared_workers).map(|n| args.workers.unwrap_or(n).max(1));
+    if args.workers.is_some() && settings.shared_workers.is_none() {
+        bail!("--workers N shares N workers among the FMUs: it goes with --isolate=group");
+    }
     settings.call_timeout = args.call_timeout;
     settings.max_ticks = args.max_steps;
     settings.max_unpacked_size = args.trust.max_unpacked_size;

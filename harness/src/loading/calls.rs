@@ -10,7 +10,7 @@
 //! them) or was stopped, and nothing on this side waits for it. Without a record installed (a
 //! library user, a campaign, a worker) a call costs one load of a null pointer.
 
-use super::VarType;
+use super::description::VarType;
 use std::sync::atomic::{AtomicPtr, AtomicU32, AtomicU64, Ordering};
 
 /// An FMI function, named for either version by [`Function::name`].

@@ -32,6 +32,9 @@ struct Header {
     master_waiting: AtomicU32,
     worker_waiting: AtomicU32,
     len: AtomicU32,
+    /// Which part of a request the worker is serving (a request may hold several calls): the
+    /// master reads it to name the call a worker died or hung in.
+    progress: AtomicU32,
 }
 
 const DATA: usize = 64; // the header, padded to a cache line
@@ -103,6 +106,16 @@ impl Channel {
     pub fn message(&mut self) -> &[u8] {
         let len = (self.header().len.load(Ordering::Acquire) as usize).min(CAPACITY);
         &self.data()[..len]
+    }
+
+    /// Say which part of the request is being served (the worker's side).
+    pub fn set_progress(&self, part: u32) {
+        self.header().progress.store(part, Ordering::Relaxed);
+    }
+
+    /// The part of the request the worker last said it serves.
+    pub fn progress(&self) -> u32 {
+        self.header().progress.load(Ordering::Relaxed)
     }
 
     /// Hand the message of `len` bytes over: a request from the master, a reply from the worker.
@@ -298,6 +311,11 @@ impl<'a> Reader<'a> {
         }
         out.resize(n, 0.0);
         self.f64_values(out)
+    }
+
+    /// How many bytes were read.
+    pub fn position(&self) -> usize {
+        self.at
     }
 
     /// The rest, as a postcard-encoded serde value.

@@ -3,10 +3,11 @@
 //! instead of the master's end. The calls are the same either way.
 
 use super::calls::{self, Function};
-use super::isolated::{Isolated, Isolation};
+use super::description::{ModelInfo, VarType};
+use super::fmu::Fmu;
+use super::isolated::{Isolated, Isolation, WorkerPool};
 use super::local::Local;
 pub use super::values::{SavedState, StepEnd, Value};
-use super::{Fmu, ModelInfo, VarType};
 use crate::Error;
 use std::path::Path;
 use std::sync::Arc;
@@ -66,6 +67,26 @@ impl Instance {
             slot: u32::MAX,
             backend: std::mem::ManuallyDrop::new(Backend::Isolated(Box::new(isolated))),
         })
+    }
+
+    /// Instantiate in the next worker of `pool`, which it shares with other instances.
+    pub fn isolated_in(pool: &mut WorkerPool, path: &Path, name: &str, isolation: &Isolation) -> Result<Instance, Error> {
+        let (isolated, info) = Isolated::spawn_in_pool(pool, path, name, isolation)?;
+        Ok(Instance {
+            name: name.to_string(),
+            info,
+            slot: u32::MAX,
+            backend: std::mem::ManuallyDrop::new(Backend::Isolated(Box::new(isolated))),
+        })
+    }
+
+    /// Send the calls queued for the instance's worker (sets, a step) without waiting, so that
+    /// workers step while the master goes on; nothing in this process.
+    #[inline]
+    pub fn post(&mut self) {
+        if let Backend::Isolated(b) = &mut *self.backend {
+            b.post();
+        }
     }
 
     /// Whether the instance runs in a worker process.

@@ -1,8 +1,9 @@
 //! One FMU instance in this process and its calls. Its log messages go to the `log` facade
 //! (target `fmu::<instance>`, field `instance`), and the last ones are kept for error messages.
 
+use super::description::VarType;
+use super::fmu::{Api, Fmu};
 use super::values::{SavedState, StepEnd, Value};
-use super::{Api, Fmu, VarType};
 use crate::Error;
 use fmi_types::{fmi2, fmi3, status};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -410,7 +411,7 @@ impl Local {
     /// After fmi2Discard: `Some(last successful time, if it says)` when the FMU asks to end
     /// the simulation (fmi2GetBooleanStatus(fmi2Terminated)), `None` for a plain discard.
     #[cold]
-    fn fmi2_terminated(&self, api: &super::Fmi2Api) -> Option<Option<f64>> {
+    fn fmi2_terminated(&self, api: &super::fmu::Fmi2Api) -> Option<Option<f64>> {
         let get = api.get_boolean_status?;
         let mut terminated = 0;
         // SAFETY: a live handle and a local out argument.

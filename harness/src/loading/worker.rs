@@ -1,110 +1,17 @@
-//! The worker side of an isolated instance: the `harness-worker` binary loads one FMU in its
-//! own process and serves the master's calls over the [`Channel`] it was given as file
-//! descriptor 3. Its log records go to stderr, one per line, which the master reads.
+//! The worker side of isolated instances: the `harness-worker` binary loads FMUs in its own
+//! process (one, or a group of them) and serves the master's calls over the [`Channel`] it was
+//! given as file descriptor 3. Its log records go to stderr, one per line, which the master
+//! reads.
 //!
-//! The protocol, shared with the master's [`super::isolated`]: a request is an op byte and its
-//! fields; a reply is `0` and the results, or `1` and a [`RemoteError`].
+//! The protocol it speaks with the master's [`super::isolated`] is [`super::protocol`].
 
 use super::channel::{Channel, Malformed, Overflow, Reader, Side, Writer};
+use super::fmu::Fmu;
 use super::local::Local;
-use super::{Fmu, SavedState, StepEnd, Value, VarType};
+use super::protocol::{var_type, Answer, Call, Op, RemoteError, CHANNEL_FD};
+use super::values::{SavedState, StepEnd, Value};
 use crate::Error;
-use serde::{Deserialize, Serialize};
 use std::io::Write;
-use std::path::PathBuf;
-
-/// Request op bytes: the hot calls have their own, the rest are a postcard [`Call`].
-pub(crate) mod op {
-    pub const CALL: u8 = 0;
-    pub const GET_NUMBERS: u8 = 1;
-    pub const SET_NUMBERS: u8 = 2;
-    pub const STEP: u8 = 3;
-}
-
-/// The file descriptor the channel arrives on.
-pub(crate) const CHANNEL_FD: i32 = 3;
-
-/// The calls off the hot path.
-#[derive(Debug, Serialize, Deserialize)]
-pub(crate) enum Call {
-    /// Unpack `fmu` into `dir` (the master's, which it removes), load it, instantiate.
-    Instantiate {
-        fmu: PathBuf,
-        dir: PathBuf,
-        name: String,
-        max_unpacked: u64,
-    },
-    EnterInitializationMode {
-        start: f64,
-        stop: Option<f64>,
-        tolerance: Option<f64>,
-    },
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetValues {
-        ty: VarType,
-        vrs: Vec<u32>,
-        n: usize,
-    },
-    SetValues {
-        ty: VarType,
-        vrs: Vec<u32>,
-        values: Vec<Value>,
-    },
-    GetState,
-    SetState(u64),
-    FreeState(u64),
-    SerializeState(u64),
-    DeserializeState(Vec<u8>),
-    /// Free the instance and end the process.
-    Free,
-}
-
-/// What a [`Call`] gives back.
-#[derive(Debug, Serialize, Deserialize)]
-pub(crate) enum Answer {
-    Done,
-    Values(Vec<Value>),
-    State(u64),
-    Bytes(Vec<u8>),
-}
-
-/// An error of the worker, as it crosses to the master.
-#[derive(Debug, Serialize, Deserialize)]
-pub(crate) enum RemoteError {
-    Fmu { instance: String, function: String, status: String, log: Vec<String> },
-    Unsupported { instance: String, what: String },
-    Load { path: PathBuf, message: String },
-    Description { file: String, message: String },
-    Other(String),
-}
-
-impl From<&Error> for RemoteError {
-    fn from(e: &Error) -> RemoteError {
-        match e {
-            Error::Fmu { instance, function, status, log, .. } => {
-                RemoteError::Fmu { instance: instance.clone(), function: function.clone(), status: status.clone(), log: log.clone() }
-            }
-            Error::Unsupported { instance, what } => RemoteError::Unsupported { instance: instance.clone(), what: what.clone() },
-            Error::Load { path, message } => RemoteError::Load { path: path.clone(), message: message.clone() },
-            Error::Description { file, message } => RemoteError::Description { file: file.clone(), message: message.clone() },
-            other => RemoteError::Other(other.to_string()),
-        }
-    }
-}
-
-impl From<RemoteError> for Error {
-    fn from(e: RemoteError) -> Error {
-        match e {
-            RemoteError::Fmu { instance, function, status, log } => Error::Fmu { instance, function, status, time: None, log },
-            RemoteError::Unsupported { instance, what } => Error::Unsupported { instance, what },
-            RemoteError::Load { path, message } => Error::Load { path, message },
-            RemoteError::Description { file, message } => Error::Description { file, message },
-            RemoteError::Other(message) => Error::Settings(message),
-        }
-    }
-}
 
 /// Log records as lines on stderr: `LEVEL<TAB>target<TAB>message`, a newline in the message
 /// written as U+001F (the master turns it back).
@@ -123,11 +30,11 @@ impl log::Log for PipeLog {
     fn flush(&self) {}
 }
 
-/// The worker's state: its instance, once there is one, and buffers reused from call to call
-/// (no allocation per step).
+/// The worker's state: its instances (by member index; `None` before it is made and once
+/// freed), and buffers reused from call to call (no allocation per step).
 struct Server {
     channel: Channel,
-    local: Option<Local>,
+    members: Vec<Option<Local>>,
     request: Vec<u8>,
     reply: Vec<u8>,
     vrs: Vec<u32>,
@@ -159,13 +66,13 @@ pub fn main() -> i32 {
             return 2;
         }
     };
-    let mut server = Server { channel, local: None, request: Vec::new(), reply: Vec::new(), vrs: Vec::new(), numbers: Vec::new() };
+    let mut server = Server { channel, members: Vec::new(), request: Vec::new(), reply: Vec::new(), vrs: Vec::new(), numbers: Vec::new() };
     loop {
         while !server.channel.wait(Side::Worker, None) {}
         let (len, last) = server.serve();
         server.channel.post(Side::Worker, len);
         if last {
-            drop(server.local.take());
+            server.members.clear();
             return 0;
         }
     }
@@ -173,42 +80,68 @@ pub fn main() -> i32 {
 
 impl Server {
     /// Serve the request in the channel, writing the reply in its place: the reply's length
-    /// and whether this was the last request.
+    /// and whether this was the last request (every member freed).
     fn serve(&mut self) -> (usize, bool) {
         let message = self.channel.message();
         self.request.clear();
         self.request.extend_from_slice(message);
         self.reply.clear();
         let mut free = false;
-        let outcome = self.dispatch(&mut free);
+        let outcome = self.dispatch_all(&mut free);
+        let last = free && self.members.iter().all(Option::is_none);
         let mut w = Writer::new(self.channel.data());
         let written = match &outcome {
             Ok(()) => w.u8(0).and_then(|_| w.bytes(&self.reply)),
-            Err(e) => w.u8(1).and_then(|_| w.value(e)),
+            Err((part, e)) => w.u8(1).and_then(|_| w.u32(*part)).and_then(|_| w.value(e)),
         };
+        let len = w.len();
         if written.is_err() {
+            let part = outcome.err().map_or(0, |(part, _)| part);
             let mut w = Writer::new(self.channel.data());
-            let _ = w.u8(1).and_then(|_| w.value(&RemoteError::from(Overflow)));
-            return (w.len(), free);
+            let _ = w.u8(1).and_then(|_| w.u32(part)).and_then(|_| w.value(&RemoteError::from(Overflow)));
+            return (w.len(), last);
         }
-        (w.len(), free)
+        (len, last)
     }
 
-    fn dispatch(&mut self, free: &mut bool) -> Result<(), RemoteError> {
-        let Server { local, request, reply, vrs, numbers, .. } = self;
+    /// Every call of the request, in order; the first that fails ends it (its index kept).
+    fn dispatch_all(&mut self, free: &mut bool) -> Result<(), (u32, RemoteError)> {
+        let request = std::mem::take(&mut self.request);
+        let mut r = Reader::new(&request);
+        let count = r.u32().map_err(|_| (0, RemoteError::Other("a malformed request".into())))?;
+        let mut outcome = Ok(());
+        for part in 0..count {
+            self.channel.set_progress(part);
+            if let Err(e) = self.dispatch(&mut r, free) {
+                outcome = Err((part, e));
+                break;
+            }
+        }
+        self.request = request;
+        outcome
+    }
+
+    fn dispatch(&mut self, r: &mut Reader<'_>, free: &mut bool) -> Result<(), RemoteError> {
+        let Server { members, reply, vrs, numbers, .. } = self;
         let malformed = |_: Malformed| RemoteError::Other("a malformed request".into());
         let fmu = |e: Error| RemoteError::from(&e);
-        let mut r = Reader::new(request);
-        let op = r.u8().map_err(malformed)?;
-        if op == op::CALL {
+        let op = Op::from_byte(r.u8().map_err(malformed)?)?;
+        let member = r.u32().map_err(malformed)? as usize;
+        if op == Op::Call {
             let call: Call = r.value().map_err(malformed)?;
-            let answer = call_one(local, call, free).map_err(fmu)?;
+            if member >= members.len() {
+                members.resize_with(member + 1, || None);
+            }
+            let answer = call_one(&mut members[member], call, free).map_err(fmu)?;
             reply.extend(postcard::to_allocvec(&answer).map_err(|e| RemoteError::Other(e.to_string()))?);
             return Ok(());
         }
-        let local = local.as_mut().ok_or_else(|| RemoteError::Other("the worker has no instance yet".into()))?;
+        let local = members
+            .get_mut(member)
+            .and_then(Option::as_mut)
+            .ok_or_else(|| RemoteError::Other(format!("the worker has no instance {member}")))?;
         match op {
-            op::GET_NUMBERS => {
+            Op::GetNumbers => {
                 let ty = var_type(r.u8().map_err(malformed)?)?;
                 r.u32s(vrs).map_err(malformed)?;
                 numbers.resize(r.u32().map_err(malformed)? as usize, 0.0);
@@ -216,13 +149,13 @@ impl Server {
                 reply.extend_from_slice(&(numbers.len() as u32).to_le_bytes());
                 numbers.iter().for_each(|x| reply.extend_from_slice(&x.to_le_bytes()));
             }
-            op::SET_NUMBERS => {
+            Op::SetNumbers => {
                 let ty = var_type(r.u8().map_err(malformed)?)?;
                 r.u32s(vrs).map_err(malformed)?;
                 r.f64s(numbers).map_err(malformed)?;
                 local.set_numbers(ty, vrs, numbers).map_err(fmu)?;
             }
-            op::STEP => {
+            Op::Step => {
                 let (time, step) = (r.f64().map_err(malformed)?, r.f64().map_err(malformed)?);
                 match local.do_step(time, step).map_err(fmu)? {
                     StepEnd::Done => reply.push(0),
@@ -232,7 +165,7 @@ impl Server {
                     }
                 }
             }
-            other => return Err(RemoteError::Other(format!("unknown request {other}"))),
+            Op::Call => {}
         }
         Ok(())
     }
@@ -245,9 +178,16 @@ fn call_one(slot: &mut Option<Local>, call: Call, free: &mut bool) -> Result<Ans
         *slot = Some(Local::instantiate(&loaded, &name)?);
         return Ok(Answer::Done);
     }
+    if let Call::Free = call {
+        // This member's instance freed; the worker ends once every member's is.
+        *free = true;
+        *slot = None;
+        return Ok(Answer::Done);
+    }
     let Some(local) = slot.as_mut() else { return Err(Error::Settings("the worker has no instance yet".into())) };
     Ok(match call {
-        Call::Instantiate { .. } => unreachable!("handled above"),
+        // Both served above.
+        Call::Instantiate { .. } | Call::Free => Answer::Done,
         Call::EnterInitializationMode { start, stop, tolerance } => {
             local.enter_initialization_mode(start, stop, tolerance).map(|_| Answer::Done)?
         }
@@ -265,19 +205,5 @@ fn call_one(slot: &mut Option<Local>, call: Call, free: &mut bool) -> Result<Ans
         Call::FreeState(id) => local.free_state(SavedState(id)).map(|_| Answer::Done)?,
         Call::SerializeState(id) => Answer::Bytes(local.serialize_state(&SavedState(id))?),
         Call::DeserializeState(bytes) => Answer::State(local.deserialize_state(&bytes)?.0),
-        Call::Free => {
-            *free = true;
-            Answer::Done
-        }
     })
-}
-
-fn var_type(byte: u8) -> Result<VarType, RemoteError> {
-    VarType::ALL.get(byte as usize).copied().ok_or_else(|| RemoteError::Other(format!("unknown variable type {byte}")))
-}
-
-impl From<Overflow> for RemoteError {
-    fn from(_: Overflow) -> RemoteError {
-        RemoteError::Other("the message is larger than the channel (64 MiB)".into())
-    }
 }
