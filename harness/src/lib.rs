@@ -9,30 +9,26 @@
 //!   scenarios: override, bias, reset);
 //! - [`execution`]: initialization and stepping on integer ticks, Jacobi or Gauss-Seidel,
 //!   multi-rate;
-//! - [`observer`]: what is recorded (CSV in the fmi-cross-check layout, memory) and [`plot`];
+//! - [`observer`]: what is recorded (CSV in the fmi-cross-check layout, memory);
 //! - [`output`]: where a result file is written, so that it never destroys anything;
-//! - [`crosscheck`]: the FMI cross-check rules' files (reference options, input signals);
-//! - [`tune`]: parameters by minimising a cost over repeated runs;
-//! - [`campaign`]: many runs of one system over faults, times and seeds, into one table, and
-//!   [`columnar`]: that table and the runs' traces as Parquet;
+//! - [`supervised`]: a run's rows and FMI calls in memory shared with a supervising process;
 //! - [`units`]: unit definitions and the conversion a connection between two units makes.
+//!
+//! On top of it, apart: the [`studies`] (campaigns and their Parquet tables, cross-checks,
+//! tuning, plots), which the core never imports.
 //!
 //! Messages go through the `log` facade: the FMUs' own messages with target `fmu::<instance>`
 //! and the instance as a key-value field, the harness's with target `harness`.
 
-pub mod campaign;
-pub mod columnar;
-pub mod crosscheck;
 pub mod error;
 pub mod execution;
 pub mod loading;
 pub mod manipulator;
 pub mod observer;
 pub mod output;
-pub mod plot;
+pub mod studies;
 pub mod supervised;
 pub mod system;
-pub mod tune;
 pub mod units;
 pub mod wiring;
 

@@ -12,8 +12,8 @@
 //! at the system's step, the tolerance given being the model's own `rtol` default.
 
 use anyhow::{bail, Context, Result};
-use harness::crosscheck::{html_escape, RefOpt, MAX_CSV_BYTES};
 use harness::loading::{self, Causality, ModelInfo, VarInfo, VarType};
+use harness::studies::crosscheck::{html_escape, RefOpt, MAX_CSV_BYTES};
 use harness::system::System;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};

@@ -272,6 +272,6 @@ pub fn html(markdown: &str, title: &str) -> String {
          body {{ font-family: sans-serif; max-width: 60em; margin: 2em auto; line-height: 1.45; }}\n\
          table {{ border-collapse: collapse; }} td, th {{ border: 1px solid #bbb; padding: 0.2em 0.5em; vertical-align: top; }}\n\
          code, pre {{ background: #f3f3f3; }} pre {{ padding: 0.5em; overflow-x: auto; }}\n</style></head>\n<body>\n{body}</body></html>\n",
-        harness::crosscheck::html_escape(title)
+        harness::studies::crosscheck::html_escape(title)
     )
 }

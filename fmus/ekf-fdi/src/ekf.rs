@@ -23,6 +23,7 @@
 //! one) reaches a fixed point of P bit for bit and then takes P_p and the gains from the last
 //! sample ([`Steady`]).
 
+use crate::sensor::Sensor;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
@@ -49,16 +50,6 @@ fmu_abi::enumeration! {
         /// second-order error in F over the 2 ms sample (3e-7 of range on fdi_ekf's FDI outputs).
         #[default]
         Ends = 2 => "ends", "F at the first and last RK4 stages, linear in between (an O(h^2) error in F): 2 Jacobians per sample",
-    }
-}
-
-/// The state index sensor `s` measures, sensors in the order encoder 1, tach 1, encoder 2, ...:
-/// an encoder its joint's angle, a tachometer its joint's rate (S = 2N sensors).
-pub const fn measures<const S: usize>(s: usize) -> usize {
-    if s.is_multiple_of(2) {
-        s / 2
-    } else {
-        S / 2 + s / 2
     }
 }
 
@@ -237,12 +228,12 @@ impl<const S: usize> Filter<S> {
                 (p_p, gains, p)
             }
         };
-        self.residual = SVector::from_fn(|s, _| z[s] - x_p[measures::<S>(s)]);
+        self.residual = SVector::from_fn(|s, _| z[s] - x_p[Sensor(s).state::<S>()]);
         self.nis = (0..S).filter_map(|s| self.reads(s).map(|j| self.residual[s].powi(2) / (p_p[(j, j)] + r[s]))).sum();
         let mut x = x_p;
         for (s, gain) in gains.iter().enumerate() {
             if let Some(gain) = gain {
-                x += gain * (z[s] - x[measures::<S>(s)]);
+                x += gain * (z[s] - x[Sensor(s).state::<S>()]);
             }
         }
         (self.x, self.p) = (x, p);
@@ -251,7 +242,7 @@ impl<const S: usize> Filter<S> {
     /// The state sensor `s` reads (H selects), or none for the sensor the filter does without:
     /// it carries no information for this filter.
     fn reads(&self, s: usize) -> Option<usize> {
-        (Some(s) != self.without).then(|| measures::<S>(s))
+        (Some(s) != self.without).then(|| Sensor(s).state::<S>())
     }
 
     /// P's part of a sample, F at the four stages `f`: the prediction P_p, the gain of each
@@ -389,9 +380,9 @@ mod tests {
             let mut filter = Filter::<4> { x: x0, p: prior, without, ..Default::default() };
             let f = |x: &Vector4<f64>| Vector4::new(x[2], x[3], 0.0, 0.0);
             filter.sample(differenced(f, Differences::Forward), CovarianceStages::Ends, 0.0, 0.0, &z, &r);
-            // The batch formula with H's rows (sensor s reads state measures(s)), plainly.
+            // The batch formula with H's rows (sensor s reads state Sensor(s).state()), plainly.
             let used: Vec<usize> = (0..4).filter(|s| Some(*s) != without).collect();
-            let h = nalgebra::DMatrix::from_fn(used.len(), 4, |row, col| if measures::<4>(used[row]) == col { 1.0 } else { 0.0 });
+            let h = nalgebra::DMatrix::from_fn(used.len(), 4, |row, col| if Sensor(used[row]).state::<4>() == col { 1.0 } else { 0.0 });
             let rm = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(used.len(), used.iter().map(|s| r[*s])));
             let pd = nalgebra::DMatrix::from_column_slice(4, 4, prior.as_slice());
             let gain = &pd * h.transpose() * (&h * &pd * h.transpose() + rm).try_inverse().unwrap();

@@ -30,17 +30,19 @@
 //! (`sample_period`), whatever the communication step; its outputs hold between samples. The report
 //! gives no noise or threshold data; the defaults are stated in the README.
 
+pub mod arms;
 pub mod ekf;
 pub mod filters;
+pub mod sensor;
 
-use arm_dynamics::planar::{PlanarArm, UNIFORM_LINKS};
 use arm_dynamics::range::{DERIVATIVE_GAIN, PROPORTIONAL_GAIN};
 use arm_dynamics::rigid_two_link;
-use ekf::{measures, CovarianceStages, Differences, Filter};
+pub use arms::{FilterArm, PlanarModel};
+use ekf::{CovarianceStages, Differences, Filter};
 use filters::{butterworth, Iir, SimpsonWindow};
 use fmu_abi::{DefaultExperiment, EnumType, Model, Variable};
-use nalgebra::{SMatrix, SVector, Vector2};
-use serde::de::DeserializeOwned;
+use nalgebra::{SMatrix, SVector};
+use sensor::{Sensor, SensorKind};
 use serde::{Deserialize, Serialize};
 
 /// The most filter samples one doStep takes (200 s at 500 Hz): bounded work per call.
@@ -58,7 +60,7 @@ pub type EkfFdi3 = EkfFdiN<PlanarModel<3>, 3, 6>;
 
 /// Sensor names, in measurement order: encoder_1, tach_1, encoder_2, ...
 pub fn sensors(joints: usize) -> Vec<String> {
-    (1..=joints).flat_map(|n| [format!("encoder_{n}"), format!("tach_{n}")]).collect()
+    (0..2 * joints).map(|s| Sensor(s).name()).collect()
 }
 
 fmu_abi::enumeration! {
@@ -69,134 +71,6 @@ fmu_abi::enumeration! {
         Report = 1 => "report", "the report's: a closed-loop EKF per failure mode, a nominal linear Kalman filter for detection",
         /// One open-loop filter without each sensor predicts it; isolation by the smallest innovation.
         ReducedFilters = 2 => "reduced_filters", "open-loop filters on the commanded torque, one without each sensor predicting it",
-    }
-}
-
-/// The rigid-arm model the filters predict with: its equations and its parameters. M and the
-/// bias are split from the trigonometry they share, so that evaluations at the same θ (the
-/// Jacobian's rate columns, the controller's view of a failed tachometer) take it once.
-pub trait FilterArm<const N: usize>: Clone + std::fmt::Debug + Default + Serialize + DeserializeOwned + Send + 'static {
-    /// The arm's trigonometry at one θ.
-    type Frames: Copy + std::fmt::Debug;
-    /// The joint angles the frames depend on, so that angles of the same key share them: all of
-    /// θ, or all but θ1 in a horizontal plane (g = 0), where M and the bias do not change when
-    /// the whole arm turns.
-    fn key(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
-    /// The model's parameters, for the FMU `M` holding it.
-    fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>>;
-    /// Check the parameters and fix the model in use.
-    fn initialize(&mut self) -> Result<(), String>;
-    fn frames(&self, q: &SVector<f64, N>) -> Self::Frames;
-    /// M(θ) on the frames of θ.
-    fn mass(&self, e: &Self::Frames) -> SMatrix<f64, N, N>;
-    /// c(θ, θ̇) + G(θ) + B θ̇ on the frames of θ.
-    fn bias(&self, e: &Self::Frames, v: &SVector<f64, N>) -> SVector<f64, N>;
-    /// (∂τ/∂θ, ∂τ/∂θ̇) of the inverse dynamics τ = M(θ) w + bias(θ, θ̇) on the frames of θ, for
-    /// the acceleration w, where the model has them in closed form (else the filters difference).
-    fn torque_jacobians(
-        &self,
-        _e: &Self::Frames,
-        _v: &SVector<f64, N>,
-        _w: &SVector<f64, N>,
-    ) -> Option<(SMatrix<f64, N, N>, SMatrix<f64, N, N>)> {
-        None
-    }
-}
-
-/// The FDI example's two-link arm, its parameters as RigidTwoLink's. The evaluations are
-/// `#[inline]`: the bank reaches them through the trait, and as calls they were 7 % of its
-/// instructions (callgrind, the FDI campaign).
-impl FilterArm<2> for rigid_two_link::Arm {
-    type Frames = rigid_two_link::Trig;
-    /// Without gravity the trigonometry is θ2's alone.
-    #[inline]
-    fn key(&self, q: &SVector<f64, 2>) -> SVector<f64, 2> {
-        if self.g == 0.0 {
-            Vector2::new(0.0, q[1])
-        } else {
-            *q
-        }
-    }
-    fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
-        Variable::parameters_of(rigid_two_link::parameters(), "Filter model", arm)
-    }
-    fn initialize(&mut self) -> Result<(), String> {
-        self.check()
-    }
-    #[inline]
-    fn frames(&self, q: &SVector<f64, 2>) -> Self::Frames {
-        self.trig(q)
-    }
-    #[inline]
-    fn mass(&self, e: &Self::Frames) -> SMatrix<f64, 2, 2> {
-        self.mass_on(e)
-    }
-    #[inline]
-    fn bias(&self, e: &Self::Frames, v: &SVector<f64, 2>) -> SVector<f64, 2> {
-        self.bias_on(e, v)
-    }
-    #[inline]
-    fn torque_jacobians(
-        &self,
-        e: &Self::Frames,
-        v: &SVector<f64, 2>,
-        w: &SVector<f64, 2>,
-    ) -> Option<(SMatrix<f64, 2, 2>, SMatrix<f64, 2, 2>)> {
-        Some(self.torque_jacobians_on(e, v, w))
-    }
-}
-
-/// The planar N-link arm with RigidArm<N>'s parameters (`uniform_links` too), so one `.ssv`
-/// binds the arm and its filters.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct PlanarModel<const N: usize> {
-    pub arm: PlanarArm<N>,
-    pub uniform_links: bool,
-    /// The arm in use, fixed at initialization.
-    model: PlanarArm<N>,
-}
-
-// The evaluations `#[inline]`, as the two-link arm's.
-impl<const N: usize> FilterArm<N> for PlanarModel<N> {
-    type Frames = [Vector2<f64>; N];
-    #[inline]
-    fn key(&self, q: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut key = *q;
-        if self.model.g == 0.0 {
-            key[0] = 0.0;
-        }
-        key
-    }
-    fn variables<M: 'static>(arm: fn(&mut M) -> &mut Self) -> Vec<Variable<M>> {
-        let mut vars = Variable::parameters_of(PlanarArm::<N>::parameters(), "Filter model", move |m: &mut M| &mut arm(m).arm);
-        vars.push(Variable::boolean_parameter("uniform_links", true, UNIFORM_LINKS, move |m| &mut arm(m).uniform_links));
-        vars
-    }
-    fn initialize(&mut self) -> Result<(), String> {
-        self.arm.check()?;
-        self.model = self.arm.in_use(self.uniform_links);
-        Ok(())
-    }
-    /// The frames of the key's angles: without gravity, link 1 along x.
-    fn frames(&self, q: &SVector<f64, N>) -> Self::Frames {
-        PlanarArm::frames(&self.key(q))
-    }
-    #[inline]
-    fn mass(&self, e: &Self::Frames) -> SMatrix<f64, N, N> {
-        self.model.mass_on(e)
-    }
-    #[inline]
-    fn bias(&self, e: &Self::Frames, v: &SVector<f64, N>) -> SVector<f64, N> {
-        self.model.bias_on(e, v)
-    }
-    #[inline]
-    fn torque_jacobians(
-        &self,
-        e: &Self::Frames,
-        v: &SVector<f64, N>,
-        w: &SVector<f64, N>,
-    ) -> Option<(SMatrix<f64, N, N>, SMatrix<f64, N, N>)> {
-        Some(self.model.torque_jacobians_on(e, v, w))
     }
 }
 
@@ -235,7 +109,7 @@ enum Dynamics {
     /// The healthy closed loop, linear: θ̈ = θ̈_r + Kd (θ̇_r − θ̇) + Kp (θ_r − θ).
     Nominal,
     /// The closed loop in which the controller gets `signal[s]` for sensor s.
-    Failed(usize),
+    Failed(Sensor),
     /// The arm driven by the torque inputs.
     OpenLoop,
 }
@@ -291,8 +165,10 @@ pub struct EkfFdiN<A, const N: usize, const S: usize> {
     pub disagreement: SVector<f64, S>,
     pub flag: Vec<bool>,
     pub detected: bool,
-    /// The isolated sensor: 0 none, s + 1 for sensor s of [`sensors`].
+    /// The `isolated` output: [`Sensor::item`] of `isolation`.
     pub isolated: i64,
+    /// The sensor isolated, latched.
+    isolation: Option<Sensor>,
     pub isolation_time: f64,
     pub detection_time: f64,
     pub signal: SVector<f64, S>,
@@ -348,6 +224,7 @@ impl<A: Default, const N: usize, const S: usize> Default for EkfFdiN<A, N, S> {
             flag: vec![false; S],
             detected: false,
             isolated: 0,
+            isolation: None,
             isolation_time: 0.0,
             detection_time: 0.0,
             signal: SVector::zeros(),
@@ -391,12 +268,11 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
 
     /// The controller's view (θ_c, θ̇_c) of state x when sensor s has failed: the state, but
     /// sensor s's signal (sensors in the order θ1, θ̇1, θ2, ...).
-    fn view(&self, s: usize, x: &SVector<f64, S>) -> (SVector<f64, N>, SVector<f64, N>) {
+    fn view(&self, s: Sensor, x: &SVector<f64, S>) -> (SVector<f64, N>, SVector<f64, N>) {
         let (mut q, mut v) = angles_and_rates(x);
-        if s.is_multiple_of(2) {
-            q[s / 2] = self.signal[s];
-        } else {
-            v[s / 2] = self.signal[s];
+        match s.kind() {
+            SensorKind::Encoder => q[s.joint()] = self.signal[s.0],
+            SensorKind::Tachometer => v[s.joint()] = self.signal[s.0],
         }
         (q, v)
     }
@@ -408,7 +284,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
     #[inline(always)]
     fn arm_rate<R>(
         &self,
-        failed: Option<usize>,
+        failed: Option<Sensor>,
         x: &SVector<f64, S>,
         known: &[&AtAngles<A::Frames, N>],
         then: impl FnOnce(SVector<f64, S>, &AtAngles<A::Frames, N>, &AtAngles<A::Frames, N>) -> R,
@@ -473,7 +349,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
     /// Kp (θ_r − θ_c), which does not depend on the state the failed sensor's signal replaces.
     fn analytic_jacobian(
         &self,
-        failed: Option<usize>,
+        failed: Option<Sensor>,
         x: &SVector<f64, S>,
         fx: &SVector<f64, S>,
         at_x: &AtAngles<A::Frames, N>,
@@ -491,7 +367,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
                 d_tau.set_column(j, &(c_q.column(j) - at_c.mass.column(j) * self.kp[j]));
                 d_tau.set_column(N + j, &(c_v.column(j) - at_c.mass.column(j) * self.kd[j]));
             }
-            d_tau.column_mut(measures::<S>(s)).fill(0.0);
+            d_tau.column_mut(s.state::<S>()).fill(0.0);
         }
         for j in 0..N {
             let mut column = d_tau.column_mut(j);
@@ -515,7 +391,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
     /// the same frames); elsewhere it serves the first stage, which would take it anyway.
     fn encoder_view(&self, dynamics: Dynamics, x: &SVector<f64, S>) -> Option<AtAngles<A::Frames, N>> {
         let Dynamics::Failed(s) = dynamics else { return None };
-        if !s.is_multiple_of(2) {
+        if s.kind() != SensorKind::Encoder {
             return None;
         }
         let ((q, _), (view, _)) = (angles_and_rates(x), self.view(s, x));
@@ -523,8 +399,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         (key != self.arm.key(&q)).then(|| self.model(key, &view))
     }
 
-    fn variance(&self, sensor: usize) -> f64 {
-        self.sigma[sensor % 2].powi(2)
+    fn variance(&self, sensor: Sensor) -> f64 {
+        sensor.pick(self.sigma).powi(2)
     }
 
     /// The filters of the scheme: (dynamics, the sensor left out).
@@ -534,14 +410,14 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
             Scheme::ReducedFilters => Dynamics::OpenLoop,
         };
         std::iter::once((first, None))
-            .chain((0..S).map(|s| (if self.scheme == Scheme::Report { Dynamics::Failed(s) } else { Dynamics::OpenLoop }, Some(s))))
+            .chain((0..S).map(|s| (if self.scheme == Scheme::Report { Dynamics::Failed(Sensor(s)) } else { Dynamics::OpenLoop }, Some(s))))
             .collect()
     }
 
     /// Propagate and update every filter with the current measurements.
     fn sample(&mut self) {
         let z = self.z;
-        let r = SVector::from_fn(|s, _| self.variance(s));
+        let r = SVector::from_fn(|s, _| self.variance(Sensor(s)));
         let mut bank = std::mem::take(&mut self.bank);
         for (filter, dynamics) in bank.iter_mut().zip(&self.dynamics) {
             let view = self.encoder_view(*dynamics, &filter.x);
@@ -575,14 +451,14 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
                 Scheme::ReducedFilters => self.bank[s + 1].residual[s],
             };
             self.metric[s] = self.windows[s].push(self.lowpass[s].filter(d).abs());
-            self.flag[s] = armed && self.metric[s] > self.threshold[s % 2];
+            self.flag[s] = armed && self.metric[s] > Sensor(s).pick(self.threshold);
             // The isolation's evidence for "sensor s failed": how well the filter without s
             // agrees with the sensors it uses, and how far sensor s is from that filter (each
             // windowed like the flags, in thresholds).
             let mut window = |k: usize| {
                 let chain = S * s + k;
                 let smooth = self.mode_lowpass[chain].filter(self.bank[s + 1].residual[k]).abs();
-                self.mode_windows[chain].push(smooth) / self.threshold[k % 2]
+                self.mode_windows[chain].push(smooth) / Sensor(k).pick(self.threshold)
             };
             let windows = SVector::<f64, S>::from_fn(|k, _| window(k));
             self.disagreement[s] = windows[s];
@@ -598,7 +474,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
         }
         // Isolation `confirm_samples` after the detection: by then the filters' residuals carry
         // the fault, not the windows' memory of before it.
-        if self.isolated == 0 && self.detection_time >= 0.0 {
+        if self.isolation.is_none() && self.detection_time >= 0.0 {
             if self.since_detection >= self.confirm_samples.max(0) as u64 {
                 // Report: the failure mode whose filter agrees with its sensors while the sensor
                 // it leaves out disagrees with it; reduced filters: the smallest innovation.
@@ -608,11 +484,14 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
                 // disagreement counts `unobservable_factor` times, so that a near tie goes to the
                 // hypothesis that can see the contradiction.
                 let score = |s: usize| match self.scheme {
-                    Scheme::Report => -self.consistency[s] * if s.is_multiple_of(2) { self.unobservable_factor } else { 1.0 },
+                    Scheme::Report => {
+                        -self.consistency[s] * if Sensor(s).kind() == SensorKind::Encoder { self.unobservable_factor } else { 1.0 }
+                    }
                     Scheme::ReducedFilters => -self.consistency[s],
                 };
                 let best = (0..S).max_by(|a, b| score(*a).total_cmp(&score(*b))).unwrap_or(0);
-                self.isolated = best as i64 + 1;
+                self.isolation = Some(Sensor(best));
+                self.isolated = Sensor::item(self.isolation);
                 self.isolation_time = self.time;
             }
             self.since_detection += 1;
@@ -622,7 +501,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> EkfFdiN<A, N, S> {
 
 /// The `isolated` output's items: none, then one per sensor.
 fn isolated_sensor(joints: usize) -> EnumType {
-    let sensors = sensors(joints).into_iter().enumerate().map(|(s, name)| (name.to_string(), s as i64 + 1, format!("{name} failed")));
+    let sensors = (0..2 * joints).map(|s| (Sensor(s).name(), Sensor::item(Some(Sensor(s))), format!("{} failed", Sensor(s).name())));
     EnumType::new(
         "IsolatedSensor",
         "The sensor the FDI isolated",
@@ -680,14 +559,22 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
             V::parameter("bw_cutoff", 60.0, "", "Cut-off of the Butterworth low-pass [Hz]", |m| &mut m.bw_cutoff).within((0.1, 240.0)),
             V::integer_parameter("window", 21, "Samples in the Simpson window (odd; the report: 21)", |m| &mut m.window)
                 .within((3.0, MAX_WINDOW as f64)),
-            V::parameter("threshold_encoder", 2e-3, "rad", "Flag threshold of an encoder's window metric", |m| &mut m.threshold[0])
-                .within((1e-9, 10.0)),
-            V::parameter("threshold_tach", 2e-2, "rad/s", "Flag threshold of a tachometer's window metric", |m| &mut m.threshold[1])
-                .within((1e-9, 100.0)),
+            V::parameter("threshold_encoder", 2e-3, "rad", "Flag threshold of an encoder's window metric", |m| {
+                &mut m.threshold[SensorKind::Encoder as usize]
+            })
+            .within((1e-9, 10.0)),
+            V::parameter("threshold_tach", 2e-2, "rad/s", "Flag threshold of a tachometer's window metric", |m| {
+                &mut m.threshold[SensorKind::Tachometer as usize]
+            })
+            .within((1e-9, 100.0)),
             V::parameter("arming_time", 0.3, "s", "No flag before this time (the filters converge)", |m| &mut m.arming_time)
                 .within((0.0, 1e6)),
-            V::parameter("sigma_encoder", 1e-4, "rad", "Encoder noise the filters assume", |m| &mut m.sigma[0]).within((1e-9, 1.0)),
-            V::parameter("sigma_tach", 1e-3, "rad/s", "Tachometer noise the filters assume", |m| &mut m.sigma[1]).within((1e-9, 100.0)),
+            V::parameter("sigma_encoder", 1e-4, "rad", "Encoder noise the filters assume", |m| &mut m.sigma[SensorKind::Encoder as usize])
+                .within((1e-9, 1.0)),
+            V::parameter("sigma_tach", 1e-3, "rad/s", "Tachometer noise the filters assume", |m| {
+                &mut m.sigma[SensorKind::Tachometer as usize]
+            })
+            .within((1e-9, 100.0)),
             V::parameter("q_accel", 1e-2, "", "Process noise spectral density on the joint accelerations [rad2/s3]", |m| {
                 &mut m.process_noise
             })
@@ -697,7 +584,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
                 0.02,
                 "rad",
                 "Error of the filters' initial angle estimates (added to the first reading)",
-                |m| &mut m.initial_error[0],
+                |m| &mut m.initial_error[SensorKind::Encoder as usize],
             )
             .within((-std::f64::consts::PI, std::f64::consts::PI)),
             V::parameter(
@@ -705,7 +592,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
                 0.2,
                 "rad/s",
                 "Error of the filters' initial rate estimates (added to the first reading)",
-                |m| &mut m.initial_error[1],
+                |m| &mut m.initial_error[SensorKind::Tachometer as usize],
             )
             .within((-100.0, 100.0)),
             V::parameter("p0_angle", 1e-4, "rad", "Standard deviation the filters assume for their initial angles", |m| &mut m.p0[0])
@@ -731,7 +618,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
         ]);
         let names = sensors(N);
         for (s, name) in names.iter().enumerate() {
-            let unit = if s % 2 == 0 { "rad" } else { "rad/s" };
+            let unit = Sensor(s).kind().unit();
             vars.push(V::input(name, 0.0, unit, format!("Measured {name}"), move |m| &mut m.z[s]));
         }
         for i in 0..N {
@@ -753,7 +640,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
             ]);
         }
         for (s, name) in names.iter().enumerate() {
-            let unit = if s % 2 == 0 { "rad" } else { "rad/s" };
+            let unit = Sensor(s).kind().unit();
             vars.push(V::output(format!("metric_{name}"), unit, format!("Window metric of the {name} residual"), move |m| {
                 &mut m.metric[s]
             }));
@@ -857,7 +744,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
         self.dynamics = self.layout().into_iter().map(|(d, _)| d).collect();
         self.started = false;
         self.synced = false;
-        self.isolated = 0;
+        self.isolation = None;
+        self.isolated = Sensor::item(None);
         self.isolation_time = -1.0;
         self.detection_time = -1.0;
         self.metric = SVector::zeros();
@@ -877,7 +765,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
             // the initial error, with the confidence p0.
             let mut x0 = SVector::<f64, S>::zeros();
             for s in 0..S {
-                x0[measures::<S>(s)] = self.z[s] + self.initial_error[s % 2];
+                x0[Sensor(s).state::<S>()] = self.z[s] + Sensor(s).pick(self.initial_error);
             }
             let p0 = SMatrix::from_diagonal(&SVector::from_fn(|i, _| self.p0[usize::from(i >= N)].powi(2)));
             self.bank = self.layout().into_iter().map(|(_, without)| Filter::new(x0, p0, without)).collect();
@@ -887,7 +775,8 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
             self.estimates[f] = ekf.x;
         }
         for s in 0..S {
-            self.signal[s] = if self.replace && self.isolated == s as i64 + 1 { self.bank[s + 1].x[measures::<S>(s)] } else { self.z[s] };
+            let replaced = self.replace && self.isolation == Some(Sensor(s));
+            self.signal[s] = if replaced { self.bank[s + 1].x[Sensor(s).state::<S>()] } else { self.z[s] };
         }
     }
 
@@ -928,6 +817,7 @@ impl<A: FilterArm<N>, const N: usize, const S: usize> Model for EkfFdiN<A, N, S>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector2;
 
     /// Both joints along θ_r = (0.3 sin 2t, −0.2 sin 3t), measured exactly (the arm tracks its
     /// reference), with tachometer 2 reading zero from 0.6 s: the bank's run over 1 s.
@@ -987,14 +877,14 @@ mod tests {
             let stage = start + SVector::from([1e-3, -2e-3, 0.5, -0.7]) * 1e-3;
             assert!(bank.encoder_view(Dynamics::Nominal, &start).is_none());
             for s in 0..4 {
-                let view = bank.encoder_view(Dynamics::Failed(s), &start);
+                let view = bank.encoder_view(Dynamics::Failed(Sensor(s)), &start);
                 assert_eq!(view.is_some(), taken[s], "g = {g}, sensor {s}");
                 let Some(view) = view else { continue };
-                let hit = bank.arm.key(&bank.view(s, &stage).0) == view.key;
+                let hit = bank.arm.key(&bank.view(Sensor(s), &stage).0) == view.key;
                 assert_eq!(hit, g == 0.0, "g = {g}, sensor {s}: the view serves the later stage only in a horizontal plane");
                 for with_jacobian in [false, true] {
-                    let (fx, jac) = bank.rates(Dynamics::Failed(s), &stage, with_jacobian, &[&view]);
-                    let (fx_alone, jac_alone) = bank.rates(Dynamics::Failed(s), &stage, with_jacobian, &[]);
+                    let (fx, jac) = bank.rates(Dynamics::Failed(Sensor(s)), &stage, with_jacobian, &[&view]);
+                    let (fx_alone, jac_alone) = bank.rates(Dynamics::Failed(Sensor(s)), &stage, with_jacobian, &[]);
                     assert_eq!((fx.map(f64::to_bits), jac.map(f64::to_bits)), (fx_alone.map(f64::to_bits), jac_alone.map(f64::to_bits)));
                 }
             }
@@ -1025,7 +915,7 @@ mod tests {
                     Dynamics::OpenLoop => arm.acceleration(&q, &v, &bank.tau),
                     Dynamics::Failed(s) => {
                         let mut c = SVector::<f64, 4>::from([x[0], x[2], x[1], x[3]]);
-                        c[s] = bank.signal[s];
+                        c[s.0] = bank.signal[s.0];
                         let (cq, cv) = (Vector2::new(c[0], c[2]), Vector2::new(c[1], c[3]));
                         let (mass, bias) = arm.mass_and_bias(&cq, &cv);
                         arm.acceleration(&q, &v, &(mass * bank.commanded(&cq, &cv) + bias))
@@ -1039,10 +929,10 @@ mod tests {
                 for dynamics in [
                     Dynamics::Nominal,
                     Dynamics::OpenLoop,
-                    Dynamics::Failed(0),
-                    Dynamics::Failed(1),
-                    Dynamics::Failed(2),
-                    Dynamics::Failed(3),
+                    Dynamics::Failed(Sensor(0)),
+                    Dynamics::Failed(Sensor(1)),
+                    Dynamics::Failed(Sensor(2)),
+                    Dynamics::Failed(Sensor(3)),
                 ] {
                     let (fx, jac) = bank.rates(dynamics, &x, true, &[]);
                     // The closed form against the plain loop's central differences (δ = 1e-6:
@@ -1074,7 +964,7 @@ mod tests {
             let x = SVector::<f64, 6>::from([0.3, -0.21, 0.47, 0.52, 0.08, -0.33]);
             let mut central = bank.clone();
             central.differences = Differences::Central;
-            for dynamics in std::iter::once(Dynamics::OpenLoop).chain((0..6).map(Dynamics::Failed)) {
+            for dynamics in std::iter::once(Dynamics::OpenLoop).chain((0..6).map(|s| Dynamics::Failed(Sensor(s)))) {
                 let ((fx, jac), (fx_central, jac_central)) = (bank.rates(dynamics, &x, true, &[]), central.rates(dynamics, &x, true, &[]));
                 assert_eq!(fx, fx_central);
                 assert!((jac - jac_central).amax() < 1e-8 * jac.amax(), "g = {g}, {dynamics:?}: {jac} vs {jac_central}");

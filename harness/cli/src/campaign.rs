@@ -1,5 +1,5 @@
 //! `harness campaign SPEC.json`: a fault campaign over one system (the library's
-//! `harness::campaign`): its table as CSV, its provenance beside it, progress with an estimate
+//! `harness::studies::campaign`): its table as CSV, its provenance beside it, progress with an estimate
 //! of the time left. With `--output`, every finished run is also appended to `OUTPUT.partial`
 //! at once; a campaign killed midway resumes from there when run again with the same output.
 //! `--shard I/N` runs one block of the runs (a job array's task), `campaign merge` joins the
@@ -7,12 +7,12 @@
 
 use crate::{load_system, Trust};
 use anyhow::{bail, Context, Result};
-use harness::campaign::{
-    cannot_fork, columns, descriptions, every_fault, execute, header, provenance, row, runs, variable_of, Options, Shard, Spec,
-};
-use harness::columnar::{is_parquet, write_parquet, Column, Layout, TraceWriter};
 use harness::execution::Settings;
 use harness::output::{Output, Rules};
+use harness::studies::campaign::{
+    cannot_fork, columns, descriptions, every_fault, execute, header, provenance, row, runs, variable_of, Options, Shard, Spec,
+};
+use harness::studies::columnar::{is_parquet, write_parquet, Column, Layout, TraceWriter};
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -311,13 +311,13 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     (settings.isolate, settings.call_timeout) = (args.isolate, args.call_timeout);
     settings.check_times()?;
     // Before anything is listed or written: a spec every run would trip on is one error.
-    harness::campaign::check(&spec, &system, &settings)?;
+    harness::studies::campaign::check(&spec, &system, &settings)?;
     let infos = descriptions(&system)?;
     let faults = match &spec.faults {
         Some(list) => list.clone(),
         None => every_fault(&system, &infos),
     };
-    let asked = harness::campaign::count(&spec, &faults);
+    let asked = harness::studies::campaign::count(&spec, &faults);
     if asked > args.max_runs as u128 {
         bail!("{}: the campaign asks for {asked} runs, more than --max-runs {} (raise it to run them)", spec_path.display(), args.max_runs);
     }

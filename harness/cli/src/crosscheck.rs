@@ -9,11 +9,11 @@
 
 use crate::{apply_sets, load_system, parse_assignment, qualified, Trust};
 use anyhow::{bail, Context, Result};
-use harness::crosscheck::{compare, html_escape, read_trace, Agreement, Band};
 use harness::execution::{Method, Settings, Simulation};
 use harness::loading::{Causality, VarType};
 use harness::observer::MemoryObserver;
 use harness::output::{Output, Rules};
+use harness::studies::crosscheck::{compare, html_escape, read_trace, Agreement, Band};
 use harness::system::{Descriptions, ParameterValue, System};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -425,7 +425,7 @@ fn plot_failures(report: &Report, ours: &MemoryObserver, dir: &Path) -> Result<V
             let (Some(mine), Some(other)) = (ours.series(&a.signal), theirs.series(&a.signal)) else { continue };
             let path = dir.join(format!("{}-{}.png", t.tool, a.signal.replace(['.', '[', ']', '/'], "_")));
             let series = [("harness", ours.time.as_slice(), mine.as_slice()), (t.tool.as_str(), theirs.time.as_slice(), other.as_slice())];
-            harness::plot::write_comparison(&path, &format!("{} in {} and the harness", a.signal, t.tool), &series)?;
+            harness::studies::plot::write_comparison(&path, &format!("{} in {} and the harness", a.signal, t.tool), &series)?;
             plots.push((t.tool.clone(), a.signal.clone(), path));
         }
     }

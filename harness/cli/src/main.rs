@@ -9,11 +9,11 @@ mod supervise;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use harness::crosscheck::{InputTable, RefOpt};
 use harness::execution::{Method, Settings, Simulation};
 use harness::loading::{self, ModelInfo, VarType};
 use harness::manipulator::Scenario;
 use harness::observer::{CsvObserver, MemoryObserver, Observer, Observers, Unprefixed, Writing};
+use harness::studies::crosscheck::{InputTable, RefOpt};
 use harness::system::{ParameterValue, System};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -228,8 +228,8 @@ struct TuneArgs {
     /// An SSP archive (.ssp) or SSD file (.ssd)
     system: PathBuf,
     /// A tuned parameter: instance.variable=start:lower:upper (repeat)
-    #[arg(long = "param", required = true, value_parser = harness::tune::Parameter::parse)]
-    params: Vec<harness::tune::Parameter>,
+    #[arg(long = "param", required = true, value_parser = harness::studies::tune::Parameter::parse)]
+    params: Vec<harness::studies::tune::Parameter>,
     #[arg(long, value_enum)]
     cost: CostKind,
     /// The recorded variables the cost reads (see --cost)
@@ -255,8 +255,8 @@ struct TuneArgs {
     max_evaluations: usize,
     /// An equality constraint on each run: instance.variable@time=target[~tolerance] (repeat);
     /// met by an augmented Lagrangian (Example 3's joint angles: plant.theta_1@4=1)
-    #[arg(long = "constraint", value_parser = harness::tune::Constraint::parse)]
-    constraints: Vec<harness::tune::Constraint>,
+    #[arg(long = "constraint", value_parser = harness::studies::tune::Constraint::parse)]
+    constraints: Vec<harness::studies::tune::Constraint>,
 }
 
 #[derive(Subcommand)]
@@ -609,15 +609,15 @@ fn run(args: RunArgs) -> Result<()> {
             Some(names) => names.iter().map(|n| n.strip_prefix(&prefix).unwrap_or(n).to_string()).collect(),
             None => memory.columns.iter().take(6).cloned().collect(),
         };
-        harness::plot::write_png(path, &memory.select(&wanted)?, &system.name)?;
+        harness::studies::plot::write_png(path, &memory.select(&wanted)?, &system.name)?;
     }
     if let Some(path) = &args.output {
         eprintln!("{} rows to t = {} s written to {}", ended.rows, simulation.time_at(ended.tick), path.display());
         // A supervisor renames the file once this process ended: until then it is the partial.
         let written = if supervised { harness::output::Output::in_progress_of(path) } else { path.clone() };
         let size = std::fs::metadata(written).map(|m| m.len()).unwrap_or(0);
-        if ref_opt.is_some() && size > harness::crosscheck::MAX_CSV_BYTES {
-            let every = (size as f64 / harness::crosscheck::MAX_CSV_BYTES as f64 * args.output_every as f64).ceil();
+        if ref_opt.is_some() && size > harness::studies::crosscheck::MAX_CSV_BYTES {
+            let every = (size as f64 / harness::studies::crosscheck::MAX_CSV_BYTES as f64 * args.output_every as f64).ceil();
             log::warn!(target: "harness", "{}: {size} bytes, over the cross-check rules' 1 MB: record fewer variables (--observe) or thin the rows (--output-every {every})", path.display());
         }
     }
@@ -655,7 +655,7 @@ fn tune(args: TuneArgs) -> Result<()> {
     if !(t0.is_finite() && tf.is_finite() && t0 < tf && t0 >= settings.start_time && tf <= settings.stop_time) {
         bail!("--window {t0} {tf}: the cost window must be t0 < tf within the run, {} to {} s", settings.start_time, settings.stop_time);
     }
-    let cost: Box<dyn harness::tune::Cost> = match args.cost {
+    let cost: Box<dyn harness::studies::tune::Cost> = match args.cost {
         CostKind::Eq22 => {
             let [reference, angle, mode] = &args.columns[..] else { bail!("--cost eq22 needs --columns REFERENCE,ANGLE,MODE") };
             Box::new(experiments::Eq22 {
@@ -670,7 +670,7 @@ fn tune(args: TuneArgs) -> Result<()> {
         }
         CostKind::Eq24 => Box::new(experiments::Eq24 { modes: args.columns.clone(), t0, tf }),
     };
-    let tuned = harness::tune::tune(&system, &settings, &args.params, cost.as_ref(), &args.constraints, args.max_evaluations)?;
+    let tuned = harness::studies::tune::tune(&system, &settings, &args.params, cost.as_ref(), &args.constraints, args.max_evaluations)?;
     println!("{:<24} {:>14} {:>14}", "parameter", "start", "tuned");
     for (p, v) in args.params.iter().zip(&tuned.values) {
         let at_bound = if (*v - p.lower).abs() <= 1e-6 * (p.upper - p.lower) || (*v - p.upper).abs() <= 1e-6 * (p.upper - p.lower) {

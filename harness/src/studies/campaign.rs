@@ -14,7 +14,7 @@
 //! many fault times (a condition's runs share a walk of their own). The arithmetic is the same
 //! as a full run's, so the rows are the same byte for byte (tested).
 
-use crate::columnar::{Column, Kind};
+use super::columnar::{Column, Kind};
 use crate::execution::{Fork, Pause, Settings, Simulation};
 use crate::loading::{self, Causality, ModelInfo, VarType};
 use crate::manipulator::{Action, Event, EventValue, Scenario};

@@ -5,8 +5,8 @@
 use experiments::{Eq22, Eq24};
 use harness::execution::{Method, Settings, Simulation};
 use harness::observer::MemoryObserver;
+use harness::studies::tune::{tune, Constraint, Cost, Parameter};
 use harness::system::System;
-use harness::tune::{tune, Constraint, Cost, Parameter};
 use std::path::Path;
 
 fn example2() -> System {

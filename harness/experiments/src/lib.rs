@@ -4,7 +4,7 @@
 //! - [`Eq24`]: Σ_i ∫ q_i² dt over [t0, tf] (Example 3).
 
 use harness::observer::MemoryObserver;
-use harness::tune::{integrate, Cost};
+use harness::studies::tune::{integrate, Cost};
 
 /// EQ 22 on (reference, angle, mode) columns, weights α and β.
 #[derive(Clone, Debug)]
