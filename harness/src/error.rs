@@ -56,7 +56,7 @@ pub enum Error {
         if log.is_empty() { String::new() } else { format!("; its last log lines:\n  {}", log.join("\n  ")) })]
     Died { instance: String, function: String, how: String, time: Option<f64>, log: Vec<String> },
     /// An output that is NaN or infinite, named by the instance that produced it.
-    #[error("instance \"{instance}\": output {variable} is {value}{} (pass --allow-non-finite to let it through)",
+    #[error("instance \"{instance}\": output {variable} is {value}{} (`allow_non_finite` lets it through)",
         time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
     NonFinite { instance: String, variable: String, value: f64, time: Option<f64> },
     /// The run was stopped by a signal (SIGINT, SIGTERM, SIGHUP) at a step boundary.
@@ -83,3 +83,39 @@ impl Error {
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// The settings a message names, in backticks, as the library spells them (`Settings`,
+/// `ReadOptions`, `output::Rules` fields, the parameter bindings), and the command line's
+/// flags for them: a front end shows its own words ([`in_terms`]).
+pub const SETTINGS_AND_FLAGS: [(&str, &str); 6] = [
+    ("`allow_non_finite`", "--allow-non-finite"),
+    ("`max_ticks`", "--max-steps"),
+    ("`set`", "--set"),
+    ("`follow_links`", "--force"),
+    ("`max_unpacked_size`", "--max-unpacked-size"),
+    ("`allow_outside_sources`", "--allow-outside-sources"),
+];
+
+/// A message with the settings it names in a front end's words (`terms`: the library's name,
+/// the front end's), e.g. the command line's flags ([`SETTINGS_AND_FLAGS`]).
+pub fn in_terms(message: &str, terms: &[(&str, &str)]) -> String {
+    terms.iter().fold(message.to_string(), |m, (ours, theirs)| m.replace(ours, theirs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The library names its own settings; the command line shows its flags for them.
+    #[test]
+    fn a_message_names_the_setting_and_the_command_line_shows_its_flag() {
+        let e = Error::NonFinite { instance: "m".into(), variable: "y".into(), value: f64::NAN, time: Some(0.5) }.to_string();
+        assert!(e.ends_with("(`allow_non_finite` lets it through)"), "{e}");
+        assert!(!e.contains("--"), "{e}");
+        let shown = in_terms(&e, &SETTINGS_AND_FLAGS);
+        assert!(shown.ends_with("(--allow-non-finite lets it through)"), "{shown}");
+        for (ours, flag) in SETTINGS_AND_FLAGS {
+            assert!(ours.starts_with('`') && ours.ends_with('`') && flag.starts_with("--"));
+        }
+    }
+}

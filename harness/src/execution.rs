@@ -255,7 +255,7 @@ impl Simulation {
         let n = (stop - start) / step;
         if n > settings.max_ticks as f64 + 0.5 {
             return Err(Error::Settings(format!(
-                "the run has {n:.3e} steps ({start}..{stop} s at {step} s), more than the limit of {} (a wrong step size? raise the limit with --max-steps)",
+                "the run has {n:.3e} steps ({start}..{stop} s at {step} s), more than the limit of {} (a wrong step size? raise `max_ticks`)",
                 settings.max_ticks
             )));
         }

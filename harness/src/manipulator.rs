@@ -356,7 +356,7 @@ impl Manipulator {
                 // said here, not by the FMU at the event's tick with the run half done.
                 _ if v.variability != Variability::Tunable => {
                     return Err(bad(format!(
-                        "{}.{} is a {} {}, which cannot change during a run (set it before: --set or the system's bindings)",
+                        "{}.{} is a {} {}, which cannot change during a run (set it before the run: `set` or the system's bindings)",
                         e.model,
                         e.variable,
                         v.variability.as_str(),

@@ -68,7 +68,7 @@ impl Output {
         let mut target = target.to_path_buf();
         match std::fs::symlink_metadata(&target) {
             Ok(m) if m.file_type().is_symlink() && !rules.follow_links => {
-                return Err(refuse(&target, "is a symbolic link: refusing to replace what it points to (pass --force to write there)"));
+                return Err(refuse(&target, "is a symbolic link: refusing to replace what it points to (`follow_links` writes there)"));
             }
             Ok(m) if m.file_type().is_symlink() => target = target.canonicalize().map_err(Error::io("resolving", &target))?,
             _ => {}

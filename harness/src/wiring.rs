@@ -1162,7 +1162,7 @@ pub fn apply_parameters(system: &System, nodes: &mut [Node]) -> Result<(), Error
             set_one(&mut node.instance, v, &value).map_err(|e| binding(format!("setting {}.{name} = {}: {e}", c.name, value.text())))?;
         }
         for (name, value) in &c.overrides {
-            let set = |message: String| Error::Settings(format!("--set {}.{name}: {message}", c.name));
+            let set = |message: String| Error::Settings(format!("parameter {}.{name}: {message}", c.name));
             let v = info.variable(name).ok_or_else(|| set(format!("{} has no variable \"{name}\"", info.model_name)))?;
             let value = parameter_value(v, &info, value).map_err(set)?;
             set_one(&mut node.instance, v, &value).map_err(|e| set(e.to_string()))?;

@@ -359,6 +359,11 @@ enum Rows {
     Shared(harness::supervised::RowSender),
 }
 
+/// A library message with the settings it names as this command line's flags.
+pub(crate) fn in_flags(message: &str) -> String {
+    harness::error::in_terms(message, &harness::error::SETTINGS_AND_FLAGS)
+}
+
 /// An exit status a command ends with, its messages already printed.
 #[derive(Debug)]
 struct ExitStatus(u8);
@@ -580,7 +585,7 @@ fn run(args: RunArgs) -> Result<()> {
         Err(e) => {
             match (&args.output, committed) {
                 (Some(path), Ok(())) => eprintln!("results up to the failure are in {}", path.display()),
-                (_, Err(c)) => eprintln!("error: {c}"),
+                (_, Err(c)) => eprintln!("error: {}", in_flags(&c.to_string())),
                 _ => {}
             }
             return Err(e.into());
@@ -828,7 +833,7 @@ fn main() -> std::process::ExitCode {
         Err(e) => {
             // Stopped by a signal: the shell's convention, 128 + the signal's number.
             if let Some(harness::Error::Interrupted { signal, .. }) = e.downcast_ref::<harness::Error>() {
-                eprintln!("error: {e:#}");
+                eprintln!("error: {}", in_flags(&format!("{e:#}")));
                 return std::process::ExitCode::from((128 + signal) as u8);
             }
             if let Some(ExitStatus(code)) = e.downcast_ref::<ExitStatus>() {
@@ -838,7 +843,7 @@ fn main() -> std::process::ExitCode {
             if e.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) {
                 return std::process::ExitCode::SUCCESS;
             }
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", in_flags(&format!("{e:#}")));
             std::process::ExitCode::FAILURE
         }
     }

@@ -188,7 +188,7 @@ impl Supervisor {
             failure.get_or_insert(e);
         }
         if let Some(e) = failure {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", crate::in_flags(&e.to_string()));
             return 1;
         }
         if let Some(signal) = killed_by {

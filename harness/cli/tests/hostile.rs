@@ -277,8 +277,8 @@ fn bad_settings_get_clear_messages() {
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["--stop-time", "1e8"], "more than the limit of 100000000"),
         (vec!["--rate", "ghost=2"], "rate for \"ghost\": no such instance"),
-        (vec!["--set", "Gain.nope=1"], "--set Gain.nope: Gain has no variable \"nope\""),
-        (vec!["--set", "Gain.k=abc"], "--set Gain.k: \"abc\" is not a number (k is Real)"),
+        (vec!["--set", "Gain.nope=1"], "parameter Gain.nope: Gain has no variable \"nope\""),
+        (vec!["--set", "Gain.k=abc"], "parameter Gain.k: \"abc\" is not a number (k is Real)"),
     ];
     for (extra, message) in cases {
         let mut args = vec!["run", g];
@@ -305,7 +305,7 @@ fn an_integer_out_of_range_is_an_error_not_a_clamp() {
     let s = Sandbox::new();
     // JointSensors' seed is an Int32 parameter.
     let out = s.run(&["run", dist("fmi2", "JointSensors").to_str().unwrap(), "--stop-time", "0.01", "--set", "JointSensors.seed=1e20"]);
-    s.refused(&out, &["--set JointSensors.seed", "100000000000000000000 is outside the Int32 range"]);
+    s.refused(&out, &["parameter JointSensors.seed", "100000000000000000000 is outside the Int32 range"]);
 }
 
 #[test]

@@ -77,7 +77,7 @@ pub fn unpack(
         return Err(refuse(
             archive,
             format!(
-                "declares {declared} bytes unpacked (the largest entry \"{}\"), more than the limit of {limit} (see --max-unpacked-size)",
+                "declares {declared} bytes unpacked (the largest entry \"{}\"), more than the limit of {limit} (see `max_unpacked_size`)",
                 largest.1
             ),
         ));
@@ -117,7 +117,7 @@ pub fn unpack(
         if copied > allowance {
             return Err(refuse(
                 archive,
-                format!("unpacks to more than the limit of {limit} bytes (at \"{name}\"; see --max-unpacked-size)"),
+                format!("unpacks to more than the limit of {limit} bytes (at \"{name}\"; see `max_unpacked_size`)"),
             ));
         }
         file.flush().map_err(Error::io("writing", &target))?;

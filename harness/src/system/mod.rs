@@ -331,7 +331,7 @@ fn resolve(base: &Path, source: &str, options: &ReadOptions) -> Result<PathBuf, 
         Ok(path)
     } else {
         Err(format!(
-            "source \"{source}\" resolves to {}, outside the system's folder {} (pass --allow-outside-sources to allow it)",
+            "source \"{source}\" resolves to {}, outside the system's folder {} (`allow_outside_sources` allows it)",
             path.display(),
             root.display()
         ))
