@@ -13,6 +13,7 @@ use harness::studies::campaign::{
     cannot_fork, columns, descriptions, every_fault, execute, header, provenance, row, runs, variable_of, Options, Shard, Spec,
 };
 use harness::studies::columnar::{is_parquet, write_parquet, Column, Layout, TraceWriter};
+use harness::studies::journal::Journal;
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -237,69 +238,6 @@ fn beside(path: &Path, suffix: &str) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// A journal line's checksum: CRC-32 of the campaign's fingerprint and the row, so that a row
-/// edited, damaged or copied from another campaign's journal is not taken as run.
-fn journal_checksum(fingerprint: &str, row: &str) -> String {
-    let mut crc = crc32fast::Hasher::new();
-    crc.update(fingerprint.as_bytes());
-    crc.update(b"\n");
-    crc.update(row.as_bytes());
-    format!("{:08x}", crc.finalize())
-}
-
-/// A row as the journal holds it: its checksum, a tab, the row (with its newline).
-fn journal_line(fingerprint: &str, row: &str) -> String {
-    format!("{}\t{row}", journal_checksum(fingerprint, row))
-}
-
-/// The rows a killed campaign of the same provenance left in `journal` (a torn last line
-/// dropped); the journal rewritten to hold just those, ready for appending. A journal of
-/// another campaign is an error, unless it holds no row.
-fn resume(journal: &Path, fingerprint: &str, total: usize) -> Result<Vec<Option<String>>> {
-    let mut rows = vec![None; total];
-    // A journal is this campaign's own regular file: a link or anything else there is refused,
-    // never followed (rewriting it would write through the link).
-    if let Ok(m) = std::fs::symlink_metadata(journal) {
-        if !m.file_type().is_file() {
-            bail!("{}: the campaign's journal is not a regular file (a link, a folder, a device): remove it", journal.display());
-        }
-    }
-    if journal.exists() {
-        let text = std::fs::read_to_string(journal).with_context(|| format!("reading {}", journal.display()))?;
-        let mut lines = text.split_inclusive('\n');
-        let same = lines.next().map(str::trim_end) == Some(fingerprint);
-        if !same && text.lines().nth(1).is_some() {
-            bail!(
-                "{} is from another campaign (its spec, FMUs, harness or --wall-time differ): delete it, or write to another --output",
-                journal.display()
-            );
-        }
-        // Only a line cut by the kill (the last, without its newline) is dropped; any other
-        // that is not as written (its checksum, its run number) is an error naming its line.
-        for (k, line) in lines.enumerate().filter(|(_, l)| same && l.ends_with('\n')) {
-            let bad = |why: &str| {
-                anyhow::anyhow!(
-                    "{}:{}: {why}: {:?} (delete the journal to run the campaign again)",
-                    journal.display(),
-                    k + 2,
-                    line.trim_end()
-                )
-            };
-            let (sum, row) = line.split_once('\t').ok_or_else(|| bad("a journal line without its checksum"))?;
-            if sum != journal_checksum(fingerprint, row) {
-                return Err(bad("a journal line whose checksum does not match (edited or damaged)"));
-            }
-            let index = row.split(',').next().and_then(|i| i.parse::<usize>().ok()).filter(|i| *i < total);
-            let index = index.ok_or_else(|| bad(&format!("a row without a run number below {total}")))?;
-            rows[index] = Some(row.to_string());
-        }
-    }
-    let mut text = format!("{fingerprint}\n");
-    rows.iter().flatten().for_each(|r| text.push_str(&journal_line(fingerprint, r)));
-    std::fs::write(journal, text).with_context(|| format!("writing {}", journal.display()))?;
-    Ok(rows)
-}
-
 pub fn run(args: CampaignArgs) -> Result<()> {
     if let Some(MergeCommand::Merge { shards, output }) = &args.merge {
         return merge(shards, output);
@@ -346,10 +284,12 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     check_outputs(&args.output.iter().chain(&args.traces).map(PathBuf::as_path).collect::<Vec<_>>(), rules)?;
     let table_output = args.output.as_deref().map(|o| Output::create_as(o, rules, ".writing")).transpose()?;
     let fingerprint = format!("# {origin}");
-    let journal = args.output.as_deref().map(|o| beside(o, ".partial"));
-    let mut rows = match &journal {
-        Some(path) => resume(path, &fingerprint, list.len())?,
-        None => vec![None; list.len()],
+    let (journal, mut rows) = match args.output.as_deref() {
+        Some(table) => {
+            let (journal, rows) = Journal::resume(&beside(table, ".partial"), &fingerprint, list.len())?;
+            (Some(journal), rows)
+        }
+        None => (None, vec![None; list.len()]),
     };
     let mine = args.shard.map_or(0..list.len(), |s| s.runs(list.len()));
     let before = rows.iter().flatten().count();
@@ -367,7 +307,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
             (false, false) => "",
         },
         match &journal {
-            Some(path) if before > 0 => format!("; resuming: {before} done in {}", path.display()),
+            Some(journal) if before > 0 => format!("; resuming: {before} done in {}", journal.path().display()),
             _ => String::new(),
         }
     );
@@ -376,12 +316,6 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         eprintln!("notice: every run from the start (no forking): {why}");
         fork = false;
     }
-    let appending = match &journal {
-        Some(path) => {
-            Some(Mutex::new(std::fs::OpenOptions::new().append(true).open(path).with_context(|| format!("opening {}", path.display()))?))
-        }
-        None => None,
-    };
     let skip: Vec<bool> = rows.iter().enumerate().map(|(i, r)| r.is_some() || !mine.contains(&i)).collect();
     let todo = skip.iter().filter(|s| !**s).count();
     let bar = indicatif::ProgressBar::new(todo as u64);
@@ -414,11 +348,8 @@ pub fn run(args: CampaignArgs) -> Result<()> {
             }
         }
         let line = row(&spec, i, &list[i], outcome, args.wall_time);
-        if let Some(file) = &appending {
-            let mut file = file.lock().unwrap_or_else(|p| p.into_inner());
-            if let Err(e) = file.write_all(journal_line(&fingerprint, &line).as_bytes()).and_then(|()| file.flush()) {
-                written.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-            }
+        if let Some(Err(e)) = journal.as_ref().map(|j| j.append(&line)) {
+            written.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
         }
         fresh.lock().unwrap_or_else(|p| p.into_inner()).push((i, line));
         bar.inc(1);
@@ -449,8 +380,8 @@ pub fn run(args: CampaignArgs) -> Result<()> {
             origin["forked"] = fork.into();
             origin["wallSeconds"] = elapsed.into();
             write_provenance(path, &origin, rules)?;
-            if let Some(journal) = &journal {
-                std::fs::remove_file(journal).with_context(|| format!("removing {}", journal.display()))?;
+            if let Some(journal) = journal {
+                journal.remove()?;
             }
         }
         _ => print!("{text}"),
