@@ -10,9 +10,14 @@
 //! allocated here, before the first step.
 
 use crate::loading::{Causality, Instance, ModelInfo, Value, VarInfo, VarType};
-use crate::system::{ParameterValue, System};
+use crate::system::System;
 use crate::units::Unit;
 use crate::Error;
+use inputs::Inputs;
+pub use parameters::{apply_parameters, get_one, hex_bytes, parameter_value, set_one};
+
+mod inputs;
+mod parameters;
 
 /// What a scenario event does to a number.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -87,12 +92,10 @@ pub struct Ports<T, S, M> {
     pub ty: Option<VarType>,
     pub in_vrs: Vec<u32>,
     in_first: Vec<usize>,
-    /// Where each input value comes from (`None`: unconnected, kept at `base`). Private, as
-    /// `base` and `in_mods` are: whatever changes them must clear `held` (`connect` and the
-    /// setters below).
-    sources: Vec<Option<S>>,
-    base: Vec<T>,
-    in_mods: Vec<M>,
+    /// Where each input value comes from, its base value and modifier, and whether the FMU
+    /// holds the values the port last gave (`inputs.rs`: only a change that drops that can
+    /// touch them).
+    inputs: Inputs<T, S, M>,
     pub in_buf: Vec<T>,
     pub out_vrs: Vec<u32>,
     out_first: Vec<usize>,
@@ -102,13 +105,6 @@ pub struct Ports<T, S, M> {
     pub out_buf: Vec<T>,
     /// Int64/UInt64 outputs: each value's f64 shadow slot.
     shadows: Vec<usize>,
-    /// No input is connected and the FMU holds `in_buf` as this port last gave it. Then the
-    /// values can only change with `base` or `in_mods`, so they are neither worked out nor
-    /// given again until one does (a scenario's override of an unconnected input: once, not
-    /// at every step). Cleared where those change (`input`, `connect`, `set_modifiers`, `set_base`,
-    /// `clear_modifiers`) and where the FMU's inputs may have moved under the port: `load` (its
-    /// state set) and `clear_inputs` (a reset).
-    held: bool,
 }
 
 /// Each variable's value range, from the first value of each (`first`) and the count of all.
@@ -128,9 +124,7 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
             ty: Some(ty),
             in_vrs: vec![],
             in_first: vec![],
-            sources: vec![],
-            base: vec![],
-            in_mods: vec![],
+            inputs: Inputs::default(),
             in_buf: vec![],
             out_vrs: vec![],
             out_first: vec![],
@@ -138,7 +132,6 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
             out_mods: vec![],
             out_buf: vec![],
             shadows: vec![],
-            held: false,
         }
     }
 
@@ -148,22 +141,21 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
         if let Some(i) = self.in_vrs.iter().position(|x| *x == vr) {
             return self.in_first[i];
         }
-        let first = self.sources.len();
-        self.held = false;
+        let first = self.inputs.count();
         self.in_vrs.push(vr);
         self.in_first.push(first);
-        self.sources.resize(first + count, None);
-        self.base.resize(first + count, T::default());
-        self.in_mods.resize(first + count, M::default());
+        let c = self.inputs.change();
+        c.sources.resize(first + count, None);
+        c.base.resize(first + count, T::default());
+        c.mods.resize(first + count, M::default());
         self.in_buf.resize(first + count, T::default());
         first
     }
 
     /// Connect the input values from `first` on; whether any was connected already.
     fn connect(&mut self, first: usize, sources: impl Iterator<Item = S>) -> bool {
-        self.held = false;
         let mut already = false;
-        for (slot, source) in self.sources[first..].iter_mut().zip(sources) {
+        for (slot, source) in self.inputs.change().sources[first..].iter_mut().zip(sources) {
             already |= slot.replace(source).is_some();
         }
         already
@@ -195,7 +187,7 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
 
     /// The value ranges of the inputs, variable by variable.
     fn input_ranges(&self) -> impl Iterator<Item = (u32, std::ops::Range<usize>)> + '_ {
-        ranges(&self.in_vrs, &self.in_first, self.sources.len())
+        ranges(&self.in_vrs, &self.in_first, self.inputs.count())
     }
 
     /// The value ranges of the outputs, variable by variable.
@@ -209,38 +201,37 @@ impl<T: Clone + Default, S: Copy, M: Clone + Default> Ports<T, S, M> {
 
     /// A scenario's change of input values `first..first + count`.
     pub fn set_modifiers(&mut self, first: usize, count: usize, modifier: &M) {
-        self.in_mods[first..first + count].fill(modifier.clone());
-        self.held = false;
+        self.inputs.change().mods[first..first + count].fill(modifier.clone());
     }
 
     /// The values unconnected inputs `range` keep (the FMU's own, read in initialization mode).
     fn set_base(&mut self, range: std::ops::Range<usize>) -> &mut [T] {
-        self.held = false;
-        &mut self.base[range]
+        &mut self.inputs.change().base[range]
     }
 
     fn clear_modifiers(&mut self) {
-        self.in_mods.iter_mut().chain(self.out_mods.iter_mut()).for_each(|m| *m = Default::default());
-        self.held = false;
+        self.inputs.change().mods.iter_mut().chain(self.out_mods.iter_mut()).for_each(|m| *m = Default::default());
     }
 
     fn save(&self) -> SavedPorts<T, M> {
         SavedPorts {
-            base: self.base.clone(),
+            base: self.inputs.base().to_vec(),
             out_buf: self.out_buf.clone(),
-            in_mods: self.in_mods.clone(),
+            in_mods: self.inputs.mods().to_vec(),
             out_mods: self.out_mods.clone(),
         }
     }
 
     /// Whether the saved values fit these ports (a scenario resolved since may have added some).
     fn load(&mut self, saved: &SavedPorts<T, M>) -> bool {
-        let fits = saved.base.len() == self.base.len() && saved.out_buf.len() == self.out_buf.len();
-        self.held = false;
+        let fits = saved.base.len() == self.inputs.base().len() && saved.out_buf.len() == self.out_buf.len();
+        // The FMU's state was set: its inputs may have moved under the port.
+        self.inputs.forget();
         if fits {
-            self.base.clone_from(&saved.base);
+            let c = self.inputs.change();
+            c.base.clone_from(&saved.base);
+            c.mods.clone_from(&saved.in_mods);
             self.out_buf.clone_from(&saved.out_buf);
-            self.in_mods.clone_from(&saved.in_mods);
             self.out_mods.clone_from(&saved.out_mods);
         }
         fits
@@ -268,11 +259,11 @@ impl NumberPorts {
     /// The value input value `i` is given: its source (or base) with its modifier.
     #[inline]
     pub fn input_value(&self, i: usize, values: &[f64]) -> f64 {
-        let raw = match self.sources[i] {
+        let raw = match self.inputs.sources()[i] {
             Some(s) => values[s.slot] * s.factor + s.offset,
-            None => self.base[i],
+            None => self.inputs.base()[i],
         };
-        self.in_mods[i].apply(raw)
+        self.inputs.mods()[i].apply(raw)
     }
 
     /// Compute every input value into `in_buf`, fitted to the type by `fit`; with `TRACK`,
@@ -280,10 +271,11 @@ impl NumberPorts {
     #[inline(always)]
     fn fill<const TRACK: bool>(&mut self, values: &[f64], fit: impl Fn(f64) -> Result<f64, String>) -> Result<bool, (usize, String)> {
         let mut changed = false;
-        for (i, (source, modifier)) in self.sources.iter().zip(&self.in_mods).enumerate() {
+        let (sources, base, mods) = (self.inputs.sources(), self.inputs.base(), self.inputs.mods());
+        for (i, (source, modifier)) in sources.iter().zip(mods).enumerate() {
             let raw = match source {
                 Some(s) => values[s.slot] * s.factor + s.offset,
-                None => self.base[i],
+                None => base[i],
             };
             let v = fit(modifier.apply(raw)).map_err(|m| (i, m))?;
             if TRACK {
@@ -305,15 +297,15 @@ impl ExactPorts {
     pub fn input_value(&self, i: usize, values: &[f64], exact: &[Value], out: &mut Value) -> Result<(), String> {
         let ty = self.ty.unwrap_or(VarType::Int64);
         let converted;
-        let source: &Value = match self.sources[i] {
+        let source: &Value = match self.inputs.sources()[i] {
             Some(ExactSource::Same(slot)) => &exact[slot],
             Some(ExactSource::Number(s)) => {
                 converted = integer_value(ty, values[s.slot] * s.factor + s.offset)?;
                 &converted
             }
-            None => &self.base[i],
+            None => &self.inputs.base()[i],
         };
-        self.in_mods[i].apply_to(source, out);
+        self.inputs.mods()[i].apply_to(source, out);
         if let Value::Integer(v) = out {
             check_range(ty, *v)?;
         }
@@ -437,7 +429,7 @@ impl Node {
     #[inline(never)]
     fn set_other_numbers<const TRACK: bool>(&mut self, port: usize, values: &[f64]) -> Result<bool, Error> {
         let p = &mut self.ports[port];
-        if p.held {
+        if p.inputs.held() {
             return Ok(false);
         }
         let ty = p.ty.unwrap_or(VarType::Real);
@@ -450,7 +442,7 @@ impl Node {
         };
         let p = &mut self.ports[port];
         self.instance.set_numbers(ty, &p.in_vrs, &p.in_buf)?;
-        p.held = p.sources.iter().all(Option::is_none);
+        p.inputs.given();
         Ok(TRACK && changed)
     }
 
@@ -649,7 +641,7 @@ impl Node {
             let ty = p.ty.unwrap_or(VarType::Real);
             let ranges: Vec<_> = p.input_ranges().collect();
             for (vr, range) in ranges {
-                if p.sources[range.clone()].iter().any(Option::is_none) {
+                if p.inputs.sources()[range.clone()].iter().any(Option::is_none) {
                     self.instance.get_numbers(ty, &[vr], p.set_base(range))?;
                 }
             }
@@ -658,7 +650,7 @@ impl Node {
             let ty = p.ty.unwrap_or(VarType::String);
             let ranges: Vec<_> = p.input_ranges().collect();
             for (vr, range) in ranges {
-                if p.sources[range.clone()].iter().any(Option::is_none) {
+                if p.inputs.sources()[range.clone()].iter().any(Option::is_none) {
                     self.instance.get_values(ty, &[vr], p.set_base(range))?;
                 }
             }
@@ -683,7 +675,8 @@ impl Node {
     pub fn clear_inputs(&mut self) {
         self.ports.iter_mut().for_each(|p| {
             p.in_buf.iter_mut().for_each(|v| *v = f64::NAN);
-            p.held = false;
+            // A reset: the FMU's inputs are its starts again.
+            p.inputs.forget();
         });
         self.exact_ports.iter_mut().for_each(|p| p.in_buf.iter_mut().for_each(|v| *v = Value::Number(f64::NAN)));
     }
@@ -1032,10 +1025,10 @@ impl Network {
         let mut stepped = vec![false; self.values.len()];
         for node in &self.nodes {
             for p in &node.ports {
-                p.sources.iter().flatten().for_each(|s| stepped[s.slot] = true);
+                p.inputs.sources().iter().flatten().for_each(|s| stepped[s.slot] = true);
             }
             for p in &node.exact_ports {
-                for s in p.sources.iter().flatten() {
+                for s in p.inputs.sources().iter().flatten() {
                     if let ExactSource::Number(s) = s {
                         stepped[s.slot] = true;
                     }
@@ -1072,140 +1065,6 @@ impl Network {
     /// (instance names may contain dots too).
     pub fn split(&self, full: &str) -> Option<(usize, String)> {
         full.match_indices('.').rev().find_map(|(at, _)| self.index(&full[..at]).map(|i| (i, full[at + 1..].to_string())))
-    }
-}
-
-/// A parameter value as the value variable `var` takes: numbers fitted to its type, items of
-/// an enumeration by name, command-line text read by the type.
-pub fn parameter_value(var: &VarInfo, info: &ModelInfo, value: &ParameterValue) -> Result<Value, String> {
-    let ty = var.ty;
-    let not_a = |what: &str| format!("{what} is not a value of {} ({} is {})", var.name, var.name, var.type_name);
-    let number = |x: f64| -> Result<Value, String> {
-        match ty {
-            VarType::String | VarType::Binary | VarType::Other => Err(not_a(&x.to_string())),
-            VarType::Int64 | VarType::UInt64 => integer_value(ty, x),
-            _ => fit(ty, x).map(Value::Number),
-        }
-    };
-    match value {
-        ParameterValue::Real(r) => number(*r),
-        ParameterValue::Integer(i) => match ty {
-            VarType::Int64 | VarType::UInt64 => check_range(ty, *i).map(|_| Value::Integer(*i)),
-            // The harness writes an item as its value (system::written): it must be one.
-            VarType::Enumeration => match info.enumeration(var) {
-                Some(e) if i64::try_from(*i).ok().and_then(|v| e.name_of(v)).is_none() => {
-                    Err(format!("{i} is not a value of {} ({})", e.name, e.listing()))
-                }
-                _ => check_range(ty, *i).map(|_| Value::Number(*i as f64)),
-            },
-            _ if ty.is_integer() => check_range(ty, *i).map(|_| Value::Number(*i as f64)),
-            _ => number(*i as f64),
-        },
-        ParameterValue::Boolean(b) => number(*b as u8 as f64),
-        ParameterValue::Enumeration(text) | ParameterValue::String(text) | ParameterValue::Cli(text) => {
-            let cli = matches!(value, ParameterValue::Cli(_));
-            match ty {
-                VarType::String => Ok(Value::Text(text.clone())),
-                VarType::Binary => {
-                    hex_bytes(text).map(Value::Bytes).ok_or_else(|| format!("\"{text}\" is not hexadecimal bytes ({} is Binary)", var.name))
-                }
-                VarType::Enumeration => match info.enumeration(var) {
-                    Some(e) => match e.value_of(text.trim()) {
-                        Some(v) => Ok(Value::Number(v as f64)),
-                        None => match text.trim().parse::<i128>() {
-                            Ok(i) if cli => check_range(ty, i).map(|_| Value::Number(i as f64)),
-                            _ => Err(format!("\"{text}\" is not an item of {} ({})", e.name, e.listing())),
-                        },
-                    },
-                    None => Err(format!("\"{text}\" names nothing: {} has no enumeration type", var.name)),
-                },
-                VarType::Boolean if cli => match text.trim() {
-                    "true" | "1" => Ok(Value::Number(1.0)),
-                    "false" | "0" => Ok(Value::Number(0.0)),
-                    _ => Err(format!("\"{text}\" is not true or false ({} is Boolean)", var.name)),
-                },
-                VarType::Boolean => Err(format!("\"{text}\" is not true or false ({} is Boolean)", var.name)),
-                VarType::Other => Err(format!("{} parameters are not supported", var.type_name)),
-                _ if cli => match text.trim().parse::<i128>() {
-                    Ok(i) => parameter_value(var, info, &ParameterValue::Integer(i)),
-                    Err(_) => match text.trim().parse::<f64>() {
-                        Ok(x) => number(x),
-                        Err(_) => Err(format!("\"{text}\" is not a number ({} is {})", var.name, var.type_name)),
-                    },
-                },
-                _ => Err(format!("\"{text}\" is not a number ({} is {})", var.name, var.type_name)),
-            }
-        }
-    }
-}
-
-/// `"0a1B"` as bytes [0x0a, 0x1b] (an optional `0x` first).
-pub fn hex_bytes(text: &str) -> Option<Vec<u8>> {
-    let digits = text.trim().trim_start_matches("0x");
-    if !digits.len().is_multiple_of(2) {
-        return None;
-    }
-    (0..digits.len()).step_by(2).map(|i| u8::from_str_radix(digits.get(i..i + 2)?, 16).ok()).collect()
-}
-
-/// Set every component's parameter bindings, then the user's overrides (`--set`), in the
-/// instantiated state. A binding's error names the SSD line, an override's the `--set`.
-pub fn apply_parameters(system: &System, nodes: &mut [Node]) -> Result<(), Error> {
-    for (c, node) in system.components.iter().zip(nodes.iter_mut()) {
-        let binding = |message: String| Error::System { file: system.file.display().to_string(), line: Some(c.line), message };
-        let info = node.instance.info.clone();
-        for (name, value) in &c.parameters {
-            let v = info.variable(name).ok_or_else(|| {
-                binding(format!("component \"{}\": parameter binding names \"{name}\", which {} does not have", c.name, info.model_name))
-            })?;
-            let value = parameter_value(v, &info, value).map_err(|m| binding(format!("{}.{name}: {m}", c.name)))?;
-            set_one(&mut node.instance, v, &value).map_err(|e| binding(format!("setting {}.{name} = {}: {e}", c.name, value.text())))?;
-        }
-        for (name, value) in &c.overrides {
-            let set = |message: String| Error::Settings(format!("parameter {}.{name}: {message}", c.name));
-            let v = info.variable(name).ok_or_else(|| set(format!("{} has no variable \"{name}\"", info.model_name)))?;
-            let value = parameter_value(v, &info, value).map_err(set)?;
-            set_one(&mut node.instance, v, &value).map_err(|e| set(e.to_string()))?;
-        }
-    }
-    Ok(())
-}
-
-fn scalar_only(instance: &Instance, var: &VarInfo) -> Result<(), Error> {
-    if var.is_array() {
-        return Err(Error::Unsupported {
-            instance: instance.name.clone(),
-            what: format!("{} is an array: set it from a connection", var.name),
-        });
-    }
-    Ok(())
-}
-
-/// Set one scalar variable.
-pub fn set_one(instance: &mut Instance, var: &VarInfo, value: &Value) -> Result<(), Error> {
-    scalar_only(instance, var)?;
-    if is_exact(var.ty) {
-        instance.set_values(var.ty, &[var.vr], std::slice::from_ref(value))
-    } else {
-        let x = value
-            .number()
-            .ok_or_else(|| Error::Unsupported { instance: instance.name.clone(), what: format!("{} takes a number", var.name) })?;
-        instance.set_numbers(var.ty, &[var.vr], &[x])
-    }
-}
-
-/// Get one scalar variable.
-pub fn get_one(instance: &mut Instance, var: &VarInfo) -> Result<Value, Error> {
-    scalar_only(instance, var)?;
-    if is_exact(var.ty) {
-        let mut out = [Value::Number(0.0)];
-        instance.get_values(var.ty, &[var.vr], &mut out)?;
-        let [v] = out;
-        Ok(v)
-    } else {
-        let mut out = [0.0];
-        instance.get_numbers(var.ty, &[var.vr], &mut out)?;
-        Ok(Value::Number(out[0]))
     }
 }
 
@@ -1247,13 +1106,5 @@ mod tests {
         let mut out = Value::Number(0.0);
         ExactModifier::Bias(1.0).apply_to(&Value::Integer(9007199254740993), &mut out);
         assert_eq!(out, Value::Integer(9007199254740994));
-    }
-
-    #[test]
-    fn hex_reads_bytes() {
-        assert_eq!(hex_bytes("0x0a1B"), Some(vec![0x0a, 0x1b]));
-        assert_eq!(hex_bytes(""), Some(vec![]));
-        assert_eq!(hex_bytes("abc"), None);
-        assert_eq!(hex_bytes("zz"), None);
     }
 }
