@@ -579,19 +579,17 @@ impl Local {
         let n = out.len();
         match (&self.fmu.loaded.api, ty) {
             (Api::V3(api), VarType::Int64 | VarType::UInt64) => {
-                let (get64, getu64) = (api.get_int64, api.get_uint64);
-                let (name, f) = if ty == VarType::Int64 {
-                    ("fmi3GetInt64", get64.map(|f| f as usize))
-                } else {
-                    ("fmi3GetUInt64", getu64.map(|f| f as usize))
-                };
-                let f = f.ok_or_else(|| self.unsupported(format!("the FMU does not export {name}")))?;
+                let name = if ty == VarType::Int64 { "fmi3GetInt64" } else { "fmi3GetUInt64" };
                 self.raw.resize(n, 0);
-                // SAFETY: both getters have the same C signature over 8-byte values; f is the
-                // FMU's getter for this type; raw holds n of them.
-                let s = unsafe {
-                    let f: fmi3::Getter<u64> = std::mem::transmute::<usize, fmi3::Getter<u64>>(f);
-                    f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_mut_ptr(), n)
+                let s = match (ty, api.get_int64, api.get_uint64) {
+                    // SAFETY: f is the FMU's fmi3GetInt64; raw holds n 8-byte values, and i64 and
+                    // u64 share size and alignment (every bit pattern is both).
+                    (VarType::Int64, Some(f), _) => unsafe {
+                        f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_mut_ptr().cast::<i64>(), n)
+                    },
+                    // SAFETY: f is the FMU's fmi3GetUInt64; raw holds n values.
+                    (VarType::UInt64, _, Some(f)) => unsafe { f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_mut_ptr(), n) },
+                    _ => return Err(self.unsupported(format!("the FMU does not export {name}"))),
                 };
                 self.check(name, s)?;
                 for (o, r) in out.iter_mut().zip(&self.raw) {
@@ -659,21 +657,19 @@ impl Local {
         let n = values.len();
         match (&self.fmu.loaded.api, ty) {
             (Api::V3(api), VarType::Int64 | VarType::UInt64) => {
-                let (name, f) = if ty == VarType::Int64 {
-                    ("fmi3SetInt64", api.set_int64.map(|f| f as usize))
-                } else {
-                    ("fmi3SetUInt64", api.set_uint64.map(|f| f as usize))
-                };
-                let f = f.ok_or_else(|| self.unsupported(format!("the FMU does not export {name}")))?;
+                let name = if ty == VarType::Int64 { "fmi3SetInt64" } else { "fmi3SetUInt64" };
                 self.raw.clear();
                 self.raw.extend(values.iter().map(|v| match v {
                     Value::Integer(i) => *i as u64,
                     other => other.number().unwrap_or(0.0) as i64 as u64,
                 }));
-                // SAFETY: both setters have the same C signature over 8-byte values (see get).
-                let s = unsafe {
-                    let f: fmi3::Setter<u64> = std::mem::transmute::<usize, fmi3::Setter<u64>>(f);
-                    f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_ptr(), n)
+                let s = match (ty, api.set_int64, api.set_uint64) {
+                    // SAFETY: f is the FMU's fmi3SetInt64; raw holds n 8-byte values, read as i64
+                    // (the same size and alignment: each value's two's complement bits).
+                    (VarType::Int64, Some(f), _) => unsafe { f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_ptr().cast::<i64>(), n) },
+                    // SAFETY: f is the FMU's fmi3SetUInt64; raw holds n values.
+                    (VarType::UInt64, _, Some(f)) => unsafe { f(self.handle, vrs.as_ptr(), vrs.len(), self.raw.as_ptr(), n) },
+                    _ => return Err(self.unsupported(format!("the FMU does not export {name}"))),
                 };
                 self.check(name, s)
             }
