@@ -141,7 +141,7 @@ fn traces_file(
     infos: &[harness::loading::ModelInfo],
     origin: &serde_json::Value,
     rules: Rules<'_>,
-) -> Result<(TraceWriter, Vec<String>)> {
+) -> Result<TraceWriter> {
     let mut variables: Vec<String> = Vec::new();
     for m in &spec.metrics {
         if !variables.contains(&m.of) {
@@ -151,8 +151,7 @@ fn traces_file(
     let unit = |name: &str| variable_of(system, infos, name).and_then(|(_, v)| v.unit.clone()).unwrap_or_default();
     let named: Vec<(String, String)> = variables.iter().map(|v| (v.clone(), unit(v))).collect();
     let what = what_it_ran(origin);
-    let writer = TraceWriter::create(Output::create(path, rules)?, layout, &named, &[("harness.provenance".into(), what.to_string())])?;
-    Ok((writer, variables))
+    Ok(TraceWriter::create(Output::create(path, rules)?, layout, &named, &[("harness.provenance".into(), what.to_string())])?)
 }
 
 /// `campaign merge`: every shard of one campaign present once, every run once.
@@ -340,10 +339,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
     let options = Options { threads: args.threads, fork, traces: traces.is_some() };
     let outcomes = execute(&system, &settings, &spec, &list, &skip, options, |i, outcome| {
         if let (Some(file), Some(record)) = (&traces, &outcome.trace) {
-            let (file, variables) = &mut *file.lock().unwrap_or_else(|p| p.into_inner());
-            let at: Vec<Option<usize>> = variables.iter().map(|v| record.columns.iter().position(|c| c == v)).collect();
-            let rows: Vec<Vec<f64>> = record.rows().map(|r| at.iter().map(|k| k.map_or(f64::NAN, |k| r[k])).collect()).collect();
-            if let Err(e) = file.append(i, &record.time, &rows) {
+            if let Err(e) = file.lock().unwrap_or_else(|p| p.into_inner()).append_record(i, record) {
                 written.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(std::io::Error::other(e.to_string()));
             }
         }
@@ -364,7 +360,7 @@ pub fn run(args: CampaignArgs) -> Result<()> {
         return Err(e).context("appending to the campaign's journal or traces");
     }
     if let Some(file) = traces {
-        file.into_inner().unwrap_or_else(|p| p.into_inner()).0.finish()?;
+        file.into_inner().unwrap_or_else(|p| p.into_inner()).finish()?;
     }
     let elapsed = clock.elapsed().as_secs_f64();
     for (i, line) in fresh.into_inner().unwrap_or_else(|p| p.into_inner()) {

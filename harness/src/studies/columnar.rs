@@ -238,6 +238,14 @@ impl TraceWriter {
         write_group(&mut self.writer, &self.path, &columns, &[])
     }
 
+    /// Append run `run`'s record: each of the file's variables found by name among `record`'s
+    /// columns (NaN where the run did not record it).
+    pub fn append_record(&mut self, run: usize, record: &crate::observer::MemoryObserver) -> Result<(), Error> {
+        let at: Vec<Option<usize>> = self.variables.iter().map(|v| record.columns.iter().position(|c| c == v)).collect();
+        let rows: Vec<Vec<f64>> = record.rows().map(|r| at.iter().map(|k| k.map_or(f64::NAN, |k| r[k])).collect()).collect();
+        self.append(run, &record.time, &rows)
+    }
+
     /// Write the footer: the file is complete (one never finished has no footer, and no reader
     /// takes it).
     pub fn finish(mut self) -> Result<(), Error> {
