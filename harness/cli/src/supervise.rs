@@ -94,22 +94,6 @@ struct Supervisor {
     target: Option<PathBuf>,
 }
 
-/// How the child ended.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum End {
-    Exited(i32),
-    Signaled(i32),
-}
-
-impl End {
-    fn words(self) -> String {
-        match self {
-            End::Exited(code) => format!("exit code {code}"),
-            End::Signaled(s) => calls::signal_name(s),
-        }
-    }
-}
-
 impl Supervisor {
     /// Write rows until the child ended, then the rest: the exit status.
     fn watch(mut self) -> u8 {
@@ -197,18 +181,18 @@ impl Supervisor {
             eprintln!("error: a second signal{during}: the run was ended at once{kept} (--isolate or --call-timeout end a hung FMU's call by themselves)");
             return (128 + signal) as u8;
         }
-        match (end, call, received.ended) {
+        let how = calls::how_it_ended(end);
+        match (end.code(), call) {
             // The run ended by itself (its messages are its own): its status.
-            (End::Exited(code), None, _) if received.ended || !received.started => code.clamp(0, 255) as u8,
-            (how, Some(Call { instance, function, time }), _) => {
+            (Some(code), None) if received.ended || !received.started => code.clamp(0, 255) as u8,
+            (_, Some(Call { instance, function, time })) => {
                 eprintln!(
-                    "error: instance \"{instance}\" died ({}) in {function} at t = {time} s, and the run with it (it ran in the harness's process){kept}; --isolate runs each FMU in a worker of its own, where such an end is an error message and the other FMUs go on",
-                    how.words()
+                    "error: instance \"{instance}\" died ({how}) in {function} at t = {time} s, and the run with it (it ran in the harness's process){kept}; --isolate runs each FMU in a worker of its own, where such an end is an error message and the other FMUs go on"
                 );
                 FMU_DIED
             }
-            (how, None, _) => {
-                eprintln!("error: the run's process ended ({}) outside any FMU call, after t = {time} s{kept}", how.words());
+            (_, None) => {
+                eprintln!("error: the run's process ended ({how}) outside any FMU call, after t = {time} s{kept}");
                 FMU_DIED
             }
         }
@@ -233,14 +217,14 @@ impl Supervisor {
     }
 
     /// How the child ended, if it has (`block`: wait for it).
-    fn ended(&self, block: bool) -> Option<End> {
+    fn ended(&self, block: bool) -> Option<std::process::ExitStatus> {
         let mut status = 0;
         // SAFETY: waitpid on our own child with a valid status pointer.
         let pid = unsafe { libc::waitpid(self.child, &mut status, if block { 0 } else { libc::WNOHANG }) };
         if pid != self.child {
             return None;
         }
-        Some(if libc::WIFSIGNALED(status) { End::Signaled(libc::WTERMSIG(status)) } else { End::Exited(libc::WEXITSTATUS(status)) })
+        Some(std::os::unix::process::ExitStatusExt::from_raw(status))
     }
 
     fn kill(&self) {

@@ -128,6 +128,17 @@ pub fn signal_name(signal: i32) -> String {
     name.to_string()
 }
 
+/// How a process ended, in words: its signal's name, or its exit code (a worker's, a
+/// supervised run's).
+pub fn how_it_ended(status: std::process::ExitStatus) -> String {
+    use std::os::unix::process::ExitStatusExt;
+    match (status.signal(), status.code()) {
+        (Some(s), _) => signal_name(s),
+        (None, Some(code)) => format!("exit code {code}"),
+        _ => status.to_string(),
+    }
+}
+
 /// Instance names the record keeps (a larger system's later instances are named by number).
 pub const NAMES: usize = 256;
 /// Bytes of an instance's name kept (longer names are cut).

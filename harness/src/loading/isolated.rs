@@ -5,7 +5,7 @@
 //! master and the other components go on to end the run cleanly. The FMU is unpacked into a
 //! directory the master owns and removes, so a killed worker leaves nothing behind.
 
-use super::calls::{signal_name, Function};
+use super::calls::{how_it_ended, Function};
 use super::channel::{Channel, Overflow, Reader, Side, Writer};
 use super::description::{ModelInfo, VarType};
 use super::fmu::read_description;
@@ -15,9 +15,9 @@ use crate::Error;
 use std::collections::VecDeque;
 use std::io::BufRead;
 use std::os::fd::AsRawFd;
-use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -211,15 +211,6 @@ fn worker_binary() -> Result<PathBuf, Error> {
             exe.display()
         ))
     })
-}
-
-/// What a worker's end was, in words.
-fn how_it_ended(status: ExitStatus) -> String {
-    match (status.signal(), status.code()) {
-        (Some(s), _) => signal_name(s),
-        (None, Some(code)) => format!("exit code {code}"),
-        _ => status.to_string(),
-    }
 }
 
 /// The FMI function a call is, for messages.
